@@ -1,0 +1,3 @@
+"""The ``bt-run`` command line (placeholder replaced below)."""
+def main() -> int:
+    return 0

@@ -1,0 +1,109 @@
+"""Loading the PR2 into PyBullet, and reading and setting its joints by name."""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import os
+import tempfile
+from collections.abc import Iterator, Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+import pybullet
+
+from cutpour.kinematics.robot import pr2_urdf_path
+
+__all__ = ["PR2Body", "connect", "load_pr2"]
+
+_PACKAGE_PREFIX = "package://example-robot-data/robots/"
+
+
+def connect(gui: bool = False) -> int:
+    """A new PyBullet physics client (DIRECT, headless, unless ``gui``)."""
+    return pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
+
+
+@contextlib.contextmanager
+def _quiet_stdout() -> Iterator[None]:
+    """Silence Bullet's C-level warnings (about the URDF's camera links' inertia)."""
+    try:
+        fd = os.dup(1)
+    except OSError:  # no stdout to silence
+        yield
+        return
+    with open(os.devnull, "w") as devnull:
+        os.dup2(devnull.fileno(), 1)
+        try:
+            yield
+        finally:
+            os.dup2(fd, 1)
+            os.close(fd)
+
+
+def _resolved_urdf() -> Path:
+    """The PR2 URDF with its ``package://`` mesh paths made absolute (PyBullet cannot resolve them).
+
+    Written once per URDF content to the temp folder and reused.
+    """
+    source = pr2_urdf_path()
+    robots = source.parents[2]
+    text = source.read_text().replace(_PACKAGE_PREFIX, str(robots) + "/")
+    digest = hashlib.sha1(text.encode()).hexdigest()[:12]
+    target = Path(tempfile.gettempdir()) / f"cutpour-pr2-{digest}.urdf"
+    if not target.exists():
+        tmp = target.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(text)
+        tmp.replace(target)
+    return target
+
+
+class PR2Body:
+    """A PR2 in a PyBullet client: joints and links by their URDF names."""
+
+    def __init__(self, client: int, body: int):
+        self.client = client
+        self.body = body
+        self.joint_index: dict[str, int] = {}
+        self.link_index: dict[str, int] = {}
+        for i in range(pybullet.getNumJoints(body, physicsClientId=client)):
+            info = pybullet.getJointInfo(body, i, physicsClientId=client)
+            self.joint_index[info[1].decode()] = i
+            self.link_index[info[12].decode()] = i
+
+    def set_joint_positions(self, names: Sequence[str], positions: np.ndarray) -> None:
+        """Teleport joints (no dynamics): for setting up a scene or checking kinematics."""
+        for name, value in zip(names, positions):
+            pybullet.resetJointState(self.body, self.joint_index[name], float(value), physicsClientId=self.client)
+
+    def joint_positions(self, names: Sequence[str]) -> np.ndarray:
+        indices = [self.joint_index[n] for n in names]
+        states = pybullet.getJointStates(self.body, indices, physicsClientId=self.client)
+        return np.array([s[0] for s in states])
+
+    def link_pose(self, link: str) -> tuple[np.ndarray, np.ndarray]:
+        """World position and rotation matrix of the URDF frame of ``link``."""
+        state = pybullet.getLinkState(
+            self.body, self.link_index[link], computeForwardKinematics=True, physicsClientId=self.client
+        )
+        rotation = np.array(pybullet.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+        return np.array(state[4]), rotation
+
+
+def load_pr2(
+    client: int,
+    base_xyz: Sequence[float] = (0.0, 0.0, 0.0),
+    base_yaw: float = 0.0,
+    joints: Mapping[str, float] | None = None,
+) -> PR2Body:
+    """The PR2 of example-robot-data, its base fixed at ``base_xyz`` turned by ``base_yaw`` rad."""
+    orientation = pybullet.getQuaternionFromEuler((0.0, 0.0, base_yaw))
+    with _quiet_stdout():
+        body = pybullet.loadURDF(
+            str(_resolved_urdf()), list(base_xyz), orientation, useFixedBase=True,
+            flags=pybullet.URDF_USE_INERTIA_FROM_FILE, physicsClientId=client,
+        )
+    robot = PR2Body(client, body)
+    if joints:
+        robot.set_joint_positions(list(joints), np.array(list(joints.values())))
+    return robot

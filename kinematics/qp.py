@@ -1,0 +1,68 @@
+"""The QP backends one IK step can use, all for ``min 1/2 x'Hx + c'x s.t. lower <= x <= upper``.
+
+Names are qpsolvers' solver names (``osqp``, ``daqp``, ``proxqp``, ...), solved through
+``qpsolvers.solve_qp``. ``daqp-box`` calls DAQP's simple-bound interface directly: the same
+solver as ``daqp``, without qpsolvers' conversion of bounds into general constraints,
+which costs more than the solve itself for a 7 to 15 variable problem.
+``benchmarks/ik.py`` measures them; :data:`DEFAULT_SOLVER` is the fastest that keeps every
+joint within its limits.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import qpsolvers
+
+from .exceptions import QPSolverError, UnknownNameError
+
+__all__ = ["DEFAULT_SOLVER", "available_solvers", "solve_box_qp"]
+
+#: Chosen from benchmarks/ik.py (see docs/kinematics.md).
+DEFAULT_SOLVER = "daqp-box"
+
+_SPARSE_SOLVERS = {"osqp", "scs", "clarabel", "piqp", "highs"}
+_EMPTY_ROWS: dict[int, np.ndarray] = {}
+
+
+def available_solvers() -> list[str]:
+    """Backends installed here: qpsolvers' list, plus ``daqp-box`` when DAQP is there."""
+    names = sorted(qpsolvers.available_solvers)
+    return (["daqp-box"] if "daqp" in names else []) + names
+
+
+def _daqp_box(hessian: np.ndarray, linear: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    import daqp
+
+    n = linear.shape[0]
+    rows = _EMPTY_ROWS.get(n)
+    if rows is None:
+        rows = _EMPTY_ROWS[n] = np.zeros((0, n))
+    x, _, exitflag, _ = daqp.solve(hessian, linear, rows, upper, lower)
+    if exitflag < 1:
+        raise QPSolverError("daqp-box", f"exit flag {exitflag}")
+    return np.asarray(x)
+
+
+def solve_box_qp(
+    hessian: np.ndarray,
+    linear: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    solver: str = DEFAULT_SOLVER,
+) -> np.ndarray:
+    """The minimiser of the box-constrained QP, or :class:`QPSolverError`."""
+    if solver == "daqp-box":
+        return _daqp_box(hessian, linear, lower, upper)
+    if solver not in qpsolvers.available_solvers:
+        raise UnknownNameError("QP solver", solver, available_solvers())
+    kwargs: dict = {}
+    if solver in _SPARSE_SOLVERS:
+        import scipy.sparse
+
+        hessian = scipy.sparse.csc_matrix(hessian)
+    if solver == "osqp":  # its defaults stop at 1e-3: too loose for joint limits to 1e-6
+        kwargs = {"eps_abs": 1e-9, "eps_rel": 1e-9, "polish": True}
+    x = qpsolvers.solve_qp(hessian, linear, lb=lower, ub=upper, solver=solver, **kwargs)
+    if x is None:
+        raise QPSolverError(solver)
+    return np.asarray(x)
