@@ -98,6 +98,7 @@ def solve_pose(
     step_floor = np.where(free, -max_step, 0.0)
     step_ceiling = np.where(free, max_step, 0.0)
     single_q, single_v = robot._single_q, robot._single_v
+    pinned = None if active is None else ~free
     started = time.perf_counter() if time_budget_s is not None else 0.0
     generator: np.random.Generator | None = rng if isinstance(rng, np.random.Generator) else None
 
@@ -140,6 +141,8 @@ def solve_pose(
         step_lower = np.maximum(lower - positions, step_floor)
         step_upper = np.minimum(upper - positions, step_ceiling)
         step = solve_box_qp(hessian, qp.linear, step_lower, step_upper, solver)
+        if pinned is not None:
+            step[pinned] = 0.0  # exactly: a QP solver may return 1e-15 for a [0, 0] bound
         positions = np.minimum(np.maximum(positions + step, lower), upper)
         q = pin.integrate(model, q, step)
         q[single_q] = positions[single_v]  # exact, and clamped like positions

@@ -30,6 +30,13 @@ def available_solvers() -> list[str]:
     return (["daqp-box"] if "daqp" in names else []) + names
 
 
+def _osqp_version_kwargs() -> dict:
+    import osqp
+
+    major = int(str(getattr(osqp, "__version__", "0")).split(".")[0] or 0)
+    return {"polishing": True, "raise_error": False} if major >= 1 else {"polish": True}
+
+
 def _daqp_box(hessian: np.ndarray, linear: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
     import daqp
 
@@ -61,7 +68,7 @@ def solve_box_qp(
 
         hessian = scipy.sparse.csc_matrix(hessian)
     if solver == "osqp":  # its defaults stop at 1e-3: too loose for joint limits to 1e-6
-        kwargs = {"eps_abs": 1e-9, "eps_rel": 1e-9, "polish": True}
+        kwargs = {"eps_abs": 1e-9, "eps_rel": 1e-9, **_osqp_version_kwargs()}
     x = qpsolvers.solve_qp(hessian, linear, lb=lower, ub=upper, solver=solver, **kwargs)
     if x is None:
         raise QPSolverError(solver)

@@ -88,4 +88,7 @@ def solve_ik(
     pin.computeJointJacobians(robot.model, robot.data, robot.to_q(positions))
     qp = build_qp(robot, positions, tasks, damping, gain)
     lower, upper = box_bounds(list(limits), positions, dt, active)
-    return solve_box_qp(qp.hessian, qp.linear, lower, upper, solver) / dt
+    step = solve_box_qp(qp.hessian, qp.linear, lower, upper, solver)
+    if active is not None:
+        step[~np.asarray(active, dtype=bool)] = 0.0  # exactly, whatever the solver's rounding
+    return step / dt
