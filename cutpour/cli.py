@@ -1,3 +1,107 @@
-"""The ``bt-run`` command line (placeholder replaced below)."""
-def main() -> int:
+"""The ``bt-run`` command line.
+
+Today it has the kinematics (``bt-run robot``: solve and show a PR2 reach); scenario runs,
+``validate``, ``render``, ``nodes`` and ``schema`` arrive with the tree language and the
+world. Exit codes: 0 success, 1 the robot could not do it, 2 the input was wrong.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from collections.abc import Sequence
+
+from . import __version__
+from .errors import InputError
+
+__all__ = ["main"]
+
+
+def _finite(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return value
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="bt-run",
+        description="cutpour: YAML behaviour trees for a simulated PR2 that cuts and pours.",
+    )
+    parser.add_argument("--version", action="version", version=f"cutpour {__version__}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    robot = commands.add_parser(
+        "robot",
+        help="solve where the PR2's torso and arm must be for a gripper pose, and show it",
+        description="Solve full 6D IK for one gripper (torso and that arm move, the other arm stays) "
+        "and print the joint positions, the remaining error and the time it took.",
+    )
+    robot.add_argument("--arm", choices=["left", "right"], default="right")
+    robot.add_argument(
+        "--xyz", nargs=3, type=_finite, metavar=("X", "Y", "Z"), required=True,
+        help="gripper position in the robot's base frame (m): x forward, y left, z up from the floor",
+    )
+    robot.add_argument(
+        "--rpy-deg", nargs=3, type=_finite, metavar=("ROLL", "PITCH", "YAW"), default=(0.0, 0.0, 0.0),
+        help="gripper orientation (degrees, fixed axes x-y-z); 0 0 0 points the fingers forward",
+    )
+    robot.add_argument("--torso", type=_finite, default=None, help="lock the torso at this height (m)")
+    return parser
+
+
+def _robot(args: argparse.Namespace) -> int:
+    import numpy as np
+    import pinocchio as pin
+
+    from .kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, PR2_TORSO, FrameTask, RobotModel, solve_pose
+
+    joints = list(PR2_ARM_JOINTS[args.arm]) if args.torso is not None else [PR2_TORSO, *PR2_ARM_JOINTS[args.arm]]
+    locked = {PR2_TORSO: args.torso} if args.torso is not None else None
+    if args.torso is not None and not 0.0 <= args.torso <= 0.31:
+        raise InputError(f"--torso {args.torso}: the PR2's torso lifts between 0 and 0.31 m")
+    robot = RobotModel.pr2(joints=joints, locked=locked)
+    frame = PR2_GRIPPER_FRAMES[args.arm]
+    rpy = np.radians(np.array(args.rpy_deg))
+    target = pin.SE3(pin.rpy.rpyToMatrix(*rpy), np.array(args.xyz))
+    started = time.perf_counter()
+    result = solve_pose(robot, [FrameTask(frame, target)])
+    elapsed_ms = (time.perf_counter() - started) * 1e3
+
+    print(f"{frame} to xyz {list(args.xyz)} m, rpy {list(args.rpy_deg)} deg")
+    width = max(len(n) for n in robot.joint_names)
+    for name, value, lo, hi in zip(robot.joint_names, result.positions, robot.lower, robot.upper):
+        unit = "m" if name == PR2_TORSO else "rad"
+        bounds = "continuous" if math.isinf(lo) else f"[{lo:+.3f}, {hi:+.3f}]"
+        print(f"  {name:<{width}}  {value:+8.4f} {unit:<3}  {bounds}")
+    print(
+        f"error {result.position_error_m * 1000:.4f} mm, {math.degrees(result.rotation_error_rad):.4f} deg; "
+        f"{result.iterations} iterations, {result.restarts} restarts, {elapsed_ms:.2f} ms"
+    )
+    if not result.success:
+        print(f"unreachable: {result.reason}", file=sys.stderr)
+        return 1
     return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = _parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 0
+    try:
+        return _robot(args)
+    except InputError as error:
+        print(f"bt-run: error: {error}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

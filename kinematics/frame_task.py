@@ -27,11 +27,12 @@ def _costs(value: float | Sequence[float], what: str) -> np.ndarray:
 class FrameTask:
     """Drive ``frame`` to ``target`` (a ``pinocchio.SE3`` in the root frame).
 
-    The error has six rows: position (target minus current, root-frame axes, metres)
-    then orientation (``log3(R^T R_target)``, axes of the frame itself, radians).
-    ``position_cost`` and ``orientation_cost`` weigh them, per axis if given three values;
-    an orientation cost of 0 leaves rotation about that axis of the frame free (a knife
-    may turn about its blade normal, a cup about its axis). Rows of zero cost are dropped.
+    The error is pink's: the body twist ``log6(T_frame^-1 T_target)`` that would carry the
+    frame onto the target, linear rows (m) then angular rows (rad), in the axes of the frame
+    itself. ``position_cost`` and ``orientation_cost`` weigh them, per axis if given three
+    values; a cost of 0 frees that axis: an orientation cost of ``[1, 1, 0]`` lets the frame
+    turn about its own z (a cup about its axis, a knife about its blade normal) and the task
+    is still met exactly in position. Rows of zero cost are dropped from the QP.
     """
 
     def __init__(
@@ -50,10 +51,7 @@ class FrameTask:
         weights = np.sqrt(np.concatenate([self.position_cost, self.orientation_cost]))
         self._rows = np.flatnonzero(weights > 0)
         self._weights = weights[self._rows]
-        self._rot_rows = self._rows[self._rows >= 3] - 3
-        self._pos_rows = self._rows[self._rows < 3]
-        self._all_position = len(self._pos_rows) == 3
-        self._all_rotation = len(self._rot_rows) == 3
+        self._free_rotation = np.flatnonzero(self.orientation_cost == 0)
         self._unweighted = len(self._rows) == 6 and bool((weights == 1.0).all())
 
     def set_target(self, target: pin.SE3) -> None:
@@ -61,16 +59,9 @@ class FrameTask:
         self.target = target.copy()
 
     def compute_error(self, robot: RobotModel) -> np.ndarray:
-        """Six-row error at the configuration last handed to ``robot.data`` (see class doc)."""
+        """The six-row error at the frame placement last computed in ``robot.data``."""
         pose = robot.data.oMf[robot.frame_id(self.frame)]
-        return self._error(pose)[0]
-
-    def _error(self, pose: pin.SE3) -> tuple[np.ndarray, np.ndarray]:
-        rotation_to_target = pose.rotation.T @ self.target.rotation
-        error = np.empty(6)
-        error[:3] = self.target.translation - pose.translation
-        error[3:] = pin.log3(rotation_to_target)
-        return error, rotation_to_target
+        return pin.log6(pose.actInv(self.target)).vector
 
     def compute_weighted(self, robot: RobotModel) -> tuple[np.ndarray, np.ndarray]:
         """``(J, e)``: weighted Jacobian rows and error such that ``e - J dq`` is the error after
@@ -80,31 +71,25 @@ class FrameTask:
 
     def linearize(self, robot: RobotModel) -> tuple[np.ndarray, np.ndarray, float, float]:
         """``(J, e, position error m, orientation error rad)``: :meth:`compute_weighted` plus the
-        unweighted residual norms over the constrained axes, from one kinematics pass."""
+        distance to the target and the angle to it about the constrained axes, from one
+        kinematics pass (this is the inner loop of every IK solve: keep it lean)."""
         model, data = robot.model, robot.data
         fid = robot.frame_id(self.frame)
-        pose = pin.updateFramePlacement(model, data, fid)
-        rotation_to_target = pose.actInv(self.target).rotation  # R^T R_target
-        error = np.empty(6)
-        error[:3] = self.target.translation - pose.translation
-        error[3:] = pin.log3(rotation_to_target)
-        # Linear rows: the frame origin's velocity in root axes (LOCAL_WORLD_ALIGNED).
-        # Angular rows: R -> R exp(w) gives log3(exp(-w) R^T R_t) = e - Jlog3^T w to first order.
-        jac = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
-        jac[3:] = pin.Jlog3(rotation_to_target).T @ pin.getFrameJacobian(model, data, fid, pin.LOCAL)[3:]
-        position_error = error[:3] if self._all_position else error[:3][self._pos_rows]
-        rotation_error = error[3:] if self._all_rotation else error[3:][self._rot_rows]
-        norms = math.sqrt(position_error @ position_error), math.sqrt(rotation_error @ rotation_error)
+        frame_to_target = pin.updateFramePlacement(model, data, fid).actInv(self.target)
+        error = pin.log6(frame_to_target).vector
+        # T -> T exp(v) gives log6(exp(-v) T^-1 T_t) = e - Jlog6(T_t^-1 T) v to first order.
+        jac = pin.Jlog6(frame_to_target.inverse()) @ pin.getFrameJacobian(model, data, fid, pin.LOCAL)
+        offset = frame_to_target.translation
+        angles = error[3:]
+        if len(self._free_rotation):
+            angles = angles.copy()
+            angles[self._free_rotation] = 0.0
+        position_error = math.sqrt(offset @ offset)
+        rotation_error = math.sqrt(angles @ angles)
         if self._unweighted:
-            return jac, error, *norms
+            return jac, error, position_error, rotation_error
         rows, weights = self._rows, self._weights
-        return jac[rows] * weights[:, None], error[rows] * weights, *norms
-
-    def residual_norms(self, robot: RobotModel) -> tuple[float, float]:
-        """(position error in m, orientation error in rad) over the constrained axes."""
-        pose = robot.data.oMf[robot.frame_id(self.frame)]
-        error = self._error(pose)[0]
-        return float(np.linalg.norm(error[:3][self._pos_rows])), float(np.linalg.norm(error[3:][self._rot_rows]))
+        return jac[rows] * weights[:, None], error[rows] * weights, position_error, rotation_error
 
     def __repr__(self) -> str:
         return f"FrameTask({self.frame!r}, target={self.target.translation.round(4).tolist()})"

@@ -4,8 +4,8 @@ Each iteration is one Levenberg-Marquardt step solved as a box-constrained QP (s
 :func:`~cutpour.kinematics.solve_ik.build_qp`), with the damping grown with the error
 (Sugihara's rule) so far targets take safe steps and near ones converge quadratically.
 Joint limits are hard bounds of every step, so no iterate, and no answer, leaves them.
-When an attempt stalls (its error has not dropped 10% in five steps, or 25 steps went by)
-it restarts from uniformly random joint positions; the random generator is seeded, so the
+When an attempt stalls (a step changed the error by under 1%, as when a joint limit holds
+the arm; or the error has not dropped 10% in five steps; or 25 steps went by) it restarts from uniformly random joint positions; the random generator is seeded, so the
 same query always gives the same answer.
 """
 
@@ -31,6 +31,7 @@ __all__ = ["IKResult", "solve_pose"]
 _ATTEMPT_ITERATIONS = 25
 _STALL_WINDOW = 5
 _STALL_RATIO = 0.81  # squared error must drop 19% (the error 10%) over the window
+_STUCK_CHANGE = 0.01  # a step that changes the squared error by under 1%: held at a limit
 
 
 @dataclass(frozen=True)
@@ -111,7 +112,7 @@ def solve_pose(
     iteration = 0
     while True:
         pin.computeJointJacobians(model, data, q)
-        qp = build_qp(robot, positions, tasks, damping)
+        qp = build_qp(robot, positions, tasks, damping, 1.0, error_damping)
         iteration += 1
         if qp.cost < best[0]:
             best = (qp.cost, positions, qp.position_error_m, qp.rotation_error_rad)
@@ -124,7 +125,9 @@ def solve_pose(
         if time_budget_s is not None and time.perf_counter() - started > time_budget_s:
             break
         history.append(qp.cost)
-        stalled = len(history) > _STALL_WINDOW and qp.cost > _STALL_RATIO * history[-1 - _STALL_WINDOW]
+        stalled = (len(history) > 1 and abs(qp.cost - history[-2]) < _STUCK_CHANGE * history[-2]) or (
+            len(history) > _STALL_WINDOW and qp.cost > _STALL_RATIO * history[-1 - _STALL_WINDOW]
+        )
         if stalled or len(history) >= _ATTEMPT_ITERATIONS:
             if not restarts:
                 break
@@ -137,10 +140,9 @@ def solve_pose(
             history = []
             n_restarts += 1
             continue
-        hessian = qp.hessian + (error_damping * qp.cost) * robot.identity
         step_lower = np.maximum(lower - positions, step_floor)
         step_upper = np.minimum(upper - positions, step_ceiling)
-        step = solve_box_qp(hessian, qp.linear, step_lower, step_upper, solver)
+        step = solve_box_qp(qp.hessian, qp.linear, step_lower, step_upper, solver)
         if pinned is not None:
             step[pinned] = 0.0  # exactly: a QP solver may return 1e-15 for a [0, 0] bound
         positions = np.minimum(np.maximum(positions + step, lower), upper)

@@ -41,15 +41,17 @@ def build_qp(
     tasks: Sequence[Task],
     damping: float,
     gain: float = 1.0,
+    error_damping: float = 0.0,
 ) -> StepQP:
     """Hessian and linear term of the step QP at ``positions``.
 
-    ``robot.data`` must hold the joint Jacobians at ``positions``
-    (``pin.computeJointJacobians``), so several tasks share one kinematics pass.
+    The damping on the diagonal is ``damping + error_damping * cost`` (Levenberg-Marquardt
+    with Sugihara's rule when ``error_damping > 0``). ``robot.data`` must hold the joint
+    Jacobians at ``positions`` (``pin.computeJointJacobians``), so that several tasks share
+    one kinematics pass.
     """
-    hessian = damping * robot.identity
-    linear = np.zeros(robot.nv)
-    cost = position_error = rotation_error = 0.0
+    jacobians, errors = [], []
+    position_error = rotation_error = 0.0
     for task in tasks:
         if isinstance(task, PostureTask):
             jac, err = task.compute_weighted_at(robot, positions)
@@ -57,10 +59,16 @@ def build_qp(
             jac, err, pos, rot = task.linearize(robot)
             position_error = max(position_error, pos)
             rotation_error = max(rotation_error, rot)
-        jac_t = jac.T
-        hessian += jac_t @ jac
-        linear -= gain * (jac_t @ err)
-        cost += err @ err
+        jacobians.append(jac)
+        errors.append(err)
+    jac = jacobians[0] if len(jacobians) == 1 else np.vstack(jacobians)
+    err = errors[0] if len(errors) == 1 else np.concatenate(errors)
+    jac_t = jac.T
+    cost = float(err @ err)
+    hessian = jac_t @ jac
+    hessian.flat[:: robot.nv + 1] += damping + error_damping * cost
+    linear = jac_t @ err
+    linear *= -gain
     return StepQP(hessian, linear, cost, position_error, rotation_error)
 
 

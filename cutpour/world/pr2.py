@@ -6,7 +6,8 @@ import contextlib
 import hashlib
 import os
 import tempfile
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Collection, Iterator, Mapping, Sequence
+from xml.etree import ElementTree
 from pathlib import Path
 
 import numpy as np
@@ -41,14 +42,21 @@ def _quiet_stdout() -> Iterator[None]:
             os.close(fd)
 
 
-def _resolved_urdf() -> Path:
-    """The PR2 URDF with its ``package://`` mesh paths made absolute (PyBullet cannot resolve them).
+def _resolved_urdf(movable: Collection[str] | None = None) -> Path:
+    """The PR2 URDF with its ``package://`` mesh paths made absolute (PyBullet cannot resolve
+    them), and every joint not in ``movable`` (when given) made fixed.
 
-    Written once per URDF content to the temp folder and reused.
+    Written once per content to the temp folder and reused.
     """
     source = pr2_urdf_path()
     robots = source.parents[2]
     text = source.read_text().replace(_PACKAGE_PREFIX, str(robots) + "/")
+    if movable is not None:
+        root = ElementTree.fromstring(text)
+        for joint in root.iter("joint"):
+            if joint.get("type") != "fixed" and joint.get("name") not in movable:
+                joint.set("type", "fixed")
+        text = ElementTree.tostring(root, encoding="unicode")
     digest = hashlib.sha1(text.encode()).hexdigest()[:12]
     target = Path(tempfile.gettempdir()) / f"cutpour-pr2-{digest}.urdf"
     if not target.exists():
@@ -95,12 +103,17 @@ def load_pr2(
     base_xyz: Sequence[float] = (0.0, 0.0, 0.0),
     base_yaw: float = 0.0,
     joints: Mapping[str, float] | None = None,
+    movable: Collection[str] | None = None,
 ) -> PR2Body:
-    """The PR2 of example-robot-data, its base fixed at ``base_xyz`` turned by ``base_yaw`` rad."""
+    """The PR2 of example-robot-data, its base fixed at ``base_xyz`` turned by ``base_yaw`` rad.
+
+    ``joints`` sets initial joint positions; ``movable`` (default: all) names the joints that
+    stay movable, the others become fixed at 0, as in a reduced kinematic model.
+    """
     orientation = pybullet.getQuaternionFromEuler((0.0, 0.0, base_yaw))
     with _quiet_stdout():
         body = pybullet.loadURDF(
-            str(_resolved_urdf()), list(base_xyz), orientation, useFixedBase=True,
+            str(_resolved_urdf(movable)), list(base_xyz), orientation, useFixedBase=True,
             flags=pybullet.URDF_USE_INERTIA_FROM_FILE, physicsClientId=client,
         )
     robot = PR2Body(client, body)

@@ -1,0 +1,38 @@
+"""``bt-run`` as a user runs it: exit codes and messages, never a traceback."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+from cutpour.cli import main
+
+
+def test_reachable_pose_exits_0_and_shows_the_joints(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["robot", "--arm", "left", "--xyz", "0.55", "0.25", "0.85"]) == 0
+    out = capsys.readouterr().out
+    assert "l_elbow_flex_joint" in out and "continuous" in out
+    assert "error 0.0" in out
+
+
+def test_unreachable_pose_exits_1_with_the_reason(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["robot", "--xyz", "2.0", "0.0", "0.9"]) == 1
+    assert "unreachable" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["robot", "--xyz", "0.5", "nan", "0.8"], "expected a finite number, got 'nan'"),
+        (["robot", "--xyz", "0.5", "0.8"], "--xyz"),
+        (["robot", "--arm", "middle", "--xyz", "0.5", "0", "0.8"], "invalid choice: 'middle'"),
+        (["robot", "--xyz", "0.5", "0", "0.8", "--torso", "0.5"], "between 0 and 0.31 m"),
+    ],
+)
+def test_bad_input_exits_2_without_traceback(argv: list[str], message: str) -> None:
+    run = subprocess.run([sys.executable, "-m", "cutpour.cli", *argv], capture_output=True, text=True)
+    assert run.returncode == 2
+    assert message in run.stderr
+    assert "Traceback" not in run.stderr
