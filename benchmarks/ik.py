@@ -54,9 +54,14 @@ def run_cutpour(robot: RobotModel, frame: str, target: pin.SE3, seed: np.ndarray
 
 
 class PinkSolver:
-    """pink with its best QP backend, restarts after 25 iterations or 5 without a 10% drop."""
+    """pink as it does best here: DAQP, its default configuration-limit gain 0.5, no velocity
+    limit, damping 1e-9 (measured against gains 0.9 and 1, a velocity limit, damping up to
+    1e-2, ProxQP), restarts after 25 iterations or 5 without a 10% error drop."""
 
-    def __init__(self, robot: RobotModel, frame: str, backend: str = "daqp"):
+    def __init__(
+        self, robot: RobotModel, frame: str, backend: str = "daqp", *,
+        config_limit_gain: float = 0.5, damping: float = 1e-9, velocity_limit: bool = False,
+    ):
         import pink
 
         self.pink = pink
@@ -67,7 +72,10 @@ class PinkSolver:
         self.model = robot.model
         self.data = self.model.createData()
         self.task = pink.tasks.FrameTask(frame, position_cost=1.0, orientation_cost=1.0)
-        self.limits = [pink.limits.ConfigurationLimit(self.model, config_limit_gain=0.9)]
+        self.limits = [pink.limits.ConfigurationLimit(self.model, config_limit_gain=config_limit_gain)]
+        if velocity_limit:
+            self.limits.append(pink.limits.VelocityLimit(self.model))
+        self.damping = damping
 
     def __call__(self, target: pin.SE3, seed: np.ndarray, k: int):
         pink, robot = self.pink, self.robot
@@ -96,7 +104,7 @@ class PinkSolver:
                 history = []
                 continue
             try:
-                v = pink.solve_ik(conf, [self.task], dt=1.0, solver=self.backend, damping=1e-9, limits=self.limits)
+                v = pink.solve_ik(conf, [self.task], dt=1.0, solver=self.backend, damping=self.damping, limits=self.limits)
             except pink.exceptions.PinkError:
                 rng = rng or np.random.default_rng(k)
                 conf.update(robot.to_q(robot.random_positions(rng)))

@@ -74,20 +74,19 @@ class FrameTask:
         distance to the target and the angle to it about the constrained axes, from one
         kinematics pass (this is the inner loop of every IK solve: keep it lean)."""
         model, data = robot.model, robot.data
-        fid = robot.frame_id(self.frame)
+        fid = robot._frame_ids.get(self.frame) or robot.frame_id(self.frame)
         frame_to_target = pin.updateFramePlacement(model, data, fid).actInv(self.target)
         error = pin.log6(frame_to_target).vector
         # T -> T exp(v) gives log6(exp(-v) T^-1 T_t) = e - Jlog6(T_t^-1 T) v to first order.
         jac = pin.Jlog6(frame_to_target.inverse()) @ pin.getFrameJacobian(model, data, fid, pin.LOCAL)
         offset = frame_to_target.translation
-        angles = error[3:]
-        if len(self._free_rotation):
-            angles = angles.copy()
-            angles[self._free_rotation] = 0.0
+        if self._unweighted:
+            angles = error[3:]
+            return jac, error, math.sqrt(offset @ offset), math.sqrt(angles @ angles)
+        angles = error[3:].copy()
+        angles[self._free_rotation] = 0.0
         position_error = math.sqrt(offset @ offset)
         rotation_error = math.sqrt(angles @ angles)
-        if self._unweighted:
-            return jac, error, position_error, rotation_error
         rows, weights = self._rows, self._weights
         return jac[rows] * weights[:, None], error[rows] * weights, position_error, rotation_error
 

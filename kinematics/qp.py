@@ -10,6 +10,7 @@ joint within its limits.
 
 from __future__ import annotations
 
+import daqp
 import numpy as np
 import qpsolvers
 
@@ -21,7 +22,7 @@ __all__ = ["DEFAULT_SOLVER", "available_solvers", "solve_box_qp"]
 DEFAULT_SOLVER = "daqp-box"
 
 _SPARSE_SOLVERS = {"osqp", "scs", "clarabel", "piqp", "highs"}
-_EMPTY_ROWS: dict[int, np.ndarray] = {}
+_WORKSPACES: dict[int, "daqp.Model"] = {}
 
 
 def available_solvers() -> list[str]:
@@ -38,16 +39,22 @@ def _osqp_version_kwargs() -> dict:
 
 
 def _daqp_box(hessian: np.ndarray, linear: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    import daqp
-
+    # One DAQP workspace per problem size, set up once and updated in place: consecutive IK
+    # steps also warm-start from the previous active set.
     n = linear.shape[0]
-    rows = _EMPTY_ROWS.get(n)
-    if rows is None:
-        rows = _EMPTY_ROWS[n] = np.zeros((0, n))
-    x, _, exitflag, _ = daqp.solve(hessian, linear, rows, upper, lower)
+    workspace = _WORKSPACES.get(n)
+    if workspace is None:
+        workspace = _WORKSPACES[n] = daqp.Model()
+        exitflag = workspace.setup(hessian, linear, np.zeros((0, n)), upper, lower)[0]
+    else:
+        exitflag = workspace.update(H=hessian, f=linear, bupper=upper, blower=lower)
+    if exitflag < 0:
+        raise QPSolverError("daqp-box", f"setup exit flag {exitflag}")
+    x, _, exitflag, _ = workspace.solve()
     if exitflag < 1:
+        _WORKSPACES.pop(n, None)  # start the next problem from a clean workspace
         raise QPSolverError("daqp-box", f"exit flag {exitflag}")
-    return np.asarray(x)
+    return x
 
 
 def solve_box_qp(

@@ -50,23 +50,26 @@ def build_qp(
     Jacobians at ``positions`` (``pin.computeJointJacobians``), so that several tasks share
     one kinematics pass.
     """
-    jacobians, errors = [], []
-    position_error = rotation_error = 0.0
-    for task in tasks:
-        if isinstance(task, PostureTask):
-            jac, err = task.compute_weighted_at(robot, positions)
-        else:
-            jac, err, pos, rot = task.linearize(robot)
-            position_error = max(position_error, pos)
-            rotation_error = max(rotation_error, rot)
-        jacobians.append(jac)
-        errors.append(err)
-    jac = jacobians[0] if len(jacobians) == 1 else np.vstack(jacobians)
-    err = errors[0] if len(errors) == 1 else np.concatenate(errors)
+    if len(tasks) == 1 and isinstance(tasks[0], FrameTask):  # the common case, kept lean
+        jac, err, position_error, rotation_error = tasks[0].linearize(robot)
+    else:
+        jacobians, errors = [], []
+        position_error = rotation_error = 0.0
+        for task in tasks:
+            if isinstance(task, PostureTask):
+                jac, err = task.compute_weighted_at(robot, positions)
+            else:
+                jac, err, pos, rot = task.linearize(robot)
+                position_error = max(position_error, pos)
+                rotation_error = max(rotation_error, rot)
+            jacobians.append(jac)
+            errors.append(err)
+        jac = np.vstack(jacobians)
+        err = np.concatenate(errors)
     jac_t = jac.T
     cost = float(err @ err)
     hessian = jac_t @ jac
-    hessian.flat[:: robot.nv + 1] += damping + error_damping * cost
+    hessian += (damping + error_damping * cost) * robot.identity
     linear = jac_t @ err
     linear *= -gain
     return StepQP(hessian, linear, cost, position_error, rotation_error)
