@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .exceptions import ShapeError
+from .exceptions import QPSolverError, ShapeError
 from .frame_task import FrameTask
 from .posture_task import PostureTask
 from .qp import DEFAULT_SOLVER, solve_box_qp
@@ -117,6 +117,7 @@ def solve_pose(
     best = (math.inf, positions, math.inf, math.inf)
     history: list[float] = []
     n_restarts = 0
+    qp_failed = False
     success = False
     iteration = 0
     while True:
@@ -134,7 +135,7 @@ def solve_pose(
         if time_budget_s is not None and time.perf_counter() - started > time_budget_s:
             break
         history.append(qp.cost)
-        stalled = (len(history) > 1 and abs(qp.cost - history[-2]) < _STUCK_CHANGE * history[-2]) or (
+        stalled = qp_failed or (len(history) > 1 and abs(qp.cost - history[-2]) < _STUCK_CHANGE * history[-2]) or (
             len(history) > _STALL_WINDOW and qp.cost > _STALL_RATIO * history[-1 - _STALL_WINDOW]
         )
         if stalled or len(history) >= _ATTEMPT_ITERATIONS:
@@ -147,6 +148,7 @@ def solve_pose(
                 positions = np.where(active, positions, seed)
             q = robot.to_q(positions)
             history = []
+            qp_failed = False
             n_restarts += 1
             continue
         shift = limit_gain * positions
@@ -154,7 +156,12 @@ def solve_pose(
         np.maximum(step_lower, step_floor, out=step_lower)
         step_upper = gained_upper - shift
         np.minimum(step_upper, step_ceiling, out=step_upper)
-        step = solve_box_qp(qp.hessian, qp.linear, step_lower, step_upper, solver)
+        try:
+            step = solve_box_qp(qp.hessian, qp.linear, step_lower, step_upper, solver)
+        except QPSolverError:  # an iterative backend gave up: treat it as a stalled attempt
+            qp_failed = True
+            continue
+        qp_failed = False
         if pinned is not None:
             step[pinned] = 0.0  # exactly: a QP solver may return 1e-15 for a [0, 0] bound
         positions = positions + step

@@ -75,7 +75,7 @@ def solve_box_qp(
 
         hessian = scipy.sparse.csc_matrix(hessian)
     if solver == "osqp":  # its defaults stop at 1e-3: too loose for joint limits to 1e-6
-        kwargs = {"eps_abs": 1e-9, "eps_rel": 1e-9, **_osqp_version_kwargs()}
+        kwargs = {"eps_abs": 1e-9, "eps_rel": 1e-9, "max_iter": 50000, **_osqp_version_kwargs()}
     x = qpsolvers.solve_qp(hessian, linear, lb=lower, ub=upper, solver=solver, **kwargs)
     if x is None:
         raise QPSolverError(solver)
