@@ -30,7 +30,7 @@ import pinocchio as pin
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from cutpour.kinematics import PR2_ARM_JOINTS, PR2_WRIST_FRAMES, FrameTask, RobotModel, solve_pose  # noqa: E402
+from cutpour.kinematics import PR2_ARM_JOINTS, PR2_WRIST_FRAMES, FrameTask, RobotModel, pose_error, solve_pose  # noqa: E402
 
 TOL = 1e-5
 BUDGET_S = 5e-3
@@ -38,11 +38,7 @@ LIMIT_TOL = 1e-6
 
 
 def errors(robot: RobotModel, positions: np.ndarray, frame: str, target: pin.SE3) -> tuple[float, float]:
-    pose = robot.frame_pose(positions, frame)
-    return (
-        float(np.linalg.norm(pose.translation - target.translation)),
-        float(np.linalg.norm(pin.log3(pose.rotation.T @ target.rotation))),
-    )
+    return pose_error(robot.frame_pose(positions, frame), target)
 
 
 # -- the solvers: each returns joint positions (size nv) -----------------------------------
@@ -104,7 +100,9 @@ class PinkSolver:
                 history = []
                 continue
             try:
-                v = pink.solve_ik(conf, [self.task], dt=1.0, solver=self.backend, damping=self.damping, limits=self.limits)
+                v = pink.solve_ik(
+                    conf, [self.task], dt=1.0, solver=self.backend, damping=self.damping, limits=self.limits
+                )
             except pink.exceptions.PinkError:
                 rng = rng or np.random.default_rng(k)
                 conf.update(robot.to_q(robot.random_positions(rng)))
@@ -248,7 +246,7 @@ def main() -> int:
         "python": platform.python_version(),
     }
 
-    print(f"| solver | arm | success | within limits | mean ms | median ms | p95 ms | iterations |")
+    print("| solver | arm | success | within limits | mean ms | median ms | p95 ms | iterations |")
     print("|---|---|---|---|---|---|---|---|")
     for side, table in per_arm.items():
         for s, r in table.items():

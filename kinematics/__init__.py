@@ -33,7 +33,8 @@ from .robot import (
     pr2_urdf_path,
 )
 from .solve_ik import solve_ik
-from .trajectory import JointTrajectory, cartesian_motion, interpolate_pose, joint_motion
+from .se3 import interpolate_pose, pose_error
+from .trajectory import JointTrajectory, cartesian_motion, joint_motion
 
 __all__ = [
     "RobotModel",
@@ -55,6 +56,7 @@ __all__ = [
     "cartesian_motion",
     "joint_motion",
     "interpolate_pose",
+    "pose_error",
     "DEFAULT_SOLVER",
     "available_solvers",
     "KinematicsError",

@@ -6,8 +6,9 @@ Each iteration is one Levenberg-Marquardt step solved as a box-constrained QP (s
 Joint limits are hard bounds of every step, so no iterate, and no answer, leaves them; a
 step may cover only 70% of the way to a limit, so the arm slows down before it.
 When an attempt stalls (a step changed the error by under 1%, as when a joint limit holds
-the arm; or the error has not dropped 10% in five steps; or 25 steps went by) it restarts from uniformly random joint positions; the random generator is seeded, so the
-same query always gives the same answer.
+the arm; or the error has not dropped 10% in five steps; or 25 steps went by) it restarts
+from uniformly random joint positions; the random generator is seeded, so the same query
+always gives the same answer.
 """
 
 from __future__ import annotations

@@ -22,8 +22,9 @@ from .exceptions import MotionError, ShapeError
 from .frame_task import FrameTask
 from .inverse import solve_pose
 from .robot import PR2_TORSO, RobotModel
+from .se3 import interpolate_pose, pose_error
 
-__all__ = ["JointTrajectory", "cartesian_motion", "joint_motion", "interpolate_pose"]
+__all__ = ["JointTrajectory", "cartesian_motion", "joint_motion"]
 
 
 @dataclass(frozen=True)
@@ -61,17 +62,6 @@ class JointTrajectory:
         """Joint velocities of each segment (rows: segments), from the timing."""
         dt = np.diff(self.times)
         return np.diff(self.positions, axis=0) / np.where(dt > 0, dt, np.inf)[:, None]
-
-
-def interpolate_pose(start: pin.SE3, goal: pin.SE3, s: float) -> pin.SE3:
-    """The pose a fraction ``s`` of the way: straight line for the origin, slerp for the rotation."""
-    rotation = start.rotation @ pin.exp3(s * pin.log3(start.rotation.T @ goal.rotation))
-    translation = start.translation + s * (goal.translation - start.translation)
-    return pin.SE3(rotation, translation)
-
-
-def _angle(a: pin.SE3, b: pin.SE3) -> float:
-    return float(np.linalg.norm(pin.log3(a.rotation.T @ b.rotation)))
 
 
 def _default_active(robot: RobotModel, frames: list[str], use_torso: bool) -> np.ndarray:
@@ -121,7 +111,9 @@ def cartesian_motion(
     if not goals:
         raise ShapeError("motion goals", "at least one frame", {})
     tasks = [  # private copies: their targets move along the line
-        FrameTask(frame, g.target, g.position_cost, g.orientation_cost) if isinstance(g, FrameTask) else FrameTask(frame, g)
+        FrameTask(frame, g.target, g.position_cost, g.orientation_cost)
+        if isinstance(g, FrameTask)
+        else FrameTask(frame, g)
         for frame, g in goals.items()
     ]
     for frame in goals:
@@ -133,9 +125,14 @@ def cartesian_motion(
     ends = [t.target.copy() for t in tasks]
     holds = [FrameTask(f, pose) for f, pose in (hold or {}).items()]
 
-    linear = [float(np.linalg.norm(e.translation - s.translation)) for s, e in zip(starts, ends)]
-    angular = [_angle(s, e) * float(t.orientation_cost.max() > 0) for s, e, t in zip(starts, ends, tasks)]
-    n = max(1, max(math.ceil(d / max_linear_step_m) for d in linear), max(math.ceil(a / max_angular_step_rad) for a in angular))
+    distances = [pose_error(a, b) for a, b in zip(starts, ends)]
+    linear = [d for d, _ in distances]
+    angular = [angle * float(t.orientation_cost.max() > 0) for (_, angle), t in zip(distances, tasks)]
+    n = max(
+        1,
+        max(math.ceil(d / max_linear_step_m) for d in linear),
+        max(math.ceil(a / max_angular_step_rad) for a in angular),
+    )
 
     waypoints = [start]
     times = [0.0]

@@ -11,6 +11,7 @@ from cutpour.kinematics import (
     PostureTask,
     RobotModel,
     available_solvers,
+    pose_error,
     solve_ik,
     solve_pose,
 )
@@ -21,11 +22,7 @@ TOL_RAD = 1e-5
 
 
 def _reached(robot: RobotModel, positions: np.ndarray, frame: str, target: pin.SE3) -> tuple[float, float]:
-    pose = robot.frame_pose(positions, frame)
-    return (
-        float(np.linalg.norm(pose.translation - target.translation)),
-        float(np.linalg.norm(pin.log3(pose.rotation.T @ target.rotation))),
-    )
+    return pose_error(robot.frame_pose(positions, frame), target)
 
 
 @pytest.mark.parametrize("side", ["left", "right"])

@@ -1,0 +1,23 @@
+"""Small helpers on poses (``pinocchio.SE3``): distance between two, and a point between them."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+
+__all__ = ["interpolate_pose", "pose_error"]
+
+
+def pose_error(a: pin.SE3, b: pin.SE3) -> tuple[float, float]:
+    """``(distance in m, rotation angle in rad)`` from pose ``a`` to pose ``b``."""
+    offset = b.translation - a.translation
+    return math.sqrt(offset @ offset), float(np.linalg.norm(pin.log3(a.rotation.T @ b.rotation)))
+
+
+def interpolate_pose(start: pin.SE3, goal: pin.SE3, s: float) -> pin.SE3:
+    """The pose a fraction ``s`` of the way: straight line for the origin, slerp for the rotation."""
+    rotation = start.rotation @ pin.exp3(s * pin.log3(start.rotation.T @ goal.rotation))
+    translation = start.translation + s * (goal.translation - start.translation)
+    return pin.SE3(rotation, translation)
