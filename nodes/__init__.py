@@ -1,7 +1,21 @@
-"""Atomic behaviours (``cutpour.nodes``): py_trees leaves for cutting and pouring.
+"""Atomic behaviours (``cutpour.nodes``): the py_trees leaves that trees are made of.
 
-They arrive with the tree language and the world (issues 3 and 4); motion nodes call
-:mod:`cutpour.kinematics` for every Cartesian motion.
+Each leaf declares its parameters on its class (see :mod:`cutpour.nodes.base`);
+:func:`register_nodes` puts them in a registry. The robot's motion leaves (approach,
+slice_down, tilt, ...) arrive with the world (issue 4); the generic ones are here.
 """
 
-__all__: list[str] = []
+from cutpour.registry import Registry
+
+from .base import Leaf, MissingInput, leaf_type
+from .generic import Check, Fail, SetValue, Succeed, Wait
+
+__all__ = ["Leaf", "MissingInput", "leaf_type", "register_nodes", "Wait", "SetValue", "Check", "Succeed", "Fail"]
+
+BUILTIN_LEAVES = (Wait, SetValue, Check, Succeed, Fail)
+
+
+def register_nodes(registry: Registry) -> None:
+    """Register cutpour's own leaves."""
+    for cls in BUILTIN_LEAVES:
+        registry.register(leaf_type(cls))

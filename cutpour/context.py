@@ -1,0 +1,37 @@
+"""What a running tree's behaviours are handed at setup: the clock, and later the world.
+
+Behaviours never reach for globals: ``BehaviourTree.setup(context=...)`` gives each one the
+run context, so a tree can be compiled and rendered with no simulator at all, and tests run
+trees against a scripted clock.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+__all__ = ["SimClock", "RunContext"]
+
+
+@dataclass
+class SimClock:
+    """Simulated time in seconds; only the runner advances it (the wall clock never counts)."""
+
+    now: float = 0.0
+
+    def __call__(self) -> float:
+        return self.now
+
+    def advance(self, seconds: float) -> None:
+        self.now += seconds
+
+
+@dataclass
+class RunContext:
+    """Everything behaviours may use during a run."""
+
+    clock: SimClock = field(default_factory=SimClock)
+    world: Any = None  # cutpour.world, when a scenario runs
+    robot: Any = None  # cutpour.kinematics.RobotModel
+    knowledge: Any = None  # object knowledge by type
+    extras: dict[str, Any] = field(default_factory=dict)

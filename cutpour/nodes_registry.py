@@ -1,0 +1,27 @@
+"""The registry every command uses: control nodes, cutpour's leaves, and plug-ins."""
+
+from __future__ import annotations
+
+from .control import register_control_nodes
+from .errors import CutpourError
+from .registry import Registry
+
+__all__ = ["default_registry"]
+
+
+def default_registry(plugins: bool = True) -> Registry:
+    """Composites and decorators, the leaves of :mod:`cutpour.nodes`, and (when ``plugins``)
+    every node type registered through the ``cutpour.nodes`` entry point group."""
+    from cutpour.nodes import register_nodes
+
+    registry = Registry()
+    register_control_nodes(registry)
+    register_nodes(registry)
+    if plugins:
+        try:
+            registry.load_entry_points()
+        except CutpourError:
+            raise
+        except Exception as error:  # a broken plug-in must say which one
+            raise CutpourError(f"a cutpour.nodes plug-in failed to register: {error}") from error
+    return registry

@@ -1,0 +1,194 @@
+"""The node registry: every YAML node type, its declared parameters, and how to build it.
+
+As in BehaviorTree.CPP, each node type declares its ports (:class:`Param`: name, type,
+default, required, unit, doc) beside its class; validation, ``bt-run nodes``, the JSON
+Schema and the generated docs all come from that one declaration. Registration is
+explicit and a duplicate name is an error. Third-party packages add node types through the
+``cutpour.nodes`` entry point group: each entry point names a callable that takes the
+registry and registers its types.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from .diagnostics import did_you_mean
+from .errors import CutpourError
+
+__all__ = ["Param", "NodeType", "Registry", "REQUIRED", "ENTRY_POINT_GROUP", "BlackboardRef", "check_value"]
+
+ENTRY_POINT_GROUP = "cutpour.nodes"
+
+
+class _Required:
+    def __repr__(self) -> str:
+        return "REQUIRED"
+
+
+#: The default of a parameter that must be given.
+REQUIRED: Any = _Required()
+
+_TYPES = ("str", "int", "float", "bool", "list", "dict", "any")
+
+
+@dataclass(frozen=True)
+class BlackboardRef:
+    """A ``"{key}"`` value: read from the blackboard at tick time, in ``namespace``."""
+
+    key: str
+    namespace: str = ""
+
+    @property
+    def path(self) -> str:
+        return f"{self.namespace}/{self.key}" if self.namespace else f"/{self.key}"
+
+    def __str__(self) -> str:
+        return "{" + self.key + "}"
+
+
+@dataclass(frozen=True)
+class Param:
+    """One declared parameter of a node type."""
+
+    name: str
+    type: str = "any"  # str, int, float, bool, list, dict, any
+    default: Any = REQUIRED
+    doc: str = ""
+    unit: str = ""
+    choices: tuple[Any, ...] | None = None
+    minimum: float | None = None
+    blackboard: bool = True  # may be a "{key}" read at tick time
+
+    def __post_init__(self) -> None:
+        if self.type not in _TYPES:
+            raise CutpourError(f"parameter {self.name!r}: unknown type {self.type!r} (one of {', '.join(_TYPES)})")
+
+    @property
+    def required(self) -> bool:
+        return self.default is REQUIRED
+
+    def describe(self) -> str:
+        """The expected value, in words ("a number >= 0 (s)")."""
+        words = {
+            "str": "a string", "int": "an integer", "float": "a number", "bool": "true or false",
+            "list": "a list", "dict": "a mapping", "any": "a value",
+        }[self.type]
+        if self.choices:
+            words = "one of " + ", ".join(str(c) for c in self.choices)
+        if self.minimum is not None:
+            words += f" >= {self.minimum:g}"
+        if self.unit:
+            words += f" ({self.unit})"
+        return words
+
+
+def check_value(param: Param, value: Any) -> str | None:
+    """Why ``value`` does not fit ``param`` (None when it does). Blackboard refs always fit
+    where allowed: they are checked when read."""
+    if isinstance(value, BlackboardRef):
+        return None if param.blackboard else "cannot come from the blackboard"
+    kind = param.type
+    ok = {
+        "str": isinstance(value, str),
+        "int": isinstance(value, int) and not isinstance(value, bool),
+        "float": isinstance(value, (int, float)) and not isinstance(value, bool),
+        "bool": isinstance(value, bool),
+        "list": isinstance(value, list),
+        "dict": isinstance(value, dict),
+        "any": True,
+    }[kind]
+    if not ok:
+        return "wrong type"
+    if kind in ("int", "float") and not math.isfinite(value):
+        return "not a finite number"
+    if param.minimum is not None and kind in ("int", "float") and value < param.minimum:
+        return "too small"
+    if param.choices is not None and value not in param.choices:
+        return "not one of the choices"
+    return None
+
+
+#: How a node type's behaviour is built: (name, parameter values, children, build context).
+Builder = Callable[[str, dict, list, Any], Any]
+
+
+@dataclass(frozen=True)
+class NodeType:
+    """A YAML node type: ``kind`` is ``composite`` (takes ``children``), ``decorator``
+    (takes ``child``, and ``recovery`` for the recovery form) or ``leaf``."""
+
+    name: str
+    kind: str
+    build: Builder
+    params: tuple[Param, ...] = ()
+    doc: str = ""
+    child_keys: tuple[str, ...] = ()
+    aliases: tuple[str, ...] = ()
+    origin: str = "cutpour"
+    outputs: tuple[str, ...] = ()  # blackboard keys it writes (documentation)
+
+    def param(self, name: str) -> Param | None:
+        for p in self.params:
+            if p.name == name:
+                return p
+        return None
+
+    @property
+    def keys(self) -> tuple[str, ...]:
+        """Every key its YAML mapping may hold."""
+        return tuple(p.name for p in self.params) + self.child_keys + ("name",)
+
+
+@dataclass
+class Registry:
+    """Node types by name (aliases included)."""
+
+    types: dict[str, NodeType] = field(default_factory=dict)
+    _canonical: dict[str, str] = field(default_factory=dict)
+
+    def register(self, node_type: NodeType) -> NodeType:
+        for name in (node_type.name, *node_type.aliases):
+            if name in self._canonical:
+                existing = self.types[self._canonical[name]]
+                raise CutpourError(
+                    f"node type {name!r} of {node_type.origin} is already registered by {existing.origin}"
+                )
+        self.types[node_type.name] = node_type
+        for name in (node_type.name, *node_type.aliases):
+            self._canonical[name] = node_type.name
+        return node_type
+
+    def get(self, name: str) -> NodeType | None:
+        canonical = self._canonical.get(name)
+        return self.types[canonical] if canonical else None
+
+    def suggest(self, name: str) -> str | None:
+        return did_you_mean(name, self._canonical)
+
+    def names(self) -> list[str]:
+        return sorted(self.types)
+
+    def __iter__(self) -> Iterable[NodeType]:  # type: ignore[override]
+        return iter(self.types[n] for n in self.names())
+
+    def load_entry_points(self, group: str = ENTRY_POINT_GROUP) -> list[str]:
+        """Run every ``group`` entry point's register function; returns their names."""
+        from importlib.metadata import entry_points
+
+        loaded = []
+        for entry in sorted(entry_points(group=group), key=lambda e: e.name):
+            register = entry.load()
+            register(self)
+            loaded.append(entry.name)
+        return loaded
+
+    def copy(self) -> "Registry":
+        return Registry(dict(self.types), dict(self._canonical))
+
+
+def params_of(values: Mapping[str, Any], node_type: NodeType) -> dict[str, Any]:
+    """``values`` with the declared defaults filled in, in the declared order."""
+    return {p.name: values.get(p.name, p.default) for p in node_type.params if p.name in values or not p.required}

@@ -1,0 +1,82 @@
+"""The base of every cutpour leaf: declared parameters, blackboard access, the run context.
+
+A leaf is a small py_trees behaviour. It declares its parameters on the class (``PARAMS``),
+gets them checked when the tree is compiled, reads ``"{key}"`` values from the blackboard
+when it ticks (:meth:`Leaf.value`), writes its outputs into its own subtree's namespace
+(:meth:`Leaf.write`), and receives the run context in ``setup``, never in ``__init__``, so
+trees render and validate without a simulator.
+"""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+import py_trees
+
+from cutpour.registry import BlackboardRef, NodeType, Param
+
+__all__ = ["Leaf", "MissingInput", "leaf_type"]
+
+
+class MissingInput(Exception):
+    """A ``"{key}"`` parameter read a blackboard key nobody wrote (a tree-authoring slip)."""
+
+
+class Leaf(py_trees.behaviour.Behaviour):
+    """Base class of the registered leaves."""
+
+    NODE_TYPE: ClassVar[str] = ""
+    PARAMS: ClassVar[tuple[Param, ...]] = ()
+    OUTPUTS: ClassVar[tuple[str, ...]] = ()  # blackboard keys written, in the subtree's namespace
+
+    def __init__(self, name: str, params: dict[str, Any], namespace: str = ""):
+        super().__init__(name=name)
+        self.params = params
+        self.namespace = namespace
+        self.context: Any = None
+        self.blackboard = self.attach_blackboard_client(name=name)
+        for value in params.values():
+            if isinstance(value, BlackboardRef):
+                self.blackboard.register_key(value.path, access=py_trees.common.Access.READ)
+        for key in self.OUTPUTS:
+            self.blackboard.register_key(self.output_path(key), access=py_trees.common.Access.WRITE)
+
+    def setup(self, **kwargs: Any) -> None:
+        self.context = kwargs.get("context")
+
+    def output_path(self, key: str) -> str:
+        return f"{self.namespace}/{key}"
+
+    def value(self, name: str) -> Any:
+        """Parameter ``name``, read from the blackboard now if it is a ``"{key}"``."""
+        value = self.params[name]
+        if isinstance(value, BlackboardRef):
+            if not self.blackboard.exists(value.path):
+                raise MissingInput(f"{name} reads {value} but nothing has written {value.key!r} yet")
+            return self.blackboard.get(value.path)
+        return value
+
+    def write(self, key: str, value: Any) -> None:
+        self.blackboard.set(self.output_path(key), value)
+
+    def tick_once(self) -> py_trees.common.Status:  # pragma: no cover - convenience for notebooks
+        for _ in self.tick():
+            pass
+        return self.status
+
+
+def leaf_type(cls: type[Leaf], doc: str | None = None, origin: str = "cutpour") -> NodeType:
+    """The registry entry of a :class:`Leaf` subclass."""
+
+    def build(name: str, params: dict, children: list, build_context: Any) -> Leaf:
+        return cls(name, params, build_context.namespace)
+
+    return NodeType(
+        name=cls.NODE_TYPE,
+        kind="leaf",
+        build=build,
+        params=cls.PARAMS,
+        doc=doc if doc is not None else (cls.__doc__ or "").strip().split("\n\n")[0],
+        origin=origin,
+        outputs=cls.OUTPUTS,
+    )
