@@ -1,8 +1,9 @@
 """The ``bt-run`` command line.
 
-Today it has the kinematics (``bt-run robot``: solve and show a PR2 reach); scenario runs,
-``validate``, ``render``, ``nodes`` and ``schema`` arrive with the tree language and the
-world. Exit codes: 0 success, 1 the robot could not do it, 2 the input was wrong.
+``validate`` checks files and reports every problem with file:line:column; ``render``
+draws a tree; ``nodes`` lists the registered node types; ``schema`` prints the JSON Schema
+of tree files; ``robot`` solves and shows a PR2 reach. Scenario runs arrive with the world.
+Exit codes: 0 success, 1 the robot could not do it, 2 the input was wrong.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import time
 from collections.abc import Sequence
 
 from . import __version__
+from .diagnostics import InputErrors
 from .errors import InputError
 
 __all__ = ["main"]
@@ -53,6 +55,28 @@ def _parser() -> argparse.ArgumentParser:
         help="gripper orientation (degrees, fixed axes x-y-z); 0 0 0 points the fingers forward",
     )
     robot.add_argument("--torso", type=_finite, default=None, help="lock the torso at this height (m)")
+
+    validate = commands.add_parser(
+        "validate", help="check tree files (and say what the others are), reporting every problem",
+        description="Check files, told apart by their top-level keys. Every problem is reported with "
+        "file:line:column; the exit code is 2 if there is any.",
+    )
+    validate.add_argument("paths", nargs="+", metavar="PATH", help="files, or folders to search for *.yaml")
+    validate.add_argument("--trees", action="append", default=[], metavar="DIR", help="extra tree folder")
+
+    render = commands.add_parser("render", help="draw a tree with its parameters")
+    render.add_argument("tree", metavar="TREE", help="a tree name (cut, pour, ...) or a path to a .yaml file")
+    render.add_argument("--format", choices=["unicode", "ascii", "dot", "mermaid"], default="unicode")
+    render.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                        help="bind a tree parameter (VALUE is read as YAML)")
+    render.add_argument("--no-params", action="store_true", help="node names only")
+    render.add_argument("--trees", action="append", default=[], metavar="DIR", help="extra tree folder")
+
+    nodes = commands.add_parser("nodes", help="list every registered node type with its parameters")
+    nodes.add_argument("--format", choices=["text", "markdown"], default="text")
+
+    schema = commands.add_parser("schema", help="print the JSON Schema of tree files (for editors)")
+    schema.add_argument("--kind", choices=["tree"], default="tree")
     return parser
 
 
@@ -90,6 +114,58 @@ def _robot(args: argparse.Namespace) -> int:
     return 0
 
 
+def _validate(args: argparse.Namespace) -> int:
+    from .validate import validate_paths
+
+    report = validate_paths(args.paths, tree_folders=args.trees)
+    for line in report.lines:
+        print(line, file=sys.stderr if report.problems else sys.stdout)
+    print(report.summary(), file=sys.stderr if report.problems else sys.stdout)
+    return 2 if report.problems else 0
+
+
+def _bindings(pairs: list[str]) -> dict:
+    from .yamlsource import load_yaml_text
+
+    bindings = {}
+    for pair in pairs:
+        name, sep, text = pair.partition("=")
+        if not sep or not name:
+            raise InputError(f"--set {pair!r}: expected NAME=VALUE")
+        bindings[name] = load_yaml_text(text or "''", f"--set {name}")
+    return bindings
+
+
+def _render(args: argparse.Namespace) -> int:
+    from .compiler import TreeLibrary, compile_tree
+    from .render import render
+
+    tree = compile_tree(args.tree, _bindings(args.set), library=TreeLibrary(args.trees), placeholders=True)
+    sys.stdout.write(render(tree, args.format, with_params=not args.no_params))
+    return 0
+
+
+def _nodes(args: argparse.Namespace) -> int:
+    from .nodes_registry import default_registry
+    from .reference import node_reference
+
+    sys.stdout.write(node_reference(default_registry(), args.format))
+    return 0
+
+
+def _schema(args: argparse.Namespace) -> int:
+    import json
+
+    from .nodes_registry import default_registry
+    from .schema import tree_schema
+
+    print(json.dumps(tree_schema(default_registry()), indent=2))
+    return 0
+
+
+_COMMANDS = {"robot": _robot, "validate": _validate, "render": _render, "nodes": _nodes, "schema": _schema}
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = _parser()
     args = parser.parse_args(argv)
@@ -97,7 +173,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help()
         return 0
     try:
-        return _robot(args)
+        return _COMMANDS[args.command](args)
+    except InputErrors as errors:  # problems in files: one line each, with file:line:column
+        for diagnostic in errors.diagnostics:
+            print(diagnostic, file=sys.stderr)
+        return 2
     except InputError as error:
         print(f"bt-run: error: {error}", file=sys.stderr)
         return 2

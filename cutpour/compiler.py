@@ -21,7 +21,7 @@ from typing import Any
 import py_trees
 
 from .diagnostics import Diagnostics, InputErrors, Location, did_you_mean
-from .registry import REQUIRED, BlackboardRef, NodeType, Param, Registry, check_value, params_of
+from .registry import REQUIRED, BlackboardRef, NodeType, Param, Placeholder, Registry, check_value, params_of
 from .yamlsource import YMap, YSeq, load_yaml, location_of
 
 __all__ = ["TreeLibrary", "TreeFile", "TreeParam", "NodeInfo", "CompiledTree", "compile_tree", "builtin_trees_dir"]
@@ -110,11 +110,14 @@ class TreeLibrary:
         return found
 
     def resolve(self, reference: str, including: Path | None) -> Path | None:
-        """A tree name ("pick_up") or a path ("my/pick.yaml", relative to the including file)."""
+        """A tree name ("pick_up": next to the including file, then in the folders) or a path
+        ("my/pick.yaml", relative to the including file)."""
         if reference.endswith((".yaml", ".yml")) or "/" in reference:
             base = including.parent if including is not None else Path.cwd()
             path = (base / reference).resolve()
             return path if path.is_file() else None
+        if including is not None and (including.parent / f"{reference}.yaml").is_file():
+            return (including.parent / f"{reference}.yaml").resolve()
         return self.names().get(reference)
 
     def load(self, path: Path, diagnostics: Diagnostics, display: str | None = None) -> TreeFile | None:
@@ -260,9 +263,10 @@ class CompiledTree:
 class Compiler:
     """Compiles tree files with one registry and one library, collecting problems."""
 
-    def __init__(self, registry: Registry, library: TreeLibrary):
+    def __init__(self, registry: Registry, library: TreeLibrary, placeholders: bool = False):
         self.registry = registry
         self.library = library
+        self.placeholders = placeholders  # unbound required parameters of the top tree become $name
         self.diagnostics = Diagnostics()
 
     # -- trees --------------------------------------------------------------------------
@@ -272,7 +276,12 @@ class Compiler:
         tree = self.library.load(path, self.diagnostics, display)
         if tree is None:
             return None
-        bound = self._bind(tree, dict(bindings), bindings_at or Location(tree.display, 1, 1), None)
+        given = dict(bindings)
+        if self.placeholders:
+            for name, declared in tree.params.items():
+                if declared.required and name not in given:
+                    given[name] = Placeholder(name)
+        bound = self._bind(tree, given, bindings_at or Location(tree.display, 1, 1), None)
         if bound is None:
             return None
         frame = _Frame(tree, bound, "/" + tree.name, (tree.path,))
@@ -494,12 +503,12 @@ class Compiler:
             return None
         target = self.library.resolve(reference, frame.tree.path)
         if target is None:
-            names = self.library.names()
             nearby = {p.name: p for p in frame.tree.path.parent.glob("*.yaml")}
+            names = {**self.library.names(), **{Path(n).stem: p for n, p in nearby.items()}}
             is_path = reference.endswith((".yaml", ".yml")) or "/" in reference
             self.diagnostics.add(location_of(args, "tree"), f"no tree {reference!r}", path=yaml_path,
                                  expected=("a file next to " + frame.tree.display) if is_path
-                                 else "one of " + ", ".join(names),
+                                 else ("one of " + ", ".join(names)) if names else "a tree file",
                                  suggestion=did_you_mean(Path(reference).name, nearby) if is_path
                                  else did_you_mean(reference, names))
             return None
@@ -562,24 +571,28 @@ def compile_tree(
     registry: Registry | None = None,
     library: TreeLibrary | None = None,
     bindings_at: Location | None = None,
+    placeholders: bool = False,
 ) -> CompiledTree:
     """Compile a tree file (a path, or a tree name found in the library) with bound parameters.
 
-    Raises :class:`InputErrors` with every problem found.
+    ``placeholders=True`` lets required parameters stay unbound (shown as ``$name``): for
+    validating and rendering a tree on its own, never for running it. Raises
+    :class:`InputErrors` with every problem found.
     """
     from .nodes_registry import default_registry
 
     registry = registry or default_registry()
     library = library or TreeLibrary()
-    compiler = Compiler(registry, library)
+    compiler = Compiler(registry, library, placeholders)
     path = Path(source)
     if not path.is_file():
         named = library.names().get(str(source))
         if named is None:
             suggestion = did_you_mean(str(source), library.names())
+            known = ", ".join(library.names())
             raise InputErrors([
                 _diag(Location(str(source)), f"no tree file or tree named {str(source)!r}",
-                      expected="a path to a .yaml file or one of " + ", ".join(library.names()),
+                      expected="a path to a .yaml file" + (f" or one of {known}" if known else ""),
                       suggestion=suggestion)
             ])
         path = named

@@ -18,7 +18,9 @@ from typing import Any
 from .diagnostics import did_you_mean
 from .errors import CutpourError
 
-__all__ = ["Param", "NodeType", "Registry", "REQUIRED", "ENTRY_POINT_GROUP", "BlackboardRef", "check_value"]
+__all__ = [
+    "Param", "NodeType", "Registry", "REQUIRED", "ENTRY_POINT_GROUP", "BlackboardRef", "Placeholder", "check_value",
+]
 
 ENTRY_POINT_GROUP = "cutpour.nodes"
 
@@ -47,6 +49,17 @@ class BlackboardRef:
 
     def __str__(self) -> str:
         return "{" + self.key + "}"
+
+
+@dataclass(frozen=True)
+class Placeholder:
+    """A required tree parameter left unbound, as in ``bt-run render cut``: shown as
+    ``$name``, accepted wherever a value goes, never run."""
+
+    name: str
+
+    def __str__(self) -> str:
+        return "$" + self.name
 
 
 @dataclass(frozen=True)
@@ -90,6 +103,8 @@ def check_value(param: Param, value: Any) -> str | None:
     where allowed: they are checked when read."""
     if isinstance(value, BlackboardRef):
         return None if param.blackboard else "cannot come from the blackboard"
+    if isinstance(value, Placeholder):
+        return None
     kind = param.type
     ok = {
         "str": isinstance(value, str),

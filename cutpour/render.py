@@ -14,7 +14,7 @@ from typing import Any
 import py_trees
 
 from .compiler import CompiledTree
-from .registry import BlackboardRef
+from .registry import BlackboardRef, Placeholder
 
 __all__ = ["render", "FORMATS", "format_value"]
 
@@ -30,7 +30,7 @@ _SYMBOLS = {
 
 def format_value(value: Any) -> str:
     """A parameter value as written in YAML (blackboard reads as ``{key}``)."""
-    if isinstance(value, BlackboardRef):
+    if isinstance(value, (BlackboardRef, Placeholder)):
         return str(value)
     if isinstance(value, bool):
         return "true" if value else "false"

@@ -1,0 +1,102 @@
+"""JSON Schema of tree files, generated from the node registry (for yaml-language-server).
+
+Each node type becomes a one-key object whose value lists its declared parameters (with
+their types, defaults and docs) and its child keys, so an editor completes node types and
+parameters, shows their docs on hover, and underlines unknown keys.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from .registry import NodeType, Param, Registry
+
+__all__ = ["tree_schema"]
+
+_JSON_TYPES = {"str": "string", "int": "integer", "float": "number", "bool": "boolean", "list": "array",
+               "dict": "object"}
+_REFERENCE = {"type": "string", "pattern": r"^(\$[A-Za-z_][A-Za-z0-9_]*|\{[A-Za-z_][A-Za-z0-9_]*\})$"}
+
+
+def _param_schema(param: Param) -> dict[str, Any]:
+    schema: dict[str, Any] = {}
+    if param.type in _JSON_TYPES:
+        schema["type"] = _JSON_TYPES[param.type]
+    if param.choices:
+        schema["enum"] = list(param.choices)
+    if param.minimum is not None:
+        schema["minimum"] = param.minimum
+    description = param.doc + (f" [{param.unit}]" if param.unit else "")
+    if not param.required:
+        schema["default"] = param.default
+    literal = schema or {}
+    result: dict[str, Any] = {"anyOf": [literal, _REFERENCE]} if literal else {}
+    result["description"] = description
+    return result
+
+
+def _node_schema(node_type: NodeType) -> dict[str, Any]:
+    properties: dict[str, Any] = {p.name: _param_schema(p) for p in node_type.params}
+    properties["name"] = {"type": "string", "description": "a stable label for this node"}
+    for key in node_type.child_keys:
+        properties[key] = (
+            {"type": "array", "items": {"$ref": "#/$defs/node"}, "minItems": 1}
+            if key == "children" else {"$ref": "#/$defs/node"}
+        )
+    body = {
+        "type": ["object", "null"] if not node_type.child_keys and not any(p.required for p in node_type.params)
+        else "object",
+        "properties": properties,
+        "additionalProperties": False,
+        "required": [p.name for p in node_type.params if p.required] + list(node_type.child_keys),
+    }
+    return {"type": "object", "description": node_type.doc, "properties": {node_type.name: body},
+            "required": [node_type.name], "additionalProperties": False}
+
+
+def tree_schema(registry: Registry) -> dict[str, Any]:
+    """The JSON Schema (draft 2020-12) of a cutpour tree file."""
+    variants = []
+    for node_type in registry:
+        variants.append({"$ref": f"#/$defs/{node_type.name}"})
+    subtree = {
+        "type": "object",
+        "description": "Expand another tree file here, with bound parameters.",
+        "properties": {"subtree": {
+            "type": "object",
+            "properties": {"tree": {"type": "string"}, "with": {"type": "object"}, "name": {"type": "string"}},
+            "required": ["tree"], "additionalProperties": False,
+        }},
+        "required": ["subtree"], "additionalProperties": False,
+    }
+    defs: dict[str, Any] = {t.name: _node_schema(t) for t in registry}
+    for node_type in registry:
+        for alias in node_type.aliases:
+            aliased = _node_schema(node_type)
+            aliased["properties"] = {alias: aliased["properties"][node_type.name]}
+            aliased["required"] = [alias]
+            defs[alias] = aliased
+            variants.append({"$ref": f"#/$defs/{alias}"})
+    defs["subtree"] = subtree
+    variants.append({"$ref": "#/$defs/subtree"})
+    defs["node"] = {"oneOf": variants}
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": "https://cutpour.invalid/schema/tree.json",
+        "title": "cutpour tree",
+        "type": "object",
+        "properties": {
+            "name": {"type": "string"},
+            "doc": {"type": "string"},
+            "params": {"type": "object", "additionalProperties": {
+                "type": ["object", "null"],
+                "properties": {"required": {"type": "boolean"}, "default": {}, "doc": {"type": "string"},
+                               "type": {"enum": ["str", "int", "float", "bool", "list", "dict", "any"]}},
+                "additionalProperties": False,
+            }},
+            "root": {"$ref": "#/$defs/node"},
+        },
+        "required": ["name", "root"],
+        "additionalProperties": False,
+        "$defs": defs,
+    }

@@ -1,0 +1,76 @@
+"""``bt-run validate``: check files, told apart by their top-level keys, and report every problem."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .compiler import TreeLibrary, compile_tree
+from .diagnostics import InputErrors
+from .yamlsource import YMap, load_yaml
+
+__all__ = ["Report", "validate_paths", "file_kind"]
+
+_KINDS = {  # a key only that kind of file has
+    "root": "tree",
+    "surfaces": "kitchen",
+    "task": "scenario",
+    "shape": "object",
+}
+
+
+def file_kind(data: object) -> str | None:
+    """``tree``, ``kitchen``, ``scenario`` or ``object``, from the top-level keys."""
+    if isinstance(data, YMap):
+        for key, kind in _KINDS.items():
+            if key in data:
+                return kind
+    return None
+
+
+@dataclass
+class Report:
+    files: int = 0
+    problems: int = 0
+    lines: list[str] = field(default_factory=list)
+
+    def summary(self) -> str:
+        if self.problems:
+            return f"{self.problems} problem{'s' if self.problems != 1 else ''} in {self.files} file(s)"
+        return f"{self.files} file(s) valid"
+
+
+def _files(paths: Sequence[str]) -> list[Path]:
+    found: list[Path] = []
+    for raw in paths:
+        path = Path(raw)
+        found.extend(sorted(path.rglob("*.yaml")) if path.is_dir() else [path])
+    return found
+
+
+def validate_paths(paths: Sequence[str], tree_folders: Sequence[str] = ()) -> Report:
+    """Check every file; a tree is compiled with its required parameters left open."""
+    report = Report()
+    for path in _files(paths):
+        report.files += 1
+        try:
+            data = load_yaml(path, str(path))
+            kind = file_kind(data)
+            if kind is None:
+                report.problems += 1
+                report.lines.append(
+                    f"{path}:1:1: not a cutpour file: expected a tree (root:), an object (shape:), "
+                    "a scenario (task:) or a kitchen (surfaces:)"
+                )
+                continue
+            if kind != "tree":
+                report.lines.append(f"{path}: {kind} file: its checks arrive with the world (issue 4); not checked")
+                continue
+            library = TreeLibrary([*tree_folders, path.parent])
+            compile_tree(path, library=library, placeholders=True)
+            report.lines.append(f"{path}: valid tree")
+        except InputErrors as errors:
+            report.problems += len(errors.diagnostics)
+            report.lines.extend(str(d) for d in errors.diagnostics)
+    return report
