@@ -7,8 +7,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .compiler import TreeLibrary, compile_tree
-from .diagnostics import InputErrors
-from .yamlsource import YMap, load_yaml
+from .diagnostics import Diagnostic, InputErrors, Location, did_you_mean
+from .yamlsource import YMap, load_yaml, location_of
 
 __all__ = ["Report", "validate_paths", "file_kind"]
 
@@ -41,6 +41,18 @@ class Report:
         return f"{self.files} file(s) valid"
 
 
+def _unknown_kind(data: object, name: str) -> Diagnostic:
+    """Why the kind of a file cannot be told, with a near-miss key if there is one."""
+    expected = "a tree (root:), an object (shape:), a scenario (task:) or a kitchen (surfaces:)"
+    if isinstance(data, YMap):
+        for key in data:
+            near = did_you_mean(key, _KINDS)
+            if near:
+                return Diagnostic(location_of(data, key, of_key=True), f"cannot tell what kind of file this is: "
+                                  f"unknown key {key!r}", expected=expected, suggestion=near)
+    return Diagnostic(location_of(data) or Location(name, 1, 1), "not a cutpour file", expected=expected)
+
+
 def _files(paths: Sequence[str]) -> list[Path]:
     found: list[Path] = []
     for raw in paths:
@@ -59,10 +71,7 @@ def validate_paths(paths: Sequence[str], tree_folders: Sequence[str] = ()) -> Re
             kind = file_kind(data)
             if kind is None:
                 report.problems += 1
-                report.lines.append(
-                    f"{path}:1:1: not a cutpour file: expected a tree (root:), an object (shape:), "
-                    "a scenario (task:) or a kitchen (surfaces:)"
-                )
+                report.lines.append(str(_unknown_kind(data, str(path))))
                 continue
             if kind != "tree":
                 report.lines.append(f"{path}: {kind} file: its checks arrive with the world (issue 4); not checked")
