@@ -317,7 +317,7 @@ class Compiler:
                     ok = False
                 else:
                     bound[name] = declared.default
-        return bound if ok else None
+        return {name: bound[name] for name in tree.params if name in bound} if ok else None
 
     def _root(self, frame: _Frame, label: str) -> py_trees.behaviour.Behaviour | None:
         data = frame.tree.data
