@@ -91,3 +91,10 @@ def test_the_example_tree_runs_in_simulated_time() -> None:
     assert result.sim_time_s == pytest.approx(1.9, abs=1e-9)
     failed_checks = [t for t in result.trace if t["node"].endswith("/check") and t["status"] == "FAILURE"]
     assert len(failed_checks) >= 2
+
+
+def test_the_node_reference_in_docs_is_current(capsys: pytest.CaptureFixture[str]) -> None:
+    """docs/nodes.md is generated: regenerate with `bt-run nodes --format markdown > docs/nodes.md`."""
+    assert main(["nodes", "--format", "markdown"]) == 0
+    generated = capsys.readouterr().out
+    assert (Path(__file__).parents[1] / "docs" / "nodes.md").read_text() == generated
