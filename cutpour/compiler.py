@@ -20,7 +20,7 @@ from typing import Any
 
 import py_trees
 
-from .diagnostics import Diagnostics, InputErrors, Location, did_you_mean
+from .diagnostics import Diagnostic, Diagnostics, InputErrors, Location, did_you_mean
 from .registry import REQUIRED, BlackboardRef, NodeType, Param, Placeholder, Registry, check_value, params_of
 from .yamlsource import YMap, YSeq, load_yaml, location_of
 
@@ -591,7 +591,7 @@ def compile_tree(
             suggestion = did_you_mean(str(source), library.names())
             known = ", ".join(library.names())
             raise InputErrors([
-                _diag(Location(str(source)), f"no tree file or tree named {str(source)!r}",
+                Diagnostic(Location(str(source)), f"no tree file or tree named {str(source)!r}",
                       expected="a path to a .yaml file" + (f" or one of {known}" if known else ""),
                       suggestion=suggestion)
             ])
@@ -602,7 +602,3 @@ def compile_tree(
     return tree
 
 
-def _diag(location: Location, message: str, **details: Any):
-    from .diagnostics import Diagnostic
-
-    return Diagnostic(location, message, **details)

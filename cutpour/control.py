@@ -60,6 +60,7 @@ class ForEach(py_trees.decorators.Decorator):
         if isinstance(items, BlackboardRef):
             self.blackboard.register_key(items.path, access=py_trees.common.Access.READ)
         self.items: list = []
+        self.items_valid = True
         self.index = 0
 
     def initialise(self) -> None:

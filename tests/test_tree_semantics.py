@@ -82,40 +82,24 @@ sequence:
     assert context.extras["starts"]["t/scripted"] == 3  # ticked again on every tick
 
 
-def test_recover_runs_the_recovery_between_tries(tmp_path: Path) -> None:
-    tree = compile_inline(tmp_path, _root("""
+@pytest.mark.parametrize("attempts, tries, fixes, status, log", [
+    # the child fails once, the recovery works, the second try succeeds
+    (3, "[failure, success]", "[success]", Status.SUCCESS, ["try:failure", "fix:success", "try:success"]),
+    # out of tries: no useless recovery after the last one
+    (2, "[failure]", "[success]", Status.FAILURE, ["try:failure", "fix:success", "try:failure"]),
+    # the recovery itself fails: stop there
+    (5, "[failure]", "[failure]", Status.FAILURE, ["try:failure", "fix:failure"]),
+], ids=["recovers", "out_of_tries", "recovery_fails"])
+def test_recover(tmp_path: Path, attempts: int, tries: str, fixes: str, status: Status, log: list) -> None:
+    tree = compile_inline(tmp_path, _root(f"""
 recover:
-  attempts: 3
-  child: {scripted: {label: try, outcomes: [failure, success]}}
-  recovery: {scripted: {label: fix}}
+  attempts: {attempts}
+  child: {{scripted: {{label: try, outcomes: {tries}}}}}
+  recovery: {{scripted: {{label: fix, outcomes: {fixes}}}}}
 """))
     result, context = run(tree)
-    assert result.status == Status.SUCCESS
-    assert context.extras["log"] == ["try:failure", "fix:success", "try:success"]
-
-
-def test_recover_gives_up_without_a_useless_last_recovery(tmp_path: Path) -> None:
-    tree = compile_inline(tmp_path, _root("""
-recover:
-  attempts: 2
-  child: {scripted: {label: try, outcomes: [failure]}}
-  recovery: {scripted: {label: fix}}
-"""))
-    result, context = run(tree)
-    assert result.status == Status.FAILURE
-    assert context.extras["log"] == ["try:failure", "fix:success", "try:failure"]
-
-
-def test_recover_fails_when_the_recovery_fails(tmp_path: Path) -> None:
-    tree = compile_inline(tmp_path, _root("""
-recover:
-  attempts: 5
-  child: {scripted: {label: try, outcomes: [failure]}}
-  recovery: {scripted: {label: fix, outcomes: [failure]}}
-"""))
-    result, context = run(tree)
-    assert result.status == Status.FAILURE
-    assert context.extras["log"] == ["try:failure", "fix:failure"]
+    assert result.status == status
+    assert context.extras["log"] == log
 
 
 def test_for_each_visits_every_item_in_order(tmp_path: Path) -> None:
