@@ -84,7 +84,7 @@ def test_unreachable_target_fails_cleanly_with_its_error(pr2: RobotModel) -> Non
     result = solve_pose(pr2, [FrameTask("r_gripper_tool_frame", far)], max_iterations=120)
     assert not result.success
     assert pr2.within_limits(result.positions)
-    assert 1.0 < result.position_error_m < 2.5
+    assert result.position_error_m > 1.0 and result.position_error_m < 2.5
     assert "mm" in result.reason and "restarts" in result.reason
     pos, _ = _reached(pr2, result.positions, "r_gripper_tool_frame", far)
     assert pos == pytest.approx(result.position_error_m, abs=1e-9)  # the best try is what is returned
@@ -103,13 +103,14 @@ def test_free_rotation_axis_is_left_free(pr2: RobotModel) -> None:
     frame = "r_gripper_tool_frame"
     base = pr2.frame_pose(pr2.random_positions(np.random.default_rng(6)), frame)
     spun = base * pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, 1.0), np.zeros(3))  # 1 rad about local z
-    start = pr2.frame_pose(pr2.neutral(), frame)
     result = solve_pose(pr2, [FrameTask(frame, spun, orientation_cost=[1.0, 1.0, 0.0])])
     assert result.success, result.reason
     pose = pr2.frame_pose(result.positions, frame)
     np.testing.assert_allclose(pose.translation, spun.translation, atol=1e-5)
     np.testing.assert_allclose(pose.rotation[:, 2], spun.rotation[:, 2], atol=1e-5)  # the axis matches
-    assert start is not None
+    # ...and the solver used the freedom: the spin about z differs from the target's (0.65 rad here)
+    assert np.linalg.norm(pin.log3(pose.rotation.T @ spun.rotation)) > 0.1
+    assert result.rotation_error_rad < 1e-5  # measured over the constrained axes only
 
 
 def test_inactive_joints_do_not_move(pr2: RobotModel) -> None:
