@@ -200,9 +200,6 @@ class Registry:
             loaded.append(entry.name)
         return loaded
 
-    def copy(self) -> "Registry":
-        return Registry(dict(self.types), dict(self._canonical))
-
 
 def params_of(values: Mapping[str, Any], node_type: NodeType) -> dict[str, Any]:
     """``values`` with the declared defaults filled in, in the declared order."""

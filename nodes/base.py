@@ -59,11 +59,6 @@ class Leaf(py_trees.behaviour.Behaviour):
     def write(self, key: str, value: Any) -> None:
         self.blackboard.set(self.output_path(key), value)
 
-    def tick_once(self) -> py_trees.common.Status:  # pragma: no cover - convenience for notebooks
-        for _ in self.tick():
-            pass
-        return self.status
-
 
 def leaf_type(cls: type[Leaf], doc: str | None = None, origin: str = "cutpour") -> NodeType:
     """The registry entry of a :class:`Leaf` subclass."""
