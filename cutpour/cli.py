@@ -75,8 +75,8 @@ def _parser() -> argparse.ArgumentParser:
     nodes = commands.add_parser("nodes", help="list every registered node type with its parameters")
     nodes.add_argument("--format", choices=["text", "markdown"], default="text")
 
-    schema = commands.add_parser("schema", help="print the JSON Schema of tree files (for editors)")
-    schema.add_argument("--kind", choices=["tree"], default="tree")
+    schema = commands.add_parser("schema", help="print the JSON Schema of a kind of file (for editors)")
+    schema.add_argument("--kind", choices=["tree", "object", "scenario", "kitchen"], default="tree")
     return parser
 
 
@@ -157,9 +157,9 @@ def _schema(args: argparse.Namespace) -> int:
     import json
 
     from .nodes_registry import default_registry
-    from .schema import tree_schema
+    from .schema import file_schema
 
-    print(json.dumps(tree_schema(default_registry()), indent=2))
+    print(json.dumps(file_schema(args.kind, default_registry()), indent=2))
     return 0
 
 

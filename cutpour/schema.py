@@ -11,7 +11,7 @@ from typing import Any
 
 from .registry import NodeType, Param, Registry
 
-__all__ = ["tree_schema"]
+__all__ = ["tree_schema", "file_schema"]
 
 _JSON_TYPES = {"str": "string", "int": "integer", "float": "number", "bool": "boolean", "list": "array",
                "dict": "object"}
@@ -100,3 +100,18 @@ def tree_schema(registry: Registry) -> dict[str, Any]:
         "additionalProperties": False,
         "$defs": defs,
     }
+
+
+def file_schema(kind: str, registry: Registry) -> dict[str, Any]:
+    """The JSON Schema of ``kind`` files: tree (from the registry), or object, scenario and
+    kitchen (from their pydantic models)."""
+    if kind == "tree":
+        return tree_schema(registry)
+    from .knowledge import ObjectKnowledge
+    from .scenario import Kitchen, Scenario
+
+    model = {"object": ObjectKnowledge, "scenario": Scenario, "kitchen": Kitchen}[kind]
+    schema = model.model_json_schema(by_alias=True)
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["title"] = f"cutpour {kind}"
+    return schema

@@ -7,6 +7,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .compiler import TreeLibrary, compile_tree
+from .knowledge import ObjectKnowledge
+from .modelcheck import check_model
+from .scenario import Kitchen, Scenario, check_scenario_references
 from .diagnostics import Diagnostic, InputErrors, Location, did_you_mean
 from .yamlsource import YMap, load_yaml, location_of
 
@@ -17,6 +20,7 @@ _KINDS = {  # a key only that kind of file has
     "surfaces": "kitchen",
     "task": "scenario",
     "shape": "object",
+    "affordances": "object",
 }
 
 
@@ -39,6 +43,24 @@ class Report:
         if self.problems:
             return f"{self.problems} problem{'s' if self.problems != 1 else ''} in {self.files} file(s)"
         return f"{self.files} file(s) valid"
+
+
+def _check(kind: str, data: YMap, path: Path, tree_folders: Sequence[str]) -> list[Diagnostic]:
+    if kind == "tree":
+        try:
+            compile_tree(path, library=TreeLibrary([*tree_folders, path.parent]), placeholders=True)
+        except InputErrors as errors:
+            return errors.diagnostics
+        return []
+    model = {"object": ObjectKnowledge, "kitchen": Kitchen, "scenario": Scenario}[kind]
+    checked, problems = check_model(model, data, str(path))
+    if kind == "object" and checked is not None and checked.type != path.stem:
+        problems.append(Diagnostic(location_of(data, "type") or Location(str(path)),
+                                   f"the object type {checked.type!r} must match the file name",
+                                   expected=path.stem))
+    if kind == "scenario" and checked is not None:
+        problems += check_scenario_references(checked, data, path, str(path))
+    return problems
 
 
 def _unknown_kind(data: object, name: str) -> Diagnostic:
@@ -73,12 +95,12 @@ def validate_paths(paths: Sequence[str], tree_folders: Sequence[str] = ()) -> Re
                 report.problems += 1
                 report.lines.append(str(_unknown_kind(data, str(path))))
                 continue
-            if kind != "tree":
-                report.lines.append(f"{path}: {kind} file: its checks arrive with the world (issue 4); not checked")
-                continue
-            library = TreeLibrary([*tree_folders, path.parent])
-            compile_tree(path, library=library, placeholders=True)
-            report.lines.append(f"{path}: valid tree")
+            problems = _check(kind, data, path, tree_folders)
+            if problems:
+                report.problems += len(problems)
+                report.lines.extend(str(d) for d in problems)
+            else:
+                report.lines.append(f"{path}: valid {kind}")
         except InputErrors as errors:
             report.problems += len(errors.diagnostics)
             report.lines.extend(str(d) for d in errors.diagnostics)

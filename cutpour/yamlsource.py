@@ -8,6 +8,8 @@ and scalars from them ourselves, so that:
 - aliases are followed but the total number of values is bounded (a "billion laughs"
   document is refused at once instead of being expanded), and a recursive alias is refused;
 - duplicate keys are an error, not "the last one wins";
+- booleans are YAML 1.2's ``true`` and ``false`` only: ``on``, ``off``, ``yes``, ``no`` stay
+  words, so ``on: island`` means what it says;
 - every mapping (:class:`YMap`) and sequence (:class:`YSeq`) knows the location of itself,
   of its keys and of its values, for messages that say file:line:column.
 """
@@ -92,6 +94,8 @@ class _Builder:
     def scalar(self, node: yaml.ScalarNode) -> Any:
         if node.tag == _CORE + "timestamp":
             return node.value
+        if node.tag == _CORE + "bool" and node.value.lower() not in ("true", "false"):
+            return node.value  # YAML 1.2: yes/no/on/off are words (`on: island` is a key "on")
         if node.tag not in _SCALAR_TAGS:
             self.fail(node, f"the tag {node.tag!r} is not allowed", expected="plain YAML values")
         return self.constructor.construct_object(node, deep=True)

@@ -1,0 +1,165 @@
+"""Object knowledge (objects/*.yaml): what an object is, how it is shaped, what it affords.
+
+The format is DESIGN.md's "Object knowledge": a type, a shape (box, cylinder, container,
+mesh), mass and colour, affordance words, and per affordance what the tasks need (the cut's
+tool and slice thickness, a tool's grip and working edge, a container's contents). Poses
+are optional overrides; the world derives them from the shape when absent.
+"""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+from typing import Annotated, Literal
+
+from pydantic import Field, model_validator
+
+from .diagnostics import InputErrors
+from .modelcheck import Strict, check_model
+from .yamlsource import load_yaml
+
+__all__ = [
+    "AFFORDANCES", "Pose", "Shape", "Cylinder", "Container", "Neck", "Mesh", "CutKnowledge", "ToolKnowledge",
+    "Contents", "PourKnowledge", "ObjectKnowledge", "builtin_objects_dir", "load_object",
+]
+
+#: The affordance words of the deliverable's tables (seed 004).
+AFFORDANCES = ("cut", "cut_with", "hold", "pick_up", "pour_from", "pour_into", "stir", "stir_with", "drop_into")
+
+Positive = Annotated[float, Field(gt=0)]
+Vec3 = tuple[float, float, float]
+Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
+
+
+def builtin_objects_dir() -> Path:
+    """The object knowledge shipped with cutpour (package data)."""
+    return Path(str(resources.files("cutpour.objects")))
+
+
+class Pose(Strict):
+    """A pose in the object's frame: position (m) and roll-pitch-yaw (degrees)."""
+
+    xyz: Vec3 = (0.0, 0.0, 0.0)
+    rpy_deg: Vec3 = (0.0, 0.0, 0.0)
+
+
+class Cylinder(Strict):
+    radius: Positive
+    length: Positive
+    axis: Literal["x", "y", "z"] = "z"
+
+
+class Neck(Strict):
+    radius: Positive
+    height: Positive
+
+
+class Container(Strict):
+    """An open-topped cup (radius, height and wall thickness, m); a bottle has a neck."""
+
+    radius: Positive
+    height: Positive
+    wall: Positive
+    neck: Neck | None = None
+
+    @model_validator(mode="after")
+    def _walls_fit(self) -> "Container":
+        if self.wall >= self.radius:
+            raise ValueError(f"the wall ({self.wall} m) must be thinner than the radius ({self.radius} m)")
+        if self.neck is not None and self.neck.radius > self.radius:
+            raise ValueError("the neck cannot be wider than the body")
+        return self
+
+
+class Mesh(Strict):
+    file: str
+    scale: Positive | tuple[Positive, Positive, Positive] = 1.0
+
+
+class Shape(Strict):
+    """Exactly one of ``box`` (its x, y, z extents in m), ``cylinder``, ``container``, ``mesh``."""
+
+    box: tuple[Positive, Positive, Positive] | None = None
+    cylinder: Cylinder | None = None
+    container: Container | None = None
+    mesh: Mesh | None = None
+
+    @model_validator(mode="after")
+    def _exactly_one(self) -> "Shape":
+        given = [k for k in ("box", "cylinder", "container", "mesh") if getattr(self, k) is not None]
+        if len(given) != 1:
+            raise ValueError(f"a shape is exactly one of box, cylinder, container, mesh; found {given or 'none'}")
+        return self
+
+    @property
+    def kind(self) -> str:
+        return next(k for k in ("box", "cylinder", "container", "mesh") if getattr(self, k) is not None)
+
+
+class CutKnowledge(Strict):
+    """How the object is cut: with which tool, how thick the slices, how many slices stay
+    uncut at the end (the part the holding gripper keeps; the thesis keeps 3)."""
+
+    tool: Name
+    thickness: Annotated[float, Field(gt=0, le=0.5)]
+    skip_last: Annotated[int, Field(ge=0)] = 3
+
+
+class ToolKnowledge(Strict):
+    """Where a tool is held (``grip``) and where it works (``edge``: a blade's edge), in its frame."""
+
+    grip: Pose
+    edge: Pose
+    pregrasp_height: Positive = 0.20
+
+
+class Contents(Strict):
+    """What a container holds: so many particles of this radius (m)."""
+
+    particles: Annotated[int, Field(ge=0, le=2000)]
+    radius: Annotated[float, Field(gt=0, le=0.05)]
+
+
+class PourKnowledge(Strict):
+    angle_deg: Annotated[float, Field(gt=0, le=180)] = 100.0
+
+
+class ObjectKnowledge(Strict):
+    """One objects/*.yaml file."""
+
+    type: Name
+    doc: str = ""
+    shape: Shape
+    mass: Positive
+    color: tuple[float, float, float, float] = (0.6, 0.6, 0.6, 1.0)
+    affordances: list[Literal[AFFORDANCES]] = []  # type: ignore[valid-type]
+    cut: CutKnowledge | None = None
+    tool: ToolKnowledge | None = None
+    contents: Contents | None = None
+    pour: PourKnowledge | None = None
+    poses: dict[Name, Pose] = {}
+
+    @model_validator(mode="after")
+    def _knowledge_matches_affordances(self) -> "ObjectKnowledge":
+        if any(not 0.0 <= c <= 1.0 for c in self.color):
+            raise ValueError("color components are between 0 and 1 (red, green, blue, alpha)")
+        if "cut" in self.affordances and self.cut is None:
+            raise ValueError("an object with the cut affordance needs `cut: {tool, thickness}`")
+        if self.cut is not None and "cut" not in self.affordances:
+            raise ValueError("`cut:` is given but `cut` is not among the affordances")
+        if "cut_with" in self.affordances and self.tool is None:
+            raise ValueError("a tool (cut_with) needs `tool: {grip, edge}`")
+        if ("pour_from" in self.affordances or "pour_into" in self.affordances) and self.shape.container is None:
+            raise ValueError("pouring from or into an object needs a container shape")
+        if len(set(self.affordances)) != len(self.affordances):
+            raise ValueError("an affordance is listed twice")
+        return self
+
+
+def load_object(path: Path, display: str | None = None) -> ObjectKnowledge:
+    """An object file, checked (raises :class:`~cutpour.diagnostics.InputErrors`)."""
+    model, errors = check_model(ObjectKnowledge, load_yaml(path, display), display or str(path))
+    if errors:
+        raise InputErrors(errors)
+    assert model is not None  # no errors means a model
+    return model

@@ -1,0 +1,115 @@
+"""Pydantic models checked against located YAML: every error with file:line:column.
+
+Object, scenario and kitchen files are described by pydantic models (strict: unknown keys
+are refused, numbers must be finite). :func:`check_model` validates a loaded YAML document
+against one and turns pydantic's errors into :class:`~cutpour.diagnostics.Diagnostic`
+lines pointing into the file, with a "did you mean" for a mistyped key.
+"""
+
+from __future__ import annotations
+
+from typing import Any, TypeVar
+
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+from .diagnostics import Diagnostic, Location, did_you_mean
+from .yamlsource import YMap, YSeq, location_of
+
+__all__ = ["Strict", "check_model"]
+
+M = TypeVar("M", bound=BaseModel)
+
+
+class Strict(BaseModel):
+    """Base of the file models: unknown keys refused, NaN and infinity refused, frozen."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True, populate_by_name=True)
+
+
+def _locate(document: Any, path: tuple, file: str) -> tuple[Location, Any, Any]:
+    """The location of the value at ``path`` (pydantic's ``loc``), its container and last key."""
+    node, container, key = document, None, None
+    for part in path:
+        if isinstance(node, YMap) and part in node:
+            container, key, node = node, part, node[part]
+        elif isinstance(node, YSeq) and isinstance(part, int) and 0 <= part < len(node):
+            container, key, node = node, part, node[part]
+        else:
+            break  # a union branch name or a missing key: stop at the deepest real node
+    where = location_of(container, key) if container is not None else location_of(document)
+    return where or Location(file, 1, 1), container, key
+
+
+def _fields_at(model: type[BaseModel], path: tuple) -> list[str]:
+    """Field names (aliases) of the model reached by ``path``, for suggestions."""
+    current: Any = model
+    for part in path:
+        if isinstance(part, int):
+            continue
+        fields = getattr(current, "model_fields", None)
+        if not fields:
+            return []
+        field = next((f for name, f in fields.items() if (f.alias or name) == part), None)
+        if field is None:
+            return []
+        current = _inner_model(field.annotation)
+    fields = getattr(current, "model_fields", {})
+    return [f.alias or name for name, f in fields.items()]
+
+
+def _inner_model(annotation: Any) -> Any:
+    from typing import get_args
+
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in get_args(annotation):
+        found = _inner_model(arg)
+        if found is not None:
+            return found
+    return None
+
+
+def _describe(value: Any) -> str:
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return "a list"
+    return repr(value)
+
+
+def check_model(model: type[M], document: Any, file: str) -> tuple[M | None, list[Diagnostic]]:
+    """Validate ``document`` (from :func:`~cutpour.yamlsource.load_yaml`) against ``model``."""
+    try:
+        return model.model_validate(document), []
+    except ValidationError as error:
+        diagnostics = []
+        seen = set()
+        for item in error.errors():
+            path = tuple(item["loc"])
+            if item["type"] == "extra_forbidden":
+                where, container, key = _locate(document, path, file)
+                if isinstance(container, YMap):
+                    where = location_of(container, key, of_key=True) or where
+                choices = _fields_at(model, path[:-1])
+                diagnostics.append(Diagnostic(where, f"unknown key {path[-1]!r}", path=_dotted(path[:-1]),
+                                              expected=", ".join(choices) if choices else "",
+                                              suggestion=did_you_mean(path[-1], choices)))
+                continue
+            where, _, _ = _locate(document, path, file)
+            message = item["msg"].replace("Value error, ", "")
+            value = item.get("input")
+            quiet = item["type"] == "missing" or isinstance(value, (dict, list))  # the message says it
+            found = "" if quiet else _describe(value)
+            key = (str(where), message)
+            if key in seen:  # one line per problem, not one per union branch
+                continue
+            seen.add(key)
+            diagnostics.append(Diagnostic(where, message, path=_dotted(path), found=found))
+        return None, diagnostics
+
+
+def _dotted(path: tuple) -> str:
+    text = ""
+    for part in path:
+        text += f"[{part}]" if isinstance(part, int) else (("." if text else "") + str(part))
+    return text

@@ -1,0 +1,230 @@
+"""Scenarios (scenarios/*.yaml) and kitchens (scenarios/kitchens/*.yaml): the models, and the
+checks that span files (the kitchen exists and has the surface, the object types are known,
+the task's tree exists and takes the parameters given).
+"""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import Field, model_validator
+
+from .diagnostics import Diagnostic, InputErrors, Location, did_you_mean
+from .knowledge import Pose, builtin_objects_dir
+from .modelcheck import Strict, check_model
+from .yamlsource import YMap, load_yaml, location_of
+
+__all__ = [
+    "Surface", "Box2D", "Sink", "Kitchen", "RobotPlacement", "Placement", "Task", "Range", "Expect", "Scenario",
+    "builtin_scenarios_dir", "check_scenario_references", "object_types",
+]
+
+Positive = Annotated[float, Field(gt=0)]
+Vec2 = tuple[float, float]
+Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
+
+
+def builtin_scenarios_dir() -> Path:
+    return Path(str(resources.files("cutpour.scenarios")))
+
+
+class Surface(Strict):
+    """A worktop: the centre (x, y) and size (x, y) of its footprint, and the height of its top (m)."""
+
+    center: Vec2
+    size: tuple[Positive, Positive]
+    height: Positive
+
+
+class Box2D(Strict):
+    """A wall or another obstacle: footprint centre and size, and height (m)."""
+
+    center: Vec2
+    size: tuple[Positive, Positive]
+    height: Positive
+
+
+class Sink(Strict):
+    """A sink basin cut into a surface: its footprint and depth (m)."""
+
+    surface: Name
+    center: Vec2
+    size: tuple[Positive, Positive]
+    depth: Positive
+
+
+class Kitchen(Strict):
+    """One kitchen file."""
+
+    name: Name
+    doc: str = ""
+    surfaces: Annotated[dict[Name, Surface], Field(min_length=1)]
+    walls: list[Box2D] = []
+    sink: Sink | None = None
+
+    @model_validator(mode="after")
+    def _sink_on_a_surface(self) -> "Kitchen":
+        if self.sink is not None and self.sink.surface not in self.surfaces:
+            raise ValueError(f"the sink is on surface {self.sink.surface!r}, which the kitchen does not have")
+        return self
+
+
+class Base(Strict):
+    xy: Vec2
+    yaw_deg: float = 0.0
+
+
+class RobotPlacement(Strict):
+    base: Base
+    torso: Annotated[float, Field(ge=0.0, le=0.31)] = 0.2
+
+
+class Placement(Strict):
+    """An object of the scene: on a surface at (x, y) turned by yaw, or at a full pose."""
+
+    type: Name
+    on: Name | None = None
+    at: Vec2 | None = None
+    yaw_deg: float = 0.0
+    pose: Pose | None = None
+
+    @model_validator(mode="after")
+    def _placed_once(self) -> "Placement":
+        if self.pose is None and (self.on is None or self.at is None):
+            raise ValueError("an object needs `on: SURFACE` with `at: [x, y]`, or a `pose: {xyz, rpy_deg}`")
+        if self.pose is not None and (self.on is not None or self.at is not None):
+            raise ValueError("give either `on` and `at`, or `pose`, not both")
+        return self
+
+
+class Task(Strict):
+    tree: str
+    with_: dict[str, Any] = Field(default_factory=dict, alias="with")
+
+
+class Range(Strict):
+    min: float | None = None
+    max: float | None = None
+
+    @model_validator(mode="after")
+    def _ordered(self) -> "Range":
+        if self.min is not None and self.max is not None and self.min > self.max:
+            raise ValueError(f"min ({self.min}) is above max ({self.max})")
+        if self.min is None and self.max is None:
+            raise ValueError("give min, max or both")
+        return self
+
+
+class AtLeast(Strict):
+    min: Annotated[float, Field(ge=0, le=1)]
+
+
+class AtMost(Strict):
+    max: Annotated[float, Field(ge=0)]
+
+
+class Expect(Strict):
+    """What must have happened for the run to pass."""
+
+    status: Literal["success", "failure"] | None = None
+    slices: Range | None = None
+    thickness_mm: Range | None = None
+    poured: AtLeast | None = None
+    spilled: AtMost | None = None
+    retries: Range | None = None
+    sim_time_s: AtMost | None = None
+
+
+class Scenario(Strict):
+    """One scenario file."""
+
+    name: Name
+    doc: str = ""
+    kitchen: str = "kitchen"
+    robot: RobotPlacement
+    objects: dict[Name, Placement] = {}
+    object_dirs: list[str] = []
+    tree_dirs: list[str] = []
+    task: Task
+    faults: list[dict[str, Any]] = []
+    expect: Expect | None = None
+    seed: Annotated[int, Field(ge=0)] = 0
+
+
+def object_types(folders: list[Path]) -> dict[str, Path]:
+    """Object type name -> file, from the folders in order, then cutpour's own objects/."""
+    found: dict[str, Path] = {}
+    for folder in [*folders, builtin_objects_dir()]:
+        if folder.is_dir():
+            for path in sorted(folder.glob("*.yaml")):
+                found.setdefault(path.stem, path)
+    return found
+
+
+def _kitchen_path(reference: str, scenario_file: Path) -> Path | None:
+    if reference.endswith((".yaml", ".yml")) or "/" in reference:
+        path = (scenario_file.parent / reference).resolve()
+        return path if path.is_file() else None
+    for folder in (scenario_file.parent / "kitchens", builtin_scenarios_dir() / "kitchens"):
+        path = folder / f"{reference}.yaml"
+        if path.is_file():
+            return path
+    return None
+
+
+def check_scenario_references(scenario: Scenario, data: YMap, path: Path, display: str) -> list[Diagnostic]:
+    """The checks that need other files: kitchen, surfaces, object types, the task's tree."""
+    from .compiler import TreeLibrary, compile_tree
+
+    problems: list[Diagnostic] = []
+    where = lambda *keys: _deep_location(data, keys) or Location(display, 1, 1)  # noqa: E731
+    kitchen_file = _kitchen_path(scenario.kitchen, path)
+    kitchen: Kitchen | None = None
+    if kitchen_file is None:
+        known = sorted({p.stem for folder in (path.parent / "kitchens", builtin_scenarios_dir() / "kitchens")
+                        for p in folder.glob("*.yaml")})
+        problems.append(Diagnostic(where("kitchen"), f"no kitchen {scenario.kitchen!r}",
+                                   expected="a name in scenarios/kitchens/ or a path to a .yaml file",
+                                   suggestion=did_you_mean(scenario.kitchen, known)))
+    else:
+        try:
+            kitchen, errors = check_model(Kitchen, load_yaml(kitchen_file), str(kitchen_file))
+            problems += errors
+        except InputErrors as errors:
+            problems += errors.diagnostics
+    types = object_types([(path.parent / d).resolve() for d in scenario.object_dirs])
+    for name, placed in scenario.objects.items():
+        if placed.type not in types:
+            problems.append(Diagnostic(where("objects", name, "type"), f"unknown object type {placed.type!r}",
+                                       expected=("one of " + ", ".join(types)) if types else "an objects/ file",
+                                       suggestion=did_you_mean(placed.type, types)))
+        if kitchen is not None and placed.on is not None and placed.on not in kitchen.surfaces:
+            problems.append(Diagnostic(where("objects", name, "on"), f"kitchen {kitchen.name!r} has no surface "
+                                       f"{placed.on!r}", expected="one of " + ", ".join(kitchen.surfaces),
+                                       suggestion=did_you_mean(placed.on, kitchen.surfaces)))
+    library = TreeLibrary([(path.parent / d).resolve() for d in scenario.tree_dirs])
+    tree = scenario.task.tree
+    tree_path = (path.parent / tree).resolve() if tree.endswith((".yaml", ".yml")) else library.names().get(tree)
+    if tree_path is None or not tree_path.is_file():
+        problems.append(Diagnostic(where("task", "tree"), f"no tree {tree!r}",
+                                   expected="a tree name or a path to a .yaml file",
+                                   suggestion=did_you_mean(tree, library.names())))
+    else:
+        try:
+            compile_tree(tree_path, scenario.task.with_, library=library, bindings_at=where("task", "with"))
+        except InputErrors as errors:
+            problems += errors.diagnostics
+    return problems
+
+
+def _deep_location(data: Any, keys: tuple) -> Location | None:
+    node, found = data, None
+    for key in keys:
+        if isinstance(node, YMap) and key in node:
+            found = location_of(node, key)
+            node = node[key]
+        else:
+            break
+    return found
