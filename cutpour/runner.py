@@ -67,5 +67,7 @@ def tick_tree(
         if context.clock() + tick_seconds > max_seconds + 1e-9:
             break
         context.clock.advance(tick_seconds)
+        if context.world is not None:
+            context.world.step(tick_seconds)
     runner.shutdown()
     return TickResult(status, ticks, context.clock(), trace)

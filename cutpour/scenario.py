@@ -5,6 +5,7 @@ the task's tree exists and takes the parameters given).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -12,13 +13,14 @@ from typing import Annotated, Any, Literal
 from pydantic import Field, model_validator
 
 from .diagnostics import Diagnostic, InputErrors, Location, did_you_mean
-from .knowledge import Pose, builtin_objects_dir
+from .knowledge import ObjectKnowledge, Pose, builtin_objects_dir
 from .modelcheck import Strict, check_model
 from .yamlsource import YMap, load_yaml, location_of
 
 __all__ = [
     "Surface", "Box2D", "Sink", "Kitchen", "RobotPlacement", "Placement", "Task", "Range", "Expect", "Scenario",
-    "builtin_scenarios_dir", "check_scenario_references", "object_types",
+    "builtin_scenarios_dir", "check_scenario_references", "object_types", "LoadedScenario", "load_scenario",
+    "resolve_scenario",
 ]
 
 Positive = Annotated[float, Field(gt=0)]
@@ -228,3 +230,66 @@ def _deep_location(data: Any, keys: tuple) -> Location | None:
         else:
             break
     return found
+
+
+
+@dataclass
+class LoadedScenario:
+    """A scenario with everything it refers to, checked."""
+
+    path: Path
+    scenario: Scenario
+    kitchen: Kitchen
+    knowledge: dict[str, ObjectKnowledge]
+    tree_path: Path
+    tree_folders: list[Path]
+
+
+def resolve_scenario(reference: str) -> Path:
+    """A scenario path, or the name of a built-in scenario ("bread_island")."""
+    path = Path(reference)
+    if path.is_file():
+        return path
+    builtin = builtin_scenarios_dir() / f"{reference}.yaml"
+    if builtin.is_file():
+        return builtin
+    known = sorted(p.stem for p in builtin_scenarios_dir().glob("*.yaml"))
+    raise InputErrors([Diagnostic(Location(reference), f"no scenario file or built-in scenario {reference!r}",
+                                  expected="a path to a .yaml file" + (f" or one of {', '.join(known)}" if known else ""),
+                                  suggestion=did_you_mean(reference, known))])
+
+
+def load_scenario(reference: str, extra_object_dirs: list[str] = ()) -> LoadedScenario:
+    """Load and check a scenario and the kitchen, objects and tree it names (InputErrors if not)."""
+    from .knowledge import load_object
+
+    path = resolve_scenario(reference).resolve()
+    data = load_yaml(path, str(reference if Path(reference).is_file() else path))
+    scenario, problems = check_model(Scenario, data, str(reference))
+    if scenario is None:
+        raise InputErrors(problems)
+    if extra_object_dirs:
+        scenario = scenario.model_copy(update={"object_dirs": [*scenario.object_dirs,
+                                                               *[str(Path(d).resolve()) for d in extra_object_dirs]]})
+    problems = check_scenario_references(scenario, data, path, str(reference))
+    if problems:
+        raise InputErrors(problems)
+    kitchen_file = _kitchen_path(scenario.kitchen, path)
+    kitchen, _ = check_model(Kitchen, load_yaml(kitchen_file), str(kitchen_file))
+    folders = [(path.parent / d).resolve() for d in scenario.object_dirs]
+    types = object_types(folders)
+    knowledge = {}
+    for type_name, file in types.items():
+        try:
+            knowledge[type_name] = load_object(file)
+        except InputErrors as errors:
+            if type_name in {p.type for p in scenario.objects.values()}:
+                raise
+            del errors  # an unused broken file does not stop this scenario
+    tree_folders = [(path.parent / d).resolve() for d in scenario.tree_dirs]
+    from .compiler import TreeLibrary
+
+    library = TreeLibrary(tree_folders)
+    tree = scenario.task.tree
+    tree_path = (path.parent / tree).resolve() if tree.endswith((".yaml", ".yml")) else library.names()[tree]
+    return LoadedScenario(path, scenario, kitchen, knowledge, tree_path, tree_folders)

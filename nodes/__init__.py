@@ -8,11 +8,12 @@ slice_down, tilt, ...) arrive with the world (issue 4); the generic ones are her
 from cutpour.registry import Registry
 
 from .base import Leaf, MissingInput, leaf_type
+from .cutting import CUTTING_LEAVES
 from .generic import Check, Fail, SetValue, Succeed, Wait
 
 __all__ = ["Leaf", "MissingInput", "leaf_type", "register_nodes", "Wait", "SetValue", "Check", "Succeed", "Fail"]
 
-BUILTIN_LEAVES = (Wait, SetValue, Check, Succeed, Fail)
+BUILTIN_LEAVES = (Wait, SetValue, Check, Succeed, Fail, *CUTTING_LEAVES)
 
 
 def register_nodes(registry: Registry) -> None:

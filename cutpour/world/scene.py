@@ -1,0 +1,292 @@
+"""The simulated kitchen: PyBullet bodies for the kitchen, the PR2 and the objects, stepped at
+a fixed rate, with joint trajectories, grasps and cutting.
+
+The PR2 is kinematic here: its arm and torso joints follow their trajectories exactly, one
+physics step at a time (the trajectories already respect the velocity limits), and it does
+not collide with the scene; what it holds moves with its gripper. Everything else is
+simulated: objects rest on the worktops, slices fall where they are cut.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+import pybullet
+
+from cutpour.knowledge import ObjectKnowledge
+from cutpour.kinematics import PR2_GRIPPER_FRAMES, PR2_TORSO, JointTrajectory, RobotModel
+from cutpour.scenario import Kitchen, Scenario
+
+from .bodies import dynamic_box, half_extents, object_body, static_box
+from .pr2 import PR2Body, connect, load_pr2
+
+__all__ = ["World", "SceneObject", "Grasp", "CutEvent", "PARK"]
+
+PHYSICS_HZ = 240
+#: The thesis' park posture of each arm (pan, lift, roll, elbow, forearm roll, wrist flex, wrist roll).
+PARK = {
+    "right": (-1.712, -0.256, -1.463, -2.12, 1.766, -0.07, 0.051),
+    "left": (1.712, -0.264, 1.38, -2.12, 16.996 + math.pi - 6 * math.pi, -0.073, 0.0),
+}
+GRIPPER_OPENING_M = 0.10  # the thesis' opening for food and household objects
+
+
+def _pose_from_bullet(position, orientation) -> pin.SE3:
+    rotation = np.array(pybullet.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+    return pin.SE3(rotation, np.array(position))
+
+
+def _bullet_from_pose(pose: pin.SE3) -> tuple[list, list]:
+    quaternion = pin.Quaternion(pose.rotation)
+    return pose.translation.tolist(), [quaternion.x, quaternion.y, quaternion.z, quaternion.w]
+
+
+@dataclass
+class SceneObject:
+    """An object of the scene and the knowledge it was built from."""
+
+    name: str
+    knowledge: ObjectKnowledge
+    body: int
+    half: np.ndarray  # half extents in its own frame (m)
+
+    @property
+    def type(self) -> str:
+        return self.knowledge.type
+
+
+@dataclass
+class Grasp:
+    """An object held by a gripper: its pose in the gripper's frame is kept."""
+
+    object: str
+    offset: pin.SE3  # T_gripper^-1 T_object
+
+
+@dataclass
+class CutEvent:
+    object: str
+    slice: str
+    thickness_m: float
+    sim_time_s: float
+
+
+@dataclass
+class _Motion:
+    trajectory: JointTrajectory
+    indices: np.ndarray  # which degrees of freedom it moves
+    started: float
+
+
+@dataclass
+class World:
+    """One scene: build it with :meth:`build`, advance it with :meth:`step`."""
+
+    client: int
+    scenario: Scenario
+    kitchen: Kitchen
+    robot: PR2Body
+    kinematics: RobotModel
+    base: pin.SE3  # the robot's base_footprint in the world
+    objects: dict[str, SceneObject] = field(default_factory=dict)
+    grasps: dict[str, Grasp] = field(default_factory=dict)  # by arm
+    cuts: list[CutEvent] = field(default_factory=list)
+    time: float = 0.0
+    positions: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    motions: dict[str, _Motion] = field(default_factory=dict)
+    start_poses: dict[str, pin.SE3] = field(default_factory=dict)
+    _armed: dict[tuple[str, str], bool] = field(default_factory=dict)
+    _slices: dict[str, int] = field(default_factory=dict)
+
+    # -- building -----------------------------------------------------------------------
+
+    @classmethod
+    def build(cls, scenario: Scenario, kitchen: Kitchen, knowledge: dict[str, ObjectKnowledge],
+              gui: bool = False) -> "World":
+        client = connect(gui)
+        pybullet.resetSimulation(physicsClientId=client)
+        pybullet.setGravity(0, 0, -9.81, physicsClientId=client)
+        pybullet.setTimeStep(1.0 / PHYSICS_HZ, physicsClientId=client)
+        pybullet.setPhysicsEngineParameter(deterministicOverlappingPairs=1, physicsClientId=client)
+        for surface in kitchen.surfaces.values():
+            half = (surface.size[0] / 2, surface.size[1] / 2, surface.height / 2)
+            static_box(client, (*surface.center, surface.height / 2), half, (0.85, 0.82, 0.75, 1.0))
+        for wall in kitchen.walls:
+            static_box(client, (*wall.center, wall.height / 2), (wall.size[0] / 2, wall.size[1] / 2, wall.height / 2),
+                       (0.9, 0.9, 0.9, 1.0))
+        placement = scenario.robot
+        yaw = math.radians(placement.base.yaw_deg)
+        base = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, yaw), np.array([*placement.base.xy, 0.0]))
+        robot = load_pr2(client, (*placement.base.xy, 0.0), yaw)
+        kin = RobotModel.pr2()
+        world = cls(client, scenario, kitchen, robot, kin, base)
+        start = kin.neutral()
+        start[kin.joint_index(PR2_TORSO)] = placement.torso
+        for side, values in PARK.items():
+            arm = [n for n in kin.joint_names if n.startswith(side[0] + "_")]
+            for name, value in zip(arm, values):
+                start[kin.joint_index(name)] = value
+        world.positions = start
+        robot.set_joint_positions(kin.joint_names, start)
+        for name, placed in scenario.objects.items():
+            world._add_object(name, knowledge[placed.type], placed)
+        for link in [-1, *robot.link_index.values()]:  # the robot does not collide with the scene
+            for body in range(pybullet.getNumBodies(physicsClientId=client)):
+                if body != robot.body:
+                    pybullet.setCollisionFilterPair(robot.body, body, link, -1, 0, physicsClientId=client)
+        for tool in world.objects.values():  # a blade passes through food: cutting is geometric
+            if tool.knowledge.tool is not None:
+                for food in world.objects.values():
+                    if "cut" in food.knowledge.affordances:
+                        pybullet.setCollisionFilterPair(tool.body, food.body, -1, -1, 0, physicsClientId=client)
+        for _ in range(PHYSICS_HZ // 4):  # let the objects settle on the worktops
+            pybullet.stepSimulation(physicsClientId=client)
+        return world
+
+    def _add_object(self, name: str, knowledge: ObjectKnowledge, placed) -> None:
+        half = half_extents(knowledge)
+        if placed.pose is not None:
+            rotation = pin.rpy.rpyToMatrix(*np.radians(placed.pose.rpy_deg))
+            pose = pin.SE3(rotation, np.array(placed.pose.xyz))
+        else:
+            height = self.kitchen.surfaces[placed.on].height
+            rotation = pin.rpy.rpyToMatrix(0.0, 0.0, math.radians(placed.yaw_deg))
+            pose = pin.SE3(rotation, np.array([*placed.at, height + half[2] + 0.0005]))
+        position, orientation = _bullet_from_pose(pose)
+        body = object_body(self.client, knowledge, position, orientation)
+        self.objects[name] = SceneObject(name, knowledge, body, half)
+        self.start_poses[name] = pose
+
+    # -- reading --------------------------------------------------------------------------
+
+    def object_pose(self, name: str) -> pin.SE3:
+        body = self.objects[name].body
+        return _pose_from_bullet(*pybullet.getBasePositionAndOrientation(body, physicsClientId=self.client))
+
+    def frame_pose(self, frame: str, positions: np.ndarray | None = None) -> pin.SE3:
+        """A kinematic frame of the robot in the world."""
+        return self.base * self.kinematics.frame_pose(self.positions if positions is None else positions, frame)
+
+    def to_base(self, pose: pin.SE3) -> pin.SE3:
+        return self.base.actInv(pose)
+
+    def holding(self, arm: str) -> str | None:
+        grasp = self.grasps.get(arm)
+        return grasp.object if grasp else None
+
+    def moving(self, arm: str | None = None) -> bool:
+        if arm is None:
+            return bool(self.motions)
+        return arm in self.motions
+
+    # -- acting ---------------------------------------------------------------------------
+
+    def execute(self, key: str, trajectory: JointTrajectory) -> None:
+        """Start following ``trajectory`` (its moving joints) from now; ``key`` names the motion."""
+        moving = np.flatnonzero(np.any(np.abs(trajectory.positions - trajectory.positions[0]) > 1e-12, axis=0))
+        self.motions[key] = _Motion(trajectory, moving, self.time)
+
+    def stop(self, key: str) -> None:
+        self.motions.pop(key, None)
+
+    def attach(self, arm: str, name: str) -> None:
+        gripper = self.frame_pose(PR2_GRIPPER_FRAMES[arm])
+        self.grasps[arm] = Grasp(name, gripper.actInv(self.object_pose(name)))
+
+    def release(self, arm: str) -> str | None:
+        grasp = self.grasps.pop(arm, None)
+        return grasp.object if grasp else None
+
+    def step(self, seconds: float) -> None:
+        """Advance the world by ``seconds`` (whole physics steps)."""
+        for _ in range(max(1, round(seconds * PHYSICS_HZ))):
+            self._physics_step()
+
+    def _physics_step(self) -> None:
+        self.time += 1.0 / PHYSICS_HZ
+        finished = []
+        for key, motion in self.motions.items():
+            sample = motion.trajectory.sample(self.time - motion.started)
+            self.positions[motion.indices] = sample[motion.indices]
+            if self.time - motion.started >= motion.trajectory.duration:
+                finished.append(key)
+        for key in finished:
+            del self.motions[key]
+        self.robot.set_joint_positions(self.kinematics.joint_names, self.positions)
+        for arm, grasp in self.grasps.items():
+            pose = self.frame_pose(PR2_GRIPPER_FRAMES[arm]) * grasp.offset
+            body = self.objects[grasp.object].body
+            position, orientation = _bullet_from_pose(pose)
+            pybullet.resetBasePositionAndOrientation(body, position, orientation, physicsClientId=self.client)
+            pybullet.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
+        pybullet.stepSimulation(physicsClientId=self.client)
+        self._cut()
+
+    # -- cutting --------------------------------------------------------------------------
+
+    def blade_edge(self, arm: str) -> pin.SE3 | None:
+        """The world pose of the edge of the tool ``arm`` holds, if it holds a tool."""
+        name = self.holding(arm)
+        if name is None or self.objects[name].knowledge.tool is None:
+            return None
+        edge = self.objects[name].knowledge.tool.edge
+        return self.object_pose(name) * pin.SE3(pin.rpy.rpyToMatrix(*np.radians(edge.rpy_deg)), np.array(edge.xyz))
+
+    def _cut(self) -> None:
+        for arm in ("left", "right"):
+            edge = self.blade_edge(arm)
+            if edge is None:
+                continue
+            for food in [o for o in self.objects.values() if "cut" in o.knowledge.affordances]:
+                if food.name in (self.holding("left"), self.holding("right")) and food.name == self.holding(arm):
+                    continue
+                local = self.object_pose(food.name).actInv(edge.translation)
+                half = food.half
+                key = (arm, food.name)
+                if local[2] > half[2]:
+                    self._armed[key] = True
+                inside = abs(local[0]) < half[0] - 0.002 and abs(local[1]) < half[1] + 0.03
+                if self._armed.get(key) and inside and local[2] <= -half[2] + 0.004:
+                    self._armed[key] = False
+                    self._split(food, float(local[0]))
+
+    def _split(self, food: SceneObject, x: float) -> None:
+        """Split ``food`` at the plane ``x`` of its frame: the piece with the hold grasp (or the
+        bigger one) keeps the name, the other becomes a new slice on the worktop."""
+        pose = self.object_pose(food.name)
+        half = food.half
+        pieces = [(-half[0], x), (x, half[0])]
+        holder = next((arm for arm, g in self.grasps.items() if g.object == food.name), None)
+        if holder is not None:
+            grip = self.grasps[holder].offset.inverse().translation[0]  # the gripper in the food's frame
+            keep = 0 if pieces[0][0] <= grip <= pieces[0][1] else 1
+        else:
+            keep = 0 if (x + half[0]) >= (half[0] - x) else 1
+        index = self._slices.get(food.name, 0) + 1
+        self._slices[food.name] = index
+        pybullet.removeBody(food.body, physicsClientId=self.client)
+        names = {keep: food.name, 1 - keep: f"{food.name}_slice_{index}"}
+        for i, (lo, hi) in enumerate(pieces):
+            piece_half = np.array([(hi - lo) / 2, half[1], half[2]])
+            center = pose * np.array([(lo + hi) / 2, 0.0, 0.0])
+            position, orientation = _bullet_from_pose(pin.SE3(pose.rotation, center))
+            mass = food.knowledge.mass * (hi - lo) / (2 * half[0])
+            body = dynamic_box(self.client, position, orientation, piece_half, mass, food.knowledge.color)
+            for link in [-1, *self.robot.link_index.values()]:
+                pybullet.setCollisionFilterPair(self.robot.body, body, link, -1, 0, physicsClientId=self.client)
+            for tool in self.objects.values():
+                if tool.knowledge.tool is not None:
+                    pybullet.setCollisionFilterPair(tool.body, body, -1, -1, 0, physicsClientId=self.client)
+            self.objects[names[i]] = SceneObject(names[i], food.knowledge, body, piece_half)
+        if holder is not None:
+            gripper = self.frame_pose(PR2_GRIPPER_FRAMES[holder])
+            self.grasps[holder] = Grasp(food.name, gripper.actInv(self.object_pose(food.name)))
+        thickness = pieces[1 - keep][1] - pieces[1 - keep][0]
+        self.cuts.append(CutEvent(food.name, names[1 - keep], float(thickness), self.time))
+
+    def close(self) -> None:
+        if pybullet.isConnected(self.client):
+            pybullet.disconnect(self.client)

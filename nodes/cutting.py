@@ -1,0 +1,366 @@
+"""The leaves of cutting: detect, resolve_cut, pick_up, hold, approach, slice_down, slice_up,
+retract, park_arms, place, release (thesis chapters 4-5, as atomic motions).
+
+Poses come from object knowledge: a tool's grip and edge, a food's box (the thesis' slice-up
+and slice-down poses, derived from the shape when the YAML has none). Every motion is
+solved with cutpour.kinematics; every failure says what could not be done and why.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+from py_trees.common import Status
+
+from cutpour.kinematics import joint_motion
+from cutpour.registry import Param
+
+from .base import Leaf, MissingInput
+from .motion import SPEED, MotionLeaf, NodeFailure, Segment, down_pose
+
+__all__ = [
+    "Detect", "ResolveCut", "PickUp", "Hold", "Approach", "SliceDown", "SliceUp", "Retract", "ParkArms", "Place",
+    "Release", "CUTTING_LEAVES",
+]
+
+ARM = Param("arm", "str", doc="left or right", choices=("left", "right"))
+OBJECT = Param("object", "str", doc="the name of an object in the scene")
+SLICE = Param("slice", "dict", doc="one entry of the slice plan ({index, of, at: world xyz}), usually \"{slice}\"")
+ABOVE_M = 0.03  # the blade's slice-up height above the food (m)
+BOARD_M = 0.002  # the slice-down pose above the food's bottom (m), thesis: 2 mm
+LIFT_M = 0.15  # pregrasp and lift height (m)
+
+
+def _edge_frame(arm: str) -> str:
+    return f"{arm}_held_tool_edge"
+
+
+def _scene_object(leaf: Leaf, name: str) -> Any:
+    world = leaf.context.world
+    if name not in world.objects:
+        raise NodeFailure(f"no {name} in the scene")
+    return world.objects[name]
+
+
+class Detect(Leaf):
+    """Find an object in the scene and write its pose (fails when it is not there)."""
+
+    NODE_TYPE = "detect"
+    PARAMS = (OBJECT,)
+    OUTPUTS = ("detected",)
+
+    def update(self) -> Status:
+        name = self.value("object")
+        world = self.context.world
+        if name not in world.objects:
+            self.feedback_message = f"no {name} in the scene"
+            return Status.FAILURE
+        pose = world.object_pose(name)
+        self.write("detected", {"object": name, "xyz": pose.translation.round(4).tolist()})
+        self.feedback_message = f"{name} at {pose.translation.round(3).tolist()}"
+        return Status.SUCCESS
+
+
+class ResolveCut(Leaf):
+    """Fill in what a cut leaves open: the tool (from the food's knowledge), the knife arm (a
+    free arm; the other holds), the end to hold, and the slice plan from the bounding box:
+    n = length / thickness, minus the slices kept for the holding gripper."""
+
+    NODE_TYPE = "resolve_cut"
+    PARAMS = (
+        OBJECT,
+        Param("tool", "str", "auto", "the tool object, or auto: the food's cut.tool"),
+        Param("arm", "str", "auto", "the knife arm, or auto: a free arm", choices=("auto", "left", "right")),
+        Param("thickness", "any", "auto", "slice thickness in m, or auto: the food's cut.thickness"),
+    )
+    OUTPUTS = ("tool", "knife_arm", "hold_arm", "slices", "hold_x")
+
+    def update(self) -> Status:
+        try:
+            self._resolve()
+        except (NodeFailure, MissingInput) as failure:
+            self.feedback_message = str(failure)
+            return Status.FAILURE
+        return Status.SUCCESS
+
+    def _resolve(self) -> None:
+        world = self.context.world
+        food = _scene_object(self, self.value("object"))
+        cut = food.knowledge.cut
+        if cut is None:
+            raise NodeFailure(f"{food.name} cannot be cut (no `cut` in the knowledge of {food.type})")
+        tool = self.value("tool")
+        if tool == "auto":
+            candidates = [o for o in world.objects.values() if o.type == cut.tool]
+            if not candidates:
+                raise NodeFailure(f"no {cut.tool} in the scene to cut the {food.name} with")
+            here = world.object_pose(food.name).translation
+            tool = min(candidates, key=lambda o: np.linalg.norm(world.object_pose(o.name).translation - here)).name
+        _scene_object(self, tool)
+        arm = self.value("arm")
+        if arm == "auto":
+            free = [a for a in ("right", "left") if world.holding(a) in (None, tool)]
+            if not free:
+                raise NodeFailure("no free arm for the knife")
+            arm = free[0]
+        hold_arm = "left" if arm == "right" else "right"
+        thickness = self.value("thickness")
+        thickness = cut.thickness if thickness == "auto" else float(thickness)
+        pose = world.object_pose(food.name)
+        half = food.half
+        left = world.base.rotation[:, 1]
+        ends = {sign: pose * np.array([sign * half[0], 0.0, 0.0]) for sign in (1.0, -1.0)}
+        score = {sign: float((p - world.base.translation) @ left) for sign, p in ends.items()}
+        hold_sign = max(score, key=score.get) if hold_arm == "left" else min(score, key=score.get)
+        hold_pose = food.knowledge.poses.get("hold")
+        margin = half[0] - abs(hold_pose.xyz[0]) if hold_pose is not None else min(0.03, half[0] / 3)
+        hold_x = hold_sign * (half[0] - margin)
+        n = round(2 * half[0] / thickness) - cut.skip_last
+        xs = [-hold_sign * half[0] + hold_sign * k * thickness for k in range(1, max(n, 0) + 1)]
+        xs = [x for x in xs if abs(x - hold_x) >= 0.02 and abs(x) < half[0] - 0.004]
+        if not xs:
+            raise NodeFailure(f"the {food.name} is too short for {thickness * 1000:.0f} mm slices")
+        self.write("tool", tool)
+        self.write("knife_arm", arm)
+        self.write("hold_arm", hold_arm)
+        self.write("hold_x", float(hold_x))
+        # cut points in the world: the held food does not move, but each cut changes its body
+        points = [(pose * np.array([x, 0.0, 0.0])).round(6).tolist() for x in xs]
+        self.write("slices", [{"index": i + 1, "of": len(xs), "at": p} for i, p in enumerate(points)])
+        self.feedback_message = (f"{len(xs)} slices of {thickness * 1000:.0f} mm with the {tool} in the {arm} hand, "
+                                 f"the {hold_arm} hand holds")
+
+
+class PickUp(MotionLeaf):
+    """Grasp an object from above (a tool at its grip) and lift it."""
+
+    NODE_TYPE = "pick_up"
+    PARAMS = (OBJECT, ARM)
+
+    def segments(self) -> list[Segment]:
+        world, arm = self.world, self.value("arm")
+        thing = _scene_object(self, self.value("object"))
+        if world.holding(arm) is not None:
+            raise NodeFailure(f"the {arm} gripper already holds the {world.holding(arm)}")
+        pose = world.object_pose(thing.name)
+        tool = thing.knowledge.tool
+        grip = np.array(tool.grip.xyz) if tool is not None else np.zeros(3)
+        point = pose * grip
+        grasp = down_pose(point, pose.rotation[:, 0] if tool is not None else pose.rotation[:, 1])
+        above = pin.SE3(grasp.rotation, point + [0, 0, tool.pregrasp_height if tool else LIFT_M])
+        lifted = pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
+        gripper = self.gripper(arm)
+
+        def close() -> None:
+            here = world.frame_pose(gripper).translation
+            local = world.object_pose(thing.name).actInv(here)
+            if np.any(np.abs(local) > thing.half + 0.01):
+                raise NodeFailure(f"the {thing.name} is not between the {arm} fingers")
+            world.attach(arm, thing.name)
+            if tool is not None:
+                edge = pin.SE3(pin.rpy.rpyToMatrix(*np.radians(tool.edge.rpy_deg)), np.array(tool.edge.xyz))
+                world.kinematics.add_tool_frame(_edge_frame(arm), gripper, world.grasps[arm].offset * edge)
+
+        return [
+            self.move_to(arm, gripper, above, f"to above the {thing.name}"),
+            Segment(f"down to the {thing.name}", self.line_to(arm, gripper, grasp, "grasp").plan, close),
+            self.line_to(arm, gripper, lifted, f"lift the {thing.name}"),
+        ]
+
+
+class Hold(MotionLeaf):
+    """Grasp a food at one end from above, closing across it, and keep holding it in place."""
+
+    NODE_TYPE = "hold"
+    PARAMS = (OBJECT, ARM, Param("x", "float", doc="where along the food's x to hold it, usually \"{hold_x}\"",
+                                     unit="m"))
+
+    def segments(self) -> list[Segment]:
+        world, arm = self.world, self.value("arm")
+        food = _scene_object(self, self.value("object"))
+        if 2 * food.half[1] > 0.10 + 1e-9:
+            raise NodeFailure(f"the {food.name} is {2 * food.half[1] * 100:.1f} cm wide: wider than the gripper opens")
+        pose = world.object_pose(food.name)
+        point = pose * np.array([float(self.value("x")), 0.0, 0.0])
+        grasp = down_pose(point, pose.rotation[:, 1])
+        above = pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
+        gripper = self.gripper(arm)
+
+        def close() -> None:
+            world.attach(arm, food.name)
+
+        return [
+            self.move_to(arm, gripper, above, f"to above the {food.name}"),
+            Segment(f"down to the {food.name}", self.line_to(arm, gripper, grasp, "hold").plan, close),
+        ]
+
+
+class _BladeLeaf(MotionLeaf):
+    """Shared by the slicing motions: the blade's poses over one slice of the food."""
+
+    PARAMS = (ARM, OBJECT, SLICE)
+
+    def blade_pose(self, height: float) -> pin.SE3:
+        """The knife edge over the slice's plane, ``height`` m above the food's centre, blade
+        across the food and its handle towards the robot."""
+        world = self.world
+        food = _scene_object(self, self.value("object"))
+        plan = self.value("slice")
+        pose = world.object_pose(food.name)
+        along = float(pose.actInv(np.array(plan["at"], dtype=float))[0])  # the cut point on today's body
+        point = pose * np.array([along, 0.0, height])
+        rotation = pose.rotation
+        toward_robot = world.base.translation - pose.translation
+        if rotation[:, 1] @ toward_robot < 0:  # turn the knife so its handle (+y) faces the robot
+            rotation = rotation @ pin.rpy.rpyToMatrix(0.0, 0.0, math.pi)
+        return pin.SE3(rotation, point)
+
+    def blade(self) -> str:
+        arm = self.value("arm")
+        if self.world.blade_edge(arm) is None:
+            raise NodeFailure(f"the {arm} gripper holds no knife")
+        return _edge_frame(arm)
+
+    def food_half(self) -> np.ndarray:
+        return _scene_object(self, self.value("object")).half
+
+
+class Approach(_BladeLeaf):
+    """Bring the knife's edge over the next slice (the thesis' slice-up pose)."""
+
+    NODE_TYPE = "approach"
+
+    def segments(self) -> list[Segment]:
+        arm = self.value("arm")
+        frame = self.blade()
+        target = self.blade_pose(self.food_half()[2] + ABOVE_M)
+        here = self.world.frame_pose(frame)
+        if np.linalg.norm(here.translation - target.translation) > 0.08:
+            return [self.move_to(arm, frame, target, f"knife over slice {self.value('slice')['index']}")]
+        return [self.line_to(arm, frame, target, f"knife over slice {self.value('slice')['index']}")]
+
+
+class SliceDown(_BladeLeaf):
+    """Move the blade straight down through the food to 2 mm above its bottom; fails when the
+    food was not cut (the blade stopped above the board)."""
+
+    NODE_TYPE = "slice_down"
+
+    def segments(self) -> list[Segment]:
+        arm = self.value("arm")
+        frame = self.blade()
+        target = self.blade_pose(-self.food_half()[2] + BOARD_M)
+        food = self.value("object")
+        before = sum(1 for c in self.world.cuts if c.object == food)
+        index = self.value("slice")["index"]
+
+        def check() -> None:
+            if sum(1 for c in self.world.cuts if c.object == food) == before:
+                edge = self.world.blade_edge(arm)
+                bottom = self.world.object_pose(food) * np.array([0, 0, -self.food_half()[2]])
+                gap = (edge.translation[2] - bottom[2]) * 1000 if edge is not None else float("nan")
+                raise NodeFailure(f"slice {index}: the {food} is not cut, the blade stopped {gap:.0f} mm above "
+                                  "the board")
+
+        segment = self.line_to(arm, frame, target, f"slice {index} down", linear_speed=0.05)
+        return [Segment(segment.what, segment.plan, check)]
+
+
+class SliceUp(_BladeLeaf):
+    """Lift the blade back to the slice-up pose."""
+
+    NODE_TYPE = "slice_up"
+
+    def segments(self) -> list[Segment]:
+        frame = self.blade()
+        target = self.blade_pose(self.food_half()[2] + ABOVE_M)
+        return [self.line_to(self.value("arm"), frame, target, f"slice {self.value('slice')['index']} up")]
+
+
+class Retract(MotionLeaf):
+    """Lift the gripper straight up, away from the work."""
+
+    NODE_TYPE = "retract"
+    PARAMS = (ARM, Param("height", "float", 0.12, "how far up", unit="m", minimum=0.0))
+
+    def segments(self) -> list[Segment]:
+        arm = self.value("arm")
+        here = self.world.frame_pose(self.gripper(arm))
+        up = pin.SE3(here.rotation, here.translation + [0, 0, float(self.value("height"))])
+        return [self.line_to(arm, self.gripper(arm), up, "retract")]
+
+
+class ParkArms(MotionLeaf):
+    """Bring arms to the thesis' park posture (by default the arms that hold nothing)."""
+
+    NODE_TYPE = "park_arms"
+    PARAMS = (Param("arms", "str", "free", "left, right, both, or free: those holding nothing",
+                    choices=("left", "right", "both", "free")),)
+
+    def segments(self) -> list[Segment]:
+        from cutpour.world.scene import PARK
+
+        world = self.world
+        choice = self.value("arms")
+        arms = {"both": ["left", "right"], "left": ["left"], "right": ["right"]}.get(
+            choice, [a for a in ("left", "right") if world.holding(a) is None])
+
+        def plan(positions: np.ndarray) -> Any:
+            goal = positions.copy()
+            for arm in arms:
+                for name, value in zip([n for n in world.kinematics.joint_names if n.startswith(arm[0] + "_")],
+                                       PARK[arm]):
+                    index = world.kinematics.joint_index(name)
+                    # continuous joints: the nearest turn, never a spin
+                    if world.kinematics.continuous[index]:
+                        value = value + 2 * math.pi * round((positions[index] - value) / (2 * math.pi))
+                    goal[index] = value
+            if np.allclose(goal, positions):
+                return None
+            return joint_motion(world.kinematics, positions, goal, velocity_scale=SPEED["velocity_scale"])
+
+        return [Segment(f"park {', '.join(arms) or 'no'} arm", plan)]
+
+
+class Place(MotionLeaf):
+    """Put a held object back down where it was picked up, and let go."""
+
+    NODE_TYPE = "place"
+    PARAMS = (ARM,)
+
+    def segments(self) -> list[Segment]:
+        world, arm = self.world, self.value("arm")
+        name = world.holding(arm)
+        if name is None:
+            raise NodeFailure(f"the {arm} gripper holds nothing to place")
+        start = world.start_poses[name]
+        gripper = self.gripper(arm)
+        grasp = start * world.grasps[arm].offset.inverse()
+        above = pin.SE3(grasp.rotation, grasp.translation + [0, 0, LIFT_M])
+
+        def let_go() -> None:
+            world.release(arm)
+
+        return [
+            self.move_to(arm, gripper, above, f"to above where the {name} was"),
+            Segment(f"put the {name} down", self.line_to(arm, gripper, grasp, "place").plan, let_go),
+            self.line_to(arm, gripper, above, "retract"),
+        ]
+
+
+class Release(Leaf):
+    """Open the gripper: what it held stays where it is."""
+
+    NODE_TYPE = "release"
+    PARAMS = (ARM,)
+
+    def update(self) -> Status:
+        name = self.context.world.release(self.value("arm"))
+        self.feedback_message = f"released the {name}" if name else "held nothing"
+        return Status.SUCCESS
+
+
+CUTTING_LEAVES = (Detect, ResolveCut, PickUp, Hold, Approach, SliceDown, SliceUp, Retract, ParkArms, Place, Release)

@@ -1,0 +1,158 @@
+"""The base of every leaf that moves an arm: plan in ``initialise``, move while RUNNING.
+
+A motion leaf is a list of segments, each planned when the previous one has finished (so
+it starts from where the arm really is): a joint-space move to an IK solution, or a
+Cartesian straight line. ``update`` never blocks: it returns RUNNING while the world
+follows the trajectory, and FAILURE with a readable reason when a segment cannot be planned
+or its check fails. An interrupted motion is stopped in ``terminate``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+from py_trees.common import Status
+
+from cutpour.kinematics import (
+    PR2_ARM_JOINTS,
+    PR2_GRIPPER_FRAMES,
+    FrameTask,
+    JointTrajectory,
+    MotionError,
+    cartesian_motion,
+    joint_motion,
+    solve_pose,
+)
+
+from .base import Leaf, MissingInput
+
+__all__ = ["MotionLeaf", "Segment", "NodeFailure", "down_pose", "SPEED"]
+
+#: The fraction of the URDF velocity limits motions use, and their Cartesian speeds.
+SPEED = {"velocity_scale": 0.6, "linear_speed": 0.25}
+
+
+class NodeFailure(Exception):
+    """A node cannot do what it was asked; the message is its feedback."""
+
+
+@dataclass
+class Segment:
+    """One part of a motion: ``plan`` makes its trajectory from the current joint positions
+    (None: nothing to move); ``then`` runs when it has finished (a grasp, a check)."""
+
+    what: str
+    plan: Callable[[np.ndarray], JointTrajectory | None]
+    then: Callable[[], None] | None = None
+
+
+def down_pose(point: np.ndarray, closing: np.ndarray) -> pin.SE3:
+    """A gripper pose pointing straight down at ``point``, fingers closing along ``closing``."""
+    x = np.array([0.0, 0.0, -1.0])
+    y = np.asarray(closing, dtype=float)
+    y = y - (y @ x) * x
+    y /= np.linalg.norm(y)
+    return pin.SE3(np.column_stack([x, y, np.cross(x, y)]), np.asarray(point, dtype=float))
+
+
+class MotionLeaf(Leaf):
+    """Subclasses implement :meth:`segments`."""
+
+    def segments(self) -> list[Segment]:
+        raise NotImplementedError
+
+    # -- helpers for subclasses ---------------------------------------------------------
+
+    @property
+    def world(self) -> Any:
+        return self.context.world
+
+    def arm_mask(self, arm: str) -> np.ndarray:
+        return self.world.kinematics.joint_mask(PR2_ARM_JOINTS[arm])
+
+    def move_to(self, arm: str, frame: str, goal_world: pin.SE3, what: str) -> Segment:
+        """A joint-space move of ``arm`` to where ``frame`` is at ``goal_world``."""
+
+        def plan(positions: np.ndarray) -> JointTrajectory:
+            kin = self.world.kinematics
+            result = solve_pose(kin, [FrameTask(frame, self.world.to_base(goal_world))], positions,
+                                active=self.arm_mask(arm), tolerance_m=1e-4, tolerance_rad=1e-3,
+                                max_iterations=400)
+            if not result.success:
+                raise NodeFailure(f"{what}: unreachable with the {arm} arm ({result.reason})")
+            return joint_motion(kin, positions, result.positions, velocity_scale=SPEED["velocity_scale"])
+
+        return Segment(what, plan)
+
+    def line_to(self, arm: str, frame: str, goal_world: pin.SE3, what: str, **options: Any) -> Segment:
+        """A straight line of ``frame`` to ``goal_world``, only ``arm`` moving."""
+
+        def plan(positions: np.ndarray) -> JointTrajectory:
+            kin = self.world.kinematics
+            try:
+                return cartesian_motion(kin, positions, {frame: self.world.to_base(goal_world)},
+                                        active=self.arm_mask(arm), **{**SPEED, **options})
+            except MotionError as error:
+                raise NodeFailure(f"{what}: {error.reason}") from None
+
+        return Segment(what, plan)
+
+    def gripper(self, arm: str) -> str:
+        return PR2_GRIPPER_FRAMES[arm]
+
+    # -- lifecycle ------------------------------------------------------------------------
+
+    def initialise(self) -> None:
+        self.failure = ""
+        self.motion_key = self.name
+        try:
+            self.queue = self.segments()
+        except (NodeFailure, MissingInput) as failure:
+            self.queue = []
+            self.failure = str(failure)
+        self.running: Segment | None = None
+
+    def update(self) -> Status:
+        if self.failure:
+            self.feedback_message = self.failure
+            return Status.FAILURE
+        world = self.world
+        if self.running is not None:
+            if world.moving(self.motion_key):
+                self.feedback_message = f"{self.running.what}"
+                return Status.RUNNING
+            done, self.running = self.running, None
+            if done.then is not None:
+                try:
+                    done.then()
+                except NodeFailure as failure:
+                    self.feedback_message = self.failure = str(failure)
+                    return Status.FAILURE
+        while self.queue:
+            segment = self.queue.pop(0)
+            try:
+                trajectory = segment.plan(world.positions.copy())
+            except NodeFailure as failure:
+                self.feedback_message = self.failure = str(failure)
+                return Status.FAILURE
+            if trajectory is not None and trajectory.duration > 0:
+                world.execute(self.motion_key, trajectory)
+                self.running = segment
+                self.feedback_message = segment.what
+                return Status.RUNNING
+            if segment.then is not None:
+                try:
+                    segment.then()
+                except NodeFailure as failure:
+                    self.feedback_message = self.failure = str(failure)
+                    return Status.FAILURE
+        self.feedback_message = "done"
+        return Status.SUCCESS
+
+    def terminate(self, new_status: Status) -> None:
+        if new_status == Status.INVALID and self.context is not None and self.context.world is not None:
+            self.world.stop(self.motion_key)

@@ -1,0 +1,33 @@
+name: cut
+doc: >
+  Slice a food held by one gripper with a knife held by the other (thesis 4.1): pick up the
+  knife, hold the food at one end, then approach, slice down and slice up once per slice,
+  retrying a slice that did not go through; finally put the knife back.
+params:
+  object: {required: true, doc: the food to cut}
+  tool: {default: auto, doc: "the knife, or auto: the food's cut.tool"}
+  arm: {default: auto, doc: "the knife arm, or auto: a free arm that reaches"}
+  thickness: {default: auto, doc: "slice thickness (m), or auto: from the knowledge"}
+root:
+  sequence:
+    children:
+      - resolve_cut: {object: $object, tool: $tool, arm: $arm, thickness: $thickness}
+      - subtree: {tree: pick_up, with: {object: "{tool}", arm: "{knife_arm}"}}
+      - park_arms: {arms: free}
+      - subtree: {tree: hold, with: {object: $object, arm: "{hold_arm}", x: "{hold_x}"}}
+      - for_each:
+          items: "{slices}"
+          as: slice
+          child:
+            retry:
+              attempts: 3
+              child:
+                sequence:
+                  children:
+                    - approach: {arm: "{knife_arm}", object: $object, slice: "{slice}"}
+                    - slice_down: {arm: "{knife_arm}", object: $object, slice: "{slice}"}
+                    - slice_up: {arm: "{knife_arm}", object: $object, slice: "{slice}"}
+      - retract: {arm: "{knife_arm}"}
+      - release: {arm: "{hold_arm}"}
+      - retract: {arm: "{hold_arm}"}
+      - subtree: {tree: place, with: {arm: "{knife_arm}"}}
