@@ -32,6 +32,7 @@ SLICE = Param("slice", "dict", doc="one entry of the slice plan ({index, of, at:
 ABOVE_M = 0.03  # the blade's slice-up height above the food (m)
 BOARD_M = 0.002  # the slice-down pose above the food's bottom (m), thesis: 2 mm
 LIFT_M = 0.15  # pregrasp and lift height (m)
+SLICING_SPEED = 0.08  # the blade through the food (m/s)
 
 
 def _edge_frame(arm: str) -> str:
@@ -265,7 +266,7 @@ class SliceDown(_BladeLeaf):
                 raise NodeFailure(f"slice {index}: the {food} is not cut, the blade stopped {gap:.0f} mm above "
                                   "the board")
 
-        segment = self.line_to(arm, frame, target, f"slice {index} down", linear_speed=0.05)
+        segment = self.line_to(arm, frame, target, f"slice {index} down", linear_speed=SLICING_SPEED)
         return [Segment(segment.what, segment.plan, check)]
 
 

@@ -33,7 +33,7 @@ from .base import Leaf, MissingInput
 __all__ = ["MotionLeaf", "Segment", "NodeFailure", "down_pose", "SPEED"]
 
 #: The fraction of the URDF velocity limits motions use, and their Cartesian speeds.
-SPEED = {"velocity_scale": 0.6, "linear_speed": 0.25}
+SPEED = {"velocity_scale": 0.8, "linear_speed": 0.25}
 
 
 class NodeFailure(Exception):

@@ -80,9 +80,15 @@ class PR2Body:
             self.link_index[info[12].decode()] = i
 
     def set_joint_positions(self, names: Sequence[str], positions: np.ndarray) -> None:
-        """Teleport joints (no dynamics): for setting up a scene or checking kinematics."""
-        for name, value in zip(names, positions):
-            pybullet.resetJointState(self.body, self.joint_index[name], float(value), physicsClientId=self.client)
+        """Teleport joints (no dynamics): the kinematic robot of the world, or a kinematics check."""
+        indices = [self.joint_index[n] for n in names]
+        values = [[float(v)] for v in positions]
+        pybullet.resetJointStatesMultiDof(self.body, indices, values, physicsClientId=self.client)
+
+    def disable_collisions(self) -> None:
+        """Take the robot out of collision detection (the world's robot is kinematic)."""
+        for link in [-1, *self.link_index.values()]:
+            pybullet.setCollisionFilterGroupMask(self.body, link, 0, 0, physicsClientId=self.client)
 
     def joint_positions(self, names: Sequence[str]) -> np.ndarray:
         indices = [self.joint_index[n] for n in names]
@@ -104,17 +110,21 @@ def load_pr2(
     base_yaw: float = 0.0,
     joints: Mapping[str, float] | None = None,
     movable: Collection[str] | None = None,
+    merge_fixed: bool = False,
 ) -> PR2Body:
     """The PR2 of example-robot-data, its base fixed at ``base_xyz`` turned by ``base_yaw`` rad.
 
     ``joints`` sets initial joint positions; ``movable`` (default: all) names the joints that
     stay movable, the others become fixed at 0, as in a reduced kinematic model.
+    ``merge_fixed`` merges links joined by fixed joints (a third of the links: faster physics,
+    but frames such as ``r_gripper_tool_frame`` are then no PyBullet links).
     """
     orientation = pybullet.getQuaternionFromEuler((0.0, 0.0, base_yaw))
     with _quiet_stdout():
         body = pybullet.loadURDF(
             str(_resolved_urdf(movable)), list(base_xyz), orientation, useFixedBase=True,
-            flags=pybullet.URDF_USE_INERTIA_FROM_FILE, physicsClientId=client,
+            flags=pybullet.URDF_USE_INERTIA_FROM_FILE | (pybullet.URDF_MERGE_FIXED_LINKS if merge_fixed else 0),
+            physicsClientId=client,
         )
     robot = PR2Body(client, body)
     if joints:

@@ -88,7 +88,7 @@ class World:
     client: int
     scenario: Scenario
     kitchen: Kitchen
-    robot: PR2Body
+    robot: PR2Body | None  # the PR2's PyBullet body, loaded only to be seen (GUI, video)
     kinematics: RobotModel
     base: pin.SE3  # the robot's base_footprint in the world
     objects: dict[str, SceneObject] = field(default_factory=dict)
@@ -105,12 +105,16 @@ class World:
 
     @classmethod
     def build(cls, scenario: Scenario, kitchen: Kitchen, knowledge: dict[str, ObjectKnowledge],
-              gui: bool = False) -> "World":
+              gui: bool = False, show_robot: bool | None = None) -> "World":
+        """The scene of ``scenario``. The PR2 is kinematic and collides with nothing, so its
+        PyBullet body only matters to the eye: it is loaded when ``show_robot`` (default: with
+        the GUI), and headless runs step faster without it."""
         client = connect(gui)
         pybullet.resetSimulation(physicsClientId=client)
         pybullet.setGravity(0, 0, -9.81, physicsClientId=client)
         pybullet.setTimeStep(1.0 / PHYSICS_HZ, physicsClientId=client)
-        pybullet.setPhysicsEngineParameter(deterministicOverlappingPairs=1, physicsClientId=client)
+        pybullet.setPhysicsEngineParameter(deterministicOverlappingPairs=1, numSolverIterations=10,
+                                           physicsClientId=client)
         for surface in kitchen.surfaces.values():
             half = (surface.size[0] / 2, surface.size[1] / 2, surface.height / 2)
             static_box(client, (*surface.center, surface.height / 2), half, (0.85, 0.82, 0.75, 1.0))
@@ -120,7 +124,10 @@ class World:
         placement = scenario.robot
         yaw = math.radians(placement.base.yaw_deg)
         base = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, yaw), np.array([*placement.base.xy, 0.0]))
-        robot = load_pr2(client, (*placement.base.xy, 0.0), yaw)
+        robot = None
+        if show_robot or (show_robot is None and gui):
+            robot = load_pr2(client, (*placement.base.xy, 0.0), yaw, merge_fixed=True)
+            robot.disable_collisions()
         kin = RobotModel.pr2()
         world = cls(client, scenario, kitchen, robot, kin, base)
         start = kin.neutral()
@@ -130,13 +137,10 @@ class World:
             for name, value in zip(arm, values):
                 start[kin.joint_index(name)] = value
         world.positions = start
-        robot.set_joint_positions(kin.joint_names, start)
+        if robot is not None:
+            robot.set_joint_positions(kin.joint_names, start)
         for name, placed in scenario.objects.items():
             world._add_object(name, knowledge[placed.type], placed)
-        for link in [-1, *robot.link_index.values()]:  # the robot does not collide with the scene
-            for body in range(pybullet.getNumBodies(physicsClientId=client)):
-                if body != robot.body:
-                    pybullet.setCollisionFilterPair(robot.body, body, link, -1, 0, physicsClientId=client)
         for tool in world.objects.values():  # a blade passes through food: cutting is geometric
             if tool.knowledge.tool is not None:
                 for food in world.objects.values():
@@ -215,7 +219,8 @@ class World:
                 finished.append(key)
         for key in finished:
             del self.motions[key]
-        self.robot.set_joint_positions(self.kinematics.joint_names, self.positions)
+        if self.robot is not None and (self.motions or finished):
+            self.robot.set_joint_positions(self.kinematics.joint_names, self.positions)
         for arm, grasp in self.grasps.items():
             pose = self.frame_pose(PR2_GRIPPER_FRAMES[arm]) * grasp.offset
             body = self.objects[grasp.object].body
@@ -236,6 +241,8 @@ class World:
         return self.object_pose(name) * pin.SE3(pin.rpy.rpyToMatrix(*np.radians(edge.rpy_deg)), np.array(edge.xyz))
 
     def _cut(self) -> None:
+        if not self.grasps:
+            return
         for arm in ("left", "right"):
             edge = self.blade_edge(arm)
             if edge is None:
@@ -275,8 +282,6 @@ class World:
             position, orientation = _bullet_from_pose(pin.SE3(pose.rotation, center))
             mass = food.knowledge.mass * (hi - lo) / (2 * half[0])
             body = dynamic_box(self.client, position, orientation, piece_half, mass, food.knowledge.color)
-            for link in [-1, *self.robot.link_index.values()]:
-                pybullet.setCollisionFilterPair(self.robot.body, body, link, -1, 0, physicsClientId=self.client)
             for tool in self.objects.values():
                 if tool.knowledge.tool is not None:
                     pybullet.setCollisionFilterPair(tool.body, body, -1, -1, 0, physicsClientId=self.client)
