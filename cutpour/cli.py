@@ -1,6 +1,6 @@
 """The ``bt-run`` command line.
 
-``validate`` checks files and reports every problem with file:line:column; ``render``
+``bt-run SCENARIO`` (or ``bt-run run SCENARIO``) runs a scenario; ``validate`` checks files and reports every problem with file:line:column; ``render``
 draws a tree; ``nodes`` lists the registered node types; ``schema`` prints the JSON Schema
 of tree files; ``robot`` solves and shows a PR2 reach. Scenario runs arrive with the world.
 Exit codes: 0 success, 1 the robot could not do it, 2 the input was wrong.
@@ -13,6 +13,7 @@ import math
 import sys
 import time
 from collections.abc import Sequence
+from pathlib import Path
 
 from . import __version__
 from .diagnostics import InputErrors
@@ -38,6 +39,21 @@ def _parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"cutpour {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    run = commands.add_parser(
+        "run", help="run a scenario (also: bt-run SCENARIO)",
+        description="Run a scenario headless: build the kitchen, tick the task's tree in simulated time, "
+        "report what happened. Exit 0 when the expect block is met, 1 when not, 2 for invalid input.",
+    )
+    run.add_argument("scenario", metavar="SCENARIO", help="a scenario file, or a built-in name (bread_island)")
+    run.add_argument("--gui", action="store_true", help="open PyBullet's window")
+    run.add_argument("--record", type=Path, metavar="FILE", help="write a video (.mp4 or .gif)")
+    run.add_argument("--seed", type=int, help="override the scenario's seed")
+    run.add_argument("--out", type=Path, metavar="DIR", help="where report.json and trace.jsonl go "
+                     "(default runs/<scenario>/)")
+    run.add_argument("--objects", action="append", default=[], metavar="DIR", help="extra object knowledge folder")
+    run.add_argument("--no-expect", action="store_true", help="exit 0 when the task succeeded, 1 when it failed")
+    run.add_argument("--max-seconds", type=_finite, default=600.0, help="simulated time budget (s)")
 
     robot = commands.add_parser(
         "robot",
@@ -163,11 +179,32 @@ def _schema(args: argparse.Namespace) -> int:
     return 0
 
 
-_COMMANDS = {"robot": _robot, "validate": _validate, "render": _render, "nodes": _nodes, "schema": _schema}
+def _run(args: argparse.Namespace) -> int:
+    from .report import summary_table
+    from .run import RunOptions, live_printer, run_scenario
+
+    live = live_printer()
+    options = RunOptions(seed=args.seed, gui=args.gui, record=args.record, out=args.out,
+                         max_seconds=args.max_seconds, object_dirs=tuple(args.objects), live=live)
+    report, _, _ = run_scenario(args.scenario, options)
+    if live is not None:
+        sys.stderr.write("\r\033[K")
+    print(summary_table(report))
+    out = args.out or Path("runs") / report.scenario
+    print(f"report: {out / 'report.json'}" + (f", video: {args.record}" if args.record else ""))
+    if args.no_expect:
+        return 0 if report.status == "success" else 1
+    return 0 if report.expect["passed"] else 1
+
+
+_COMMANDS = {"run": _run, "robot": _robot, "validate": _validate, "render": _render, "nodes": _nodes, "schema": _schema}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = _parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv and not argv[0].startswith("-") and argv[0] not in _COMMANDS:
+        argv.insert(0, "run")  # bt-run SCENARIO
     args = parser.parse_args(argv)
     if args.command is None:
         parser.print_help()

@@ -4,6 +4,31 @@ Issue 2 brings the robot loader (the same URDF the kinematics uses); the kitchen
 objects, cutting and liquids follow with the scenarios.
 """
 
-from .pr2 import PR2Body, connect, load_pr2
+import os as _os
+import sys as _sys
+
+
+def _import_pybullet_quietly() -> None:
+    """pybullet prints its build time from C on import; keep it off the user's terminal."""
+    if "pybullet" in _sys.modules:
+        return
+    _sys.stdout.flush()
+    try:
+        saved = _os.dup(1)
+    except OSError:
+        import pybullet  # noqa: F401
+        return
+    with open(_os.devnull, "w") as devnull:
+        _os.dup2(devnull.fileno(), 1)
+        try:
+            import pybullet  # noqa: F401
+        finally:
+            _os.dup2(saved, 1)
+            _os.close(saved)
+
+
+_import_pybullet_quietly()
+
+from .pr2 import PR2Body, connect, load_pr2  # noqa: E402
 
 __all__ = ["PR2Body", "connect", "load_pr2"]

@@ -278,7 +278,9 @@ class World:
         names = {keep: food.name, 1 - keep: f"{food.name}_slice_{index}"}
         for i, (lo, hi) in enumerate(pieces):
             piece_half = np.array([(hi - lo) / 2, half[1], half[2]])
-            center = pose * np.array([(lo + hi) / 2, 0.0, 0.0])
+            # the slice falls away from the blade by a few millimetres, as a cut slice does
+            shift = 0.0 if i == keep else (0.004 if i == 1 else -0.004)
+            center = pose * np.array([(lo + hi) / 2 + shift, 0.0, 0.0])
             position, orientation = _bullet_from_pose(pin.SE3(pose.rotation, center))
             mass = food.knowledge.mass * (hi - lo) / (2 * half[0])
             body = dynamic_box(self.client, position, orientation, piece_half, mass, food.knowledge.color)
