@@ -14,7 +14,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 demo: $(STAMP)
-	$(VENV)/bin/bt-run robot --arm right --xyz 0.55 -0.25 0.85
+	$(VENV)/bin/bt-run bread_island
 
 test: $(STAMP)
 	$(PY) -m pytest -q

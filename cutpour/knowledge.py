@@ -106,7 +106,15 @@ class CutKnowledge(Strict):
 
 
 class ToolKnowledge(Strict):
-    """Where a tool is held (``grip``) and where it works (``edge``: a blade's edge), in its frame."""
+    """Where a tool is held (``grip``) and where it works (``edge``), in the tool's frame.
+
+    The gripper takes ``grip`` from above, its fingers closing across the tool's narrower
+    horizontal side. The ``edge`` frame follows one convention for every knife: its origin
+    on the middle of the cutting edge, y along the blade towards the handle, z from the
+    edge to the spine, x normal to the blade; cutting puts that frame upright across the
+    food, so a knife lying flat (``knife``) is turned on its side and one standing on its
+    spine (``big_knife``) is not.
+    """
 
     grip: Pose
     edge: Pose

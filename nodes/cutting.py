@@ -150,7 +150,8 @@ class PickUp(MotionLeaf):
         tool = thing.knowledge.tool
         grip = np.array(tool.grip.xyz) if tool is not None else np.zeros(3)
         point = pose * grip
-        grasp = down_pose(point, pose.rotation[:, 0] if tool is not None else pose.rotation[:, 1])
+        narrow = 0 if thing.half[0] <= thing.half[1] else 1  # close the fingers across the narrower side
+        grasp = down_pose(point, pose.rotation[:, narrow])
         above = pin.SE3(grasp.rotation, point + [0, 0, tool.pregrasp_height if tool else LIFT_M])
         lifted = pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
         gripper = self.gripper(arm)

@@ -23,6 +23,13 @@ def _import_pybullet_quietly() -> None:
         try:
             import pybullet  # noqa: F401
         finally:
+            try:  # C's stdout buffer, when it is a file, would print the line at exit
+                import ctypes
+                import ctypes.util
+
+                ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6").fflush(None)
+            except (OSError, AttributeError):
+                pass
             _os.dup2(saved, 1)
             _os.close(saved)
 

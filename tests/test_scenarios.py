@@ -1,0 +1,76 @@
+"""Every scenario in scenarios/ runs headless and meets its expect block; reports tell the truth."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from cutpour.run import RunOptions, run_scenario
+from cutpour.scenario import builtin_scenarios_dir
+
+SCENARIOS = sorted(builtin_scenarios_dir().glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])
+def test_scenario_meets_its_expect_block(path: Path, tmp_path: Path) -> None:
+    report, trace, loaded = run_scenario(str(path), RunOptions(out=tmp_path))
+    assert report.expect["passed"], report.expect
+    data = json.loads((tmp_path / "report.json").read_text())
+    assert data["scenario"] == loaded.scenario.name and data["status"] == report.status
+    assert len((tmp_path / "trace.jsonl").read_text().splitlines()) == len(trace)
+    if loaded.scenario.expect and loaded.scenario.expect.slices:
+        slices = data["outcome"]["slices"]
+        assert len(slices) >= loaded.scenario.expect.slices.min
+        # the slices are real bodies of the planned thickness, measured from the split
+        assert all(abs(s["thickness_m"] - 0.02) < 0.004 for s in slices)
+
+
+def test_bread_island_cuts_ten_slices_of_20_mm(tmp_path: Path) -> None:
+    report, trace, _ = run_scenario("bread_island", RunOptions(out=tmp_path))
+    slices = report.outcome["slices"]
+    assert report.status == "success" and len(slices) == 10
+    assert [s["slice"] for s in slices] == [f"bread_slice_{i}" for i in range(1, 11)]
+    assert all(0.016 <= s["thickness_m"] <= 0.024 for s in slices)
+    down = [e for e in trace if e["node"].endswith("/slice_down") and e["status"] == "SUCCESS"]
+    assert len(down) == 10
+
+
+def test_a_wrong_scenario_exits_2_and_a_failed_expect_exits_1(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text().replace("on: island", "on: iland"))
+    run = subprocess.run([sys.executable, "-m", "cutpour.cli", str(bad), "--out", str(tmp_path / "o")],
+                         capture_output=True, text=True)
+    assert run.returncode == 2 and "did you mean 'island'?" in run.stderr and "Traceback" not in run.stderr
+    strict = tmp_path / "strict.yaml"
+    strict.write_text((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text()
+                      .replace("slices: {min: 2}", "slices: {min: 5}"))
+    run = subprocess.run([sys.executable, "-m", "cutpour.cli", str(strict), "--out", str(tmp_path / "s")],
+                         capture_output=True, text=True)
+    assert run.returncode == 1
+    assert "FAIL slices.min: expected 5.0, got 3.0" in run.stdout and "expect: NOT met" in run.stdout
+    run = subprocess.run([sys.executable, "-m", "cutpour.cli", str(strict), "--no-expect", "--out",
+                          str(tmp_path / "s")], capture_output=True, text=True)
+    assert run.returncode == 0  # the task itself succeeded
+
+
+def test_an_unreachable_cut_fails_with_a_reason(tmp_path: Path) -> None:
+    far = tmp_path / "far.yaml"
+    far.write_text((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text()
+                   .replace("at: [-0.92, 0.88]", "at: [-1.5, 0.88]"))
+    report, _, _ = run_scenario(str(far), RunOptions(out=tmp_path))
+    assert report.status == "failure" and not report.expect["passed"]
+    reasons = [f["reason"] for f in report.failures if f["recovered_by"] is None]
+    assert any("unreachable with the left arm" in r for r in reasons), report.failures
+
+
+def test_a_missing_tool_is_a_clear_failure(tmp_path: Path) -> None:
+    bare = tmp_path / "bare.yaml"
+    text = (builtin_scenarios_dir() / "weisswurst_island.yaml").read_text()
+    bare.write_text("\n".join(ln for ln in text.splitlines() if "type: knife" not in ln) + "\n")
+    report, _, _ = run_scenario(str(bare), RunOptions(out=tmp_path))
+    assert report.status == "failure"
+    assert report.failures[0]["reason"] == "no knife in the scene to cut the weisswurst with"
