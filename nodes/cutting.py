@@ -15,7 +15,15 @@ import numpy as np
 import pinocchio as pin
 from py_trees.common import Status
 
-from cutpour.kinematics import joint_motion
+from cutpour.kinematics import (
+    PR2_ARM_JOINTS,
+    PR2_GRIPPER_FRAMES,
+    FrameTask,
+    MotionError,
+    cartesian_motion,
+    joint_motion,
+    solve_pose,
+)
 from cutpour.registry import Param
 
 from .base import Leaf, MissingInput
@@ -35,6 +43,15 @@ LIFT_M = 0.15  # pregrasp and lift height (m)
 SLICING_SPEED = 0.08  # the blade through the food (m/s)
 
 
+def slice_height(food: Any, pose_name: str) -> float:
+    """See :meth:`_BladeLeaf.height`. Knowledge poses are written from the food's bottom (the
+    thesis' convention), the world's frame is at the food's centre."""
+    pose = food.knowledge.poses.get(pose_name)
+    if pose is not None:
+        return float(pose.xyz[2]) - food.half[2]
+    return food.half[2] + ABOVE_M if pose_name == "slice_up" else -food.half[2] + BOARD_M
+
+
 def _edge_frame(arm: str) -> str:
     return f"{arm}_held_tool_edge"
 
@@ -44,6 +61,36 @@ def _scene_object(leaf: Leaf, name: str) -> Any:
     if name not in world.objects:
         raise NodeFailure(f"no {name} in the scene")
     return world.objects[name]
+
+
+def top_grasp(thing: Any, pose: pin.SE3) -> pin.SE3:
+    """The gripper pose that takes ``thing`` (at ``pose``) from above: at a tool's grip (else
+    its centre), fingers closing across its narrower horizontal side."""
+    tool = thing.knowledge.tool
+    point = pose * (np.array(tool.grip.xyz) if tool is not None else np.zeros(3))
+    narrow = 0 if thing.half[0] <= thing.half[1] else 1
+    return down_pose(point, pose.rotation[:, narrow])
+
+
+def edge_pose(tool: Any) -> pin.SE3:
+    edge = tool.knowledge.tool.edge
+    return pin.SE3(pin.rpy.rpyToMatrix(*np.radians(edge.rpy_deg)), np.array(edge.xyz))
+
+
+def handle_to_robot(world: Any, food: Any) -> bool:
+    """Whether the blade must be turned half a turn from the food's axes for the knife's
+    handle (edge frame +y) to point towards the robot: the natural way to hold it."""
+    pose = world.object_pose(food.name)
+    return bool(pose.rotation[:, 1] @ (world.base.translation - pose.translation) < 0)
+
+
+def blade_target(world: Any, food: Any, at: np.ndarray, height: float, turned: bool) -> pin.SE3:
+    """The knife edge over the cut point ``at`` (world), ``height`` over the food's centre,
+    blade across the food (along its y), turned half a turn about the vertical if ``turned``."""
+    pose = world.object_pose(food.name)
+    along = float(pose.actInv(np.asarray(at, dtype=float))[0])  # the cut point on today's body
+    rotation = pose.rotation @ pin.rpy.rpyToMatrix(0.0, 0.0, math.pi) if turned else pose.rotation
+    return pin.SE3(rotation, pose * np.array([along, 0.0, height]))
 
 
 class Detect(Leaf):
@@ -67,8 +114,9 @@ class Detect(Leaf):
 
 class ResolveCut(Leaf):
     """Fill in what a cut leaves open: the tool (from the food's knowledge), the knife arm (a
-    free arm; the other holds), the end to hold, and the slice plan from the bounding box:
-    n = length / thickness, minus the slices kept for the holding gripper."""
+    free arm that reaches the knife, the slices and, with the other arm, the food's end), the
+    end to hold, and the slice plan from the bounding box: n = length / thickness, minus the
+    slices kept for the holding gripper. Fails, saying why, when no arm can."""
 
     NODE_TYPE = "resolve_cut"
     PARAMS = (
@@ -102,14 +150,39 @@ class ResolveCut(Leaf):
             tool = min(candidates, key=lambda o: np.linalg.norm(world.object_pose(o.name).translation - here)).name
         _scene_object(self, tool)
         arm = self.value("arm")
-        if arm == "auto":
-            free = [a for a in ("right", "left") if world.holding(a) in (None, tool)]
-            if not free:
-                raise NodeFailure("no free arm for the knife")
-            arm = free[0]
-        hold_arm = "left" if arm == "right" else "right"
+        free = [a for a in ("right", "left") if world.holding(a) in (None, tool)]
+        choices = free if arm == "auto" else [arm]
+        if not choices:
+            raise NodeFailure("no free arm for the knife")
         thickness = self.value("thickness")
         thickness = cut.thickness if thickness == "auto" else float(thickness)
+        reasons = []
+        for arm in choices:
+            plan = self._plan(food, cut, thickness, arm)
+            natural = handle_to_robot(world, food)
+            for turned in (natural, not natural):
+                problem = self._unreachable(food, world.objects[tool], arm, plan, turned)
+                if problem is None:
+                    break
+            if problem is None:
+                break
+            reasons.append(problem)
+        else:
+            raise NodeFailure("; ".join(reasons))
+        hold_arm, hold_x, points = plan
+        self.write("tool", tool)
+        self.write("knife_arm", arm)
+        self.write("hold_arm", hold_arm)
+        self.write("hold_x", float(hold_x))
+        self.write("slices", [{"index": i + 1, "of": len(points), "at": p, "turned": turned}
+                              for i, p in enumerate(points)])
+        self.feedback_message = (f"{len(points)} slices of {thickness * 1000:.0f} mm with the {tool} in the {arm} hand,"
+                                 f" the {hold_arm} hand holds")
+
+    def _plan(self, food: Any, cut: Any, thickness: float, arm: str) -> tuple[str, float, list]:
+        """Which arm holds where, and the cut points (world), when ``arm`` takes the knife."""
+        world = self.context.world
+        hold_arm = "left" if arm == "right" else "right"
         pose = world.object_pose(food.name)
         half = food.half
         left = world.base.rotation[:, 1]
@@ -124,15 +197,32 @@ class ResolveCut(Leaf):
         xs = [x for x in xs if abs(x - hold_x) >= 0.02 and abs(x) < half[0] - 0.004]
         if not xs:
             raise NodeFailure(f"the {food.name} is too short for {thickness * 1000:.0f} mm slices")
-        self.write("tool", tool)
-        self.write("knife_arm", arm)
-        self.write("hold_arm", hold_arm)
-        self.write("hold_x", float(hold_x))
         # cut points in the world: the held food does not move, but each cut changes its body
         points = [(pose * np.array([x, 0.0, 0.0])).round(6).tolist() for x in xs]
-        self.write("slices", [{"index": i + 1, "of": len(xs), "at": p} for i, p in enumerate(points)])
-        self.feedback_message = (f"{len(xs)} slices of {thickness * 1000:.0f} mm with the {tool} in the {arm} hand, "
-                                 f"the {hold_arm} hand holds")
+        return hold_arm, float(hold_x), points
+
+    def _unreachable(self, food: Any, tool: Any, arm: str, plan: tuple, turned: bool) -> str | None:
+        """Why this assignment of arms cannot do the cut (None: every key pose is reachable):
+        the knife's grasp, the hold, and the blade over the first and the last slice."""
+        world = self.context.world
+        kin = world.kinematics
+        hold_arm, hold_x, points = plan
+        knife_pose = world.object_pose(tool.name)
+        grasp = top_grasp(tool, knife_pose)
+        edge_in_gripper = grasp.actInv(knife_pose * edge_pose(tool))
+        food_pose = world.object_pose(food.name)
+        hold = down_pose(food_pose * np.array([hold_x, 0.0, 0.0]), food_pose.rotation[:, 1])
+        checks = [(arm, grasp, f"the {tool.name}"), (hold_arm, hold, f"the {food.name}'s end")]
+        for point in (points[0], points[-1]):
+            blade = blade_target(world, food, np.array(point), slice_height(food, "slice_down"), turned)
+            checks.append((arm, blade * edge_in_gripper.inverse(), "the slices"))
+        for who, target, what in checks:
+            mask = kin.joint_mask(PR2_ARM_JOINTS[who])
+            result = solve_pose(kin, [FrameTask(PR2_GRIPPER_FRAMES[who], world.to_base(target))], world.positions,
+                                active=mask, tolerance_m=1e-4, tolerance_rad=1e-3, max_iterations=300)
+            if not result.success:
+                return f"the {who} arm cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
+        return None
 
 
 class PickUp(MotionLeaf):
@@ -148,10 +238,8 @@ class PickUp(MotionLeaf):
             raise NodeFailure(f"the {arm} gripper already holds the {world.holding(arm)}")
         pose = world.object_pose(thing.name)
         tool = thing.knowledge.tool
-        grip = np.array(tool.grip.xyz) if tool is not None else np.zeros(3)
-        point = pose * grip
-        narrow = 0 if thing.half[0] <= thing.half[1] else 1  # close the fingers across the narrower side
-        grasp = down_pose(point, pose.rotation[:, narrow])
+        grasp = top_grasp(thing, pose)
+        point = grasp.translation
         above = pin.SE3(grasp.rotation, point + [0, 0, tool.pregrasp_height if tool else LIFT_M])
         lifted = pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
         gripper = self.gripper(arm)
@@ -163,13 +251,12 @@ class PickUp(MotionLeaf):
                 raise NodeFailure(f"the {thing.name} is not between the {arm} fingers")
             world.attach(arm, thing.name)
             if tool is not None:
-                edge = pin.SE3(pin.rpy.rpyToMatrix(*np.radians(tool.edge.rpy_deg)), np.array(tool.edge.xyz))
-                world.kinematics.add_tool_frame(_edge_frame(arm), gripper, world.grasps[arm].offset * edge)
+                world.kinematics.add_tool_frame(_edge_frame(arm), gripper, world.grasps[arm].offset * edge_pose(thing))
 
         return [
             self.move_to(arm, gripper, above, f"to above the {thing.name}"),
             Segment(f"down to the {thing.name}", self.line_to(arm, gripper, grasp, "grasp").plan, close),
-            self.line_to(arm, gripper, lifted, f"lift the {thing.name}"),
+            self.line_or_move(arm, gripper, lifted, f"lift the {thing.name}"),
         ]
 
 
@@ -206,19 +293,11 @@ class _BladeLeaf(MotionLeaf):
     PARAMS = (ARM, OBJECT, SLICE)
 
     def blade_pose(self, height: float) -> pin.SE3:
-        """The knife edge over the slice's plane, ``height`` m above the food's centre, blade
-        across the food and its handle towards the robot."""
-        world = self.world
+        """The knife edge over this slice's cut point (see :func:`blade_target`)."""
         food = _scene_object(self, self.value("object"))
         plan = self.value("slice")
-        pose = world.object_pose(food.name)
-        along = float(pose.actInv(np.array(plan["at"], dtype=float))[0])  # the cut point on today's body
-        point = pose * np.array([along, 0.0, height])
-        rotation = pose.rotation
-        toward_robot = world.base.translation - pose.translation
-        if rotation[:, 1] @ toward_robot < 0:  # turn the knife so its handle (+y) faces the robot
-            rotation = rotation @ pin.rpy.rpyToMatrix(0.0, 0.0, math.pi)
-        return pin.SE3(rotation, point)
+        turned = plan.get("turned", handle_to_robot(self.world, food))
+        return blade_target(self.world, food, np.array(plan["at"]), height, turned)
 
     def blade(self) -> str:
         arm = self.value("arm")
@@ -229,6 +308,12 @@ class _BladeLeaf(MotionLeaf):
     def food_half(self) -> np.ndarray:
         return _scene_object(self, self.value("object")).half
 
+    def height(self, pose_name: str) -> float:
+        """The blade's height over the food's centre for the slice-up or slice-down pose: the
+        knowledge's pose when it has one (the thesis' 0.085 / 0.002 for bread, measured from
+        the bottom), else derived from the box (3 cm above the top, 2 mm above the bottom)."""
+        return slice_height(_scene_object(self, self.value("object")), pose_name)
+
 
 class Approach(_BladeLeaf):
     """Bring the knife's edge over the next slice (the thesis' slice-up pose)."""
@@ -238,11 +323,47 @@ class Approach(_BladeLeaf):
     def segments(self) -> list[Segment]:
         arm = self.value("arm")
         frame = self.blade()
-        target = self.blade_pose(self.food_half()[2] + ABOVE_M)
-        here = self.world.frame_pose(frame)
-        if np.linalg.norm(here.translation - target.translation) > 0.08:
-            return [self.move_to(arm, frame, target, f"knife over slice {self.value('slice')['index']}")]
-        return [self.line_to(arm, frame, target, f"knife over slice {self.value('slice')['index']}")]
+        up = self.blade_pose(self.height("slice_up"))
+        down = self.blade_pose(self.height("slice_down"))
+        what = f"knife over slice {self.value('slice')['index']}"
+        line, move = self.line_to(arm, frame, up, what), self.move_to(arm, frame, up, what)
+        world = self.world
+
+        def can_slice_from(positions: np.ndarray) -> bool:
+            try:
+                cartesian_motion(world.kinematics, positions, {frame: world.to_base(down)},
+                                 active=self.arm_mask(arm), **SPEED)
+                return True
+            except MotionError:
+                return False
+
+        def plan(positions: np.ndarray) -> Any:
+            """The slice-up pose, in a configuration from which the straight cut down exists:
+            the straight line when near, else IK solutions tried one after another."""
+            if np.linalg.norm(world.frame_pose(frame).translation - up.translation) <= 0.08:
+                try:
+                    trajectory = line.plan(positions)
+                    if can_slice_from(trajectory.final):
+                        return trajectory
+                except NodeFailure:
+                    pass
+            rng = np.random.default_rng(int(self.value("slice")["index"]))
+            mask = self.arm_mask(arm)
+            last = None
+            for attempt in range(8):
+                seed = positions if attempt == 0 else np.where(mask, world.kinematics.random_positions(rng), positions)
+                try:
+                    trajectory = move.plan(seed)
+                except NodeFailure as failure:
+                    last = failure
+                    continue
+                if can_slice_from(trajectory.final):
+                    return joint_motion(world.kinematics, positions, trajectory.final,
+                                        velocity_scale=SPEED["velocity_scale"])
+            raise NodeFailure(f"{what}: no arm configuration over the slice can cut straight down"
+                              + (f" ({last})" if last else ""))
+
+        return [Segment(what, plan)]
 
 
 class SliceDown(_BladeLeaf):
@@ -254,7 +375,7 @@ class SliceDown(_BladeLeaf):
     def segments(self) -> list[Segment]:
         arm = self.value("arm")
         frame = self.blade()
-        target = self.blade_pose(-self.food_half()[2] + BOARD_M)
+        target = self.blade_pose(self.height("slice_down"))
         food = self.value("object")
         before = sum(1 for c in self.world.cuts if c.object == food)
         index = self.value("slice")["index"]
@@ -278,7 +399,7 @@ class SliceUp(_BladeLeaf):
 
     def segments(self) -> list[Segment]:
         frame = self.blade()
-        target = self.blade_pose(self.food_half()[2] + ABOVE_M)
+        target = self.blade_pose(self.height("slice_up"))
         return [self.line_to(self.value("arm"), frame, target, f"slice {self.value('slice')['index']} up")]
 
 
@@ -292,7 +413,7 @@ class Retract(MotionLeaf):
         arm = self.value("arm")
         here = self.world.frame_pose(self.gripper(arm))
         up = pin.SE3(here.rotation, here.translation + [0, 0, float(self.value("height"))])
-        return [self.line_to(arm, self.gripper(arm), up, "retract")]
+        return [self.line_or_move(arm, self.gripper(arm), up, "retract")]
 
 
 class ParkArms(MotionLeaf):
@@ -349,7 +470,7 @@ class Place(MotionLeaf):
         return [
             self.move_to(arm, gripper, above, f"to above where the {name} was"),
             Segment(f"put the {name} down", self.line_to(arm, gripper, grasp, "place").plan, let_go),
-            self.line_to(arm, gripper, above, "retract"),
+            self.line_or_move(arm, gripper, above, "retract"),
         ]
 
 

@@ -101,6 +101,18 @@ class MotionLeaf(Leaf):
 
         return Segment(what, plan)
 
+    def line_or_move(self, arm: str, frame: str, goal_world: pin.SE3, what: str, **options: Any) -> Segment:
+        """A straight line when one exists, else a joint-space move (a retreat need not be straight)."""
+        line, move = self.line_to(arm, frame, goal_world, what, **options), self.move_to(arm, frame, goal_world, what)
+
+        def plan(positions: np.ndarray) -> JointTrajectory:
+            try:
+                return line.plan(positions)
+            except NodeFailure:
+                return move.plan(positions)
+
+        return Segment(what, plan)
+
     def gripper(self, arm: str) -> str:
         return PR2_GRIPPER_FRAMES[arm]
 

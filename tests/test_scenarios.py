@@ -63,8 +63,10 @@ def test_an_unreachable_cut_fails_with_a_reason(tmp_path: Path) -> None:
                    .replace("at: [-0.92, 0.88]", "at: [-1.5, 0.88]"))
     report, _, _ = run_scenario(str(far), RunOptions(out=tmp_path))
     assert report.status == "failure" and not report.expect["passed"]
+    # the resolver finds out before the robot moves: no arm assignment reaches every key pose
     reasons = [f["reason"] for f in report.failures if f["recovered_by"] is None]
-    assert any("unreachable with the left arm" in r for r in reasons), report.failures
+    assert any("the right arm cannot reach the weisswurst's end" in r for r in reasons), report.failures
+    assert report.sim_time_s < 0.1
 
 
 def test_a_missing_tool_is_a_clear_failure(tmp_path: Path) -> None:
@@ -74,3 +76,39 @@ def test_a_missing_tool_is_a_clear_failure(tmp_path: Path) -> None:
     report, _, _ = run_scenario(str(bare), RunOptions(out=tmp_path))
     assert report.status == "failure"
     assert report.failures[0]["reason"] == "no knife in the scene to cut the weisswurst with"
+
+
+@pytest.mark.parametrize("yaw", [33.0, 141.0, -100.0])
+def test_a_new_food_without_poses_is_cut_at_any_yaw(yaw: float, tmp_path: Path) -> None:
+    scenario = tmp_path / "carrot.yaml"
+    objects = Path(__file__).parent / "objects"
+    scenario.write_text(f"""
+name: carrot_{int(yaw) % 360}
+kitchen: kitchen
+robot: {{base: {{xy: [-0.3, 0.9], yaw_deg: 180}}}}
+objects:
+  carrot: {{type: carrot, on: island, at: [-0.92, 0.9], yaw_deg: {yaw}}}
+  knife: {{type: knife, on: island, at: [-0.85, 1.22], yaw_deg: 10}}
+object_dirs: [{objects}]
+task: {{tree: cut, with: {{object: carrot}}}}
+expect: {{status: success, slices: {{min: 3}}, thickness_mm: {{min: 16, max: 24}}}}
+""")
+    report, _, _ = run_scenario(str(scenario), RunOptions(out=tmp_path / "out"))
+    assert report.expect["passed"], (report.expect, report.failures)
+
+
+def test_the_other_arm_takes_over_when_the_asked_one_cannot_reach(tmp_path: Path) -> None:
+    """The knife lies far on the robot's left: the right arm asked for cannot reach it."""
+    text = (builtin_scenarios_dir() / "bread_island.yaml").read_text()
+    text = text.replace("knife: {type: big_knife, on: island, at: [-0.85, 1.25], yaw_deg: -90}",
+                        "knife: {type: big_knife, on: island, at: [-0.8, 0.3], yaw_deg: -90}")
+    text = text.replace("bread: {type: bread, on: island, at: [-0.95, 0.85], yaw_deg: 90}",
+                        "bread: {type: bread, on: island, at: [-0.95, 0.95], yaw_deg: 90}")
+    path = tmp_path / "far_knife.yaml"
+    path.write_text(text)
+    report, _, _ = run_scenario(str(path), RunOptions(out=tmp_path / "out"))
+    assert report.status == "success", report.failures
+    first = report.failures[0]
+    assert first["node"] == "resolve_cut" and first["recovered_by"] == "fallback"
+    assert "the right arm cannot reach the knife" in first["reason"]
+    assert report.retries >= 1

@@ -2,7 +2,8 @@ name: cut
 doc: >
   Slice a food held by one gripper with a knife held by the other (thesis 4.1): pick up the
   knife, hold the food at one end, then approach, slice down and slice up once per slice,
-  retrying a slice that did not go through; finally put the knife back.
+  retrying a slice that did not go through; finally put the knife back. When the arm asked
+  for cannot reach the knife, the food's end or the slices, the other arm is used.
 params:
   object: {required: true, doc: the food to cut}
   tool: {default: auto, doc: "the knife, or auto: the food's cut.tool"}
@@ -11,7 +12,11 @@ params:
 root:
   sequence:
     children:
-      - resolve_cut: {object: $object, tool: $tool, arm: $arm, thickness: $thickness}
+      - fallback:
+          children:
+            - resolve_cut: {object: $object, tool: $tool, arm: $arm, thickness: $thickness}
+            # the arm asked for cannot reach: any free arm that can
+            - resolve_cut: {name: other_arm, object: $object, tool: $tool, arm: auto, thickness: $thickness}
       - subtree: {tree: pick_up, with: {object: "{tool}", arm: "{knife_arm}"}}
       - park_arms: {arms: free}
       - subtree: {tree: hold, with: {object: $object, arm: "{hold_arm}", x: "{hold_x}"}}

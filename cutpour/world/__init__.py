@@ -13,13 +13,15 @@ def _import_pybullet_quietly() -> None:
     if "pybullet" in _sys.modules:
         return
     _sys.stdout.flush()
+    _sys.stderr.flush()
     try:
-        saved = _os.dup(1)
+        saved, saved_err = _os.dup(1), _os.dup(2)
     except OSError:
         import pybullet  # noqa: F401
         return
     with open(_os.devnull, "w") as devnull:
         _os.dup2(devnull.fileno(), 1)
+        _os.dup2(devnull.fileno(), 2)
         try:
             import pybullet  # noqa: F401
         finally:
@@ -31,7 +33,9 @@ def _import_pybullet_quietly() -> None:
             except (OSError, AttributeError):
                 pass
             _os.dup2(saved, 1)
+            _os.dup2(saved_err, 2)
             _os.close(saved)
+            _os.close(saved_err)
 
 
 _import_pybullet_quietly()

@@ -99,6 +99,7 @@ class World:
     motions: dict[str, _Motion] = field(default_factory=dict)
     start_poses: dict[str, pin.SE3] = field(default_factory=dict)
     _armed: dict[tuple[str, str], bool] = field(default_factory=dict)
+    _last_edge: dict[str, np.ndarray] = field(default_factory=dict)
     _slices: dict[str, int] = field(default_factory=dict)
 
     # -- building -----------------------------------------------------------------------
@@ -247,6 +248,11 @@ class World:
             edge = self.blade_edge(arm)
             if edge is None:
                 continue
+            previous = self._last_edge.get(arm, edge.translation)
+            self._last_edge[arm] = edge.translation.copy()
+            motion = edge.translation - previous
+            # a blade cuts when it chops down; a sideways sweep does not (the geometric model's rule)
+            chopping = motion[2] < -1e-7 and np.linalg.norm(motion[:2]) <= 0.5 * abs(motion[2])
             for food in [o for o in self.objects.values() if "cut" in o.knowledge.affordances]:
                 if food.name in (self.holding("left"), self.holding("right")) and food.name == self.holding(arm):
                     continue
@@ -256,7 +262,7 @@ class World:
                 if local[2] > half[2]:
                     self._armed[key] = True
                 inside = abs(local[0]) < half[0] - 0.002 and abs(local[1]) < half[1] + 0.03
-                if self._armed.get(key) and inside and local[2] <= -half[2] + 0.004:
+                if self._armed.get(key) and chopping and inside and local[2] <= -half[2] + 0.004:
                     self._armed[key] = False
                     self._split(food, float(local[0]))
 
