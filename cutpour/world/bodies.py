@@ -49,8 +49,64 @@ def half_extents(knowledge: ObjectKnowledge) -> np.ndarray:
     raise ValueError(f"{knowledge.type}: mesh shapes need their extents (not supported yet)")
 
 
+def _knife(client: int, knowledge: ObjectKnowledge, position: Sequence[float], orientation: Sequence[float],
+           half: np.ndarray) -> int:
+    """A knife: a handle on its grip's side of the long axis and a thin steel blade on the
+    edge's side, split half-way between grip and edge, inside the knife's bounding box."""
+    tool = knowledge.tool
+    axis = int(np.argmax(half))
+    grip, edge = tool.grip.xyz[axis], tool.edge.xyz[axis]
+    split = (grip + edge) / 2
+    sign = 1.0 if grip > edge else -1.0
+    thin = int(np.argmin(half))
+    parts = []
+    for lo, hi, scale, color in (
+        (split, sign * half[axis], 1.0, (0.20, 0.13, 0.08, 1.0)),  # handle
+        (-sign * half[axis], split, 0.45, knowledge.color),  # blade
+    ):
+        lo, hi = sorted((lo, hi))
+        part = half.copy()
+        part[axis] = (hi - lo) / 2
+        part[thin] *= scale
+        center = np.zeros(3)
+        center[axis] = (lo + hi) / 2
+        parts.append((part, center, color))
+    shape = pybullet.createCollisionShapeArray(
+        [pybullet.GEOM_BOX] * 2, halfExtents=[p[0].tolist() for p in parts],
+        collisionFramePositions=[p[1].tolist() for p in parts], physicsClientId=client)
+    visual = pybullet.createVisualShapeArray(
+        [pybullet.GEOM_BOX] * 2, halfExtents=[p[0].tolist() for p in parts],
+        visualFramePositions=[p[1].tolist() for p in parts], rgbaColors=[list(p[2]) for p in parts],
+        physicsClientId=client)
+    body = pybullet.createMultiBody(knowledge.mass, shape, visual, list(position), list(orientation),
+                                    physicsClientId=client)
+    pybullet.changeDynamics(body, -1, lateralFriction=1.0, physicsClientId=client)
+    return body
+
+
+def _cylinder(client: int, knowledge: ObjectKnowledge, position: Sequence[float],
+              orientation: Sequence[float]) -> int:
+    """A cylinder about its knowledge's axis (PyBullet's cylinders stand along z)."""
+    c = knowledge.shape.cylinder
+    turn = {"z": (0.0, 0.0, 0.0), "x": (0.0, np.pi / 2, 0.0), "y": (np.pi / 2, 0.0, 0.0)}[c.axis]
+    frame = pybullet.getQuaternionFromEuler(turn)
+    shape = pybullet.createCollisionShape(pybullet.GEOM_CYLINDER, radius=c.radius, height=c.length,
+                                          collisionFrameOrientation=frame, physicsClientId=client)
+    visual = pybullet.createVisualShape(pybullet.GEOM_CYLINDER, radius=c.radius, length=c.length,
+                                        visualFrameOrientation=frame, rgbaColor=list(knowledge.color),
+                                        physicsClientId=client)
+    body = pybullet.createMultiBody(knowledge.mass, shape, visual, list(position), list(orientation),
+                                    physicsClientId=client)
+    pybullet.changeDynamics(body, -1, lateralFriction=1.0, rollingFriction=0.01, physicsClientId=client)
+    return body
+
+
 def object_body(client: int, knowledge: ObjectKnowledge, position: Sequence[float],
                 orientation: Sequence[float]) -> int:
-    """The body of an object: its bounding box (a knife's box is its blade and handle)."""
+    """The body of an object: a knife as handle and blade, a cylinder as a cylinder, else its box."""
     half = half_extents(knowledge)
+    if knowledge.tool is not None and knowledge.shape.box is not None:
+        return _knife(client, knowledge, position, orientation, half)
+    if knowledge.shape.cylinder is not None:
+        return _cylinder(client, knowledge, position, orientation)
     return dynamic_box(client, position, orientation, half, knowledge.mass, knowledge.color)

@@ -140,6 +140,8 @@ class World:
         world.positions = start
         if robot is not None:
             robot.set_joint_positions(kin.joint_names, start)
+            for side in ("left", "right"):
+                world.set_gripper(side, GRIPPER_OPENING_M)
         for name, placed in scenario.objects.items():
             world._add_object(name, knowledge[placed.type], placed)
         for tool in world.objects.values():  # a blade passes through food: cutting is geometric
@@ -200,10 +202,30 @@ class World:
     def attach(self, arm: str, name: str) -> None:
         gripper = self.frame_pose(PR2_GRIPPER_FRAMES[arm])
         self.grasps[arm] = Grasp(name, gripper.actInv(self.object_pose(name)))
+        local = self.grasps[arm].offset.rotation  # the object's axes in the gripper's frame
+        across = float(np.abs(local @ (2 * self.objects[name].half))[1])  # its width between the fingers
+        self.set_gripper(arm, min(across, GRIPPER_OPENING_M))
 
     def release(self, arm: str) -> str | None:
         grasp = self.grasps.pop(arm, None)
+        self.set_gripper(arm, GRIPPER_OPENING_M)
         return grasp.object if grasp else None
+
+    def set_gripper(self, arm: str, opening: float) -> None:
+        """Open the fingers to ``opening`` m (what is seen; the grasp itself is the attachment)."""
+        if self.robot is None:
+            return
+        angle = 0.548 * max(0.0, min(opening, 0.09)) / 0.09
+        names = [n for n in self.robot.joint_index if n.startswith(arm[0] + "_gripper_") and "finger" in n]
+        self.robot.set_joint_positions(names, np.full(len(names), angle))
+
+    def contacts(self, name: str) -> list[str]:
+        """The objects (and "surface" for anything else) touching object ``name`` now."""
+        bodies = {o.body: o.name for o in self.objects.values()}
+        touching = set()
+        for contact in pybullet.getContactPoints(bodyA=self.objects[name].body, physicsClientId=self.client):
+            touching.add(bodies.get(contact[2], "surface"))
+        return sorted(touching)
 
     def step(self, seconds: float) -> None:
         """Advance the world by ``seconds`` (whole physics steps)."""
