@@ -1,9 +1,10 @@
 """The ``bt-run`` command line.
 
-``bt-run SCENARIO`` (or ``bt-run run SCENARIO``) runs a scenario; ``validate`` checks files and reports every problem with file:line:column; ``render``
-draws a tree; ``nodes`` lists the registered node types; ``schema`` prints the JSON Schema
-of tree files; ``robot`` solves and shows a PR2 reach. Scenario runs arrive with the world.
-Exit codes: 0 success, 1 the robot could not do it, 2 the input was wrong.
+``bt-run SCENARIO`` (or ``bt-run run SCENARIO``) runs a scenario; ``validate`` checks files
+and reports every problem with file:line:column; ``render`` draws a tree; ``nodes`` lists
+the registered node types; ``schema`` prints the JSON Schema of each kind of file;
+``robot`` solves and shows a PR2 reach. Exit codes: 0 success (or the expect block met),
+1 the robot could not do it (or the expect block was not met), 2 the input was wrong.
 """
 
 from __future__ import annotations

@@ -254,9 +254,9 @@ def resolve_scenario(reference: str) -> Path:
     if builtin.is_file():
         return builtin
     known = sorted(p.stem for p in builtin_scenarios_dir().glob("*.yaml"))
+    expected = "a path to a .yaml file" + (f" or one of {', '.join(known)}" if known else "")
     raise InputErrors([Diagnostic(Location(reference), f"no scenario file or built-in scenario {reference!r}",
-                                  expected="a path to a .yaml file" + (f" or one of {', '.join(known)}" if known else ""),
-                                  suggestion=did_you_mean(reference, known))])
+                                  expected=expected, suggestion=did_you_mean(reference, known))])
 
 
 def load_scenario(reference: str, extra_object_dirs: list[str] = ()) -> LoadedScenario:
