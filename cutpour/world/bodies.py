@@ -4,12 +4,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import math
+
 import numpy as np
 import pybullet
 
 from cutpour.knowledge import ObjectKnowledge
 
-__all__ = ["static_box", "dynamic_box", "object_body", "half_extents"]
+__all__ = ["static_box", "dynamic_box", "object_body", "half_extents", "particles"]
 
 
 def static_box(client: int, center: Sequence[float], half: Sequence[float], color: Sequence[float]) -> int:
@@ -101,10 +103,101 @@ def _cylinder(client: int, knowledge: ObjectKnowledge, position: Sequence[float]
     return body
 
 
+def _ring(radius: float, wall: float, height: float, z: float, segments: int = 16) -> list[tuple]:
+    """Wall boxes on a circle: (half extents, centre, quaternion) for a compound shape."""
+    parts = []
+    width = 2 * radius * math.tan(math.pi / segments) + wall
+    for i in range(segments):
+        angle = 2 * math.pi * i / segments
+        center = ((radius - wall / 2) * math.cos(angle), (radius - wall / 2) * math.sin(angle), z)
+        parts.append(((wall / 2, width / 2, height / 2), center, pybullet.getQuaternionFromEuler((0, 0, angle))))
+    return parts
+
+
+def _annulus(inner: float, outer: float, thickness: float, z: float, segments: int = 16) -> list[tuple]:
+    """Flat radial boxes covering the ring between ``inner`` and ``outer`` (a disc when inner is 0)."""
+    parts = []
+    width = 2 * outer * math.tan(math.pi / segments)
+    for i in range(segments):
+        angle = 2 * math.pi * i / segments
+        middle = (inner + outer) / 2
+        parts.append((((outer - inner) / 2, width / 2, thickness / 2),
+                      (middle * math.cos(angle), middle * math.sin(angle), z),
+                      pybullet.getQuaternionFromEuler((0, 0, angle))))
+    return parts
+
+
+def _container(client: int, knowledge: ObjectKnowledge, position: Sequence[float],
+               orientation: Sequence[float]) -> int:
+    """A hollow container: a bottom disc and a ring of wall boxes; a bottle adds a shoulder
+    (an annulus of boxes) and a neck. Its frame is at the centre of its bounding box."""
+    c = knowledge.shape.container
+    neck = c.neck.height if c.neck else 0.0
+    total = c.height + neck
+    bottom_z = -total / 2
+    parts: list[tuple] = []
+    parts += _ring(c.radius, c.wall, c.height, bottom_z + c.height / 2)
+    if c.neck is not None:
+        parts += _annulus(c.neck.radius - c.wall, c.radius, c.wall, bottom_z + c.height - c.wall / 2)  # shoulder
+        parts += _ring(c.neck.radius, c.wall, c.neck.height, bottom_z + c.height + c.neck.height / 2, segments=12)
+    parts += _annulus(0.0, c.radius, c.wall, bottom_z + c.wall / 2)  # the bottom: a disc of wedges
+    halves = [list(p[0]) for p in parts]
+    centers = [list(p[1]) for p in parts]
+    turns = [list(p[2]) for p in parts]
+    shape = pybullet.createCollisionShapeArray([pybullet.GEOM_BOX] * len(parts), halfExtents=halves,
+                                               collisionFramePositions=centers, collisionFrameOrientations=turns,
+                                               physicsClientId=client)
+    # PyBullet draws at most 16 shapes per body: a coarser ring is what is seen
+    seen = _ring(c.radius, c.wall, c.height, bottom_z + c.height / 2, segments=8 if c.neck else 12)
+    seen.append(((c.radius * 0.7, c.radius * 0.7, c.wall / 2), (0.0, 0.0, bottom_z + c.wall / 2), (0, 0, 0, 1)))
+    if c.neck is not None:
+        seen += _ring(c.neck.radius, c.wall, c.neck.height, bottom_z + c.height + c.neck.height / 2, segments=6)
+        seen.append(((c.radius * 0.7, c.radius * 0.7, c.wall / 2), (0.0, 0.0, bottom_z + c.height - c.wall / 2),
+                     (0, 0, 0, 1)))
+    visual = pybullet.createVisualShapeArray([pybullet.GEOM_BOX] * len(seen), halfExtents=[list(q[0]) for q in seen],
+                                             visualFramePositions=[list(q[1]) for q in seen],
+                                             visualFrameOrientations=[list(q[2]) for q in seen],
+                                             rgbaColors=[list(knowledge.color)] * len(seen), physicsClientId=client)
+    body = pybullet.createMultiBody(knowledge.mass, shape, visual, list(position), list(orientation),
+                                    physicsClientId=client)
+    pybullet.changeDynamics(body, -1, lateralFriction=0.8, physicsClientId=client)
+    return body
+
+
+def particles(client: int, center: np.ndarray, inner_radius: float, bottom_z: float, count: int,
+              radius: float, color: Sequence[float] = (0.35, 0.55, 0.95, 1.0)) -> list[int]:
+    """``count`` beads of ``radius`` m, stacked in layers inside a container whose inner
+    radius and inner bottom height (world) are given."""
+    shape = pybullet.createCollisionShape(pybullet.GEOM_SPHERE, radius=radius, physicsClientId=client)
+    visual = pybullet.createVisualShape(pybullet.GEOM_SPHERE, radius=radius, rgbaColor=list(color),
+                                        physicsClientId=client)
+    spacing = 2.2 * radius
+    reach = inner_radius - 1.3 * radius
+    grid = [(x, y) for x in np.arange(-reach, reach + 1e-9, spacing) for y in np.arange(-reach, reach + 1e-9, spacing)
+            if x * x + y * y <= reach * reach]
+    bodies = []
+    layer = 0
+    while len(bodies) < count:
+        for x, y in grid:
+            if len(bodies) == count:
+                break
+            z = bottom_z + radius * 1.2 + layer * spacing
+            body = pybullet.createMultiBody(0.002, shape, visual, [center[0] + x, center[1] + y, z],
+                                            physicsClientId=client)
+            pybullet.changeDynamics(body, -1, lateralFriction=0.3, rollingFriction=0.0005, restitution=0.1,
+                                    physicsClientId=client)
+            bodies.append(body)
+        layer += 1
+    return bodies
+
+
 def object_body(client: int, knowledge: ObjectKnowledge, position: Sequence[float],
                 orientation: Sequence[float]) -> int:
-    """The body of an object: a knife as handle and blade, a cylinder as a cylinder, else its box."""
+    """The body of an object: a knife as handle and blade, a container hollow, a cylinder as a
+    cylinder, else its box."""
     half = half_extents(knowledge)
+    if knowledge.shape.container is not None:
+        return _container(client, knowledge, position, orientation)
     if knowledge.tool is not None and knowledge.shape.box is not None:
         return _knife(client, knowledge, position, orientation, half)
     if knowledge.shape.cylinder is not None:
