@@ -68,6 +68,8 @@ def failures_from_trace(trace: list[dict], node_types: dict[str, str]) -> list[d
             if later and later[0]["status"] == "SUCCESS":
                 recovered_by = _RECOVERERS[kind]
                 break
+        if node_types.get(node + ":type") == "check" and recovered_by == "fallback":
+            continue  # a condition that chose a branch, not a failure
         failures.append({"node": _type_of(node), "path": node, "reason": event["message"],
                          "sim_time_s": event["sim_time_s"], "recovered_by": recovered_by})
     return failures

@@ -73,6 +73,7 @@ def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Rep
     try:
         result = tick_tree(tree, context, tick_seconds=TICK_SECONDS, max_seconds=options.max_seconds,
                            on_tick=on_tick)
+        pours = [world.pour_outcome(s, t) for s, t in dict.fromkeys(world.pours)]
     finally:
         if recorder is not None:
             recorder.close()
@@ -81,7 +82,7 @@ def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Rep
     outcome = {
         "slices": [{"object": c.object, "slice": c.slice, "thickness_m": round(c.thickness_m, 5),
                     "sim_time_s": round(c.sim_time_s, 3)} for c in world.cuts],
-        "pours": [],
+        "pours": pours,
     }
     failures = failures_from_trace(result.trace, _node_types(tree))
     retries = sum(1 for f in failures if f["recovered_by"] is not None)

@@ -10,10 +10,11 @@ from cutpour.registry import Registry
 from .base import Leaf, MissingInput, leaf_type
 from .cutting import CUTTING_LEAVES
 from .generic import Check, Fail, SetValue, Succeed, Wait
+from .pouring import POURING_LEAVES
 
 __all__ = ["Leaf", "MissingInput", "leaf_type", "register_nodes", "Wait", "SetValue", "Check", "Succeed", "Fail"]
 
-BUILTIN_LEAVES = (Wait, SetValue, Check, Succeed, Fail, *CUTTING_LEAVES)
+BUILTIN_LEAVES = (Wait, SetValue, Check, Succeed, Fail, *CUTTING_LEAVES, *POURING_LEAVES)
 
 
 def register_nodes(registry: Registry) -> None:

@@ -238,10 +238,18 @@ class PickUp(MotionLeaf):
             raise NodeFailure(f"the {arm} gripper already holds the {world.holding(arm)}")
         pose = world.object_pose(thing.name)
         tool = thing.knowledge.tool
-        grasp = top_grasp(thing, pose)
-        point = grasp.translation
-        above = pin.SE3(grasp.rotation, point + [0, 0, tool.pregrasp_height if tool else LIFT_M])
-        lifted = pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
+        if thing.knowledge.shape.container is not None:  # a cup or a bottle: from the side
+            from .pouring import side_grasp
+
+            grasp = side_grasp(world, thing, pose)
+            point = grasp.translation
+            above = pin.SE3(grasp.rotation, point - 0.12 * grasp.rotation[:, 0])  # 12 cm back along the reach
+            lifted = pin.SE3(grasp.rotation, point + [0, 0, 0.08])
+        else:
+            grasp = top_grasp(thing, pose)
+            point = grasp.translation
+            above = pin.SE3(grasp.rotation, point + [0, 0, tool.pregrasp_height if tool else LIFT_M])
+            lifted = pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
         gripper = self.gripper(arm)
 
         def close() -> None:
@@ -254,8 +262,8 @@ class PickUp(MotionLeaf):
                 world.kinematics.add_tool_frame(_edge_frame(arm), gripper, world.grasps[arm].offset * edge_pose(thing))
 
         return [
-            self.move_to(arm, gripper, above, f"to above the {thing.name}"),
-            Segment(f"down to the {thing.name}", self.line_to(arm, gripper, grasp, "grasp").plan, close),
+            self.move_to(arm, gripper, above, f"to the {thing.name}"),
+            Segment(f"reach the {thing.name}", self.line_to(arm, gripper, grasp, "grasp").plan, close),
             self.line_or_move(arm, gripper, lifted, f"lift the {thing.name}"),
         ]
 
@@ -316,11 +324,23 @@ class _BladeLeaf(MotionLeaf):
 
 
 class Approach(_BladeLeaf):
-    """Bring the knife's edge over the next slice (the thesis' slice-up pose)."""
+    """Bring the held tool to where it works: the knife's edge over the next slice (``pose:
+    slice_up``, the thesis' slice-up pose), or the source's lip over the target's opening
+    (``pose: tilt_approach``, with ``object`` the target and ``pour`` the plan)."""
 
     NODE_TYPE = "approach"
+    PARAMS = (
+        ARM, OBJECT,
+        Param("pose", "str", "slice_up", "slice_up or tilt_approach", choices=("slice_up", "tilt_approach")),
+        Param("slice", "any", None, "with slice_up: one entry of the slice plan, usually \"{slice}\""),
+        Param("pour", "any", None, "with tilt_approach: the pour plan, usually \"{pour}\""),
+    )
 
     def segments(self) -> list[Segment]:
+        if self.value("pose") == "tilt_approach":
+            return self._tilt_approach()
+        if self.value("slice") is None:
+            raise NodeFailure("approach to slice_up needs `slice`")
         arm = self.value("arm")
         frame = self.blade()
         up = self.blade_pose(self.height("slice_up"))
@@ -364,6 +384,37 @@ class Approach(_BladeLeaf):
                               + (f" ({last})" if last else ""))
 
         return [Segment(what, plan)]
+
+    def _tilt_approach(self) -> list[Segment]:
+        from .pouring import lip_frame, lip_in_source, lip_pose
+
+        world, arm = self.world, self.value("arm")
+        plan = self.value("pour")
+        if plan is None:
+            raise NodeFailure("approach to tilt_approach needs `pour`")
+        source = _scene_object(self, plan["source"])
+        target = _scene_object(self, self.value("object"))
+        if world.holding(arm) != source.name:
+            raise NodeFailure(f"the {arm} gripper does not hold the {source.name}")
+        direction = np.array(plan["direction"])
+        lip = lip_in_source(world, source, direction)
+        world.kinematics.add_tool_frame(lip_frame(arm), self.gripper(arm), world.grasps[arm].offset * lip)
+        goal = lip_pose(world, source, target, direction)
+        above = pin.SE3(goal.rotation, goal.translation + np.array([0.0, 0.0, 0.10]))
+        what = f"the {source.name} over the {target.name}"
+        # carried upright and gently, from above, so it never sweeps through the target
+        line = self.line_to(arm, lip_frame(arm), above, what, linear_speed=0.12, velocity_scale=0.3)
+        move = self.move_to(arm, lip_frame(arm), above, what, velocity_scale=0.25)
+
+        def plan(positions: np.ndarray) -> Any:
+            try:
+                return line.plan(positions)
+            except NodeFailure:
+                return move.plan(positions)
+
+        down = self.line_to(arm, lip_frame(arm), goal, f"lower the {source.name}", linear_speed=0.06,
+                            velocity_scale=0.3)
+        return [Segment(what, plan), down]
 
 
 class SliceDown(_BladeLeaf):

@@ -74,7 +74,8 @@ class MotionLeaf(Leaf):
     def arm_mask(self, arm: str) -> np.ndarray:
         return self.world.kinematics.joint_mask(PR2_ARM_JOINTS[arm])
 
-    def move_to(self, arm: str, frame: str, goal_world: pin.SE3, what: str) -> Segment:
+    def move_to(self, arm: str, frame: str, goal_world: pin.SE3, what: str, velocity_scale: float | None = None
+                ) -> Segment:
         """A joint-space move of ``arm`` to where ``frame`` is at ``goal_world``."""
 
         def plan(positions: np.ndarray) -> JointTrajectory:
@@ -84,7 +85,8 @@ class MotionLeaf(Leaf):
                                 max_iterations=400)
             if not result.success:
                 raise NodeFailure(f"{what}: unreachable with the {arm} arm ({result.reason})")
-            return joint_motion(kin, positions, result.positions, velocity_scale=SPEED["velocity_scale"])
+            return joint_motion(kin, positions, result.positions,
+                                velocity_scale=velocity_scale or SPEED["velocity_scale"])
 
         return Segment(what, plan)
 

@@ -130,30 +130,33 @@ def _annulus(inner: float, outer: float, thickness: float, z: float, segments: i
 def _container(client: int, knowledge: ObjectKnowledge, position: Sequence[float],
                orientation: Sequence[float]) -> int:
     """A hollow container: a bottom disc and a ring of wall boxes; a bottle adds a shoulder
-    (an annulus of boxes) and a neck. Its frame is at the centre of its bounding box."""
+    (four flat boxes around the neck's hole) and a neck. Its frame is at the centre of its
+    bounding box. PyBullet keeps at most 16 shapes per body, which sets the ring sizes."""
     c = knowledge.shape.container
     neck = c.neck.height if c.neck else 0.0
     total = c.height + neck
     bottom_z = -total / 2
-    parts: list[tuple] = []
-    parts += _ring(c.radius, c.wall, c.height, bottom_z + c.height / 2)
+    parts = _ring(c.radius, c.wall, c.height, bottom_z + c.height / 2, segments=7 if c.neck else 12)
     if c.neck is not None:
-        parts += _annulus(c.neck.radius - c.wall, c.radius, c.wall, bottom_z + c.height - c.wall / 2)  # shoulder
-        parts += _ring(c.neck.radius, c.wall, c.neck.height, bottom_z + c.height + c.neck.height / 2, segments=12)
-    parts += _annulus(0.0, c.radius, c.wall, bottom_z + c.wall / 2)  # the bottom: a disc of wedges
-    halves = [list(p[0]) for p in parts]
-    centers = [list(p[1]) for p in parts]
-    turns = [list(p[2]) for p in parts]
-    shape = pybullet.createCollisionShapeArray([pybullet.GEOM_BOX] * len(parts), halfExtents=halves,
+        inner, outer, z = c.neck.radius, c.radius, bottom_z + c.height - c.wall / 2
+        span, middle = (outer - inner) / 2, (outer + inner) / 2
+        flat = (0.0, 0.0, 0.0, 1.0)
+        parts += [((span, outer, c.wall / 2), (middle, 0.0, z), flat),
+                  ((span, outer, c.wall / 2), (-middle, 0.0, z), flat),
+                  ((inner, span, c.wall / 2), (0.0, middle, z), flat),
+                  ((inner, span, c.wall / 2), (0.0, -middle, z), flat)]
+        parts += _ring(c.neck.radius, c.wall, c.neck.height, bottom_z + c.height + c.neck.height / 2, segments=4)
+    types = [pybullet.GEOM_CYLINDER] + [pybullet.GEOM_BOX] * len(parts)  # the bottom: a disc
+    halves = [[0.0, 0.0, 0.0]] + [list(q[0]) for q in parts]
+    radii = [c.radius - c.wall / 2] + [0.0] * len(parts)
+    lengths = [c.wall] + [0.0] * len(parts)
+    centers = [[0.0, 0.0, bottom_z + c.wall / 2]] + [list(q[1]) for q in parts]
+    turns = [[0.0, 0.0, 0.0, 1.0]] + [list(q[2]) for q in parts]
+    shape = pybullet.createCollisionShapeArray(types, radii=radii, halfExtents=halves, lengths=lengths,
                                                collisionFramePositions=centers, collisionFrameOrientations=turns,
                                                physicsClientId=client)
-    # PyBullet draws at most 16 shapes per body: a coarser ring is what is seen
-    seen = _ring(c.radius, c.wall, c.height, bottom_z + c.height / 2, segments=8 if c.neck else 12)
+    seen = parts[:15]
     seen.append(((c.radius * 0.7, c.radius * 0.7, c.wall / 2), (0.0, 0.0, bottom_z + c.wall / 2), (0, 0, 0, 1)))
-    if c.neck is not None:
-        seen += _ring(c.neck.radius, c.wall, c.neck.height, bottom_z + c.height + c.neck.height / 2, segments=6)
-        seen.append(((c.radius * 0.7, c.radius * 0.7, c.wall / 2), (0.0, 0.0, bottom_z + c.height - c.wall / 2),
-                     (0, 0, 0, 1)))
     visual = pybullet.createVisualShapeArray([pybullet.GEOM_BOX] * len(seen), halfExtents=[list(q[0]) for q in seen],
                                              visualFramePositions=[list(q[1]) for q in seen],
                                              visualFrameOrientations=[list(q[2]) for q in seen],

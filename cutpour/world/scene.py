@@ -20,7 +20,7 @@ from cutpour.knowledge import ObjectKnowledge
 from cutpour.kinematics import PR2_GRIPPER_FRAMES, PR2_TORSO, JointTrajectory, RobotModel
 from cutpour.scenario import Kitchen, Scenario
 
-from .bodies import dynamic_box, half_extents, object_body, static_box
+from .bodies import dynamic_box, half_extents, object_body, particles, static_box
 from .pr2 import PR2Body, connect, load_pr2
 
 __all__ = ["World", "SceneObject", "Grasp", "CutEvent", "PARK"]
@@ -98,6 +98,9 @@ class World:
     positions: np.ndarray = field(default_factory=lambda: np.zeros(0))
     motions: dict[str, _Motion] = field(default_factory=dict)
     start_poses: dict[str, pin.SE3] = field(default_factory=dict)
+    contents: dict[str, list[int]] = field(default_factory=dict)  # container -> its particles' bodies
+    pours: list[tuple[str, str]] = field(default_factory=list)  # (source, target), as tilted
+    _last_pose: dict[str, pin.SE3] = field(default_factory=dict)
     _armed: dict[tuple[str, str], bool] = field(default_factory=dict)
     _last_edge: dict[str, np.ndarray] = field(default_factory=dict)
     _slices: dict[str, int] = field(default_factory=dict)
@@ -166,6 +169,11 @@ class World:
         body = object_body(self.client, knowledge, position, orientation)
         self.objects[name] = SceneObject(name, knowledge, body, half)
         self.start_poses[name] = pose
+        container, contents = knowledge.shape.container, knowledge.contents
+        if container is not None and contents is not None and contents.particles > 0 and placed.pose is None:
+            self.contents[name] = particles(self.client, pose.translation, container.radius - container.wall,
+                                            pose.translation[2] - half[2] + container.wall, contents.particles,
+                                            contents.radius)
 
     # -- reading --------------------------------------------------------------------------
 
@@ -208,6 +216,10 @@ class World:
 
     def release(self, arm: str) -> str | None:
         grasp = self.grasps.pop(arm, None)
+        if grasp is not None:
+            self._last_pose.pop(grasp.object, None)
+            pybullet.resetBaseVelocity(self.objects[grasp.object].body, [0, 0, 0], [0, 0, 0],
+                                       physicsClientId=self.client)
         self.set_gripper(arm, GRIPPER_OPENING_M)
         return grasp.object if grasp else None
 
@@ -218,6 +230,25 @@ class World:
         angle = 0.548 * max(0.0, min(opening, 0.09)) / 0.09
         names = [n for n in self.robot.joint_index if n.startswith(arm[0] + "_gripper_") and "finger" in n]
         self.robot.set_joint_positions(names, np.full(len(names), angle))
+
+    def inside(self, container: str, point: np.ndarray, margin: float = 0.0) -> bool:
+        """Whether a world point is inside ``container``'s cavity (its cylinder, opening up)."""
+        thing = self.objects[container]
+        local = self.object_pose(container).actInv(np.asarray(point, dtype=float))
+        radius = thing.knowledge.shape.container.radius
+        return bool(np.hypot(local[0], local[1]) < radius + margin and -thing.half[2] <= local[2] <= thing.half[2]
+                    + margin)
+
+    def pour_outcome(self, source: str, target: str) -> dict:
+        """Where the source's particles are now: fractions in the target, in the source, spilled."""
+        bodies = self.contents.get(source, [])
+        where = [np.array(pybullet.getBasePositionAndOrientation(b, physicsClientId=self.client)[0]) for b in bodies]
+        in_target = sum(1 for p in where if self.inside(target, p))
+        in_source = sum(1 for p in where if self.inside(source, p))
+        n = len(bodies)
+        fraction = (lambda k: round(k / n, 4)) if n else (lambda k: 0.0)
+        return {"source": source, "target": target, "particles": n, "in_target": fraction(in_target),
+                "spilled": fraction(n - in_target - in_source), "in_source": fraction(in_source)}
 
     def contacts(self, name: str) -> list[str]:
         """The objects (and "surface" for anything else) touching object ``name`` now."""
@@ -248,8 +279,13 @@ class World:
             pose = self.frame_pose(PR2_GRIPPER_FRAMES[arm]) * grasp.offset
             body = self.objects[grasp.object].body
             position, orientation = _bullet_from_pose(pose)
+            # moved by the hand: its velocity is the hand's, so what it carries is carried along
+            last = self._last_pose.get(grasp.object, pose)
+            linear = (pose.translation - last.translation) * PHYSICS_HZ
+            angular = last.rotation @ pin.log3(last.rotation.T @ pose.rotation) * PHYSICS_HZ
+            self._last_pose[grasp.object] = pose
             pybullet.resetBasePositionAndOrientation(body, position, orientation, physicsClientId=self.client)
-            pybullet.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
+            pybullet.resetBaseVelocity(body, linear.tolist(), angular.tolist(), physicsClientId=self.client)
         pybullet.stepSimulation(physicsClientId=self.client)
         self._cut()
 

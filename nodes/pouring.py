@@ -1,0 +1,255 @@
+"""The leaves of pouring (thesis 4.2, 5.5.2): resolve_pour, tilt, tilt_back, check_pour; the
+pour reuses pick_up, approach (``pose: tilt_approach``), retract and place.
+
+The source's lip (the point of its opening nearest the target) is the frame that moves: the
+tilt-approach puts it over the target's opening, ``Z = source height / 5`` above it (the
+thesis' offsets), and the tilt turns the source about the horizontal axis through its lip,
+so the lip stays where it pours while the source tips towards the target.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+from py_trees.common import Status
+
+from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, FrameTask, solve_pose
+from cutpour.registry import Param
+
+from .base import Leaf, MissingInput
+from .motion import MotionLeaf, NodeFailure, Segment
+
+__all__ = ["ResolvePour", "Tilt", "TiltBack", "CheckPour", "POURING_LEAVES", "side_grasp", "lip_frame",
+           "SIDES", "container_geometry", "lip_pose"]
+
+SIDES = ("front", "back", "left", "right")
+POUR = Param("pour", "dict", doc="the pour plan written by resolve_pour, usually \"{pour}\"")
+ARM = Param("arm", "str", doc="left or right", choices=("left", "right"))
+TILT_SPEED = math.radians(40.0)  # rad/s
+LIFT_M = 0.08
+RIM_MARGIN_M = 0.004  # the lip beyond the target's rim (m)
+
+
+def container_geometry(thing: Any) -> tuple[float, float, float]:
+    """(opening radius, total height, body radius) of a container (m)."""
+    c = thing.knowledge.shape.container
+    if c is None:
+        raise NodeFailure(f"the {thing.name} is not a container")
+    opening = c.neck.radius if c.neck else c.radius
+    return opening, c.height + (c.neck.height if c.neck else 0.0), c.radius
+
+
+def lip_frame(arm: str) -> str:
+    return f"{arm}_held_lip"
+
+
+def side_grasp(world: Any, thing: Any, pose: pin.SE3) -> pin.SE3:
+    """The gripper pose that takes an upright container from the side, reaching horizontally
+    from the robot towards its axis at 55% of its body's height."""
+    _, total, _ = container_geometry(thing)
+    body = thing.knowledge.shape.container.height
+    toward = pose.translation - world.base.translation
+    toward[2] = 0.0
+    x = toward / np.linalg.norm(toward)
+    y = np.cross([0.0, 0.0, 1.0], x)
+    point = pose.translation + np.array([0.0, 0.0, -total / 2 + 0.55 * body])
+    return pin.SE3(np.column_stack([x, y, np.cross(x, y)]), point)
+
+
+def _direction(world: Any, side: str, target_pose: pin.SE3) -> np.ndarray:
+    """The horizontal pouring direction (source towards target) for a side of the target, as
+    the robot sees it: front is between the robot and the target."""
+    away = target_pose.translation - world.base.translation
+    away[2] = 0.0
+    away /= np.linalg.norm(away)
+    left = np.cross([0.0, 0.0, 1.0], away)
+    return {"front": away, "back": -away, "left": -left, "right": left}[side]
+
+
+def lip_pose(world: Any, source: Any, target: Any, direction: np.ndarray) -> pin.SE3:
+    """Where the source's lip goes before the tilt (upright): as the thesis does it, the
+    source beside the target and its lip Z = source height / 5 above the target's rim, the
+    lip just over the rim (a wide cup); when the source's opening is narrower than its body
+    (a bottle's neck), the lip goes over the opening's inside and the source is raised so
+    its bottom clears the rim by Z."""
+    t_open, t_height, t_body = container_geometry(target)
+    s_open, s_height, s_body = container_geometry(source)
+    reach = t_open + RIM_MARGIN_M - (s_body - s_open)  # the lip's distance from the target's axis
+    overlaps = reach + s_open < s_body + t_body
+    rise = s_height / 5 + (s_height if overlaps else 0.0)
+    top = world.object_pose(target.name).translation + np.array([0.0, 0.0, t_height / 2])
+    point = top - reach * direction + np.array([0.0, 0.0, rise])
+    return pin.SE3(world.object_pose(source.name).rotation, point)
+
+
+def lip_in_source(world: Any, source: Any, direction: np.ndarray) -> pin.SE3:
+    """The lip of the source's opening towards ``direction``, in the source's frame."""
+    opening, height, _ = container_geometry(source)
+    rotation = world.object_pose(source.name).rotation
+    return pin.SE3(np.eye(3), rotation.T @ (opening * direction) + np.array([0.0, 0.0, height / 2]))
+
+
+def _tilted(pose: pin.SE3, direction: np.ndarray, angle: float) -> pin.SE3:
+    """``pose`` turned by ``angle`` about the horizontal axis that tips its top towards ``direction``."""
+    axis = np.cross([0.0, 0.0, 1.0], direction)
+    return pin.SE3(pin.exp3(axis / np.linalg.norm(axis) * angle) @ pose.rotation, pose.translation)
+
+
+def _thing(leaf: Leaf, name: str) -> Any:
+    world = leaf.context.world
+    if name not in world.objects:
+        raise NodeFailure(f"no {name} in the scene")
+    return world.objects[name]
+
+
+class ResolvePour(Leaf):
+    """Fill in what a pour leaves open: the arm (the one holding the source, else a free arm),
+    the side of the target to pour from (the first of front, left, right, back, the holding
+    arm's side first, whose tilt the arm reaches), the angle (the source's knowledge, 100
+    degrees by default)."""
+
+    NODE_TYPE = "resolve_pour"
+    PARAMS = (
+        Param("source", "str", doc="the container to pour from"),
+        Param("target", "str", doc="the container to pour into"),
+        Param("arm", "str", "auto", "left, right or auto", choices=("auto", "left", "right")),
+        Param("side", "str", "auto", "the side of the target: front, back, left, right or auto",
+              choices=("auto", *SIDES)),
+        Param("angle_deg", "any", "auto", "tilt angle in degrees, or auto: the source's knowledge"),
+    )
+    OUTPUTS = ("pour_arm", "pour", "held")
+
+    def update(self) -> Status:
+        try:
+            self._resolve()
+        except (NodeFailure, MissingInput) as failure:
+            self.feedback_message = str(failure)
+            return Status.FAILURE
+        return Status.SUCCESS
+
+    def _resolve(self) -> None:
+        world = self.context.world
+        source, target = _thing(self, self.value("source")), _thing(self, self.value("target"))
+        container_geometry(source), container_geometry(target)
+        if "pour_from" not in source.knowledge.affordances:
+            raise NodeFailure(f"one cannot pour from the {source.name}")
+        holder = next((a for a in ("left", "right") if world.holding(a) == source.name), None)
+        arm = self.value("arm")
+        arms = [holder] if holder else ([a for a in ("right", "left") if world.holding(a) is None]
+                                        if arm == "auto" else [arm])
+        if not arms:
+            raise NodeFailure("no free arm to pour with")
+        angle = self.value("angle_deg")
+        angle = (source.knowledge.pour.angle_deg if source.knowledge.pour else 100.0) if angle == "auto" else angle
+        side = self.value("side")
+        reasons = []
+        for arm in arms:
+            own = "left" if arm == "left" else "right"
+            order = [side] if side != "auto" else [own, "front", "back", "left" if own == "right" else "right"]
+            for candidate in order:
+                problem = self._unreachable(arm, source, target, candidate, math.radians(float(angle)))
+                if problem is None:
+                    direction = _direction(world, candidate, world.object_pose(target.name))
+                    self.write("pour_arm", arm)
+                    self.write("held", holder is not None)
+                    self.write("pour", {"side": candidate, "direction": direction.round(6).tolist(),
+                                        "angle_deg": float(angle), "source": source.name, "target": target.name})
+                    self.feedback_message = f"pour from the {candidate} of the {target.name} with the {arm} arm"
+                    return
+                reasons.append(f"{candidate} side with the {arm} arm: {problem}")
+        raise NodeFailure("; ".join(reasons))
+
+    def _unreachable(self, arm: str, source: Any, target: Any, side: str, angle: float) -> str | None:
+        world = self.context.world
+        kin = world.kinematics
+        direction = _direction(world, side, world.object_pose(target.name))
+        source_pose = world.object_pose(source.name)
+        grasp = (world.frame_pose(PR2_GRIPPER_FRAMES[arm]) if world.holding(arm) == source.name
+                 else side_grasp(world, source, source_pose))
+        lip_in_gripper = grasp.actInv(source_pose * lip_in_source(world, source, direction))
+        start = lip_pose(world, source, target, direction)
+        checks = [("the source", grasp)] if world.holding(arm) != source.name else []
+        checks += [("the tilt-approach pose", start * lip_in_gripper.inverse()),
+                   ("the tilted pose", _tilted(start, direction, angle) * lip_in_gripper.inverse())]
+        for what, target_pose in checks:
+            result = solve_pose(kin, [FrameTask(PR2_GRIPPER_FRAMES[arm], world.to_base(target_pose))],
+                                world.positions, active=kin.joint_mask(PR2_ARM_JOINTS[arm]),
+                                tolerance_m=1e-4, tolerance_rad=1e-3, max_iterations=300)
+            if not result.success:
+                return f"cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
+        return None
+
+
+class Tilt(MotionLeaf):
+    """Tip the held source about its lip by the pour's angle, then hold it there while the
+    contents flow (``pause`` seconds)."""
+
+    NODE_TYPE = "tilt"
+    PARAMS = (ARM, POUR, Param("pause", "float", 1.5, "seconds to hold the tilt", unit="s", minimum=0.0))
+
+    def segments(self) -> list[Segment]:
+        world, arm = self.world, self.value("arm")
+        plan = self.value("pour")
+        frame = lip_frame(arm)
+        if not world.kinematics.has_frame(frame) or world.holding(arm) != plan["source"]:
+            raise NodeFailure(f"the {arm} gripper does not hold the {plan['source']} at a tilt-approach")
+        here = world.frame_pose(frame)
+        direction = np.array(plan["direction"])
+        goal = _tilted(here, direction, math.radians(plan["angle_deg"]))
+        world.pours.append((plan["source"], plan["target"]))
+        tilt = self.line_to(arm, frame, goal, f"tilt {plan['angle_deg']:.0f} deg",
+                            angular_speed=TILT_SPEED, max_angular_step_rad=math.radians(4.0))
+        pause = float(self.value("pause"))
+        return [tilt, Segment("let it flow", lambda positions: _still(world, positions, pause))]
+
+
+def _still(world: Any, positions: np.ndarray, seconds: float) -> Any:
+    from cutpour.kinematics import JointTrajectory
+
+    if seconds <= 0:
+        return None
+    return JointTrajectory(world.kinematics.joint_names, np.array([0.0, seconds]), np.array([positions, positions]))
+
+
+class TiltBack(MotionLeaf):
+    """Turn the held source back upright about its lip."""
+
+    NODE_TYPE = "tilt_back"
+    PARAMS = (ARM, POUR)
+
+    def segments(self) -> list[Segment]:
+        world, arm = self.world, self.value("arm")
+        plan = self.value("pour")
+        frame = lip_frame(arm)
+        here = world.frame_pose(frame)
+        goal = _tilted(here, np.array(plan["direction"]), -math.radians(plan["angle_deg"]))
+        return [self.line_to(arm, frame, goal, "tilt back", angular_speed=TILT_SPEED,
+                             max_angular_step_rad=math.radians(4.0))]
+
+
+class CheckPour(Leaf):
+    """Succeed when at least ``min`` of the source's contents are in the target; fail saying
+    how much got there (and how much was spilled) otherwise."""
+
+    NODE_TYPE = "check_pour"
+    PARAMS = (
+        Param("source", "str", doc="the container poured from"),
+        Param("target", "str", doc="the container poured into"),
+        Param("min", "float", 0.9, "the fraction that must have arrived", minimum=0.0),
+    )
+
+    def update(self) -> Status:
+        outcome = self.context.world.pour_outcome(self.value("source"), self.value("target"))
+        message = (f"{outcome['in_target'] * 100:.0f}% in the {self.value('target')}, "
+                   f"{outcome['spilled'] * 100:.0f}% spilled, {outcome['in_source'] * 100:.0f}% left")
+        self.feedback_message = message
+        if outcome["particles"] == 0:
+            self.feedback_message = f"the {self.value('source')} held nothing to pour"
+            return Status.FAILURE
+        return Status.SUCCESS if outcome["in_target"] >= float(self.value("min")) else Status.FAILURE
+
+
+POURING_LEAVES = (ResolvePour, Tilt, TiltBack, CheckPour)

@@ -1,0 +1,12 @@
+name: pour_island
+doc: "Work in progress (issue 5): pours too little yet. Thesis 6.5 (first half) - at the kitchen island, pour the beads of cup1 into cup2 with the left arm."
+kitchen: kitchen
+robot: {base: {xy: [-0.3, 0.9], yaw_deg: 180}, torso: 0.2}
+objects:
+  cup1: {type: cup, on: island, at: [-0.9, 0.7]}
+  cup2: {type: cup, on: island, at: [-0.95, 0.95]}
+task: {tree: pour, with: {source: cup1, target: cup2, arm: left}}
+expect:
+  status: success
+  poured: {min: 0.9}
+  spilled: {max: 0.05}

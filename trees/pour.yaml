@@ -1,0 +1,28 @@
+name: pour
+doc: >
+  Pour from a source container into a target (thesis 4.2): pick up the source if it is not
+  held, bring its lip over the target from one side, tilt, let it flow, tilt back, check
+  what arrived, put the source back. When the arm or side asked for cannot reach, any arm
+  and side that can.
+params:
+  source: {required: true, doc: the container to pour from}
+  target: {required: true, doc: the container to pour into}
+  arm: {default: auto, doc: "left, right, or auto: the arm holding the source, or a free one"}
+  side: {default: auto, doc: "front, back, left, right, or auto: one that reaches"}
+  angle_deg: {default: auto, doc: "the tilt, or auto: the source's knowledge (100 degrees)"}
+root:
+  sequence:
+    children:
+      - fallback:
+          children:
+            - resolve_pour: {source: $source, target: $target, arm: $arm, side: $side, angle_deg: $angle_deg}
+            - resolve_pour: {name: any_arm_or_side, source: $source, target: $target, angle_deg: $angle_deg}
+      - fallback:
+          children:
+            - check: {name: already_held, value: "{held}", equals: true}
+            - subtree: {tree: pick_up, with: {object: $source, arm: "{pour_arm}"}}
+      - approach: {arm: "{pour_arm}", object: $target, pose: tilt_approach, pour: "{pour}"}
+      - tilt: {arm: "{pour_arm}", pour: "{pour}"}
+      - tilt_back: {arm: "{pour_arm}", pour: "{pour}"}
+      - check_pour: {source: $source, target: $target, min: 0.9}
+      - subtree: {tree: place, with: {arm: "{pour_arm}"}}
