@@ -13,7 +13,7 @@ from typing import Annotated, Any, Literal
 from pydantic import Field, model_validator
 
 from .diagnostics import Diagnostic, InputErrors, Location, did_you_mean
-from .knowledge import ObjectKnowledge, Pose, builtin_objects_dir
+from .knowledge import Contents, ObjectKnowledge, Pose, builtin_objects_dir
 from .modelcheck import Strict, check_model
 from .yamlsource import YMap, load_yaml, location_of
 
@@ -91,6 +91,7 @@ class Placement(Strict):
     at: Vec2 | None = None
     yaw_deg: float = 0.0
     pose: Pose | None = None
+    contents: Contents | None = None  # a container's contents, overriding its knowledge's
 
     @model_validator(mode="after")
     def _placed_once(self) -> "Placement":

@@ -28,7 +28,7 @@ __all__ = ["ResolvePour", "Tilt", "TiltBack", "CheckPour", "POURING_LEAVES", "si
 SIDES = ("front", "back", "left", "right")
 POUR = Param("pour", "dict", doc="the pour plan written by resolve_pour, usually \"{pour}\"")
 ARM = Param("arm", "str", doc="left or right", choices=("left", "right"))
-TILT_SPEED = math.radians(40.0)  # rad/s
+TILT_SPEED = math.radians(25.0)  # rad/s
 LIFT_M = 0.08
 RIM_MARGIN_M = 0.004  # the lip beyond the target's rim (m)
 
@@ -188,7 +188,7 @@ class Tilt(MotionLeaf):
     contents flow (``pause`` seconds)."""
 
     NODE_TYPE = "tilt"
-    PARAMS = (ARM, POUR, Param("pause", "float", 1.5, "seconds to hold the tilt", unit="s", minimum=0.0))
+    PARAMS = (ARM, POUR, Param("pause", "float", 2.5, "seconds to hold the tilt", unit="s", minimum=0.0))
 
     def segments(self) -> list[Segment]:
         world, arm = self.world, self.value("arm")

@@ -100,7 +100,7 @@ class World:
     start_poses: dict[str, pin.SE3] = field(default_factory=dict)
     contents: dict[str, list[int]] = field(default_factory=dict)  # container -> its particles' bodies
     pours: list[tuple[str, str]] = field(default_factory=list)  # (source, target), as tilted
-    _last_pose: dict[str, pin.SE3] = field(default_factory=dict)
+    _drags: dict[str, int] = field(default_factory=dict)  # held container -> its drag constraint
     _armed: dict[tuple[str, str], bool] = field(default_factory=dict)
     _last_edge: dict[str, np.ndarray] = field(default_factory=dict)
     _slices: dict[str, int] = field(default_factory=dict)
@@ -169,7 +169,8 @@ class World:
         body = object_body(self.client, knowledge, position, orientation)
         self.objects[name] = SceneObject(name, knowledge, body, half)
         self.start_poses[name] = pose
-        container, contents = knowledge.shape.container, knowledge.contents
+        container = knowledge.shape.container
+        contents = placed.contents if placed.contents is not None else knowledge.contents
         if container is not None and contents is not None and contents.particles > 0 and placed.pose is None:
             self.contents[name] = particles(self.client, pose.translation, container.radius - container.wall,
                                             pose.translation[2] - half[2] + container.wall, contents.particles,
@@ -210,6 +211,14 @@ class World:
     def attach(self, arm: str, name: str) -> None:
         gripper = self.frame_pose(PR2_GRIPPER_FRAMES[arm])
         self.grasps[arm] = Grasp(name, gripper.actInv(self.object_pose(name)))
+        thing = self.objects[name]
+        if thing.knowledge.shape.container is not None:
+            # a container is dragged by a stiff constraint rather than teleported, so it has real
+            # velocities and what it carries stays on its bottom and walls
+            position, orientation = _bullet_from_pose(self.object_pose(name))
+            self._drags[name] = pybullet.createConstraint(
+                thing.body, -1, -1, -1, pybullet.JOINT_FIXED, [0, 0, 0], [0, 0, 0], position,
+                childFrameOrientation=orientation, physicsClientId=self.client)
         local = self.grasps[arm].offset.rotation  # the object's axes in the gripper's frame
         across = float(np.abs(local @ (2 * self.objects[name].half))[1])  # its width between the fingers
         self.set_gripper(arm, min(across, GRIPPER_OPENING_M))
@@ -217,7 +226,9 @@ class World:
     def release(self, arm: str) -> str | None:
         grasp = self.grasps.pop(arm, None)
         if grasp is not None:
-            self._last_pose.pop(grasp.object, None)
+            drag = self._drags.pop(grasp.object, None)
+            if drag is not None:
+                pybullet.removeConstraint(drag, physicsClientId=self.client)
             pybullet.resetBaseVelocity(self.objects[grasp.object].body, [0, 0, 0], [0, 0, 0],
                                        physicsClientId=self.client)
         self.set_gripper(arm, GRIPPER_OPENING_M)
@@ -279,13 +290,12 @@ class World:
             pose = self.frame_pose(PR2_GRIPPER_FRAMES[arm]) * grasp.offset
             body = self.objects[grasp.object].body
             position, orientation = _bullet_from_pose(pose)
-            # moved by the hand: its velocity is the hand's, so what it carries is carried along
-            last = self._last_pose.get(grasp.object, pose)
-            linear = (pose.translation - last.translation) * PHYSICS_HZ
-            angular = last.rotation @ pin.log3(last.rotation.T @ pose.rotation) * PHYSICS_HZ
-            self._last_pose[grasp.object] = pose
+            if grasp.object in self._drags:
+                pybullet.changeConstraint(self._drags[grasp.object], position, orientation, maxForce=2000.0,
+                                          physicsClientId=self.client)
+                continue
             pybullet.resetBasePositionAndOrientation(body, position, orientation, physicsClientId=self.client)
-            pybullet.resetBaseVelocity(body, linear.tolist(), angular.tolist(), physicsClientId=self.client)
+            pybullet.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
         pybullet.stepSimulation(physicsClientId=self.client)
         self._cut()
 

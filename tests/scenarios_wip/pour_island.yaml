@@ -4,7 +4,7 @@ kitchen: kitchen
 robot: {base: {xy: [-0.3, 0.9], yaw_deg: 180}, torso: 0.2}
 objects:
   cup1: {type: cup, on: island, at: [-0.9, 0.7]}
-  cup2: {type: cup, on: island, at: [-0.95, 0.95]}
+  cup2: {type: cup, on: island, at: [-0.95, 0.95], contents: {particles: 0, radius: 0.003}}
 task: {tree: pour, with: {source: cup1, target: cup2, arm: left}}
 expect:
   status: success
