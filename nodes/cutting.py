@@ -243,7 +243,7 @@ class PickUp(MotionLeaf):
 
             grasp = side_grasp(world, thing, pose)
             point = grasp.translation
-            above = pin.SE3(grasp.rotation, point - 0.12 * grasp.rotation[:, 0])  # 12 cm back along the reach
+            above = pin.SE3(grasp.rotation, point - 0.08 * grasp.rotation[:, 0] + [0, 0, 0.04])  # back and up
             lifted = pin.SE3(grasp.rotation, point + [0, 0, 0.08])
         else:
             grasp = top_grasp(thing, pose)
@@ -401,20 +401,53 @@ class Approach(_BladeLeaf):
         world.kinematics.add_tool_frame(lip_frame(arm), self.gripper(arm), world.grasps[arm].offset * lip)
         goal = lip_pose(world, source, target, direction)
         above = pin.SE3(goal.rotation, goal.translation + np.array([0.0, 0.0, 0.10]))
+        tilted = _tilt_goal(goal, direction, math.radians(float(plan["angle_deg"])))
         what = f"the {source.name} over the {target.name}"
-        # carried upright and gently, from above, so it never sweeps through the target
-        line = self.line_to(arm, lip_frame(arm), above, what, linear_speed=0.12, velocity_scale=0.3)
-        move = self.move_to(arm, lip_frame(arm), above, what, velocity_scale=0.25)
+        frame = lip_frame(arm)
+        kin, mask = world.kinematics, self.arm_mask(arm)
+        gentle = {"linear_speed": 0.12, "velocity_scale": 0.3}
 
-        def plan(positions: np.ndarray) -> Any:
+        def pours_from(positions: np.ndarray) -> bool:
+            """Whether, from ``positions`` above the target, the lowering and the tilt exist."""
             try:
-                return line.plan(positions)
-            except NodeFailure:
-                return move.plan(positions)
+                lowered = cartesian_motion(kin, positions, {frame: world.to_base(goal)}, active=mask, **gentle)
+                cartesian_motion(kin, lowered.final, {frame: world.to_base(tilted)}, active=mask,
+                                 max_angular_step_rad=math.radians(4.0), **SPEED)
+                return True
+            except MotionError:
+                return False
 
-        down = self.line_to(arm, lip_frame(arm), goal, f"lower the {source.name}", linear_speed=0.06,
-                            velocity_scale=0.3)
-        return [Segment(what, plan), down]
+        line = self.line_to(arm, frame, above, what, **gentle)
+        move = self.move_to(arm, frame, above, what, velocity_scale=0.25)
+
+        def plan_above(positions: np.ndarray) -> Any:
+            """Carried upright and gently to above the target (so it never sweeps through it), in
+            an arm configuration from which the lowering and the tilt are straight motions."""
+            try:
+                trajectory = line.plan(positions)
+                if pours_from(trajectory.final):
+                    return trajectory
+            except NodeFailure:
+                pass
+            rng = np.random.default_rng(7)
+            for attempt in range(8):
+                seed = positions if attempt == 0 else np.where(mask, kin.random_positions(rng), positions)
+                try:
+                    trajectory = move.plan(seed)
+                except NodeFailure:
+                    continue
+                if pours_from(trajectory.final):
+                    return joint_motion(kin, positions, trajectory.final, velocity_scale=0.25)
+            raise NodeFailure(f"{what}: no arm configuration there can lower and tilt the {source.name}")
+
+        down = self.line_to(arm, frame, goal, f"lower the {source.name}", linear_speed=0.06, velocity_scale=0.3)
+        return [Segment(what, plan_above), down]
+
+
+def _tilt_goal(pose: pin.SE3, direction: np.ndarray, angle: float) -> pin.SE3:
+    from .pouring import tilted
+
+    return tilted(pose, direction, angle)
 
 
 class SliceDown(_BladeLeaf):

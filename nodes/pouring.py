@@ -28,7 +28,7 @@ __all__ = ["ResolvePour", "Tilt", "TiltBack", "CheckPour", "POURING_LEAVES", "si
 SIDES = ("front", "back", "left", "right")
 POUR = Param("pour", "dict", doc="the pour plan written by resolve_pour, usually \"{pour}\"")
 ARM = Param("arm", "str", doc="left or right", choices=("left", "right"))
-TILT_SPEED = math.radians(25.0)  # rad/s
+TILT_SPEED = math.radians(40.0)  # rad/s
 LIFT_M = 0.08
 RIM_MARGIN_M = 0.004  # the lip beyond the target's rim (m)
 
@@ -92,7 +92,7 @@ def lip_in_source(world: Any, source: Any, direction: np.ndarray) -> pin.SE3:
     return pin.SE3(np.eye(3), rotation.T @ (opening * direction) + np.array([0.0, 0.0, height / 2]))
 
 
-def _tilted(pose: pin.SE3, direction: np.ndarray, angle: float) -> pin.SE3:
+def tilted(pose: pin.SE3, direction: np.ndarray, angle: float) -> pin.SE3:
     """``pose`` turned by ``angle`` about the horizontal axis that tips its top towards ``direction``."""
     axis = np.cross([0.0, 0.0, 1.0], direction)
     return pin.SE3(pin.exp3(axis / np.linalg.norm(axis) * angle) @ pose.rotation, pose.translation)
@@ -173,7 +173,7 @@ class ResolvePour(Leaf):
         start = lip_pose(world, source, target, direction)
         checks = [("the source", grasp)] if world.holding(arm) != source.name else []
         checks += [("the tilt-approach pose", start * lip_in_gripper.inverse()),
-                   ("the tilted pose", _tilted(start, direction, angle) * lip_in_gripper.inverse())]
+                   ("the tilted pose", tilted(start, direction, angle) * lip_in_gripper.inverse())]
         for what, target_pose in checks:
             result = solve_pose(kin, [FrameTask(PR2_GRIPPER_FRAMES[arm], world.to_base(target_pose))],
                                 world.positions, active=kin.joint_mask(PR2_ARM_JOINTS[arm]),
@@ -198,7 +198,7 @@ class Tilt(MotionLeaf):
             raise NodeFailure(f"the {arm} gripper does not hold the {plan['source']} at a tilt-approach")
         here = world.frame_pose(frame)
         direction = np.array(plan["direction"])
-        goal = _tilted(here, direction, math.radians(plan["angle_deg"]))
+        goal = tilted(here, direction, math.radians(plan["angle_deg"]))
         world.pours.append((plan["source"], plan["target"]))
         tilt = self.line_to(arm, frame, goal, f"tilt {plan['angle_deg']:.0f} deg",
                             angular_speed=TILT_SPEED, max_angular_step_rad=math.radians(4.0))
@@ -225,7 +225,7 @@ class TiltBack(MotionLeaf):
         plan = self.value("pour")
         frame = lip_frame(arm)
         here = world.frame_pose(frame)
-        goal = _tilted(here, np.array(plan["direction"]), -math.radians(plan["angle_deg"]))
+        goal = tilted(here, np.array(plan["direction"]), -math.radians(plan["angle_deg"]))
         return [self.line_to(arm, frame, goal, "tilt back", angular_speed=TILT_SPEED,
                              max_angular_step_rad=math.radians(4.0))]
 

@@ -11,7 +11,7 @@ import pybullet
 
 from cutpour.knowledge import ObjectKnowledge
 
-__all__ = ["static_box", "dynamic_box", "object_body", "half_extents", "particles"]
+__all__ = ["static_box", "dynamic_box", "object_body", "half_extents", "particles", "floor_thickness"]
 
 
 def static_box(client: int, center: Sequence[float], half: Sequence[float], color: Sequence[float]) -> int:
@@ -127,6 +127,12 @@ def _annulus(inner: float, outer: float, thickness: float, z: float, segments: i
     return parts
 
 
+def floor_thickness(knowledge: ObjectKnowledge) -> float:
+    """A container's bottom, as simulated: at least 12 mm, so that a falling bead (6 mm a step
+    at 240 Hz after a 12 cm drop) cannot pass through it."""
+    return max(knowledge.shape.container.wall, 0.012)
+
+
 def _container(client: int, knowledge: ObjectKnowledge, position: Sequence[float],
                orientation: Sequence[float]) -> int:
     """A hollow container: a bottom disc and a ring of wall boxes; a bottle adds a shoulder
@@ -146,11 +152,12 @@ def _container(client: int, knowledge: ObjectKnowledge, position: Sequence[float
                   ((inner, span, c.wall / 2), (0.0, middle, z), flat),
                   ((inner, span, c.wall / 2), (0.0, -middle, z), flat)]
         parts += _ring(c.neck.radius, c.wall, c.neck.height, bottom_z + c.height + c.neck.height / 2, segments=4)
-    types = [pybullet.GEOM_CYLINDER] + [pybullet.GEOM_BOX] * len(parts)  # the bottom: a disc
+    floor = floor_thickness(knowledge)
+    types = [pybullet.GEOM_CYLINDER] + [pybullet.GEOM_BOX] * len(parts)  # the bottom: a thick disc
     halves = [[0.0, 0.0, 0.0]] + [list(q[0]) for q in parts]
     radii = [c.radius - c.wall / 2] + [0.0] * len(parts)
-    lengths = [c.wall] + [0.0] * len(parts)
-    centers = [[0.0, 0.0, bottom_z + c.wall / 2]] + [list(q[1]) for q in parts]
+    lengths = [floor] + [0.0] * len(parts)
+    centers = [[0.0, 0.0, bottom_z + floor / 2]] + [list(q[1]) for q in parts]
     turns = [[0.0, 0.0, 0.0, 1.0]] + [list(q[2]) for q in parts]
     shape = pybullet.createCollisionShapeArray(types, radii=radii, halfExtents=halves, lengths=lengths,
                                                collisionFramePositions=centers, collisionFrameOrientations=turns,
@@ -187,8 +194,9 @@ def particles(client: int, center: np.ndarray, inner_radius: float, bottom_z: fl
             z = bottom_z + radius * 1.2 + layer * spacing
             body = pybullet.createMultiBody(0.002, shape, visual, [center[0] + x, center[1] + y, z],
                                             physicsClientId=client)
+            # continuous collision detection: a falling bead moves more than a wall's thickness per step
             pybullet.changeDynamics(body, -1, lateralFriction=0.3, rollingFriction=0.0005, restitution=0.1,
-                                    physicsClientId=client)
+                                    ccdSweptSphereRadius=0.9 * radius, physicsClientId=client)
             bodies.append(body)
         layer += 1
     return bodies

@@ -20,7 +20,7 @@ from cutpour.knowledge import ObjectKnowledge
 from cutpour.kinematics import PR2_GRIPPER_FRAMES, PR2_TORSO, JointTrajectory, RobotModel
 from cutpour.scenario import Kitchen, Scenario
 
-from .bodies import dynamic_box, half_extents, object_body, particles, static_box
+from .bodies import dynamic_box, floor_thickness, half_extents, object_body, particles, static_box
 from .pr2 import PR2Body, connect, load_pr2
 
 __all__ = ["World", "SceneObject", "Grasp", "CutEvent", "PARK"]
@@ -173,7 +173,8 @@ class World:
         contents = placed.contents if placed.contents is not None else knowledge.contents
         if container is not None and contents is not None and contents.particles > 0 and placed.pose is None:
             self.contents[name] = particles(self.client, pose.translation, container.radius - container.wall,
-                                            pose.translation[2] - half[2] + container.wall, contents.particles,
+                                            pose.translation[2] - half[2] + floor_thickness(knowledge),
+                                            contents.particles,
                                             contents.radius)
 
     # -- reading --------------------------------------------------------------------------

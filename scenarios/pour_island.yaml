@@ -1,5 +1,5 @@
 name: pour_island
-doc: "Work in progress (issue 5): pours too little yet. Thesis 6.5 (first half) - at the kitchen island, pour the beads of cup1 into cup2 with the left arm."
+doc: Thesis 6.5 (first half) - at the kitchen island, pour the beads of cup1 into cup2 with the left arm.
 kitchen: kitchen
 robot: {base: {xy: [-0.3, 0.9], yaw_deg: 180}, torso: 0.2}
 objects:
