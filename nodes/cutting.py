@@ -26,8 +26,8 @@ from cutpour.kinematics import (
 )
 from cutpour.registry import Param
 
-from .base import Leaf, MissingInput
-from .motion import SPEED, MotionLeaf, NodeFailure, Segment, down_pose
+from .base import Leaf
+from .motion import SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, down_pose, scene_object
 
 __all__ = [
     "Detect", "ResolveCut", "PickUp", "Hold", "Approach", "SliceDown", "SliceUp", "Retract", "ParkArms", "Place",
@@ -56,11 +56,7 @@ def _edge_frame(arm: str) -> str:
     return f"{arm}_held_tool_edge"
 
 
-def _scene_object(leaf: Leaf, name: str) -> Any:
-    world = leaf.context.world
-    if name not in world.objects:
-        raise NodeFailure(f"no {name} in the scene")
-    return world.objects[name]
+_scene_object = scene_object
 
 
 def top_grasp(thing: Any, pose: pin.SE3) -> pin.SE3:
@@ -112,7 +108,7 @@ class Detect(Leaf):
         return Status.SUCCESS
 
 
-class ResolveCut(Leaf):
+class ResolveCut(ResolverLeaf):
     """Fill in what a cut leaves open: the tool (from the food's knowledge), the knife arm (a
     free arm that reaches the knife, the slices and, with the other arm, the food's end), the
     end to hold, and the slice plan from the bounding box: n = length / thickness, minus the
@@ -127,15 +123,7 @@ class ResolveCut(Leaf):
     )
     OUTPUTS = ("tool", "knife_arm", "hold_arm", "slices", "hold_x")
 
-    def update(self) -> Status:
-        try:
-            self._resolve()
-        except (NodeFailure, MissingInput) as failure:
-            self.feedback_message = str(failure)
-            return Status.FAILURE
-        return Status.SUCCESS
-
-    def _resolve(self) -> None:
+    def resolve(self) -> None:
         world = self.context.world
         food = _scene_object(self, self.value("object"))
         cut = food.knowledge.cut

@@ -30,7 +30,7 @@ from cutpour.kinematics import (
 
 from .base import Leaf, MissingInput
 
-__all__ = ["MotionLeaf", "Segment", "NodeFailure", "down_pose", "SPEED"]
+__all__ = ["MotionLeaf", "ResolverLeaf", "Segment", "NodeFailure", "down_pose", "scene_object", "SPEED"]
 
 #: The fraction of the URDF velocity limits motions use, and their Cartesian speeds.
 SPEED = {"velocity_scale": 0.8, "linear_speed": 0.25}
@@ -57,6 +57,30 @@ def down_pose(point: np.ndarray, closing: np.ndarray) -> pin.SE3:
     y = y - (y @ x) * x
     y /= np.linalg.norm(y)
     return pin.SE3(np.column_stack([x, y, np.cross(x, y)]), np.asarray(point, dtype=float))
+
+
+def scene_object(leaf: Leaf, name: str) -> Any:
+    """The scene's object ``name``, or a NodeFailure saying it is not there."""
+    world = leaf.context.world
+    if name not in world.objects:
+        raise NodeFailure(f"no {name} in the scene")
+    return world.objects[name]
+
+
+class ResolverLeaf(Leaf):
+    """A leaf that decides in one tick (fills in what a description leaves open): subclasses
+    implement :meth:`resolve`, which writes its outputs or raises NodeFailure."""
+
+    def resolve(self) -> None:
+        raise NotImplementedError
+
+    def update(self) -> Status:
+        try:
+            self.resolve()
+        except (NodeFailure, MissingInput) as failure:
+            self.feedback_message = str(failure)
+            return Status.FAILURE
+        return Status.SUCCESS
 
 
 class MotionLeaf(Leaf):

@@ -19,8 +19,8 @@ from py_trees.common import Status
 from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, FrameTask, solve_pose
 from cutpour.registry import Param
 
-from .base import Leaf, MissingInput
-from .motion import MotionLeaf, NodeFailure, Segment
+from .base import Leaf
+from .motion import MotionLeaf, NodeFailure, ResolverLeaf, Segment, scene_object
 
 __all__ = ["ResolvePour", "Tilt", "TiltBack", "CheckPour", "POURING_LEAVES", "side_grasp", "lip_frame",
            "SIDES", "container_geometry", "lip_pose"]
@@ -98,14 +98,10 @@ def tilted(pose: pin.SE3, direction: np.ndarray, angle: float) -> pin.SE3:
     return pin.SE3(pin.exp3(axis / np.linalg.norm(axis) * angle) @ pose.rotation, pose.translation)
 
 
-def _thing(leaf: Leaf, name: str) -> Any:
-    world = leaf.context.world
-    if name not in world.objects:
-        raise NodeFailure(f"no {name} in the scene")
-    return world.objects[name]
+_thing = scene_object
 
 
-class ResolvePour(Leaf):
+class ResolvePour(ResolverLeaf):
     """Fill in what a pour leaves open: the arm (the one holding the source, else a free arm),
     the side of the target to pour from (the first of front, left, right, back, the holding
     arm's side first, whose tilt the arm reaches), the angle (the source's knowledge, 100
@@ -122,15 +118,7 @@ class ResolvePour(Leaf):
     )
     OUTPUTS = ("pour_arm", "pour", "held")
 
-    def update(self) -> Status:
-        try:
-            self._resolve()
-        except (NodeFailure, MissingInput) as failure:
-            self.feedback_message = str(failure)
-            return Status.FAILURE
-        return Status.SUCCESS
-
-    def _resolve(self) -> None:
+    def resolve(self) -> None:
         world = self.context.world
         source, target = _thing(self, self.value("source")), _thing(self, self.value("target"))
         container_geometry(source), container_geometry(target)
