@@ -429,7 +429,31 @@ class Approach(_BladeLeaf):
             raise NodeFailure(f"{what}: no arm configuration there can lower and tilt the {source.name}")
 
         down = self.line_to(arm, frame, goal, f"lower the {source.name}", linear_speed=0.06, velocity_scale=0.3)
-        return [Segment(what, plan_above), down]
+        if np.linalg.norm(world.frame_pose(frame).translation[:2] - above.translation[:2]) < 0.02:
+            return [Segment(what, plan_above), down]
+        # first straight up to the travel height (a straight carry keeps the source upright)
+        travel = max(above.translation[2], world.frame_pose(frame).translation[2]) + 0.05
+        here = world.frame_pose(frame)
+        rise = pin.SE3(here.rotation, np.array([*here.translation[:2], travel]))
+        over = pin.SE3(above.rotation, np.array([*above.translation[:2], travel]))
+        lift, carry = self.line_to(arm, frame, rise, "raise", **gentle), self.line_to(arm, frame, over, what, **gentle)
+
+        def plan_carry(positions: np.ndarray) -> Any:
+            try:
+                trajectory = carry.plan(positions)
+                if pours_from(trajectory.final):
+                    return trajectory
+            except NodeFailure:
+                pass
+            return plan_above(positions)
+
+        def plan_rise(positions: np.ndarray) -> Any:
+            try:
+                return lift.plan(positions)
+            except NodeFailure:
+                return None  # carry from where it is
+
+        return [Segment("raise", plan_rise), Segment(what, plan_carry), down]
 
 
 def _tilt_goal(pose: pin.SE3, direction: np.ndarray, angle: float) -> pin.SE3:

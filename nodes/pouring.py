@@ -214,8 +214,10 @@ class TiltBack(MotionLeaf):
         frame = lip_frame(arm)
         here = world.frame_pose(frame)
         goal = tilted(here, np.array(plan["direction"]), -math.radians(plan["angle_deg"]))
-        return [self.line_to(arm, frame, goal, "tilt back", angular_speed=TILT_SPEED,
-                             max_angular_step_rad=math.radians(4.0))]
+        # back about the lip when that motion exists; else any way upright (what is left in the
+        # source is little by now, and it is measured either way)
+        return [self.line_or_move(arm, frame, goal, "tilt back", angular_speed=TILT_SPEED,
+                                  max_angular_step_rad=math.radians(4.0))]
 
 
 class CheckPour(Leaf):

@@ -1,5 +1,5 @@
 name: pour_back
-doc: "Work in progress (issue 5): the carry to the far side tips the cup. Pour cup1 into cup2 from the back side."
+doc: Pour cup1 into cup2 from the back side of cup2 (as the robot sees it), reaching across.
 kitchen: kitchen
 robot: {base: {xy: [-0.3, 0.9], yaw_deg: 180}, torso: 0.2}
 objects:
