@@ -374,92 +374,9 @@ class Approach(_BladeLeaf):
         return [Segment(what, plan)]
 
     def _tilt_approach(self) -> list[Segment]:
-        from .pouring import lip_frame, lip_in_source, lip_pose
+        from .pouring import tilt_approach_segments
 
-        world, arm = self.world, self.value("arm")
-        plan = self.value("pour")
-        if plan is None:
-            raise NodeFailure("approach to tilt_approach needs `pour`")
-        source = _scene_object(self, plan["source"])
-        target = _scene_object(self, self.value("object"))
-        if world.holding(arm) != source.name:
-            raise NodeFailure(f"the {arm} gripper does not hold the {source.name}")
-        direction = np.array(plan["direction"])
-        lip = lip_in_source(world, source, direction)
-        world.kinematics.add_tool_frame(lip_frame(arm), self.gripper(arm), world.grasps[arm].offset * lip)
-        goal = lip_pose(world, source, target, direction)
-        above = pin.SE3(goal.rotation, goal.translation + np.array([0.0, 0.0, 0.10]))
-        tilted = _tilt_goal(goal, direction, math.radians(float(plan["angle_deg"])))
-        what = f"the {source.name} over the {target.name}"
-        frame = lip_frame(arm)
-        kin, mask = world.kinematics, self.arm_mask(arm)
-        gentle = {"linear_speed": 0.12, "velocity_scale": 0.3}
-
-        def pours_from(positions: np.ndarray) -> bool:
-            """Whether, from ``positions`` above the target, the lowering and the tilt exist."""
-            try:
-                lowered = cartesian_motion(kin, positions, {frame: world.to_base(goal)}, active=mask, **gentle)
-                cartesian_motion(kin, lowered.final, {frame: world.to_base(tilted)}, active=mask,
-                                 max_angular_step_rad=math.radians(4.0), **SPEED)
-                return True
-            except MotionError:
-                return False
-
-        line = self.line_to(arm, frame, above, what, **gentle)
-        move = self.move_to(arm, frame, above, what, velocity_scale=0.25)
-
-        def plan_above(positions: np.ndarray) -> Any:
-            """Carried upright and gently to above the target (so it never sweeps through it), in
-            an arm configuration from which the lowering and the tilt are straight motions."""
-            try:
-                trajectory = line.plan(positions)
-                if pours_from(trajectory.final):
-                    return trajectory
-            except NodeFailure:
-                pass
-            rng = np.random.default_rng(7)
-            for attempt in range(8):
-                seed = positions if attempt == 0 else np.where(mask, kin.random_positions(rng), positions)
-                try:
-                    trajectory = move.plan(seed)
-                except NodeFailure:
-                    continue
-                if pours_from(trajectory.final):
-                    return joint_motion(kin, positions, trajectory.final, velocity_scale=0.25)
-            raise NodeFailure(f"{what}: no arm configuration there can lower and tilt the {source.name}")
-
-        down = self.line_to(arm, frame, goal, f"lower the {source.name}", linear_speed=0.06, velocity_scale=0.3)
-        if np.linalg.norm(world.frame_pose(frame).translation[:2] - above.translation[:2]) < 0.02:
-            return [Segment(what, plan_above), down]
-        # first straight up to the travel height (a straight carry keeps the source upright)
-        travel = max(above.translation[2], world.frame_pose(frame).translation[2]) + 0.05
-        here = world.frame_pose(frame)
-        rise = pin.SE3(here.rotation, np.array([*here.translation[:2], travel]))
-        over = pin.SE3(above.rotation, np.array([*above.translation[:2], travel]))
-        lift, carry = self.line_to(arm, frame, rise, "raise", **gentle), self.line_to(arm, frame, over, what, **gentle)
-
-        def plan_carry(positions: np.ndarray) -> Any:
-            try:
-                trajectory = carry.plan(positions)
-                if pours_from(trajectory.final):
-                    return trajectory
-            except NodeFailure:
-                pass
-            return plan_above(positions)
-
-        def plan_rise(positions: np.ndarray) -> Any:
-            try:
-                return lift.plan(positions)
-            except NodeFailure:
-                return None  # carry from where it is
-
-        return [Segment("raise", plan_rise), Segment(what, plan_carry), down]
-
-
-def _tilt_goal(pose: pin.SE3, direction: np.ndarray, angle: float) -> pin.SE3:
-    from .pouring import tilted
-
-    return tilted(pose, direction, angle)
+        return tilt_approach_segments(self)
 
 
 class SliceDown(_BladeLeaf):
