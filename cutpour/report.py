@@ -49,41 +49,42 @@ def _type_of(path: str) -> str:
     return re.sub(r"#\d+$", "", path.rsplit("/", 1)[-1])
 
 
-def failures_from_trace(trace: list[dict], node_types: dict[str, str]) -> list[dict]:
+def failures_from_trace(trace: list[dict], node_types: dict[str, str], leaves: set[str]) -> list[dict]:
     """Every leaf that failed, when, why, and which decorator or fallback recovered it (the
     nearest one above it that later succeeded), or None when nothing did."""
     failures = []
     for i, event in enumerate(trace):
         node = event["node"]
-        if event["status"] != "FAILURE" or node_types.get(node) in (None, "composite", "decorator"):
+        if event["status"] != "FAILURE" or node not in leaves:
             continue
         recovered_by = None
         parts = node.split("/")
         for depth in range(len(parts) - 1, 0, -1):
             ancestor = "/".join(parts[:depth])
-            kind = node_types.get(ancestor + ":type")
+            kind = node_types.get(ancestor)
             if kind not in _RECOVERERS:
                 continue
             later = [e for e in trace[i + 1:] if e["node"] == ancestor and e["status"] in ("SUCCESS", "FAILURE")]
             if later and later[0]["status"] == "SUCCESS":
                 recovered_by = _RECOVERERS[kind]
                 break
-        if node_types.get(node + ":type") == "check" and recovered_by == "fallback":
+        if node_types.get(node) == "check" and recovered_by == "fallback":
             continue  # a condition that chose a branch, not a failure
         failures.append({"node": _type_of(node), "path": node, "reason": event["message"],
                          "sim_time_s": event["sim_time_s"], "recovered_by": recovered_by})
     return failures
 
 
-def _range_checks(name: str, spec: Any, actual: float | None, scale: float = 1.0) -> list[dict]:
+def _range_checks(name: str, spec: Any, lowest: float | None, highest: float | None = None) -> list[dict]:
+    """``spec.min`` checked against ``lowest``, ``spec.max`` against ``highest`` (default: the
+    same value), for the bounds ``spec`` has."""
     checks = []
     if spec is None:
         return checks
-    for bound in ("min", "max"):
+    for bound, value in (("min", lowest), ("max", lowest if highest is None else highest)):
         expected = getattr(spec, bound, None)
         if expected is None:
             continue
-        value = None if actual is None else actual * scale
         passed = value is not None and (value >= expected if bound == "min" else value <= expected)
         checks.append({"check": f"{name}.{bound}", "expected": expected,
                        "actual": None if value is None else round(value, 4), "passed": bool(passed)})
@@ -101,19 +102,11 @@ def check_expect(expect: Expect | None, status: str, outcome: dict, retries: int
                        "passed": status == expect.status})
     slices = outcome.get("slices", [])
     checks += _range_checks("slices", expect.slices, float(len(slices)))
-    if expect.thickness_mm is not None:
-        thick = [s["thickness_m"] * 1000 for s in slices]
-        if expect.thickness_mm.min is not None:
-            checks += _range_checks("thickness_mm", type(expect.thickness_mm)(min=expect.thickness_mm.min),
-                                    min(thick) if thick else None)
-        if expect.thickness_mm.max is not None:
-            checks += _range_checks("thickness_mm", type(expect.thickness_mm)(max=expect.thickness_mm.max),
-                                    max(thick) if thick else None)
+    thick = [s["thickness_m"] * 1000 for s in slices]  # every slice: the thinnest and the thickest
+    checks += _range_checks("thickness_mm", expect.thickness_mm, min(thick, default=None), max(thick, default=None))
     pours = outcome.get("pours", [])
-    if expect.poured is not None:
-        checks += _range_checks("poured", expect.poured, min((p["in_target"] for p in pours), default=None))
-    if expect.spilled is not None:
-        checks += _range_checks("spilled", expect.spilled, max((p["spilled"] for p in pours), default=None))
+    checks += _range_checks("poured", expect.poured, min((p["in_target"] for p in pours), default=None))
+    checks += _range_checks("spilled", expect.spilled, max((p["spilled"] for p in pours), default=None))
     checks += _range_checks("retries", expect.retries, float(retries))
     checks += _range_checks("sim_time_s", expect.sim_time_s, sim_time_s)
     return {"passed": all(c["passed"] for c in checks), "checks": checks}

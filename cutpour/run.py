@@ -31,16 +31,6 @@ class RunOptions:
     live: Callable[[str], None] | None = None
 
 
-def _node_types(tree) -> dict[str, str]:
-    kinds = {}
-    for behaviour in tree.root.iterate():
-        info = behaviour.cutpour
-        children = getattr(behaviour, "children", [])
-        kinds[behaviour.name] = "leaf" if not children else "composite"
-        kinds[behaviour.name + ":type"] = info.type
-    return kinds
-
-
 def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Report, list[dict], LoadedScenario]:
     """Run one scenario; raises InputErrors when its files are wrong."""
     from .world.scene import World
@@ -84,7 +74,9 @@ def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Rep
                     "sim_time_s": round(c.sim_time_s, 3)} for c in world.cuts],
         "pours": pours,
     }
-    failures = failures_from_trace(result.trace, _node_types(tree))
+    behaviours = list(tree.root.iterate())
+    failures = failures_from_trace(result.trace, {b.name: b.cutpour.type for b in behaviours},
+                                   {b.name for b in behaviours if not getattr(b, "children", [])})
     retries = sum(1 for f in failures if f["recovered_by"] is not None)
     expect = check_expect(scenario.expect, status, outcome, retries, result.sim_time_s)
     report = Report(scenario.name, status, seed, result.sim_time_s, time.perf_counter() - started, result.ticks,

@@ -28,6 +28,8 @@ __all__ = [
     "PR2_TASK_JOINTS",
     "PR2_GRIPPER_FRAMES",
     "PR2_WRIST_FRAMES",
+    "PR2_PARK",
+    "PR2_GRIPPER_OPENING_M",
 ]
 
 PR2_TORSO = "torso_lift_joint"
@@ -49,6 +51,13 @@ PR2_ARM_JOINTS: dict[str, tuple[str, ...]] = {
 PR2_TASK_JOINTS: tuple[str, ...] = (PR2_TORSO, *PR2_ARM_JOINTS["left"], *PR2_ARM_JOINTS["right"])
 #: The frame between the fingertips of each gripper (where a grasped object sits).
 PR2_GRIPPER_FRAMES = {"left": "l_gripper_tool_frame", "right": "r_gripper_tool_frame"}
+#: The thesis' park posture of each arm (pan, lift, roll, elbow, forearm roll, wrist flex, wrist roll).
+PR2_PARK: dict[str, tuple[float, ...]] = {
+    "right": (-1.712, -0.256, -1.463, -2.12, 1.766, -0.07, 0.051),
+    "left": (1.712, -0.264, 1.38, -2.12, 16.996 + math.pi - 6 * math.pi, -0.073, 0.0),
+}
+#: How far the gripper opens for food and household objects (the thesis' 10 cm), m.
+PR2_GRIPPER_OPENING_M = 0.10
 #: The last link of each arm (the frame of the TRAC-IK benchmark).
 PR2_WRIST_FRAMES = {"left": "l_wrist_roll_link", "right": "r_wrist_roll_link"}
 

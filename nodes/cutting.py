@@ -15,19 +15,16 @@ import numpy as np
 import pinocchio as pin
 from py_trees.common import Status
 
+from cutpour.kinematics.robot import PR2_GRIPPER_OPENING_M, PR2_PARK
 from cutpour.kinematics import (
-    PR2_ARM_JOINTS,
-    PR2_GRIPPER_FRAMES,
-    FrameTask,
     MotionError,
     cartesian_motion,
     joint_motion,
-    solve_pose,
 )
 from cutpour.registry import Param
 
 from .base import Leaf
-from .motion import SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, down_pose, scene_object
+from .motion import SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, down_pose, gripper_reach, scene_object
 
 __all__ = [
     "Detect", "ResolveCut", "PickUp", "Hold", "Approach", "SliceDown", "SliceUp", "Retract", "ParkArms", "Place",
@@ -56,7 +53,6 @@ def _edge_frame(arm: str) -> str:
     return f"{arm}_held_tool_edge"
 
 
-_scene_object = scene_object
 
 
 def top_grasp(thing: Any, pose: pin.SE3) -> pin.SE3:
@@ -125,7 +121,7 @@ class ResolveCut(ResolverLeaf):
 
     def resolve(self) -> None:
         world = self.context.world
-        food = _scene_object(self, self.value("object"))
+        food = scene_object(self, self.value("object"))
         cut = food.knowledge.cut
         if cut is None:
             raise NodeFailure(f"{food.name} cannot be cut (no `cut` in the knowledge of {food.type})")
@@ -136,7 +132,7 @@ class ResolveCut(ResolverLeaf):
                 raise NodeFailure(f"no {cut.tool} in the scene to cut the {food.name} with")
             here = world.object_pose(food.name).translation
             tool = min(candidates, key=lambda o: np.linalg.norm(world.object_pose(o.name).translation - here)).name
-        _scene_object(self, tool)
+        scene_object(self, tool)
         arm = self.value("arm")
         free = [a for a in ("right", "left") if world.holding(a) in (None, tool)]
         choices = free if arm == "auto" else [arm]
@@ -193,7 +189,6 @@ class ResolveCut(ResolverLeaf):
         """Why this assignment of arms cannot do the cut (None: every key pose is reachable):
         the knife's grasp, the hold, and the blade over the first and the last slice."""
         world = self.context.world
-        kin = world.kinematics
         hold_arm, hold_x, points = plan
         knife_pose = world.object_pose(tool.name)
         grasp = top_grasp(tool, knife_pose)
@@ -205,9 +200,7 @@ class ResolveCut(ResolverLeaf):
             blade = blade_target(world, food, np.array(point), slice_height(food, "slice_down"), turned)
             checks.append((arm, blade * edge_in_gripper.inverse(), "the slices"))
         for who, target, what in checks:
-            mask = kin.joint_mask(PR2_ARM_JOINTS[who])
-            result = solve_pose(kin, [FrameTask(PR2_GRIPPER_FRAMES[who], world.to_base(target))], world.positions,
-                                active=mask, tolerance_m=1e-4, tolerance_rad=1e-3, max_iterations=300)
+            result = gripper_reach(world, who, target)
             if not result.success:
                 return f"the {who} arm cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
         return None
@@ -221,7 +214,7 @@ class PickUp(MotionLeaf):
 
     def segments(self) -> list[Segment]:
         world, arm = self.world, self.value("arm")
-        thing = _scene_object(self, self.value("object"))
+        thing = scene_object(self, self.value("object"))
         if world.holding(arm) is not None:
             raise NodeFailure(f"the {arm} gripper already holds the {world.holding(arm)}")
         pose = world.object_pose(thing.name)
@@ -265,8 +258,8 @@ class Hold(MotionLeaf):
 
     def segments(self) -> list[Segment]:
         world, arm = self.world, self.value("arm")
-        food = _scene_object(self, self.value("object"))
-        if 2 * food.half[1] > 0.10 + 1e-9:
+        food = scene_object(self, self.value("object"))
+        if 2 * food.half[1] > PR2_GRIPPER_OPENING_M + 1e-9:
             raise NodeFailure(f"the {food.name} is {2 * food.half[1] * 100:.1f} cm wide: wider than the gripper opens")
         pose = world.object_pose(food.name)
         point = pose * np.array([float(self.value("x")), 0.0, 0.0])
@@ -290,7 +283,7 @@ class _BladeLeaf(MotionLeaf):
 
     def blade_pose(self, height: float) -> pin.SE3:
         """The knife edge over this slice's cut point (see :func:`blade_target`)."""
-        food = _scene_object(self, self.value("object"))
+        food = scene_object(self, self.value("object"))
         plan = self.value("slice")
         turned = plan.get("turned", handle_to_robot(self.world, food))
         return blade_target(self.world, food, np.array(plan["at"]), height, turned)
@@ -302,13 +295,13 @@ class _BladeLeaf(MotionLeaf):
         return _edge_frame(arm)
 
     def food_half(self) -> np.ndarray:
-        return _scene_object(self, self.value("object")).half
+        return scene_object(self, self.value("object")).half
 
     def height(self, pose_name: str) -> float:
         """The blade's height over the food's centre for the slice-up or slice-down pose: the
         knowledge's pose when it has one (the thesis' 0.085 / 0.002 for bread, measured from
         the bottom), else derived from the box (3 cm above the top, 2 mm above the bottom)."""
-        return slice_height(_scene_object(self, self.value("object")), pose_name)
+        return slice_height(scene_object(self, self.value("object")), pose_name)
 
 
 class Approach(_BladeLeaf):
@@ -345,32 +338,13 @@ class Approach(_BladeLeaf):
             except MotionError:
                 return False
 
-        def plan(positions: np.ndarray) -> Any:
-            """The slice-up pose, in a configuration from which the straight cut down exists:
-            the straight line when near, else IK solutions tried one after another."""
-            if np.linalg.norm(world.frame_pose(frame).translation - up.translation) <= 0.08:
-                try:
-                    trajectory = line.plan(positions)
-                    if can_slice_from(trajectory.final):
-                        return trajectory
-                except NodeFailure:
-                    pass
-            rng = np.random.default_rng(int(self.value("slice")["index"]))
-            mask = self.arm_mask(arm)
-            last = None
-            for attempt in range(8):
-                seed = positions if attempt == 0 else np.where(mask, world.kinematics.random_positions(rng), positions)
-                try:
-                    trajectory = move.plan(seed)
-                except NodeFailure as failure:
-                    last = failure
-                    continue
-                if can_slice_from(trajectory.final):
-                    return joint_motion(world.kinematics, positions, trajectory.final,
-                                        velocity_scale=SPEED["velocity_scale"])
-            raise NodeFailure(f"{what}: no arm configuration over the slice can cut straight down"
-                              + (f" ({last})" if last else ""))
-
+        # the slice-up pose, in a configuration from which the straight cut down exists: the
+        # straight line when near, else IK solutions tried one after another
+        plan = self.reach_for(
+            arm, line, move, can_slice_from, f"{what}: no arm configuration over the slice can cut straight down",
+            seed=int(self.value("slice")["index"]), velocity_scale=SPEED["velocity_scale"],
+            try_line=lambda: np.linalg.norm(world.frame_pose(frame).translation - up.translation) <= 0.08,
+        )
         return [Segment(what, plan)]
 
     def _tilt_approach(self) -> list[Segment]:
@@ -437,8 +411,6 @@ class ParkArms(MotionLeaf):
                     choices=("left", "right", "both", "free")),)
 
     def segments(self) -> list[Segment]:
-        from cutpour.world.scene import PARK
-
         world = self.world
         choice = self.value("arms")
         arms = {"both": ["left", "right"], "left": ["left"], "right": ["right"]}.get(
@@ -448,7 +420,7 @@ class ParkArms(MotionLeaf):
             goal = positions.copy()
             for arm in arms:
                 for name, value in zip([n for n in world.kinematics.joint_names if n.startswith(arm[0] + "_")],
-                                       PARK[arm]):
+                                       PR2_PARK[arm]):
                     index = world.kinematics.joint_index(name)
                     # continuous joints: the nearest turn, never a spin
                     if world.kinematics.continuous[index]:

@@ -30,7 +30,8 @@ from cutpour.kinematics import (
 
 from .base import Leaf, MissingInput
 
-__all__ = ["MotionLeaf", "ResolverLeaf", "Segment", "NodeFailure", "down_pose", "scene_object", "SPEED"]
+__all__ = ["MotionLeaf", "ResolverLeaf", "Segment", "NodeFailure", "down_pose", "scene_object", "gripper_reach",
+           "SPEED", "REACH_TOLERANCE"]
 
 #: The fraction of the URDF velocity limits motions use, and their Cartesian speeds.
 SPEED = {"velocity_scale": 0.8, "linear_speed": 0.25}
@@ -57,6 +58,18 @@ def down_pose(point: np.ndarray, closing: np.ndarray) -> pin.SE3:
     y = y - (y @ x) * x
     y /= np.linalg.norm(y)
     return pin.SE3(np.column_stack([x, y, np.cross(x, y)]), np.asarray(point, dtype=float))
+
+
+#: How close a motion's IK must get (the world's, not the benchmark's 1e-5): m and rad.
+REACH_TOLERANCE = {"tolerance_m": 1e-4, "tolerance_rad": 1e-3}
+
+
+def gripper_reach(world: Any, arm: str, pose_world: pin.SE3, iterations: int = 300) -> Any:
+    """IK of ``arm``'s gripper to a world pose from the arm's current joints, only that arm
+    moving: the ``IKResult`` tells whether the arm can get there (resolvers check key poses)."""
+    kin = world.kinematics
+    return solve_pose(kin, [FrameTask(PR2_GRIPPER_FRAMES[arm], world.to_base(pose_world))], world.positions,
+                      active=kin.joint_mask(PR2_ARM_JOINTS[arm]), max_iterations=iterations, **REACH_TOLERANCE)
 
 
 def scene_object(leaf: Leaf, name: str) -> Any:
@@ -105,8 +118,7 @@ class MotionLeaf(Leaf):
         def plan(positions: np.ndarray) -> JointTrajectory:
             kin = self.world.kinematics
             result = solve_pose(kin, [FrameTask(frame, self.world.to_base(goal_world))], positions,
-                                active=self.arm_mask(arm), tolerance_m=1e-4, tolerance_rad=1e-3,
-                                max_iterations=400)
+                                active=self.arm_mask(arm), max_iterations=400, **REACH_TOLERANCE)
             if not result.success:
                 raise NodeFailure(f"{what}: unreachable with the {arm} arm ({result.reason})")
             return joint_motion(kin, positions, result.positions,
@@ -139,6 +151,47 @@ class MotionLeaf(Leaf):
 
         return Segment(what, plan)
 
+    def reach_for(
+        self,
+        arm: str,
+        line: Segment,
+        move: Segment,
+        then_possible: Callable[[np.ndarray], bool],
+        failure: str,
+        *,
+        seed: int,
+        velocity_scale: float,
+        try_line: Callable[[], bool] = lambda: True,
+    ) -> Callable[[np.ndarray], JointTrajectory]:
+        """A plan to a pose from which the next motion exists (``then_possible`` at the end):
+        the straight ``line`` when ``try_line()`` and it qualifies, else joint moves to IK
+        solutions found from other seeds (seeded: reproducible) until one qualifies."""
+        kin = self.world.kinematics
+        mask = self.arm_mask(arm)
+
+        def plan(positions: np.ndarray) -> JointTrajectory:
+            if try_line():
+                try:
+                    trajectory = line.plan(positions)
+                    if then_possible(trajectory.final):
+                        return trajectory
+                except NodeFailure:
+                    pass
+            rng = np.random.default_rng(seed)
+            last = None
+            for attempt in range(8):
+                start = positions if attempt == 0 else np.where(mask, kin.random_positions(rng), positions)
+                try:
+                    trajectory = move.plan(start)
+                except NodeFailure as problem:
+                    last = problem
+                    continue
+                if then_possible(trajectory.final):
+                    return joint_motion(kin, positions, trajectory.final, velocity_scale=velocity_scale)
+            raise NodeFailure(failure + (f" ({last})" if last else ""))
+
+        return plan
+
     def gripper(self, arm: str) -> str:
         return PR2_GRIPPER_FRAMES[arm]
 
@@ -164,12 +217,8 @@ class MotionLeaf(Leaf):
                 self.feedback_message = f"{self.running.what}"
                 return Status.RUNNING
             done, self.running = self.running, None
-            if done.then is not None:
-                try:
-                    done.then()
-                except NodeFailure as failure:
-                    self.feedback_message = self.failure = str(failure)
-                    return Status.FAILURE
+            if not self._finish(done):
+                return Status.FAILURE
         while self.queue:
             segment = self.queue.pop(0)
             try:
@@ -182,14 +231,21 @@ class MotionLeaf(Leaf):
                 self.running = segment
                 self.feedback_message = segment.what
                 return Status.RUNNING
-            if segment.then is not None:
-                try:
-                    segment.then()
-                except NodeFailure as failure:
-                    self.feedback_message = self.failure = str(failure)
-                    return Status.FAILURE
+            if not self._finish(segment):
+                return Status.FAILURE
         self.feedback_message = "done"
         return Status.SUCCESS
+
+    def _finish(self, segment: Segment) -> bool:
+        """Run the segment's ``then`` (a grasp, a check); False, with the reason kept, if it fails."""
+        if segment.then is None:
+            return True
+        try:
+            segment.then()
+        except NodeFailure as failure:
+            self.feedback_message = self.failure = str(failure)
+            return False
+        return True
 
     def terminate(self, new_status: Status) -> None:
         if new_status == Status.INVALID and self.context is not None and self.context.world is not None:

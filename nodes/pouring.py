@@ -17,18 +17,14 @@ import pinocchio as pin
 from py_trees.common import Status
 
 from cutpour.kinematics import (
-    PR2_ARM_JOINTS,
     PR2_GRIPPER_FRAMES,
-    FrameTask,
     MotionError,
     cartesian_motion,
-    joint_motion,
-    solve_pose,
 )
 from cutpour.registry import Param
 
 from .base import Leaf
-from .motion import SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, scene_object
+from .motion import SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, gripper_reach, scene_object
 
 __all__ = ["ResolvePour", "Tilt", "TiltBack", "CheckPour", "POURING_LEAVES", "side_grasp", "lip_frame",
            "SIDES", "container_geometry", "lip_pose"]
@@ -106,7 +102,6 @@ def tilted(pose: pin.SE3, direction: np.ndarray, angle: float) -> pin.SE3:
     return pin.SE3(pin.exp3(axis / np.linalg.norm(axis) * angle) @ pose.rotation, pose.translation)
 
 
-_thing = scene_object
 
 
 class ResolvePour(ResolverLeaf):
@@ -128,7 +123,7 @@ class ResolvePour(ResolverLeaf):
 
     def resolve(self) -> None:
         world = self.context.world
-        source, target = _thing(self, self.value("source")), _thing(self, self.value("target"))
+        source, target = scene_object(self, self.value("source")), scene_object(self, self.value("target"))
         container_geometry(source), container_geometry(target)
         if "pour_from" not in source.knowledge.affordances:
             raise NodeFailure(f"one cannot pour from the {source.name}")
@@ -160,7 +155,6 @@ class ResolvePour(ResolverLeaf):
 
     def _unreachable(self, arm: str, source: Any, target: Any, side: str, angle: float) -> str | None:
         world = self.context.world
-        kin = world.kinematics
         direction = _direction(world, side, world.object_pose(target.name))
         source_pose = world.object_pose(source.name)
         grasp = (world.frame_pose(PR2_GRIPPER_FRAMES[arm]) if world.holding(arm) == source.name
@@ -171,9 +165,7 @@ class ResolvePour(ResolverLeaf):
         checks += [("the tilt-approach pose", start * lip_in_gripper.inverse()),
                    ("the tilted pose", tilted(start, direction, angle) * lip_in_gripper.inverse())]
         for what, target_pose in checks:
-            result = solve_pose(kin, [FrameTask(PR2_GRIPPER_FRAMES[arm], world.to_base(target_pose))],
-                                world.positions, active=kin.joint_mask(PR2_ARM_JOINTS[arm]),
-                                tolerance_m=1e-4, tolerance_rad=1e-3, max_iterations=300)
+            result = gripper_reach(world, arm, target_pose)
             if not result.success:
                 return f"cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
         return None
@@ -289,25 +281,8 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
     line = leaf.line_to(arm, frame, above, what, **gentle)
     move = leaf.move_to(arm, frame, above, what, velocity_scale=0.25)
 
-    def plan_above(positions: np.ndarray) -> Any:
-        """Carried upright and gently to above the target (so it never sweeps through it), in
-        an arm configuration from which the lowering and the tilt are straight motions."""
-        try:
-            trajectory = line.plan(positions)
-            if pours_from(trajectory.final):
-                return trajectory
-        except NodeFailure:
-            pass
-        rng = np.random.default_rng(7)
-        for attempt in range(8):
-            seed = positions if attempt == 0 else np.where(mask, kin.random_positions(rng), positions)
-            try:
-                trajectory = move.plan(seed)
-            except NodeFailure:
-                continue
-            if pours_from(trajectory.final):
-                return joint_motion(kin, positions, trajectory.final, velocity_scale=0.25)
-        raise NodeFailure(f"{what}: no arm configuration there can lower and tilt the {source.name}")
+    failure = f"{what}: no arm configuration there can lower and tilt the {source.name}"
+    plan_above = leaf.reach_for(arm, line, move, pours_from, failure, seed=7, velocity_scale=0.25)
 
     down = leaf.line_to(arm, frame, goal, f"lower the {source.name}", linear_speed=0.06, velocity_scale=0.3)
     if np.linalg.norm(world.frame_pose(frame).translation[:2] - above.translation[:2]) < 0.02:
@@ -319,14 +294,7 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
     over = pin.SE3(above.rotation, np.array([*above.translation[:2], travel]))
     lift, carry = leaf.line_to(arm, frame, rise, "raise", **gentle), leaf.line_to(arm, frame, over, what, **gentle)
 
-    def plan_carry(positions: np.ndarray) -> Any:
-        try:
-            trajectory = carry.plan(positions)
-            if pours_from(trajectory.final):
-                return trajectory
-        except NodeFailure:
-            pass
-        return plan_above(positions)
+    plan_carry = leaf.reach_for(arm, carry, move, pours_from, failure, seed=7, velocity_scale=0.25)
 
     def plan_rise(positions: np.ndarray) -> Any:
         try:

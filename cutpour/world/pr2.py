@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import contextlib
 import hashlib
 import os
 import tempfile
-from collections.abc import Collection, Iterator, Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from xml.etree import ElementTree
 from pathlib import Path
 
@@ -14,6 +13,8 @@ import numpy as np
 import pybullet
 
 from cutpour.kinematics.robot import pr2_urdf_path
+
+from .quiet import quiet_c_output
 
 __all__ = ["PR2Body", "connect", "load_pr2"]
 
@@ -23,23 +24,6 @@ _PACKAGE_PREFIX = "package://example-robot-data/robots/"
 def connect(gui: bool = False) -> int:
     """A new PyBullet physics client (DIRECT, headless, unless ``gui``)."""
     return pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
-
-
-@contextlib.contextmanager
-def _quiet_stdout() -> Iterator[None]:
-    """Silence Bullet's C-level warnings (about the URDF's camera links' inertia)."""
-    try:
-        fd = os.dup(1)
-    except OSError:  # no stdout to silence
-        yield
-        return
-    with open(os.devnull, "w") as devnull:
-        os.dup2(devnull.fileno(), 1)
-        try:
-            yield
-        finally:
-            os.dup2(fd, 1)
-            os.close(fd)
 
 
 def _resolved_urdf(movable: Collection[str] | None = None) -> Path:
@@ -120,7 +104,7 @@ def load_pr2(
     but frames such as ``r_gripper_tool_frame`` are then no PyBullet links).
     """
     orientation = pybullet.getQuaternionFromEuler((0.0, 0.0, base_yaw))
-    with _quiet_stdout():
+    with quiet_c_output():  # Bullet warns about the URDF's camera links' inertia
         body = pybullet.loadURDF(
             str(_resolved_urdf(movable)), list(base_xyz), orientation, useFixedBase=True,
             flags=pybullet.URDF_USE_INERTIA_FROM_FILE | (pybullet.URDF_MERGE_FIXED_LINKS if merge_fixed else 0),

@@ -18,6 +18,8 @@ import pybullet
 
 from cutpour.knowledge import ObjectKnowledge
 from cutpour.kinematics import PR2_GRIPPER_FRAMES, PR2_TORSO, JointTrajectory, RobotModel
+from cutpour.kinematics.robot import PR2_GRIPPER_OPENING_M as GRIPPER_OPENING_M
+from cutpour.kinematics.robot import PR2_PARK
 from cutpour.scenario import Kitchen, Scenario
 
 from .bodies import dynamic_box, floor_thickness, half_extents, object_body, particles, static_box
@@ -26,12 +28,7 @@ from .pr2 import PR2Body, connect, load_pr2
 __all__ = ["World", "SceneObject", "Grasp", "CutEvent", "PARK"]
 
 PHYSICS_HZ = 240
-#: The thesis' park posture of each arm (pan, lift, roll, elbow, forearm roll, wrist flex, wrist roll).
-PARK = {
-    "right": (-1.712, -0.256, -1.463, -2.12, 1.766, -0.07, 0.051),
-    "left": (1.712, -0.264, 1.38, -2.12, 16.996 + math.pi - 6 * math.pi, -0.073, 0.0),
-}
-GRIPPER_OPENING_M = 0.10  # the thesis' opening for food and household objects
+PARK = PR2_PARK
 
 
 def _pose_from_bullet(position, orientation) -> pin.SE3:
