@@ -50,8 +50,12 @@ class Cylinder(Strict):
 
 
 class Neck(Strict):
+    """A bottle's neck (outer radius and height above the body, m) and the height of the
+    shoulder that slopes from the body to it (default: as high as it narrows, 45 degrees)."""
+
     radius: Positive
     height: Positive
+    shoulder: Positive | None = None
 
 
 class Container(Strict):
@@ -68,7 +72,19 @@ class Container(Strict):
             raise ValueError(f"the wall ({self.wall} m) must be thinner than the radius ({self.radius} m)")
         if self.neck is not None and self.neck.radius > self.radius:
             raise ValueError("the neck cannot be wider than the body")
+        if self.neck is not None and self.neck.radius <= self.wall:
+            raise ValueError(f"the neck ({self.neck.radius} m) must be wider than the wall ({self.wall} m)")
+        if self.neck is not None and self.neck.shoulder is not None and self.neck.shoulder >= self.height:
+            raise ValueError(f"the shoulder ({self.neck.shoulder} m) must be lower than the body ({self.height} m)")
         return self
+
+    @property
+    def shoulder_height(self) -> float:
+        """The height of a bottle's sloping shoulder (0 for a cup): its knowledge's, else as
+        high as it narrows (45 degrees)."""
+        if self.neck is None:
+            return 0.0
+        return self.neck.shoulder if self.neck.shoulder is not None else self.radius - self.neck.radius
 
 
 class Mesh(Strict):

@@ -33,8 +33,12 @@ SIDES = ("front", "back", "left", "right")
 POUR = Param("pour", "dict", doc="the pour plan written by resolve_pour, usually \"{pour}\"")
 ARM = Param("arm", "str", doc="left or right", choices=("left", "right"))
 TILT_SPEED = math.radians(40.0)  # rad/s
+POURING = {"angular_speed": TILT_SPEED, "linear_speed": 0.08, "max_angular_step_rad": math.radians(4.0)}
+# turns and moves while nothing flows (to horizontal, down, and all the way back)
+TURNING = {"angular_speed": math.radians(70.0), "linear_speed": 0.15, "max_angular_step_rad": math.radians(4.0)}
 LIFT_M = 0.08
 RIM_MARGIN_M = 0.004  # the lip beyond the target's rim (m)
+CLEARANCE_M = 0.01  # the source above the target's rim, where it is over it (m)
 
 
 def container_geometry(thing: Any) -> tuple[float, float, float]:
@@ -73,20 +77,100 @@ def _direction(world: Any, side: str, target_pose: pin.SE3) -> np.ndarray:
     return {"front": away, "back": -away, "left": -left, "right": left}[side]
 
 
+def _reach(source: Any, target: Any) -> float:
+    """The lip's distance from the target's axis: just over the rim for a wide source; over the
+    opening's inside when the source's opening is narrower than its body (a bottle's neck)."""
+    t_open, _, _ = container_geometry(target)
+    s_open, _, s_body = container_geometry(source)
+    return t_open + RIM_MARGIN_M - (s_body - s_open)
+
+
+def _outline(source: Any) -> np.ndarray:
+    """Points on the outside of the source (its frame): rings at the bottom, where the body
+    ends, where a shoulder meets the neck, and the top."""
+    c = source.knowledge.shape.container
+    _, total, _ = container_geometry(source)
+    bottom = -total / 2
+    rings = [(c.radius, bottom), (c.radius, bottom + c.height - c.shoulder_height)]
+    rings += [(c.neck.radius, bottom + c.height), (c.neck.radius, total / 2)] if c.neck else [(c.radius, total / 2)]
+    angles = np.linspace(0.0, 2 * np.pi, 24, endpoint=False)
+    return np.array([(r * np.cos(a), r * np.sin(a), z) for r, z in rings for a in angles])
+
+
+def lip_drop(source: Any, target: Any, direction: np.ndarray, angle: float, upright: np.ndarray) -> float:
+    """How far below its lip the source reaches over the target's opening when tilted by
+    ``angle`` (rad) about the lip from its ``upright`` orientation (m; 0 when nothing of it is
+    over the target)."""
+    rotation = upright
+    _, height, _ = container_geometry(source)
+    opening = container_geometry(source)[0]
+    lip = upright.T @ (opening * direction) + np.array([0.0, 0.0, height / 2])
+    axis = np.cross([0.0, 0.0, 1.0], direction)
+    turn = pin.exp3(axis / np.linalg.norm(axis) * angle)
+    relative = (_outline(source) - lip) @ (turn @ rotation).T
+    _, _, t_body = container_geometry(target)
+    over = np.linalg.norm(relative[:, :2] - _reach(source, target) * direction[:2], axis=1) < t_body + RIM_MARGIN_M / 2
+    return float(max(0.0, -relative[over, 2].min())) if over.any() else 0.0
+
+
+def lip_height(source: Any, target: Any, direction: np.ndarray, angle: float, upright: np.ndarray) -> float:
+    """The lip's height above the target's rim at a tilt of ``angle``: the thesis' Z = source
+    height / 5, or more where the source would otherwise reach down to the rim."""
+    _, s_height, _ = container_geometry(source)
+    return max(s_height / 5, lip_drop(source, target, direction, angle, upright) + CLEARANCE_M)
+
+
+def pour_drop(source: Any, target: Any, direction: np.ndarray, angle: float, upright: np.ndarray) -> float:
+    """How far the lip goes down between the tilt-approach and the pour: 0 for a source that
+    tilts beside the target (a cup); a bottle raised over the target comes down once it is
+    horizontal (m)."""
+    first = min(angle, math.pi / 2)
+    low = max(lip_height(source, target, direction, a, upright) for a in np.linspace(first, angle, 9))
+    drop = lip_height(source, target, direction, 0.0, upright) - low
+    return drop if drop >= 0.005 and first < angle else 0.0
+
+
 def lip_pose(world: Any, source: Any, target: Any, direction: np.ndarray) -> pin.SE3:
     """Where the source's lip goes before the tilt (upright): as the thesis does it, the
     source beside the target and its lip Z = source height / 5 above the target's rim, the
-    lip just over the rim (a wide cup); when the source's opening is narrower than its body
-    (a bottle's neck), the lip goes over the opening's inside and the source is raised so
-    its bottom clears the rim by Z."""
-    t_open, t_height, t_body = container_geometry(target)
-    s_open, s_height, s_body = container_geometry(source)
-    reach = t_open + RIM_MARGIN_M - (s_body - s_open)  # the lip's distance from the target's axis
-    overlaps = reach + s_open < s_body + t_body
-    rise = s_height / 5 + (s_height if overlaps else 0.0)
+    lip just over the rim (a wide cup); a bottle's lip goes over the opening's inside, high
+    enough for its bottom to clear the rim."""
+    _, t_height, _ = container_geometry(target)
     top = world.object_pose(target.name).translation + np.array([0.0, 0.0, t_height / 2])
-    point = top - reach * direction + np.array([0.0, 0.0, rise])
-    return pin.SE3(world.object_pose(source.name).rotation, point)
+    rotation = world.object_pose(source.name).rotation
+    rise = lip_height(source, target, direction, 0.0, rotation)
+    point = top - _reach(source, target) * direction + np.array([0.0, 0.0, rise])
+    return pin.SE3(rotation, point)
+
+
+def tilt_waypoints(source: Any, target: Any, direction: np.ndarray, angle: float, upright: pin.SE3,
+                   rotation: np.ndarray) -> list[tuple[str, pin.SE3, dict]]:
+    """The lip poses (with their motion's speeds) of a tilt from ``upright`` (the tilt-approach pose of the lip; the source
+    upright at ``rotation``) to ``angle``: one turn about the lip; or, when the source had to be
+    raised over the target (a bottle), a turn to horizontal, down to the pouring height, and
+    the rest of the turn there (nothing flows from a bottle before it is past horizontal)."""
+    drop = pour_drop(source, target, direction, angle, rotation)
+    if drop == 0.0:
+        return [(f"tilt {math.degrees(angle):.0f} deg", tilted(upright, direction, angle), POURING)]
+    first = math.pi / 2
+    level = tilted(upright, direction, first)
+    lowered = pin.SE3(level.rotation, level.translation - np.array([0.0, 0.0, drop]))
+    return [(f"tilt {math.degrees(first):.0f} deg", level, TURNING), ("lower to pour", lowered, TURNING),
+            (f"tilt {math.degrees(angle):.0f} deg", tilted(lowered, direction, angle - first), POURING)]
+
+
+def untilt_waypoints(source: Any, target: Any, direction: np.ndarray, angle: float, here: pin.SE3,
+                     rotation: np.ndarray) -> list[tuple[str, pin.SE3, dict]]:
+    """The way back of :func:`tilt_waypoints` from the lip's pose ``here`` at the pour (the
+    source tilted from ``rotation`` about its lip)."""
+    drop = pour_drop(source, target, direction, angle, rotation)
+    back = tilted(here, direction, -angle)
+    upright = pin.SE3(back.rotation, back.translation + np.array([0.0, 0.0, drop]))
+    poses = [pose for _, pose, _ in tilt_waypoints(source, target, direction, angle, upright, rotation)]
+    if len(poses) == 1:
+        return [("tilt back", upright, TURNING)]
+    return [("tilt back to horizontal", poses[1], TURNING), ("raise", poses[0], TURNING),
+            ("tilt back upright", upright, TURNING)]
 
 
 def lip_in_source(world: Any, source: Any, direction: np.ndarray) -> pin.SE3:
@@ -162,8 +246,9 @@ class ResolvePour(ResolverLeaf):
         lip_in_gripper = grasp.actInv(source_pose * lip_in_source(world, source, direction))
         start = lip_pose(world, source, target, direction)
         checks = [("the source", grasp)] if world.holding(arm) != source.name else []
-        checks += [("the tilt-approach pose", start * lip_in_gripper.inverse()),
-                   ("the tilted pose", tilted(start, direction, angle) * lip_in_gripper.inverse())]
+        checks += [("the tilt-approach pose", start * lip_in_gripper.inverse())]
+        checks += [(f"the pose of '{what}'", pose * lip_in_gripper.inverse())
+                   for what, pose, _ in tilt_waypoints(source, target, direction, angle, start, source_pose.rotation)]
         for what, target_pose in checks:
             result = gripper_reach(world, arm, target_pose)
             if not result.success:
@@ -184,14 +269,13 @@ class Tilt(MotionLeaf):
         frame = lip_frame(arm)
         if not world.kinematics.has_frame(frame) or world.holding(arm) != plan["source"]:
             raise NodeFailure(f"the {arm} gripper does not hold the {plan['source']} at a tilt-approach")
-        here = world.frame_pose(frame)
-        direction = np.array(plan["direction"])
-        goal = tilted(here, direction, math.radians(plan["angle_deg"]))
-        world.pours.append((plan["source"], plan["target"]))
-        tilt = self.line_to(arm, frame, goal, f"tilt {plan['angle_deg']:.0f} deg",
-                            angular_speed=TILT_SPEED, max_angular_step_rad=math.radians(4.0))
+        source, target = scene_object(self, plan["source"]), scene_object(self, plan["target"])
+        world.pours.append((source.name, target.name))
+        turns = tilt_waypoints(source, target, np.array(plan["direction"]), math.radians(plan["angle_deg"]),
+                               world.frame_pose(frame), world.object_pose(source.name).rotation)
         pause = float(self.value("pause"))
-        return [tilt, Segment("let it flow", lambda positions: _still(world, positions, pause))]
+        return [self.line_to(arm, frame, goal, what, **speeds) for what, goal, speeds in turns] + [
+            Segment("let it flow", lambda positions: _still(world, positions, pause))]
 
 
 def _still(world: Any, positions: np.ndarray, seconds: float) -> Any:
@@ -212,12 +296,13 @@ class TiltBack(MotionLeaf):
         world, arm = self.world, self.value("arm")
         plan = self.value("pour")
         frame = lip_frame(arm)
-        here = world.frame_pose(frame)
-        goal = tilted(here, np.array(plan["direction"]), -math.radians(plan["angle_deg"]))
+        source, target = scene_object(self, plan["source"]), scene_object(self, plan["target"])
+        direction, angle = np.array(plan["direction"]), math.radians(plan["angle_deg"])
+        upright = tilted(world.object_pose(source.name), direction, -angle).rotation
+        turns = untilt_waypoints(source, target, direction, angle, world.frame_pose(frame), upright)
         # back about the lip when that motion exists; else any way upright (what is left in the
         # source is little by now, and it is measured either way)
-        return [self.line_or_move(arm, frame, goal, "tilt back", angular_speed=TILT_SPEED,
-                                  max_angular_step_rad=math.radians(4.0))]
+        return [self.line_or_move(arm, frame, goal, what, **speeds) for what, goal, speeds in turns]
 
 
 class CheckPour(Leaf):
@@ -262,7 +347,8 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
     world.kinematics.add_tool_frame(lip_frame(arm), leaf.gripper(arm), world.grasps[arm].offset * lip)
     goal = lip_pose(world, source, target, direction)
     above = pin.SE3(goal.rotation, goal.translation + np.array([0.0, 0.0, 0.10]))
-    tipped = tilted(goal, direction, math.radians(float(plan["angle_deg"])))
+    turns = [(pose, speeds) for _, pose, speeds in tilt_waypoints(source, target, direction, math.radians(float(plan["angle_deg"])),
+                                                goal, world.object_pose(source.name).rotation)]
     what = f"the {source.name} over the {target.name}"
     frame = lip_frame(arm)
     kin, mask = world.kinematics, leaf.arm_mask(arm)
@@ -271,9 +357,10 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
     def pours_from(positions: np.ndarray) -> bool:
         """Whether, from ``positions`` above the target, the lowering and the tilt exist."""
         try:
-            lowered = cartesian_motion(kin, positions, {frame: world.to_base(goal)}, active=mask, **gentle)
-            cartesian_motion(kin, lowered.final, {frame: world.to_base(tipped)}, active=mask,
-                             max_angular_step_rad=math.radians(4.0), **SPEED)
+            reached = cartesian_motion(kin, positions, {frame: world.to_base(goal)}, active=mask, **gentle).final
+            for pose, speeds in turns:
+                reached = cartesian_motion(kin, reached, {frame: world.to_base(pose)}, active=mask,
+                                           **{**SPEED, **speeds}).final
             return True
         except MotionError:
             return False

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-import math
-
 import numpy as np
 import pybullet
 
 from cutpour.knowledge import ObjectKnowledge
+
+from .containers import container_mesh, floor_thickness_for
 
 __all__ = ["static_box", "dynamic_box", "object_body", "half_extents", "particles", "floor_thickness"]
 
@@ -103,74 +103,22 @@ def _cylinder(client: int, knowledge: ObjectKnowledge, position: Sequence[float]
     return body
 
 
-def _ring(radius: float, wall: float, height: float, z: float, segments: int = 16) -> list[tuple]:
-    """Wall boxes on a circle: (half extents, centre, quaternion) for a compound shape."""
-    parts = []
-    width = 2 * radius * math.tan(math.pi / segments) + wall
-    for i in range(segments):
-        angle = 2 * math.pi * i / segments
-        center = ((radius - wall / 2) * math.cos(angle), (radius - wall / 2) * math.sin(angle), z)
-        parts.append(((wall / 2, width / 2, height / 2), center, pybullet.getQuaternionFromEuler((0, 0, angle))))
-    return parts
-
-
-def _annulus(inner: float, outer: float, thickness: float, z: float, segments: int = 16) -> list[tuple]:
-    """Flat radial boxes covering the ring between ``inner`` and ``outer`` (a disc when inner is 0)."""
-    parts = []
-    width = 2 * outer * math.tan(math.pi / segments)
-    for i in range(segments):
-        angle = 2 * math.pi * i / segments
-        middle = (inner + outer) / 2
-        parts.append((((outer - inner) / 2, width / 2, thickness / 2),
-                      (middle * math.cos(angle), middle * math.sin(angle), z),
-                      pybullet.getQuaternionFromEuler((0, 0, angle))))
-    return parts
-
-
 def floor_thickness(knowledge: ObjectKnowledge) -> float:
-    """A container's bottom, as simulated: at least 12 mm, so that a falling bead (6 mm a step
-    at 240 Hz after a 12 cm drop) cannot pass through it."""
-    return max(knowledge.shape.container.wall, 0.012)
+    """A container's bottom, as simulated (see ``containers.floor_thickness_for``)."""
+    return floor_thickness_for(knowledge.shape.container)
 
 
 def _container(client: int, knowledge: ObjectKnowledge, position: Sequence[float],
                orientation: Sequence[float]) -> int:
-    """A hollow container: a bottom disc and a ring of wall boxes; a bottle adds a shoulder
-    (four flat boxes around the neck's hole) and a neck. Its frame is at the centre of its
-    bounding box. PyBullet keeps at most 16 shapes per body, which sets the ring sizes."""
-    c = knowledge.shape.container
-    neck = c.neck.height if c.neck else 0.0
-    total = c.height + neck
-    bottom_z = -total / 2
-    parts = _ring(c.radius, c.wall, c.height, bottom_z + c.height / 2, segments=7 if c.neck else 12)
-    if c.neck is not None:
-        inner, outer, z = c.neck.radius, c.radius, bottom_z + c.height - c.wall / 2
-        span, middle = (outer - inner) / 2, (outer + inner) / 2
-        flat = (0.0, 0.0, 0.0, 1.0)
-        parts += [((span, outer, c.wall / 2), (middle, 0.0, z), flat),
-                  ((span, outer, c.wall / 2), (-middle, 0.0, z), flat),
-                  ((inner, span, c.wall / 2), (0.0, middle, z), flat),
-                  ((inner, span, c.wall / 2), (0.0, -middle, z), flat)]
-        parts += _ring(c.neck.radius, c.wall, c.neck.height, bottom_z + c.height + c.neck.height / 2, segments=4)
-    floor = floor_thickness(knowledge)
-    types = [pybullet.GEOM_CYLINDER] + [pybullet.GEOM_BOX] * len(parts)  # the bottom: a thick disc
-    halves = [[0.0, 0.0, 0.0]] + [list(q[0]) for q in parts]
-    radii = [c.radius - c.wall / 2] + [0.0] * len(parts)
-    lengths = [floor] + [0.0] * len(parts)
-    centers = [[0.0, 0.0, bottom_z + floor / 2]] + [list(q[1]) for q in parts]
-    turns = [[0.0, 0.0, 0.0, 1.0]] + [list(q[2]) for q in parts]
-    shape = pybullet.createCollisionShapeArray(types, radii=radii, halfExtents=halves, lengths=lengths,
-                                               collisionFramePositions=centers, collisionFrameOrientations=turns,
-                                               physicsClientId=client)
-    seen = parts[:15]
-    seen.append(((c.radius * 0.7, c.radius * 0.7, c.wall / 2), (0.0, 0.0, bottom_z + c.wall / 2), (0, 0, 0, 1)))
-    visual = pybullet.createVisualShapeArray([pybullet.GEOM_BOX] * len(seen), halfExtents=[list(q[0]) for q in seen],
-                                             visualFramePositions=[list(q[1]) for q in seen],
-                                             visualFrameOrientations=[list(q[2]) for q in seen],
-                                             rgbaColors=[list(knowledge.color)] * len(seen), physicsClientId=client)
+    """A hollow container: convex pieces from one mesh file (``containers``), which is also
+    what is seen. Its frame is at the centre of its bounding box."""
+    mesh = container_mesh(knowledge.shape.container)
+    shape = pybullet.createCollisionShape(pybullet.GEOM_MESH, fileName=mesh, physicsClientId=client)
+    visual = pybullet.createVisualShape(pybullet.GEOM_MESH, fileName=mesh, rgbaColor=list(knowledge.color),
+                                        physicsClientId=client)
     body = pybullet.createMultiBody(knowledge.mass, shape, visual, list(position), list(orientation),
                                     physicsClientId=client)
-    pybullet.changeDynamics(body, -1, lateralFriction=0.8, physicsClientId=client)
+    pybullet.changeDynamics(body, -1, lateralFriction=0.8, spinningFriction=0.01, physicsClientId=client)
     return body
 
 
@@ -193,10 +141,11 @@ def particles(client: int, center: np.ndarray, inner_radius: float, bottom_z: fl
                 break
             z = bottom_z + radius * 1.2 + layer * spacing
             body = pybullet.createMultiBody(0.002, shape, visual, [center[0] + x, center[1] + y, z],
-                                            physicsClientId=client)
+                                            useMaximalCoordinates=True, physicsClientId=client)
             # continuous collision detection: a falling bead moves more than a wall's thickness per step
-            pybullet.changeDynamics(body, -1, lateralFriction=0.3, rollingFriction=0.0005, restitution=0.1,
-                                    ccdSweptSphereRadius=0.9 * radius, physicsClientId=client)
+            # spinning friction too, else a bead spins on forever and its container never sleeps
+            pybullet.changeDynamics(body, -1, lateralFriction=0.3, rollingFriction=0.0005, spinningFriction=0.001,
+                                    restitution=0.1, ccdSweptSphereRadius=0.9 * radius, physicsClientId=client)
             bodies.append(body)
         layer += 1
     return bodies

@@ -28,6 +28,7 @@ from .pr2 import PR2Body, connect, load_pr2
 __all__ = ["World", "SceneObject", "Grasp", "CutEvent", "PARK"]
 
 PHYSICS_HZ = 240
+CONTACT_M = 0.004
 PARK = PR2_PARK
 
 
@@ -114,8 +115,10 @@ class World:
         pybullet.resetSimulation(physicsClientId=client)
         pybullet.setGravity(0, 0, -9.81, physicsClientId=client)
         pybullet.setTimeStep(1.0 / PHYSICS_HZ, physicsClientId=client)
+        # contacts from 4 mm (Bullet's default, 20 mm, pairs every bead of a pile with every
+        # other: twice the cost per step for the same motion)
         pybullet.setPhysicsEngineParameter(deterministicOverlappingPairs=1, numSolverIterations=10,
-                                           physicsClientId=client)
+                                           contactBreakingThreshold=CONTACT_M, physicsClientId=client)
         for surface in kitchen.surfaces.values():
             half = (surface.size[0] / 2, surface.size[1] / 2, surface.height / 2)
             static_box(client, (*surface.center, surface.height / 2), half, (0.85, 0.82, 0.75, 1.0))
@@ -149,9 +152,24 @@ class World:
                 for food in world.objects.values():
                     if "cut" in food.knowledge.affordances:
                         pybullet.setCollisionFilterPair(tool.body, food.body, -1, -1, 0, physicsClientId=client)
+        for body in world._dynamic_bodies():
+            # what rests may sleep: a pour's beads cost little until their container moves
+            pybullet.changeDynamics(body, -1, activationState=pybullet.ACTIVATION_STATE_ENABLE_SLEEPING,
+                                    physicsClientId=client)
         for _ in range(PHYSICS_HZ // 4):  # let the objects settle on the worktops
             pybullet.stepSimulation(physicsClientId=client)
         return world
+
+    def _dynamic_bodies(self) -> list[int]:
+        return [o.body for o in self.objects.values()] + [b for beads in self.contents.values() for b in beads]
+
+    def _keep_awake(self, name: str, awake: bool) -> None:
+        """A held object and what it carries never sleep (a carried bead is slow enough to);
+        let go, they may again once they are at rest."""
+        state = (pybullet.ACTIVATION_STATE_WAKE_UP | pybullet.ACTIVATION_STATE_DISABLE_SLEEPING if awake
+                 else pybullet.ACTIVATION_STATE_ENABLE_SLEEPING)
+        for body in [self.objects[name].body, *self.contents.get(name, [])]:
+            pybullet.changeDynamics(body, -1, activationState=state, physicsClientId=self.client)
 
     def _add_object(self, name: str, knowledge: ObjectKnowledge, placed) -> None:
         half = half_extents(knowledge)
@@ -210,6 +228,7 @@ class World:
         gripper = self.frame_pose(PR2_GRIPPER_FRAMES[arm])
         self.grasps[arm] = Grasp(name, gripper.actInv(self.object_pose(name)))
         thing = self.objects[name]
+        self._keep_awake(name, True)
         if thing.knowledge.shape.container is not None:
             # a container is dragged by a stiff constraint rather than teleported, so it has real
             # velocities and what it carries stays on its bottom and walls
@@ -224,6 +243,7 @@ class World:
     def release(self, arm: str) -> str | None:
         grasp = self.grasps.pop(arm, None)
         if grasp is not None:
+            self._keep_awake(grasp.object, False)
             drag = self._drags.pop(grasp.object, None)
             if drag is not None:
                 pybullet.removeConstraint(drag, physicsClientId=self.client)
