@@ -220,12 +220,9 @@ class PickUp(MotionLeaf):
         pose = world.object_pose(thing.name)
         tool = thing.knowledge.tool
         if thing.knowledge.shape.container is not None:  # a cup or a bottle: from the side
-            from .pouring import side_grasp
+            from .pouring import side_pickup
 
-            grasp = side_grasp(world, thing, pose)
-            point = grasp.translation
-            above = pin.SE3(grasp.rotation, point - 0.08 * grasp.rotation[:, 0] + [0, 0, 0.04])  # back and up
-            lifted = pin.SE3(grasp.rotation, point + [0, 0, 0.08])
+            above, grasp, lifted = side_pickup(world, thing, pose)
         else:
             grasp = top_grasp(thing, pose)
             point = grasp.translation

@@ -44,11 +44,13 @@ class NodeFailure(Exception):
 @dataclass
 class Segment:
     """One part of a motion: ``plan`` makes its trajectory from the current joint positions
-    (None: nothing to move); ``then`` runs when it has finished (a grasp, a check)."""
+    (None: nothing to move); ``then`` runs when it has finished (a grasp, a check); ``until``,
+    asked every tick while it runs, ends it early when it says so (the flow has stopped)."""
 
     what: str
     plan: Callable[[np.ndarray], JointTrajectory | None]
     then: Callable[[], None] | None = None
+    until: Callable[[], bool] | None = None
 
 
 def down_pose(point: np.ndarray, closing: np.ndarray) -> pin.SE3:
@@ -213,6 +215,8 @@ class MotionLeaf(Leaf):
             return Status.FAILURE
         world = self.world
         if self.running is not None:
+            if self.running.until is not None and world.moving(self.motion_key) and self.running.until():
+                world.stop(self.motion_key)
             if world.moving(self.motion_key):
                 self.feedback_message = f"{self.running.what}"
                 return Status.RUNNING

@@ -18,6 +18,7 @@ from py_trees.common import Status
 
 from cutpour.kinematics import (
     PR2_GRIPPER_FRAMES,
+    JointTrajectory,
     MotionError,
     cartesian_motion,
 )
@@ -26,7 +27,7 @@ from cutpour.registry import Param
 from .base import Leaf
 from .motion import SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, gripper_reach, scene_object
 
-__all__ = ["ResolvePour", "Tilt", "TiltBack", "CheckPour", "POURING_LEAVES", "side_grasp", "lip_frame",
+__all__ = ["ResolvePour", "Tilt", "TiltBack", "CheckPour", "POURING_LEAVES", "side_grasp", "side_pickup", "lip_frame",
            "SIDES", "container_geometry", "lip_pose"]
 
 SIDES = ("front", "back", "left", "right")
@@ -34,6 +35,8 @@ POUR = Param("pour", "dict", doc="the pour plan written by resolve_pour, usually
 ARM = Param("arm", "str", doc="left or right", choices=("left", "right"))
 TILT_SPEED = math.radians(40.0)  # rad/s
 POURING = {"angular_speed": TILT_SPEED, "linear_speed": 0.08, "max_angular_step_rad": math.radians(4.0)}
+# carrying a full source upright: slow enough that nothing sloshes out
+CARRY = {"linear_speed": 0.2, "velocity_scale": 0.5}
 # turns and moves while nothing flows (to horizontal, down, and all the way back)
 TURNING = {"angular_speed": math.radians(70.0), "linear_speed": 0.15, "max_angular_step_rad": math.radians(4.0)}
 LIFT_M = 0.08
@@ -65,6 +68,15 @@ def side_grasp(world: Any, thing: Any, pose: pin.SE3) -> pin.SE3:
     y = np.cross([0.0, 0.0, 1.0], x)
     point = pose.translation + np.array([0.0, 0.0, -total / 2 + 0.55 * body])
     return pin.SE3(np.column_stack([x, y, np.cross(x, y)]), point)
+
+
+def side_pickup(world: Any, thing: Any, pose: pin.SE3) -> tuple[pin.SE3, pin.SE3, pin.SE3]:
+    """The gripper poses of picking a container up from the side: before (back and up), at
+    the grasp, lifted."""
+    grasp = side_grasp(world, thing, pose)
+    point = grasp.translation
+    above = pin.SE3(grasp.rotation, point - 0.08 * grasp.rotation[:, 0] + [0, 0, 0.04])
+    return above, grasp, pin.SE3(grasp.rotation, point + [0, 0, 0.08])
 
 
 def _direction(world: Any, side: str, target_pose: pin.SE3) -> np.ndarray:
@@ -101,13 +113,11 @@ def lip_drop(source: Any, target: Any, direction: np.ndarray, angle: float, upri
     """How far below its lip the source reaches over the target's opening when tilted by
     ``angle`` (rad) about the lip from its ``upright`` orientation (m; 0 when nothing of it is
     over the target)."""
-    rotation = upright
-    _, height, _ = container_geometry(source)
-    opening = container_geometry(source)[0]
-    lip = upright.T @ (opening * direction) + np.array([0.0, 0.0, height / 2])
+    opening, height, _ = container_geometry(source)
+    lip = upright.T @ (opening * direction) + np.array([0.0, 0.0, height / 2])  # in the source's frame
     axis = np.cross([0.0, 0.0, 1.0], direction)
     turn = pin.exp3(axis / np.linalg.norm(axis) * angle)
-    relative = (_outline(source) - lip) @ (turn @ rotation).T
+    relative = (_outline(source) - lip) @ (turn @ upright).T  # world axes, from the lip
     _, _, t_body = container_geometry(target)
     over = np.linalg.norm(relative[:, :2] - _reach(source, target) * direction[:2], axis=1) < t_body + RIM_MARGIN_M / 2
     return float(max(0.0, -relative[over, 2].min())) if over.any() else 0.0
@@ -145,10 +155,11 @@ def lip_pose(world: Any, source: Any, target: Any, direction: np.ndarray) -> pin
 
 def tilt_waypoints(source: Any, target: Any, direction: np.ndarray, angle: float, upright: pin.SE3,
                    rotation: np.ndarray) -> list[tuple[str, pin.SE3, dict]]:
-    """The lip poses (with their motion's speeds) of a tilt from ``upright`` (the tilt-approach pose of the lip; the source
-    upright at ``rotation``) to ``angle``: one turn about the lip; or, when the source had to be
-    raised over the target (a bottle), a turn to horizontal, down to the pouring height, and
-    the rest of the turn there (nothing flows from a bottle before it is past horizontal)."""
+    """The lip poses of a tilt (each with its motion's speeds) from ``upright`` (the tilt-
+    approach pose of the lip; the source upright at ``rotation``) to ``angle``: one turn about
+    the lip; or, when the source had to be raised over the target (a bottle), a turn to
+    horizontal, down to the pouring height, and the rest of the turn there (nothing flows
+    from a bottle before it is past horizontal)."""
     drop = pour_drop(source, target, direction, angle, rotation)
     if drop == 0.0:
         return [(f"tilt {math.degrees(angle):.0f} deg", tilted(upright, direction, angle), POURING)]
@@ -213,8 +224,10 @@ class ResolvePour(ResolverLeaf):
             raise NodeFailure(f"one cannot pour from the {source.name}")
         holder = next((a for a in ("left", "right") if world.holding(a) == source.name), None)
         arm = self.value("arm")
-        arms = [holder] if holder else ([a for a in ("right", "left") if world.holding(a) is None]
-                                        if arm == "auto" else [arm])
+        where = world.object_pose(source.name).translation
+        free = sorted((a for a in ("right", "left") if world.holding(a) is None),  # the nearer arm first
+                      key=lambda a: np.linalg.norm(world.frame_pose(PR2_GRIPPER_FRAMES[a]).translation - where))
+        arms = [holder] if holder else (free if arm == "auto" else [arm])
         if not arms:
             raise NodeFailure("no free arm to pour with")
         angle = self.value("angle_deg")
@@ -241,11 +254,13 @@ class ResolvePour(ResolverLeaf):
         world = self.context.world
         direction = _direction(world, side, world.object_pose(target.name))
         source_pose = world.object_pose(source.name)
-        grasp = (world.frame_pose(PR2_GRIPPER_FRAMES[arm]) if world.holding(arm) == source.name
-                 else side_grasp(world, source, source_pose))
+        held = world.holding(arm) == source.name
+        before, grasp, _ = side_pickup(world, source, source_pose)
+        if held:
+            grasp = world.frame_pose(PR2_GRIPPER_FRAMES[arm])
         lip_in_gripper = grasp.actInv(source_pose * lip_in_source(world, source, direction))
         start = lip_pose(world, source, target, direction)
-        checks = [("the source", grasp)] if world.holding(arm) != source.name else []
+        checks = [] if held else [("the way to the source", before), ("the source", grasp)]
         checks += [("the tilt-approach pose", start * lip_in_gripper.inverse())]
         checks += [(f"the pose of '{what}'", pose * lip_in_gripper.inverse())
                    for what, pose, _ in tilt_waypoints(source, target, direction, angle, start, source_pose.rotation)]
@@ -258,10 +273,14 @@ class ResolvePour(ResolverLeaf):
 
 class Tilt(MotionLeaf):
     """Tip the held source about its lip by the pour's angle, then hold it there while the
-    contents flow (``pause`` seconds)."""
+    contents flow: until what the source holds (its weight, as a wrist force sensor feels
+    it) has not changed for ``settle`` seconds, at least ``settle`` and at most ``pause``."""
 
     NODE_TYPE = "tilt"
-    PARAMS = (ARM, POUR, Param("pause", "float", 2.5, "seconds to hold the tilt", unit="s", minimum=0.0))
+    PARAMS = (ARM, POUR,
+              Param("pause", "float", 3.0, "the longest the tilt is held", unit="s", minimum=0.0),
+              Param("settle", "float", 0.6, "how long nothing must have flowed to stop holding", unit="s",
+                    minimum=0.0))
 
     def segments(self) -> list[Segment]:
         world, arm = self.world, self.value("arm")
@@ -274,13 +293,29 @@ class Tilt(MotionLeaf):
         turns = tilt_waypoints(source, target, np.array(plan["direction"]), math.radians(plan["angle_deg"]),
                                world.frame_pose(frame), world.object_pose(source.name).rotation)
         pause = float(self.value("pause"))
+        flow = FlowWatch(world, source.name, float(self.value("settle")))
         return [self.line_to(arm, frame, goal, what, **speeds) for what, goal, speeds in turns] + [
-            Segment("let it flow", lambda positions: _still(world, positions, pause))]
+            Segment("let it flow", lambda positions: _still(world, positions, pause), until=flow.stopped)]
+
+
+class FlowWatch:
+    """Whether the flow out of a source has stopped: what is left in it unchanged for
+    ``settle`` seconds of simulated time (or nothing left)."""
+
+    def __init__(self, world: Any, source: str, settle: float) -> None:
+        self.world, self.source, self.settle = world, source, settle
+        self.left: float | None = None
+        self.since = 0.0
+
+    def stopped(self) -> bool:
+        left = self.world.held_fraction(self.source)
+        if left != self.left:
+            self.left, self.since = left, self.world.time
+        return left == 0.0 or self.world.time - self.since >= self.settle
 
 
 def _still(world: Any, positions: np.ndarray, seconds: float) -> Any:
-    from cutpour.kinematics import JointTrajectory
-
+    """Holding still for ``seconds`` (a trajectory that does not move)."""
     if seconds <= 0:
         return None
     return JointTrajectory(world.kinematics.joint_names, np.array([0.0, seconds]), np.array([positions, positions]))
@@ -347,12 +382,13 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
     world.kinematics.add_tool_frame(lip_frame(arm), leaf.gripper(arm), world.grasps[arm].offset * lip)
     goal = lip_pose(world, source, target, direction)
     above = pin.SE3(goal.rotation, goal.translation + np.array([0.0, 0.0, 0.10]))
-    turns = [(pose, speeds) for _, pose, speeds in tilt_waypoints(source, target, direction, math.radians(float(plan["angle_deg"])),
-                                                goal, world.object_pose(source.name).rotation)]
+    angle = math.radians(float(plan["angle_deg"]))
+    turns = [(pose, speeds) for _, pose, speeds in
+             tilt_waypoints(source, target, direction, angle, goal, world.object_pose(source.name).rotation)]
     what = f"the {source.name} over the {target.name}"
     frame = lip_frame(arm)
     kin, mask = world.kinematics, leaf.arm_mask(arm)
-    gentle = {"linear_speed": 0.12, "velocity_scale": 0.3}
+    gentle, slow = CARRY, CARRY["velocity_scale"]
 
     def pours_from(positions: np.ndarray) -> bool:
         """Whether, from ``positions`` above the target, the lowering and the tilt exist."""
@@ -366,12 +402,12 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
             return False
 
     line = leaf.line_to(arm, frame, above, what, **gentle)
-    move = leaf.move_to(arm, frame, above, what, velocity_scale=0.25)
+    move = leaf.move_to(arm, frame, above, what, velocity_scale=slow)
 
     failure = f"{what}: no arm configuration there can lower and tilt the {source.name}"
-    plan_above = leaf.reach_for(arm, line, move, pours_from, failure, seed=7, velocity_scale=0.25)
+    plan_above = leaf.reach_for(arm, line, move, pours_from, failure, seed=7, velocity_scale=slow)
 
-    down = leaf.line_to(arm, frame, goal, f"lower the {source.name}", linear_speed=0.06, velocity_scale=0.3)
+    down = leaf.line_to(arm, frame, goal, f"lower the {source.name}", linear_speed=0.1, velocity_scale=slow)
     if np.linalg.norm(world.frame_pose(frame).translation[:2] - above.translation[:2]) < 0.02:
         return [Segment(what, plan_above), down]
     # first straight up to the travel height (a straight carry keeps the source upright)
@@ -381,7 +417,7 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
     over = pin.SE3(above.rotation, np.array([*above.translation[:2], travel]))
     lift, carry = leaf.line_to(arm, frame, rise, "raise", **gentle), leaf.line_to(arm, frame, over, what, **gentle)
 
-    plan_carry = leaf.reach_for(arm, carry, move, pours_from, failure, seed=7, velocity_scale=0.25)
+    plan_carry = leaf.reach_for(arm, carry, move, pours_from, failure, seed=7, velocity_scale=slow)
 
     def plan_rise(positions: np.ndarray) -> Any:
         try:

@@ -28,8 +28,12 @@ def test_scenario_meets_its_expect_block(path: Path, tmp_path: Path) -> None:
         # the slices are real bodies of the planned thickness, measured from the split
         assert all(abs(s["thickness_m"] - 0.02) < 0.004 for s in slices)
     if loaded.scenario.expect and loaded.scenario.expect.poured:
-        (pour,) = data["outcome"]["pours"]  # counted from the beads' final positions
-        assert pour["particles"] > 0 and pour["in_target"] + pour["spilled"] + pour["in_source"] == pytest.approx(1.0)
+        pours = data["outcome"]["pours"]  # counted from the beads' final positions, one per source
+        assert pours and len({p["source"] for p in pours}) == len(pours)
+        for pour in pours:
+            assert pour["particles"] > 0
+            assert pour["in_target"] + pour["spilled"] + pour["in_source"] == pytest.approx(1.0)
+            assert pour["in_target"] >= loaded.scenario.expect.poured.min
 
 
 def test_bread_island_cuts_ten_slices_of_20_mm(tmp_path: Path) -> None:

@@ -117,7 +117,7 @@ def _container(client: int, knowledge: ObjectKnowledge, position: Sequence[float
     visual = pybullet.createVisualShape(pybullet.GEOM_MESH, fileName=mesh, rgbaColor=list(knowledge.color),
                                         physicsClientId=client)
     body = pybullet.createMultiBody(knowledge.mass, shape, visual, list(position), list(orientation),
-                                    physicsClientId=client)
+                                    useMaximalCoordinates=True, physicsClientId=client)
     pybullet.changeDynamics(body, -1, lateralFriction=0.8, spinningFriction=0.01, physicsClientId=client)
     return body
 

@@ -25,8 +25,8 @@ from cutpour.knowledge import Container
 
 __all__ = ["container_mesh", "container_pieces", "floor_thickness_for"]
 
-BODY_SEGMENTS = 20
-NECK_SEGMENTS = 10
+BODY_SEGMENTS = 16
+NECK_SEGMENTS = 8
 
 
 def floor_thickness_for(container: Container) -> float:

@@ -29,6 +29,8 @@ __all__ = ["World", "SceneObject", "Grasp", "CutEvent", "PARK"]
 
 PHYSICS_HZ = 240
 CONTACT_M = 0.004
+SOLVER_ITERATIONS = 5  # measured: as good a pour as 10, a third less time per step
+GRAVITY = np.array([0.0, 0.0, -9.81])
 PARK = PR2_PARK
 
 
@@ -98,7 +100,7 @@ class World:
     start_poses: dict[str, pin.SE3] = field(default_factory=dict)
     contents: dict[str, list[int]] = field(default_factory=dict)  # container -> its particles' bodies
     pours: list[tuple[str, str]] = field(default_factory=list)  # (source, target), as tilted
-    _drags: dict[str, int] = field(default_factory=dict)  # held container -> its drag constraint
+    _driven: set[str] = field(default_factory=set)  # held containers, moved by their velocities
     _armed: dict[tuple[str, str], bool] = field(default_factory=dict)
     _last_edge: dict[str, np.ndarray] = field(default_factory=dict)
     _slices: dict[str, int] = field(default_factory=dict)
@@ -113,11 +115,11 @@ class World:
         the GUI), and headless runs step faster without it."""
         client = connect(gui)
         pybullet.resetSimulation(physicsClientId=client)
-        pybullet.setGravity(0, 0, -9.81, physicsClientId=client)
+        pybullet.setGravity(*GRAVITY, physicsClientId=client)
         pybullet.setTimeStep(1.0 / PHYSICS_HZ, physicsClientId=client)
         # contacts from 4 mm (Bullet's default, 20 mm, pairs every bead of a pile with every
         # other: twice the cost per step for the same motion)
-        pybullet.setPhysicsEngineParameter(deterministicOverlappingPairs=1, numSolverIterations=10,
+        pybullet.setPhysicsEngineParameter(deterministicOverlappingPairs=0, numSolverIterations=SOLVER_ITERATIONS,
                                            contactBreakingThreshold=CONTACT_M, physicsClientId=client)
         for surface in kitchen.surfaces.values():
             half = (surface.size[0] / 2, surface.size[1] / 2, surface.height / 2)
@@ -163,13 +165,9 @@ class World:
     def _dynamic_bodies(self) -> list[int]:
         return [o.body for o in self.objects.values()] + [b for beads in self.contents.values() for b in beads]
 
-    def _keep_awake(self, name: str, awake: bool) -> None:
-        """A held object and what it carries never sleep (a carried bead is slow enough to);
-        let go, they may again once they are at rest."""
-        state = (pybullet.ACTIVATION_STATE_WAKE_UP | pybullet.ACTIVATION_STATE_DISABLE_SLEEPING if awake
-                 else pybullet.ACTIVATION_STATE_ENABLE_SLEEPING)
-        for body in [self.objects[name].body, *self.contents.get(name, [])]:
-            pybullet.changeDynamics(body, -1, activationState=state, physicsClientId=self.client)
+    def _wake(self, body: int) -> None:
+        pybullet.changeDynamics(body, -1, activationState=pybullet.ACTIVATION_STATE_WAKE_UP,
+                                physicsClientId=self.client)
 
     def _add_object(self, name: str, knowledge: ObjectKnowledge, placed) -> None:
         half = half_extents(knowledge)
@@ -228,14 +226,11 @@ class World:
         gripper = self.frame_pose(PR2_GRIPPER_FRAMES[arm])
         self.grasps[arm] = Grasp(name, gripper.actInv(self.object_pose(name)))
         thing = self.objects[name]
-        self._keep_awake(name, True)
+        self._wake(thing.body)
         if thing.knowledge.shape.container is not None:
-            # a container is dragged by a stiff constraint rather than teleported, so it has real
-            # velocities and what it carries stays on its bottom and walls
-            position, orientation = _bullet_from_pose(self.object_pose(name))
-            self._drags[name] = pybullet.createConstraint(
-                thing.body, -1, -1, -1, pybullet.JOINT_FIXED, [0, 0, 0], [0, 0, 0], position,
-                childFrameOrientation=orientation, physicsClientId=self.client)
+            # a container is driven by its velocity rather than teleported, so that what it
+            # carries feels it move and stays on its bottom and walls
+            self._driven.add(name)
         local = self.grasps[arm].offset.rotation  # the object's axes in the gripper's frame
         across = float(np.abs(local @ (2 * self.objects[name].half))[1])  # its width between the fingers
         self.set_gripper(arm, min(across, GRIPPER_OPENING_M))
@@ -243,14 +238,21 @@ class World:
     def release(self, arm: str) -> str | None:
         grasp = self.grasps.pop(arm, None)
         if grasp is not None:
-            self._keep_awake(grasp.object, False)
-            drag = self._drags.pop(grasp.object, None)
-            if drag is not None:
-                pybullet.removeConstraint(drag, physicsClientId=self.client)
+            self._driven.discard(grasp.object)
             pybullet.resetBaseVelocity(self.objects[grasp.object].body, [0, 0, 0], [0, 0, 0],
                                        physicsClientId=self.client)
         self.set_gripper(arm, GRIPPER_OPENING_M)
         return grasp.object if grasp else None
+
+    def _drive(self, body: int, pose: pin.SE3) -> None:
+        """Give ``body`` the velocities that bring it to ``pose`` in one physics step (gravity,
+        which the step adds, taken off). It is woken every step, since a sleeping body ignores
+        its velocity, and what it carries wakes with it (Bullet wakes what touches it)."""
+        self._wake(body)
+        here = _pose_from_bullet(*pybullet.getBasePositionAndOrientation(body, physicsClientId=self.client))
+        linear = (pose.translation - here.translation) * PHYSICS_HZ - GRAVITY / PHYSICS_HZ
+        angular = pin.log3(pose.rotation @ here.rotation.T) * PHYSICS_HZ
+        pybullet.resetBaseVelocity(body, linear.tolist(), angular.tolist(), physicsClientId=self.client)
 
     def set_gripper(self, arm: str, opening: float) -> None:
         """Open the fingers to ``opening`` m (what is seen; the grasp itself is the attachment)."""
@@ -267,6 +269,15 @@ class World:
         radius = thing.knowledge.shape.container.radius
         return bool(np.hypot(local[0], local[1]) < radius + margin and -thing.half[2] <= local[2] <= thing.half[2]
                     + margin)
+
+    def held_fraction(self, container: str) -> float:
+        """The fraction of ``container``'s own particles still inside it (what its weight tells)."""
+        bodies = self.contents.get(container, [])
+        if not bodies:
+            return 0.0
+        where = [pybullet.getBasePositionAndOrientation(b, physicsClientId=self.client)[0] for b in bodies]
+        inside = sum(1 for point in where if self.inside(container, point))
+        return inside / len(bodies)
 
     def pour_outcome(self, source: str, target: str) -> dict:
         """Where the source's particles are now: fractions in the target, in the source, spilled."""
@@ -308,9 +319,8 @@ class World:
             pose = self.frame_pose(PR2_GRIPPER_FRAMES[arm]) * grasp.offset
             body = self.objects[grasp.object].body
             position, orientation = _bullet_from_pose(pose)
-            if grasp.object in self._drags:
-                pybullet.changeConstraint(self._drags[grasp.object], position, orientation, maxForce=2000.0,
-                                          physicsClientId=self.client)
+            if grasp.object in self._driven:
+                self._drive(body, pose)
                 continue
             pybullet.resetBasePositionAndOrientation(body, position, orientation, physicsClientId=self.client)
             pybullet.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
