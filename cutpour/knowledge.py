@@ -177,6 +177,12 @@ class ObjectKnowledge(Strict):
             raise ValueError("pouring from or into an object needs a container shape")
         if len(set(self.affordances)) != len(self.affordances):
             raise ValueError("an affordance is listed twice")
+        approach = self.poses.get("tilt_approach")
+        if approach is not None and "pour_from" not in self.affordances:
+            raise ValueError("a tilt_approach pose is for a source to pour from (add pour_from to the affordances)")
+        if approach is not None and any(approach.rpy_deg):
+            raise ValueError("the tilt_approach pose is a position (the lip from the target's rim centre: "
+                             "x towards the target, z up); leave out rpy_deg")
         return self
 
 

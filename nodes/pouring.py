@@ -38,7 +38,7 @@ POURING = {"angular_speed": TILT_SPEED, "linear_speed": 0.08, "max_angular_step_
 # carrying a full source upright: slow enough that nothing sloshes out
 CARRY = {"linear_speed": 0.2, "velocity_scale": 0.5}
 # turns and moves while nothing flows (to horizontal, down, and all the way back)
-TURNING = {"angular_speed": math.radians(70.0), "linear_speed": 0.15, "max_angular_step_rad": math.radians(4.0)}
+TURNING = {"angular_speed": math.radians(90.0), "linear_speed": 0.15, "max_angular_step_rad": math.radians(4.0)}
 LIFT_M = 0.08
 RIM_MARGIN_M = 0.004  # the lip beyond the target's rim (m)
 CLEARANCE_M = 0.01  # the source above the target's rim, where it is over it (m)
@@ -109,75 +109,88 @@ def _outline(source: Any) -> np.ndarray:
     return np.array([(r * np.cos(a), r * np.sin(a), z) for r, z in rings for a in angles])
 
 
-def lip_drop(source: Any, target: Any, direction: np.ndarray, angle: float, upright: np.ndarray) -> float:
+def _pour_frame(direction: np.ndarray) -> np.ndarray:
+    """Axes of a pour: x along the pouring direction (source to target), z up."""
+    return np.column_stack([direction, np.cross([0.0, 0.0, 1.0], direction), [0.0, 0.0, 1.0]])
+
+
+def lip_drop(source: Any, target: Any, direction: np.ndarray, angle: float, upright: np.ndarray,
+             lip_xy: np.ndarray) -> float:
     """How far below its lip the source reaches over the target's opening when tilted by
-    ``angle`` (rad) about the lip from its ``upright`` orientation (m; 0 when nothing of it is
-    over the target)."""
+    ``angle`` (rad) about the lip from its ``upright`` orientation, the lip at ``lip_xy`` from
+    the target's axis (m; 0 when nothing of it is over the target)."""
     opening, height, _ = container_geometry(source)
     lip = upright.T @ (opening * direction) + np.array([0.0, 0.0, height / 2])  # in the source's frame
     axis = np.cross([0.0, 0.0, 1.0], direction)
     turn = pin.exp3(axis / np.linalg.norm(axis) * angle)
     relative = (_outline(source) - lip) @ (turn @ upright).T  # world axes, from the lip
     _, _, t_body = container_geometry(target)
-    over = np.linalg.norm(relative[:, :2] - _reach(source, target) * direction[:2], axis=1) < t_body + RIM_MARGIN_M / 2
+    over = np.linalg.norm(relative[:, :2] + lip_xy[:2], axis=1) < t_body + RIM_MARGIN_M / 2
     return float(max(0.0, -relative[over, 2].min())) if over.any() else 0.0
 
 
-def lip_height(source: Any, target: Any, direction: np.ndarray, angle: float, upright: np.ndarray) -> float:
+def lip_height(source: Any, target: Any, direction: np.ndarray, angle: float, upright: np.ndarray,
+               lip_xy: np.ndarray) -> float:
     """The lip's height above the target's rim at a tilt of ``angle``: the thesis' Z = source
     height / 5, or more where the source would otherwise reach down to the rim."""
     _, s_height, _ = container_geometry(source)
-    return max(s_height / 5, lip_drop(source, target, direction, angle, upright) + CLEARANCE_M)
+    return max(s_height / 5, lip_drop(source, target, direction, angle, upright, lip_xy) + CLEARANCE_M)
 
 
-def pour_drop(source: Any, target: Any, direction: np.ndarray, angle: float, upright: np.ndarray) -> float:
-    """How far the lip goes down between the tilt-approach and the pour: 0 for a source that
-    tilts beside the target (a cup); a bottle raised over the target comes down once it is
-    horizontal (m)."""
-    first = min(angle, math.pi / 2)
-    low = max(lip_height(source, target, direction, a, upright) for a in np.linspace(first, angle, 9))
-    drop = lip_height(source, target, direction, 0.0, upright) - low
-    return drop if drop >= 0.005 and first < angle else 0.0
+def approach_offset(source: Any, target: Any, direction: np.ndarray, upright: np.ndarray) -> np.ndarray:
+    """Where the lip goes before the tilt, from the centre of the target's rim in the pour's
+    axes (:func:`_pour_frame`): the source's knowledge (``poses: {tilt_approach: {xyz}}``, the
+    same for every side: the sides are its turns), else derived from both shapes."""
+    override = source.knowledge.poses.get("tilt_approach")
+    if override is not None:
+        return np.array(override.xyz, dtype=float)
+    lip_xy = -_reach(source, target) * direction
+    return np.array([-_reach(source, target), 0.0, lip_height(source, target, direction, 0.0, upright, lip_xy)])
 
 
-def lip_pose(world: Any, source: Any, target: Any, direction: np.ndarray) -> pin.SE3:
-    """Where the source's lip goes before the tilt (upright): as the thesis does it, the
-    source beside the target and its lip Z = source height / 5 above the target's rim, the
-    lip just over the rim (a wide cup); a bottle's lip goes over the opening's inside, high
-    enough for its bottom to clear the rim."""
+def lip_pose(world: Any, source: Any, target: Any, direction: np.ndarray,
+             upright: np.ndarray | None = None) -> pin.SE3:
+    """Where the source's lip goes before the tilt (the source upright, ``upright`` its
+    orientation, by default the present one): as the thesis does it, the source beside the
+    target and its lip Z = source height / 5 above the target's rim, the lip just over the
+    rim (a wide cup); a bottle's lip goes over the opening's inside, high enough for its
+    bottom to clear the rim. The source's knowledge may say otherwise (:func:`approach_offset`)."""
     _, t_height, _ = container_geometry(target)
     top = world.object_pose(target.name).translation + np.array([0.0, 0.0, t_height / 2])
-    rotation = world.object_pose(source.name).rotation
-    rise = lip_height(source, target, direction, 0.0, rotation)
-    point = top - _reach(source, target) * direction + np.array([0.0, 0.0, rise])
-    return pin.SE3(rotation, point)
+    rotation = world.object_pose(source.name).rotation if upright is None else upright
+    return pin.SE3(rotation, top + _pour_frame(direction) @ approach_offset(source, target, direction, rotation))
 
 
-def tilt_waypoints(source: Any, target: Any, direction: np.ndarray, angle: float, upright: pin.SE3,
+def tilt_waypoints(world: Any, source: Any, target: Any, direction: np.ndarray, angle: float, upright: pin.SE3,
                    rotation: np.ndarray) -> list[tuple[str, pin.SE3, dict]]:
     """The lip poses of a tilt (each with its motion's speeds) from ``upright`` (the tilt-
     approach pose of the lip; the source upright at ``rotation``) to ``angle``: one turn about
-    the lip; or, when the source had to be raised over the target (a bottle), a turn to
-    horizontal, down to the pouring height, and the rest of the turn there (nothing flows
-    from a bottle before it is past horizontal)."""
-    drop = pour_drop(source, target, direction, angle, rotation)
-    if drop == 0.0:
-        return [(f"tilt {math.degrees(angle):.0f} deg", tilted(upright, direction, angle), POURING)]
+    the lip; or, when the upright source is over the target (a bottle, raised to clear the
+    rim), a turn to horizontal, down to the pouring height, and the rest of the turn there
+    (nothing flows from a bottle before it is past horizontal)."""
+    single = [(f"tilt {math.degrees(angle):.0f} deg", tilted(upright, direction, angle), POURING)]
     first = math.pi / 2
+    _, t_height, _ = container_geometry(target)
+    axis = world.object_pose(target.name).translation + np.array([0.0, 0.0, t_height / 2])
+    lip_xy = upright.translation - axis
+    if angle <= first or lip_drop(source, target, direction, 0.0, rotation, lip_xy) == 0.0:
+        return single
+    low = max(lip_height(source, target, direction, a, rotation, lip_xy) for a in np.linspace(first, angle, 9))
+    drop = lip_xy[2] - low
+    if drop < 0.005:
+        return single
     level = tilted(upright, direction, first)
     lowered = pin.SE3(level.rotation, level.translation - np.array([0.0, 0.0, drop]))
     return [(f"tilt {math.degrees(first):.0f} deg", level, TURNING), ("lower to pour", lowered, TURNING),
             (f"tilt {math.degrees(angle):.0f} deg", tilted(lowered, direction, angle - first), POURING)]
 
 
-def untilt_waypoints(source: Any, target: Any, direction: np.ndarray, angle: float, here: pin.SE3,
+def untilt_waypoints(world: Any, source: Any, target: Any, direction: np.ndarray, angle: float,
                      rotation: np.ndarray) -> list[tuple[str, pin.SE3, dict]]:
-    """The way back of :func:`tilt_waypoints` from the lip's pose ``here`` at the pour (the
-    source tilted from ``rotation`` about its lip)."""
-    drop = pour_drop(source, target, direction, angle, rotation)
-    back = tilted(here, direction, -angle)
-    upright = pin.SE3(back.rotation, back.translation + np.array([0.0, 0.0, drop]))
-    poses = [pose for _, pose, _ in tilt_waypoints(source, target, direction, angle, upright, rotation)]
+    """The way back of :func:`tilt_waypoints` to the tilt-approach pose (the source upright
+    at ``rotation``)."""
+    upright = lip_pose(world, source, target, direction, rotation)
+    poses = [pose for _, pose, _ in tilt_waypoints(world, source, target, direction, angle, upright, rotation)]
     if len(poses) == 1:
         return [("tilt back", upright, TURNING)]
     return [("tilt back to horizontal", poses[1], TURNING), ("raise", poses[0], TURNING),
@@ -263,7 +276,8 @@ class ResolvePour(ResolverLeaf):
         checks = [] if held else [("the way to the source", before), ("the source", grasp)]
         checks += [("the tilt-approach pose", start * lip_in_gripper.inverse())]
         checks += [(f"the pose of '{what}'", pose * lip_in_gripper.inverse())
-                   for what, pose, _ in tilt_waypoints(source, target, direction, angle, start, source_pose.rotation)]
+                   for what, pose, _ in tilt_waypoints(world, source, target, direction, angle, start,
+                                                       source_pose.rotation)]
         for what, target_pose in checks:
             result = gripper_reach(world, arm, target_pose)
             if not result.success:
@@ -279,7 +293,7 @@ class Tilt(MotionLeaf):
     NODE_TYPE = "tilt"
     PARAMS = (ARM, POUR,
               Param("pause", "float", 3.0, "the longest the tilt is held", unit="s", minimum=0.0),
-              Param("settle", "float", 0.6, "how long nothing must have flowed to stop holding", unit="s",
+              Param("settle", "float", 1.0, "how long nothing must have flowed to stop holding", unit="s",
                     minimum=0.0))
 
     def segments(self) -> list[Segment]:
@@ -290,7 +304,7 @@ class Tilt(MotionLeaf):
             raise NodeFailure(f"the {arm} gripper does not hold the {plan['source']} at a tilt-approach")
         source, target = scene_object(self, plan["source"]), scene_object(self, plan["target"])
         world.pours.append((source.name, target.name))
-        turns = tilt_waypoints(source, target, np.array(plan["direction"]), math.radians(plan["angle_deg"]),
+        turns = tilt_waypoints(world, source, target, np.array(plan["direction"]), math.radians(plan["angle_deg"]),
                                world.frame_pose(frame), world.object_pose(source.name).rotation)
         pause = float(self.value("pause"))
         flow = FlowWatch(world, source.name, float(self.value("settle")))
@@ -334,7 +348,7 @@ class TiltBack(MotionLeaf):
         source, target = scene_object(self, plan["source"]), scene_object(self, plan["target"])
         direction, angle = np.array(plan["direction"]), math.radians(plan["angle_deg"])
         upright = tilted(world.object_pose(source.name), direction, -angle).rotation
-        turns = untilt_waypoints(source, target, direction, angle, world.frame_pose(frame), upright)
+        turns = untilt_waypoints(world, source, target, direction, angle, upright)
         # back about the lip when that motion exists; else any way upright (what is left in the
         # source is little by now, and it is measured either way)
         return [self.line_or_move(arm, frame, goal, what, **speeds) for what, goal, speeds in turns]
@@ -384,7 +398,7 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
     above = pin.SE3(goal.rotation, goal.translation + np.array([0.0, 0.0, 0.10]))
     angle = math.radians(float(plan["angle_deg"]))
     turns = [(pose, speeds) for _, pose, speeds in
-             tilt_waypoints(source, target, direction, angle, goal, world.object_pose(source.name).rotation)]
+             tilt_waypoints(world, source, target, direction, angle, goal, world.object_pose(source.name).rotation)]
     what = f"the {source.name} over the {target.name}"
     frame = lip_frame(arm)
     kin, mask = world.kinematics, leaf.arm_mask(arm)
@@ -407,7 +421,7 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
     failure = f"{what}: no arm configuration there can lower and tilt the {source.name}"
     plan_above = leaf.reach_for(arm, line, move, pours_from, failure, seed=7, velocity_scale=slow)
 
-    down = leaf.line_to(arm, frame, goal, f"lower the {source.name}", linear_speed=0.1, velocity_scale=slow)
+    down = leaf.line_to(arm, frame, goal, f"lower the {source.name}", linear_speed=0.15, velocity_scale=slow)
     if np.linalg.norm(world.frame_pose(frame).translation[:2] - above.translation[:2]) < 0.02:
         return [Segment(what, plan_above), down]
     # first straight up to the travel height (a straight carry keeps the source upright)

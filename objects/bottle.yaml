@@ -4,5 +4,5 @@ shape: {container: {radius: 0.036, height: 0.13, wall: 0.003, neck: {radius: 0.0
 mass: 0.25
 color: [0.3, 0.6, 0.35, 1.0]
 affordances: [pick_up, pour_from]
-contents: {particles: 60, radius: 0.003}
+contents: {particles: 40, radius: 0.003}
 pour: {angle_deg: 160}

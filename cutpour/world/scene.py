@@ -160,6 +160,9 @@ class World:
                                     physicsClientId=client)
         for _ in range(PHYSICS_HZ // 4):  # let the objects settle on the worktops
             pybullet.stepSimulation(physicsClientId=client)
+        for body in world._dynamic_bodies():  # settled: asleep now rather than after Bullet's 2 s
+            pybullet.changeDynamics(body, -1, activationState=pybullet.ACTIVATION_STATE_SLEEP,
+                                    physicsClientId=client)
         return world
 
     def _dynamic_bodies(self) -> list[int]:

@@ -1,0 +1,124 @@
+"""Pouring beyond the scenarios' expect blocks: the containers' shapes, the tilt's plan, a
+pour that misses, the source's own tilt-approach pose, and when the tilt stops holding."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from cutpour.knowledge import Container, Neck
+from cutpour.run import RunOptions, run_scenario
+from cutpour.scenario import builtin_scenarios_dir, load_scenario
+from cutpour.world.containers import container_pieces
+from cutpour.world.scene import World
+from cutpour.nodes.pouring import FlowWatch, _direction, lip_pose, tilt_waypoints
+
+BOTTLE = Container(radius=0.036, height=0.13, wall=0.003, neck=Neck(radius=0.014, height=0.051, shoulder=0.04))
+
+
+def test_a_bottles_neck_is_open_and_its_shoulder_slopes_to_it() -> None:
+    pieces = container_pieces(BOTTLE)
+    corners = np.vstack([c for c, _ in pieces])
+    top = BOTTLE.height / 2 + BOTTLE.neck.height / 2 - BOTTLE.neck.height  # where the body meets the neck
+    # nothing of the bottle inside the neck's bore, all the way down into the body
+    bore = BOTTLE.neck.radius - BOTTLE.wall
+    for piece, _ in pieces:
+        radial = np.hypot(piece[:, 0], piece[:, 1])
+        assert radial.max() >= bore * math.cos(math.pi / 8) - 1e-9 or piece[:, 2].max() < top - 0.04
+    # the shoulder's inner surface rises towards the neck: 22 mm narrower over its 40 mm
+    shoulder = [c for c, _ in pieces[1 + 16:1 + 32]]
+    for piece in shoulder:
+        low, high = piece[piece[:, 2] < piece[:, 2].mean()], piece[piece[:, 2] > piece[:, 2].mean()]
+        assert np.hypot(*high[:, :2].T).min() < np.hypot(*low[:, :2].T).min() - 0.02
+    assert corners[:, 2].max() == np.float64(BOTTLE.height / 2 + BOTTLE.neck.height / 2)
+
+
+def _world(name: str) -> World:
+    loaded = load_scenario(name)
+    return World.build(loaded.scenario, loaded.kitchen, loaded.knowledge)
+
+
+def test_a_bottle_over_the_cup_turns_level_comes_down_then_pours_and_a_cup_just_tilts() -> None:
+    world = _world("pour_island")
+    try:
+        target = world.objects["cup2"]
+        rim = world.object_pose("cup2").translation[2] + target.half[2]
+        for source, expected in (("bottle", ["tilt 90 deg", "lower to pour", "tilt 160 deg"]),
+                                 ("cup1", ["tilt 100 deg"])):
+            thing = world.objects[source]
+            angle = math.radians(thing.knowledge.pour.angle_deg)
+            direction = _direction(world, "right", world.object_pose("cup2"))
+            upright = lip_pose(world, thing, target, direction)
+            turns = tilt_waypoints(world, thing, target, direction, angle, upright, world.object_pose(source).rotation)
+            assert [what for what, _, _ in turns] == expected
+            lip = turns[-1][1].translation
+            # a bottle's lip over the opening's inside, a wide cup's just beyond the rim
+            reach = np.hypot(*(lip - world.object_pose("cup2").translation)[:2])
+            assert reach < target.half[0] - 0.01 if source == "bottle" else abs(reach - target.half[0] - 0.004) < 1e-6
+            # poured from Z = height / 5 above the rim, the thesis' offset, whatever the way there
+            assert abs(lip[2] - rim - 2 * thing.half[2] / 5) < 1e-6
+            if source == "bottle":  # upright, its bottom clears the rim
+                assert upright.translation[2] - 2 * thing.half[2] > rim
+    finally:
+        world.close()
+
+
+def test_a_pour_that_misses_fails_with_what_it_got(tmp_path: Path) -> None:
+    """A cup whose own tilt-approach pose puts its lip 12 cm short of the target: the beads
+    land on the worktop, check_pour says so, and the report counts them as spilled."""
+    objects = tmp_path / "objects"
+    objects.mkdir()
+    cup = yaml.safe_load((Path(__file__).parents[1] / "objects" / "cup.yaml").read_text())
+    cup["type"] = "short_cup"
+    cup["poses"] = {"tilt_approach": {"xyz": [-0.12, 0.0, 0.02]}}
+    (objects / "short_cup.yaml").write_text(yaml.safe_dump(cup))
+    text = (builtin_scenarios_dir() / "pour_front.yaml").read_text().replace("type: cup, on: island, at: [-0.85",
+                                                                            "type: short_cup, on: island, at: [-0.85")
+    assert "short_cup" in text
+    scenario = tmp_path / "miss.yaml"
+    scenario.write_text(text.replace("kitchen: kitchen", f"kitchen: kitchen\nobject_dirs: [{objects}]"))
+    report, _, _ = run_scenario(str(scenario), RunOptions(out=tmp_path / "out"))
+    assert report.status == "failure" and not report.expect["passed"]
+    (pour,) = report.outcome["pours"]
+    assert pour["in_target"] == 0.0 and pour["spilled"] > 0.5
+    failure = next(f for f in report.failures if f["node"] == "check_pour")
+    assert failure["reason"].startswith("0% in the cup2, ") and failure["recovered_by"] is None
+
+
+def test_a_tilt_approach_pose_with_a_rotation_is_refused(tmp_path: Path) -> None:
+    cup = yaml.safe_load((Path(__file__).parents[1] / "objects" / "cup.yaml").read_text())
+    cup["poses"] = {"tilt_approach": {"xyz": [-0.05, 0.0, 0.02], "rpy_deg": [0, 10, 0]}}
+    path = tmp_path / "cup.yaml"
+    path.write_text(yaml.safe_dump(cup))
+    run = subprocess.run([sys.executable, "-m", "cutpour.cli", "validate", str(path)], capture_output=True, text=True)
+    assert run.returncode == 2 and "Traceback" not in run.stderr
+    assert "the tilt_approach pose is a position" in run.stderr and f"{path}:" in run.stderr
+
+
+class _Source:
+    """A stand-in world: what is left in the source, step by step."""
+
+    def __init__(self, left: list[float]) -> None:
+        self.left, self.time = left, 0.0
+
+    def held_fraction(self, _: str) -> float:
+        return self.left[min(int(round(self.time * 10)), len(self.left) - 1)]
+
+
+def test_the_tilt_holds_until_nothing_has_flowed_for_the_settle_time() -> None:
+    world = _Source([1.0, 0.8, 0.5, 0.5, 0.3, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1])
+    watch = FlowWatch(world, "cup1", settle=0.3)
+    stopped_at = None
+    for tick in range(13):
+        world.time = tick / 10
+        if watch.stopped():
+            stopped_at = world.time
+            break
+    assert stopped_at == 0.8  # 0.1 left since 0.5 s: three quiet tenths later
+    empty = FlowWatch(_Source([0.0]), "cup1", settle=5.0)
+    assert empty.stopped()  # nothing left: no need to wait
