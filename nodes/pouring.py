@@ -41,6 +41,7 @@ CARRY = {"linear_speed": 0.2, "velocity_scale": 0.5}
 TURNING = {"angular_speed": math.radians(90.0), "linear_speed": 0.15, "max_angular_step_rad": math.radians(4.0)}
 LIFT_M = 0.08
 RIM_MARGIN_M = 0.004  # the lip beyond the target's rim (m)
+POUR_INSET_M = 0.008  # the lip inside the target's rim at the end of the tilt (m)
 CLEARANCE_M = 0.01  # the source above the target's rim, where it is over it (m)
 
 
@@ -168,11 +169,19 @@ def tilt_waypoints(world: Any, source: Any, target: Any, direction: np.ndarray, 
     the lip; or, when the upright source is over the target (a bottle, raised to clear the
     rim), a turn to horizontal, down to the pouring height, and the rest of the turn there
     (nothing flows from a bottle before it is past horizontal)."""
-    single = [(f"tilt {math.degrees(angle):.0f} deg", tilted(upright, direction, angle), POURING)]
-    first = math.pi / 2
-    _, t_height, _ = container_geometry(target)
+    t_open, t_height, _ = container_geometry(target)
     axis = world.object_pose(target.name).translation + np.array([0.0, 0.0, t_height / 2])
     lip_xy = upright.translation - axis
+    # while it turns, the lip moves in over the opening: what trickles out last drops straight
+    # down from it (the source's body swings up and away faster than the lip moves in); a
+    # tilt-approach pose from the source's knowledge is kept as it is given
+    inward = max(0.0, -float(lip_xy[:2] @ direction[:2]) - (t_open - POUR_INSET_M))
+    if "tilt_approach" in source.knowledge.poses:
+        inward = 0.0
+    tipped = tilted(upright, direction, angle)
+    single = [(f"tilt {math.degrees(angle):.0f} deg", pin.SE3(tipped.rotation, tipped.translation + inward * direction),
+               POURING)]
+    first = math.pi / 2
     if angle <= first or lip_drop(source, target, direction, 0.0, rotation, lip_xy) == 0.0:
         return single
     low = max(lip_height(source, target, direction, a, rotation, lip_xy) for a in np.linspace(first, angle, 9))

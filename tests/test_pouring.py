@@ -57,9 +57,14 @@ def test_a_bottle_over_the_cup_turns_level_comes_down_then_pours_and_a_cup_just_
             turns = tilt_waypoints(world, thing, target, direction, angle, upright, world.object_pose(source).rotation)
             assert [what for what, _, _ in turns] == expected
             lip = turns[-1][1].translation
-            # a bottle's lip over the opening's inside, a wide cup's just beyond the rim
+            # poured with the lip over the opening: a bottle's well inside, a wide cup's moved in
+            # from just beyond the rim (upright) to 8 mm inside it
             reach = np.hypot(*(lip - world.object_pose("cup2").translation)[:2])
-            assert reach < target.half[0] - 0.01 if source == "bottle" else abs(reach - target.half[0] - 0.004) < 1e-6
+            if source == "bottle":
+                assert reach < target.half[0] - 0.01
+            else:
+                start = np.hypot(*(upright.translation - world.object_pose("cup2").translation)[:2])
+                assert abs(start - target.half[0] - 0.004) < 1e-6 and abs(reach - target.half[0] + 0.008) < 1e-6
             # poured from Z = height / 5 above the rim, the thesis' offset, whatever the way there
             assert abs(lip[2] - rim - 2 * thing.half[2] / 5) < 1e-6
             if source == "bottle":  # upright, its bottom clears the rim
