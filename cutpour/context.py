@@ -34,4 +34,5 @@ class RunContext:
     world: Any = None  # cutpour.world, when a scenario runs
     robot: Any = None  # cutpour.kinematics.RobotModel
     knowledge: Any = None  # object knowledge by type
+    on_start: list[Any] = field(default_factory=list)  # called with each leaf as it starts
     extras: dict[str, Any] = field(default_factory=dict)

@@ -28,13 +28,14 @@ class Report:
     expect: dict
     outcome: dict
     failures: list[dict] = field(default_factory=list)
+    faults: list[dict] = field(default_factory=list)  # what the scenario's faults did, and when
 
     def to_json(self) -> dict:
         return {
             "scenario": self.scenario, "status": self.status, "seed": self.seed,
             "sim_time_s": round(self.sim_time_s, 3), "wall_time_s": round(self.wall_time_s, 3),
             "ticks": self.ticks, "retries": self.retries, "expect": self.expect, "outcome": self.outcome,
-            "failures": self.failures,
+            "failures": self.failures, "faults": self.faults,
         }
 
     def write(self, folder: Path, trace: list[dict]) -> None:

@@ -33,6 +33,7 @@ class RunOptions:
 
 def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Report, list[dict], LoadedScenario]:
     """Run one scenario; raises InputErrors when its files are wrong."""
+    from .world.injector import FaultInjector, missing_objects
     from .world.scene import World
 
     options = options or RunOptions()
@@ -42,7 +43,9 @@ def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Rep
     seed = scenario.seed if options.seed is None else options.seed
     tree = compile_tree(loaded.tree_path, scenario.task.with_, library=TreeLibrary(loaded.tree_folders))
     world = World.build(scenario, loaded.kitchen, loaded.knowledge, gui=options.gui,
-                        show_robot=options.gui or options.record is not None)
+                        show_robot=options.gui or options.record is not None,
+                        leave_out=missing_objects(scenario.faults))
+    injector = FaultInjector(world, scenario.faults, seed)
     recorder = None
     if options.record is not None:
         from .world.camera import Recorder
@@ -50,8 +53,10 @@ def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Rep
         recorder = Recorder(world, options.record)
     context = RunContext(world=world, robot=world.kinematics, knowledge=loaded.knowledge)
     context.extras["seed"] = seed
+    context.on_start.append(injector.node_started)
 
     def on_tick(runner) -> None:
+        injector.tick()
         if recorder is not None:
             recorder.tick(context.clock())
         if options.live is not None:
@@ -80,7 +85,7 @@ def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Rep
     retries = sum(1 for f in failures if f["recovered_by"] is not None)
     expect = check_expect(scenario.expect, status, outcome, retries, result.sim_time_s)
     report = Report(scenario.name, status, seed, result.sim_time_s, time.perf_counter() - started, result.ticks,
-                    retries, expect, outcome, failures)
+                    retries, expect, outcome, failures, injector.struck + injector.not_struck())
     out = options.out or Path("runs") / scenario.name
     report.write(out, result.trace)
     return report, result.trace, loaded

@@ -13,9 +13,10 @@ from typing import Annotated, Any, Literal
 from pydantic import Field, model_validator
 
 from .diagnostics import Diagnostic, InputErrors, Location, did_you_mean
+from .faults import Fault
 from .knowledge import Contents, ObjectKnowledge, Pose, builtin_objects_dir
 from .modelcheck import Strict, check_model
-from .yamlsource import YMap, load_yaml, location_of
+from .yamlsource import YMap, YSeq, load_yaml, location_of
 
 __all__ = [
     "Surface", "Box2D", "Sink", "Kitchen", "RobotPlacement", "Placement", "Task", "Range", "Expect", "Scenario",
@@ -151,7 +152,7 @@ class Scenario(Strict):
     object_dirs: list[str] = []
     tree_dirs: list[str] = []
     task: Task
-    faults: list[dict[str, Any]] = []
+    faults: list[Fault] = []
     expect: Expect | None = None
     seed: Annotated[int, Field(ge=0)] = 0
 
@@ -207,6 +208,7 @@ def check_scenario_references(scenario: Scenario, data: YMap, path: Path, displa
             problems.append(Diagnostic(where("objects", name, "on"), f"kitchen {kitchen.name!r} has no surface "
                                        f"{placed.on!r}", expected="one of " + ", ".join(kitchen.surfaces),
                                        suggestion=did_you_mean(placed.on, kitchen.surfaces)))
+    problems += _fault_references(scenario, where)
     library = TreeLibrary([(path.parent / d).resolve() for d in scenario.tree_dirs])
     tree = scenario.task.tree
     tree_path = (path.parent / tree).resolve() if tree.endswith((".yaml", ".yml")) else library.names().get(tree)
@@ -222,10 +224,33 @@ def check_scenario_references(scenario: Scenario, data: YMap, path: Path, displa
     return problems
 
 
+def _fault_references(scenario: Scenario, where: Any) -> list[Diagnostic]:
+    """A fault names objects of the scenario and leaf types that exist."""
+    from .nodes_registry import default_registry
+
+    problems = []
+    leaves = sorted(name for name, entry in default_registry().types.items() if entry.kind == "leaf")
+    for i, fault in enumerate(scenario.faults):
+        names = [fault.object] if hasattr(fault, "object") else list(getattr(fault, "objects", []))
+        for name in names:
+            if name not in scenario.objects:
+                problems.append(Diagnostic(where("faults", i, "object"), f"the {fault.kind} fault names {name!r}, "
+                                           "which is not among the scenario's objects",
+                                           expected="one of " + ", ".join(scenario.objects),
+                                           suggestion=did_you_mean(name, scenario.objects)))
+        at = getattr(fault, "at", None)
+        if at is not None and at.node is not None and at.node not in leaves:
+            problems.append(Diagnostic(where("faults", i, "at", "node"), f"no leaf type {at.node!r}",
+                                       expected="a leaf type (bt-run nodes lists them)",
+                                       suggestion=did_you_mean(at.node, leaves)))
+    return problems
+
+
 def _deep_location(data: Any, keys: tuple) -> Location | None:
     node, found = data, None
     for key in keys:
-        if isinstance(node, YMap) and key in node:
+        if (isinstance(node, YMap) and key in node) or (isinstance(node, YSeq) and isinstance(key, int)
+                                                        and 0 <= key < len(node)):
             found = location_of(node, key)
             node = node[key]
         else:

@@ -44,6 +44,14 @@ class Leaf(py_trees.behaviour.Behaviour):
     def setup(self, **kwargs: Any) -> None:
         self.context = kwargs.get("context")
 
+    def tick(self):  # noqa: ANN201 - py_trees' generator protocol
+        # a leaf that starts is seen by the run's observers (the fault injector watches which
+        # actions the robot starts, as a simulator would); the leaf itself learns nothing
+        if self.status != py_trees.common.Status.RUNNING and self.context is not None:
+            for observer in getattr(self.context, "on_start", ()):
+                observer(self)
+        yield from super().tick()
+
     def output_path(self, key: str) -> str:
         return f"{self.namespace}/{key}"
 

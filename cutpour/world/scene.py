@@ -17,7 +17,7 @@ import pinocchio as pin
 import pybullet
 
 from cutpour.knowledge import ObjectKnowledge
-from cutpour.kinematics import PR2_GRIPPER_FRAMES, PR2_TORSO, JointTrajectory, RobotModel
+from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, PR2_TORSO, JointTrajectory, RobotModel
 from cutpour.kinematics.robot import PR2_GRIPPER_OPENING_M as GRIPPER_OPENING_M
 from cutpour.kinematics.robot import PR2_PARK
 from cutpour.scenario import Kitchen, Scenario
@@ -31,6 +31,7 @@ PHYSICS_HZ = 240
 CONTACT_M = 0.004
 SOLVER_ITERATIONS = 5  # measured: as good a pour as 10, a third less time per step
 GRAVITY = np.array([0.0, 0.0, -9.81])
+SAWING_M = 0.06  # the blade's travel along its edge, inside a food, that saws through a tough one
 PARK = PR2_PARK
 
 
@@ -100,6 +101,11 @@ class World:
     start_poses: dict[str, pin.SE3] = field(default_factory=dict)
     contents: dict[str, list[int]] = field(default_factory=dict)  # container -> its particles' bodies
     pours: list[tuple[str, str]] = field(default_factory=list)  # (source, target), as tilted
+    detection_noise: tuple[float, float, set] | None = None  # sigma m, sigma rad, objects (empty: all)
+    noise_rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))
+    _tough: dict[str, dict] = field(default_factory=dict)  # food -> how it resists the blade
+    _sawn: dict[tuple[str, str], float] = field(default_factory=dict)  # (arm, food) -> blade travel along its edge
+    _limits: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)  # locked arm -> its limits
     _driven: set[str] = field(default_factory=set)  # held containers, moved by their velocities
     _armed: dict[tuple[str, str], bool] = field(default_factory=dict)
     _last_edge: dict[str, np.ndarray] = field(default_factory=dict)
@@ -109,7 +115,7 @@ class World:
 
     @classmethod
     def build(cls, scenario: Scenario, kitchen: Kitchen, knowledge: dict[str, ObjectKnowledge],
-              gui: bool = False, show_robot: bool | None = None) -> "World":
+              gui: bool = False, show_robot: bool | None = None, leave_out: set[str] = frozenset()) -> "World":
         """The scene of ``scenario``. The PR2 is kinematic and collides with nothing, so its
         PyBullet body only matters to the eye: it is loaded when ``show_robot`` (default: with
         the GUI), and headless runs step faster without it."""
@@ -148,7 +154,8 @@ class World:
             for side in ("left", "right"):
                 world.set_gripper(side, GRIPPER_OPENING_M)
         for name, placed in scenario.objects.items():
-            world._add_object(name, knowledge[placed.type], placed)
+            if name not in leave_out:  # a `missing` fault
+                world._add_object(name, knowledge[placed.type], placed)
         for tool in world.objects.values():  # a blade passes through food: cutting is geometric
             if tool.knowledge.tool is not None:
                 for food in world.objects.values():
@@ -214,6 +221,54 @@ class World:
         if arm is None:
             return bool(self.motions)
         return arm in self.motions
+
+    def detect(self, name: str) -> pin.SE3:
+        """What detection sees of an object: its pose, with the detection noise when there is
+        some (position and yaw; objects lie flat, so roll and pitch are seen right)."""
+        pose = self.object_pose(name)
+        if self.detection_noise is None:
+            return pose
+        sigma_m, sigma_rad, which = self.detection_noise
+        if which and name not in which:
+            return pose
+        shift = self.noise_rng.normal(0.0, sigma_m, 3) * np.array([1.0, 1.0, 0.2])
+        turn = pin.rpy.rpyToMatrix(0.0, 0.0, float(self.noise_rng.normal(0.0, sigma_rad)))
+        return pin.SE3(turn @ pose.rotation, pose.translation + shift)
+
+    # -- what faults do (cutpour.world.injector) -----------------------------------------------
+
+    def resist(self, food: str, times: int, short_m: float) -> None:
+        """``food`` stops a plain slice-down ``short_m`` above its bottom, ``times`` times."""
+        self._tough[food] = {"times": times, "short": short_m}
+
+    def lock_arm(self, arm: str) -> None:
+        """The arm's joints cannot move from where they are (its IK then fails)."""
+        kin = self.kinematics
+        if arm in self._limits:
+            return
+        mask = kin.joint_mask(PR2_ARM_JOINTS[arm])
+        self._limits[arm] = (kin.lower.copy(), kin.upper.copy())
+        here = self.positions
+        kin.lower[mask] = here[mask]
+        kin.upper[mask] = here[mask]
+        for key in [k for k, m in self.motions.items() if np.any(mask[m.indices])]:
+            del self.motions[key]
+
+    def unlock_arm(self, arm: str) -> None:
+        limits = self._limits.pop(arm, None)
+        if limits is not None:
+            mask = self.kinematics.joint_mask(PR2_ARM_JOINTS[arm])
+            self.kinematics.lower[mask], self.kinematics.upper[mask] = limits[0][mask], limits[1][mask]
+
+    def displace(self, name: str, offset: np.ndarray) -> None:
+        """Move an object by ``offset`` (it is let go first if held)."""
+        for arm in [a for a, g in self.grasps.items() if g.object == name]:
+            self.release(arm)
+        body = self.objects[name].body
+        position, orientation = pybullet.getBasePositionAndOrientation(body, physicsClientId=self.client)
+        pybullet.resetBasePositionAndOrientation(body, (np.array(position) + offset).tolist(), orientation,
+                                                 physicsClientId=self.client)
+        self._wake(body)
 
     # -- acting ---------------------------------------------------------------------------
 
@@ -350,8 +405,11 @@ class World:
             previous = self._last_edge.get(arm, edge.translation)
             self._last_edge[arm] = edge.translation.copy()
             motion = edge.translation - previous
-            # a blade cuts when it chops down; a sideways sweep does not (the geometric model's rule)
-            chopping = motion[2] < -1e-7 and np.linalg.norm(motion[:2]) <= 0.5 * abs(motion[2])
+            along = abs(float(motion @ edge.rotation[:, 0]))  # along the blade: sawing
+            # a blade cuts when it chops down, or saws its way down; a sideways sweep does not
+            # (the geometric model's rule)
+            descending = motion[2] < -1e-7
+            chopping = descending and np.linalg.norm(motion[:2]) <= 0.5 * abs(motion[2])
             for food in [o for o in self.objects.values() if "cut" in o.knowledge.affordances]:
                 if food.name in (self.holding("left"), self.holding("right")) and food.name == self.holding(arm):
                     continue
@@ -360,10 +418,29 @@ class World:
                 key = (arm, food.name)
                 if local[2] > half[2]:
                     self._armed[key] = True
+                    self._sawn[key] = 0.0
                 inside = abs(local[0]) < half[0] - 0.002 and abs(local[1]) < half[1] + 0.03
-                if self._armed.get(key) and chopping and inside and local[2] <= -half[2] + 0.004:
+                if inside and local[2] < half[2]:
+                    self._sawn[key] = self._sawn.get(key, 0.0) + along
+                sawn = self._sawn.get(key, 0.0) >= SAWING_M
+                tough = self._tough.get(food.name)
+                if (self._armed.get(key) and tough and tough["times"] > 0 and not sawn and inside and descending
+                        and local[2] <= -half[2] + tough["short"]):
+                    # a tough food: the blade does not get through; the arm stops where it is
+                    tough["times"] -= 1
+                    self._armed[key] = False
+                    self._stop_arm(arm)
+                    continue
+                if self._armed.get(key) and (chopping or (descending and sawn)) and inside \
+                        and local[2] <= -half[2] + 0.004:
                     self._armed[key] = False
                     self._split(food, float(local[0]))
+
+    def _stop_arm(self, arm: str) -> None:
+        """Stop the motions that move ``arm`` (the blade is stuck)."""
+        mask = self.kinematics.joint_mask(PR2_ARM_JOINTS[arm])
+        for key in [k for k, m in self.motions.items() if np.any(mask[m.indices])]:
+            del self.motions[key]
 
     def _split(self, food: SceneObject, x: float) -> None:
         """Split ``food`` at the plane ``x`` of its frame: the piece with the hold grasp (or the
