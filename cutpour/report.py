@@ -14,6 +14,7 @@ from .scenario import Expect
 __all__ = ["Report", "check_expect", "failures_from_trace", "summary_table"]
 
 _RECOVERERS = {"retry": "retry", "fallback": "fallback", "recover": "recover"}
+CONDITIONS = {"check", "holding"}  # leaves that answer a question: their "no" is a failure only if nothing took it
 
 
 @dataclass
@@ -69,8 +70,8 @@ def failures_from_trace(trace: list[dict], node_types: dict[str, str], leaves: s
             if later and later[0]["status"] == "SUCCESS":
                 recovered_by = _RECOVERERS[kind]
                 break
-        if node_types.get(node) == "check" and recovered_by == "fallback":
-            continue  # a condition that chose a branch, not a failure
+        if node_types.get(node) in CONDITIONS and recovered_by is not None:
+            continue  # a condition that chose a branch (or showed what to recover), not a failure
         failures.append({"node": _type_of(node), "path": node, "reason": event["message"],
                          "sim_time_s": event["sim_time_s"], "recovered_by": recovered_by})
     return failures

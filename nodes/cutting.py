@@ -28,7 +28,7 @@ from .motion import SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, down_
 
 __all__ = [
     "Detect", "ResolveCut", "PickUp", "Hold", "Approach", "SliceDown", "SliceUp", "Retract", "ParkArms", "Place",
-    "Release", "CUTTING_LEAVES",
+    "Release", "Holding", "CUTTING_LEAVES",
 ]
 
 ARM = Param("arm", "str", doc="left or right", choices=("left", "right"))
@@ -37,6 +37,8 @@ SLICE = Param("slice", "dict", doc="one entry of the slice plan ({index, of, at:
 ABOVE_M = 0.03  # the blade's slice-up height above the food (m)
 BOARD_M = 0.002  # the slice-down pose above the food's bottom (m), thesis: 2 mm
 LIFT_M = 0.15  # pregrasp and lift height (m)
+SAW_STROKES = 6
+SAW_AMPLITUDE_M = 0.025
 SLICING_SPEED = 0.08  # the blade through the food (m/s)
 
 
@@ -72,14 +74,14 @@ def edge_pose(tool: Any) -> pin.SE3:
 def handle_to_robot(world: Any, food: Any) -> bool:
     """Whether the blade must be turned half a turn from the food's axes for the knife's
     handle (edge frame +y) to point towards the robot: the natural way to hold it."""
-    pose = world.object_pose(food.name)
+    pose = world.detect(food.name)
     return bool(pose.rotation[:, 1] @ (world.base.translation - pose.translation) < 0)
 
 
 def blade_target(world: Any, food: Any, at: np.ndarray, height: float, turned: bool) -> pin.SE3:
     """The knife edge over the cut point ``at`` (world), ``height`` over the food's centre,
     blade across the food (along its y), turned half a turn about the vertical if ``turned``."""
-    pose = world.object_pose(food.name)
+    pose = world.detect(food.name)
     along = float(pose.actInv(np.asarray(at, dtype=float))[0])  # the cut point on today's body
     rotation = pose.rotation @ pin.rpy.rpyToMatrix(0.0, 0.0, math.pi) if turned else pose.rotation
     return pin.SE3(rotation, pose * np.array([along, 0.0, height]))
@@ -98,7 +100,7 @@ class Detect(Leaf):
         if name not in world.objects:
             self.feedback_message = f"no {name} in the scene"
             return Status.FAILURE
-        pose = world.object_pose(name)
+        pose = world.detect(name)
         self.write("detected", {"object": name, "xyz": pose.translation.round(4).tolist()})
         self.feedback_message = f"{name} at {pose.translation.round(3).tolist()}"
         return Status.SUCCESS
@@ -167,7 +169,7 @@ class ResolveCut(ResolverLeaf):
         """Which arm holds where, and the cut points (world), when ``arm`` takes the knife."""
         world = self.context.world
         hold_arm = "left" if arm == "right" else "right"
-        pose = world.object_pose(food.name)
+        pose = world.detect(food.name)
         half = food.half
         left = world.base.rotation[:, 1]
         ends = {sign: pose * np.array([sign * half[0], 0.0, 0.0]) for sign in (1.0, -1.0)}
@@ -190,10 +192,10 @@ class ResolveCut(ResolverLeaf):
         the knife's grasp, the hold, and the blade over the first and the last slice."""
         world = self.context.world
         hold_arm, hold_x, points = plan
-        knife_pose = world.object_pose(tool.name)
+        knife_pose = world.detect(tool.name)
         grasp = top_grasp(tool, knife_pose)
         edge_in_gripper = grasp.actInv(knife_pose * edge_pose(tool))
-        food_pose = world.object_pose(food.name)
+        food_pose = world.detect(food.name)
         hold = down_pose(food_pose * np.array([hold_x, 0.0, 0.0]), food_pose.rotation[:, 1])
         checks = [(arm, grasp, f"the {tool.name}"), (hold_arm, hold, f"the {food.name}'s end")]
         for point in (points[0], points[-1]):
@@ -217,7 +219,7 @@ class PickUp(MotionLeaf):
         thing = scene_object(self, self.value("object"))
         if world.holding(arm) is not None:
             raise NodeFailure(f"the {arm} gripper already holds the {world.holding(arm)}")
-        pose = world.object_pose(thing.name)
+        pose = world.detect(thing.name)
         tool = thing.knowledge.tool
         if thing.knowledge.shape.container is not None:  # a cup or a bottle: from the side
             from .pouring import side_pickup
@@ -231,10 +233,16 @@ class PickUp(MotionLeaf):
         gripper = self.gripper(arm)
 
         def close() -> None:
-            here = world.frame_pose(gripper).translation
-            local = world.object_pose(thing.name).actInv(here)
+            here = world.frame_pose(gripper)
+            local = world.object_pose(thing.name).actInv(here.translation)
             if np.any(np.abs(local) > thing.half + 0.01):
                 raise NodeFailure(f"the {thing.name} is not between the {arm} fingers")
+            if thing.knowledge.shape.container is not None:  # round: the fingers must close across its axis
+                axis = world.object_pose(thing.name).translation - here.translation
+                across = abs(float(axis @ here.rotation[:, 1]))
+                if across > 0.4 * thing.knowledge.shape.container.radius:
+                    raise NodeFailure(f"the {thing.name} is not between the {arm} fingers "
+                                      f"({across * 1000:.0f} mm to one side)")
             world.attach(arm, thing.name)
             if tool is not None:
                 world.kinematics.add_tool_frame(_edge_frame(arm), gripper, world.grasps[arm].offset * edge_pose(thing))
@@ -258,7 +266,7 @@ class Hold(MotionLeaf):
         food = scene_object(self, self.value("object"))
         if 2 * food.half[1] > PR2_GRIPPER_OPENING_M + 1e-9:
             raise NodeFailure(f"the {food.name} is {2 * food.half[1] * 100:.1f} cm wide: wider than the gripper opens")
-        pose = world.object_pose(food.name)
+        pose = world.detect(food.name)
         point = pose * np.array([float(self.value("x")), 0.0, 0.0])
         grasp = down_pose(point, pose.rotation[:, 1])
         above = pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
@@ -351,10 +359,12 @@ class Approach(_BladeLeaf):
 
 
 class SliceDown(_BladeLeaf):
-    """Move the blade straight down through the food to 2 mm above its bottom; fails when the
-    food was not cut (the blade stopped above the board)."""
+    """Move the blade straight down through the food to 2 mm above its bottom, or with
+    ``saw`` in strokes along the blade on the way down (what gets through a tough food);
+    fails when the food was not cut (the blade stopped above the board)."""
 
     NODE_TYPE = "slice_down"
+    PARAMS = (*_BladeLeaf.PARAMS, Param("saw", "bool", False, "saw down in strokes along the blade"))
 
     def segments(self) -> list[Segment]:
         arm = self.value("arm")
@@ -372,8 +382,19 @@ class SliceDown(_BladeLeaf):
                 raise NodeFailure(f"slice {index}: the {food} is not cut, the blade stopped {gap:.0f} mm above "
                                   "the board")
 
-        segment = self.line_to(arm, frame, target, f"slice {index} down", linear_speed=SLICING_SPEED)
-        return [Segment(segment.what, segment.plan, check)]
+        if not self.value("saw"):
+            segment = self.line_to(arm, frame, target, f"slice {index} down", linear_speed=SLICING_SPEED)
+            return [Segment(segment.what, segment.plan, check)]
+        start = self.world.frame_pose(frame)
+        strokes = []
+        for k in range(1, SAW_STROKES + 1):
+            share = k / SAW_STROKES
+            point = start.translation + share * (target.translation - start.translation)
+            if k < SAW_STROKES:  # back and forth along the blade, ending on the cut line
+                point = point + (1 if k % 2 else -1) * SAW_AMPLITUDE_M * target.rotation[:, 1]
+            strokes.append(self.line_to(arm, frame, pin.SE3(target.rotation, point), f"slice {index} saw {k}",
+                                        linear_speed=2 * SLICING_SPEED))
+        return strokes[:-1] + [Segment(strokes[-1].what, strokes[-1].plan, check)]
 
 
 class SliceUp(_BladeLeaf):
@@ -468,4 +489,19 @@ class Release(Leaf):
         return Status.SUCCESS
 
 
-CUTTING_LEAVES = (Detect, ResolveCut, PickUp, Hold, Approach, SliceDown, SliceUp, Retract, ParkArms, Place, Release)
+class Holding(Leaf):
+    """Succeed when the gripper holds the object (what its fingers tell the robot): the check
+    before a recovery picks a dropped tool up again."""
+
+    NODE_TYPE = "holding"
+    PARAMS = (ARM, OBJECT)
+
+    def update(self) -> Status:
+        arm, thing = self.value("arm"), self.value("object")
+        held = self.context.world.holding(arm)
+        self.feedback_message = f"the {arm} gripper holds {'the ' + held if held else 'nothing'}"
+        return Status.SUCCESS if held == thing else Status.FAILURE
+
+
+CUTTING_LEAVES = (Detect, ResolveCut, PickUp, Hold, Approach, SliceDown, SliceUp, Retract, ParkArms, Place, Release,
+                  Holding)

@@ -202,6 +202,7 @@ class MotionLeaf(Leaf):
     def initialise(self) -> None:
         self.failure = ""
         self.motion_key = self.name
+        self._held = self._grasped()
         try:
             self.queue = self.segments()
         except (NodeFailure, MissingInput) as failure:
@@ -214,6 +215,11 @@ class MotionLeaf(Leaf):
             self.feedback_message = self.failure
             return Status.FAILURE
         world = self.world
+        lost = self._lost()
+        if lost:
+            world.stop(self.motion_key)
+            self.feedback_message = self.failure = lost
+            return Status.FAILURE
         if self.running is not None:
             if self.running.until is not None and world.moving(self.motion_key) and self.running.until():
                 world.stop(self.motion_key)
@@ -249,7 +255,24 @@ class MotionLeaf(Leaf):
         except NodeFailure as failure:
             self.feedback_message = self.failure = str(failure)
             return False
+        finally:
+            self._held = self._grasped()  # a grasp or a release of its own
         return True
+
+    def _grasped(self) -> dict[str, str]:
+        world = self.context.world if self.context is not None else None
+        if world is None:
+            return {}
+        return {arm: world.holding(arm) for arm in ("left", "right") if world.holding(arm) is not None}
+
+    def _lost(self) -> str:
+        """What a gripper held when this motion started (or since its own last grasp) and no
+        longer holds: the fingers closed on nothing (the robot feels it)."""
+        now = self._grasped()
+        for arm, thing in self._held.items():
+            if now.get(arm) != thing:
+                return f"the {thing} slipped out of the {arm} gripper"
+        return ""
 
     def terminate(self, new_status: Status) -> None:
         if new_status == Status.INVALID and self.context is not None and self.context.world is not None:

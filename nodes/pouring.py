@@ -42,6 +42,7 @@ TURNING = {"angular_speed": math.radians(90.0), "linear_speed": 0.15, "max_angul
 LIFT_M = 0.08
 RIM_MARGIN_M = 0.004  # the lip beyond the target's rim (m)
 POUR_INSET_M = 0.008  # the lip inside the target's rim at the end of the tilt (m)
+TARGET_TOLERANCE_M = 0.015  # how far the lip may be from where the target wants it before a tilt (m)
 CLEARANCE_M = 0.01  # the source above the target's rim, where it is over it (m)
 
 
@@ -157,7 +158,7 @@ def lip_pose(world: Any, source: Any, target: Any, direction: np.ndarray,
     rim (a wide cup); a bottle's lip goes over the opening's inside, high enough for its
     bottom to clear the rim. The source's knowledge may say otherwise (:func:`approach_offset`)."""
     _, t_height, _ = container_geometry(target)
-    top = world.object_pose(target.name).translation + np.array([0.0, 0.0, t_height / 2])
+    top = world.detect(target.name).translation + np.array([0.0, 0.0, t_height / 2])
     rotation = world.object_pose(source.name).rotation if upright is None else upright
     return pin.SE3(rotation, top + _pour_frame(direction) @ approach_offset(source, target, direction, rotation))
 
@@ -170,7 +171,7 @@ def tilt_waypoints(world: Any, source: Any, target: Any, direction: np.ndarray, 
     rim), a turn to horizontal, down to the pouring height, and the rest of the turn there
     (nothing flows from a bottle before it is past horizontal)."""
     t_open, t_height, _ = container_geometry(target)
-    axis = world.object_pose(target.name).translation + np.array([0.0, 0.0, t_height / 2])
+    axis = world.detect(target.name).translation + np.array([0.0, 0.0, t_height / 2])
     lip_xy = upright.translation - axis
     # while it turns, the lip moves in over the opening: what trickles out last drops straight
     # down from it (the source's body swings up and away faster than the lip moves in); a
@@ -262,7 +263,7 @@ class ResolvePour(ResolverLeaf):
             for candidate in order:
                 problem = self._unreachable(arm, source, target, candidate, math.radians(float(angle)))
                 if problem is None:
-                    direction = _direction(world, candidate, world.object_pose(target.name))
+                    direction = _direction(world, candidate, world.detect(target.name))
                     self.write("pour_arm", arm)
                     self.write("held", holder is not None)
                     self.write("pour", {"side": candidate, "direction": direction.round(6).tolist(),
@@ -274,8 +275,8 @@ class ResolvePour(ResolverLeaf):
 
     def _unreachable(self, arm: str, source: Any, target: Any, side: str, angle: float) -> str | None:
         world = self.context.world
-        direction = _direction(world, side, world.object_pose(target.name))
-        source_pose = world.object_pose(source.name)
+        direction = _direction(world, side, world.detect(target.name))
+        source_pose = world.detect(source.name)
         held = world.holding(arm) == source.name
         before, grasp, _ = side_pickup(world, source, source_pose)
         if held:
@@ -312,6 +313,12 @@ class Tilt(MotionLeaf):
         if not world.kinematics.has_frame(frame) or world.holding(arm) != plan["source"]:
             raise NodeFailure(f"the {arm} gripper does not hold the {plan['source']} at a tilt-approach")
         source, target = scene_object(self, plan["source"]), scene_object(self, plan["target"])
+        direction = np.array(plan["direction"])
+        # look before tipping: the lip must be where the target, as seen now, wants it
+        wanted = lip_pose(world, source, target, direction).translation
+        off = float(np.linalg.norm(wanted - world.frame_pose(frame).translation))
+        if off > TARGET_TOLERANCE_M:
+            raise NodeFailure(f"the {target.name} is not where the {source.name} was brought: {off * 1000:.0f} mm off")
         world.pours.append((source.name, target.name))
         turns = tilt_waypoints(world, source, target, np.array(plan["direction"]), math.radians(plan["angle_deg"]),
                                world.frame_pose(frame), world.object_pose(source.name).rotation)

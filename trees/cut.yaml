@@ -2,8 +2,10 @@ name: cut
 doc: >
   Slice a food held by one gripper with a knife held by the other (thesis 4.1): pick up the
   knife, hold the food at one end, then approach, slice down and slice up once per slice,
-  retrying a slice that did not go through; finally put the knife back. When the arm asked
-  for cannot reach the knife, the food's end or the slices, the other arm is used.
+  retrying a slice that did not go through, then sawing it; a knife that slipped out of the
+  gripper is picked up again and the cut goes on from the slice it was on; finally put the
+  knife back. When the arm asked for cannot reach the knife, the food's end or the slices,
+  the other arm is used.
 params:
   object: {required: true, doc: the food to cut}
   tool: {default: auto, doc: "the knife, or auto: the food's cut.tool"}
@@ -24,14 +26,34 @@ root:
           items: "{slices}"
           as: slice
           child:
-            retry:
+            # the knife slipped out of the gripper: pick it up again and go on from this slice
+            recover:
               attempts: 3
               child:
-                sequence:
+                fallback:
                   children:
-                    - approach: {arm: "{knife_arm}", object: $object, slice: "{slice}"}
-                    - slice_down: {arm: "{knife_arm}", object: $object, slice: "{slice}"}
-                    - slice_up: {arm: "{knife_arm}", object: $object, slice: "{slice}"}
+                    - retry:
+                        attempts: 2
+                        child:
+                          sequence:
+                            children:
+                              - holding: {arm: "{knife_arm}", object: "{tool}"}
+                              - approach: {arm: "{knife_arm}", object: $object, slice: "{slice}"}
+                              - slice_down: {arm: "{knife_arm}", object: $object, slice: "{slice}"}
+                              - slice_up: {arm: "{knife_arm}", object: $object, slice: "{slice}"}
+                    # a tough food stopped the blade twice: saw through it
+                    - sequence:
+                        name: saw
+                        children:
+                          - holding: {arm: "{knife_arm}", object: "{tool}"}
+                          - approach: {arm: "{knife_arm}", object: $object, slice: "{slice}"}
+                          - slice_down: {arm: "{knife_arm}", object: $object, slice: "{slice}", saw: true}
+                          - slice_up: {arm: "{knife_arm}", object: $object, slice: "{slice}"}
+              recovery:
+                fallback:
+                  children:
+                    - holding: {arm: "{knife_arm}", object: "{tool}"}
+                    - subtree: {tree: pick_up, with: {object: "{tool}", arm: "{knife_arm}"}}
       - retract: {arm: "{knife_arm}"}
       - release: {arm: "{hold_arm}"}
       - retract: {arm: "{hold_arm}"}

@@ -1,12 +1,15 @@
 name: pick_up
-doc: Find an object and pick it up with one gripper, trying the grasp again if it fails.
+doc: >
+  Find an object and pick it up with one gripper; when the grasp closes on nothing (the
+  object moved, or was seen a little off), look again and try again.
 params:
   object: {required: true, doc: the object to pick up}
   arm: {required: true, doc: left or right}
 root:
-  sequence:
-    children:
-      - detect: {object: $object}
-      - retry:
-          attempts: 2
-          child: {pick_up: {object: $object, arm: $arm}}
+  retry:
+    attempts: 3
+    child:
+      sequence:
+        children:
+          - detect: {object: $object}
+          - pick_up: {object: $object, arm: $arm}

@@ -3,7 +3,8 @@ doc: >
   Pour from a source container into a target (thesis 4.2): pick up the source if it is not
   held, bring its lip over the target from one side, tilt, let it flow, tilt back, check
   what arrived, put the source back. When the arm or side asked for cannot reach, any arm
-  and side that can.
+  and side that can; when the target is not where the source was brought, look again and
+  bring it again.
 params:
   source: {required: true, doc: the container to pour from}
   target: {required: true, doc: the container to pour into}
@@ -21,8 +22,15 @@ root:
           children:
             - check: {name: already_held, value: "{held}", equals: true}
             - subtree: {tree: pick_up, with: {object: $source, arm: "{pour_arm}"}}
-      - approach: {arm: "{pour_arm}", object: $target, pose: tilt_approach, pour: "{pour}"}
-      - tilt: {arm: "{pour_arm}", pour: "{pour}"}
+      # the target is not where the source was brought (it moved): look again, bring it again
+      - retry:
+          attempts: 3
+          child:
+            sequence:
+              children:
+                - detect: {object: $target}
+                - approach: {arm: "{pour_arm}", object: $target, pose: tilt_approach, pour: "{pour}"}
+                - tilt: {arm: "{pour_arm}", pour: "{pour}"}
       - tilt_back: {arm: "{pour_arm}", pour: "{pour}"}
       - check_pour: {source: $source, target: $target, min: 0.9}
       - subtree: {tree: place, with: {arm: "{pour_arm}"}}

@@ -261,14 +261,16 @@ class World:
             self.kinematics.lower[mask], self.kinematics.upper[mask] = limits[0][mask], limits[1][mask]
 
     def displace(self, name: str, offset: np.ndarray) -> None:
-        """Move an object by ``offset`` (it is let go first if held)."""
+        """Move an object by ``offset``, with what it holds (it is let go first if held)."""
         for arm in [a for a, g in self.grasps.items() if g.object == name]:
             self.release(arm)
-        body = self.objects[name].body
-        position, orientation = pybullet.getBasePositionAndOrientation(body, physicsClientId=self.client)
-        pybullet.resetBasePositionAndOrientation(body, (np.array(position) + offset).tolist(), orientation,
-                                                 physicsClientId=self.client)
-        self._wake(body)
+        inside = [b for b in self.contents.get(name, [])  # what it holds moves with it
+                  if self.inside(name, pybullet.getBasePositionAndOrientation(b, physicsClientId=self.client)[0])]
+        for body in [self.objects[name].body, *inside]:
+            position, orientation = pybullet.getBasePositionAndOrientation(body, physicsClientId=self.client)
+            pybullet.resetBasePositionAndOrientation(body, (np.array(position) + offset).tolist(), orientation,
+                                                     physicsClientId=self.client)
+            self._wake(body)
 
     # -- acting ---------------------------------------------------------------------------
 
@@ -405,7 +407,7 @@ class World:
             previous = self._last_edge.get(arm, edge.translation)
             self._last_edge[arm] = edge.translation.copy()
             motion = edge.translation - previous
-            along = abs(float(motion @ edge.rotation[:, 0]))  # along the blade: sawing
+            along = abs(float(motion @ edge.rotation[:, 1]))  # along the blade (the edge frame's y): sawing
             # a blade cuts when it chops down, or saws its way down; a sideways sweep does not
             # (the geometric model's rule)
             descending = motion[2] < -1e-7
