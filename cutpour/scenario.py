@@ -276,10 +276,12 @@ def resolve_scenario(reference: str) -> Path:
     path = Path(reference)
     if path.is_file():
         return path
-    builtin = builtin_scenarios_dir() / f"{reference}.yaml"
-    if builtin.is_file():
-        return builtin
-    known = sorted(p.stem for p in builtin_scenarios_dir().glob("*.yaml"))
+    for folder in (builtin_scenarios_dir(), builtin_scenarios_dir() / "faults"):
+        builtin = folder / f"{reference}.yaml"
+        if builtin.is_file():
+            return builtin
+    known = sorted(p.stem for p in [*builtin_scenarios_dir().glob("*.yaml"),
+                                    *(builtin_scenarios_dir() / "faults").glob("*.yaml")])
     expected = "a path to a .yaml file" + (f" or one of {', '.join(known)}" if known else "")
     raise InputErrors([Diagnostic(Location(reference), f"no scenario file or built-in scenario {reference!r}",
                                   expected=expected, suggestion=did_you_mean(reference, known))])

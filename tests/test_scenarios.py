@@ -12,7 +12,7 @@ import pytest
 from cutpour.run import RunOptions, run_scenario
 from cutpour.scenario import builtin_scenarios_dir
 
-SCENARIOS = sorted(builtin_scenarios_dir().glob("*.yaml"))
+SCENARIOS = sorted(builtin_scenarios_dir().glob("*.yaml")) + sorted((builtin_scenarios_dir() / "faults").glob("*.yaml"))
 
 
 @pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])
@@ -22,11 +22,15 @@ def test_scenario_meets_its_expect_block(path: Path, tmp_path: Path) -> None:
     data = json.loads((tmp_path / "report.json").read_text())
     assert data["scenario"] == loaded.scenario.name and data["status"] == report.status
     assert len((tmp_path / "trace.jsonl").read_text().splitlines()) == len(trace)
-    if loaded.scenario.expect and loaded.scenario.expect.slices:
+    expect = loaded.scenario.expect
+    if expect and expect.slices:
         slices = data["outcome"]["slices"]
-        assert len(slices) >= loaded.scenario.expect.slices.min
+        assert expect.slices.min is None or len(slices) >= expect.slices.min
+        assert expect.slices.max is None or len(slices) <= expect.slices.max
         # the slices are real bodies of the planned thickness, measured from the split
-        assert all(abs(s["thickness_m"] - 0.02) < 0.004 for s in slices)
+        low, high = ((expect.thickness_mm.min or 0) / 1000, (expect.thickness_mm.max or 1e9) / 1000) \
+            if expect.thickness_mm else (0.016, 0.024)
+        assert all(low <= s["thickness_m"] <= high for s in slices)
     if loaded.scenario.expect and loaded.scenario.expect.poured:
         pours = data["outcome"]["pours"]  # counted from the beads' final positions, one per source
         assert pours and len({p["source"] for p in pours}) == len(pours)

@@ -1,0 +1,96 @@
+"""Fault injection: what each fault does to the world, that the trees recover from it, that
+what cannot be recovered is reported truthfully, and that a wrong fault is an input error."""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from cutpour.run import RunOptions, run_scenario
+from cutpour.scenario import builtin_scenarios_dir
+
+FAULTS = builtin_scenarios_dir() / "faults"
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_no_node_reads_the_fault_list() -> None:
+    """The nodes find out from the world: nothing in nodes/ imports or names the faults."""
+    for path in (ROOT / "nodes").glob("*.py"):
+        tree = ast.parse(path.read_text())
+        names = {n.id for n in ast.walk(tree) if isinstance(n, ast.Name)}
+        names |= {n.attr for n in ast.walk(tree) if isinstance(n, ast.Attribute)}
+        modules = {n.module or "" for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
+        words = {word for name in names for word in name.lower().split("_")}
+        assert not words & {"fault", "faults", "injector", "faultinjector", "struck"}, path
+        assert not any("fault" in m or "injector" in m for m in modules), path
+
+
+@pytest.mark.parametrize("name, node, reason, recovered_by", [
+    ("cut_slip", "slice_down", "the knife slipped out of the right gripper", "recover"),
+    ("cut_tough", "slice_down", "slice 4: the bread is not cut, the blade stopped 15 mm above the board", "fallback"),
+    ("pour_moved", "pick_up", "the cup1 is not between the right fingers", "retry"),
+    ("pour_target_moved", "tilt", "the cup2 is not where the cup1 was brought: 40 mm off", "retry"),
+    ("pour_unreachable", "resolve_pour", "front side with the left arm: cannot reach", "fallback"),
+])
+def test_each_fault_is_found_from_the_world_and_recovered(name: str, node: str, reason: str, recovered_by: str,
+                                                        tmp_path: Path) -> None:
+    report, _, _ = run_scenario(str(FAULTS / f"{name}.yaml"), RunOptions(out=tmp_path))
+    assert report.status == "success" and report.expect["passed"], (report.failures, report.faults)
+    assert report.faults and report.faults[0]["what"] != "never struck"
+    first = report.failures[0]
+    assert first["node"] == node and first["reason"].startswith(reason) and first["recovered_by"] == recovered_by
+    assert first["sim_time_s"] >= report.faults[0]["sim_time_s"]  # found out after it struck, not before
+
+
+def test_the_cut_goes_on_from_the_slice_the_knife_slipped_on(tmp_path: Path) -> None:
+    report, trace, _ = run_scenario(str(FAULTS / "cut_slip.yaml"), RunOptions(out=tmp_path))
+    slices = report.outcome["slices"]
+    assert [s["slice"] for s in slices] == [f"bread_slice_{i}" for i in range(1, 11)]  # none skipped, none twice
+    picked = [e for e in trace if e["node"].endswith("recover/fallback#2/pick_up/sequence/pick_up")
+              and e["status"] == "SUCCESS"]
+    assert len(picked) == 1  # the knife, picked up again from where it fell
+
+
+def test_a_tough_slice_is_sawn_through(tmp_path: Path) -> None:
+    report, trace, _ = run_scenario(str(FAULTS / "cut_tough.yaml"), RunOptions(out=tmp_path))
+    sawn = [e for e in trace if e["node"].endswith("/saw/slice_down") and e["status"] == "SUCCESS"]
+    assert len(sawn) == 1 and len(report.outcome["slices"]) == 10
+    assert [f["recovered_by"] for f in report.failures] == ["fallback", "fallback"]
+
+
+def test_an_unrecoverable_fault_fails_truthfully(tmp_path: Path) -> None:
+    path = FAULTS / "cut_missing.yaml"
+    report, _, _ = run_scenario(str(path), RunOptions(out=tmp_path))
+    assert report.status == "failure" and report.expect["passed"]
+    assert [(f["node"], f["reason"], f["recovered_by"]) for f in report.failures] == [
+        ("resolve_cut", "no bread in the scene", None), ("other_arm", "no bread in the scene", None)]
+    assert report.faults == [{"kind": "missing", "sim_time_s": 0.0, "what": "not in the scene", "object": "bread"}]
+    ran = subprocess.run([sys.executable, "-m", "cutpour.cli", str(path), "--out", str(tmp_path / "a")],
+                         capture_output=True, text=True)
+    assert ran.returncode == 0, ran.stdout
+    ran = subprocess.run([sys.executable, "-m", "cutpour.cli", str(path), "--no-expect", "--out", str(tmp_path / "b")],
+                         capture_output=True, text=True)
+    assert ran.returncode == 1 and "no bread in the scene" in ran.stdout
+
+
+@pytest.mark.parametrize("fault, message", [
+    ("{kind: slp, object: knife, at: {node: slice_down}}", "slp"),
+    ("{kind: slip, object: knif, at: {node: slice_down}}", "did you mean 'knife'?"),
+    ("{kind: slip, object: knife, at: {node: slice_dwn}}", "did you mean 'slice_down'?"),
+    ("{kind: slip, object: knife, at: {node: slice_down, time_s: 3}}", "give either `node`"),
+    ("{kind: unreachable, arm: right, lasts: node}", "`lasts: node` needs"),
+    ("{kind: tough, object: bread, short_mm: 2}", "short_mm"),
+])
+def test_a_wrong_fault_is_one_clear_message_and_exit_2(fault: str, message: str, tmp_path: Path) -> None:
+    text = (FAULTS / "cut_slip.yaml").read_text()
+    start = text.index("faults:")
+    end = text.index("expect:")
+    path = tmp_path / "wrong.yaml"
+    path.write_text(text[:start] + f"faults:\n  - {fault}\n" + text[end:])
+    ran = subprocess.run([sys.executable, "-m", "cutpour.cli", "validate", str(path)], capture_output=True, text=True)
+    assert ran.returncode == 2 and "Traceback" not in ran.stderr, ran.stderr
+    assert message in ran.stderr and f"{path}:" in ran.stderr, ran.stderr
