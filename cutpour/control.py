@@ -41,7 +41,9 @@ class SimTimeout(py_trees.decorators.Decorator):
     def update(self) -> Status:
         elapsed = self.clock() - self.started
         if self.decorated.status == Status.RUNNING and elapsed > self.duration:
-            self.feedback_message = f"timed out after {elapsed:.2f} s (limit {self.duration:g} s)"
+            tip = self.decorated.tip()
+            where = f" in {tip.name.rsplit('/', 1)[-1]} ({tip.feedback_message})" if tip is not None else ""
+            self.feedback_message = f"timed out after {elapsed:.2f} s (limit {self.duration:g} s){where}"
             return Status.FAILURE
         self.feedback_message = f"{elapsed:.2f} of {self.duration:g} s"
         return self.decorated.status

@@ -52,12 +52,14 @@ def _type_of(path: str) -> str:
 
 
 def failures_from_trace(trace: list[dict], node_types: dict[str, str], leaves: set[str]) -> list[dict]:
-    """Every leaf that failed, when, why, and which decorator or fallback recovered it (the
-    nearest one above it that later succeeded), or None when nothing did."""
+    """Every leaf that failed (and every timeout that stopped a child stuck running), when, why,
+    and which decorator or fallback recovered it (the nearest one above it that later
+    succeeded), or None when nothing did."""
     failures = []
     for i, event in enumerate(trace):
         node = event["node"]
-        if event["status"] != "FAILURE" or node not in leaves:
+        timed_out = node_types.get(node) == "timeout" and event["message"].startswith("timed out")
+        if event["status"] != "FAILURE" or (node not in leaves and not timed_out):
             continue
         recovered_by = None
         parts = node.split("/")

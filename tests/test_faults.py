@@ -94,3 +94,23 @@ def test_a_wrong_fault_is_one_clear_message_and_exit_2(fault: str, message: str,
     ran = subprocess.run([sys.executable, "-m", "cutpour.cli", "validate", str(path)], capture_output=True, text=True)
     assert ran.returncode == 2 and "Traceback" not in ran.stderr, ran.stderr
     assert message in ran.stderr and f"{path}:" in ran.stderr, ran.stderr
+
+
+def test_a_node_stuck_running_fails_at_its_timeout_and_is_reported(tmp_path: Path) -> None:
+    """A wait that would run for 100 s inside a 2 s timeout: the timeout fails it, and the
+    report names the timeout, the leaf it stopped, and that nothing recovered it."""
+    from cutpour.compiler import compile_tree
+    from cutpour.context import RunContext
+    from cutpour.report import failures_from_trace
+    from cutpour.runner import tick_tree
+
+    tree_file = tmp_path / "stuck.yaml"
+    tree_file.write_text("name: stuck\nroot:\n  timeout:\n    seconds: 2\n    child: {wait: {seconds: 100}}\n")
+    tree = compile_tree(tree_file)
+    result = tick_tree(tree, RunContext(), tick_seconds=0.1, max_seconds=10)
+    assert result.status.name == "FAILURE" and result.sim_time_s < 2.5
+    behaviours = list(tree.root.iterate())
+    failures = failures_from_trace(result.trace, {b.name: b.cutpour.type for b in behaviours},
+                                   {b.name for b in behaviours if not getattr(b, "children", [])})
+    assert len(failures) == 1 and failures[0]["path"] == "stuck" and failures[0]["recovered_by"] is None
+    assert failures[0]["reason"].startswith("timed out after 2.") and "in wait" in failures[0]["reason"]

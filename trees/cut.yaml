@@ -35,12 +35,15 @@ root:
                     - retry:
                         attempts: 2
                         child:
-                          sequence:
-                            children:
-                              - holding: {arm: "{knife_arm}", object: "{tool}"}
-                              - approach: {arm: "{knife_arm}", object: $object, slice: "{slice}"}
-                              - slice_down: {arm: "{knife_arm}", object: $object, slice: "{slice}"}
-                              - slice_up: {arm: "{knife_arm}", object: $object, slice: "{slice}"}
+                          timeout:  # a slice takes about 1.5 s: one stuck for 20 s has failed
+                            seconds: 20
+                            child:
+                              sequence:
+                                children:
+                                  - holding: {arm: "{knife_arm}", object: "{tool}"}
+                                  - approach: {arm: "{knife_arm}", object: $object, slice: "{slice}"}
+                                  - slice_down: {arm: "{knife_arm}", object: $object, slice: "{slice}"}
+                                  - slice_up: {arm: "{knife_arm}", object: $object, slice: "{slice}"}
                     # a tough food stopped the blade twice: saw through it
                     - sequence:
                         name: saw

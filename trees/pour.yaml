@@ -26,11 +26,14 @@ root:
       - retry:
           attempts: 3
           child:
-            sequence:
-              children:
-                - detect: {object: $target}
-                - approach: {arm: "{pour_arm}", object: $target, pose: tilt_approach, pour: "{pour}"}
-                - tilt: {arm: "{pour_arm}", pour: "{pour}"}
+            timeout:  # about 8 s when all goes well
+              seconds: 40
+              child:
+                sequence:
+                  children:
+                    - detect: {object: $target}
+                    - approach: {arm: "{pour_arm}", object: $target, pose: tilt_approach, pour: "{pour}"}
+                    - tilt: {arm: "{pour_arm}", pour: "{pour}"}
       - tilt_back: {arm: "{pour_arm}", pour: "{pour}"}
       - check_pour: {source: $source, target: $target, min: 0.9}
       - subtree: {tree: place, with: {arm: "{pour_arm}"}}
