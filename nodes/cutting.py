@@ -66,6 +66,26 @@ def top_grasp(thing: Any, pose: pin.SE3) -> pin.SE3:
     return down_pose(point, pose.rotation[:, narrow])
 
 
+def _reachable_top_grasp(world: Any, arm: str, thing: Any, grasp: pin.SE3) -> pin.SE3:
+    """``grasp``, or the first of its variants whose grasp and way in the arm reaches: turned
+    half a turn about the vertical (the fingers close across the object either way: a knife
+    that fell may lie the other way round), tipped by 20 or 35 degrees about the closing axis
+    (reaching a little further)."""
+    rise = _pregrasp_height(thing)
+    for flip in (0.0, math.pi):
+        for tip in (0.0, math.radians(20), -math.radians(20), math.radians(35), -math.radians(35)):
+            turn = pin.rpy.rpyToMatrix(flip, 0.0, 0.0) @ pin.rpy.rpyToMatrix(0.0, tip, 0.0)
+            candidate = pin.SE3(grasp.rotation @ turn, grasp.translation)
+            way_in = pin.SE3(candidate.rotation, candidate.translation - rise * candidate.rotation[:, 0])
+            if all(gripper_reach(world, arm, pose).success for pose in (candidate, way_in)):
+                return candidate
+    return grasp
+
+
+def _pregrasp_height(thing: Any) -> float:
+    return thing.knowledge.tool.pregrasp_height if thing.knowledge.tool else LIFT_M
+
+
 def edge_pose(tool: Any) -> pin.SE3:
     edge = tool.knowledge.tool.edge
     return pin.SE3(pin.rpy.rpyToMatrix(*np.radians(edge.rpy_deg)), np.array(edge.xyz))
@@ -226,9 +246,9 @@ class PickUp(MotionLeaf):
 
             above, grasp, lifted = side_pickup(world, thing, pose)
         else:
-            grasp = top_grasp(thing, pose)
+            grasp = _reachable_top_grasp(world, arm, thing, top_grasp(thing, pose))
             point = grasp.translation
-            above = pin.SE3(grasp.rotation, point + [0, 0, tool.pregrasp_height if tool else LIFT_M])
+            above = pin.SE3(grasp.rotation, point - _pregrasp_height(thing) * grasp.rotation[:, 0])  # back along x
             lifted = pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
         gripper = self.gripper(arm)
 

@@ -35,6 +35,8 @@ __all__ = ["MotionLeaf", "ResolverLeaf", "Segment", "NodeFailure", "down_pose", 
 
 #: The fraction of the URDF velocity limits motions use, and their Cartesian speeds.
 SPEED = {"velocity_scale": 0.8, "linear_speed": 0.25}
+#: How many arm configurations (IK from seeded random starts) a reach tries before it gives up.
+REACH_ATTEMPTS = 24
 
 
 class NodeFailure(Exception):
@@ -181,7 +183,7 @@ class MotionLeaf(Leaf):
                     pass
             rng = np.random.default_rng(seed)
             last = None
-            for attempt in range(8):
+            for attempt in range(REACH_ATTEMPTS):
                 start = positions if attempt == 0 else np.where(mask, kin.random_positions(rng), positions)
                 try:
                     trajectory = move.plan(start)

@@ -236,6 +236,7 @@ class ResolvePour(ResolverLeaf):
         Param("side", "str", "auto", "the side of the target: front, back, left, right or auto",
               choices=("auto", *SIDES)),
         Param("angle_deg", "any", "auto", "tilt angle in degrees, or auto: the source's knowledge"),
+        Param("other_than", "any", None, "a pour plan (usually \"{pour}\") whose side not to try again"),
     )
     OUTPUTS = ("pour_arm", "pour", "held")
 
@@ -260,6 +261,8 @@ class ResolvePour(ResolverLeaf):
         for arm in arms:
             own = "left" if arm == "left" else "right"
             order = [side] if side != "auto" else [own, "front", "back", "left" if own == "right" else "right"]
+            avoid = self.value("other_than")
+            order = [c for c in order if not (isinstance(avoid, dict) and avoid.get("side") == c)]
             for candidate in order:
                 problem = self._unreachable(arm, source, target, candidate, math.radians(float(angle)))
                 if problem is None:

@@ -3,8 +3,8 @@ doc: >
   Pour from a source container into a target (thesis 4.2): pick up the source if it is not
   held, bring its lip over the target from one side, tilt, let it flow, tilt back, check
   what arrived, put the source back. When the arm or side asked for cannot reach, any arm
-  and side that can; when the target is not where the source was brought, look again and
-  bring it again.
+  and side that can; when the target is not where the source was brought, or the way there
+  does not exist any more, look again, plan again and bring it again.
 params:
   source: {required: true, doc: the container to pour from}
   target: {required: true, doc: the container to pour into}
@@ -32,7 +32,23 @@ root:
                 sequence:
                   children:
                     - detect: {object: $target}
-                    - approach: {arm: "{pour_arm}", object: $target, pose: tilt_approach, pour: "{pour}"}
+                    # plan again from where source and target are now: the side may change
+                    - fallback:
+                        children:
+                          - resolve_pour: {name: replan, source: $source, target: $target, arm: $arm, side: $side,
+                                           angle_deg: $angle_deg}
+                          - resolve_pour: {name: replan_any_side, source: $source, target: $target,
+                                           angle_deg: $angle_deg}
+                    - fallback:
+                        children:
+                          - approach: {arm: "{pour_arm}", object: $target, pose: tilt_approach, pour: "{pour}"}
+                          # no way to that side from here any more: another side
+                          - sequence:
+                              name: another_side
+                              children:
+                                - resolve_pour: {source: $source, target: $target, angle_deg: $angle_deg,
+                                                 other_than: "{pour}"}
+                                - approach: {arm: "{pour_arm}", object: $target, pose: tilt_approach, pour: "{pour}"}
                     - tilt: {arm: "{pour_arm}", pour: "{pour}"}
       - tilt_back: {arm: "{pour_arm}", pour: "{pour}"}
       - check_pour: {source: $source, target: $target, min: 0.9}
