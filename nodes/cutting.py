@@ -24,7 +24,8 @@ from cutpour.kinematics import (
 from cutpour.registry import Param
 
 from .base import Leaf
-from .motion import SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, down_pose, gripper_reach, scene_object
+from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, down_pose, gripper_reach, looked_at,
+                     scene_object)
 
 __all__ = [
     "Detect", "ResolveCut", "PickUp", "Hold", "Approach", "SliceDown", "SliceUp", "Retract", "ParkArms", "Place",
@@ -189,7 +190,7 @@ class ResolveCut(ResolverLeaf):
         """Which arm holds where, and the cut points (world), when ``arm`` takes the knife."""
         world = self.context.world
         hold_arm = "left" if arm == "right" else "right"
-        pose = world.detect(food.name)
+        pose = looked_at(world, food.name)  # the slices are planned from it: look a few times
         half = food.half
         left = world.base.rotation[:, 1]
         ends = {sign: pose * np.array([sign * half[0], 0.0, 0.0]) for sign in (1.0, -1.0)}

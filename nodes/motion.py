@@ -9,6 +9,7 @@ or its check fails. An interrupted motion is stopped in ``terminate``.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -31,10 +32,13 @@ from cutpour.kinematics import (
 from .base import Leaf, MissingInput
 
 __all__ = ["MotionLeaf", "ResolverLeaf", "Segment", "NodeFailure", "down_pose", "scene_object", "gripper_reach",
+           "looked_at",
            "SPEED", "REACH_TOLERANCE"]
 
 #: The fraction of the URDF velocity limits motions use, and their Cartesian speeds.
 SPEED = {"velocity_scale": 0.8, "linear_speed": 0.25}
+#: How many detections a resolver averages.
+LOOKS = 4
 #: How many arm configurations (IK from seeded random starts) a reach tries before it gives up.
 REACH_ATTEMPTS = 24
 
@@ -74,6 +78,17 @@ def gripper_reach(world: Any, arm: str, pose_world: pin.SE3, iterations: int = 3
     kin = world.kinematics
     return solve_pose(kin, [FrameTask(PR2_GRIPPER_FRAMES[arm], world.to_base(pose_world))], world.positions,
                       active=kin.joint_mask(PR2_ARM_JOINTS[arm]), max_iterations=iterations, **REACH_TOLERANCE)
+
+
+def looked_at(world: Any, name: str, looks: int = LOOKS) -> pin.SE3:
+    """An object's pose from ``looks`` detections, averaged (position and yaw): what a plan
+    that lasts, like the slices of a loaf, is made from."""
+    poses = [world.detect(name) for _ in range(looks)]
+    position = np.mean([p.translation for p in poses], axis=0)
+    yaw = np.mean(np.unwrap([math.atan2(p.rotation[1, 0], p.rotation[0, 0]) for p in poses]))
+    first = poses[0].rotation
+    turn = pin.rpy.rpyToMatrix(0.0, 0.0, yaw - math.atan2(first[1, 0], first[0, 0]))
+    return pin.SE3(turn @ first, position)
 
 
 def scene_object(leaf: Leaf, name: str) -> Any:
