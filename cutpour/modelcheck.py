@@ -43,18 +43,37 @@ def _locate(document: Any, path: tuple, file: str) -> tuple[Location, Any, Any]:
 def _fields_at(model: type[BaseModel], path: tuple) -> list[str]:
     """Field names (aliases) of the model reached by ``path``, for suggestions."""
     current: Any = model
+    annotation: Any = None
     for part in path:
         if isinstance(part, int):
             continue
         fields = getattr(current, "model_fields", None)
-        if not fields:
-            return []
-        field = next((f for name, f in fields.items() if (f.alias or name) == part), None)
-        if field is None:
-            return []
-        current = _inner_model(field.annotation)
+        field = next((f for name, f in (fields or {}).items() if (f.alias or name) == part), None)
+        if field is None:  # a tagged union's branch (a fault's kind): the member with that tag
+            current = _tagged_member(annotation, part)
+            if current is None:
+                return []
+            continue
+        annotation = field.annotation
+        current = _inner_model(annotation)
     fields = getattr(current, "model_fields", {})
     return [f.alias or name for name, f in fields.items()]
+
+
+def _tagged_member(annotation: Any, tag: Any) -> Any:
+    """The model in ``annotation`` (a union, maybe in a list) whose ``kind`` is ``tag``."""
+    from typing import Literal, get_args, get_origin
+
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        kind = annotation.model_fields.get("kind")
+        if kind is not None and get_origin(kind.annotation) is Literal and tag in get_args(kind.annotation):
+            return annotation
+        return None
+    for arg in get_args(annotation):
+        found = _tagged_member(arg, tag)
+        if found is not None:
+            return found
+    return None
 
 
 def _inner_model(annotation: Any) -> Any:
@@ -97,6 +116,14 @@ def check_model(model: type[M], document: Any, file: str) -> tuple[M | None, lis
                 continue
             where, _, _ = _locate(document, path, file)
             message = item["msg"].replace("Value error, ", "")
+            if item["type"] == "union_tag_invalid":  # a fault's kind, say
+                context = item.get("ctx", {})
+                tags = [t.strip(" '") for t in str(context.get("expected_tags", "")).split(",")]
+                diagnostics.append(Diagnostic(where, f"unknown {context.get('discriminator', 'kind').strip(chr(39))} "
+                                              f"{context.get('tag')!r}", path=_dotted(path),
+                                              expected="one of " + ", ".join(tags),
+                                              suggestion=did_you_mean(str(context.get("tag")), tags)))
+                continue
             value = item.get("input")
             quiet = item["type"] == "missing" or isinstance(value, (dict, list))  # the message says it
             found = "" if quiet else _describe(value)

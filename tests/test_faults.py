@@ -78,7 +78,9 @@ def test_an_unrecoverable_fault_fails_truthfully(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize("fault, message", [
-    ("{kind: slp, object: knife, at: {node: slice_down}}", "slp"),
+    ("{kind: slipp, object: knife, at: {node: slice_down}}", "unknown kind 'slipp' (expected one of slip, tough,"),
+    ("{kind: slipp, object: knife, at: {node: slice_down}}", "did you mean 'slip'?"),
+    ("{kind: slip, objet: knife, at: {node: slice_down}}", "unknown key 'objet' (expected kind, object, at); did you"),
     ("{kind: slip, object: knif, at: {node: slice_down}}", "did you mean 'knife'?"),
     ("{kind: slip, object: knife, at: {node: slice_dwn}}", "did you mean 'slice_down'?"),
     ("{kind: slip, object: knife, at: {node: slice_down, time_s: 3}}", "give either `node`"),
