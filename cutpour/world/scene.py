@@ -248,11 +248,9 @@ class World:
             return
         mask = kin.joint_mask(PR2_ARM_JOINTS[arm])
         self._limits[arm] = (kin.lower.copy(), kin.upper.copy())
-        here = self.positions
-        kin.lower[mask] = here[mask]
-        kin.upper[mask] = here[mask]
-        for key in [k for k, m in self.motions.items() if np.any(mask[m.indices])]:
-            del self.motions[key]
+        kin.lower[mask] = self.positions[mask]
+        kin.upper[mask] = self.positions[mask]
+        self._stop_arm(arm)
 
     def unlock_arm(self, arm: str) -> None:
         limits = self._limits.pop(arm, None)
