@@ -79,6 +79,11 @@ class Container(Strict):
         return self
 
     @property
+    def total_height(self) -> float:
+        """Body and neck (m)."""
+        return self.height + (self.neck.height if self.neck else 0.0)
+
+    @property
     def shoulder_height(self) -> float:
         """The height of a bottle's sloping shoulder (0 for a cup): its knowledge's, else as
         high as it narrows (45 degrees)."""

@@ -33,7 +33,7 @@ from .robot import (
     pr2_urdf_path,
 )
 from .solve_ik import solve_ik
-from .se3 import interpolate_pose, pose_error
+from .se3 import interpolate_pose, pose_error, pose_from_xyz_rpy
 from .trajectory import JointTrajectory, cartesian_motion, joint_motion
 
 __all__ = [
@@ -57,6 +57,7 @@ __all__ = [
     "joint_motion",
     "interpolate_pose",
     "pose_error",
+    "pose_from_xyz_rpy",
     "DEFAULT_SOLVER",
     "available_solvers",
     "KinematicsError",

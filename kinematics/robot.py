@@ -176,6 +176,18 @@ class RobotModel:
             mask[self.joint_index(name)] = True
         return mask
 
+    def parked(self, positions: np.ndarray, arms: Iterable[str] = ("left", "right")) -> np.ndarray:
+        """``positions`` with ``arms`` in the thesis' park posture (:data:`PR2_PARK`); a
+        continuous joint takes the turn nearest to where it is, never a spin."""
+        goal = np.array(positions, dtype=float)
+        for arm in arms:
+            for name, value in zip(PR2_ARM_JOINTS[arm], PR2_PARK[arm]):
+                index = self.joint_index(name)
+                if self.continuous[index]:
+                    value = value + 2 * math.pi * round((goal[index] - value) / (2 * math.pi))
+                goal[index] = value
+        return goal
+
     def neutral(self) -> np.ndarray:
         """Mid-limit positions (0 for continuous joints): the nominal IK seed."""
         bounded = ~self.continuous

@@ -7,7 +7,12 @@ import math
 import numpy as np
 import pinocchio as pin
 
-__all__ = ["interpolate_pose", "pose_error"]
+__all__ = ["interpolate_pose", "pose_error", "pose_from_xyz_rpy"]
+
+
+def pose_from_xyz_rpy(xyz, rpy_deg) -> pin.SE3:
+    """The pose a YAML file writes as position (m) and roll, pitch, yaw (degrees)."""
+    return pin.SE3(pin.rpy.rpyToMatrix(*np.radians(rpy_deg)), np.array(xyz, dtype=float))
 
 
 def pose_error(a: pin.SE3, b: pin.SE3) -> tuple[float, float]:

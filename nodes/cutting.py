@@ -15,15 +15,17 @@ import numpy as np
 import pinocchio as pin
 from py_trees.common import Status
 
-from cutpour.kinematics.robot import PR2_GRIPPER_OPENING_M, PR2_PARK
+from cutpour.kinematics.robot import PR2_GRIPPER_OPENING_M
 from cutpour.kinematics import (
     MotionError,
     cartesian_motion,
     joint_motion,
+    pose_from_xyz_rpy,
 )
 from cutpour.registry import Param
 
 from .base import Leaf
+from .pouring import side_pickup, tilt_approach_segments
 from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, down_pose, gripper_reach, looked_at,
                      scene_object)
 
@@ -56,8 +58,6 @@ def _edge_frame(arm: str) -> str:
     return f"{arm}_held_tool_edge"
 
 
-
-
 def top_grasp(thing: Any, pose: pin.SE3) -> pin.SE3:
     """The gripper pose that takes ``thing`` (at ``pose``) from above: at a tool's grip (else
     its centre), fingers closing across its narrower horizontal side."""
@@ -88,8 +88,9 @@ def _pregrasp_height(thing: Any) -> float:
 
 
 def edge_pose(tool: Any) -> pin.SE3:
+    """The knife's edge in its own frame (its knowledge's ``tool.edge``)."""
     edge = tool.knowledge.tool.edge
-    return pin.SE3(pin.rpy.rpyToMatrix(*np.radians(edge.rpy_deg)), np.array(edge.xyz))
+    return pose_from_xyz_rpy(edge.xyz, edge.rpy_deg)
 
 
 def handle_to_robot(world: Any, food: Any) -> bool:
@@ -243,8 +244,6 @@ class PickUp(MotionLeaf):
         pose = world.detect(thing.name)
         tool = thing.knowledge.tool
         if thing.knowledge.shape.container is not None:  # a cup or a bottle: from the side
-            from .pouring import side_pickup
-
             above, grasp, lifted = side_pickup(world, thing, pose)
         else:
             grasp = _reachable_top_grasp(world, arm, thing, top_grasp(thing, pose))
@@ -254,12 +253,12 @@ class PickUp(MotionLeaf):
         gripper = self.gripper(arm)
 
         def close() -> None:
-            here = world.frame_pose(gripper)
-            local = world.object_pose(thing.name).actInv(here.translation)
+            here, where = world.frame_pose(gripper), world.object_pose(thing.name)
+            local = where.actInv(here.translation)
             if np.any(np.abs(local) > thing.half + 0.01):
                 raise NodeFailure(f"the {thing.name} is not between the {arm} fingers")
             if thing.knowledge.shape.container is not None:  # round: the fingers must close across its axis
-                axis = world.object_pose(thing.name).translation - here.translation
+                axis = where.translation - here.translation
                 across = abs(float(axis @ here.rotation[:, 1]))
                 if across > 0.4 * thing.knowledge.shape.container.radius:
                     raise NodeFailure(f"the {thing.name} is not between the {arm} fingers "
@@ -374,8 +373,6 @@ class Approach(_BladeLeaf):
         return [Segment(what, plan)]
 
     def _tilt_approach(self) -> list[Segment]:
-        from .pouring import tilt_approach_segments
-
         return tilt_approach_segments(self)
 
 
@@ -456,15 +453,7 @@ class ParkArms(MotionLeaf):
             choice, [a for a in ("left", "right") if world.holding(a) is None])
 
         def plan(positions: np.ndarray) -> Any:
-            goal = positions.copy()
-            for arm in arms:
-                for name, value in zip([n for n in world.kinematics.joint_names if n.startswith(arm[0] + "_")],
-                                       PR2_PARK[arm]):
-                    index = world.kinematics.joint_index(name)
-                    # continuous joints: the nearest turn, never a spin
-                    if world.kinematics.continuous[index]:
-                        value = value + 2 * math.pi * round((positions[index] - value) / (2 * math.pi))
-                    goal[index] = value
+            goal = world.kinematics.parked(positions, arms)
             if np.allclose(goal, positions):
                 return None
             return joint_motion(world.kinematics, positions, goal, velocity_scale=SPEED["velocity_scale"])

@@ -52,7 +52,7 @@ def container_geometry(thing: Any) -> tuple[float, float, float]:
     if c is None:
         raise NodeFailure(f"the {thing.name} is not a container")
     opening = c.neck.radius if c.neck else c.radius
-    return opening, c.height + (c.neck.height if c.neck else 0.0), c.radius
+    return opening, c.total_height, c.radius
 
 
 def lip_frame(arm: str) -> str:
@@ -121,8 +121,7 @@ def lip_drop(source: Any, target: Any, direction: np.ndarray, angle: float, upri
     """How far below its lip the source reaches over the target's opening when tilted by
     ``angle`` (rad) about the lip from its ``upright`` orientation, the lip at ``lip_xy`` from
     the target's axis (m; 0 when nothing of it is over the target)."""
-    opening, height, _ = container_geometry(source)
-    lip = upright.T @ (opening * direction) + np.array([0.0, 0.0, height / 2])  # in the source's frame
+    lip = lip_in_source(source, direction, upright).translation
     axis = np.cross([0.0, 0.0, 1.0], direction)
     turn = pin.exp3(axis / np.linalg.norm(axis) * angle)
     relative = (_outline(source) - lip) @ (turn @ upright).T  # world axes, from the lip
@@ -146,8 +145,8 @@ def approach_offset(source: Any, target: Any, direction: np.ndarray, upright: np
     override = source.knowledge.poses.get("tilt_approach")
     if override is not None:
         return np.array(override.xyz, dtype=float)
-    lip_xy = -_reach(source, target) * direction
-    return np.array([-_reach(source, target), 0.0, lip_height(source, target, direction, 0.0, upright, lip_xy)])
+    reach = _reach(source, target)
+    return np.array([-reach, 0.0, lip_height(source, target, direction, 0.0, upright, -reach * direction)])
 
 
 def lip_pose(world: Any, source: Any, target: Any, direction: np.ndarray,
@@ -207,19 +206,17 @@ def untilt_waypoints(world: Any, source: Any, target: Any, direction: np.ndarray
             ("tilt back upright", upright, TURNING)]
 
 
-def lip_in_source(world: Any, source: Any, direction: np.ndarray) -> pin.SE3:
-    """The lip of the source's opening towards ``direction``, in the source's frame."""
+def lip_in_source(source: Any, direction: np.ndarray, upright: np.ndarray) -> pin.SE3:
+    """The lip of the source's opening towards ``direction`` (world), in the source's frame,
+    the source upright at orientation ``upright``."""
     opening, height, _ = container_geometry(source)
-    rotation = world.object_pose(source.name).rotation
-    return pin.SE3(np.eye(3), rotation.T @ (opening * direction) + np.array([0.0, 0.0, height / 2]))
+    return pin.SE3(np.eye(3), upright.T @ (opening * direction) + np.array([0.0, 0.0, height / 2]))
 
 
 def tilted(pose: pin.SE3, direction: np.ndarray, angle: float) -> pin.SE3:
     """``pose`` turned by ``angle`` about the horizontal axis that tips its top towards ``direction``."""
     axis = np.cross([0.0, 0.0, 1.0], direction)
     return pin.SE3(pin.exp3(axis / np.linalg.norm(axis) * angle) @ pose.rotation, pose.translation)
-
-
 
 
 class ResolvePour(ResolverLeaf):
@@ -256,13 +253,12 @@ class ResolvePour(ResolverLeaf):
             raise NodeFailure("no free arm to pour with")
         angle = self.value("angle_deg")
         angle = (source.knowledge.pour.angle_deg if source.knowledge.pour else 100.0) if angle == "auto" else angle
-        side = self.value("side")
+        side, avoid = self.value("side"), self.value("other_than")
+        avoided = avoid.get("side") if isinstance(avoid, dict) else None
         reasons = []
         for arm in arms:
-            own = "left" if arm == "left" else "right"
-            order = [side] if side != "auto" else [own, "front", "back", "left" if own == "right" else "right"]
-            avoid = self.value("other_than")
-            order = [c for c in order if not (isinstance(avoid, dict) and avoid.get("side") == c)]
+            order = [side] if side != "auto" else [arm, "front", "back", "left" if arm == "right" else "right"]
+            order = [c for c in order if c != avoided]
             for candidate in order:
                 problem = self._unreachable(arm, source, target, candidate, math.radians(float(angle)))
                 if problem is None:
@@ -284,7 +280,8 @@ class ResolvePour(ResolverLeaf):
         before, grasp, _ = side_pickup(world, source, source_pose)
         if held:
             grasp = world.frame_pose(PR2_GRIPPER_FRAMES[arm])
-        lip_in_gripper = grasp.actInv(source_pose * lip_in_source(world, source, direction))
+        lip = lip_in_source(source, direction, world.object_pose(source.name).rotation)
+        lip_in_gripper = grasp.actInv(source_pose * lip)
         start = lip_pose(world, source, target, direction)
         checks = [] if held else [("the way to the source", before), ("the source", grasp)]
         checks += [("the tilt-approach pose", start * lip_in_gripper.inverse())]
@@ -323,7 +320,7 @@ class Tilt(MotionLeaf):
         if off > TARGET_TOLERANCE_M:
             raise NodeFailure(f"the {target.name} is not where the {source.name} was brought: {off * 1000:.0f} mm off")
         world.pours.append((source.name, target.name))
-        turns = tilt_waypoints(world, source, target, np.array(plan["direction"]), math.radians(plan["angle_deg"]),
+        turns = tilt_waypoints(world, source, target, direction, math.radians(plan["angle_deg"]),
                                world.frame_pose(frame), world.object_pose(source.name).rotation)
         pause = float(self.value("pause"))
         flow = FlowWatch(world, source.name, float(self.value("settle")))
@@ -411,22 +408,23 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
     if world.holding(arm) != source.name:
         raise NodeFailure(f"the {arm} gripper does not hold the {source.name}")
     direction = np.array(plan["direction"])
-    lip = lip_in_source(world, source, direction)
-    world.kinematics.add_tool_frame(lip_frame(arm), leaf.gripper(arm), world.grasps[arm].offset * lip)
-    goal = lip_pose(world, source, target, direction)
+    upright = world.object_pose(source.name).rotation
+    frame = lip_frame(arm)
+    world.kinematics.add_tool_frame(frame, leaf.gripper(arm),
+                                    world.grasps[arm].offset * lip_in_source(source, direction, upright))
+    goal = lip_pose(world, source, target, direction, upright)
     above = pin.SE3(goal.rotation, goal.translation + np.array([0.0, 0.0, 0.10]))
     angle = math.radians(float(plan["angle_deg"]))
     turns = [(pose, speeds) for _, pose, speeds in
-             tilt_waypoints(world, source, target, direction, angle, goal, world.object_pose(source.name).rotation)]
+             tilt_waypoints(world, source, target, direction, angle, goal, upright)]
     what = f"the {source.name} over the {target.name}"
-    frame = lip_frame(arm)
     kin, mask = world.kinematics, leaf.arm_mask(arm)
-    gentle, slow = CARRY, CARRY["velocity_scale"]
+    slow = CARRY["velocity_scale"]
 
     def pours_from(positions: np.ndarray) -> bool:
         """Whether, from ``positions`` above the target, the lowering and the tilt exist."""
         try:
-            reached = cartesian_motion(kin, positions, {frame: world.to_base(goal)}, active=mask, **gentle).final
+            reached = cartesian_motion(kin, positions, {frame: world.to_base(goal)}, active=mask, **CARRY).final
             for pose, speeds in turns:
                 reached = cartesian_motion(kin, reached, {frame: world.to_base(pose)}, active=mask,
                                            **{**SPEED, **speeds}).final
@@ -434,21 +432,21 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
         except MotionError:
             return False
 
-    line = leaf.line_to(arm, frame, above, what, **gentle)
+    line = leaf.line_to(arm, frame, above, what, **CARRY)
     move = leaf.move_to(arm, frame, above, what, velocity_scale=slow)
 
     failure = f"{what}: no arm configuration there can lower and tilt the {source.name}"
     plan_above = leaf.reach_for(arm, line, move, pours_from, failure, seed=7, velocity_scale=slow)
 
     down = leaf.line_to(arm, frame, goal, f"lower the {source.name}", linear_speed=0.15, velocity_scale=slow)
-    if np.linalg.norm(world.frame_pose(frame).translation[:2] - above.translation[:2]) < 0.02:
+    here = world.frame_pose(frame)
+    if np.linalg.norm(here.translation[:2] - above.translation[:2]) < 0.02:
         return [Segment(what, plan_above), down]
     # first straight up to the travel height (a straight carry keeps the source upright)
-    travel = max(above.translation[2], world.frame_pose(frame).translation[2]) + 0.05
-    here = world.frame_pose(frame)
+    travel = max(above.translation[2], here.translation[2]) + 0.05
     rise = pin.SE3(here.rotation, np.array([*here.translation[:2], travel]))
     over = pin.SE3(above.rotation, np.array([*above.translation[:2], travel]))
-    lift, carry = leaf.line_to(arm, frame, rise, "raise", **gentle), leaf.line_to(arm, frame, over, what, **gentle)
+    lift, carry = leaf.line_to(arm, frame, rise, "raise", **CARRY), leaf.line_to(arm, frame, over, what, **CARRY)
 
     plan_carry = leaf.reach_for(arm, carry, move, pours_from, failure, seed=7, velocity_scale=slow)
 

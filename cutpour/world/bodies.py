@@ -9,9 +9,9 @@ import pybullet
 
 from cutpour.knowledge import ObjectKnowledge
 
-from .containers import container_mesh, floor_thickness_for
+from .containers import container_mesh
 
-__all__ = ["static_box", "dynamic_box", "object_body", "half_extents", "particles", "floor_thickness"]
+__all__ = ["static_box", "dynamic_box", "object_body", "half_extents", "particles"]
 
 
 def static_box(client: int, center: Sequence[float], half: Sequence[float], color: Sequence[float]) -> int:
@@ -46,8 +46,7 @@ def half_extents(knowledge: ObjectKnowledge) -> np.ndarray:
         return half
     if shape.container is not None:
         c = shape.container
-        height = c.height + (c.neck.height if c.neck else 0.0)
-        return np.array([c.radius, c.radius, height / 2])
+        return np.array([c.radius, c.radius, c.total_height / 2])
     raise ValueError(f"{knowledge.type}: mesh shapes need their extents (not supported yet)")
 
 
@@ -101,11 +100,6 @@ def _cylinder(client: int, knowledge: ObjectKnowledge, position: Sequence[float]
                                     physicsClientId=client)
     pybullet.changeDynamics(body, -1, lateralFriction=1.0, rollingFriction=0.01, physicsClientId=client)
     return body
-
-
-def floor_thickness(knowledge: ObjectKnowledge) -> float:
-    """A container's bottom, as simulated (see ``containers.floor_thickness_for``)."""
-    return floor_thickness_for(knowledge.shape.container)
 
 
 def _container(client: int, knowledge: ObjectKnowledge, position: Sequence[float],

@@ -17,6 +17,7 @@ import hashlib
 import math
 import os
 import tempfile
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -40,7 +41,7 @@ def _hexahedron(r_in: tuple[float, float], r_out: tuple[float, float], angles: t
     """Eight corners: index ``4 * outer + 2 * top + second_angle``; the radii are given at the
     bottom and the top (a shoulder narrows). Chords between the angles keep it convex."""
     corners = []
-    for outer, radii in ((0, r_in), (1, r_out)):
+    for radii in (r_in, r_out):
         for top in (0, 1):
             for a in angles:
                 r = radii[top]
@@ -55,8 +56,7 @@ def container_pieces(container: Container) -> list[tuple[np.ndarray, tuple[tuple
     """The convex pieces (corners, faces) of a container in its own frame: origin at the centre
     of its bounding box, opening up."""
     c = container
-    neck = c.neck.height if c.neck else 0.0
-    bottom = -(c.height + neck) / 2
+    bottom = -c.total_height / 2
     floor = floor_thickness_for(c)
     shoulder = c.shoulder_height
     body_top = bottom + c.height - shoulder
@@ -81,7 +81,7 @@ def container_pieces(container: Container) -> list[tuple[np.ndarray, tuple[tuple
                            _HEX_FACES))
         neck_ring = [2 * math.pi * i / NECK_SEGMENTS for i in range(NECK_SEGMENTS + 1)]
         for a0, a1 in zip(neck_ring, neck_ring[1:]):
-            pieces.append((_hexahedron((n_in, n_in), (n_out, n_out), (a0, a1), (top - c.wall, top + neck)),
+            pieces.append((_hexahedron((n_in, n_in), (n_out, n_out), (a0, a1), (top - c.wall, top + c.neck.height)),
                            _HEX_FACES))
     return pieces
 
@@ -108,6 +108,7 @@ def _obj_text(pieces) -> str:
     return "\n".join(lines) + "\n"
 
 
+@lru_cache(maxsize=None)
 def container_mesh(container: Container) -> str:
     """The path of the container's OBJ file (written once per distinct shape)."""
     text = _obj_text(container_pieces(container))

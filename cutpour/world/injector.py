@@ -40,7 +40,7 @@ class FaultInjector:
     struck: list[dict] = field(default_factory=list)
     _pending: list[_Pending] = field(default_factory=list)
     _starts: Counter = field(default_factory=Counter)
-    _locked: list[tuple[str, Any]] = field(default_factory=list)  # (arm, node or None for the run)
+    _locked: list[tuple[Unreachable, Any]] = field(default_factory=list)  # (fault, its node or None: the run)
 
     def __post_init__(self) -> None:
         self.world.noise_rng = np.random.default_rng(self.seed)
@@ -71,11 +71,11 @@ class FaultInjector:
         for pending in list(self._pending):
             if pending.due is not None and self.world.time + 1e-9 >= pending.due and self._strike(pending):
                 self._pending.remove(pending)
-        for arm, node in list(self._locked):
+        for fault, node in list(self._locked):
             if node is not None and node.status.name != "RUNNING":
-                self.world.unlock_arm(arm)
-                self._locked.remove((arm, node))
-                self._record_note(f"the {arm} arm can move again")
+                self.world.unlock_arm(fault.arm)
+                self._locked.remove((fault, node))
+                self._record(fault, f"the {fault.arm} arm can move again")
 
     # -- striking -------------------------------------------------------------------------
 
@@ -94,7 +94,7 @@ class FaultInjector:
         elif isinstance(fault, Unreachable):
             world.lock_arm(fault.arm)
             node = pending.node if fault.lasts == "node" else None
-            self._locked.append((fault.arm, node))
+            self._locked.append((fault, node))
             what = f"while {node.name} runs" if node is not None else "for the rest of the run"
             self._record(fault, f"the {fault.arm} arm is locked {what}")
         elif isinstance(fault, Moved):
@@ -114,9 +114,6 @@ class FaultInjector:
             if hasattr(fault, key):
                 entry[key] = getattr(fault, key)
         self.struck.append(entry)
-
-    def _record_note(self, what: str) -> None:
-        self.struck.append({"kind": "unreachable", "sim_time_s": round(self.world.time, 3), "what": what})
 
     def not_struck(self) -> list[dict]:
         """Faults whose moment never came (their node never started often enough)."""

@@ -17,22 +17,22 @@ import pinocchio as pin
 import pybullet
 
 from cutpour.knowledge import ObjectKnowledge
-from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, PR2_TORSO, JointTrajectory, RobotModel
+from cutpour.kinematics import (PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, PR2_TORSO, JointTrajectory, RobotModel,
+                                pose_from_xyz_rpy)
 from cutpour.kinematics.robot import PR2_GRIPPER_OPENING_M as GRIPPER_OPENING_M
-from cutpour.kinematics.robot import PR2_PARK
 from cutpour.scenario import Kitchen, Scenario
 
-from .bodies import dynamic_box, floor_thickness, half_extents, object_body, particles, static_box
+from .bodies import dynamic_box, half_extents, object_body, particles, static_box
+from .containers import floor_thickness_for
 from .pr2 import PR2Body, connect, load_pr2
 
-__all__ = ["World", "SceneObject", "Grasp", "CutEvent", "PARK"]
+__all__ = ["World", "SceneObject", "Grasp", "CutEvent"]
 
 PHYSICS_HZ = 240
 CONTACT_M = 0.004
 SOLVER_ITERATIONS = 5  # measured: as good a pour as 10, a third less time per step
 GRAVITY = np.array([0.0, 0.0, -9.81])
 SAWING_M = 0.06  # the blade's travel along its edge, inside a food, that saws through a tough one
-PARK = PR2_PARK
 
 
 def _pose_from_bullet(position, orientation) -> pin.SE3:
@@ -144,10 +144,7 @@ class World:
         world = cls(client, scenario, kitchen, robot, kin, base)
         start = kin.neutral()
         start[kin.joint_index(PR2_TORSO)] = placement.torso
-        for side, values in PARK.items():
-            arm = [n for n in kin.joint_names if n.startswith(side[0] + "_")]
-            for name, value in zip(arm, values):
-                start[kin.joint_index(name)] = value
+        start = kin.parked(start)
         world.positions = start
         if robot is not None:
             robot.set_joint_positions(kin.joint_names, start)
@@ -182,8 +179,7 @@ class World:
     def _add_object(self, name: str, knowledge: ObjectKnowledge, placed) -> None:
         half = half_extents(knowledge)
         if placed.pose is not None:
-            rotation = pin.rpy.rpyToMatrix(*np.radians(placed.pose.rpy_deg))
-            pose = pin.SE3(rotation, np.array(placed.pose.xyz))
+            pose = pose_from_xyz_rpy(placed.pose.xyz, placed.pose.rpy_deg)
         else:
             height = self.kitchen.surfaces[placed.on].height
             rotation = pin.rpy.rpyToMatrix(0.0, 0.0, math.radians(placed.yaw_deg))
@@ -196,7 +192,7 @@ class World:
         contents = placed.contents if placed.contents is not None else knowledge.contents
         if container is not None and contents is not None and contents.particles > 0 and placed.pose is None:
             self.contents[name] = particles(self.client, pose.translation, container.radius - container.wall,
-                                            pose.translation[2] - half[2] + floor_thickness(knowledge),
+                                            pose.translation[2] - half[2] + floor_thickness_for(container),
                                             contents.particles,
                                             contents.radius)
 
@@ -262,8 +258,8 @@ class World:
         """Move an object by ``offset``, with what it holds (it is let go first if held)."""
         for arm in [a for a, g in self.grasps.items() if g.object == name]:
             self.release(arm)
-        inside = [b for b in self.contents.get(name, [])  # what it holds moves with it
-                  if self.inside(name, pybullet.getBasePositionAndOrientation(b, physicsClientId=self.client)[0])]
+        beads = self.contents.get(name, [])
+        inside = [b for b, held in zip(beads, self._inside(name, self._positions(beads))) if held]  # they move with it
         for body in [self.objects[name].body, *inside]:
             position, orientation = pybullet.getBasePositionAndOrientation(body, physicsClientId=self.client)
             pybullet.resetBasePositionAndOrientation(body, (np.array(position) + offset).tolist(), orientation,
@@ -320,29 +316,33 @@ class World:
         names = [n for n in self.robot.joint_index if n.startswith(arm[0] + "_gripper_") and "finger" in n]
         self.robot.set_joint_positions(names, np.full(len(names), angle))
 
-    def inside(self, container: str, point: np.ndarray, margin: float = 0.0) -> bool:
-        """Whether a world point is inside ``container``'s cavity (its cylinder, opening up)."""
+    def _positions(self, bodies: list[int]) -> np.ndarray:
+        """The world positions of ``bodies`` (n x 3)."""
+        return np.array([pybullet.getBasePositionAndOrientation(b, physicsClientId=self.client)[0] for b in bodies],
+                        dtype=float).reshape(-1, 3)
+
+    def _inside(self, container: str, points: np.ndarray) -> np.ndarray:
+        """Which world ``points`` (n x 3) are inside ``container``'s cavity (its cylinder,
+        opening up): the container's pose is read once for all of them."""
         thing = self.objects[container]
-        local = self.object_pose(container).actInv(np.asarray(point, dtype=float))
+        pose = self.object_pose(container)
+        local = (points - pose.translation) @ pose.rotation
         radius = thing.knowledge.shape.container.radius
-        return bool(np.hypot(local[0], local[1]) < radius + margin and -thing.half[2] <= local[2] <= thing.half[2]
-                    + margin)
+        return (np.hypot(local[:, 0], local[:, 1]) < radius) & (np.abs(local[:, 2]) <= thing.half[2])
 
     def held_fraction(self, container: str) -> float:
         """The fraction of ``container``'s own particles still inside it (what its weight tells)."""
         bodies = self.contents.get(container, [])
         if not bodies:
             return 0.0
-        where = [pybullet.getBasePositionAndOrientation(b, physicsClientId=self.client)[0] for b in bodies]
-        inside = sum(1 for point in where if self.inside(container, point))
-        return inside / len(bodies)
+        return float(np.count_nonzero(self._inside(container, self._positions(bodies)))) / len(bodies)
 
     def pour_outcome(self, source: str, target: str) -> dict:
         """Where the source's particles are now: fractions in the target, in the source, spilled."""
         bodies = self.contents.get(source, [])
-        where = [np.array(pybullet.getBasePositionAndOrientation(b, physicsClientId=self.client)[0]) for b in bodies]
-        in_target = sum(1 for p in where if self.inside(target, p))
-        in_source = sum(1 for p in where if self.inside(source, p))
+        where = self._positions(bodies)
+        in_target = int(np.count_nonzero(self._inside(target, where)))
+        in_source = int(np.count_nonzero(self._inside(source, where)))
         n = len(bodies)
         fraction = (lambda k: round(k / n, 4)) if n else (lambda k: 0.0)
         return {"source": source, "target": target, "particles": n, "in_target": fraction(in_target),
@@ -376,10 +376,10 @@ class World:
         for arm, grasp in self.grasps.items():
             pose = self.frame_pose(PR2_GRIPPER_FRAMES[arm]) * grasp.offset
             body = self.objects[grasp.object].body
-            position, orientation = _bullet_from_pose(pose)
             if grasp.object in self._driven:
                 self._drive(body, pose)
                 continue
+            position, orientation = _bullet_from_pose(pose)
             pybullet.resetBasePositionAndOrientation(body, position, orientation, physicsClientId=self.client)
             pybullet.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
         pybullet.stepSimulation(physicsClientId=self.client)
@@ -393,7 +393,7 @@ class World:
         if name is None or self.objects[name].knowledge.tool is None:
             return None
         edge = self.objects[name].knowledge.tool.edge
-        return self.object_pose(name) * pin.SE3(pin.rpy.rpyToMatrix(*np.radians(edge.rpy_deg)), np.array(edge.xyz))
+        return self.object_pose(name) * pose_from_xyz_rpy(edge.xyz, edge.rpy_deg)
 
     def _cut(self) -> None:
         if not self.grasps:
@@ -411,7 +411,7 @@ class World:
             descending = motion[2] < -1e-7
             chopping = descending and np.linalg.norm(motion[:2]) <= 0.5 * abs(motion[2])
             for food in [o for o in self.objects.values() if "cut" in o.knowledge.affordances]:
-                if food.name in (self.holding("left"), self.holding("right")) and food.name == self.holding(arm):
+                if food.name == self.holding(arm):
                     continue
                 local = self.object_pose(food.name).actInv(edge.translation)
                 half = food.half
