@@ -9,7 +9,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from .compiler import TreeLibrary, compile_tree
 from .context import RunContext
 from .report import Report, check_expect, failures_from_trace
 from .runner import tick_tree
@@ -41,7 +40,7 @@ def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Rep
     loaded = load_scenario(reference, list(options.object_dirs))
     scenario = loaded.scenario
     seed = scenario.seed if options.seed is None else options.seed
-    tree = compile_tree(loaded.tree_path, scenario.task.with_, library=TreeLibrary(loaded.tree_folders))
+    tree = loaded.tree
     world = World.build(scenario, loaded.kitchen, loaded.knowledge, gui=options.gui,
                         show_robot=options.gui or options.record is not None,
                         leave_out=missing_objects(scenario.faults))

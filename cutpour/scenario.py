@@ -180,7 +180,23 @@ def _kitchen_path(reference: str, scenario_file: Path) -> Path | None:
 
 def check_scenario_references(scenario: Scenario, data: YMap, path: Path, display: str) -> list[Diagnostic]:
     """The checks that need other files: kitchen, surfaces, object types, the task's tree."""
+    return _references(scenario, data, path, display).problems
+
+
+@dataclass
+class _References:
+    """What the cross-file checks found and loaded (kept, so a run loads nothing twice)."""
+
+    problems: list[Diagnostic]
+    kitchen: Kitchen | None = None
+    tree_path: Path | None = None
+    tree_folders: list[Path] | None = None
+    tree: Any = None  # the task's CompiledTree
+
+
+def _references(scenario: Scenario, data: YMap, path: Path, display: str) -> _References:
     from .compiler import TreeLibrary, compile_tree
+    from .nodes_registry import default_registry
 
     problems: list[Diagnostic] = []
     where = lambda *keys: _deep_location(data, keys) or Location(display, 1, 1)  # noqa: E731
@@ -208,28 +224,30 @@ def check_scenario_references(scenario: Scenario, data: YMap, path: Path, displa
             problems.append(Diagnostic(where("objects", name, "on"), f"kitchen {kitchen.name!r} has no surface "
                                        f"{placed.on!r}", expected="one of " + ", ".join(kitchen.surfaces),
                                        suggestion=did_you_mean(placed.on, kitchen.surfaces)))
-    problems += _fault_references(scenario, where)
-    library = TreeLibrary([(path.parent / d).resolve() for d in scenario.tree_dirs])
+    registry = default_registry()  # one for the faults' leaf types and the task's tree
+    problems += _fault_references(scenario, where, registry)
+    tree_folders = [(path.parent / d).resolve() for d in scenario.tree_dirs]
+    library = TreeLibrary(tree_folders)
     tree = scenario.task.tree
     tree_path = (path.parent / tree).resolve() if tree.endswith((".yaml", ".yml")) else library.names().get(tree)
+    compiled = None
     if tree_path is None or not tree_path.is_file():
         problems.append(Diagnostic(where("task", "tree"), f"no tree {tree!r}",
                                    expected="a tree name or a path to a .yaml file",
                                    suggestion=did_you_mean(tree, library.names())))
     else:
         try:
-            compile_tree(tree_path, scenario.task.with_, library=library, bindings_at=where("task", "with"))
+            compiled = compile_tree(tree_path, scenario.task.with_, registry=registry, library=library,
+                                    bindings_at=where("task", "with"))
         except InputErrors as errors:
             problems += errors.diagnostics
-    return problems
+    return _References(problems, kitchen, tree_path, tree_folders, compiled)
 
 
-def _fault_references(scenario: Scenario, where: Any) -> list[Diagnostic]:
+def _fault_references(scenario: Scenario, where: Any, registry: Any) -> list[Diagnostic]:
     """A fault names objects of the scenario and leaf types that exist."""
-    from .nodes_registry import default_registry
-
     problems = []
-    leaves = sorted(name for name, entry in default_registry().types.items() if entry.kind == "leaf")
+    leaves = sorted(name for name, entry in registry.types.items() if entry.kind == "leaf")
     for i, fault in enumerate(scenario.faults):
         names = [fault.object] if hasattr(fault, "object") else list(getattr(fault, "objects", []))
         for name in names:
@@ -269,6 +287,7 @@ class LoadedScenario:
     knowledge: dict[str, ObjectKnowledge]
     tree_path: Path
     tree_folders: list[Path]
+    tree: Any  # the task's CompiledTree, compiled (and checked) once, not yet ticked
 
 
 def resolve_scenario(reference: str) -> Path:
@@ -299,11 +318,9 @@ def load_scenario(reference: str, extra_object_dirs: list[str] = ()) -> LoadedSc
     if extra_object_dirs:
         scenario = scenario.model_copy(update={"object_dirs": [*scenario.object_dirs,
                                                                *[str(Path(d).resolve()) for d in extra_object_dirs]]})
-    problems = check_scenario_references(scenario, data, path, str(reference))
-    if problems:
-        raise InputErrors(problems)
-    kitchen_file = _kitchen_path(scenario.kitchen, path)
-    kitchen, _ = check_model(Kitchen, load_yaml(kitchen_file), str(kitchen_file))
+    found = _references(scenario, data, path, str(reference))
+    if found.problems:
+        raise InputErrors(found.problems)
     folders = [(path.parent / d).resolve() for d in scenario.object_dirs]
     types = object_types(folders)
     knowledge = {}
@@ -314,10 +331,4 @@ def load_scenario(reference: str, extra_object_dirs: list[str] = ()) -> LoadedSc
             if type_name in {p.type for p in scenario.objects.values()}:
                 raise
             del errors  # an unused broken file does not stop this scenario
-    tree_folders = [(path.parent / d).resolve() for d in scenario.tree_dirs]
-    from .compiler import TreeLibrary
-
-    library = TreeLibrary(tree_folders)
-    tree = scenario.task.tree
-    tree_path = (path.parent / tree).resolve() if tree.endswith((".yaml", ".yml")) else library.names()[tree]
-    return LoadedScenario(path, scenario, kitchen, knowledge, tree_path, tree_folders)
+    return LoadedScenario(path, scenario, found.kitchen, knowledge, found.tree_path, found.tree_folders, found.tree)
