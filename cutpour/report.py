@@ -14,7 +14,6 @@ from .scenario import Expect
 __all__ = ["Report", "check_expect", "failures_from_trace", "summary_table"]
 
 _RECOVERERS = {"retry": "retry", "fallback": "fallback", "recover": "recover"}
-CONDITIONS = {"check", "holding"}  # leaves that answer a question: their "no" is a failure only if nothing took it
 
 
 @dataclass
@@ -51,10 +50,12 @@ def _type_of(path: str) -> str:
     return re.sub(r"#\d+$", "", path.rsplit("/", 1)[-1])
 
 
-def failures_from_trace(trace: list[dict], node_types: dict[str, str], leaves: set[str]) -> list[dict]:
+def failures_from_trace(trace: list[dict], node_types: dict[str, str], leaves: set[str],
+                        conditions: set[str] = frozenset()) -> list[dict]:
     """Every leaf that failed (and every timeout that stopped a child stuck running), when, why,
     and which decorator or fallback recovered it (the nearest one above it that later
-    succeeded), or None when nothing did."""
+    succeeded), or None when nothing did. A ``conditions`` leaf whose "no" was taken up is
+    not listed: it chose a branch."""
     failures = []
     for i, event in enumerate(trace):
         node = event["node"]
@@ -72,7 +73,7 @@ def failures_from_trace(trace: list[dict], node_types: dict[str, str], leaves: s
             if later and later[0]["status"] == "SUCCESS":
                 recovered_by = _RECOVERERS[kind]
                 break
-        if node_types.get(node) in CONDITIONS and recovered_by is not None:
+        if node in conditions and recovered_by is not None:
             continue  # a condition that chose a branch (or showed what to recover), not a failure
         failures.append({"node": _type_of(node), "path": node, "reason": event["message"],
                          "sim_time_s": event["sim_time_s"], "recovered_by": recovered_by})

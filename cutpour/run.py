@@ -80,7 +80,8 @@ def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Rep
     }
     behaviours = list(tree.root.iterate())
     failures = failures_from_trace(result.trace, {b.name: b.cutpour.type for b in behaviours},
-                                   {b.name for b in behaviours if not getattr(b, "children", [])})
+                                   {b.name for b in behaviours if not getattr(b, "children", [])},
+                                   {b.name for b in behaviours if getattr(b, "CONDITION", False)})
     retries = sum(1 for f in failures if f["recovered_by"] is not None)
     expect = check_expect(scenario.expect, status, outcome, retries, result.sim_time_s)
     report = Report(scenario.name, status, seed, result.sim_time_s, time.perf_counter() - started, result.ticks,

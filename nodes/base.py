@@ -28,6 +28,9 @@ class Leaf(py_trees.behaviour.Behaviour):
     NODE_TYPE: ClassVar[str] = ""
     PARAMS: ClassVar[tuple[Param, ...]] = ()
     OUTPUTS: ClassVar[tuple[str, ...]] = ()  # blackboard keys written, in the subtree's namespace
+    #: A condition answers a question (is it held? equal?): its "no" that a fallback or a
+    #: recovery takes is a choice of branch, not a failure in the report.
+    CONDITION: ClassVar[bool] = False
 
     def __init__(self, name: str, params: dict[str, Any], namespace: str = ""):
         super().__init__(name=name)

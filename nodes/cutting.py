@@ -504,6 +504,7 @@ class Holding(Leaf):
     before a recovery picks a dropped tool up again."""
 
     NODE_TYPE = "holding"
+    CONDITION = True
     PARAMS = (ARM, OBJECT)
 
     def update(self) -> Status:

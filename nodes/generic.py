@@ -61,6 +61,7 @@ class Check(Leaf):
     """Succeed when `value` equals `equals`, fail otherwise (a condition)."""
 
     NODE_TYPE = "check"
+    CONDITION = True
     PARAMS = (
         Param("value", "any", doc="what to test, usually \"{key}\""),
         Param("equals", "any", doc="the expected value"),
