@@ -74,12 +74,16 @@ def _parser() -> argparse.ArgumentParser:
     robot.add_argument("--torso", type=_finite, default=None, help="lock the torso at this height (m)")
 
     validate = commands.add_parser(
-        "validate", help="check tree files (and say what the others are), reporting every problem",
-        description="Check files, told apart by their top-level keys. Every problem is reported with "
-        "file:line:column; the exit code is 2 if there is any.",
+        "validate", help="check trees, objects, scenarios and kitchens, reporting every problem",
+        description="Check files, told apart by their top-level keys; a scenario with every file it pulls in, "
+        "with exactly the checks of a run. Every problem is reported with file:line:column; the exit code is 2 "
+        "if there is any.",
     )
-    validate.add_argument("paths", nargs="+", metavar="PATH", help="files, or folders to search for *.yaml")
+    validate.add_argument("paths", nargs="+", metavar="PATH",
+                          help="files, folders to search for *.yaml, or built-in scenario names (bread_island)")
     validate.add_argument("--trees", action="append", default=[], metavar="DIR", help="extra tree folder")
+    validate.add_argument("--objects", action="append", default=[], metavar="DIR",
+                          help="extra object knowledge folder (as for a run)")
 
     render = commands.add_parser("render", help="draw a tree with its parameters")
     render.add_argument("tree", metavar="TREE", help="a tree name (cut, pour, ...) or a path to a .yaml file")
@@ -134,7 +138,7 @@ def _robot(args: argparse.Namespace) -> int:
 def _validate(args: argparse.Namespace) -> int:
     from .validate import validate_paths
 
-    report = validate_paths(args.paths, tree_folders=args.trees)
+    report = validate_paths(args.paths, tree_folders=args.trees, object_dirs=args.objects)
     for line in report.lines:
         print(line, file=sys.stderr if report.problems else sys.stdout)
     print(report.summary(), file=sys.stderr if report.problems else sys.stdout)

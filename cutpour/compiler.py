@@ -20,8 +20,10 @@ from typing import Any
 
 import py_trees
 
+from .contracts import check_blackboard
 from .diagnostics import Diagnostic, Diagnostics, InputErrors, Location, did_you_mean
-from .registry import REQUIRED, BlackboardRef, NodeType, Param, Placeholder, Registry, check_value, params_of
+from .registry import (KEY_PATTERN, REQUIRED, TYPE_WORDS, BlackboardRef, NodeType, Param, Placeholder, Registry,
+                       check_value, params_of)
 from .yamlsource import YMap, YSeq, load_yaml, location_of
 
 __all__ = ["TreeLibrary", "TreeFile", "TreeParam", "NodeInfo", "CompiledTree", "compile_tree", "builtin_trees_dir"]
@@ -29,9 +31,9 @@ __all__ = ["TreeLibrary", "TreeFile", "TreeParam", "NodeInfo", "CompiledTree", "
 _TREE_KEYS = ("name", "doc", "params", "root")
 _PARAM_KEYS = ("required", "default", "type", "doc")
 _PARAM_REF = re.compile(r"^\$([A-Za-z_][A-Za-z0-9_]*)$")
-_BLACKBOARD_REF = re.compile(r"^\{([A-Za-z_][A-Za-z0-9_]*)\}$")
-_TYPE_WORDS = {"str": "a string", "int": "an integer", "float": "a number", "bool": "true or false",
-               "list": "a list", "dict": "a mapping", "any": "a value"}
+_BLACKBOARD_REF = re.compile(r"^\{(" + KEY_PATTERN + r")\}$")
+_BRACED = re.compile(r"^\{.*\}$", re.DOTALL)  # meant as a blackboard read, whether or not its key is one
+_TYPE_WORDS = TYPE_WORDS
 
 
 def builtin_trees_dir() -> Path:
@@ -255,6 +257,7 @@ class CompiledTree:
     name: str
     file: str
     bindings: dict[str, Any]
+    params: dict[str, TreeParam] = field(default_factory=dict)  # what the tree file declares
 
     def behaviours(self) -> list[py_trees.behaviour.Behaviour]:
         return list(self.root.iterate())
@@ -288,7 +291,10 @@ class Compiler:
         root = self._root(frame, tree.name)
         if root is None or self.diagnostics:
             return None
-        return CompiledTree(root, tree.name, tree.display, bound)
+        check_blackboard(root, self.diagnostics)
+        if self.diagnostics:
+            return None
+        return CompiledTree(root, tree.name, tree.display, bound, tree.params)
 
     def _bind(self, tree: TreeFile, given: dict[str, Any], at: Location, locations: YMap | None
               ) -> dict[str, Any] | None:
@@ -428,6 +434,11 @@ class Compiler:
             match = _BLACKBOARD_REF.match(raw)
             if match:
                 return BlackboardRef(match.group(1), frame.namespace)
+            if _BRACED.match(raw):
+                self.diagnostics.add(where, f"{raw!r} is not a blackboard read: {raw[1:-1]!r} is not a key",
+                                     path=yaml_path, expected="\"{key}\" with a key of letters, digits and _ "
+                                     "(a subtree reads its caller's keys through `with`)")
+                return _INVALID
             if raw.startswith("$$"):
                 return raw[1:]
             return raw

@@ -65,6 +65,10 @@ class ForEach(py_trees.decorators.Decorator):
         self.items_valid = True
         self.index = 0
 
+    def blackboard_writes(self) -> list[str]:
+        """Each item is written to ``as`` before the child runs."""
+        return [self.item_path]
+
     def initialise(self) -> None:
         self.index = 0
         source = self.items_source
@@ -222,7 +226,7 @@ def register_control_nodes(registry: Registry) -> None:
 
     add(NodeType("for_each", "decorator", for_each, (
         Param("items", "list", doc="the list, usually from the blackboard: \"{slices}\""),
-        Param("as", "str", "item", "blackboard key each item is written to", blackboard=False),
+        Param("as", "key", "item", "blackboard key each item is written to", blackboard=False),
     ), "Run the child once per item; the first failure fails it.", ("child",)))
 
     def recover(name: str, params: dict, children: list, ctx: Any) -> Any:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from importlib import resources
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import Field, model_validator
 
@@ -20,7 +20,7 @@ from .yamlsource import load_yaml
 
 __all__ = [
     "AFFORDANCES", "Pose", "Shape", "Cylinder", "Container", "Neck", "Mesh", "CutKnowledge", "ToolKnowledge",
-    "Contents", "PourKnowledge", "ObjectKnowledge", "builtin_objects_dir", "load_object",
+    "Contents", "PourKnowledge", "ObjectKnowledge", "builtin_objects_dir", "load_object", "check_object_file",
 ]
 
 #: The affordance words of the deliverable's tables (seed 004).
@@ -110,11 +110,36 @@ class Shape(Strict):
         given = [k for k in ("box", "cylinder", "container", "mesh") if getattr(self, k) is not None]
         if len(given) != 1:
             raise ValueError(f"a shape is exactly one of box, cylinder, container, mesh; found {given or 'none'}")
+        if self.mesh is not None:  # the world builds boxes, cylinders and containers only
+            raise ValueError("mesh shapes are not supported yet: describe the object as a box, a cylinder or a "
+                             "container (its bounding box is what the tasks use)")
         return self
 
     @property
     def kind(self) -> str:
         return next(k for k in ("box", "cylinder", "container", "mesh") if getattr(self, k) is not None)
+
+    def half_extents(self) -> tuple[float, float, float]:
+        """Half the extents of the shape's bounding box in the object's frame (m)."""
+        if self.box is not None:
+            return (self.box[0] / 2, self.box[1] / 2, self.box[2] / 2)
+        if self.cylinder is not None:
+            c = self.cylinder
+            half = [c.radius, c.radius, c.radius]
+            half["xyz".index(c.axis)] = c.length / 2
+            return (half[0], half[1], half[2])
+        c = self.container
+        return (c.radius, c.radius, c.total_height / 2)
+
+    @property
+    def round_footprint(self) -> float | None:
+        """The radius of the shape's footprint when it stands on a round base (a container, an
+        upright cylinder), else None (a box's footprint is its rectangle)."""
+        if self.container is not None:
+            return self.container.radius
+        if self.cylinder is not None and self.cylinder.axis == "z":
+            return self.cylinder.radius
+        return None
 
 
 class CutKnowledge(Strict):
@@ -191,9 +216,28 @@ class ObjectKnowledge(Strict):
         return self
 
 
+def check_object_file(path: Path, display: str | None = None) -> tuple[ObjectKnowledge | None, Any, list]:
+    """An object file checked on its own: (the knowledge or None, the YAML document, the
+    problems). The type must be the file's name: that is how scenarios find it."""
+    from .diagnostics import Diagnostic, Location
+    from .yamlsource import location_of
+
+    display = display or str(path)
+    try:
+        data = load_yaml(path, display)
+    except InputErrors as errors:
+        return None, None, errors.diagnostics
+    model, problems = check_model(ObjectKnowledge, data, display)
+    if model is not None and model.type != path.stem:
+        problems.append(Diagnostic(location_of(data, "type") or Location(display, 1, 1),
+                                   f"the object type {model.type!r} must match the file name", expected=path.stem))
+        model = None
+    return model, data, problems
+
+
 def load_object(path: Path, display: str | None = None) -> ObjectKnowledge:
     """An object file, checked (raises :class:`~cutpour.diagnostics.InputErrors`)."""
-    model, errors = check_model(ObjectKnowledge, load_yaml(path, display), display or str(path))
+    model, _, errors = check_object_file(path, display)
     if errors:
         raise InputErrors(errors)
     assert model is not None  # no errors means a model

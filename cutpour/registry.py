@@ -20,6 +20,7 @@ from .errors import CutpourError
 
 __all__ = [
     "Param", "NodeType", "Registry", "REQUIRED", "ENTRY_POINT_GROUP", "BlackboardRef", "Placeholder", "check_value",
+    "KEY_PATTERN", "TYPE_WORDS", "is_key",
 ]
 
 ENTRY_POINT_GROUP = "cutpour.nodes"
@@ -33,7 +34,25 @@ class _Required:
 #: The default of a parameter that must be given.
 REQUIRED: Any = _Required()
 
-_TYPES = ("str", "int", "float", "bool", "list", "dict", "any")
+#: What a parameter's ``type`` may be, in words. ``object`` is a string naming an object of
+#: the scenario (checked against the scenario's objects when the tree runs in one); ``key``
+#: a blackboard key (see :data:`KEY_PATTERN`).
+TYPE_WORDS = {"str": "a string", "int": "an integer", "float": "a number", "bool": "true or false",
+              "list": "a list", "dict": "a mapping", "any": "a value",
+              "object": "the name of an object of the scenario", "key": "a blackboard key"}
+_TYPES = tuple(TYPE_WORDS)
+
+#: A blackboard key: a word of letters, digits and _, not starting with a digit. Keys never
+#: hold a path: each subtree instance has its own namespace, and a subtree reads its caller's
+#: keys only through its ``with`` bindings (``with: {object: "{tool}"}``).
+KEY_PATTERN = r"[A-Za-z_][A-Za-z0-9_]*"
+
+
+def is_key(text: object) -> bool:
+    """Whether ``text`` is a blackboard key (:data:`KEY_PATTERN`)."""
+    import re
+
+    return isinstance(text, str) and re.fullmatch(KEY_PATTERN, text) is not None
 
 
 @dataclass(frozen=True)
@@ -74,6 +93,7 @@ class Param:
     choices: tuple[Any, ...] | None = None
     minimum: float | None = None
     blackboard: bool = True  # may be a "{key}" read at tick time
+    affordance: str | None = None  # type object: what the named object must afford ("cut")
 
     def __post_init__(self) -> None:
         if self.type not in _TYPES:
@@ -85,10 +105,7 @@ class Param:
 
     def describe(self) -> str:
         """The expected value, in words ("a number >= 0 (s)")."""
-        words = {
-            "str": "a string", "int": "an integer", "float": "a number", "bool": "true or false",
-            "list": "a list", "dict": "a mapping", "any": "a value",
-        }[self.type]
+        words = TYPE_WORDS[self.type]
         if self.choices:
             words = "one of " + ", ".join(str(c) for c in self.choices)
         if self.minimum is not None:
@@ -108,6 +125,8 @@ def check_value(param: Param, value: Any) -> str | None:
     kind = param.type
     ok = {
         "str": isinstance(value, str),
+        "object": isinstance(value, str) and bool(value),
+        "key": is_key(value),
         "int": isinstance(value, int) and not isinstance(value, bool),
         "float": isinstance(value, (int, float)) and not isinstance(value, bool),
         "bool": isinstance(value, bool),
@@ -116,7 +135,8 @@ def check_value(param: Param, value: Any) -> str | None:
         "any": True,
     }[kind]
     if not ok:
-        return "wrong type"
+        return "not a blackboard key (letters, digits and _, not starting with a digit)" if kind == "key" \
+            else "wrong type"
     if kind in ("int", "float") and not math.isfinite(value):
         return "not a finite number"
     if param.minimum is not None and kind in ("int", "float") and value < param.minimum:

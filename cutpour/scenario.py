@@ -5,6 +5,7 @@ the task's tree exists and takes the parameters given).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -20,8 +21,8 @@ from .yamlsource import YMap, YSeq, load_yaml, location_of
 
 __all__ = [
     "Surface", "Box2D", "Sink", "Kitchen", "RobotPlacement", "Placement", "Task", "Range", "Expect", "Scenario",
-    "builtin_scenarios_dir", "check_scenario_references", "object_types", "LoadedScenario", "load_scenario",
-    "resolve_scenario",
+    "builtin_scenarios_dir", "object_types", "LoadedScenario", "load_scenario", "check_scenario",
+    "resolve_scenario", "known_object_files", "tool_problems",
 ]
 
 Positive = Annotated[float, Field(gt=0)]
@@ -178,25 +179,63 @@ def _kitchen_path(reference: str, scenario_file: Path) -> Path | None:
     return None
 
 
-def check_scenario_references(scenario: Scenario, data: YMap, path: Path, display: str) -> list[Diagnostic]:
-    """The checks that need other files: kitchen, surfaces, object types, the task's tree."""
-    return _references(scenario, data, path, display).problems
-
-
 @dataclass
 class _References:
     """What the cross-file checks found and loaded (kept, so a run loads nothing twice)."""
 
     problems: list[Diagnostic]
     kitchen: Kitchen | None = None
+    knowledge: dict[str, ObjectKnowledge] | None = None
     tree_path: Path | None = None
     tree_folders: list[Path] | None = None
     tree: Any = None  # the task's CompiledTree
 
 
+def known_object_files(folders: list[Path]) -> tuple[dict[str, ObjectKnowledge], list[Diagnostic]]:
+    """The object knowledge of every type the folders define (the first folder's file of a type
+    wins), each file checked; and the problems of the files, including a ``cut.tool`` that names
+    no type that is known, or one that is no tool."""
+    from .knowledge import check_object_file
+
+    types = object_types(folders)
+    knowledge: dict[str, ObjectKnowledge] = {}
+    documents: dict[str, Any] = {}
+    problems: list[Diagnostic] = []
+    for type_name, file in types.items():
+        checked, data, errors = check_object_file(file)
+        problems += errors
+        if checked is not None:
+            knowledge[type_name], documents[type_name] = checked, data
+    for type_name, known in knowledge.items():
+        problems += tool_problems(known, documents[type_name], str(types[type_name]), types, knowledge)
+    return knowledge, problems
+
+
+def tool_problems(known: ObjectKnowledge, data: Any, display: str, types: dict[str, Path],
+                  knowledge: dict[str, ObjectKnowledge]) -> list[Diagnostic]:
+    """A cut's ``tool`` names an object type that exists and is a tool (``cut_with``)."""
+    if known.cut is None:
+        return []
+    where = _deep_location(data, ("cut", "tool")) or Location(display, 1, 1)
+    tool = known.cut.tool
+    if tool not in types:
+        return [Diagnostic(where, f"the {known.type} is cut with {tool!r}, which is no known object type",
+                           expected="one of " + ", ".join(sorted(types)), suggestion=did_you_mean(tool, types))]
+    other = knowledge.get(tool)
+    if other is not None and "cut_with" not in other.affordances:
+        tools = sorted(t for t, k in knowledge.items() if "cut_with" in k.affordances)
+        return [Diagnostic(where, f"the {known.type} is cut with the {tool}, which is no tool (no cut_with "
+                           "affordance)", expected="one of " + (", ".join(tools) or "the tool types"),
+                           suggestion=did_you_mean(tool, tools))]
+    return []
+
+
 def _references(scenario: Scenario, data: YMap, path: Path, display: str) -> _References:
+    """The checks that need other files: kitchen, surfaces, object types and files, the scene's
+    placements, the faults, and the task's tree with its parameters."""
     from .compiler import TreeLibrary, compile_tree
     from .nodes_registry import default_registry
+    from .scene_checks import check_scene
 
     problems: list[Diagnostic] = []
     where = lambda *keys: _deep_location(data, keys) or Location(display, 1, 1)  # noqa: E731
@@ -214,16 +253,29 @@ def _references(scenario: Scenario, data: YMap, path: Path, display: str) -> _Re
             problems += errors
         except InputErrors as errors:
             problems += errors.diagnostics
-    types = object_types([(path.parent / d).resolve() for d in scenario.object_dirs])
+    folders = [(path.parent / d).resolve() for d in scenario.object_dirs]
+    types = object_types(folders)
+    knowledge, object_problems = known_object_files(folders)
+    problems += object_problems
+    placed_ok = True
     for name, placed in scenario.objects.items():
         if placed.type not in types:
+            placed_ok = False
             problems.append(Diagnostic(where("objects", name, "type"), f"unknown object type {placed.type!r}",
                                        expected=("one of " + ", ".join(types)) if types else "an objects/ file",
                                        suggestion=did_you_mean(placed.type, types)))
         if kitchen is not None and placed.on is not None and placed.on not in kitchen.surfaces:
+            placed_ok = False
             problems.append(Diagnostic(where("objects", name, "on"), f"kitchen {kitchen.name!r} has no surface "
                                        f"{placed.on!r}", expected="one of " + ", ".join(kitchen.surfaces),
                                        suggestion=did_you_mean(placed.on, kitchen.surfaces)))
+        elif placed.type in knowledge and placed.contents is not None \
+                and knowledge[placed.type].shape.container is None:
+            problems.append(Diagnostic(where("objects", name, "contents"), f"the {name} is a {placed.type}, which "
+                                       "holds nothing: only a container has contents",
+                                       expected="no contents, or a container type"))
+    if kitchen is not None and placed_ok:
+        problems += check_scene(scenario, kitchen, knowledge, where)
     registry = default_registry()  # one for the faults' leaf types and the task's tree
     problems += _fault_references(scenario, where, registry)
     tree_folders = [(path.parent / d).resolve() for d in scenario.tree_dirs]
@@ -241,7 +293,54 @@ def _references(scenario: Scenario, data: YMap, path: Path, display: str) -> _Re
                                     bindings_at=where("task", "with"))
         except InputErrors as errors:
             problems += errors.diagnostics
-    return _References(problems, kitchen, tree_path, tree_folders, compiled)
+        else:
+            problems += _object_arguments(scenario, compiled, registry, knowledge, where)
+    return _References(problems, kitchen, knowledge, tree_path, tree_folders, compiled)
+
+
+def _object_arguments(scenario: Scenario, compiled: Any, registry: Any, knowledge: dict[str, ObjectKnowledge],
+                      where: Any) -> list[Diagnostic]:
+    """Every parameter of type ``object`` names one of the scenario's objects, one that affords
+    what the node needs (``resolve_cut`` an object to cut): reported at the task's binding when
+    the value came from there, else at the node; the suggestion is a near name, else the only
+    object that affords what is needed."""
+    from .registry import BlackboardRef, Placeholder
+
+    affords = {name: set(knowledge[p.type].affordances) if p.type in knowledge else set()
+               for name, p in scenario.objects.items()}
+    uses: dict[str, list[tuple[Any, Any, str]]] = {}  # a literal value -> (node info, param, behaviour name)
+    for behaviour in compiled.root.iterate():
+        info = behaviour.cutpour
+        node_type = registry.get(info.type)
+        for name, value in info.params if node_type is not None else ():
+            param = node_type.param(name)
+            if param is not None and param.type == "object" and isinstance(value, str) \
+                    and not isinstance(value, (BlackboardRef, Placeholder)):
+                uses.setdefault(value, []).append((info, param, behaviour.name))
+    bound = {value: param for param, value in compiled.bindings.items()
+             if isinstance(value, str) and compiled.params.get(param) and compiled.params[param].type == "object"}
+    problems: list[Diagnostic] = []
+    for value, params in [(v, bound.get(v)) for v in dict.fromkeys([*bound, *uses])]:
+        needed = {param.affordance for _, param, _ in uses.get(value, []) if param.affordance}
+        fitting = [n for n, a in affords.items() if needed <= a]
+        at_task = params is not None
+        info, param, path = uses[value][0] if value in uses else (None, None, "")
+        location = where("task", "with", params) if at_task else info.location
+        subject = f"the task's {params!r}" if at_task else f"{info.type}.{param.name}"
+        if value not in scenario.objects:
+            near = did_you_mean(value, fitting) or did_you_mean(value, affords) or \
+                (fitting[0] if len(fitting) == 1 else None)
+            problems.append(Diagnostic(location, f"{subject} names {value!r}, which is not among the scenario's "
+                                       "objects", path="" if at_task else path,
+                                       expected="one of " + ", ".join(fitting or affords), suggestion=near))
+        elif not needed <= affords[value]:
+            lacking = ", ".join(sorted(needed - affords[value]))
+            problems.append(Diagnostic(location, f"{subject} names the {value}, a {scenario.objects[value].type}, "
+                                       f"which does not afford {lacking}", path="" if at_task else path,
+                                       expected=("one of " + ", ".join(fitting)) if fitting
+                                       else f"an object that affords {lacking}",
+                                       suggestion=fitting[0] if len(fitting) == 1 else None))
+    return problems
 
 
 def _fault_references(scenario: Scenario, where: Any, registry: Any) -> list[Diagnostic]:
@@ -306,29 +405,32 @@ def resolve_scenario(reference: str) -> Path:
                                   expected=expected, suggestion=did_you_mean(reference, known))])
 
 
-def load_scenario(reference: str, extra_object_dirs: list[str] = ()) -> LoadedScenario:
-    """Load and check a scenario and the kitchen, objects and tree it names (InputErrors if not)."""
-    from .knowledge import load_object
-
+def check_scenario(reference: str, extra_object_dirs: Sequence[str] = ()
+                   ) -> tuple[LoadedScenario | None, list[Diagnostic]]:
+    """A scenario and every file it pulls in, with exactly the checks of a run: (the loaded
+    scenario, or None when anything is wrong; every problem found)."""
     path = resolve_scenario(reference).resolve()
-    data = load_yaml(path, str(reference if Path(reference).is_file() else path))
-    scenario, problems = check_model(Scenario, data, str(reference))
+    display = reference if Path(reference).is_file() else str(path)
+    try:
+        data = load_yaml(path, display)
+    except InputErrors as errors:
+        return None, errors.diagnostics
+    scenario, problems = check_model(Scenario, data, display)
     if scenario is None:
-        raise InputErrors(problems)
+        return None, problems
     if extra_object_dirs:
         scenario = scenario.model_copy(update={"object_dirs": [*scenario.object_dirs,
                                                                *[str(Path(d).resolve()) for d in extra_object_dirs]]})
-    found = _references(scenario, data, path, str(reference))
+    found = _references(scenario, data, path, display)
     if found.problems:
-        raise InputErrors(found.problems)
-    folders = [(path.parent / d).resolve() for d in scenario.object_dirs]
-    types = object_types(folders)
-    knowledge = {}
-    for type_name, file in types.items():
-        try:
-            knowledge[type_name] = load_object(file)
-        except InputErrors as errors:
-            if type_name in {p.type for p in scenario.objects.values()}:
-                raise
-            del errors  # an unused broken file does not stop this scenario
-    return LoadedScenario(path, scenario, found.kitchen, knowledge, found.tree_path, found.tree_folders, found.tree)
+        return None, found.problems
+    return LoadedScenario(path, scenario, found.kitchen, found.knowledge, found.tree_path, found.tree_folders,
+                          found.tree), []
+
+
+def load_scenario(reference: str, extra_object_dirs: Sequence[str] = ()) -> LoadedScenario:
+    """Load and check a scenario and the kitchen, objects and tree it names (InputErrors if not)."""
+    loaded, problems = check_scenario(reference, extra_object_dirs)
+    if loaded is None:
+        raise InputErrors(problems)
+    return loaded

@@ -9,12 +9,12 @@ from __future__ import annotations
 
 from typing import Any
 
-from .registry import NodeType, Param, Registry
+from .registry import KEY_PATTERN, TYPE_WORDS, NodeType, Param, Registry
 
 __all__ = ["tree_schema", "file_schema"]
 
 _JSON_TYPES = {"str": "string", "int": "integer", "float": "number", "bool": "boolean", "list": "array",
-               "dict": "object"}
+               "dict": "object", "object": "string", "key": "string"}
 _REFERENCE = {"type": "string", "pattern": r"^(\$[A-Za-z_][A-Za-z0-9_]*|\{[A-Za-z_][A-Za-z0-9_]*\})$"}
 
 
@@ -22,6 +22,8 @@ def _param_schema(param: Param) -> dict[str, Any]:
     schema: dict[str, Any] = {}
     if param.type in _JSON_TYPES:
         schema["type"] = _JSON_TYPES[param.type]
+    if param.type == "key":
+        schema["pattern"] = "^" + KEY_PATTERN + "$"
     if param.choices:
         schema["enum"] = list(param.choices)
     if param.minimum is not None:
@@ -91,7 +93,7 @@ def tree_schema(registry: Registry) -> dict[str, Any]:
             "params": {"type": "object", "additionalProperties": {
                 "type": ["object", "null"],
                 "properties": {"required": {"type": "boolean"}, "default": {}, "doc": {"type": "string"},
-                               "type": {"enum": ["str", "int", "float", "bool", "list", "dict", "any"]}},
+                               "type": {"enum": list(TYPE_WORDS)}},
                 "additionalProperties": False,
             }},
             "root": {"$ref": "#/$defs/node"},

@@ -7,10 +7,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .compiler import TreeLibrary, compile_tree
-from .knowledge import ObjectKnowledge
-from .modelcheck import check_model
-from .scenario import Kitchen, Scenario, check_scenario_references
 from .diagnostics import Diagnostic, InputErrors, Location, did_you_mean
+from .knowledge import check_object_file
+from .modelcheck import check_model
+from .scenario import Kitchen, check_scenario, known_object_files, object_types, resolve_scenario, tool_problems
 from .yamlsource import YMap, load_yaml, location_of
 
 __all__ = ["Report", "validate_paths", "file_kind"]
@@ -45,22 +45,24 @@ class Report:
         return f"{self.files} file(s) valid"
 
 
-def _check(kind: str, data: YMap, path: Path, tree_folders: Sequence[str]) -> list[Diagnostic]:
+def _check(kind: str, data: YMap, path: Path, display: str, tree_folders: Sequence[str],
+           object_dirs: Sequence[str]) -> list[Diagnostic]:
+    """The checks of one file: for a scenario, exactly the checks of a run of it."""
     if kind == "tree":
         try:
             compile_tree(path, library=TreeLibrary([*tree_folders, path.parent]), placeholders=True)
         except InputErrors as errors:
             return errors.diagnostics
         return []
-    model = {"object": ObjectKnowledge, "kitchen": Kitchen, "scenario": Scenario}[kind]
-    checked, problems = check_model(model, data, str(path))
-    if kind == "object" and checked is not None and checked.type != path.stem:
-        problems.append(Diagnostic(location_of(data, "type") or Location(str(path)),
-                                   f"the object type {checked.type!r} must match the file name",
-                                   expected=path.stem))
-    if kind == "scenario" and checked is not None:
-        problems += check_scenario_references(checked, data, path, str(path))
-    return problems
+    if kind == "scenario":
+        return check_scenario(display, object_dirs)[1]
+    if kind == "object":
+        checked, data, problems = check_object_file(path, display)
+        if checked is not None:
+            folders = [path.parent, *(Path(d) for d in object_dirs)]
+            problems += tool_problems(checked, data, display, object_types(folders), known_object_files(folders)[0])
+        return problems
+    return check_model(Kitchen, data, display)[1]
 
 
 def _unknown_kind(data: object, name: str) -> Diagnostic:
@@ -75,32 +77,52 @@ def _unknown_kind(data: object, name: str) -> Diagnostic:
     return Diagnostic(location_of(data) or Location(name, 1, 1), "not a cutpour file", expected=expected)
 
 
-def _files(paths: Sequence[str]) -> list[Path]:
-    found: list[Path] = []
+def _files(paths: Sequence[str], tree_folders: Sequence[str]) -> tuple[list[tuple[Path, str]], list[Diagnostic]]:
+    """(file, the name it is shown by) for every path: a file, every *.yaml under a folder, a
+    built-in scenario's name (as ``bt-run NAME`` takes it), or a tree's name."""
+    found: list[tuple[Path, str]] = []
+    problems: list[Diagnostic] = []
     for raw in paths:
         path = Path(raw)
-        found.extend(sorted(path.rglob("*.yaml")) if path.is_dir() else [path])
-    return found
+        if path.is_dir():
+            found.extend((p, str(p)) for p in sorted(path.rglob("*.yaml")))
+        elif path.is_file():
+            found.append((path, raw))
+        else:
+            tree = TreeLibrary(list(tree_folders)).names().get(raw)
+            try:
+                scenario = resolve_scenario(raw)
+            except InputErrors as errors:
+                if tree is None:
+                    problems += [Diagnostic(d.location, f"no file, folder, built-in scenario or tree {raw!r}",
+                                            expected=d.expected, suggestion=d.suggestion) for d in errors.diagnostics]
+                    continue
+                scenario = None
+            found.append((scenario, str(scenario)) if scenario is not None else (tree, str(tree)))
+    return found, problems
 
 
-def validate_paths(paths: Sequence[str], tree_folders: Sequence[str] = ()) -> Report:
+def validate_paths(paths: Sequence[str], tree_folders: Sequence[str] = (), object_dirs: Sequence[str] = ()) -> Report:
     """Check every file; a tree is compiled with its required parameters left open."""
     report = Report()
-    for path in _files(paths):
+    files, missing = _files(paths, tree_folders)
+    report.problems += len(missing)
+    report.lines.extend(str(d) for d in missing)
+    for path, display in files:
         report.files += 1
         try:
-            data = load_yaml(path, str(path))
+            data = load_yaml(path, display)
             kind = file_kind(data)
             if kind is None:
                 report.problems += 1
-                report.lines.append(str(_unknown_kind(data, str(path))))
+                report.lines.append(str(_unknown_kind(data, display)))
                 continue
-            problems = _check(kind, data, path, tree_folders)
+            problems = _check(kind, data, path, display, tree_folders, object_dirs)
             if problems:
                 report.problems += len(problems)
                 report.lines.extend(str(d) for d in problems)
             else:
-                report.lines.append(f"{path}: valid {kind}")
+                report.lines.append(f"{display}: valid {kind}")
         except InputErrors as errors:
             report.problems += len(errors.diagnostics)
             report.lines.extend(str(d) for d in errors.diagnostics)

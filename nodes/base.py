@@ -58,6 +58,10 @@ class Leaf(py_trees.behaviour.Behaviour):
     def output_path(self, key: str) -> str:
         return f"{self.namespace}/{key}"
 
+    def blackboard_writes(self) -> list[str]:
+        """The blackboard paths this leaf writes (its declared ``OUTPUTS``): its contract."""
+        return [self.output_path(key) for key in self.OUTPUTS]
+
     def value(self, name: str) -> Any:
         """Parameter ``name``, read from the blackboard now if it is a ``"{key}"``."""
         value = self.params[name]

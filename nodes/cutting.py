@@ -35,7 +35,7 @@ __all__ = [
 ]
 
 ARM = Param("arm", "str", doc="left or right", choices=("left", "right"))
-OBJECT = Param("object", "str", doc="the name of an object in the scene")
+OBJECT = Param("object", "object", doc="the name of an object in the scene")
 SLICE = Param("slice", "dict", doc="one entry of the slice plan ({index, of, at: world xyz}), usually \"{slice}\"")
 ABOVE_M = 0.03  # the blade's slice-up height above the food (m)
 BOARD_M = 0.002  # the slice-down pose above the food's bottom (m), thesis: 2 mm
@@ -136,7 +136,7 @@ class ResolveCut(ResolverLeaf):
 
     NODE_TYPE = "resolve_cut"
     PARAMS = (
-        OBJECT,
+        Param("object", "object", doc="the food to cut", affordance="cut"),
         Param("tool", "str", "auto", "the tool object, or auto: the food's cut.tool"),
         Param("arm", "str", "auto", "the knife arm, or auto: a free arm", choices=("auto", "left", "right")),
         Param("thickness", "any", "auto", "slice thickness in m, or auto: the food's cut.thickness"),

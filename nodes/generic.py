@@ -38,7 +38,7 @@ class SetValue(Leaf):
 
     NODE_TYPE = "set"
     PARAMS = (
-        Param("key", "str", doc="blackboard key to write", blackboard=False),
+        Param("key", "key", doc="blackboard key to write", blackboard=False),
         Param("value", "any", doc="the value (may itself be a \"{key}\" to copy)"),
     )
 

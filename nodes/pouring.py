@@ -227,8 +227,8 @@ class ResolvePour(ResolverLeaf):
 
     NODE_TYPE = "resolve_pour"
     PARAMS = (
-        Param("source", "str", doc="the container to pour from"),
-        Param("target", "str", doc="the container to pour into"),
+        Param("source", "object", doc="the container to pour from", affordance="pour_from"),
+        Param("target", "object", doc="the container to pour into", affordance="pour_into"),
         Param("arm", "str", "auto", "left, right or auto", choices=("auto", "left", "right")),
         Param("side", "str", "auto", "the side of the target: front, back, left, right or auto",
               choices=("auto", *SIDES)),
@@ -376,8 +376,8 @@ class CheckPour(Leaf):
 
     NODE_TYPE = "check_pour"
     PARAMS = (
-        Param("source", "str", doc="the container poured from"),
-        Param("target", "str", doc="the container poured into"),
+        Param("source", "object", doc="the container poured from"),
+        Param("target", "object", doc="the container poured into"),
         Param("min", "float", 0.9, "the fraction that must have arrived", minimum=0.0),
     )
 

@@ -8,6 +8,7 @@ import py_trees
 import pytest
 from py_trees.common import Status
 
+from cutpour.diagnostics import InputErrors
 from treekit import compile_inline, run, write
 
 
@@ -130,11 +131,18 @@ for_each:
     assert "item 2/3 failed" in tree.root.feedback_message
 
 
-def test_for_each_over_a_missing_list_fails_with_a_reason(tmp_path: Path) -> None:
-    tree = compile_inline(tmp_path, _root('for_each: {items: "{nothing}", child: {scripted: {}}}'))
+def test_for_each_over_a_key_nobody_writes_is_refused_before_the_first_tick(tmp_path: Path) -> None:
+    with pytest.raises(InputErrors) as refused:
+        compile_inline(tmp_path, _root('for_each: {items: "{nothing}", child: {scripted: {}}}'))
+    assert "for_each reads {nothing} for 'items', but no node before it writes 'nothing' in /t" in str(refused.value)
+
+
+def test_for_each_over_a_value_that_is_no_list_fails_with_a_reason(tmp_path: Path) -> None:
+    tree = compile_inline(tmp_path, _root('sequence: {children: [{set: {key: items, value: 3}}, '
+                                          '{for_each: {items: "{items}", child: {scripted: {}}}}]}'))
     result, _ = run(tree)
     assert result.status == Status.FAILURE
-    assert "is not a list" in tree.root.feedback_message
+    assert "is not a list" in tree.root.children[1].feedback_message
 
 
 def test_timeout_counts_simulated_time(tmp_path: Path) -> None:

@@ -7,7 +7,7 @@ doc: >
   knife back. When the arm asked for cannot reach the knife, the food's end or the slices,
   the other arm is used.
 params:
-  object: {required: true, doc: the food to cut}
+  object: {required: true, type: object, doc: the food to cut}
   tool: {default: auto, doc: "the knife, or auto: the food's cut.tool"}
   arm: {default: auto, doc: "the knife arm, or auto: a free arm that reaches"}
   thickness: {default: auto, doc: "slice thickness (m), or auto: from the knowledge"}

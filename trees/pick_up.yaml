@@ -3,7 +3,7 @@ doc: >
   Find an object and pick it up with one gripper; when the grasp closes on nothing (the
   object moved, or was seen a little off), look again and try again.
 params:
-  object: {required: true, doc: the object to pick up}
+  object: {required: true, type: object, doc: the object to pick up}
   arm: {required: true, doc: left or right}
 root:
   retry:

@@ -6,8 +6,8 @@ doc: >
   and side that can; when the target is not where the source was brought, or the way there
   does not exist any more, look again, plan again and bring it again.
 params:
-  source: {required: true, doc: the container to pour from}
-  target: {required: true, doc: the container to pour into}
+  source: {required: true, type: object, doc: the container to pour from}
+  target: {required: true, type: object, doc: the container to pour into}
   arm: {default: auto, doc: "left, right, or auto: the arm holding the source, or a free one"}
   side: {default: auto, doc: "front, back, left, right, or auto: one that reaches"}
   angle_deg: {default: auto, doc: "the tilt, or auto: the source's knowledge (100 degrees)"}

@@ -36,18 +36,7 @@ def dynamic_box(client: int, position: Sequence[float], orientation: Sequence[fl
 
 def half_extents(knowledge: ObjectKnowledge) -> np.ndarray:
     """Half the extents of the object's bounding box in its own frame (m)."""
-    shape = knowledge.shape
-    if shape.box is not None:
-        return np.array(shape.box) / 2
-    if shape.cylinder is not None:
-        c = shape.cylinder
-        half = np.array([c.radius, c.radius, c.radius])
-        half["xyz".index(c.axis)] = c.length / 2
-        return half
-    if shape.container is not None:
-        c = shape.container
-        return np.array([c.radius, c.radius, c.total_height / 2])
-    raise ValueError(f"{knowledge.type}: mesh shapes need their extents (not supported yet)")
+    return np.array(knowledge.shape.half_extents())
 
 
 def _knife(client: int, knowledge: ObjectKnowledge, position: Sequence[float], orientation: Sequence[float],
