@@ -4,7 +4,8 @@
 and reports every problem with file:line:column; ``render`` draws a tree; ``nodes`` lists
 the registered node types; ``schema`` prints the JSON Schema of each kind of file;
 ``robot`` solves and shows a PR2 reach. Exit codes: 0 success (or the expect block met),
-1 the robot could not do it (or the expect block was not met), 2 the input was wrong.
+1 the robot could not do it (or the expect block was not met), 2 the input was wrong, 3 an
+internal error (a bug: one line on the terminal, the traceback in a file it names).
 """
 
 from __future__ import annotations
@@ -44,7 +45,8 @@ def _parser() -> argparse.ArgumentParser:
     run = commands.add_parser(
         "run", help="run a scenario (also: bt-run SCENARIO)",
         description="Run a scenario headless: build the kitchen, tick the task's tree in simulated time, "
-        "report what happened. Exit 0 when the expect block is met, 1 when not, 2 for invalid input.",
+        "report what happened. Exit 0 when the expect block is met, 1 when not, 2 for invalid input, "
+        "3 for an internal error (report.json says status error; the traceback is in error.txt beside it).",
     )
     run.add_argument("scenario", metavar="SCENARIO", help="a scenario file, or a built-in name (bread_island)")
     run.add_argument("--gui", action="store_true", help="open PyBullet's window")
@@ -223,6 +225,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     except InputError as error:
         print(f"bt-run: error: {error}", file=sys.stderr)
         return 2
+    except Exception as error:  # a bug in cutpour: one line here, the traceback in a file
+        from .run import RunCrashed
+
+        if isinstance(error, RunCrashed):
+            where, error_file = error, error.error_file
+        else:
+            import tempfile
+            import traceback
+
+            with tempfile.NamedTemporaryFile("w", prefix="cutpour-error-", suffix=".txt", delete=False) as out:
+                out.write("".join(traceback.format_exception(error)))
+            where, error_file = f"internal error: {type(error).__name__}: {error}", Path(out.name)
+        print(f"bt-run: {where} (a bug in cutpour; the traceback is in {error_file})", file=sys.stderr)
+        return 3
 
 
 if __name__ == "__main__":

@@ -29,6 +29,7 @@ class Report:
     outcome: dict
     failures: list[dict] = field(default_factory=list)
     faults: list[dict] = field(default_factory=list)  # what the scenario's faults did, and when
+    error: dict | None = None  # status error: the node (or None: the world), the exception and its message
 
     def to_json(self) -> dict:
         return {
@@ -36,6 +37,7 @@ class Report:
             "sim_time_s": round(self.sim_time_s, 3), "wall_time_s": round(self.wall_time_s, 3),
             "ticks": self.ticks, "retries": self.retries, "expect": self.expect, "outcome": self.outcome,
             "failures": self.failures, "faults": self.faults,
+            **({"error": self.error} if self.error is not None else {}),
         }
 
     def write(self, folder: Path, trace: list[dict]) -> None:

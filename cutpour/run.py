@@ -5,16 +5,19 @@ from __future__ import annotations
 
 import sys
 import time
+import traceback
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from .context import RunContext
+from .errors import CutpourError
 from .report import Report, check_expect, failures_from_trace
 from .runner import tick_tree
 from .scenario import LoadedScenario, load_scenario
 
-__all__ = ["RunOptions", "run_scenario", "TICK_SECONDS"]
+__all__ = ["RunOptions", "RunCrashed", "run_scenario", "TICK_SECONDS"]
 
 TICK_SECONDS = 1.0 / 30.0
 
@@ -30,65 +33,112 @@ class RunOptions:
     live: Callable[[str], None] | None = None
 
 
-def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Report, list[dict], LoadedScenario]:
-    """Run one scenario; raises InputErrors when its files are wrong."""
-    from .world.injector import FaultInjector, missing_objects
-    from .world.scene import World
+class RunCrashed(CutpourError):
+    """An unexpected exception inside a node or the world: a bug, not the user's input and
+    not the robot's failure. The run's report.json says status ``error``; the traceback is in
+    ``error.txt`` beside it."""
 
+    def __init__(self, report: Report, error_file: Path, where: str, message: str):
+        super().__init__(f"internal error in {where}: {message}")
+        self.report, self.error_file, self.where = report, error_file, where
+
+
+def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Report, list[dict], LoadedScenario]:
+    """Run one scenario; raises InputErrors when its files are wrong, RunCrashed on a bug."""
     options = options or RunOptions()
     started = time.perf_counter()
     loaded = load_scenario(reference, list(options.object_dirs))
-    scenario = loaded.scenario
-    seed = scenario.seed if options.seed is None else options.seed
-    tree = loaded.tree
-    world = World.build(scenario, loaded.kitchen, loaded.knowledge, gui=options.gui,
-                        show_robot=options.gui or options.record is not None,
-                        leave_out=missing_objects(scenario.faults))
-    injector = FaultInjector(world, scenario.faults, seed)
-    recorder = None
-    if options.record is not None:
-        from .world.camera import Recorder
-
-        recorder = Recorder(world, options.record)
-    context = RunContext(world=world, robot=world.kinematics, knowledge=loaded.knowledge)
-    context.extras["seed"] = seed
-    context.on_start.append(injector.node_started)
-
-    def on_tick(runner) -> None:
-        injector.tick()
-        if recorder is not None:
-            recorder.tick(context.clock())
-        if options.live is not None:
-            tip = runner.tip()
-            cuts = len(world.cuts)
-            what = f"{tip.name.rsplit('/', 1)[-1]}: {tip.feedback_message}" if tip is not None else ""
-            options.live(f"{context.clock():6.1f} s  slices {cuts:2d}  {what}"[:100])
-
+    out = options.out or Path("runs") / loaded.scenario.name
+    seed = loaded.scenario.seed if options.seed is None else options.seed
+    session = _Session(loaded, options, seed)
     try:
-        result = tick_tree(tree, context, tick_seconds=TICK_SECONDS, max_seconds=options.max_seconds,
-                           on_tick=on_tick)
-        pours = [world.pour_outcome(s, t) for s, t in dict.fromkeys(world.pours)]
+        report, trace = session.run(started)
+    except Exception as error:  # a bug: reported, never a traceback on the terminal
+        where = getattr(error, "cutpour_node", None)
+        report = Report(loaded.scenario.name, "error", seed, session.sim_time(), time.perf_counter() - started,
+                        session.ticks(), 0, {"passed": False, "checks": []}, {"slices": [], "pours": []},
+                        error={"node": where, "exception": type(error).__name__, "message": str(error)})
+        report.write(out, session.trace())
+        error_file = out / "error.txt"
+        error_file.write_text("".join(traceback.format_exception(error)))
+        raise RunCrashed(report, error_file, f"node {where}" if where else "the world", str(error)) from None
     finally:
-        if recorder is not None:
-            recorder.close()
-        world.close()
-    status = {"SUCCESS": "success", "FAILURE": "failure"}.get(result.status.name, "timeout")
-    outcome = {
-        "slices": [{"object": c.object, "slice": c.slice, "thickness_m": round(c.thickness_m, 5),
-                    "sim_time_s": round(c.sim_time_s, 3)} for c in world.cuts],
-        "pours": pours,
-    }
-    behaviours = list(tree.root.iterate())
-    failures = failures_from_trace(result.trace, {b.name: b.cutpour.type for b in behaviours},
-                                   {b.name for b in behaviours if not getattr(b, "children", [])},
-                                   {b.name for b in behaviours if getattr(b, "CONDITION", False)})
-    retries = sum(1 for f in failures if f["recovered_by"] is not None)
-    expect = check_expect(scenario.expect, status, outcome, retries, result.sim_time_s)
-    report = Report(scenario.name, status, seed, result.sim_time_s, time.perf_counter() - started, result.ticks,
-                    retries, expect, outcome, failures, injector.struck + injector.not_struck())
-    out = options.out or Path("runs") / scenario.name
-    report.write(out, result.trace)
-    return report, result.trace, loaded
+        session.close()
+    report.write(out, trace)
+    return report, trace, loaded
+
+
+class _Session:
+    """One run of a loaded scenario: the world, the fault injector, the recorder, the tick loop."""
+
+    def __init__(self, loaded: LoadedScenario, options: RunOptions, seed: int):
+        self.loaded, self.options, self.seed = loaded, options, seed
+        self.world: Any = None
+        self.recorder: Any = None
+        self.result: Any = None
+        self.runner_trace: list[dict] = []
+
+    def sim_time(self) -> float:
+        return float(self.world.time) if self.world is not None else 0.0
+
+    def ticks(self) -> int:
+        return self.runner_trace[-1]["tick"] if self.runner_trace else 0
+
+    def trace(self) -> list[dict]:
+        return list(self.runner_trace)
+
+    def run(self, started: float) -> tuple[Report, list[dict]]:
+        from .world.injector import FaultInjector, missing_objects
+        from .world.scene import World
+
+        loaded, options, seed = self.loaded, self.options, self.seed
+        scenario, tree = loaded.scenario, loaded.tree
+        world = self.world = World.build(scenario, loaded.kitchen, loaded.knowledge, gui=options.gui,
+                                         show_robot=options.gui or options.record is not None,
+                                         leave_out=missing_objects(scenario.faults))
+        injector = FaultInjector(world, scenario.faults, seed)
+        if options.record is not None:
+            from .world.camera import Recorder
+
+            self.recorder = Recorder(world, options.record)
+        context = RunContext(world=world, robot=world.kinematics, knowledge=loaded.knowledge)
+        context.extras["seed"] = seed
+        context.on_start.append(injector.node_started)
+
+        def on_tick(runner) -> None:
+            injector.tick()
+            if self.recorder is not None:
+                self.recorder.tick(context.clock())
+            if options.live is not None:
+                tip = runner.tip()
+                cuts = len(world.cuts)
+                what = f"{tip.name.rsplit('/', 1)[-1]}: {tip.feedback_message}" if tip is not None else ""
+                options.live(f"{context.clock():6.1f} s  slices {cuts:2d}  {what}"[:100])
+
+        result = tick_tree(tree, context, tick_seconds=TICK_SECONDS, max_seconds=options.max_seconds,
+                           on_tick=on_tick, trace=self.runner_trace)
+        pours = [world.pour_outcome(s, t) for s, t in dict.fromkeys(world.pours)]
+        status = {"SUCCESS": "success", "FAILURE": "failure"}.get(result.status.name, "timeout")
+        outcome = {
+            "slices": [{"object": c.object, "slice": c.slice, "thickness_m": round(c.thickness_m, 5),
+                        "sim_time_s": round(c.sim_time_s, 3)} for c in world.cuts],
+            "pours": pours,
+        }
+        behaviours = list(tree.root.iterate())
+        failures = failures_from_trace(result.trace, {b.name: b.cutpour.type for b in behaviours},
+                                       {b.name for b in behaviours if not getattr(b, "children", [])},
+                                       {b.name for b in behaviours if getattr(b, "CONDITION", False)})
+        retries = sum(1 for f in failures if f["recovered_by"] is not None)
+        expect = check_expect(scenario.expect, status, outcome, retries, result.sim_time_s)
+        report = Report(scenario.name, status, seed, result.sim_time_s, time.perf_counter() - started, result.ticks,
+                        retries, expect, outcome, failures, injector.struck + injector.not_struck())
+        return report, result.trace
+
+    def close(self) -> None:
+        if self.recorder is not None:
+            self.recorder.close()
+        if self.world is not None:
+            self.world.close()
 
 
 def live_printer() -> Callable[[str], None] | None:

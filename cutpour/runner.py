@@ -2,7 +2,7 @@
 
 Nothing sleeps and the wall clock never enters: each tick advances the run context's
 clock by ``tick_seconds`` (and, with a world, steps the physics by as much), so a run is
-reproducible. The scenario runner of issue 4 builds on :func:`tick_tree`.
+reproducible. The scenario runner (:mod:`cutpour.run`) builds on :func:`tick_tree`.
 """
 
 from __future__ import annotations
@@ -36,17 +36,19 @@ def tick_tree(
     tick_seconds: float = 1.0 / 30.0,
     max_seconds: float = 600.0,
     on_tick: Callable[[py_trees.trees.BehaviourTree], None] | None = None,
+    trace: list[dict] | None = None,
 ) -> TickResult:
     """Tick ``tree`` until its root leaves RUNNING or ``max_seconds`` of simulated time pass.
 
-    The blackboard is cleared first, so runs never leak into one another.
+    The blackboard is cleared first, so runs never leak into one another. ``trace``, when
+    given, is the list the status changes are appended to (what a crashed run still reports).
     """
     context = context or RunContext()
     py_trees.blackboard.Blackboard.clear()
     runner = py_trees.trees.BehaviourTree(tree.root)
     runner.setup(context=context)
     last: dict[str, Status] = {}
-    trace: list[dict] = []
+    trace = [] if trace is None else trace
     ticks = 0
     status = Status.INVALID
     while True:

@@ -53,7 +53,16 @@ class Leaf(py_trees.behaviour.Behaviour):
         if self.status != py_trees.common.Status.RUNNING and self.context is not None:
             for observer in getattr(self.context, "on_start", ()):
                 observer(self)
-        yield from super().tick()
+        try:
+            yield from super().tick()
+        except MissingInput as missing:  # a key its writer did not write this time (a branch not taken)
+            self.feedback_message = str(missing)
+            self.stop(py_trees.common.Status.FAILURE)
+            yield self
+        except Exception as error:  # a bug: the run ends with status error, naming this leaf
+            if not hasattr(error, "cutpour_node"):
+                error.cutpour_node = self.name  # type: ignore[attr-defined]
+            raise
 
     def output_path(self, key: str) -> str:
         return f"{self.namespace}/{key}"
