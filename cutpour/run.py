@@ -88,7 +88,9 @@ class _Session:
         return list(self.runner_trace)
 
     def run(self, started: float) -> tuple[Report, list[dict]]:
+        from .kinematics import RobotModel
         from .world.injector import FaultInjector, missing_objects
+        from .world.interface import RobotInterface
         from .world.scene import World
 
         loaded, options, seed = self.loaded, self.options, self.seed
@@ -101,7 +103,9 @@ class _Session:
             from .world.camera import Recorder
 
             self.recorder = Recorder(world, options.record)
-        context = RunContext(world=world, robot=world.kinematics, knowledge=loaded.knowledge)
+        # the nodes see the world through the robot's senses and actuators, and plan with a
+        # kinematic model of their own, which no fault can touch
+        context = RunContext(world=RobotInterface(world), robot=RobotModel.pr2(), knowledge=loaded.knowledge)
         context.extras["seed"] = seed
         context.on_start.append(injector.node_started)
 
@@ -116,8 +120,8 @@ class _Session:
                 options.live(f"{context.clock():6.1f} s  slices {cuts:2d}  {what}"[:100])
 
         result = tick_tree(tree, context, tick_seconds=TICK_SECONDS, max_seconds=options.max_seconds,
-                           on_tick=on_tick, trace=self.runner_trace)
-        pours = [world.pour_outcome(s, t) for s, t in dict.fromkeys(world.pours)]
+                           on_tick=on_tick, trace=self.runner_trace, step=world.step)
+        pours = world.pour_outcomes()
         status = {"SUCCESS": "success", "FAILURE": "failure"}.get(result.status.name, "timeout")
         outcome = {
             "slices": [{"object": c.object, "slice": c.slice, "thickness_m": round(c.thickness_m, 5),

@@ -37,11 +37,13 @@ def tick_tree(
     max_seconds: float = 600.0,
     on_tick: Callable[[py_trees.trees.BehaviourTree], None] | None = None,
     trace: list[dict] | None = None,
+    step: Callable[[float], None] | None = None,
 ) -> TickResult:
     """Tick ``tree`` until its root leaves RUNNING or ``max_seconds`` of simulated time pass.
 
     The blackboard is cleared first, so runs never leak into one another. ``trace``, when
-    given, is the list the status changes are appended to (what a crashed run still reports).
+    given, is the list the status changes are appended to (what a crashed run still reports);
+    ``step`` advances the simulation by a tick's seconds (the world's physics).
     """
     context = context or RunContext()
     py_trees.blackboard.Blackboard.clear()
@@ -69,7 +71,7 @@ def tick_tree(
         if context.clock() + tick_seconds > max_seconds + 1e-9:
             break
         context.clock.advance(tick_seconds)
-        if context.world is not None:
-            context.world.step(tick_seconds)
+        if step is not None:
+            step(tick_seconds)
     runner.shutdown()
     return TickResult(status, ticks, context.clock(), trace)

@@ -9,13 +9,32 @@ trees render and validate without a simulator.
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
+import pinocchio as pin
 import py_trees
 
 from cutpour.registry import BlackboardRef, NodeType, Param
 
-__all__ = ["Leaf", "MissingInput", "leaf_type"]
+__all__ = ["Leaf", "MissingInput", "leaf_type", "Memory", "HeldThing"]
+
+
+@dataclass
+class HeldThing:
+    """An object the robot took, and where it sits in the gripper as the robot saw it then."""
+
+    name: str
+    in_gripper: pin.SE3  # the object's pose in the gripper's frame
+
+
+@dataclass
+class Memory:
+    """The robot's own record of its grasps (not the world's): what each arm took, at which
+    offset, and where each object was when it was picked up (to put it back there)."""
+
+    grasps: dict[str, HeldThing] = field(default_factory=dict)
+    picked_from: dict[str, pin.SE3] = field(default_factory=dict)
 
 
 class MissingInput(Exception):
@@ -63,6 +82,23 @@ class Leaf(py_trees.behaviour.Behaviour):
             if not hasattr(error, "cutpour_node"):
                 error.cutpour_node = self.name  # type: ignore[attr-defined]
             raise
+
+    # -- what a leaf works with (the run context's) ------------------------------------------
+
+    @property
+    def world(self) -> Any:
+        """The world as the robot senses and acts on it (:class:`cutpour.world.interface.RobotInterface`)."""
+        return self.context.world
+
+    @property
+    def robot(self) -> Any:
+        """The planner's own kinematic model (:class:`cutpour.kinematics.RobotModel`)."""
+        return self.context.robot
+
+    @property
+    def memory(self) -> "Memory":
+        """What the robot remembers during the run: where it grasped what, where it took it from."""
+        return self.context.extras.setdefault("memory", Memory())
 
     def output_path(self, key: str) -> str:
         return f"{self.namespace}/{key}"

@@ -26,8 +26,8 @@ from cutpour.registry import Param
 
 from .base import Leaf
 from .pouring import side_pickup, tilt_approach_segments
-from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, down_pose, gripper_reach, looked_at,
-                     scene_object)
+from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, down_pose, frame_pose, gripper_reach,
+                     held_pose, looked_at, remember_grasp, scene_object)
 
 __all__ = [
     "Detect", "ResolveCut", "PickUp", "Hold", "Approach", "SliceDown", "SliceUp", "Retract", "ParkArms", "Place",
@@ -43,6 +43,17 @@ LIFT_M = 0.15  # pregrasp and lift height (m)
 SAW_STROKES = 6
 SAW_AMPLITUDE_M = 0.025
 SLICING_SPEED = 0.08  # the blade through the food (m/s)
+BLADE_STOPPED_M = 0.003  # the blade this far above its slice-down pose: the food stopped it (m)
+
+
+def blade_edge(leaf: Leaf, arm: str) -> pin.SE3 | None:
+    """Where the edge of the knife ``arm`` holds is (the robot's record of its grasp and the
+    joint states), or None when it holds no tool."""
+    held = leaf.memory.grasps.get(arm)
+    seen = leaf.world.perceive(held.name) if held is not None else None
+    if seen is None or seen.knowledge.tool is None or leaf.world.holding(arm) != held.name:
+        return None
+    return held_pose(leaf, arm) * edge_pose(seen)
 
 
 def slice_height(food: Any, pose_name: str) -> float:
@@ -67,7 +78,7 @@ def top_grasp(thing: Any, pose: pin.SE3) -> pin.SE3:
     return down_pose(point, pose.rotation[:, narrow])
 
 
-def _reachable_top_grasp(world: Any, arm: str, thing: Any, grasp: pin.SE3) -> pin.SE3:
+def _reachable_top_grasp(leaf: Leaf, arm: str, thing: Any, grasp: pin.SE3) -> pin.SE3:
     """``grasp``, or the first of its variants whose grasp and way in the arm reaches: turned
     half a turn about the vertical (the fingers close across the object either way: a knife
     that fell may lie the other way round), tipped by 20 or 35 degrees about the closing axis
@@ -78,7 +89,7 @@ def _reachable_top_grasp(world: Any, arm: str, thing: Any, grasp: pin.SE3) -> pi
             turn = pin.rpy.rpyToMatrix(flip, 0.0, 0.0) @ pin.rpy.rpyToMatrix(0.0, tip, 0.0)
             candidate = pin.SE3(grasp.rotation @ turn, grasp.translation)
             way_in = pin.SE3(candidate.rotation, candidate.translation - rise * candidate.rotation[:, 0])
-            if all(gripper_reach(world, arm, pose).success for pose in (candidate, way_in)):
+            if all(gripper_reach(leaf, arm, pose).success for pose in (candidate, way_in)):
                 return candidate
     return grasp
 
@@ -119,7 +130,7 @@ class Detect(Leaf):
     def update(self) -> Status:
         name = self.value("object")
         world = self.context.world
-        if name not in world.objects:
+        if world.perceive(name) is None:
             self.feedback_message = f"no {name} in the scene"
             return Status.FAILURE
         pose = world.detect(name)
@@ -151,11 +162,11 @@ class ResolveCut(ResolverLeaf):
             raise NodeFailure(f"{food.name} cannot be cut (no `cut` in the knowledge of {food.type})")
         tool = self.value("tool")
         if tool == "auto":
-            candidates = [o for o in world.objects.values() if o.type == cut.tool]
+            candidates = [n for n in world.visible() if world.perceive(n).type == cut.tool]
             if not candidates:
                 raise NodeFailure(f"no {cut.tool} in the scene to cut the {food.name} with")
-            here = world.object_pose(food.name).translation
-            tool = min(candidates, key=lambda o: np.linalg.norm(world.object_pose(o.name).translation - here)).name
+            here = world.detect(food.name).translation
+            tool = min(candidates, key=lambda n: np.linalg.norm(world.detect(n).translation - here))
         scene_object(self, tool)
         arm = self.value("arm")
         free = [a for a in ("right", "left") if world.holding(a) in (None, tool)]
@@ -169,7 +180,7 @@ class ResolveCut(ResolverLeaf):
             plan = self._plan(food, cut, thickness, arm)
             natural = handle_to_robot(world, food)
             for turned in (natural, not natural):
-                problem = self._unreachable(food, world.objects[tool], arm, plan, turned)
+                problem = self._unreachable(food, scene_object(self, tool), arm, plan, turned)
                 if problem is None:
                     break
             if problem is None:
@@ -224,7 +235,7 @@ class ResolveCut(ResolverLeaf):
             blade = blade_target(world, food, np.array(point), slice_height(food, "slice_down"), turned)
             checks.append((arm, blade * edge_in_gripper.inverse(), "the slices"))
         for who, target, what in checks:
-            result = gripper_reach(world, who, target)
+            result = gripper_reach(self, who, target)
             if not result.success:
                 return f"the {who} arm cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
         return None
@@ -246,26 +257,24 @@ class PickUp(MotionLeaf):
         if thing.knowledge.shape.container is not None:  # a cup or a bottle: from the side
             above, grasp, lifted = side_pickup(world, thing, pose)
         else:
-            grasp = _reachable_top_grasp(world, arm, thing, top_grasp(thing, pose))
+            grasp = _reachable_top_grasp(self, arm, thing, top_grasp(thing, pose))
             point = grasp.translation
             above = pin.SE3(grasp.rotation, point - _pregrasp_height(thing) * grasp.rotation[:, 0])  # back along x
             lifted = pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
         gripper = self.gripper(arm)
 
         def close() -> None:
-            here, where = world.frame_pose(gripper), world.object_pose(thing.name)
-            local = where.actInv(here.translation)
-            if np.any(np.abs(local) > thing.half + 0.01):
-                raise NodeFailure(f"the {thing.name} is not between the {arm} fingers")
-            if thing.knowledge.shape.container is not None:  # round: the fingers must close across its axis
-                axis = where.translation - here.translation
-                across = abs(float(axis @ here.rotation[:, 1]))
-                if across > 0.4 * thing.knowledge.shape.container.radius:
-                    raise NodeFailure(f"the {thing.name} is not between the {arm} fingers "
-                                      f"({across * 1000:.0f} mm to one side)")
-            world.attach(arm, thing.name)
+            took = world.grasp(arm)  # the fingers close on what is between them
+            if took != thing.name:
+                if took is not None:
+                    world.release(arm)
+                raise NodeFailure(f"the {thing.name} is not between the {arm} fingers"
+                                  + (f" (they closed on the {took})" if took else ""))
+            self.memory.picked_from[thing.name] = pose
+            remember_grasp(self, arm, thing.name)
             if tool is not None:
-                world.kinematics.add_tool_frame(_edge_frame(arm), gripper, world.grasps[arm].offset * edge_pose(thing))
+                self.robot.add_tool_frame(_edge_frame(arm), gripper,
+                                          self.memory.grasps[arm].in_gripper * edge_pose(thing))
 
         return [
             self.move_to(arm, gripper, above, f"to the {thing.name}"),
@@ -293,7 +302,12 @@ class Hold(MotionLeaf):
         gripper = self.gripper(arm)
 
         def close() -> None:
-            world.attach(arm, food.name)
+            took = world.grasp(arm)
+            if took != food.name:
+                if took is not None:
+                    world.release(arm)
+                raise NodeFailure(f"the {food.name} is not between the {arm} fingers")
+            remember_grasp(self, arm, food.name)
 
         return [
             self.move_to(arm, gripper, above, f"to above the {food.name}"),
@@ -315,7 +329,7 @@ class _BladeLeaf(MotionLeaf):
 
     def blade(self) -> str:
         arm = self.value("arm")
-        if self.world.blade_edge(arm) is None:
+        if blade_edge(self, arm) is None:
             raise NodeFailure(f"the {arm} gripper holds no knife")
         return _edge_frame(arm)
 
@@ -357,7 +371,7 @@ class Approach(_BladeLeaf):
 
         def can_slice_from(positions: np.ndarray) -> bool:
             try:
-                cartesian_motion(world.kinematics, positions, {frame: world.to_base(down)},
+                cartesian_motion(self.robot, positions, {frame: self.to_base(down)},
                                  active=self.arm_mask(arm), **SPEED)
                 return True
             except MotionError:
@@ -368,7 +382,7 @@ class Approach(_BladeLeaf):
         plan = self.reach_for(
             arm, line, move, can_slice_from, f"{what}: no arm configuration over the slice can cut straight down",
             seed=int(self.value("slice")["index"]), velocity_scale=SPEED["velocity_scale"],
-            try_line=lambda: np.linalg.norm(world.frame_pose(frame).translation - up.translation) <= 0.08,
+            try_line=lambda: np.linalg.norm(self.frame_pose(frame).translation - up.translation) <= 0.08,
         )
         return [Segment(what, plan)]
 
@@ -389,13 +403,15 @@ class SliceDown(_BladeLeaf):
         frame = self.blade()
         target = self.blade_pose(self.height("slice_down"))
         food = self.value("object")
-        before = sum(1 for c in self.world.cuts if c.object == food)
         index = self.value("slice")["index"]
 
         def check() -> None:
-            if sum(1 for c in self.world.cuts if c.object == food) == before:
-                edge = self.world.blade_edge(arm)
-                bottom = self.world.object_pose(food) * np.array([0, 0, -self.food_half()[2]])
+            """The blade got down to the slice-down pose (the joint states say so), or the food
+            stopped it above the board."""
+            edge = blade_edge(self, arm)
+            short = (edge.translation[2] - target.translation[2]) if edge is not None else float("inf")
+            if short > BLADE_STOPPED_M:
+                bottom = self.world.detect(food) * np.array([0, 0, -self.food_half()[2]])
                 gap = (edge.translation[2] - bottom[2]) * 1000 if edge is not None else float("nan")
                 raise NodeFailure(f"slice {index}: the {food} is not cut, the blade stopped {gap:.0f} mm above "
                                   "the board")
@@ -403,7 +419,7 @@ class SliceDown(_BladeLeaf):
         if not self.value("saw"):
             segment = self.line_to(arm, frame, target, f"slice {index} down", linear_speed=SLICING_SPEED)
             return [Segment(segment.what, segment.plan, check)]
-        start = self.world.frame_pose(frame)
+        start = self.frame_pose(frame)
         strokes = []
         for k in range(1, SAW_STROKES + 1):
             share = k / SAW_STROKES
@@ -434,7 +450,7 @@ class Retract(MotionLeaf):
 
     def segments(self) -> list[Segment]:
         arm = self.value("arm")
-        here = self.world.frame_pose(self.gripper(arm))
+        here = self.frame_pose(self.gripper(arm))
         up = pin.SE3(here.rotation, here.translation + [0, 0, float(self.value("height"))])
         return [self.line_or_move(arm, self.gripper(arm), up, "retract")]
 
@@ -453,10 +469,10 @@ class ParkArms(MotionLeaf):
             choice, [a for a in ("left", "right") if world.holding(a) is None])
 
         def plan(positions: np.ndarray) -> Any:
-            goal = world.kinematics.parked(positions, arms)
+            goal = self.robot.parked(positions, arms)
             if np.allclose(goal, positions):
                 return None
-            return joint_motion(world.kinematics, positions, goal, velocity_scale=SPEED["velocity_scale"])
+            return joint_motion(self.robot, positions, goal, velocity_scale=SPEED["velocity_scale"])
 
         return [Segment(f"park {', '.join(arms) or 'no'} arm", plan)]
 
@@ -472,9 +488,12 @@ class Place(MotionLeaf):
         name = world.holding(arm)
         if name is None:
             raise NodeFailure(f"the {arm} gripper holds nothing to place")
-        start = world.start_poses[name]
+        start = self.memory.picked_from.get(name)
+        held = self.memory.grasps.get(arm)
+        if start is None or held is None or held.name != name:
+            raise NodeFailure(f"the {arm} gripper holds the {name}, which it did not pick up: no place to put it back")
         gripper = self.gripper(arm)
-        grasp = start * world.grasps[arm].offset.inverse()
+        grasp = start * held.in_gripper.inverse()
         above = pin.SE3(grasp.rotation, grasp.translation + [0, 0, LIFT_M])
 
         def let_go() -> None:

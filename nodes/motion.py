@@ -29,11 +29,11 @@ from cutpour.kinematics import (
     solve_pose,
 )
 
-from .base import Leaf, MissingInput
+from .base import HeldThing, Leaf, MissingInput
 
 __all__ = ["MotionLeaf", "ResolverLeaf", "Segment", "NodeFailure", "down_pose", "scene_object", "gripper_reach",
-           "looked_at",
-           "SPEED", "REACH_TOLERANCE"]
+           "looked_at", "frame_pose", "held_pose", "remember_grasp", "SPEED", "REACH_TOLERANCE",
+           "TRACKING_TOLERANCE_RAD"]
 
 #: The fraction of the URDF velocity limits motions use, and their Cartesian speeds.
 SPEED = {"velocity_scale": 0.8, "linear_speed": 0.25}
@@ -41,6 +41,9 @@ SPEED = {"velocity_scale": 0.8, "linear_speed": 0.25}
 LOOKS = 4
 #: How many arm configurations (IK from seeded random starts) a reach tries before it gives up.
 REACH_ATTEMPTS = 24
+#: How far a joint may be from where its trajectory commands it before the motion has failed
+#: (rad; metres for the torso): an arm that does not follow its commands is found out by it.
+TRACKING_TOLERANCE_RAD = 0.01
 
 
 class NodeFailure(Exception):
@@ -72,12 +75,34 @@ def down_pose(point: np.ndarray, closing: np.ndarray) -> pin.SE3:
 REACH_TOLERANCE = {"tolerance_m": 1e-4, "tolerance_rad": 1e-3}
 
 
-def gripper_reach(world: Any, arm: str, pose_world: pin.SE3, iterations: int = 300) -> Any:
+def gripper_reach(leaf: Leaf, arm: str, pose_world: pin.SE3, iterations: int = 300) -> Any:
     """IK of ``arm``'s gripper to a world pose from the arm's current joints, only that arm
     moving: the ``IKResult`` tells whether the arm can get there (resolvers check key poses)."""
-    kin = world.kinematics
-    return solve_pose(kin, [FrameTask(PR2_GRIPPER_FRAMES[arm], world.to_base(pose_world))], world.positions,
-                      active=kin.joint_mask(PR2_ARM_JOINTS[arm]), max_iterations=iterations, **REACH_TOLERANCE)
+    kin = leaf.robot
+    return solve_pose(kin, [FrameTask(PR2_GRIPPER_FRAMES[arm], leaf.world.base.actInv(pose_world))],
+                      leaf.world.joint_positions(), active=kin.joint_mask(PR2_ARM_JOINTS[arm]),
+                      max_iterations=iterations, **REACH_TOLERANCE)
+
+
+def frame_pose(leaf: Leaf, frame: str, positions: np.ndarray | None = None) -> pin.SE3:
+    """Where a frame of the robot (a gripper, a held tool's edge) is in the world, from the
+    planner's model at the joint states read back (or at ``positions``)."""
+    joints = leaf.world.joint_positions() if positions is None else positions
+    return leaf.world.base * leaf.robot.frame_pose(joints, frame)
+
+
+def held_pose(leaf: Leaf, arm: str) -> pin.SE3:
+    """Where the object ``arm`` holds is, by the robot's own record of its grasp."""
+    held = leaf.memory.grasps.get(arm)
+    if held is None or leaf.world.holding(arm) != held.name:
+        raise NodeFailure(f"the {arm} gripper holds no {held.name if held else 'object'}")
+    return frame_pose(leaf, PR2_GRIPPER_FRAMES[arm]) * held.in_gripper
+
+
+def remember_grasp(leaf: Leaf, arm: str, name: str) -> None:
+    """Note where ``name`` sits in ``arm``'s gripper, as seen now (a few looks, averaged)."""
+    gripper = frame_pose(leaf, PR2_GRIPPER_FRAMES[arm])
+    leaf.memory.grasps[arm] = HeldThing(name, gripper.actInv(looked_at(leaf.world, name)))
 
 
 def looked_at(world: Any, name: str, looks: int = LOOKS) -> pin.SE3:
@@ -92,11 +117,12 @@ def looked_at(world: Any, name: str, looks: int = LOOKS) -> pin.SE3:
 
 
 def scene_object(leaf: Leaf, name: str) -> Any:
-    """The scene's object ``name``, or a NodeFailure saying it is not there."""
-    world = leaf.context.world
-    if name not in world.objects:
+    """What detection knows of object ``name`` (:class:`~cutpour.world.interface.Seen`), or a
+    NodeFailure saying it is not there."""
+    seen = leaf.world.perceive(name)
+    if seen is None:
         raise NodeFailure(f"no {name} in the scene")
-    return world.objects[name]
+    return seen
 
 
 class ResolverLeaf(Leaf):
@@ -123,20 +149,22 @@ class MotionLeaf(Leaf):
 
     # -- helpers for subclasses ---------------------------------------------------------
 
-    @property
-    def world(self) -> Any:
-        return self.context.world
-
     def arm_mask(self, arm: str) -> np.ndarray:
-        return self.world.kinematics.joint_mask(PR2_ARM_JOINTS[arm])
+        return self.robot.joint_mask(PR2_ARM_JOINTS[arm])
+
+    def to_base(self, pose_world: pin.SE3) -> pin.SE3:
+        return self.world.base.actInv(pose_world)
+
+    def frame_pose(self, frame: str) -> pin.SE3:
+        return frame_pose(self, frame)
 
     def move_to(self, arm: str, frame: str, goal_world: pin.SE3, what: str, velocity_scale: float | None = None
                 ) -> Segment:
         """A joint-space move of ``arm`` to where ``frame`` is at ``goal_world``."""
 
         def plan(positions: np.ndarray) -> JointTrajectory:
-            kin = self.world.kinematics
-            result = solve_pose(kin, [FrameTask(frame, self.world.to_base(goal_world))], positions,
+            kin = self.robot
+            result = solve_pose(kin, [FrameTask(frame, self.to_base(goal_world))], positions,
                                 active=self.arm_mask(arm), max_iterations=400, **REACH_TOLERANCE)
             if not result.success:
                 raise NodeFailure(f"{what}: unreachable with the {arm} arm ({result.reason})")
@@ -149,9 +177,9 @@ class MotionLeaf(Leaf):
         """A straight line of ``frame`` to ``goal_world``, only ``arm`` moving."""
 
         def plan(positions: np.ndarray) -> JointTrajectory:
-            kin = self.world.kinematics
+            kin = self.robot
             try:
-                return cartesian_motion(kin, positions, {frame: self.world.to_base(goal_world)},
+                return cartesian_motion(kin, positions, {frame: self.to_base(goal_world)},
                                         active=self.arm_mask(arm), **{**SPEED, **options})
             except MotionError as error:
                 raise NodeFailure(f"{what}: {error.reason}") from None
@@ -185,7 +213,7 @@ class MotionLeaf(Leaf):
         """A plan to a pose from which the next motion exists (``then_possible`` at the end):
         the straight ``line`` when ``try_line()`` and it qualifies, else joint moves to IK
         solutions found from other seeds (seeded: reproducible) until one qualifies."""
-        kin = self.world.kinematics
+        kin = self.robot
         mask = self.arm_mask(arm)
 
         def plan(positions: np.ndarray) -> JointTrajectory:
@@ -220,6 +248,7 @@ class MotionLeaf(Leaf):
         self.failure = ""
         self.motion_key = self.name
         self._held = self._grasped()
+        self.commanded: tuple[JointTrajectory, float] | None = None
         try:
             self.queue = self.segments()
         except (NodeFailure, MissingInput) as failure:
@@ -232,7 +261,7 @@ class MotionLeaf(Leaf):
             self.feedback_message = self.failure
             return Status.FAILURE
         world = self.world
-        lost = self._lost()
+        lost = self._lost() or self._not_following()
         if lost:
             world.stop(self.motion_key)
             self.feedback_message = self.failure = lost
@@ -240,21 +269,24 @@ class MotionLeaf(Leaf):
         if self.running is not None:
             if self.running.until is not None and world.moving(self.motion_key) and self.running.until():
                 world.stop(self.motion_key)
+                self.commanded = None  # stopped on purpose: where it is now is where it should be
             if world.moving(self.motion_key):
                 self.feedback_message = f"{self.running.what}"
                 return Status.RUNNING
             done, self.running = self.running, None
+            self.commanded = None
             if not self._finish(done):
                 return Status.FAILURE
         while self.queue:
             segment = self.queue.pop(0)
             try:
-                trajectory = segment.plan(world.positions.copy())
+                trajectory = segment.plan(world.joint_positions())
             except NodeFailure as failure:
                 self.feedback_message = self.failure = str(failure)
                 return Status.FAILURE
             if trajectory is not None and trajectory.duration > 0:
                 world.execute(self.motion_key, trajectory)
+                self.commanded = (trajectory, world.time)
                 self.running = segment
                 self.feedback_message = segment.what
                 return Status.RUNNING
@@ -262,6 +294,26 @@ class MotionLeaf(Leaf):
                 return Status.FAILURE
         self.feedback_message = "done"
         return Status.SUCCESS
+
+    def _not_following(self) -> str:
+        """Why the arm is not where its running trajectory commands it (the joint states read
+        back against the command), or "" while it follows. A motion the controller stopped
+        early (a blade stuck in a food) is judged by its segment's own check instead."""
+        if self.commanded is None:
+            return ""
+        trajectory, started = self.commanded
+        elapsed = self.world.time - started
+        if not self.world.moving(self.motion_key) and elapsed < trajectory.duration - 1e-6:
+            return ""
+        wanted = trajectory.sample(min(elapsed, trajectory.duration))
+        moving = np.flatnonzero(np.any(np.abs(trajectory.positions - trajectory.positions[0]) > 1e-12, axis=0))
+        error = np.abs(self.world.joint_positions()[moving] - wanted[moving])
+        if error.size == 0 or error.max() <= TRACKING_TOLERANCE_RAD:
+            return ""
+        joint = self.robot.joint_names[moving[int(np.argmax(error))]]
+        arm = {"l": "left", "r": "right"}.get(joint[0], "")
+        who = f"the {arm} arm" if arm else "the torso"
+        return f"{who} does not move: {joint} is {error.max():.2f} from where it was commanded"
 
     def _finish(self, segment: Segment) -> bool:
         """Run the segment's ``then`` (a grasp, a check); False, with the reason kept, if it fails."""
@@ -294,3 +346,4 @@ class MotionLeaf(Leaf):
     def terminate(self, new_status: Status) -> None:
         if new_status == Status.INVALID and self.context is not None and self.context.world is not None:
             self.world.stop(self.motion_key)
+            self.commanded = None

@@ -25,7 +25,8 @@ from cutpour.kinematics import (
 from cutpour.registry import Param
 
 from .base import Leaf
-from .motion import SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, gripper_reach, scene_object
+from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, frame_pose, gripper_reach, held_pose,
+                     scene_object)
 
 __all__ = ["ResolvePour", "Tilt", "TiltBack", "CheckPour", "POURING_LEAVES", "side_grasp", "side_pickup", "lip_frame",
            "SIDES", "container_geometry", "lip_pose"]
@@ -149,8 +150,7 @@ def approach_offset(source: Any, target: Any, direction: np.ndarray, upright: np
     return np.array([-reach, 0.0, lip_height(source, target, direction, 0.0, upright, -reach * direction)])
 
 
-def lip_pose(world: Any, source: Any, target: Any, direction: np.ndarray,
-             upright: np.ndarray | None = None) -> pin.SE3:
+def lip_pose(world: Any, source: Any, target: Any, direction: np.ndarray, upright: np.ndarray) -> pin.SE3:
     """Where the source's lip goes before the tilt (the source upright, ``upright`` its
     orientation, by default the present one): as the thesis does it, the source beside the
     target and its lip Z = source height / 5 above the target's rim, the lip just over the
@@ -158,8 +158,7 @@ def lip_pose(world: Any, source: Any, target: Any, direction: np.ndarray,
     bottom to clear the rim. The source's knowledge may say otherwise (:func:`approach_offset`)."""
     _, t_height, _ = container_geometry(target)
     top = world.detect(target.name).translation + np.array([0.0, 0.0, t_height / 2])
-    rotation = world.object_pose(source.name).rotation if upright is None else upright
-    return pin.SE3(rotation, top + _pour_frame(direction) @ approach_offset(source, target, direction, rotation))
+    return pin.SE3(upright, top + _pour_frame(direction) @ approach_offset(source, target, direction, upright))
 
 
 def tilt_waypoints(world: Any, source: Any, target: Any, direction: np.ndarray, angle: float, upright: pin.SE3,
@@ -234,6 +233,7 @@ class ResolvePour(ResolverLeaf):
               choices=("auto", *SIDES)),
         Param("angle_deg", "any", "auto", "tilt angle in degrees, or auto: the source's knowledge"),
         Param("other_than", "any", None, "a pour plan (usually \"{pour}\") whose side not to try again"),
+        Param("not_arm", "any", None, "an arm not to pour with (usually \"{pour_arm}\": one found not to move)"),
     )
     OUTPUTS = ("pour_arm", "pour", "held")
 
@@ -244,13 +244,13 @@ class ResolvePour(ResolverLeaf):
         if "pour_from" not in source.knowledge.affordances:
             raise NodeFailure(f"one cannot pour from the {source.name}")
         holder = next((a for a in ("left", "right") if world.holding(a) == source.name), None)
-        arm = self.value("arm")
-        where = world.object_pose(source.name).translation
-        free = sorted((a for a in ("right", "left") if world.holding(a) is None),  # the nearer arm first
-                      key=lambda a: np.linalg.norm(world.frame_pose(PR2_GRIPPER_FRAMES[a]).translation - where))
-        arms = [holder] if holder else (free if arm == "auto" else [arm])
+        arm, shunned = self.value("arm"), self.value("not_arm")
+        where = world.detect(source.name).translation
+        free = sorted((a for a in ("right", "left") if world.holding(a) is None and a != shunned),  # nearer first
+                      key=lambda a: np.linalg.norm(frame_pose(self, PR2_GRIPPER_FRAMES[a]).translation - where))
+        arms = [holder] if holder else (free if arm == "auto" or arm == shunned else [arm])
         if not arms:
-            raise NodeFailure("no free arm to pour with")
+            raise NodeFailure("no free arm to pour with" + (f" but the {shunned} one" if shunned else ""))
         angle = self.value("angle_deg")
         angle = (source.knowledge.pour.angle_deg if source.knowledge.pour else 100.0) if angle == "auto" else angle
         side, avoid = self.value("side"), self.value("other_than")
@@ -266,7 +266,9 @@ class ResolvePour(ResolverLeaf):
                     self.write("pour_arm", arm)
                     self.write("held", holder is not None)
                     self.write("pour", {"side": candidate, "direction": direction.round(6).tolist(),
-                                        "angle_deg": float(angle), "source": source.name, "target": target.name})
+                                        "angle_deg": float(angle), "source": source.name, "target": target.name,
+                                        "beads": {"source": world.beads_seen(source.name),
+                                                  "target": world.beads_seen(target.name)}})
                     self.feedback_message = f"pour from the {candidate} of the {target.name} with the {arm} arm"
                     return
                 reasons.append(f"{candidate} side with the {arm} arm: {problem}")
@@ -275,21 +277,21 @@ class ResolvePour(ResolverLeaf):
     def _unreachable(self, arm: str, source: Any, target: Any, side: str, angle: float) -> str | None:
         world = self.context.world
         direction = _direction(world, side, world.detect(target.name))
-        source_pose = world.detect(source.name)
         held = world.holding(arm) == source.name
+        source_pose = held_pose(self, arm) if held else world.detect(source.name)
         before, grasp, _ = side_pickup(world, source, source_pose)
         if held:
-            grasp = world.frame_pose(PR2_GRIPPER_FRAMES[arm])
-        lip = lip_in_source(source, direction, world.object_pose(source.name).rotation)
+            grasp = frame_pose(self, PR2_GRIPPER_FRAMES[arm])
+        lip = lip_in_source(source, direction, source_pose.rotation)
         lip_in_gripper = grasp.actInv(source_pose * lip)
-        start = lip_pose(world, source, target, direction)
+        start = lip_pose(world, source, target, direction, source_pose.rotation)
         checks = [] if held else [("the way to the source", before), ("the source", grasp)]
         checks += [("the tilt-approach pose", start * lip_in_gripper.inverse())]
         checks += [(f"the pose of '{what}'", pose * lip_in_gripper.inverse())
                    for what, pose, _ in tilt_waypoints(world, source, target, direction, angle, start,
                                                        source_pose.rotation)]
         for what, target_pose in checks:
-            result = gripper_reach(world, arm, target_pose)
+            result = gripper_reach(self, arm, target_pose)
             if not result.success:
                 return f"cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
         return None
@@ -310,45 +312,46 @@ class Tilt(MotionLeaf):
         world, arm = self.world, self.value("arm")
         plan = self.value("pour")
         frame = lip_frame(arm)
-        if not world.kinematics.has_frame(frame) or world.holding(arm) != plan["source"]:
+        if not self.robot.has_frame(frame) or world.holding(arm) != plan["source"]:
             raise NodeFailure(f"the {arm} gripper does not hold the {plan['source']} at a tilt-approach")
         source, target = scene_object(self, plan["source"]), scene_object(self, plan["target"])
         direction = np.array(plan["direction"])
         # look before tipping: the lip must be where the target, as seen now, wants it
-        wanted = lip_pose(world, source, target, direction).translation
-        off = float(np.linalg.norm(wanted - world.frame_pose(frame).translation))
+        upright = held_pose(self, arm).rotation
+        wanted = lip_pose(world, source, target, direction, upright).translation
+        off = float(np.linalg.norm(wanted - self.frame_pose(frame).translation))
         if off > TARGET_TOLERANCE_M:
             raise NodeFailure(f"the {target.name} is not where the {source.name} was brought: {off * 1000:.0f} mm off")
-        world.pours.append((source.name, target.name))
         turns = tilt_waypoints(world, source, target, direction, math.radians(plan["angle_deg"]),
-                               world.frame_pose(frame), world.object_pose(source.name).rotation)
+                               self.frame_pose(frame), upright)
         pause = float(self.value("pause"))
-        flow = FlowWatch(world, source.name, float(self.value("settle")))
+        flow = FlowWatch(world, arm, source.knowledge.mass, float(self.value("settle")))
         return [self.line_to(arm, frame, goal, what, **speeds) for what, goal, speeds in turns] + [
-            Segment("let it flow", lambda positions: _still(world, positions, pause), until=flow.stopped)]
+            Segment("let it flow", lambda positions: _still(self.robot, positions, pause), until=flow.stopped)]
 
 
 class FlowWatch:
-    """Whether the flow out of a source has stopped: what is left in it unchanged for
-    ``settle`` seconds of simulated time (or nothing left)."""
+    """Whether the flow out of a held source has stopped, as the wrist feels it: the weight it
+    holds unchanged for ``settle`` seconds of simulated time, or down to the empty source's
+    own mass (``empty_kg``, from its knowledge)."""
 
-    def __init__(self, world: Any, source: str, settle: float) -> None:
-        self.world, self.source, self.settle = world, source, settle
-        self.left: float | None = None
+    def __init__(self, world: Any, arm: str, empty_kg: float, settle: float) -> None:
+        self.world, self.arm, self.empty_kg, self.settle = world, arm, empty_kg, settle
+        self.weight: float | None = None
         self.since = 0.0
 
     def stopped(self) -> bool:
-        left = self.world.held_fraction(self.source)
-        if left != self.left:
-            self.left, self.since = left, self.world.time
-        return left == 0.0 or self.world.time - self.since >= self.settle
+        weight = round(self.world.held_weight(self.arm), 6)
+        if weight != self.weight:
+            self.weight, self.since = weight, self.world.time
+        return weight <= self.empty_kg + 1e-6 or self.world.time - self.since >= self.settle
 
 
-def _still(world: Any, positions: np.ndarray, seconds: float) -> Any:
+def _still(robot: Any, positions: np.ndarray, seconds: float) -> Any:
     """Holding still for ``seconds`` (a trajectory that does not move)."""
     if seconds <= 0:
         return None
-    return JointTrajectory(world.kinematics.joint_names, np.array([0.0, seconds]), np.array([positions, positions]))
+    return JointTrajectory(robot.joint_names, np.array([0.0, seconds]), np.array([positions, positions]))
 
 
 class TiltBack(MotionLeaf):
@@ -363,7 +366,7 @@ class TiltBack(MotionLeaf):
         frame = lip_frame(arm)
         source, target = scene_object(self, plan["source"]), scene_object(self, plan["target"])
         direction, angle = np.array(plan["direction"]), math.radians(plan["angle_deg"])
-        upright = tilted(world.object_pose(source.name), direction, -angle).rotation
+        upright = tilted(held_pose(self, arm), direction, -angle).rotation
         turns = untilt_waypoints(world, source, target, direction, angle, upright)
         # back about the lip when that motion exists; else any way upright (what is left in the
         # source is little by now, and it is measured either way)
@@ -371,25 +374,36 @@ class TiltBack(MotionLeaf):
 
 
 class CheckPour(Leaf):
-    """Succeed when at least ``min`` of the source's contents are in the target; fail saying
-    how much got there (and how much was spilled) otherwise."""
+    """Succeed when at least ``min`` of the source's contents have arrived in the target, as a
+    camera looking into both sees it: the beads seen in the target beyond those it held before
+    the pour, against those the source held (the pour plan's counts, made before the tilt; with
+    no plan, the source's contents by its knowledge, the target taken as empty). Fails saying
+    how much arrived and how much is left otherwise."""
 
     NODE_TYPE = "check_pour"
     PARAMS = (
         Param("source", "object", doc="the container poured from"),
         Param("target", "object", doc="the container poured into"),
         Param("min", "float", 0.9, "the fraction that must have arrived", minimum=0.0),
+        Param("pour", "any", None, "the pour plan, usually \"{pour}\" (what both held before the tilt)"),
     )
 
     def update(self) -> Status:
-        outcome = self.context.world.pour_outcome(self.value("source"), self.value("target"))
-        message = (f"{outcome['in_target'] * 100:.0f}% in the {self.value('target')}, "
-                   f"{outcome['spilled'] * 100:.0f}% spilled, {outcome['in_source'] * 100:.0f}% left")
-        self.feedback_message = message
-        if outcome["particles"] == 0:
-            self.feedback_message = f"the {self.value('source')} held nothing to pour"
+        world = self.context.world
+        source, target = scene_object(self, self.value("source")), scene_object(self, self.value("target"))
+        plan = self.value("pour")
+        counts = plan.get("beads") if isinstance(plan, dict) else None
+        if counts is None:
+            contents = source.knowledge.contents
+            counts = {"source": contents.particles if contents else 0, "target": 0}
+        if counts["source"] == 0:
+            self.feedback_message = f"the {source.name} held nothing to pour"
             return Status.FAILURE
-        return Status.SUCCESS if outcome["in_target"] >= float(self.value("min")) else Status.FAILURE
+        arrived = (world.beads_seen(target.name) - counts["target"]) / counts["source"]
+        left = world.beads_seen(source.name) / counts["source"]
+        self.feedback_message = (f"{arrived * 100:.0f}% in the {target.name}, {left * 100:.0f}% left in the "
+                                 f"{source.name}, {max(0.0, 1 - arrived - left) * 100:.0f}% elsewhere")
+        return Status.SUCCESS if arrived >= float(self.value("min")) else Status.FAILURE
 
 
 POURING_LEAVES = (ResolvePour, Tilt, TiltBack, CheckPour)
@@ -408,25 +422,25 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
     if world.holding(arm) != source.name:
         raise NodeFailure(f"the {arm} gripper does not hold the {source.name}")
     direction = np.array(plan["direction"])
-    upright = world.object_pose(source.name).rotation
+    upright = held_pose(leaf, arm).rotation
     frame = lip_frame(arm)
-    world.kinematics.add_tool_frame(frame, leaf.gripper(arm),
-                                    world.grasps[arm].offset * lip_in_source(source, direction, upright))
+    leaf.robot.add_tool_frame(frame, leaf.gripper(arm),
+                              leaf.memory.grasps[arm].in_gripper * lip_in_source(source, direction, upright))
     goal = lip_pose(world, source, target, direction, upright)
     above = pin.SE3(goal.rotation, goal.translation + np.array([0.0, 0.0, 0.10]))
     angle = math.radians(float(plan["angle_deg"]))
     turns = [(pose, speeds) for _, pose, speeds in
              tilt_waypoints(world, source, target, direction, angle, goal, upright)]
     what = f"the {source.name} over the {target.name}"
-    kin, mask = world.kinematics, leaf.arm_mask(arm)
+    kin, mask = leaf.robot, leaf.arm_mask(arm)
     slow = CARRY["velocity_scale"]
 
     def pours_from(positions: np.ndarray) -> bool:
         """Whether, from ``positions`` above the target, the lowering and the tilt exist."""
         try:
-            reached = cartesian_motion(kin, positions, {frame: world.to_base(goal)}, active=mask, **CARRY).final
+            reached = cartesian_motion(kin, positions, {frame: leaf.to_base(goal)}, active=mask, **CARRY).final
             for pose, speeds in turns:
-                reached = cartesian_motion(kin, reached, {frame: world.to_base(pose)}, active=mask,
+                reached = cartesian_motion(kin, reached, {frame: leaf.to_base(pose)}, active=mask,
                                            **{**SPEED, **speeds}).final
             return True
         except MotionError:
@@ -439,7 +453,7 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
     plan_above = leaf.reach_for(arm, line, move, pours_from, failure, seed=7, velocity_scale=slow)
 
     down = leaf.line_to(arm, frame, goal, f"lower the {source.name}", linear_speed=0.15, velocity_scale=slow)
-    here = world.frame_pose(frame)
+    here = leaf.frame_pose(frame)
     if np.linalg.norm(here.translation[:2] - above.translation[:2]) < 0.02:
         return [Segment(what, plan_above), down]
     # first straight up to the travel height (a straight carry keeps the source upright)

@@ -34,7 +34,8 @@ def test_no_node_reads_the_fault_list() -> None:
     ("cut_tough", "slice_down", "slice 4: the bread is not cut, the blade stopped 15 mm above the board", "fallback"),
     ("pour_moved", "pick_up", "the cup1 is not between the right fingers", "retry"),
     ("pour_target_moved", "tilt", "the cup2 is not where the cup1 was brought: 40 mm off", "retry"),
-    ("pour_unreachable", "resolve_pour", "front side with the left arm: cannot reach", "fallback"),
+    ("pour_unreachable", "pick_up", "the left arm does not move: l_", "fallback"),
+    ("cut_unreachable", "approach", "the right arm does not move: r_", "retry"),
 ])
 def test_each_fault_is_found_from_the_world_and_recovered(name: str, node: str, reason: str, recovered_by: str,
                                                         tmp_path: Path) -> None:

@@ -53,7 +53,7 @@ def test_a_bottle_over_the_cup_turns_level_comes_down_then_pours_and_a_cup_just_
             thing = world.objects[source]
             angle = math.radians(thing.knowledge.pour.angle_deg)
             direction = _direction(world, "right", world.object_pose("cup2"))
-            upright = lip_pose(world, thing, target, direction)
+            upright = lip_pose(world, thing, target, direction, world.object_pose(source).rotation)
             turns = tilt_waypoints(world, thing, target, direction, angle, upright, world.object_pose(source).rotation)
             assert [what for what, _, _ in turns] == expected
             lip = turns[-1][1].translation
@@ -92,7 +92,8 @@ def test_a_pour_that_misses_fails_with_what_it_got(tmp_path: Path) -> None:
     (pour,) = report.outcome["pours"]
     assert pour["in_target"] == 0.0 and pour["spilled"] > 0.5
     failure = next(f for f in report.failures if f["node"] == "check_pour")
-    assert failure["reason"].startswith("0% in the cup2, ") and failure["recovered_by"] is None
+    assert failure["reason"].startswith("0% in the cup2, 0% left in the cup1, 100% elsewhere"), failure
+    assert failure["recovered_by"] is None
 
 
 def test_a_tilt_approach_pose_with_a_rotation_is_refused(tmp_path: Path) -> None:
@@ -105,19 +106,19 @@ def test_a_tilt_approach_pose_with_a_rotation_is_refused(tmp_path: Path) -> None
     assert "the tilt_approach pose is a position" in run.stderr and f"{path}:" in run.stderr
 
 
-class _Source:
-    """A stand-in world: what is left in the source, step by step."""
+class _Wrist:
+    """A stand-in world: the weight the wrist feels (kg), step by step."""
 
-    def __init__(self, left: list[float]) -> None:
-        self.left, self.time = left, 0.0
+    def __init__(self, weight: list[float]) -> None:
+        self.weight, self.time = weight, 0.0
 
-    def held_fraction(self, _: str) -> float:
-        return self.left[min(int(round(self.time * 10)), len(self.left) - 1)]
+    def held_weight(self, _: str) -> float:
+        return self.weight[min(int(round(self.time * 10)), len(self.weight) - 1)]
 
 
 def test_the_tilt_holds_until_nothing_has_flowed_for_the_settle_time() -> None:
-    world = _Source([1.0, 0.8, 0.5, 0.5, 0.3, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1])
-    watch = FlowWatch(world, "cup1", settle=0.3)
+    world = _Wrist([0.3, 0.28, 0.25, 0.25, 0.23, 0.21, 0.21, 0.21, 0.21, 0.21, 0.21, 0.21, 0.21])
+    watch = FlowWatch(world, "left", empty_kg=0.2, settle=0.3)
     stopped_at = None
     for tick in range(13):
         world.time = tick / 10
@@ -125,5 +126,5 @@ def test_the_tilt_holds_until_nothing_has_flowed_for_the_settle_time() -> None:
             stopped_at = world.time
             break
     assert stopped_at == 0.8  # 0.1 left since 0.5 s: three quiet tenths later
-    empty = FlowWatch(_Source([0.0]), "cup1", settle=5.0)
+    empty = FlowWatch(_Wrist([0.2]), "left", empty_kg=0.2, settle=5.0)
     assert empty.stopped()  # nothing left: no need to wait

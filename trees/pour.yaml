@@ -3,7 +3,7 @@ doc: >
   Pour from a source container into a target (thesis 4.2): pick up the source if it is not
   held, bring its lip over the target from one side, tilt, let it flow, tilt back, check
   what arrived, put the source back. When the arm or side asked for cannot reach, any arm
-  and side that can; when the target is not where the source was brought, or the way there
+  and side that can; when the arm that takes the source does not move, the other one; when the target is not where the source was brought, or the way there
   does not exist any more, look again, plan again and bring it again.
 params:
   source: {required: true, type: object, doc: the container to pour from}
@@ -22,6 +22,13 @@ root:
           children:
             - check: {name: already_held, value: "{held}", equals: true}
             - subtree: {tree: pick_up, with: {object: $source, arm: "{pour_arm}"}}
+            # that arm does not move, or cannot take the source: plan with the other one
+            - sequence:
+                name: other_arm
+                children:
+                  - resolve_pour: {name: without_that_arm, source: $source, target: $target, angle_deg: $angle_deg,
+                                   not_arm: "{pour_arm}"}
+                  - subtree: {tree: pick_up, with: {object: $source, arm: "{pour_arm}"}}
       # the target is not where the source was brought (it moved): look again, bring it again
       - retry:
           attempts: 3
@@ -51,5 +58,5 @@ root:
                                 - approach: {arm: "{pour_arm}", object: $target, pose: tilt_approach, pour: "{pour}"}
                     - tilt: {arm: "{pour_arm}", pour: "{pour}"}
       - tilt_back: {arm: "{pour_arm}", pour: "{pour}"}
-      - check_pour: {source: $source, target: $target, min: 0.9}
+      - check_pour: {source: $source, target: $target, min: 0.9, pour: "{pour}"}
       - subtree: {tree: place, with: {arm: "{pour_arm}"}}

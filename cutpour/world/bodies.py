@@ -11,7 +11,10 @@ from cutpour.knowledge import ObjectKnowledge
 
 from .containers import container_mesh
 
-__all__ = ["static_box", "dynamic_box", "object_body", "half_extents", "particles"]
+__all__ = ["static_box", "dynamic_box", "object_body", "half_extents", "particles", "BEAD_MASS_KG"]
+
+#: The mass of one bead of a container's contents (kg).
+BEAD_MASS_KG = 0.002
 
 
 def static_box(client: int, center: Sequence[float], half: Sequence[float], color: Sequence[float]) -> int:
@@ -123,7 +126,7 @@ def particles(client: int, center: np.ndarray, inner_radius: float, bottom_z: fl
             if len(bodies) == count:
                 break
             z = bottom_z + radius * 1.2 + layer * spacing
-            body = pybullet.createMultiBody(0.002, shape, visual, [center[0] + x, center[1] + y, z],
+            body = pybullet.createMultiBody(BEAD_MASS_KG, shape, visual, [center[0] + x, center[1] + y, z],
                                             useMaximalCoordinates=True, physicsClientId=client)
             # continuous collision detection: a falling bead moves more than a wall's thickness per step
             # spinning friction too, else a bead spins on forever and its container never sleeps

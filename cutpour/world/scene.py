@@ -22,7 +22,7 @@ from cutpour.kinematics import (PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, PR2_TORSO, J
 from cutpour.kinematics.robot import PR2_GRIPPER_OPENING_M as GRIPPER_OPENING_M
 from cutpour.scenario import Kitchen, Scenario
 
-from .bodies import dynamic_box, half_extents, object_body, particles, static_box
+from .bodies import BEAD_MASS_KG, dynamic_box, half_extents, object_body, particles, static_box
 from .containers import floor_thickness_for
 from .pr2 import PR2Body, connect, load_pr2
 
@@ -33,6 +33,7 @@ CONTACT_M = 0.004
 SOLVER_ITERATIONS = 5  # measured: as good a pour as 10, a third less time per step
 GRAVITY = np.array([0.0, 0.0, -9.81])
 SAWING_M = 0.06  # the blade's travel along its edge, inside a food, that saws through a tough one
+GRASP_MARGIN_M = 0.01  # how far outside an object's bounding box closing fingers still take it (m)
 
 
 def _pose_from_bullet(position, orientation) -> pin.SE3:
@@ -76,6 +77,17 @@ class CutEvent:
 
 
 @dataclass
+class BeadTransfer:
+    """Beads that left one container (``source``) and came to rest-or-not in another
+    (``target``, None: outside every container) at ``sim_time_s``: the world's own record."""
+
+    source: str
+    target: str | None
+    beads: int
+    sim_time_s: float
+
+
+@dataclass
 class _Motion:
     trajectory: JointTrajectory
     indices: np.ndarray  # which degrees of freedom it moves
@@ -100,12 +112,13 @@ class World:
     motions: dict[str, _Motion] = field(default_factory=dict)
     start_poses: dict[str, pin.SE3] = field(default_factory=dict)
     contents: dict[str, list[int]] = field(default_factory=dict)  # container -> its particles' bodies
-    pours: list[tuple[str, str]] = field(default_factory=list)  # (source, target), as tilted
+    transfers: list[BeadTransfer] = field(default_factory=list)  # the world's record of beads moving
     detection_noise: tuple[float, float, set] | None = None  # sigma m, sigma rad, objects (empty: all)
     noise_rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))
     _tough: dict[str, dict] = field(default_factory=dict)  # food -> how it resists the blade
     _sawn: dict[tuple[str, str], float] = field(default_factory=dict)  # (arm, food) -> blade travel along its edge
-    _limits: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)  # locked arm -> its limits
+    _locked: set[str] = field(default_factory=set)  # arms whose joints do not follow their commands
+    _bead_in: dict[int, str | None] = field(default_factory=dict)  # bead -> the container it is in now
     _driven: set[str] = field(default_factory=set)  # held containers, moved by their velocities
     _armed: dict[tuple[str, str], bool] = field(default_factory=dict)
     _last_edge: dict[str, np.ndarray] = field(default_factory=dict)
@@ -167,6 +180,7 @@ class World:
         for body in world._dynamic_bodies():  # settled: asleep now rather than after Bullet's 2 s
             pybullet.changeDynamics(body, -1, activationState=pybullet.ACTIVATION_STATE_SLEEP,
                                     physicsClientId=client)
+        world._record_beads()  # where every bead starts
         return world
 
     def _dynamic_bodies(self) -> list[int]:
@@ -238,21 +252,12 @@ class World:
         self._tough[food] = {"times": times, "short": short_m}
 
     def lock_arm(self, arm: str) -> None:
-        """The arm's joints cannot move from where they are (its IK then fails)."""
-        kin = self.kinematics
-        if arm in self._limits:
-            return
-        mask = kin.joint_mask(PR2_ARM_JOINTS[arm])
-        self._limits[arm] = (kin.lower.copy(), kin.upper.copy())
-        kin.lower[mask] = self.positions[mask]
-        kin.upper[mask] = self.positions[mask]
-        self._stop_arm(arm)
+        """The arm stops following its commands: its joints stay where they are, whatever is
+        commanded (the robot finds out from the joint states it reads back)."""
+        self._locked.add(arm)
 
     def unlock_arm(self, arm: str) -> None:
-        limits = self._limits.pop(arm, None)
-        if limits is not None:
-            mask = self.kinematics.joint_mask(PR2_ARM_JOINTS[arm])
-            self.kinematics.lower[mask], self.kinematics.upper[mask] = limits[0][mask], limits[1][mask]
+        self._locked.discard(arm)
 
     def displace(self, name: str, offset: np.ndarray) -> None:
         """Move an object by ``offset``, with what it holds (it is let go first if held)."""
@@ -288,6 +293,52 @@ class World:
         local = self.grasps[arm].offset.rotation  # the object's axes in the gripper's frame
         across = float(np.abs(local @ (2 * self.objects[name].half))[1])  # its width between the fingers
         self.set_gripper(arm, min(across, GRIPPER_OPENING_M))
+
+    def grasp(self, arm: str) -> str | None:
+        """Close ``arm``'s fingers: the object between them (its bounding box around the
+        fingertips, a round one closed across its axis) is held; else nothing is."""
+        gripper = self.frame_pose(PR2_GRIPPER_FRAMES[arm])
+        held_elsewhere = {g.object for a, g in self.grasps.items() if a != arm}
+        best, best_distance = None, math.inf
+        for name, thing in self.objects.items():
+            if name in held_elsewhere:
+                continue
+            where = self.object_pose(name)
+            local = where.actInv(gripper.translation)
+            if np.any(np.abs(local) > thing.half + GRASP_MARGIN_M):
+                continue
+            container = thing.knowledge.shape.container
+            if container is not None:  # round: the fingers must close across its axis, or it slips away
+                across = abs(float((where.translation - gripper.translation) @ gripper.rotation[:, 1]))
+                if across > 0.4 * container.radius:
+                    continue
+            distance = float(np.linalg.norm(local / (thing.half + GRASP_MARGIN_M)))
+            if distance < best_distance:
+                best, best_distance = name, distance
+        if best is None:
+            return None
+        self.attach(arm, best)
+        return best
+
+    def held_mass(self, arm: str) -> float:
+        """What ``arm`` holds, in kg: the object and the beads inside it (a wrist force sensor)."""
+        name = self.holding(arm)
+        if name is None:
+            return 0.0
+        body = self.objects[name].body
+        mass = pybullet.getDynamicsInfo(body, -1, physicsClientId=self.client)[0]
+        beads = [b for bodies in self.contents.values() for b in bodies]
+        if beads:
+            inside = self._inside(name, self._positions(beads))
+            mass += BEAD_MASS_KG * int(np.count_nonzero(inside))
+        return float(mass)
+
+    def beads_inside(self, container: str) -> int:
+        """How many beads (of any container) are inside ``container`` now."""
+        beads = [b for bodies in self.contents.values() for b in bodies]
+        if not beads or container not in self.objects or self.objects[container].knowledge.shape.container is None:
+            return 0
+        return int(np.count_nonzero(self._inside(container, self._positions(beads))))
 
     def release(self, arm: str) -> str | None:
         grasp = self.grasps.pop(arm, None)
@@ -330,24 +381,6 @@ class World:
         radius = thing.knowledge.shape.container.radius
         return (np.hypot(local[:, 0], local[:, 1]) < radius) & (np.abs(local[:, 2]) <= thing.half[2])
 
-    def held_fraction(self, container: str) -> float:
-        """The fraction of ``container``'s own particles still inside it (what its weight tells)."""
-        bodies = self.contents.get(container, [])
-        if not bodies:
-            return 0.0
-        return float(np.count_nonzero(self._inside(container, self._positions(bodies)))) / len(bodies)
-
-    def pour_outcome(self, source: str, target: str) -> dict:
-        """Where the source's particles are now: fractions in the target, in the source, spilled."""
-        bodies = self.contents.get(source, [])
-        where = self._positions(bodies)
-        in_target = int(np.count_nonzero(self._inside(target, where)))
-        in_source = int(np.count_nonzero(self._inside(source, where)))
-        n = len(bodies)
-        fraction = (lambda k: round(k / n, 4)) if n else (lambda k: 0.0)
-        return {"source": source, "target": target, "particles": n, "in_target": fraction(in_target),
-                "spilled": fraction(n - in_target - in_source), "in_source": fraction(in_source)}
-
     def contacts(self, name: str) -> list[str]:
         """The objects (and "surface" for anything else) touching object ``name`` now."""
         bodies = {o.body: o.name for o in self.objects.values()}
@@ -357,16 +390,75 @@ class World:
         return sorted(touching)
 
     def step(self, seconds: float) -> None:
-        """Advance the world by ``seconds`` (whole physics steps)."""
+        """Advance the world by ``seconds`` (whole physics steps), then note where the beads are."""
         for _ in range(max(1, round(seconds * PHYSICS_HZ))):
             self._physics_step()
+        self._record_beads()
+
+    def _bead_containers(self) -> dict[int, str | None]:
+        """Every bead, and the container it is inside now (None: in the air, or spilled)."""
+        beads = [b for bodies in self.contents.values() for b in bodies]
+        now: dict[int, str | None] = dict.fromkeys(beads)
+        if not beads:
+            return now
+        where = self._positions(beads)
+        for name, thing in self.objects.items():
+            if thing.knowledge.shape.container is not None:
+                for bead, inside in zip(beads, self._inside(name, where)):
+                    if inside:
+                        now[bead] = name
+        return now
+
+    def _record_beads(self) -> None:
+        """Keep the record of beads arriving in another container than the one they were last
+        in (:class:`BeadTransfer`); a bead in the air is on its way, where it lands decides."""
+        moves: dict[tuple[str, str], int] = {}
+        for bead, container in self._bead_containers().items():
+            if container is None:
+                continue
+            last = self._bead_in.get(bead)
+            if last is not None and last != container:
+                moves[(last, container)] = moves.get((last, container), 0) + 1
+            self._bead_in[bead] = container
+        for (source, target), count in moves.items():
+            self.transfers.append(BeadTransfer(source, target, count, round(self.time, 4)))
+
+    def pour_outcomes(self) -> list[dict]:
+        """Every container whose beads left it, measured from the world: where its own beads are
+        now (in the container most of them went to, still in it, or spilled), with the record of
+        the transfers. Nothing a node said is counted."""
+        final = self._bead_containers()
+        outcomes = []
+        for source, beads in self.contents.items():
+            ended = [final[b] for b in beads]
+            if all(c == source for c in ended) and not any(t.source == source for t in self.transfers):
+                continue  # nothing left it: no pour
+            elsewhere = [c for c in ended if c not in (source, None)]
+            target = max(set(elsewhere), key=elsewhere.count) if elsewhere else \
+                next((t.target for t in self.transfers if t.source == source), None)
+            n = len(beads)
+            in_target = sum(1 for c in ended if c == target and target is not None)
+            in_source = sum(1 for c in ended if c == source)
+            moved = [t for t in self.transfers if t.source == source]
+            outcomes.append({"source": source, "target": target, "particles": n,
+                             "in_target": round(in_target / n, 4), "spilled": round((n - in_target - in_source) / n, 4),
+                             "in_source": round(in_source / n, 4),
+                             "transfers": [{"to": to, "beads": sum(t.beads for t in moved if t.target == to),
+                                            "from_s": min(t.sim_time_s for t in moved if t.target == to),
+                                            "to_s": max(t.sim_time_s for t in moved if t.target == to)}
+                                           for to in dict.fromkeys(t.target for t in moved)]})
+        return outcomes
 
     def _physics_step(self) -> None:
         self.time += 1.0 / PHYSICS_HZ
         finished = []
+        frozen = np.zeros(len(self.positions), dtype=bool)
+        for arm in self._locked:
+            frozen |= self.kinematics.joint_mask(PR2_ARM_JOINTS[arm])
         for key, motion in self.motions.items():
             sample = motion.trajectory.sample(self.time - motion.started)
-            self.positions[motion.indices] = sample[motion.indices]
+            moving = motion.indices[~frozen[motion.indices]]  # a locked arm does not follow
+            self.positions[moving] = sample[moving]
             if self.time - motion.started >= motion.trajectory.duration:
                 finished.append(key)
         for key in finished:

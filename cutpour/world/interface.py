@@ -1,0 +1,112 @@
+"""What the nodes may know of the simulated world and do in it: the robot's senses and its
+actuators, nothing else.
+
+The nodes plan with their own kinematic model and their own memory (where they grasped what);
+through this interface they *sense* (the clock, where the base stands, joint states read back
+from the arm, detection of objects, what each gripper holds, the weight its wrist feels, the
+beads a camera sees in a container) and *act* (execute a joint trajectory, stop it, close and
+open a gripper). The world's own record of what happened (every cut, every bead moved from one
+container to another), from which the report measures the outcome, is not reachable from
+here: a node cannot mark its own work.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+import pinocchio as pin
+
+from cutpour.knowledge import ObjectKnowledge
+
+if TYPE_CHECKING:
+    from cutpour.kinematics import JointTrajectory
+
+    from .scene import World
+
+__all__ = ["RobotInterface", "Seen"]
+
+
+@dataclass(frozen=True)
+class Seen:
+    """An object as perception reports it: its name, its class (and so its knowledge) and the
+    half extents of its bounding box (a slice is smaller than the loaf it was cut from)."""
+
+    name: str
+    knowledge: ObjectKnowledge
+    half: np.ndarray
+
+    @property
+    def type(self) -> str:
+        return self.knowledge.type
+
+
+class RobotInterface:
+    """The robot's view of a :class:`~cutpour.world.scene.World`: what it senses, what it does."""
+
+    def __init__(self, world: "World"):
+        self._world = world
+
+    # -- sensing ----------------------------------------------------------------------------
+
+    @property
+    def time(self) -> float:
+        """Simulated seconds since the start (the robot's clock)."""
+        return self._world.time
+
+    @property
+    def base(self) -> pin.SE3:
+        """Where the robot's base_footprint stands in the world (its localisation)."""
+        return self._world.base
+
+    def joint_positions(self) -> np.ndarray:
+        """The joint states read back from the robot, in the kinematic model's joint order."""
+        return self._world.positions.copy()
+
+    def visible(self) -> list[str]:
+        """The objects detection finds in the scene."""
+        return list(self._world.objects)
+
+    def perceive(self, name: str) -> Seen | None:
+        """What detection knows of object ``name`` (None when it is not in the scene)."""
+        thing = self._world.objects.get(name)
+        return None if thing is None else Seen(thing.name, thing.knowledge, thing.half.copy())
+
+    def detect(self, name: str) -> pin.SE3:
+        """Object ``name``'s pose as detection sees it (noisy when a fault says so)."""
+        return self._world.detect(name)
+
+    def holding(self, arm: str) -> str | None:
+        """What the ``arm``'s gripper holds (its fingers closed on something)."""
+        return self._world.holding(arm)
+
+    def held_weight(self, arm: str) -> float:
+        """The mass the ``arm``'s wrist force sensor feels (kg): what it holds, contents included."""
+        return self._world.held_mass(arm)
+
+    def beads_seen(self, container: str) -> int:
+        """How many beads a camera looking into ``container`` sees inside it."""
+        return self._world.beads_inside(container)
+
+    # -- acting -----------------------------------------------------------------------------
+
+    def execute(self, key: str, trajectory: "JointTrajectory") -> None:
+        """Command the joints along ``trajectory`` from now (``key`` names the motion)."""
+        self._world.execute(key, trajectory)
+
+    def stop(self, key: str) -> None:
+        self._world.stop(key)
+
+    def moving(self, key: str | None = None) -> bool:
+        """Whether the controller is still executing motion ``key`` (any motion: None)."""
+        return self._world.moving(key)
+
+    def grasp(self, arm: str) -> str | None:
+        """Close the ``arm``'s gripper: the object between its fingers is held (its name), or
+        nothing is (None, and the gripper opens again)."""
+        return self._world.grasp(arm)
+
+    def release(self, arm: str) -> str | None:
+        """Open the ``arm``'s gripper; what it held stays where it is (its name, or None)."""
+        return self._world.release(arm)
