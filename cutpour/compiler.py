@@ -209,7 +209,7 @@ def _parse_params(raw: Any, data: YMap, display: str, diagnostics: Diagnostics) 
                                 expected=", ".join(_PARAM_KEYS), suggestion=did_you_mean(key, _PARAM_KEYS))
                 ok = False
         kind = decl.get("type", "any")
-        if kind not in _TYPE_WORDS:
+        if not isinstance(kind, str) or kind not in _TYPE_WORDS:
             diagnostics.add(location_of(decl, "type"), f"unknown type {kind!r} for parameter {name!r}",
                             expected=", ".join(_TYPE_WORDS), suggestion=did_you_mean(kind, _TYPE_WORDS))
             ok = False

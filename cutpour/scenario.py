@@ -70,8 +70,20 @@ class Kitchen(Strict):
 
     @model_validator(mode="after")
     def _sink_on_a_surface(self) -> "Kitchen":
-        if self.sink is not None and self.sink.surface not in self.surfaces:
-            raise ValueError(f"the sink is on surface {self.sink.surface!r}, which the kitchen does not have")
+        sink = self.sink
+        if sink is None:
+            return self
+        if sink.surface not in self.surfaces:
+            raise ValueError(f"the sink is on surface {sink.surface!r}, which the kitchen does not have")
+        surface = self.surfaces[sink.surface]
+        for axis, name in ((0, "x"), (1, "y")):
+            low, high = surface.center[axis] - surface.size[axis] / 2, surface.center[axis] + surface.size[axis] / 2
+            if sink.center[axis] - sink.size[axis] / 2 < low - 1e-9 or sink.center[axis] + sink.size[axis] / 2 > high + 1e-9:
+                raise ValueError(f"the sink's basin reaches out of the {sink.surface} along {name} (the "
+                                 f"{sink.surface} spans {low:.3f} to {high:.3f} m)")
+        if sink.depth >= surface.height:
+            raise ValueError(f"the sink ({sink.depth} m deep) must be shallower than the {sink.surface} is high "
+                             f"({surface.height} m)")
         return self
 
 
@@ -332,7 +344,8 @@ def _object_arguments(scenario: Scenario, compiled: Any, registry: Any, knowledg
                 (fitting[0] if len(fitting) == 1 else None)
             problems.append(Diagnostic(location, f"{subject} names {value!r}, which is not among the scenario's "
                                        "objects", path="" if at_task else path,
-                                       expected="one of " + ", ".join(fitting or affords), suggestion=near))
+                                       expected=("one of " + ", ".join(fitting or affords)) if affords
+                                       else "an object the scenario places (it has none)", suggestion=near))
         elif not needed <= affords[value]:
             lacking = ", ".join(sorted(needed - affords[value]))
             problems.append(Diagnostic(location, f"{subject} names the {value}, a {scenario.objects[value].type}, "

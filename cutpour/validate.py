@@ -22,14 +22,22 @@ _KINDS = {  # a key only that kind of file has
     "shape": "object",
     "affordances": "object",
 }
+#: Keys that tell a kind when its defining key is missing (a scenario without its task is a
+#: scenario to report "task: Field required" for, not a file of no kind).
+_LIKELY = {
+    "params": "tree", "walls": "kitchen", "sink": "kitchen", "robot": "scenario", "objects": "scenario",
+    "expect": "scenario", "faults": "scenario", "object_dirs": "scenario", "tree_dirs": "scenario",
+    "mass": "object", "cut": "object", "tool": "object", "contents": "object", "pour": "object", "poses": "object",
+}
 
 
 def file_kind(data: object) -> str | None:
     """``tree``, ``kitchen``, ``scenario`` or ``object``, from the top-level keys."""
     if isinstance(data, YMap):
-        for key, kind in _KINDS.items():
-            if key in data:
-                return kind
+        for table in (_KINDS, _LIKELY):
+            for key, kind in table.items():
+                if key in data:
+                    return kind
     return None
 
 

@@ -22,8 +22,9 @@ from cutpour.kinematics import (PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, PR2_TORSO, J
 from cutpour.kinematics.robot import PR2_GRIPPER_OPENING_M as GRIPPER_OPENING_M
 from cutpour.scenario import Kitchen, Scenario
 
-from .bodies import BEAD_MASS_KG, dynamic_box, half_extents, object_body, particles, static_box
+from .bodies import BEAD_MASS_KG, dynamic_box, half_extents, object_body, particles
 from .containers import floor_thickness_for
+from .kitchen import build_kitchen
 from .pr2 import PR2Body, connect, load_pr2
 
 __all__ = ["World", "SceneObject", "Grasp", "CutEvent"]
@@ -33,6 +34,8 @@ CONTACT_M = 0.004
 SOLVER_ITERATIONS = 5  # measured: as good a pour as 10, a third less time per step
 GRAVITY = np.array([0.0, 0.0, -9.81])
 SAWING_M = 0.06  # the blade's travel along its edge, inside a food, that saws through a tough one
+SETTLE_MAX_S = 2.0  # the longest a new scene is stepped for its objects to come to rest (s)
+RESTING_M_S = 0.005  # an object slower than this is at rest (m/s)
 GRASP_MARGIN_M = 0.01  # how far outside an object's bounding box closing fingers still take it (m)
 
 
@@ -105,6 +108,7 @@ class World:
     kinematics: RobotModel
     base: pin.SE3  # the robot's base_footprint in the world
     objects: dict[str, SceneObject] = field(default_factory=dict)
+    furniture: dict[str, list[int]] = field(default_factory=dict)  # surface name (and "walls") -> static bodies
     grasps: dict[str, Grasp] = field(default_factory=dict)  # by arm
     cuts: list[CutEvent] = field(default_factory=list)
     time: float = 0.0
@@ -140,12 +144,7 @@ class World:
         # other: twice the cost per step for the same motion)
         pybullet.setPhysicsEngineParameter(deterministicOverlappingPairs=0, numSolverIterations=SOLVER_ITERATIONS,
                                            contactBreakingThreshold=CONTACT_M, physicsClientId=client)
-        for surface in kitchen.surfaces.values():
-            half = (surface.size[0] / 2, surface.size[1] / 2, surface.height / 2)
-            static_box(client, (*surface.center, surface.height / 2), half, (0.85, 0.82, 0.75, 1.0))
-        for wall in kitchen.walls:
-            static_box(client, (*wall.center, wall.height / 2), (wall.size[0] / 2, wall.size[1] / 2, wall.height / 2),
-                       (0.9, 0.9, 0.9, 1.0))
+        furniture = build_kitchen(client, kitchen)
         placement = scenario.robot
         yaw = math.radians(placement.base.yaw_deg)
         base = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, yaw), np.array([*placement.base.xy, 0.0]))
@@ -154,7 +153,7 @@ class World:
             robot = load_pr2(client, (*placement.base.xy, 0.0), yaw, merge_fixed=True)
             robot.disable_collisions()
         kin = RobotModel.pr2()
-        world = cls(client, scenario, kitchen, robot, kin, base)
+        world = cls(client, scenario, kitchen, robot, kin, base, furniture=furniture)
         start = kin.neutral()
         start[kin.joint_index(PR2_TORSO)] = placement.torso
         start = kin.parked(start)
@@ -175,13 +174,23 @@ class World:
             # what rests may sleep: a pour's beads cost little until their container moves
             pybullet.changeDynamics(body, -1, activationState=pybullet.ACTIVATION_STATE_ENABLE_SLEEPING,
                                     physicsClientId=client)
-        for _ in range(PHYSICS_HZ // 4):  # let the objects settle on the worktops
-            pybullet.stepSimulation(physicsClientId=client)
+        world._settle()
         for body in world._dynamic_bodies():  # settled: asleep now rather than after Bullet's 2 s
             pybullet.changeDynamics(body, -1, activationState=pybullet.ACTIVATION_STATE_SLEEP,
                                     physicsClientId=client)
         world._record_beads()  # where every bead starts
         return world
+
+    def _settle(self) -> None:
+        """Step until every object has come to rest (a quarter of a second at least, at most
+        SETTLE_MAX_S: what is placed in the air falls first, into the sink if it is over it)."""
+        bodies = self._dynamic_bodies()
+        for step in range(int(SETTLE_MAX_S * PHYSICS_HZ)):
+            pybullet.stepSimulation(physicsClientId=self.client)
+            if step >= PHYSICS_HZ // 4 and step % 10 == 0 and all(
+                    np.linalg.norm(pybullet.getBaseVelocity(b, physicsClientId=self.client)[0]) < RESTING_M_S
+                    for b in bodies):
+                break
 
     def _dynamic_bodies(self) -> list[int]:
         return [o.body for o in self.objects.values()] + [b for beads in self.contents.values() for b in beads]
