@@ -117,3 +117,48 @@ def test_a_node_stuck_running_fails_at_its_timeout_and_is_reported(tmp_path: Pat
                                    {b.name for b in behaviours if not getattr(b, "children", [])})
     assert len(failures) == 1 and failures[0]["path"] == "stuck" and failures[0]["recovered_by"] is None
     assert failures[0]["reason"].startswith("timed out after 2.") and "in wait" in failures[0]["reason"]
+
+
+@pytest.mark.parametrize("name", ["cut_unreachable", "pour_unreachable", "pour_noise", "cut_slip"])
+def test_no_fault_touches_the_planners_model(name: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The nodes plan with a kinematic model of their own; after the run it still equals a
+    fresh one (limits, velocities, joints, the URDF's frames): the fault acted on the world."""
+    import numpy as np
+
+    from cutpour.kinematics import RobotModel
+
+    built: list[RobotModel] = []
+    original = RobotModel.pr2.__func__
+
+    def recording(cls, *args, **kwargs):  # noqa: ANN001, ANN202
+        model = original(cls, *args, **kwargs)
+        built.append(model)
+        return model
+
+    monkeypatch.setattr(RobotModel, "pr2", classmethod(recording))
+    report, _, _ = run_scenario(str(FAULTS / f"{name}.yaml"), RunOptions(out=tmp_path))
+    assert report.expect["passed"] and report.faults
+    fresh = original(RobotModel)
+    assert len(built) == 2  # the world's, and the planner's own
+    for model in built:
+        assert model.joint_names == fresh.joint_names
+        for attribute in ("lower", "upper", "velocity_limit"):
+            assert np.array_equal(getattr(model, attribute), getattr(fresh, attribute)), attribute
+        for i in range(len(fresh.model.frames)):
+            assert model.model.frames[i].name == fresh.model.frames[i].name
+            assert model.model.frames[i].placement.isApprox(fresh.model.frames[i].placement)
+
+
+def test_the_nodes_see_the_world_only_through_its_interface() -> None:
+    """What the nodes are handed senses and acts; the world's record of cuts and bead
+    transfers, its bodies and its kinematic model are not part of it."""
+    from cutpour.world.interface import RobotInterface
+
+    public = {n for n in dir(RobotInterface) if not n.startswith("_")}
+    assert public == {"time", "base", "joint_positions", "visible", "perceive", "detect", "holding", "held_weight",
+                      "beads_seen", "execute", "stop", "moving", "grasp", "release"}
+    for path in (ROOT / "nodes").glob("*.py"):
+        text = path.read_text()
+        for internal in ("world.objects", "world.kinematics", "world.cuts", "world.transfers", "world.grasps",
+                         "world.object_pose", "world.positions", "._world"):
+            assert internal not in text, (path.name, internal)

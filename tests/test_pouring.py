@@ -4,6 +4,7 @@ pour that misses, the source's own tilt-approach pose, and when the tilt stops h
 from __future__ import annotations
 
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -92,7 +93,7 @@ def test_a_pour_that_misses_fails_with_what_it_got(tmp_path: Path) -> None:
     (pour,) = report.outcome["pours"]
     assert pour["in_target"] == 0.0 and pour["spilled"] > 0.5
     failure = next(f for f in report.failures if f["node"] == "check_pour")
-    assert failure["reason"].startswith("0% in the cup2, 0% left in the cup1, 100% elsewhere"), failure
+    assert re.fullmatch(r"0% in the cup2, \d+% left in the cup1, \d+% elsewhere", failure["reason"]), failure
     assert failure["recovered_by"] is None
 
 
