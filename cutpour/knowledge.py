@@ -19,10 +19,12 @@ from .modelcheck import Strict, check_model
 from .yamlsource import load_yaml
 
 __all__ = [
-    "AFFORDANCES", "Pose", "Shape", "Cylinder", "Container", "Neck", "Mesh", "CutKnowledge", "ToolKnowledge",
+    "AFFORDANCES", "POSE_NAMES", "Pose", "Shape", "Cylinder", "Container", "Neck", "Mesh", "CutKnowledge", "ToolKnowledge",
     "Contents", "PourKnowledge", "ObjectKnowledge", "builtin_objects_dir", "load_object", "check_object_file",
 ]
 
+#: The poses a task reads from object knowledge (each derived from the shape when absent).
+POSE_NAMES = ("hold", "slice_up", "slice_down", "tilt_approach")
 #: The affordance words of the deliverable's tables (seed 004).
 AFFORDANCES = ("cut", "cut_with", "hold", "pick_up", "pour_from", "pour_into", "stir", "stir_with", "drop_into")
 
@@ -191,7 +193,7 @@ class ObjectKnowledge(Strict):
     tool: ToolKnowledge | None = None
     contents: Contents | None = None
     pour: PourKnowledge | None = None
-    poses: dict[Name, Pose] = {}
+    poses: dict[Literal[POSE_NAMES], Pose] = {}  # type: ignore[valid-type]
 
     @model_validator(mode="after")
     def _knowledge_matches_affordances(self) -> "ObjectKnowledge":

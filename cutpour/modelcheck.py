@@ -8,6 +8,7 @@ lines pointing into the file, with a "did you mean" for a mistyped key.
 
 from __future__ import annotations
 
+import re
 from typing import Any, TypeVar
 
 from pydantic import BaseModel, ConfigDict, ValidationError
@@ -114,7 +115,11 @@ def check_model(model: type[M], document: Any, file: str) -> tuple[M | None, lis
                                               expected=", ".join(choices) if choices else "",
                                               suggestion=did_you_mean(path[-1], choices)))
                 continue
-            where, _, _ = _locate(document, path, file)
+            where, container, last = _locate(document, path, file)
+            if path and path[-1] == "[key]":  # a mapping's key that is not one of the keys it may have
+                path = path[:-1]
+                if isinstance(container, YMap) and last == path[-1]:
+                    where = location_of(container, last, of_key=True) or where
             message = item["msg"].replace("Value error, ", "")
             if item["type"] == "union_tag_invalid":  # a fault's kind, say
                 context = item.get("ctx", {})
@@ -131,7 +136,10 @@ def check_model(model: type[M], document: Any, file: str) -> tuple[M | None, lis
             if key in seen:  # one line per problem, not one per union branch
                 continue
             seen.add(key)
-            diagnostics.append(Diagnostic(where, message, path=_dotted(path), found=found))
+            near = None
+            if item["type"] == "literal_error":  # a word that is not one of the words: the nearest one
+                near = did_you_mean(value, re.findall(r"'([^']*)'", str(item.get("ctx", {}).get("expected", ""))))
+            diagnostics.append(Diagnostic(where, message, path=_dotted(path), found=found, suggestion=near))
         return None, diagnostics
 
 

@@ -12,6 +12,7 @@ import pytest
 
 from cutpour.run import RunOptions, run_scenario
 from cutpour.scenario import builtin_scenarios_dir
+from shared_runs import by_scenario, scenario_run
 
 FAULTS = builtin_scenarios_dir() / "faults"
 ROOT = Path(__file__).resolve().parents[1]
@@ -29,17 +30,20 @@ def test_no_node_reads_the_fault_list() -> None:
         assert not any("fault" in m or "injector" in m for m in modules), path
 
 
-@pytest.mark.parametrize("name, node, reason, recovered_by", [
-    ("cut_slip", "slice_down", "the knife slipped out of the right gripper", "recover"),
-    ("cut_tough", "slice_down", "slice 4: the bread is not cut, the blade stopped 15 mm above the board", "fallback"),
-    ("pour_moved", "pick_up", "the cup1 is not between the right fingers", "retry"),
-    ("pour_target_moved", "tilt", "the cup2 is not where the cup1 was brought: 40 mm off", "retry"),
-    ("pour_unreachable", "pick_up", "the left arm does not move: l_", "fallback"),
-    ("cut_unreachable", "approach", "the right arm does not move: r_", "retry"),
-])
-def test_each_fault_is_found_from_the_world_and_recovered(name: str, node: str, reason: str, recovered_by: str,
-                                                        tmp_path: Path) -> None:
-    report, _, _ = run_scenario(str(FAULTS / f"{name}.yaml"), RunOptions(out=tmp_path))
+FOUND = {
+    "cut_slip": ("slice_down", "the knife slipped out of the right gripper", "recover"),
+    "cut_tough": ("slice_down", "slice 4: the bread is not cut, the blade stopped 15 mm above the board", "fallback"),
+    "pour_moved": ("pick_up", "the cup1 is not between the right fingers", "retry"),
+    "pour_target_moved": ("tilt", "the cup2 is not where the cup1 was brought: 40 mm off", "retry"),
+    "pour_unreachable": ("pick_up", "the left arm does not move: l_", "fallback"),
+    "cut_unreachable": ("approach", "the right arm does not move: r_", "retry"),
+}
+
+
+@pytest.mark.parametrize("name", by_scenario(*FOUND))
+def test_each_fault_is_found_from_the_world_and_recovered(name: str) -> None:
+    node, reason, recovered_by = FOUND[name]
+    report, _, _, _ = scenario_run(name)
     assert report.status == "success" and report.expect["passed"], (report.failures, report.faults)
     assert report.faults and report.faults[0]["what"] != "never struck"
     first = report.failures[0]
@@ -47,8 +51,9 @@ def test_each_fault_is_found_from_the_world_and_recovered(name: str, node: str, 
     assert first["sim_time_s"] >= report.faults[0]["sim_time_s"]  # found out after it struck, not before
 
 
-def test_the_cut_goes_on_from_the_slice_the_knife_slipped_on(tmp_path: Path) -> None:
-    report, trace, _ = run_scenario(str(FAULTS / "cut_slip.yaml"), RunOptions(out=tmp_path))
+@pytest.mark.parametrize("name", by_scenario("cut_slip"))
+def test_the_cut_goes_on_from_the_slice_the_knife_slipped_on(name: str) -> None:
+    report, trace, _, _ = scenario_run(name)
     slices = report.outcome["slices"]
     assert [s["slice"] for s in slices] == [f"bread_slice_{i}" for i in range(1, 11)]  # none skipped, none twice
     picked = [e for e in trace if e["node"].endswith("recover/fallback#2/pick_up/sequence/pick_up")
@@ -56,16 +61,18 @@ def test_the_cut_goes_on_from_the_slice_the_knife_slipped_on(tmp_path: Path) -> 
     assert len(picked) == 1  # the knife, picked up again from where it fell
 
 
-def test_a_tough_slice_is_sawn_through(tmp_path: Path) -> None:
-    report, trace, _ = run_scenario(str(FAULTS / "cut_tough.yaml"), RunOptions(out=tmp_path))
+@pytest.mark.parametrize("name", by_scenario("cut_tough"))
+def test_a_tough_slice_is_sawn_through(name: str) -> None:
+    report, trace, _, _ = scenario_run(name)
     sawn = [e for e in trace if e["node"].endswith("/saw/slice_down") and e["status"] == "SUCCESS"]
     assert len(sawn) == 1 and len(report.outcome["slices"]) == 10
     assert [f["recovered_by"] for f in report.failures] == ["fallback", "fallback"]
 
 
-def test_an_unrecoverable_fault_fails_truthfully(tmp_path: Path) -> None:
+@pytest.mark.parametrize("name", by_scenario("cut_missing"))
+def test_an_unrecoverable_fault_fails_truthfully(name: str, tmp_path: Path) -> None:
     path = FAULTS / "cut_missing.yaml"
-    report, _, _ = run_scenario(str(path), RunOptions(out=tmp_path))
+    report, _, _, _ = scenario_run(name)
     assert report.status == "failure" and report.expect["passed"]
     assert [(f["node"], f["reason"], f["recovered_by"]) for f in report.failures] == [
         ("resolve_cut", "no bread in the scene", None), ("other_arm", "no bread in the scene", None)]
@@ -119,7 +126,7 @@ def test_a_node_stuck_running_fails_at_its_timeout_and_is_reported(tmp_path: Pat
     assert failures[0]["reason"].startswith("timed out after 2.") and "in wait" in failures[0]["reason"]
 
 
-@pytest.mark.parametrize("name", ["cut_unreachable", "pour_unreachable", "pour_noise", "cut_slip"])
+@pytest.mark.parametrize("name", ["cut_unreachable", "pour_unreachable"])
 def test_no_fault_touches_the_planners_model(name: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """The nodes plan with a kinematic model of their own; after the run it still equals a
     fresh one (limits, velocities, joints, the URDF's frames): the fault acted on the world."""

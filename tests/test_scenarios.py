@@ -11,17 +11,15 @@ import pytest
 
 from cutpour.run import RunOptions, run_scenario
 from cutpour.scenario import builtin_scenarios_dir
+from shared_runs import SCENARIOS, by_scenario, scenario_run
 
-SCENARIOS = sorted(builtin_scenarios_dir().glob("*.yaml")) + sorted((builtin_scenarios_dir() / "faults").glob("*.yaml"))
-
-
-@pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])
-def test_scenario_meets_its_expect_block(path: Path, tmp_path: Path) -> None:
-    report, trace, loaded = run_scenario(str(path), RunOptions(out=tmp_path))
+@pytest.mark.parametrize("name", by_scenario(*(p.stem for p in SCENARIOS)))
+def test_scenario_meets_its_expect_block(name: str) -> None:
+    report, trace, loaded, out = scenario_run(name)
     assert report.expect["passed"], report.expect
-    data = json.loads((tmp_path / "report.json").read_text())
+    data = json.loads((out / "report.json").read_text())
     assert data["scenario"] == loaded.scenario.name and data["status"] == report.status
-    assert len((tmp_path / "trace.jsonl").read_text().splitlines()) == len(trace)
+    assert len((out / "trace.jsonl").read_text().splitlines()) == len(trace)
     expect = loaded.scenario.expect
     if expect and expect.slices:
         slices = data["outcome"]["slices"]
@@ -32,16 +30,19 @@ def test_scenario_meets_its_expect_block(path: Path, tmp_path: Path) -> None:
             if expect.thickness_mm else (0.016, 0.024)
         assert all(low <= s["thickness_m"] <= high for s in slices)
     if loaded.scenario.expect and loaded.scenario.expect.poured:
-        pours = data["outcome"]["pours"]  # counted from the beads' final positions, one per source
+        pours = data["outcome"]["pours"]  # counted from the world's record of the beads, one per source
         assert pours and len({p["source"] for p in pours}) == len(pours)
         for pour in pours:
-            assert pour["particles"] > 0
+            assert pour["particles"] > 0 and pour["target"] in loaded.scenario.objects
             assert pour["in_target"] + pour["spilled"] + pour["in_source"] == pytest.approx(1.0)
             assert pour["in_target"] >= loaded.scenario.expect.poured.min
+            arrived = sum(t["beads"] for t in pour["transfers"] if t["to"] == pour["target"])
+            assert arrived >= round(pour["in_target"] * pour["particles"])  # each arrival is on the record
 
 
-def test_bread_island_cuts_ten_slices_of_20_mm(tmp_path: Path) -> None:
-    report, trace, _ = run_scenario("bread_island", RunOptions(out=tmp_path))
+@pytest.mark.parametrize("name", by_scenario("bread_island"))
+def test_bread_island_cuts_ten_slices_of_20_mm(name: str) -> None:
+    report, trace, _, _ = scenario_run(name)
     slices = report.outcome["slices"]
     assert report.status == "success" and len(slices) == 10
     assert [s["slice"] for s in slices] == [f"bread_slice_{i}" for i in range(1, 11)]

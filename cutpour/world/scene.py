@@ -213,7 +213,7 @@ class World:
         self.start_poses[name] = pose
         container = knowledge.shape.container
         contents = placed.contents if placed.contents is not None else knowledge.contents
-        if container is not None and contents is not None and contents.particles > 0 and placed.pose is None:
+        if container is not None and contents is not None and contents.particles > 0:
             self.contents[name] = particles(self.client, pose.translation, container.radius - container.wall,
                                             pose.translation[2] - half[2] + floor_thickness_for(container),
                                             contents.particles,

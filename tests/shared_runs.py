@@ -1,0 +1,34 @@
+"""Each built-in scenario runs once per test session (per worker): the checks that need a run
+of it share that one. Tests that use a scenario's run are grouped onto one worker by
+``pytest.mark.xdist_group(<scenario>)`` (``--dist loadgroup``), so no run happens twice."""
+
+from __future__ import annotations
+
+import tempfile
+from functools import lru_cache
+from pathlib import Path
+
+import pytest
+
+from cutpour.report import Report
+from cutpour.run import RunOptions, run_scenario
+from cutpour.scenario import LoadedScenario, builtin_scenarios_dir
+
+__all__ = ["SCENARIOS", "scenario_run", "by_scenario"]
+
+SCENARIOS = sorted(builtin_scenarios_dir().glob("*.yaml")) + sorted((builtin_scenarios_dir() / "faults").glob("*.yaml"))
+_OUT = Path(tempfile.mkdtemp(prefix="cutpour-runs-"))
+
+
+@lru_cache(maxsize=None)
+def scenario_run(name: str) -> tuple[Report, list[dict], LoadedScenario, Path]:
+    """The one run of built-in scenario ``name``: its report, trace, loaded scenario and the
+    folder its files were written to."""
+    out = _OUT / name
+    report, trace, loaded = run_scenario(name, RunOptions(out=out))
+    return report, trace, loaded, out
+
+
+def by_scenario(*names: str) -> list:
+    """Parameters for ``names``, each grouped with the other tests of its scenario's run."""
+    return [pytest.param(name, marks=pytest.mark.xdist_group(name), id=name) for name in names]
