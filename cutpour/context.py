@@ -31,8 +31,8 @@ class RunContext:
     """Everything behaviours may use during a run."""
 
     clock: SimClock = field(default_factory=SimClock)
-    world: Any = None  # cutpour.world, when a scenario runs
-    robot: Any = None  # cutpour.kinematics.RobotModel
+    world: Any = None  # cutpour.world.interface.RobotInterface, when a scenario runs
+    robot: Any = None  # cutpour.kinematics.RobotModel: the planner's own, no fault touches it
     knowledge: Any = None  # object knowledge by type
     on_start: list[Any] = field(default_factory=list)  # called with each leaf as it starts
     extras: dict[str, Any] = field(default_factory=dict)

@@ -60,7 +60,8 @@ class Tough(Strict):
 
 
 class Unreachable(Strict):
-    """An arm cannot be used (its joints locked where they are, so its IK fails): for the
+    """An arm does not follow its commands (its joints stay where they are, whatever is
+    commanded; the planner is not told, it finds out from the joint states): for the
     whole run, or from ``at`` while the node that started then runs (``lasts: node``)."""
 
     kind: Literal["unreachable"]

@@ -1,8 +1,10 @@
 """Atomic behaviours (``cutpour.nodes``): the py_trees leaves that trees are made of.
 
-Each leaf declares its parameters on its class (see :mod:`cutpour.nodes.base`);
-:func:`register_nodes` puts them in a registry. The robot's motion leaves (approach,
-slice_down, tilt, ...) arrive with the world (issue 4); the generic ones are here.
+Each leaf declares its parameters, and the blackboard keys it writes, on its class (see
+:mod:`cutpour.nodes.base`); :func:`register_nodes` puts them in a registry. The generic leaves
+are in :mod:`.generic`, the robot's in :mod:`.cutting` and :mod:`.pouring`, on the motion
+lifecycle of :mod:`.motion`. They sense and act on the world only through
+:class:`cutpour.world.interface.RobotInterface` and plan with the run context's own model.
 """
 
 from cutpour.registry import Registry

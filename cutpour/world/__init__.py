@@ -1,7 +1,9 @@
-"""The simulated world (``cutpour.world``): the only module that talks to PyBullet.
+"""The simulated world (``cutpour.world``): the only package that talks to PyBullet.
 
-Issue 2 brings the robot loader (the same URDF the kinematics uses); the kitchen, the
-objects, cutting and liquids follow with the scenarios.
+``scene`` builds and steps a scenario's world (the PR2 from the same URDF the kinematics uses,
+the kitchen of ``kitchen``, the objects of ``bodies`` and ``containers``) and keeps its own
+record of what happened; ``interface`` is all the nodes see of it; ``injector`` carries out a
+scenario's faults; ``camera`` records videos.
 """
 
 from .quiet import quiet_c_output
