@@ -34,5 +34,7 @@ def node_reference(registry: Registry, fmt: str = "text") -> str:
             for p in node_type.params:
                 default = "required" if p.required else f"default {format_value(p.default)}"
                 lines.append(f"    {p.name}: {p.describe()}, {default}. {p.doc}")
+            if node_type.outputs:
+                lines.append(f"    writes: {', '.join(node_type.outputs)}")
             lines.append("")
     return "\n".join(lines).rstrip("\n") + "\n"

@@ -106,6 +106,8 @@ class Param:
     def describe(self) -> str:
         """The expected value, in words ("a number >= 0 (s)")."""
         words = TYPE_WORDS[self.type]
+        if self.affordance:
+            words += f" that affords {self.affordance}"
         if self.choices:
             words = "one of " + ", ".join(str(c) for c in self.choices)
         if self.minimum is not None:
