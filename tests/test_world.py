@@ -56,3 +56,49 @@ def test_the_recorder_draws_the_scene(tmp_path: Path) -> None:
     assert reader.count_frames() == 3 and recorder.frames == 3
     image = np.asarray(reader.get_data(0))
     assert image.shape[:2] == (360, 480) and image.std() > 10  # not a blank frame
+
+
+def test_the_sink_is_a_basin_that_things_fall_into() -> None:
+    from cutpour.scenario import Placement
+
+    loaded = load_scenario("pour_sink")
+    objects = {**loaded.scenario.objects,
+               "dropped": Placement(type="cup", pose={"xyz": [1.425, 1.55, 1.2]},  # over the basin
+                                    contents={"particles": 0, "radius": 0.003}),
+               "beside": Placement(type="cup", pose={"xyz": [1.425, 1.1, 0.946]})}  # just over the worktop
+    scenario = loaded.scenario.model_copy(update={"objects": objects})
+    world = World.build(scenario, loaded.kitchen, loaded.knowledge)
+    try:
+        world.step(1.0)
+        sink, top = loaded.kitchen.sink, loaded.kitchen.surfaces["sink_area"].height
+        half = world.objects["dropped"].half[2]
+        assert abs(world.object_pose("dropped").translation[2] - (top - sink.depth + half)) < 0.003
+        assert abs(world.object_pose("beside").translation[2] - (top + half)) < 0.003
+        beads = world.contents["beside"]  # placed by pose, with its beads, which stay in it
+        assert len(beads) == loaded.knowledge["cup"].contents.particles == world.beads_inside("beside")
+    finally:
+        world.close()
+
+
+def test_a_locked_arm_does_not_follow_its_commands() -> None:
+    from cutpour.kinematics import PR2_ARM_JOINTS, joint_motion
+
+    world = _world()
+    try:
+        kin = world.kinematics
+        lower, upper = kin.lower.copy(), kin.upper.copy()
+        right = kin.joint_mask(PR2_ARM_JOINTS["right"])
+        start = world.positions.copy()
+        goal = start.copy()
+        goal[right] += 0.2 * np.sign(kin.neutral()[right] - start[right] + 1e-9)
+        world.lock_arm("right")
+        world.execute("reach", joint_motion(kin, start, goal))
+        world.step(0.5)
+        assert np.array_equal(world.positions, start)  # commanded, but it stays where it is
+        assert np.array_equal(kin.lower, lower) and np.array_equal(kin.upper, upper)  # nothing told to a model
+        world.unlock_arm("right")
+        world.execute("reach", joint_motion(kin, start, goal))
+        world.step(3.0)
+        assert np.allclose(world.positions[right], goal[right])
+    finally:
+        world.close()

@@ -81,11 +81,11 @@ class CutEvent:
 
 @dataclass
 class BeadTransfer:
-    """Beads that left one container (``source``) and came to rest-or-not in another
-    (``target``, None: outside every container) at ``sim_time_s``: the world's own record."""
+    """Beads that were last inside one container (``source``) and arrived inside another
+    (``target``) at ``sim_time_s``: the world's own record of what went where."""
 
     source: str
-    target: str | None
+    target: str
     beads: int
     sim_time_s: float
 
@@ -114,7 +114,6 @@ class World:
     time: float = 0.0
     positions: np.ndarray = field(default_factory=lambda: np.zeros(0))
     motions: dict[str, _Motion] = field(default_factory=dict)
-    start_poses: dict[str, pin.SE3] = field(default_factory=dict)
     contents: dict[str, list[int]] = field(default_factory=dict)  # container -> its particles' bodies
     transfers: list[BeadTransfer] = field(default_factory=list)  # the world's record of beads moving
     detection_noise: tuple[float, float, set] | None = None  # sigma m, sigma rad, objects (empty: all)
@@ -122,7 +121,7 @@ class World:
     _tough: dict[str, dict] = field(default_factory=dict)  # food -> how it resists the blade
     _sawn: dict[tuple[str, str], float] = field(default_factory=dict)  # (arm, food) -> blade travel along its edge
     _locked: set[str] = field(default_factory=set)  # arms whose joints do not follow their commands
-    _bead_in: dict[int, str | None] = field(default_factory=dict)  # bead -> the container it is in now
+    _bead_in: dict[int, str] = field(default_factory=dict)  # bead -> the container it was last inside
     _driven: set[str] = field(default_factory=set)  # held containers, moved by their velocities
     _armed: dict[tuple[str, str], bool] = field(default_factory=dict)
     _last_edge: dict[str, np.ndarray] = field(default_factory=dict)
@@ -210,7 +209,6 @@ class World:
         position, orientation = _bullet_from_pose(pose)
         body = object_body(self.client, knowledge, position, orientation)
         self.objects[name] = SceneObject(name, knowledge, body, half)
-        self.start_poses[name] = pose
         container = knowledge.shape.container
         contents = placed.contents if placed.contents is not None else knowledge.contents
         if container is not None and contents is not None and contents.particles > 0:
