@@ -5,11 +5,13 @@ the checkout (an editable install hides a package or data file left out of the w
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 import tarfile
 import venv
 import zipfile
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -40,15 +42,17 @@ def dist(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 @pytest.fixture(scope="module")
-def installed(dist: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A fresh virtual environment with the wheel (and its dependencies) installed."""
+def installed(dist: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
+    """A fresh virtual environment with the wheel (and its dependencies) installed; removed
+    afterwards (it takes about 1.6 GB)."""
     env_dir = tmp_path_factory.mktemp("venv") / "env"
     venv.EnvBuilder(with_pip=True).create(env_dir)
     wheel = next(dist.glob("cutpour-*.whl"))
     pip = subprocess.run([str(env_dir / "bin" / "python"), "-m", "pip", "install", "--quiet", str(wheel)],
                          capture_output=True, text=True, env=_clean_env())
     assert pip.returncode == 0, pip.stderr[-3000:]
-    return env_dir
+    yield env_dir
+    shutil.rmtree(env_dir, ignore_errors=True)
 
 
 def _expected_files() -> set[str]:
