@@ -46,6 +46,18 @@ REACH_ATTEMPTS = 24
 TRACKING_TOLERANCE_RAD = 0.01
 
 
+@dataclass
+class _Command:
+    """A trajectory the leaf commanded, when (the robot's clock), and which joints it moves."""
+
+    trajectory: JointTrajectory
+    started: float
+
+    def __post_init__(self) -> None:
+        positions = self.trajectory.positions
+        self.moving = np.flatnonzero(np.any(np.abs(positions - positions[0]) > 1e-12, axis=0))
+
+
 class NodeFailure(Exception):
     """A node cannot do what it was asked; the message is its feedback."""
 
@@ -248,7 +260,7 @@ class MotionLeaf(Leaf):
         self.failure = ""
         self.motion_key = self.name
         self._held = self._grasped()
-        self.commanded: tuple[JointTrajectory, float] | None = None
+        self.commanded: _Command | None = None
         try:
             self.queue = self.segments()
         except (NodeFailure, MissingInput) as failure:
@@ -286,7 +298,7 @@ class MotionLeaf(Leaf):
                 return Status.FAILURE
             if trajectory is not None and trajectory.duration > 0:
                 world.execute(self.motion_key, trajectory)
-                self.commanded = (trajectory, world.time)
+                self.commanded = _Command(trajectory, world.time)
                 self.running = segment
                 self.feedback_message = segment.what
                 return Status.RUNNING
@@ -299,21 +311,21 @@ class MotionLeaf(Leaf):
         """Why the arm is not where its running trajectory commands it (the joint states read
         back against the command), or "" while it follows. A motion the controller stopped
         early (a blade stuck in a food) is judged by its segment's own check instead."""
-        if self.commanded is None:
+        command = self.commanded
+        if command is None:
             return ""
-        trajectory, started = self.commanded
-        elapsed = self.world.time - started
+        trajectory = command.trajectory
+        elapsed = self.world.time - command.started
         if not self.world.moving(self.motion_key) and elapsed < trajectory.duration - 1e-6:
             return ""
         wanted = trajectory.sample(min(elapsed, trajectory.duration))
-        moving = np.flatnonzero(np.any(np.abs(trajectory.positions - trajectory.positions[0]) > 1e-12, axis=0))
-        error = np.abs(self.world.joint_positions()[moving] - wanted[moving])
+        error = np.abs(self.world.joint_positions()[command.moving] - wanted[command.moving])
         if error.size == 0 or error.max() <= TRACKING_TOLERANCE_RAD:
             return ""
-        joint = self.robot.joint_names[moving[int(np.argmax(error))]]
+        joint = self.robot.joint_names[command.moving[int(np.argmax(error))]]
         arm = {"l": "left", "r": "right"}.get(joint[0], "")
-        who = f"the {arm} arm" if arm else "the torso"
-        return f"{who} does not move: {joint} is {error.max():.2f} from where it was commanded"
+        who, unit = (f"the {arm} arm", "rad") if arm else ("the torso", "m")
+        return f"{who} does not move: {joint} is {error.max():.2f} {unit} from where it was commanded"
 
     def _finish(self, segment: Segment) -> bool:
         """Run the segment's ``then`` (a grasp, a check); False, with the reason kept, if it fails."""
