@@ -26,8 +26,8 @@ from cutpour.registry import Param
 
 from .base import Leaf
 from .pouring import side_pickup, tilt_approach_segments
-from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, down_pose, frame_pose, gripper_reach,
-                     held_pose, looked_at, remember_grasp, scene_object)
+from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, gripper_reach,
+                     held_pose, looked_at, scene_object)
 
 __all__ = [
     "Detect", "ResolveCut", "PickUp", "Hold", "Approach", "SliceDown", "SliceUp", "Retract", "ParkArms", "Place",
@@ -264,14 +264,8 @@ class PickUp(MotionLeaf):
         gripper = self.gripper(arm)
 
         def close() -> None:
-            took = world.grasp(arm)  # the fingers close on what is between them
-            if took != thing.name:
-                if took is not None:
-                    world.release(arm)
-                raise NodeFailure(f"the {thing.name} is not between the {arm} fingers"
-                                  + (f" (they closed on the {took})" if took else ""))
+            close_on(self, arm, thing.name)
             self.memory.picked_from[thing.name] = pose
-            remember_grasp(self, arm, thing.name)
             if tool is not None:
                 self.robot.add_tool_frame(_edge_frame(arm), gripper,
                                           self.memory.grasps[arm].in_gripper * edge_pose(thing))
@@ -302,12 +296,7 @@ class Hold(MotionLeaf):
         gripper = self.gripper(arm)
 
         def close() -> None:
-            took = world.grasp(arm)
-            if took != food.name:
-                if took is not None:
-                    world.release(arm)
-                raise NodeFailure(f"the {food.name} is not between the {arm} fingers")
-            remember_grasp(self, arm, food.name)
+            close_on(self, arm, food.name)
 
         return [
             self.move_to(arm, gripper, above, f"to above the {food.name}"),
@@ -367,7 +356,6 @@ class Approach(_BladeLeaf):
         down = self.blade_pose(self.height("slice_down"))
         what = f"knife over slice {self.value('slice')['index']}"
         line, move = self.line_to(arm, frame, up, what), self.move_to(arm, frame, up, what)
-        world = self.world
 
         def can_slice_from(positions: np.ndarray) -> bool:
             try:

@@ -32,7 +32,7 @@ from cutpour.kinematics import (
 from .base import HeldThing, Leaf, MissingInput
 
 __all__ = ["MotionLeaf", "ResolverLeaf", "Segment", "NodeFailure", "down_pose", "scene_object", "gripper_reach",
-           "looked_at", "frame_pose", "held_pose", "remember_grasp", "SPEED", "REACH_TOLERANCE",
+           "looked_at", "frame_pose", "held_pose", "close_on", "SPEED", "REACH_TOLERANCE",
            "TRACKING_TOLERANCE_RAD"]
 
 #: The fraction of the URDF velocity limits motions use, and their Cartesian speeds.
@@ -111,8 +111,16 @@ def held_pose(leaf: Leaf, arm: str) -> pin.SE3:
     return frame_pose(leaf, PR2_GRIPPER_FRAMES[arm]) * held.in_gripper
 
 
-def remember_grasp(leaf: Leaf, arm: str, name: str) -> None:
-    """Note where ``name`` sits in ``arm``'s gripper, as seen now (a few looks, averaged)."""
+def close_on(leaf: Leaf, arm: str, name: str) -> None:
+    """Close ``arm``'s fingers on ``name``: a NodeFailure (the gripper open again) when they
+    close on nothing or on something else; else note where it sits in the gripper, as seen
+    now (a few looks, averaged)."""
+    took = leaf.world.grasp(arm)
+    if took != name:
+        if took is not None:
+            leaf.world.release(arm)
+        raise NodeFailure(f"the {name} is not between the {arm} fingers"
+                          + (f" (they closed on the {took})" if took else ""))
     gripper = frame_pose(leaf, PR2_GRIPPER_FRAMES[arm])
     leaf.memory.grasps[arm] = HeldThing(name, gripper.actInv(looked_at(leaf.world, name)))
 
