@@ -19,7 +19,8 @@ from .modelcheck import Strict, check_model
 from .yamlsource import load_yaml
 
 __all__ = [
-    "AFFORDANCES", "POSE_NAMES", "Pose", "Shape", "Cylinder", "Container", "Neck", "Mesh", "CutKnowledge", "ToolKnowledge",
+    "AFFORDANCES", "POSE_NAMES", "Pose", "Shape", "Cylinder", "Container", "Neck", "Mesh", "CutKnowledge",
+    "ToolKnowledge",
     "Contents", "PourKnowledge", "ObjectKnowledge", "builtin_objects_dir", "load_object", "check_object_file",
 ]
 

@@ -78,7 +78,8 @@ class Kitchen(Strict):
         surface = self.surfaces[sink.surface]
         for axis, name in ((0, "x"), (1, "y")):
             low, high = surface.center[axis] - surface.size[axis] / 2, surface.center[axis] + surface.size[axis] / 2
-            if sink.center[axis] - sink.size[axis] / 2 < low - 1e-9 or sink.center[axis] + sink.size[axis] / 2 > high + 1e-9:
+            reach = (sink.center[axis] - sink.size[axis] / 2, sink.center[axis] + sink.size[axis] / 2)
+            if reach[0] < low - 1e-9 or reach[1] > high + 1e-9:
                 raise ValueError(f"the sink's basin reaches out of the {sink.surface} along {name} (the "
                                  f"{sink.surface} spans {low:.3f} to {high:.3f} m)")
         if sink.depth >= surface.height:
@@ -318,8 +319,7 @@ def _object_arguments(scenario: Scenario, compiled: Any, registry: Any, knowledg
     object that affords what is needed."""
     from .registry import BlackboardRef, Placeholder
 
-    affords = {name: set(knowledge[p.type].affordances) if p.type in knowledge else set()
-               for name, p in scenario.objects.items()}
+    affords = {name: set(knowledge[p.type].affordances) for name, p in scenario.objects.items() if p.type in knowledge}
     uses: dict[str, list[tuple[Any, Any, str]]] = {}  # a literal value -> (node info, param, behaviour name)
     for behaviour in compiled.root.iterate():
         info = behaviour.cutpour
@@ -339,12 +339,15 @@ def _object_arguments(scenario: Scenario, compiled: Any, registry: Any, knowledg
         info, param, path = uses[value][0] if value in uses else (None, None, "")
         location = where("task", "with", params) if at_task else info.location
         subject = f"the task's {params!r}" if at_task else f"{info.type}.{param.name}"
+        if value in scenario.objects and value not in affords:
+            continue  # its object file is broken: reported with the file
         if value not in scenario.objects:
-            near = did_you_mean(value, fitting) or did_you_mean(value, affords) or \
+            near = did_you_mean(value, fitting) or did_you_mean(value, scenario.objects) or \
                 (fitting[0] if len(fitting) == 1 else None)
             problems.append(Diagnostic(location, f"{subject} names {value!r}, which is not among the scenario's "
                                        "objects", path="" if at_task else path,
-                                       expected=("one of " + ", ".join(fitting or affords)) if affords
+                                       expected=("one of " + ", ".join(fitting or scenario.objects))
+                                       if scenario.objects
                                        else "an object the scenario places (it has none)", suggestion=near))
         elif not needed <= affords[value]:
             lacking = ", ".join(sorted(needed - affords[value]))

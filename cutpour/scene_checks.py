@@ -2,10 +2,10 @@
 objects' shapes, made before anything is built.
 
 An object placed ``on`` a surface must stand on it: its centre over the surface and most of
-its footprint too (and nothing of it over the sink basin); no two objects may take the same space; the robot's base must stand clear of
-the furniture, the walls and the objects. Footprints are the shapes' outlines seen from above
-(a box's rectangle turned by its yaw, a container's or an upright cylinder's circle), with
-shapely doing the geometry.
+its footprint too (and nothing of it over the sink basin); no two objects may take the same
+space; the robot's base must stand clear of the furniture, the walls and the objects.
+Footprints are the shapes' outlines seen from above (a box's rectangle turned by its yaw, a
+container's or an upright cylinder's circle), with shapely doing the geometry.
 """
 
 from __future__ import annotations

@@ -28,6 +28,9 @@ OBJECTS = sorted(builtin_objects_dir().glob("*.yaml"))
 TREES = sorted((ROOT / "trees").glob("*.yaml"))
 NAMES = ["bread", "knife", "cup1", "cup2", "island", "sink_area", "big_knife", "cut", "pour", "left", "right",
          "{slices}", "{tool}", "$object", "auto", "front"]
+#: Examples per kind of file in the suite; CUTPOUR_FUZZ_EXAMPLES=N for a longer hunt.
+_EXAMPLES = os.environ.get("CUTPOUR_FUZZ_EXAMPLES")
+EXAMPLES = {kind: int(_EXAMPLES) if _EXAMPLES else n for kind, n in (("scenario", 60), ("object", 80), ("tree", 80))}
 NUMBERS = [math.nan, math.inf, -math.inf, -1.0, 0.0, 1e300, -1e300, 7]
 
 
@@ -103,14 +106,14 @@ def _check(name: str, text: str, folder: Path, extra: list[str] = ()) -> None:
         world.close()
 
 
-@settings(max_examples=int(os.environ.get("CUTPOUR_FUZZ_EXAMPLES", 60)), deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=EXAMPLES["scenario"], deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(mutants(SCENARIOS))
 def test_mutated_scenarios_are_valid_or_refused(mutant: tuple[str, str]) -> None:
     with tempfile.TemporaryDirectory() as folder:
         _check(*mutant, Path(folder))
 
 
-@settings(max_examples=int(os.environ.get("CUTPOUR_FUZZ_EXAMPLES", 80)), deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=EXAMPLES["object"], deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(mutants(OBJECTS))
 def test_mutated_objects_are_valid_or_refused(mutant: tuple[str, str]) -> None:
     """Each mutant stands in for the shipped type of the same name: alone, and in a scenario."""
@@ -126,7 +129,7 @@ def test_mutated_objects_are_valid_or_refused(mutant: tuple[str, str]) -> None:
         _check("scenario.yaml", scenario, Path(folder))
 
 
-@settings(max_examples=int(os.environ.get("CUTPOUR_FUZZ_EXAMPLES", 80)), deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=EXAMPLES["tree"], deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(mutants(TREES))
 def test_mutated_trees_are_valid_or_refused(mutant: tuple[str, str]) -> None:
     name, text = mutant

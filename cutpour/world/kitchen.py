@@ -41,8 +41,8 @@ def build_kitchen(client: int, kitchen: Kitchen) -> dict[str, list[int]]:
         floor = surface.height - sink.depth
         pieces = [_box(client, x, y, (0.0, floor), WORKTOP_COLOR)]
         rim = (floor, surface.height)
-        pieces += [_box(client, (x[0], bx[0]), y, rim, WORKTOP_COLOR), _box(client, (bx[1], x[1]), y, rim, WORKTOP_COLOR),
-                   _box(client, bx, (y[0], by[0]), rim, WORKTOP_COLOR), _box(client, bx, (by[1], y[1]), rim, WORKTOP_COLOR)]
+        for px, py in (((x[0], bx[0]), y), ((bx[1], x[1]), y), (bx, (y[0], by[0])), (bx, (by[1], y[1]))):
+            pieces.append(_box(client, px, py, rim, WORKTOP_COLOR))
         # the basin's steel floor, seen from above
         pieces.append(_box(client, bx, by, (floor - 0.002, floor), BASIN_COLOR))
         bodies[name] = [b for b in pieces if b is not None]
