@@ -135,7 +135,7 @@ def test_an_impossible_scenario_is_refused_with_its_reason(case: str, command: s
     captured = capsys.readouterr()
     assert "Traceback" not in captured.err + captured.out
     problems = [line for line in captured.err.splitlines() if ".yaml:" in line]
-    assert problems, captured.err
+    assert len(problems) == 1, captured.err  # the problem, and no follow-on of it
     for message in messages:
         assert any(message in line for line in problems), (message, captured.err)
     assert not (tmp_path / "out" / "report.json").exists()  # nothing ran
