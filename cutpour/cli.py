@@ -34,6 +34,23 @@ def _finite(text: str) -> float:
     return value
 
 
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a seed of 0 or more, got {value}")
+    return value
+
+
+def _positive(text: str) -> float:
+    value = _finite(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"expected a number above 0, got {text!r}")
+    return value
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="bt-run",
@@ -51,12 +68,12 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("scenario", metavar="SCENARIO", help="a scenario file, or a built-in name (bread_island)")
     run.add_argument("--gui", action="store_true", help="open PyBullet's window")
     run.add_argument("--record", type=Path, metavar="FILE", help="write a video (.mp4 or .gif)")
-    run.add_argument("--seed", type=int, help="override the scenario's seed")
+    run.add_argument("--seed", type=_seed, help="override the scenario's seed (0 or more)")
     run.add_argument("--out", type=Path, metavar="DIR", help="where report.json and trace.jsonl go "
                      "(default runs/<scenario>/)")
     run.add_argument("--objects", action="append", default=[], metavar="DIR", help="extra object knowledge folder")
     run.add_argument("--no-expect", action="store_true", help="exit 0 when the task succeeded, 1 when it failed")
-    run.add_argument("--max-seconds", type=_finite, default=600.0, help="simulated time budget (s)")
+    run.add_argument("--max-seconds", type=_positive, default=600.0, help="simulated time budget (s)")
 
     robot = commands.add_parser(
         "robot",

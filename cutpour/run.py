@@ -47,6 +47,10 @@ def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Rep
     """Run one scenario; raises InputErrors when its files are wrong, RunCrashed on a bug."""
     options = options or RunOptions()
     started = time.perf_counter()
+    if options.record is not None:  # the options, like the files, are checked before anything runs
+        from .world.camera import check_video_path
+
+        check_video_path(options.record)
     loaded = load_scenario(reference, list(options.object_dirs))
     out = options.out or Path("runs") / loaded.scenario.name
     seed = loaded.scenario.seed if options.seed is None else options.seed

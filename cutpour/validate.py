@@ -93,7 +93,11 @@ def _files(paths: Sequence[str], tree_folders: Sequence[str]) -> tuple[list[tupl
     for raw in paths:
         path = Path(raw)
         if path.is_dir():
-            found.extend((p, str(p)) for p in sorted(path.rglob("*.yaml")))
+            inside = sorted(path.rglob("*.yaml"))
+            if not inside:
+                problems.append(Diagnostic(Location(raw), "no *.yaml file in this folder",
+                                           expected="a folder of trees, objects, scenarios or kitchens"))
+            found.extend((p, str(p)) for p in inside)
         elif path.is_file():
             found.append((path, raw))
         else:

@@ -29,6 +29,11 @@ def test_unreachable_pose_exits_1_with_the_reason(capsys: pytest.CaptureFixture[
         (["robot", "--xyz", "0.5", "0.8"], "--xyz"),
         (["robot", "--arm", "middle", "--xyz", "0.5", "0", "0.8"], "invalid choice: 'middle'"),
         (["robot", "--xyz", "0.5", "0", "0.8", "--torso", "0.5"], "between 0 and 0.31 m"),
+        (["weisswurst_island", "--seed", "-1"], "expected a seed of 0 or more, got -1"),
+        (["weisswurst_island", "--seed", "x"], "expected a whole number, got 'x'"),
+        (["weisswurst_island", "--max-seconds", "-5"], "expected a number above 0, got '-5'"),
+        (["weisswurst_island", "--record", "clip.avi"], "--record clip.avi: expected a .mp4 or .gif file name"),
+        (["weisswurst_islnd"], "did you mean 'weisswurst_island'?"),
     ],
 )
 def test_bad_input_exits_2_without_traceback(argv: list[str], message: str) -> None:

@@ -24,13 +24,22 @@ def frame(world, eye: np.ndarray, target: np.ndarray) -> np.ndarray:
     return np.asarray(rgba, dtype=np.uint8).reshape(HEIGHT, WIDTH, 4)[:, :, :3]
 
 
+#: The video formats a run records, by file name suffix.
+VIDEO_SUFFIXES = (".mp4", ".gif")
+
+
+def check_video_path(path: Path) -> None:
+    """Refuse (InputError) a video file name of another format, before anything runs."""
+    if Path(path).suffix.lower() not in VIDEO_SUFFIXES:
+        raise InputError(f"--record {path}: expected a .mp4 or .gif file name")
+
+
 class Recorder:
     """Frames at FPS of simulated time, from beside the robot looking at its work."""
 
     def __init__(self, world, path: Path):
         path = Path(path)
-        if path.suffix.lower() not in (".mp4", ".gif"):
-            raise InputError(f"--record {path}: expected a .mp4 or .gif file name")
+        check_video_path(path)
         import imageio.v2 as imageio
 
         self.world = world
