@@ -29,6 +29,9 @@ from .yamlsource import YMap, YSeq, load_yaml, location_of
 __all__ = ["TreeLibrary", "TreeFile", "TreeParam", "NodeInfo", "CompiledTree", "compile_tree", "builtin_trees_dir"]
 
 _TREE_KEYS = ("name", "doc", "params", "root")
+#: The most nodes from a compiled tree's root to a leaf, subtrees' included: deeper trees are
+#: refused (rendering, checking and ticking them walk the tree recursively).
+MAX_TREE_DEPTH = 200
 _PARAM_KEYS = ("required", "default", "type", "doc")
 _PARAM_REF = re.compile(r"^\$([A-Za-z_][A-Za-z0-9_]*)$")
 _BLACKBOARD_REF = re.compile(r"^\{(" + KEY_PATTERN + r")\}$")
@@ -121,6 +124,13 @@ class TreeLibrary:
         if including is not None and (including.parent / f"{reference}.yaml").is_file():
             return (including.parent / f"{reference}.yaml").resolve()
         return self.names().get(reference)
+
+    def add_document(self, path: Path, data: Any, display: str) -> None:
+        """A tree file already read (``bt-run validate`` reads every file to tell its kind): its
+        header checked and kept, so that compiling it reads it no second time."""
+        tree = parse_tree_header(data, path.resolve(), display, Diagnostics())
+        if tree is not None:
+            self._cache[path.resolve()] = tree
 
     def load(self, path: Path, diagnostics: Diagnostics, display: str | None = None) -> TreeFile | None:
         path = path.resolve()
@@ -271,6 +281,8 @@ class Compiler:
         self.library = library
         self.placeholders = placeholders  # unbound required parameters of the top tree become $name
         self.diagnostics = Diagnostics()
+        self.depth = 0  # nodes from the root to the one being compiled, subtrees' included
+        self.too_deep = False
 
     # -- trees --------------------------------------------------------------------------
 
@@ -338,6 +350,22 @@ class Compiler:
 
     def _node(self, raw: Any, parent: Any, key: Any, frame: _Frame, path: str, yaml_path: str
               ) -> py_trees.behaviour.Behaviour | None:
+        self.depth += 1
+        try:
+            if self.depth > MAX_TREE_DEPTH:
+                if not self.too_deep:
+                    self.too_deep = True
+                    self.diagnostics.add(location_of(parent, key) or Location(frame.tree.display),
+                                         f"the tree nests deeper than {MAX_TREE_DEPTH} nodes (its subtrees' "
+                                         "included)", path=yaml_path,
+                                         expected=f"at most {MAX_TREE_DEPTH} nodes from the root to a leaf")
+                return None
+            return self._node_at(raw, parent, key, frame, path, yaml_path)
+        finally:
+            self.depth -= 1
+
+    def _node_at(self, raw: Any, parent: Any, key: Any, frame: _Frame, path: str, yaml_path: str
+                 ) -> py_trees.behaviour.Behaviour | None:
         where = location_of(parent, key) or Location(frame.tree.display)
         if not isinstance(raw, YMap) or len(raw) != 1:
             self.diagnostics.add(where, "a node is a mapping with one key, its type", path=yaml_path,

@@ -421,16 +421,18 @@ def resolve_scenario(reference: str) -> Path:
                                   expected=expected, suggestion=did_you_mean(reference, known))])
 
 
-def check_scenario(reference: str, extra_object_dirs: Sequence[str] = ()
+def check_scenario(reference: str, extra_object_dirs: Sequence[str] = (), data: Any = None
                    ) -> tuple[LoadedScenario | None, list[Diagnostic]]:
     """A scenario and every file it pulls in, with exactly the checks of a run: (the loaded
-    scenario, or None when anything is wrong; every problem found)."""
+    scenario, or None when anything is wrong; every problem found). ``data`` is the scenario
+    file's document when it has been read already."""
     path = resolve_scenario(reference).resolve()
     display = reference if Path(reference).is_file() else str(path)
-    try:
-        data = load_yaml(path, display)
-    except InputErrors as errors:
-        return None, errors.diagnostics
+    if data is None:
+        try:
+            data = load_yaml(path, display)
+        except InputErrors as errors:
+            return None, errors.diagnostics
     scenario, problems = check_model(Scenario, data, display)
     if scenario is None:
         return None, problems

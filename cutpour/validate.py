@@ -57,13 +57,15 @@ def _check(kind: str, data: YMap, path: Path, display: str, tree_folders: Sequen
            object_dirs: Sequence[str]) -> list[Diagnostic]:
     """The checks of one file: for a scenario, exactly the checks of a run of it."""
     if kind == "tree":
+        library = TreeLibrary([*tree_folders, path.parent])
+        library.add_document(path, data, display)
         try:
-            compile_tree(path, library=TreeLibrary([*tree_folders, path.parent]), placeholders=True)
+            compile_tree(path, library=library, placeholders=True)
         except InputErrors as errors:
             return errors.diagnostics
         return []
     if kind == "scenario":
-        return check_scenario(display, object_dirs)[1]
+        return check_scenario(display, object_dirs, data=data)[1]
     if kind == "object":
         checked, data, problems = check_object_file(path, display)
         if checked is not None:

@@ -1,12 +1,14 @@
 """Safe YAML loading that remembers where every key and value came from.
 
-PyYAML composes the document into nodes carrying their marks; we build plain dicts, lists
-and scalars from them ourselves, so that:
+PyYAML (with libyaml when it is there) parses the text into events carrying their marks; we
+build plain dicts, lists and scalars from the events ourselves, without recursion, so that:
 
 - no tag can construct a Python object (only the core schema: str, int, float, bool, null,
   mappings, sequences; a timestamp stays the text it was written as);
 - aliases are followed but the total number of values is bounded (a "billion laughs"
   document is refused at once instead of being expanded), and a recursive alias is refused;
+- nesting is bounded (:data:`MAX_DEPTH`): a deeper document is refused with a line saying so,
+  never a RecursionError in whatever reads it next;
 - duplicate keys are an error, not "the last one wins";
 - booleans are YAML 1.2's ``true`` and ``false`` only: ``on``, ``off``, ``yes``, ``no`` stay
   words, so ``on: island`` means what it says;
@@ -23,12 +25,14 @@ import yaml
 
 from .diagnostics import Diagnostic, InputErrors, Location
 
-__all__ = ["YMap", "YSeq", "load_yaml", "load_yaml_text", "location_of", "MAX_VALUES", "MAX_BYTES"]
+__all__ = ["YMap", "YSeq", "load_yaml", "load_yaml_text", "location_of", "MAX_VALUES", "MAX_BYTES", "MAX_DEPTH"]
 
 #: More values than this (counting every alias expansion) and the file is refused.
 MAX_VALUES = 100_000
 #: Larger files are refused before parsing.
 MAX_BYTES = 2_000_000
+#: Mappings and lists nested deeper than this are refused (a tree node takes two or three).
+MAX_DEPTH = 120
 
 _CORE = "tag:yaml.org,2002:"
 _SCALAR_TAGS = {_CORE + t for t in ("str", "int", "float", "bool", "null")}
@@ -61,90 +65,160 @@ def location_of(container: object, key: object = None, *, of_key: bool = False) 
     return getattr(container, "location", None)
 
 
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's parser: ten times faster
+
+
+class _Open:
+    """A mapping or sequence being built: its value, its size so far (values, aliases
+    expanded), its anchor, and for a mapping the key waiting for its value."""
+
+    __slots__ = ("value", "size", "anchor", "key", "key_at", "has_key")
+
+    def __init__(self, value: YMap | YSeq, anchor: str | None):
+        self.value, self.size, self.anchor = value, 1, anchor
+        self.key: Any = None
+        self.key_at: Location | None = None
+        self.has_key = False
+
+
 class _Builder:
+    """Plain values from a stream of parser events (one document), iteratively."""
+
     def __init__(self, file: str):
         self.file = file
         self.count = 0
-        self.active: set[int] = set()
-        self.constructor = yaml.SafeLoader("")  # only for its scalar constructors
+        self.anchors: dict[str, tuple[Any, int]] = {}  # anchor -> (value, its size)
+        self.open: list[_Open] = []
+        self.constructor = yaml.SafeLoader("")  # only for its scalar resolver and constructors
 
-    def where(self, node: yaml.Node) -> Location:
-        mark = node.start_mark
+    def where(self, event: yaml.Event) -> Location:
+        mark = event.start_mark
         return Location(self.file, mark.line + 1, mark.column + 1)
 
-    def fail(self, node: yaml.Node, message: str, **details: Any) -> None:
-        raise InputErrors([Diagnostic(self.where(node), message, **details)])
+    def fail(self, event: yaml.Event, message: str, **details: Any) -> None:
+        raise InputErrors([Diagnostic(self.where(event), message, **details)])
 
-    def build(self, node: yaml.Node) -> Any:
-        self.count += 1
+    def build(self, events: Any) -> Any:
+        result, documents = _NOTHING, 0
+        for event in events:
+            if isinstance(event, yaml.DocumentStartEvent):
+                documents += 1
+                if documents > 1:
+                    self.fail(event, "a second document in the file", expected="one YAML document")
+            elif isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+                self.start(event)
+            elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+                done = self.open.pop()
+                if done.anchor is not None:
+                    self.anchors[done.anchor] = (done.value, done.size)
+                result = self.add(done.value, done.size, event, done.value.location) if self.open else done.value
+            elif isinstance(event, yaml.ScalarEvent):
+                value = self.scalar(event)
+                self.count += 1
+                self.check_count(event)
+                if event.anchor is not None:
+                    self.anchors[event.anchor] = (value, 1)
+                result = self.add(value, 1, event, self.where(event)) if self.open else value
+            elif isinstance(event, yaml.AliasEvent):
+                if any(o.anchor == event.anchor for o in self.open):
+                    self.fail(event, "a recursive alias: this value contains itself")
+                if event.anchor not in self.anchors:
+                    self.fail(event, f"the alias *{event.anchor} names no anchor before it",
+                              expected=f"&{event.anchor} on a value above it")
+                value, size = self.anchors[event.anchor]
+                self.count += size
+                self.check_count(event)
+                result = self.add(value, size, event, self.where(event)) if self.open else value
+        if result is _NOTHING:
+            raise InputErrors([Diagnostic(Location(self.file, 1, 1), "the file is empty", expected="a YAML mapping")])
+        return result
+
+    def check_count(self, event: yaml.Event) -> None:
         if self.count > MAX_VALUES:
-            self.fail(node, f"the document expands to more than {MAX_VALUES} values (through aliases?)")
-        if isinstance(node, yaml.ScalarNode):
-            return self.scalar(node)
-        if id(node) in self.active:
-            self.fail(node, "a recursive alias: this value contains itself")
-        self.active.add(id(node))
-        try:
-            if isinstance(node, yaml.MappingNode):
-                return self.mapping(node)
-            return self.sequence(node)
-        finally:
-            self.active.discard(id(node))
+            self.fail(event, f"the document expands to more than {MAX_VALUES} values (through aliases?)")
 
-    def scalar(self, node: yaml.ScalarNode) -> Any:
-        if node.tag == _CORE + "timestamp":
-            return node.value
-        if node.tag == _CORE + "bool" and node.value.lower() not in ("true", "false"):
-            return node.value  # YAML 1.2: yes/no/on/off are words (`on: island` is a key "on")
-        if node.tag not in _SCALAR_TAGS:
-            self.fail(node, f"the tag {node.tag!r} is not allowed", expected="plain YAML values")
+    def start(self, event: yaml.CollectionStartEvent) -> None:
+        mapping = isinstance(event, yaml.MappingStartEvent)
+        expected = _CORE + ("map" if mapping else "seq")
+        if event.tag not in (None, "!", expected):
+            self.fail(event, f"the tag {event.tag!r} is not allowed", expected="a plain " + ("mapping" if mapping
+                                                                                               else "list"))
+        if len(self.open) >= MAX_DEPTH:
+            self.fail(event, f"the document nests deeper than {MAX_DEPTH} levels",
+                      expected=f"at most {MAX_DEPTH} levels of mappings and lists (a tree this deep: split it "
+                      "into subtrees)")
+        value: YMap | YSeq
+        if mapping:
+            value = YMap()
+            value.key_locations, value.value_locations = {}, {}
+        else:
+            value = YSeq()
+            value.item_locations = []
+        value.location = self.where(event)
+        self.count += 1
+        self.check_count(event)
+        self.open.append(_Open(value, event.anchor))
+
+    def add(self, value: Any, size: int, event: yaml.Event, at: Location) -> Any:
+        """Put a finished value into the innermost open mapping (as a key or a value) or list."""
+        parent = self.open[-1]
+        parent.size += size
+        container = parent.value
+        if isinstance(container, YSeq):
+            container.append(value)
+            container.item_locations.append(at)
+            return container
+        if not parent.has_key:
+            if isinstance(value, (dict, list)):
+                self.fail(event, "a key must be a plain value", found=type(value).__name__)
+            if value is _MERGE:
+                self.fail(event, "merge keys (<<) are not supported", expected="the keys written out")
+            if value in container:
+                self.fail(event, f"duplicate key {value!r}",
+                          found=f"it first at line {container.key_locations[value].line}")
+            parent.key, parent.key_at, parent.has_key = value, at, True
+            return container
+        container[parent.key] = value
+        container.key_locations[parent.key] = parent.key_at
+        container.value_locations[parent.key] = at
+        parent.has_key = False
+        return container
+
+    def scalar(self, event: yaml.ScalarEvent) -> Any:
+        tag = event.tag
+        if tag in (None, "!"):
+            tag = self.constructor.resolve(yaml.ScalarNode, event.value, event.implicit)
+        if tag == _CORE + "merge":
+            return _MERGE
+        if tag == _CORE + "timestamp":
+            return event.value
+        if tag == _CORE + "bool" and event.value.lower() not in ("true", "false"):
+            return event.value  # YAML 1.2: yes/no/on/off are words (`on: island` is a key "on")
+        if tag not in _SCALAR_TAGS:
+            self.fail(event, f"the tag {tag!r} is not allowed", expected="plain YAML values")
+        node = yaml.ScalarNode(tag, event.value, event.start_mark, event.end_mark, event.style)
         return self.constructor.construct_object(node, deep=True)
 
-    def mapping(self, node: yaml.MappingNode) -> YMap:
-        if node.tag != _CORE + "map":
-            self.fail(node, f"the tag {node.tag!r} is not allowed", expected="a plain mapping")
-        result = YMap()
-        result.location = self.where(node)
-        result.key_locations, result.value_locations = {}, {}
-        for key_node, value_node in node.value:
-            if key_node.tag == _CORE + "merge":
-                self.fail(key_node, "merge keys (<<) are not supported", expected="the keys written out")
-            key = self.build(key_node)
-            if isinstance(key, (dict, list)):
-                self.fail(key_node, "a key must be a plain value", found=type(key).__name__)
-            if key in result:
-                self.fail(
-                    key_node, f"duplicate key {key!r}",
-                    found=f"it first at line {result.key_locations[key].line}",
-                )
-            result[key] = self.build(value_node)
-            result.key_locations[key] = self.where(key_node)
-            result.value_locations[key] = self.where(value_node)
-        return result
 
-    def sequence(self, node: yaml.SequenceNode) -> YSeq:
-        if node.tag != _CORE + "seq":
-            self.fail(node, f"the tag {node.tag!r} is not allowed", expected="a plain list")
-        result = YSeq(self.build(item) for item in node.value)
-        result.location = self.where(node)
-        result.item_locations = [self.where(item) for item in node.value]
-        return result
+class _Nothing:
+    pass
+
+
+_NOTHING: Any = _Nothing()
+_MERGE: Any = _Nothing()
 
 
 def load_yaml_text(text: str, file: str = "<string>") -> Any:
     """Parse one YAML document from ``text``; errors are :class:`InputErrors` with locations."""
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        return _Builder(file).build(yaml.parse(text, Loader=_LOADER))
     except yaml.MarkedYAMLError as error:
         mark = error.problem_mark or error.context_mark
         where = Location(file, mark.line + 1, mark.column + 1) if mark else Location(file)
         problem = error.problem or error.context or "not valid YAML"
         raise InputErrors([Diagnostic(where, f"not valid YAML: {problem}")]) from None
-    except yaml.YAMLError as error:  # e.g. a second document, or a reader error
+    except yaml.YAMLError as error:  # e.g. a reader error
         raise InputErrors([Diagnostic(Location(file), f"not valid YAML: {error}")]) from None
-    if node is None:
-        raise InputErrors([Diagnostic(Location(file, 1, 1), "the file is empty", expected="a YAML mapping")])
-    return _Builder(file).build(node)
 
 
 def load_yaml(path: str | Path, display: str | None = None) -> Any:
