@@ -234,6 +234,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help()
         return 0
     try:
+        if args.command != "robot":  # a broken plug-in: said once, and everything else goes on
+            from .nodes_registry import default_registry
+
+            for why in default_registry().plugin_failures:
+                print(f"bt-run: warning: {why}", file=sys.stderr)
         return _COMMANDS[args.command](args)
     except InputErrors as errors:  # problems in files: one line each, with file:line:column
         for diagnostic in errors.diagnostics:

@@ -377,7 +377,8 @@ class Compiler:
             return self._subtree(args, raw, frame, path, f"{yaml_path}/subtree", type_at)
         node_type = self.registry.get(type_name) if isinstance(type_name, str) else None
         if node_type is None:
-            self.diagnostics.add(type_at, f"unknown node type {type_name!r}", path=yaml_path,
+            failed = "".join(f"; {why}" for why in self.registry.plugin_failures)
+            self.diagnostics.add(type_at, f"unknown node type {type_name!r}{failed}", path=yaml_path,
                                  expected="a registered node type (bt-run nodes lists them)",
                                  suggestion=self.registry.suggest(type_name) if isinstance(type_name, str) else None)
             return None

@@ -17,7 +17,7 @@ from py_trees.common import Status
 
 from .registry import BlackboardRef, NodeType, Param, Registry
 
-__all__ = ["SimTimeout", "ForEach", "Recover", "register_control_nodes"]
+__all__ = ["SimTimeout", "ForEach", "Recover", "CountingRetry", "register_control_nodes"]
 
 
 class SimTimeout(py_trees.decorators.Decorator):
@@ -104,6 +104,21 @@ class ForEach(py_trees.decorators.Decorator):
         return Status.RUNNING
 
 
+class CountingRetry(py_trees.decorators.Retry):
+    """py_trees' Retry that counts, over the whole run, how often it ran its child again
+    (``reruns``: what the report's ``retries`` sums)."""
+
+    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, num_failures: int):
+        super().__init__(name=name, child=child, num_failures=num_failures)
+        self.reruns = 0
+
+    def update(self) -> Status:
+        status = super().update()
+        if self.decorated.status == Status.FAILURE and status == Status.RUNNING:
+            self.reruns += 1
+        return status
+
+
 class Recover(py_trees.composites.Composite):
     """Try ``children[0]``; when it fails, run ``children[1]`` (the recovery) and, if that
     succeeds, try the first again: at most ``attempts`` tries of the first child. Fails when
@@ -115,6 +130,7 @@ class Recover(py_trees.composites.Composite):
         self.attempts = attempts
         self.tries = 0
         self.recovering = False
+        self.reruns = 0  # over the whole run: how often the child was tried again after a recovery
 
     def initialise(self) -> None:
         self.tries = 1
@@ -156,6 +172,7 @@ class Recover(py_trees.composites.Composite):
                     return
                 self.recovering = False
                 self.tries += 1
+                self.reruns += 1
                 main.stop(Status.INVALID)
 
     def stop(self, new_status: Status = Status.INVALID) -> None:
@@ -205,11 +222,12 @@ def register_control_nodes(registry: Registry) -> None:
         Param("policy", "str", "all", "succeed when all children succeed, or when one does", choices=("all", "one")),
         Param("synchronise", "bool", True, "with policy all: stop ticking children that already succeeded"),
     ), "Tick all children every tick (py_trees Parallel); any failure fails it.", ("children",)))
-    add(NodeType("retry", "decorator", _decorator(py_trees.decorators.Retry, num_failures="attempts"), (
+    add(NodeType("retry", "decorator", _decorator(CountingRetry, num_failures="attempts"), (
         Param("attempts", "int", 3, "tries before giving up", minimum=1, blackboard=False),
     ), "Run the child again after a failure, up to `attempts` tries (py_trees Retry).", ("child",)))
     add(NodeType("repeat", "decorator", _decorator(py_trees.decorators.Repeat, num_success="times"), (
-        Param("times", "int", 1, "successes needed (-1: forever)", minimum=-1, blackboard=False),
+        Param("times", "int", 1, "successes needed (-1: forever; 0 is refused: there would be nothing to do)",
+              minimum=-1, blackboard=False, excluded=(0,)),
     ), "Run the child until it has succeeded `times` times; a failure fails (py_trees Repeat).", ("child",)))
     add(NodeType("timeout", "decorator", _decorator(SimTimeout, duration="seconds"), (
         Param("seconds", "float", 10.0, "simulated time the child may run", unit="s", minimum=0.0, blackboard=False),

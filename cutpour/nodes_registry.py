@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from .control import register_control_nodes
-from .errors import CutpourError
 from .registry import Registry
 
 __all__ = ["default_registry"]
@@ -18,10 +17,5 @@ def default_registry(plugins: bool = True) -> Registry:
     register_control_nodes(registry)
     register_nodes(registry)
     if plugins:
-        try:
-            registry.load_entry_points()
-        except CutpourError:
-            raise
-        except Exception as error:  # a broken plug-in must say which one
-            raise CutpourError(f"a cutpour.nodes plug-in failed to register: {error}") from error
+        registry.load_entry_points()
     return registry

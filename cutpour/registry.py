@@ -11,8 +11,9 @@ registry and registers its types.
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Callable, Iterable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from .diagnostics import did_you_mean
@@ -20,7 +21,7 @@ from .errors import CutpourError
 
 __all__ = [
     "Param", "NodeType", "Registry", "REQUIRED", "ENTRY_POINT_GROUP", "BlackboardRef", "Placeholder", "check_value",
-    "KEY_PATTERN", "TYPE_WORDS", "is_key",
+    "KEY_PATTERN", "TYPE_WORDS", "is_key", "same_value", "declaration_problems", "RESERVED_TYPES", "RESERVED_KEYS",
 ]
 
 ENTRY_POINT_GROUP = "cutpour.nodes"
@@ -94,6 +95,7 @@ class Param:
     minimum: float | None = None
     blackboard: bool = True  # may be a "{key}" read at tick time
     affordance: str | None = None  # type object: what the named object must afford ("cut")
+    excluded: tuple[Any, ...] = ()  # values refused although in range (repeat's times: 0)
 
     def __post_init__(self) -> None:
         if self.type not in _TYPES:
@@ -112,6 +114,8 @@ class Param:
             words = "one of " + ", ".join(str(c) for c in self.choices)
         if self.minimum is not None:
             words += f" >= {self.minimum:g}"
+        if self.excluded:
+            words += ", not " + " or ".join(str(v) for v in self.excluded)
         if self.unit:
             words += f" ({self.unit})"
         return words
@@ -145,7 +149,23 @@ def check_value(param: Param, value: Any) -> str | None:
         return "too small"
     if param.choices is not None and value not in param.choices:
         return "not one of the choices"
+    if any(same_value(value, v) for v in param.excluded):
+        return f"{value!r} is not allowed"
     return None
+
+
+def same_value(a: Any, b: Any) -> bool:
+    """Equality with the type rules of validation: a bool is no number (``True`` is not ``1``),
+    an int and a float are numbers alike; lists and mappings item by item."""
+    if isinstance(a, bool) or isinstance(b, bool):
+        return isinstance(a, bool) and isinstance(b, bool) and a == b
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        return a == b
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return len(a) == len(b) and all(same_value(x, y) for x, y in zip(a, b))
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(same_value(a[k], b[k]) for k in a)
+    return type(a) is type(b) and a == b
 
 
 #: How a node type's behaviour is built: (name, parameter values, children, build context).
@@ -179,14 +199,59 @@ class NodeType:
         return tuple(p.name for p in self.params) + self.child_keys + ("name",)
 
 
+#: Words a tree file gives a meaning of its own: no node type or parameter may take them.
+RESERVED_TYPES = ("subtree",)
+RESERVED_KEYS = ("name", "children", "child", "recovery")
+_WORD = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+def declaration_problems(node_type: NodeType) -> list[str]:
+    """Why a node type's declaration cannot work in a tree file (empty when it can): its name
+    and aliases are words and not reserved, its parameters are words, once each, not the
+    reserved keys, and each default fits its own declaration."""
+    problems = []
+    for name in (node_type.name, *node_type.aliases):
+        if not isinstance(name, str) or not _WORD.match(name):
+            problems.append(f"the name {name!r} is not a word (letters, digits and _)")
+        elif name in RESERVED_TYPES:
+            problems.append(f"{name!r} is reserved for the tree language")
+    seen = set()
+    for param in node_type.params:
+        if not isinstance(param.name, str) or not _WORD.match(param.name):
+            problems.append(f"the parameter name {param.name!r} is not a word")
+        elif param.name in RESERVED_KEYS or param.name in node_type.child_keys:
+            problems.append(f"the parameter name {param.name!r} is reserved ({', '.join(RESERVED_KEYS)})")
+        elif param.name in seen:
+            problems.append(f"the parameter {param.name!r} is declared twice")
+        seen.add(param.name)
+        if not param.required and param.default is not None:
+            wrong = check_value(param, param.default)
+            if wrong:
+                problems.append(f"the default of {param.name!r} ({param.default!r}) breaks its own declaration: "
+                                f"{wrong} (expected {param.describe()})")
+    for key in node_type.child_keys:
+        if key not in ("children", "child", "recovery"):
+            problems.append(f"child key {key!r} is none of children, child, recovery")
+    return problems
+
+
 @dataclass
 class Registry:
     """Node types by name (aliases included)."""
 
     types: dict[str, NodeType] = field(default_factory=dict)
     _canonical: dict[str, str] = field(default_factory=dict)
+    registering: str | None = None  # the plug-in whose register() runs now (its distribution)
+    plugin_failures: list[str] = field(default_factory=list)  # why each plug-in that failed did
 
     def register(self, node_type: NodeType) -> NodeType:
+        """Add a node type; refused (CutpourError naming where it comes from) when its name is
+        taken or reserved, or its declaration cannot work (see :func:`declaration_problems`)."""
+        if self.registering is not None:  # a plug-in's types are known by its distribution
+            node_type = replace(node_type, origin=self.registering)
+        problems = declaration_problems(node_type)
+        if problems:
+            raise CutpourError(f"node type {node_type.name!r} of {node_type.origin}: " + "; ".join(problems))
         for name in (node_type.name, *node_type.aliases):
             if name in self._canonical:
                 existing = self.types[self._canonical[name]]
@@ -212,13 +277,27 @@ class Registry:
         return iter(self.types[n] for n in self.names())
 
     def load_entry_points(self, group: str = ENTRY_POINT_GROUP) -> list[str]:
-        """Run every ``group`` entry point's register function; returns their names."""
+        """Run every ``group`` entry point's register function; returns the names of those
+        that loaded. One that fails to import, raises, or registers what cannot work adds
+        nothing (what it had registered is taken back) and is noted in ``plugin_failures``:
+        the others, and cutpour's own node types, go on working."""
         from importlib.metadata import entry_points
 
         loaded = []
         for entry in sorted(entry_points(group=group), key=lambda e: e.name):
-            register = entry.load()
-            register(self)
+            dist = getattr(entry, "dist", None)
+            origin = f"plug-in {entry.name!r} of {dist.name} {dist.version}" if dist is not None \
+                else f"plug-in {entry.name!r}"
+            before = (dict(self.types), dict(self._canonical))
+            self.registering = origin
+            try:
+                entry.load()(self)
+            except Exception as error:  # noqa: BLE001 - a broken plug-in must not break the rest
+                self.types, self._canonical = before
+                self.plugin_failures.append(f"{origin} failed to load: {type(error).__name__}: {error}")
+                continue
+            finally:
+                self.registering = None
             loaded.append(entry.name)
         return loaded
 

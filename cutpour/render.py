@@ -77,9 +77,7 @@ def _text(tree: CompiledTree, style: str, with_params: bool) -> Iterator[str]:
         for child in _children(behaviour):
             yield from walk(child, depth + 1)
 
-    yield f"{tree.name}" + (
-        "  (" + ", ".join(f"{k}={format_value(v)}" for k, v in tree.bindings.items()) + ")" if tree.bindings else ""
-    )
+    yield _header(tree)
     yield from walk(tree.root, 0)
 
 
@@ -96,15 +94,55 @@ def _numbered(tree: CompiledTree) -> list[tuple[str, py_trees.behaviour.Behaviou
     return rows
 
 
+def _header(tree: CompiledTree) -> str:
+    """The tree's name and its bound parameters, as the text renderings' first line says them."""
+    bound = ", ".join(f"{k}={format_value(v)}" for k, v in tree.bindings.items())
+    return tree.name + (f"  ({bound})" if bound else "")
+
+
+def _grouped(tree: CompiledTree) -> Iterator[tuple[str, Any]]:
+    """The numbered nodes in tree order, with ("open", subtree) and ("close", None) around each
+    expanded subtree's nodes: where a dot cluster or a Mermaid subgraph begins and ends."""
+    rows = _numbered(tree)
+    ident_of = {id(b): ident for ident, b, _ in rows}
+
+    def walk(behaviour: py_trees.behaviour.Behaviour, depth: int) -> Iterator[tuple[str, Any]]:
+        info = behaviour.cutpour
+        boxed = bool(info.subtree) and depth > 0
+        if boxed:
+            yield "open", (ident_of[id(behaviour)], info.subtree)
+        yield "node", (ident_of[id(behaviour)], behaviour)
+        for child in _children(behaviour):
+            yield from walk(child, depth + 1)
+        if boxed:
+            yield "close", None
+
+    yield from walk(tree.root, 0)
+
+
 def _dot(tree: CompiledTree, with_params: bool) -> Iterator[str]:
     shapes = {"sequence": "box", "fallback": "octagon", "parallel": "parallelogram", "decorator": "ellipse",
               "leaf": "box"}
     yield f"digraph {json.dumps(tree.name)} {{"
+    yield f"  label={json.dumps(_header(tree))}; labelloc=t;"
     yield "  node [fontname=\"Helvetica\"];"
-    for ident, behaviour, parent in _numbered(tree):
-        kind = _kind(behaviour)
-        style = ', style="rounded,filled", fillcolor="#eeeeee"' if kind == "leaf" else ""
-        yield f"  {ident} [label={json.dumps(_label(behaviour, with_params))}, shape={shapes[kind]}{style}];"
+    depth = 1
+    for what, item in _grouped(tree):
+        pad = "  " * depth
+        if what == "open":
+            ident, name = item
+            yield f"{pad}subgraph cluster_{ident} {{"
+            yield f"{pad}  label={json.dumps('subtree ' + name)}; style=dashed;"
+            depth += 1
+        elif what == "close":
+            depth -= 1
+            yield "  " * depth + "}"
+        else:
+            ident, behaviour = item
+            kind = _kind(behaviour)
+            style = ', style="rounded,filled", fillcolor="#eeeeee"' if kind == "leaf" else ""
+            yield f"{pad}{ident} [label={json.dumps(_label(behaviour, with_params))}, shape={shapes[kind]}{style}];"
+    for ident, _, parent in _numbered(tree):
         if parent is not None:
             yield f"  {parent} -> {ident};"
     yield "}"
@@ -113,11 +151,26 @@ def _dot(tree: CompiledTree, with_params: bool) -> Iterator[str]:
 def _mermaid(tree: CompiledTree, with_params: bool) -> Iterator[str]:
     brackets = {"sequence": ("[", "]"), "fallback": ("{{", "}}"), "parallel": ("[/", "/]"),
                 "decorator": ("([", "])"), "leaf": ("[", "]")}
+    yield "---"
+    yield f"title: {json.dumps(_header(tree))}"
+    yield "---"
     yield "flowchart TD"
-    for ident, behaviour, parent in _numbered(tree):
-        left, right = brackets[_kind(behaviour)]
-        text = _label(behaviour, with_params).replace('"', "#quot;")
-        yield f"  {ident}{left}\"{text}\"{right}"
+    depth = 1
+    for what, item in _grouped(tree):
+        pad = "  " * depth
+        if what == "open":
+            ident, name = item
+            yield f"{pad}subgraph s{ident}[\"subtree {name}\"]"
+            depth += 1
+        elif what == "close":
+            depth -= 1
+            yield "  " * depth + "end"
+        else:
+            ident, behaviour = item
+            left, right = brackets[_kind(behaviour)]
+            text = _label(behaviour, with_params).replace('"', "#quot;")
+            yield f"{pad}{ident}{left}\"{text}\"{right}"
+    for ident, _, parent in _numbered(tree):
         if parent is not None:
             yield f"  {parent} --> {ident}"
 

@@ -11,9 +11,12 @@ from typing import Any
 
 from .scenario import Expect
 
-__all__ = ["Report", "check_expect", "failures_from_trace", "summary_table"]
+__all__ = ["Report", "TreeShape", "check_expect", "count_retries", "failures_from_trace", "summary_table", "RECOVERERS", "ABSORBERS"]
 
-_RECOVERERS = {"retry": "retry", "fallback": "fallback", "recover": "recover"}
+#: What takes a failure up and goes on (another try, another branch), and what turns it into
+#: a success: the failure's ``recovered_by`` and ``absorbed_by``.
+RECOVERERS = ("retry", "recover", "fallback")
+ABSORBERS = ("inverter", "force_success")
 
 
 @dataclass
@@ -52,34 +55,75 @@ def _type_of(path: str) -> str:
     return re.sub(r"#\d+$", "", path.rsplit("/", 1)[-1])
 
 
-def failures_from_trace(trace: list[dict], node_types: dict[str, str], leaves: set[str],
-                        conditions: set[str] = frozenset()) -> list[dict]:
-    """Every leaf that failed (and every timeout that stopped a child stuck running), when, why,
-    and which decorator or fallback recovered it (the nearest one above it that later
-    succeeded), or None when nothing did. A ``conditions`` leaf whose "no" was taken up is
-    not listed: it chose a branch."""
+@dataclass(frozen=True)
+class TreeShape:
+    """What the report needs of a compiled tree: each node's type, parent and children (by
+    name), and which leaves are conditions."""
+
+    types: dict[str, str]
+    parent: dict[str, str]
+    children: dict[str, tuple[str, ...]]
+    conditions: frozenset[str]
+
+    @classmethod
+    def of(cls, root: Any) -> "TreeShape":
+        types, parent, children, conditions = {}, {}, {}, set()
+        for behaviour in root.iterate():
+            info = getattr(behaviour, "cutpour", None)
+            types[behaviour.name] = info.type if info is not None else type(behaviour).__name__
+            kids = tuple(c.name for c in getattr(behaviour, "children", []))
+            children[behaviour.name] = kids
+            for kid in kids:
+                parent[kid] = behaviour.name
+            if getattr(behaviour, "CONDITION", False):
+                conditions.add(behaviour.name)
+        return cls(types, parent, children, frozenset(conditions))
+
+
+def failures_from_trace(trace: list[dict], shape: TreeShape) -> list[dict]:
+    """Every failure in the run, in the order it happened: every time a leaf failed, and every
+    time a decorator or composite failed by itself (a timeout, a for_each over no list, a
+    force_failure, an inverted success), each with its reason and what became of it:
+    ``recovered_by`` the retry, recover or fallback that went on after it, or ``absorbed_by``
+    the inverter or force_success that made it a success, or neither (it failed its way up to
+    the root). A condition's "no" that something took up chose a branch: not listed."""
+    failed_at: dict[tuple[int, str], list[int]] = {}  # (tick, node) -> seqs of its FAILURE events
+    for event in trace:
+        if event["status"] == "FAILURE":
+            failed_at.setdefault((event["tick"], event["node"]), []).append(event["seq"])
+
+    def failed_after(node: str, tick: int, seq: int) -> bool:
+        return any(s > seq for s in failed_at.get((tick, node), ()))
+
     failures = []
-    for i, event in enumerate(trace):
-        node = event["node"]
-        timed_out = node_types.get(node) == "timeout" and event["message"].startswith("timed out")
-        if event["status"] != "FAILURE" or (node not in leaves and not timed_out):
+    for event in trace:
+        node, tick, seq = event["node"], event["tick"], event["seq"]
+        if event["status"] != "FAILURE":
             continue
-        recovered_by = None
-        parts = node.split("/")
-        for depth in range(len(parts) - 1, 0, -1):
-            ancestor = "/".join(parts[:depth])
-            kind = node_types.get(ancestor)
-            if kind not in _RECOVERERS:
-                continue
-            later = [e for e in trace[i + 1:] if e["node"] == ancestor and e["status"] in ("SUCCESS", "FAILURE")]
-            if later and later[0]["status"] == "SUCCESS":
-                recovered_by = _RECOVERERS[kind]
-                break
-        if node in conditions and recovered_by is not None:
-            continue  # a condition that chose a branch (or showed what to recover), not a failure
+        kids = shape.children.get(node, ())
+        if kids and any(s < seq for kid in kids for s in failed_at.get((tick, kid), ())):
+            continue  # failed because a child did: that child's failure is the one listed
+        recovered_by = absorbed_by = None
+        ancestor = shape.parent.get(node)
+        while ancestor is not None and failed_after(ancestor, tick, seq):
+            ancestor = shape.parent.get(ancestor)
+        if ancestor is not None:  # the first one up that did not fail with it took it up
+            kind = shape.types.get(ancestor, "")
+            if kind in ABSORBERS:
+                absorbed_by = kind
+            else:
+                recovered_by = kind
+        if node in shape.conditions and (recovered_by or absorbed_by):
+            continue
         failures.append({"node": _type_of(node), "path": node, "reason": event["message"],
-                         "sim_time_s": event["sim_time_s"], "recovered_by": recovered_by})
+                         "sim_time_s": event["sim_time_s"], "recovered_by": recovered_by,
+                         "absorbed_by": absorbed_by})
     return failures
+
+
+def count_retries(root: Any) -> int:
+    """How many times a ``retry`` or a ``recover`` ran its child again, over the whole run."""
+    return sum(getattr(b, "reruns", 0) for b in root.iterate())
 
 
 def _range_checks(name: str, spec: Any, lowest: float | None, highest: float | None = None) -> list[dict]:
@@ -129,7 +173,8 @@ def summary_table(report: Report) -> str:
         lines.append(f"  slices: {len(slices)}, {min(mm):.1f} to {max(mm):.1f} mm "
                      f"(mean {sum(mm) / len(mm):.1f} mm)")
     for failure in report.failures:
-        by = f"recovered by {failure['recovered_by']}" if failure["recovered_by"] else "not recovered"
+        by = (f"recovered by {failure['recovered_by']}" if failure["recovered_by"]
+              else f"absorbed by {failure['absorbed_by']}" if failure.get("absorbed_by") else "not recovered")
         lines.append(f"  failure at {failure['sim_time_s']:.1f} s, {failure['node']}: {failure['reason']} ({by})")
     for check in report.expect["checks"]:
         mark = "ok  " if check["passed"] else "FAIL"

@@ -13,7 +13,7 @@ from typing import Any
 
 from .context import RunContext
 from .errors import CutpourError
-from .report import Report, check_expect, failures_from_trace
+from .report import Report, TreeShape, check_expect, count_retries, failures_from_trace
 from .runner import tick_tree
 from .scenario import LoadedScenario, load_scenario
 
@@ -132,11 +132,8 @@ class _Session:
                         "sim_time_s": round(c.sim_time_s, 3)} for c in world.cuts],
             "pours": pours,
         }
-        behaviours = list(tree.root.iterate())
-        failures = failures_from_trace(result.trace, {b.name: b.cutpour.type for b in behaviours},
-                                       {b.name for b in behaviours if not getattr(b, "children", [])},
-                                       {b.name for b in behaviours if getattr(b, "CONDITION", False)})
-        retries = sum(1 for f in failures if f["recovered_by"] is not None)
+        failures = failures_from_trace(result.trace, TreeShape.of(tree.root))
+        retries = count_retries(tree.root)
         expect = check_expect(scenario.expect, status, outcome, retries, result.sim_time_s)
         report = Report(scenario.name, status, seed, result.sim_time_s, time.perf_counter() - started, result.ticks,
                         retries, expect, outcome, failures, injector.struck + injector.not_struck())

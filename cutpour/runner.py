@@ -16,7 +16,40 @@ from py_trees.common import Status
 from .compiler import CompiledTree
 from .context import RunContext
 
-__all__ = ["TickResult", "tick_tree"]
+__all__ = ["TickResult", "TraceRecorder", "tick_tree"]
+
+
+class TraceRecorder(py_trees.visitors.VisitorBase):
+    """The trace of a run, in the order things happened: every time a node ends a tick in
+    SUCCESS or FAILURE (a leaf that fails on seven ticks in a row is seven events), and every
+    other change of status; each event numbered (``seq``).
+
+    As a py_trees visitor it sees each behaviour when it has just been ticked (children before
+    their parent, in the order they ran); what a parent stopped without ticking it (a child
+    made INVALID) is found after the tick."""
+
+    def __init__(self, root: py_trees.behaviour.Behaviour, trace: list[dict], clock: Callable[[], float]):
+        super().__init__(full=False)
+        self.root, self.trace, self.clock = root, trace, clock
+        self.last: dict[str, Status] = {b.name: b.status for b in root.iterate()}
+        self.tick = 0
+
+    def run(self, behaviour: py_trees.behaviour.Behaviour) -> None:
+        status = behaviour.status
+        if status in (Status.SUCCESS, Status.FAILURE) or self.last.get(behaviour.name) != status:
+            self._record(behaviour)
+
+    def after_tick(self) -> None:
+        for behaviour in self.root.iterate():
+            if self.last.get(behaviour.name) != behaviour.status:
+                self._record(behaviour)
+
+    def _record(self, behaviour: py_trees.behaviour.Behaviour) -> None:
+        self.last[behaviour.name] = behaviour.status
+        self.trace.append({
+            "seq": len(self.trace) + 1, "tick": self.tick, "sim_time_s": round(self.clock(), 6),
+            "node": behaviour.name, "status": behaviour.status.name, "message": behaviour.feedback_message,
+        })
 
 
 @dataclass
@@ -49,20 +82,16 @@ def tick_tree(
     py_trees.blackboard.Blackboard.clear()
     runner = py_trees.trees.BehaviourTree(tree.root)
     runner.setup(context=context)
-    last: dict[str, Status] = {}
     trace = [] if trace is None else trace
+    recorder = TraceRecorder(tree.root, trace, context.clock)
+    runner.visitors.append(recorder)
     ticks = 0
     status = Status.INVALID
     while True:
+        recorder.tick = ticks + 1
         runner.tick()
         ticks += 1
-        for behaviour in tree.root.iterate():
-            if last.get(behaviour.name) != behaviour.status:
-                last[behaviour.name] = behaviour.status
-                trace.append({
-                    "tick": ticks, "sim_time_s": round(context.clock(), 6), "node": behaviour.name,
-                    "status": behaviour.status.name, "message": behaviour.feedback_message,
-                })
+        recorder.after_tick()
         if on_tick is not None:
             on_tick(runner)
         status = tree.root.status

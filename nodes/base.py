@@ -15,7 +15,7 @@ from typing import Any, ClassVar
 import pinocchio as pin
 import py_trees
 
-from cutpour.registry import BlackboardRef, NodeType, Param
+from cutpour.registry import BlackboardRef, NodeType, Param, check_value
 
 __all__ = ["Leaf", "MissingInput", "leaf_type", "Memory", "HeldThing"]
 
@@ -38,7 +38,8 @@ class Memory:
 
 
 class MissingInput(Exception):
-    """A ``"{key}"`` parameter read a blackboard key nobody wrote (a tree-authoring slip)."""
+    """A ``"{key}"`` parameter read a blackboard key nobody wrote on the branch the run took,
+    or a value that does not fit the parameter (``"soon"`` for a number): the leaf fails."""
 
 
 class Leaf(py_trees.behaviour.Behaviour):
@@ -108,12 +109,19 @@ class Leaf(py_trees.behaviour.Behaviour):
         return [self.output_path(key) for key in self.OUTPUTS]
 
     def value(self, name: str) -> Any:
-        """Parameter ``name``, read from the blackboard now if it is a ``"{key}"``."""
+        """Parameter ``name``, read from the blackboard now if it is a ``"{key}"``, and checked
+        against its declaration as the compiler checks a written value (type, finite, minimum,
+        choices): a value that does not fit is a MissingInput, the leaf's failure."""
         value = self.params[name]
         if isinstance(value, BlackboardRef):
             if not self.blackboard.exists(value.path):
                 raise MissingInput(f"{name} reads {value} but nothing has written {value.key!r} yet")
-            return self.blackboard.get(value.path)
+            value = self.blackboard.get(value.path)
+            param = next((p for p in self.PARAMS if p.name == name), None)
+            problem = check_value(param, value) if param is not None else None
+            if problem:
+                raise MissingInput(f"{name} reads {self.params[name]}: {problem} (expected {param.describe()}, "
+                                   f"found {value!r})")
         return value
 
     def write(self, key: str, value: Any) -> None:

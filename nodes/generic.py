@@ -6,7 +6,7 @@ from typing import Any
 
 from py_trees.common import Status
 
-from cutpour.registry import Param
+from cutpour.registry import Param, same_value
 
 from .base import Leaf, MissingInput
 
@@ -58,7 +58,8 @@ class SetValue(Leaf):
 
 
 class Check(Leaf):
-    """Succeed when `value` equals `equals`, fail otherwise (a condition)."""
+    """Succeed when `value` equals `equals`, fail otherwise (a condition). Equal as validation
+    types values: `true` is not `1`, `1` and `1.0` are equal, lists and mappings item by item."""
 
     NODE_TYPE = "check"
     CONDITION = True
@@ -73,8 +74,9 @@ class Check(Leaf):
         except MissingInput as missing:
             self.feedback_message = str(missing)
             return Status.FAILURE
-        self.feedback_message = f"{value!r} {'==' if value == expected else '!='} {expected!r}"
-        return Status.SUCCESS if value == expected else Status.FAILURE
+        equal = same_value(value, expected)  # as validation types them: true is not 1
+        self.feedback_message = f"{value!r} {'==' if equal else '!='} {expected!r}"
+        return Status.SUCCESS if equal else Status.FAILURE
 
 
 class Succeed(Leaf):

@@ -31,11 +31,11 @@ def test_no_node_reads_the_fault_list() -> None:
 
 
 FOUND = {
-    "cut_slip": ("slice_down", "the knife slipped out of the right gripper", "recover"),
-    "cut_tough": ("slice_down", "slice 4: the bread is not cut, the blade stopped 15 mm above the board", "fallback"),
+    "cut_slip": ("slice_down", "the knife slipped out of the right gripper", "retry"),
+    "cut_tough": ("slice_down", "slice 4: the bread is not cut, the blade stopped 15 mm above the board", "retry"),
     "pour_moved": ("pick_up", "the cup1 is not between the right fingers", "retry"),
     "pour_target_moved": ("tilt", "the cup2 is not where the cup1 was brought: 40 mm off", "retry"),
-    "pour_unreachable": ("pick_up", "the left arm does not move: l_", "fallback"),
+    "pour_unreachable": ("pick_up", "the left arm does not move: l_", "retry"),
     "cut_unreachable": ("approach", "the right arm does not move: r_", "retry"),
 }
 
@@ -66,7 +66,8 @@ def test_a_tough_slice_is_sawn_through(name: str) -> None:
     report, trace, _, _ = scenario_run(name)
     sawn = [e for e in trace if e["node"].endswith("/saw/slice_down") and e["status"] == "SUCCESS"]
     assert len(sawn) == 1 and len(report.outcome["slices"]) == 10
-    assert [f["recovered_by"] for f in report.failures] == ["fallback", "fallback"]
+    # the first stop is tried again (the retry), the second sawn through (the fallback)
+    assert [f["recovered_by"] for f in report.failures] == ["retry", "fallback"] and report.retries == 1
 
 
 @pytest.mark.parametrize("name", by_scenario("cut_missing"))
@@ -111,7 +112,7 @@ def test_a_node_stuck_running_fails_at_its_timeout_and_is_reported(tmp_path: Pat
     report names the timeout, the leaf it stopped, and that nothing recovered it."""
     from cutpour.compiler import compile_tree
     from cutpour.context import RunContext
-    from cutpour.report import failures_from_trace
+    from cutpour.report import TreeShape, failures_from_trace
     from cutpour.runner import tick_tree
 
     tree_file = tmp_path / "stuck.yaml"
@@ -119,9 +120,7 @@ def test_a_node_stuck_running_fails_at_its_timeout_and_is_reported(tmp_path: Pat
     tree = compile_tree(tree_file)
     result = tick_tree(tree, RunContext(), tick_seconds=0.1, max_seconds=10)
     assert result.status.name == "FAILURE" and result.sim_time_s < 2.5
-    behaviours = list(tree.root.iterate())
-    failures = failures_from_trace(result.trace, {b.name: b.cutpour.type for b in behaviours},
-                                   {b.name for b in behaviours if not getattr(b, "children", [])})
+    failures = failures_from_trace(result.trace, TreeShape.of(tree.root))
     assert len(failures) == 1 and failures[0]["path"] == "stuck" and failures[0]["recovered_by"] is None
     assert failures[0]["reason"].startswith("timed out after 2.") and "in wait" in failures[0]["reason"]
 

@@ -27,15 +27,18 @@ def test_an_alias_clash_is_an_error_too() -> None:
 
 
 def test_plugins_register_through_the_entry_point_group(monkeypatch: pytest.MonkeyPatch) -> None:
+    class Dist:
+        name, version = "demo-nodes", "1.0"
+
     class EntryPoint:
-        name = "demo"
+        name, dist = "demo", Dist
 
         @staticmethod
         def load():
             def register(registry: Registry) -> None:
                 from dataclasses import replace
 
-                registry.register(replace(leaf_type(Succeed), name="demo_succeed", origin="demo"))
+                registry.register(replace(leaf_type(Succeed), name="demo_succeed", origin="cutpour"))
             return register
 
     import importlib.metadata
@@ -43,22 +46,40 @@ def test_plugins_register_through_the_entry_point_group(monkeypatch: pytest.Monk
     monkeypatch.setattr(importlib.metadata, "entry_points",
                         lambda group: [EntryPoint] if group == "cutpour.nodes" else [])
     registry = default_registry()
-    assert registry.get("demo_succeed").origin == "demo"
+    # known by the distribution it comes from, whatever origin it says it has
+    assert registry.get("demo_succeed").origin == "plug-in 'demo' of demo-nodes 1.0"
+    assert registry.plugin_failures == []
 
 
-def test_a_broken_plugin_says_so(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_broken_plugin_says_so_and_breaks_nothing_else(monkeypatch: pytest.MonkeyPatch) -> None:
     class Broken:
-        name = "broken"
+        name, dist = "broken", None
 
         @staticmethod
         def load():
             raise ImportError("No module named 'nowhere'")
 
+    class HalfDone:
+        name, dist = "half", None
+
+        @staticmethod
+        def load():
+            def register(registry: Registry) -> None:
+                from dataclasses import replace
+
+                registry.register(replace(leaf_type(Succeed), name="half_succeed"))
+                raise RuntimeError("register() gave up")
+            return register
+
     import importlib.metadata
 
-    monkeypatch.setattr(importlib.metadata, "entry_points", lambda group: [Broken])
-    with pytest.raises(CutpourError, match="plug-in failed to register: No module named 'nowhere'"):
-        default_registry()
+    monkeypatch.setattr(importlib.metadata, "entry_points", lambda group: [Broken, HalfDone])
+    registry = default_registry()
+    assert registry.plugin_failures == [
+        "plug-in 'broken' failed to load: ImportError: No module named 'nowhere'",
+        "plug-in 'half' failed to load: RuntimeError: register() gave up"]
+    assert registry.get("half_succeed") is None  # what it had registered is taken back
+    assert registry.get("sequence") is not None and registry.get("slice_down") is not None
 
 
 def test_unknown_names_get_a_suggestion() -> None:

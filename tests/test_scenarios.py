@@ -123,4 +123,4 @@ def test_the_other_arm_takes_over_when_the_asked_one_cannot_reach(tmp_path: Path
     first = report.failures[0]
     assert first["node"] == "resolve_cut" and first["recovered_by"] == "fallback"
     assert "the right arm cannot reach the knife" in first["reason"]
-    assert report.retries >= 1
+    assert report.retries == 0  # a fallback took it up: nothing was tried again

@@ -30,11 +30,12 @@ def test_render_leaves_required_parameters_open(capsys: pytest.CaptureFixture[st
     assert "--> wait  seconds=$seconds" in out and "\u25b8" not in out
 
 
-@pytest.mark.parametrize("fmt, start", [("dot", 'digraph "blackboard_loop" {'), ("mermaid", "flowchart TD")])
+@pytest.mark.parametrize("fmt, start", [("dot", 'digraph "blackboard_loop" {\n  label="blackboard_loop'),
+                                        ("mermaid", '---\ntitle: "blackboard_loop')])
 def test_render_graph_formats(fmt: str, start: str, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["render", str(TREES / "blackboard_loop.yaml"), "--format", fmt]) == 0
     out = capsys.readouterr().out
-    assert out.startswith(start)
+    assert out.startswith(start)  # the header: the tree's name and its parameters
     assert out.count("->") + out.count("-->") >= 12  # every edge of the 13-node tree
 
 

@@ -15,4 +15,4 @@ expect:
   status: success
   slices: {min: 6}
   thickness_mm: {min: 16, max: 24}
-  retries: {min: 2}
+  retries: {min: 1}
