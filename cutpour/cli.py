@@ -154,9 +154,18 @@ def _robot(args: argparse.Namespace) -> int:
     return 0
 
 
+def _folders(option: str, folders: list[str]) -> None:
+    """Every folder an option names exists (checked as a file's folders are)."""
+    for folder in folders:
+        if not Path(folder).is_dir():
+            raise InputError(f"{option} {folder}: no such folder")
+
+
 def _validate(args: argparse.Namespace) -> int:
     from .validate import validate_paths
 
+    _folders("--objects", args.objects)
+    _folders("--trees", args.trees)
     report = validate_paths(args.paths, tree_folders=args.trees, object_dirs=args.objects)
     for line in report.lines:
         print(line, file=sys.stderr if report.problems else sys.stdout)
@@ -180,6 +189,7 @@ def _render(args: argparse.Namespace) -> int:
     from .compiler import TreeLibrary, compile_tree
     from .render import render
 
+    _folders("--trees", args.trees)
     tree = compile_tree(args.tree, _bindings(args.set), library=TreeLibrary(args.trees), placeholders=True)
     sys.stdout.write(render(tree, args.format, with_params=not args.no_params))
     return 0
@@ -207,6 +217,7 @@ def _run(args: argparse.Namespace) -> int:
     from .report import summary_table
     from .run import RunOptions, live_printer, run_scenario
 
+    _folders("--objects", args.objects)
     live = live_printer()
     options = RunOptions(seed=args.seed, gui=args.gui, record=args.record, out=args.out,
                          max_seconds=args.max_seconds, object_dirs=tuple(args.objects), live=live)

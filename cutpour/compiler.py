@@ -105,6 +105,7 @@ class TreeLibrary:
         if include_builtin:
             self.folders.append(builtin_trees_dir())
         self._cache: dict[Path, TreeFile] = {}
+        self.warnings: list[Diagnostic] = []  # what is valid but likely not meant, once per file
 
     def names(self) -> dict[str, Path]:
         found: dict[str, Path] = {}
@@ -130,7 +131,7 @@ class TreeLibrary:
         header checked and kept, so that compiling it reads it no second time."""
         tree = parse_tree_header(data, path.resolve(), display, Diagnostics())
         if tree is not None:
-            self._cache[path.resolve()] = tree
+            self._remember(tree)
 
     def load(self, path: Path, diagnostics: Diagnostics, display: str | None = None) -> TreeFile | None:
         path = path.resolve()
@@ -144,8 +145,17 @@ class TreeLibrary:
             return None
         tree = parse_tree_header(data, path, display, diagnostics)
         if tree is not None:
-            self._cache[path] = tree
+            self._remember(tree)
         return tree
+
+    def _remember(self, tree: TreeFile) -> None:
+        self._cache[tree.path] = tree
+        if tree.name != tree.path.stem:
+            self.warnings.append(Diagnostic(
+                location_of(tree.data, "name") or Location(tree.display, 1, 1),
+                f"the tree is named {tree.name!r} in a file named {tree.path.name}: subtrees and scenarios find a "
+                f"tree by its file name ({tree.path.stem!r}), renderings and traces show its name",
+                expected=f"name: {tree.path.stem}", severity="warning"))
 
 
 def _display(path: Path) -> str:
@@ -268,6 +278,7 @@ class CompiledTree:
     file: str
     bindings: dict[str, Any]
     params: dict[str, TreeParam] = field(default_factory=dict)  # what the tree file declares
+    warnings: list[Diagnostic] = field(default_factory=list)  # valid, but likely not meant
 
     def behaviours(self) -> list[py_trees.behaviour.Behaviour]:
         return list(self.root.iterate())
@@ -306,7 +317,7 @@ class Compiler:
         check_blackboard(root, self.diagnostics)
         if self.diagnostics:
             return None
-        return CompiledTree(root, tree.name, tree.display, bound, tree.params)
+        return CompiledTree(root, tree.name, tree.display, bound, tree.params, list(self.library.warnings))
 
     def _bind(self, tree: TreeFile, given: dict[str, Any], at: Location, locations: YMap | None
               ) -> dict[str, Any] | None:

@@ -48,9 +48,14 @@ class Diagnostic:
     expected: str = ""
     found: str = ""
     suggestion: str | None = None  # a near-miss name ("did you mean ...")
+    severity: str = "error"  # or "warning": said, but the file is valid
+
+    @property
+    def is_error(self) -> bool:
+        return self.severity == "error"
 
     def __str__(self) -> str:
-        text = f"{self.location}: "
+        text = f"{self.location}: " + ("warning: " if not self.is_error else "")
         if self.path:
             text += f"{self.path}: "
         text += self.message

@@ -146,7 +146,7 @@ class AtMost(Strict):
 class Expect(Strict):
     """What must have happened for the run to pass."""
 
-    status: Literal["success", "failure"] | None = None
+    status: Literal["success", "failure", "timeout"] | None = None  # timeout: --max-seconds ran out
     slices: Range | None = None
     thickness_mm: Range | None = None
     poured: AtLeast | None = None
@@ -267,6 +267,12 @@ def _references(scenario: Scenario, data: YMap, path: Path, display: str) -> _Re
         except InputErrors as errors:
             problems += errors.diagnostics
     folders = [(path.parent / d).resolve() for d in scenario.object_dirs]
+    for key, listed in (("object_dirs", scenario.object_dirs), ("tree_dirs", scenario.tree_dirs)):
+        for i, folder in enumerate(listed):
+            if not (path.parent / folder).is_dir():
+                problems.append(Diagnostic(where(key, i), f"no folder {folder!r}" + (
+                    " (from --objects)" if key == "object_dirs" and i >= len(data.get(key) or []) else ""),
+                    expected=f"a folder, relative to {path.parent}"))
     types = object_types(folders)
     knowledge, object_problems = known_object_files(folders)
     problems += object_problems

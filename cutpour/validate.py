@@ -62,10 +62,11 @@ def _check(kind: str, data: YMap, path: Path, display: str, tree_folders: Sequen
         try:
             compile_tree(path, library=library, placeholders=True)
         except InputErrors as errors:
-            return errors.diagnostics
-        return []
+            return errors.diagnostics + library.warnings
+        return library.warnings
     if kind == "scenario":
-        return check_scenario(display, object_dirs, data=data)[1]
+        loaded, problems = check_scenario(display, object_dirs, data=data)
+        return problems + (loaded.tree.warnings if loaded is not None else [])
     if kind == "object":
         checked, data, problems = check_object_file(path, display)
         if checked is not None:
@@ -131,11 +132,11 @@ def validate_paths(paths: Sequence[str], tree_folders: Sequence[str] = (), objec
                 report.problems += 1
                 report.lines.append(str(_unknown_kind(data, display)))
                 continue
-            problems = _check(kind, data, path, display, tree_folders, object_dirs)
-            if problems:
-                report.problems += len(problems)
-                report.lines.extend(str(d) for d in problems)
-            else:
+            found = _check(kind, data, path, display, tree_folders, object_dirs)
+            problems = [d for d in found if d.is_error]
+            report.lines.extend(str(d) for d in found)  # problems, and warnings
+            report.problems += len(problems)
+            if not problems:
                 report.lines.append(f"{display}: valid {kind}")
         except InputErrors as errors:
             report.problems += len(errors.diagnostics)

@@ -101,7 +101,7 @@ def test_scenario_model_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str
     code, out = _validate(path, capsys)
     assert code == 2
     assert "robot.torso: Input should be less than or equal to 0.31 (found 0.5)" in out
-    assert "expect.status: Input should be 'success' or 'failure' (found 'succeeded')" in out
+    assert "expect.status: Input should be 'success', 'failure' or 'timeout' (found 'succeeded'); did you mean 'success'?" in out
     path.write_text(SCENARIO.replace("kitchen: kitchen", "kitchen: kitchn"))
     code, out = _validate(path, capsys)
     assert code == 2 and "no kitchen 'kitchn'" in out and "did you mean 'kitchen'?" in out
