@@ -61,23 +61,25 @@ class TreeShape:
     name), and which leaves are conditions."""
 
     types: dict[str, str]
+    labels: dict[str, str]  # its `name:`, else its type
     parent: dict[str, str]
     children: dict[str, tuple[str, ...]]
     conditions: frozenset[str]
 
     @classmethod
     def of(cls, root: Any) -> "TreeShape":
-        types, parent, children, conditions = {}, {}, {}, set()
+        types, labels, parent, children, conditions = {}, {}, {}, {}, set()
         for behaviour in root.iterate():
             info = getattr(behaviour, "cutpour", None)
             types[behaviour.name] = info.type if info is not None else type(behaviour).__name__
+            labels[behaviour.name] = info.label if info is not None else _type_of(behaviour.name)
             kids = tuple(c.name for c in getattr(behaviour, "children", []))
             children[behaviour.name] = kids
             for kid in kids:
                 parent[kid] = behaviour.name
             if getattr(behaviour, "CONDITION", False):
                 conditions.add(behaviour.name)
-        return cls(types, parent, children, frozenset(conditions))
+        return cls(types, labels, parent, children, frozenset(conditions))
 
 
 def failures_from_trace(trace: list[dict], shape: TreeShape) -> list[dict]:
@@ -115,7 +117,7 @@ def failures_from_trace(trace: list[dict], shape: TreeShape) -> list[dict]:
                 recovered_by = kind
         if node in shape.conditions and (recovered_by or absorbed_by):
             continue
-        failures.append({"node": _type_of(node), "path": node, "reason": event["message"],
+        failures.append({"node": shape.labels.get(node, _type_of(node)), "path": node, "reason": event["message"],
                          "sim_time_s": event["sim_time_s"], "recovered_by": recovered_by,
                          "absorbed_by": absorbed_by})
     return failures
