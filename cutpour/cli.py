@@ -261,8 +261,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Exception as error:  # a bug in cutpour: one line here, the traceback in a file
         from .run import RunCrashed
 
+        culprit = "cutpour"
         if isinstance(error, RunCrashed):
-            where, error_file = error, error.error_file
+            where, error_file, culprit = error, error.error_file, error.culprit
         else:
             import tempfile
             import traceback
@@ -270,7 +271,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             with tempfile.NamedTemporaryFile("w", prefix="cutpour-error-", suffix=".txt", delete=False) as out:
                 out.write("".join(traceback.format_exception(error)))
             where, error_file = f"internal error: {type(error).__name__}: {error}", Path(out.name)
-        print(f"bt-run: {where} (a bug in cutpour; the traceback is in {error_file})", file=sys.stderr)
+        print(f"bt-run: {where} (a bug in {culprit}; the traceback is in {error_file})", file=sys.stderr)
         return 3
 
 

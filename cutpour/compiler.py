@@ -95,6 +95,7 @@ class NodeInfo:
     params: tuple[tuple[str, Any], ...]
     location: Location
     subtree: str = ""  # the tree file this node is the root of, when expanded from a subtree
+    origin: str = "cutpour"  # who registered its node type (a plug-in's distribution)
 
 
 class TreeLibrary:
@@ -354,7 +355,7 @@ class Compiler:
         if behaviour is not None:
             info = behaviour.cutpour
             behaviour.cutpour = NodeInfo(info.type, info.label, info.path, info.params, info.location,
-                                         subtree=frame.tree.name)
+                                         subtree=frame.tree.name, origin=info.origin)
         return behaviour
 
     # -- nodes --------------------------------------------------------------------------
@@ -414,7 +415,7 @@ class Compiler:
             self.diagnostics.add(type_at, f"cannot build {node_type.name}: {error}", path=yaml_path)
             return None
         shown = tuple((k, v) for k, v in values.items())
-        behaviour.cutpour = NodeInfo(node_type.name, label, own_path, shown, type_at)
+        behaviour.cutpour = NodeInfo(node_type.name, label, own_path, shown, type_at, origin=node_type.origin)
         return behaviour
 
     def _params(self, node_type: NodeType, args: YMap, frame: _Frame, yaml_path: str

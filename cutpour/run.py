@@ -38,9 +38,9 @@ class RunCrashed(CutpourError):
     not the robot's failure. The run's report.json says status ``error``; the traceback is in
     ``error.txt`` beside it."""
 
-    def __init__(self, report: Report, error_file: Path, where: str, message: str):
+    def __init__(self, report: Report, error_file: Path, where: str, message: str, culprit: str = "cutpour"):
         super().__init__(f"internal error in {where}: {message}")
-        self.report, self.error_file, self.where = report, error_file, where
+        self.report, self.error_file, self.where, self.culprit = report, error_file, where, culprit
 
 
 def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Report, list[dict], LoadedScenario]:
@@ -65,7 +65,9 @@ def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Rep
         report.write(out, session.trace())
         error_file = out / "error.txt"
         error_file.write_text("".join(traceback.format_exception(error)))
-        raise RunCrashed(report, error_file, f"node {where}" if where else "the world", str(error)) from None
+        origins = {b.name: b.cutpour.origin for b in loaded.tree.root.iterate()}
+        raise RunCrashed(report, error_file, f"node {where}" if where else "the world", str(error),
+                         origins.get(where, "cutpour")) from None
     finally:
         session.close()
     report.write(out, trace)
