@@ -88,7 +88,9 @@ def main(argv: list[str] | None = None) -> int:
             started = time.perf_counter()
             report = validate_paths([str(path)])
             times.append(time.perf_counter() - started)
-        assert report.problems == 0, report.lines[:5]
+        if report.problems:  # over a limit (the file's size, say): said, not measured
+            print("\n".join(report.lines[:5]), file=sys.stderr)
+            return 1
     print(f"{args.nodes} nodes ({len(text.splitlines())} lines, {len(text) / 1e6:.2f} MB): validate "
           f"{statistics.median(times):.2f} s median of {args.repeat} (min {min(times):.2f} s), "
           f"the YAML parsed {parses['n']} time(s) per validation")

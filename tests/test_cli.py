@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -30,6 +32,9 @@ def test_unreachable_pose_exits_1_with_the_reason(capsys: pytest.CaptureFixture[
         (["robot", "--arm", "middle", "--xyz", "0.5", "0", "0.8"], "invalid choice: 'middle'"),
         (["robot", "--xyz", "0.5", "0", "0.8", "--torso", "0.5"], "between 0 and 0.31 m"),
         (["weisswurst_island", "--seed", "-1"], "expected a seed of 0 or more, got -1"),
+        (["run", "weisswurst_island", "--seed=-5"], "expected a seed of 0 or more, got -5"),
+        (["weisswurst_island", "--objects", "/no/such/folder"], "--objects /no/such/folder: no such folder"),
+        (["validate", "weisswurst_island", "--trees", "/no/such/folder"], "--trees /no/such/folder: no such folder"),
         (["weisswurst_island", "--seed", "x"], "expected a whole number, got 'x'"),
         (["weisswurst_island", "--max-seconds", "-5"], "expected a number above 0, got '-5'"),
         (["weisswurst_island", "--record", "clip.avi"], "--record clip.avi: expected a .mp4 or .gif file name"),
@@ -41,3 +46,24 @@ def test_bad_input_exits_2_without_traceback(argv: list[str], message: str) -> N
     assert run.returncode == 2
     assert message in run.stderr
     assert "Traceback" not in run.stderr
+
+
+def test_a_run_out_of_time_is_a_timeout_that_expect_can_ask_for(tmp_path: Path) -> None:
+    from cutpour.scenario import builtin_scenarios_dir
+
+    text = (builtin_scenarios_dir() / "weisswurst_island.yaml").read_text()
+    start = text.index("expect:")
+    path = tmp_path / "short.yaml"
+    path.write_text(text[:start] + "expect: {status: timeout}\n")
+    run = subprocess.run([sys.executable, "-m", "cutpour.cli", str(path), "--max-seconds", "1", "--out",
+                          str(tmp_path / "out")], capture_output=True, text=True)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "ok   status: expected timeout, got timeout" in run.stdout
+    assert json.loads((tmp_path / "out" / "report.json").read_text())["status"] == "timeout"
+
+
+def test_the_node_reference_lists_subtree_and_what_nodes_write(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["nodes"]) == 0
+    out = capsys.readouterr().out
+    assert "subtree  [subtree]" in out and "tree: a string, required" in out
+    assert "writes: tool, knife_arm, hold_arm, slices, hold_x" in out
