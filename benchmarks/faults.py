@@ -53,7 +53,7 @@ def variant(scenario: dict, seed: int) -> dict:
 
 def run_one(job: tuple[str, dict, int]) -> dict:
     """One variant, with its faults and without them."""
-    from cutpour.run import RunOptions, run_scenario
+    from cutpour.scenario_run import RunOptions, run_scenario
 
     name, scenario, seed = job
     data = variant(scenario, seed)

@@ -215,7 +215,7 @@ def _schema(args: argparse.Namespace) -> int:
 
 def _run(args: argparse.Namespace) -> int:
     from .report import summary_table
-    from .run import RunOptions, live_printer, run_scenario
+    from .scenario_run import RunOptions, live_printer, run_scenario
 
     _folders("--objects", args.objects)
     live = live_printer()
@@ -259,7 +259,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"bt-run: error: {error}", file=sys.stderr)
         return 2
     except Exception as error:  # a bug in cutpour: one line here, the traceback in a file
-        from .run import RunCrashed
+        from .scenario_run import RunCrashed
 
         culprit = "cutpour"
         if isinstance(error, RunCrashed):

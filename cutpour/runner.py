@@ -2,7 +2,7 @@
 
 Nothing sleeps and the wall clock never enters: each tick advances the run context's
 clock by ``tick_seconds`` (and, with a world, steps the physics by as much), so a run is
-reproducible. The scenario runner (:mod:`cutpour.run`) builds on :func:`tick_tree`.
+reproducible. The scenario runner (:mod:`cutpour.scenario_run`) builds on :func:`tick_tree`.
 """
 
 from __future__ import annotations

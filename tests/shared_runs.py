@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from cutpour.report import Report
-from cutpour.run import RunOptions, run_scenario
+from cutpour.scenario_run import RunOptions, run_scenario
 from cutpour.scenario import LoadedScenario, builtin_scenarios_dir
 
 __all__ = ["SCENARIOS", "scenario_run", "by_scenario"]

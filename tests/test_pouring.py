@@ -13,7 +13,7 @@ import numpy as np
 import yaml
 
 from cutpour.knowledge import Container, Neck
-from cutpour.run import RunOptions, run_scenario
+from cutpour.scenario_run import RunOptions, run_scenario
 from cutpour.scenario import builtin_scenarios_dir, load_scenario
 from cutpour.world.containers import container_pieces
 from cutpour.world.scene import World

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from cutpour.run import RunOptions, run_scenario
+from cutpour.scenario_run import RunOptions, run_scenario
 from cutpour.scenario import builtin_scenarios_dir
 from shared_runs import SCENARIOS, by_scenario, scenario_run
 
