@@ -44,6 +44,13 @@ def _seed(text: str) -> int:
     return value
 
 
+def _count(text: str) -> int:
+    value = _seed(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected 1 or more, got {value}")
+    return value
+
+
 def _positive(text: str) -> float:
     value = _finite(text)
     if value <= 0:
@@ -111,6 +118,22 @@ def _parser() -> argparse.ArgumentParser:
                         help="bind a tree parameter (VALUE is read as YAML)")
     render.add_argument("--no-params", action="store_true", help="node names only")
     render.add_argument("--trees", action="append", default=[], metavar="DIR", help="extra tree folder")
+
+    sweep = commands.add_parser(
+        "sweep", help="run a scenario's varied cases (locally or on Ray) and measure how often its expect is met",
+        description="Draw a sweep's cases (same seed, same cases), run them on a local process pool or on Ray, "
+        "append each result to runs/sweeps/<name>/cases.jsonl as it finishes, and summarise: the success rate with "
+        "its 95%% interval, failures grouped by reason, outcomes, the rate per varied value. Exit 0 when the "
+        "sweep's expect holds, 1 when not, 2 for invalid input.")
+    sweep.add_argument("sweep", metavar="SWEEP", help="a sweep file, or a built-in sweep's name")
+    sweep.add_argument("--workers", type=_count, help="cases at once (default: the number of cores)")
+    sweep.add_argument("--ray", nargs="?", const=True, default=None, metavar="ADDRESS",
+                       help="run on Ray: a local cluster, or the cluster at ADDRESS")
+    sweep.add_argument("--resume", action="store_true", help="skip the cases already in cases.jsonl")
+    sweep.add_argument("--cases", type=_count, help="run this many cases instead of the file's")
+    sweep.add_argument("--dry-run", action="store_true", help="print the cases that would run, run none")
+    sweep.add_argument("--keep", action="store_true", help="keep each case's trace as well as its report")
+    sweep.add_argument("--out", type=Path, metavar="DIR", help="where the results go (default runs/sweeps/<name>/)")
 
     nodes = commands.add_parser("nodes", help="list every registered node type with its parameters")
     nodes.add_argument("--format", choices=["text", "markdown"], default="text")
@@ -232,7 +255,26 @@ def _run(args: argparse.Namespace) -> int:
     return 0 if report.expect["passed"] else 1
 
 
-_COMMANDS = {"run": _run, "robot": _robot, "validate": _validate, "render": _render, "nodes": _nodes, "schema": _schema}
+def _sweep(args: argparse.Namespace) -> int:
+    import json
+
+    from .sweeping import dry_run, run_sweep
+
+    if args.dry_run:
+        for case in dry_run(args.sweep, args.cases):
+            extra = f"  (drawn again {case['resampled']} times)" if case["resampled"] else ""
+            extra += f"  IMPOSSIBLE: {case['problem']}" if case["problem"] else ""
+            print(f"case {case['id']}: {json.dumps(case['values'])}{extra}")
+        return 0
+    summary = run_sweep(args.sweep, workers=args.workers, ray=args.ray, resume=args.resume, cases=args.cases,
+                        keep=args.keep, out=args.out, progress=sys.stderr.isatty())
+    print(summary.table(), end="")
+    folder = args.out or Path("runs") / "sweeps" / summary.data["name"]
+    print(f"results: {folder / 'cases.jsonl'}, summary: {folder / 'summary.json'}")
+    return 0 if summary.passed else 1
+
+
+_COMMANDS = {"run": _run, "sweep": _sweep, "robot": _robot, "validate": _validate, "render": _render, "nodes": _nodes, "schema": _schema}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

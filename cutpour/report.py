@@ -43,9 +43,12 @@ class Report:
             **({"error": self.error} if self.error is not None else {}),
         }
 
-    def write(self, folder: Path, trace: list[dict]) -> None:
+    def write(self, folder: Path, trace: list[dict] | None) -> None:
+        """report.json, and trace.jsonl when there is a ``trace`` to write."""
         folder.mkdir(parents=True, exist_ok=True)
         (folder / "report.json").write_text(json.dumps(self.to_json(), indent=2) + "\n")
+        if trace is None:
+            return
         with (folder / "trace.jsonl").open("w") as out:
             for event in trace:
                 out.write(json.dumps(event) + "\n")

@@ -59,11 +59,25 @@ class Sink(Strict):
     depth: Positive
 
 
+class Floor(Strict):
+    """The room's floor, a rectangle: where the robot can stand (x and y ranges, m)."""
+
+    x: tuple[float, float]
+    y: tuple[float, float]
+
+    @model_validator(mode="after")
+    def _ordered(self) -> "Floor":
+        if self.x[0] >= self.x[1] or self.y[0] >= self.y[1]:
+            raise ValueError("each range is [low, high] with low < high")
+        return self
+
+
 class Kitchen(Strict):
     """One kitchen file."""
 
     name: Name
     doc: str = ""
+    floor: Floor | None = None  # the room; without one the floor has no end
     surfaces: Annotated[dict[Name, Surface], Field(min_length=1)]
     walls: list[Box2D] = []
     sink: Sink | None = None

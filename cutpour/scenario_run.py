@@ -31,6 +31,7 @@ class RunOptions:
     max_seconds: float = 600.0
     object_dirs: tuple[str, ...] = ()
     live: Callable[[str], None] | None = None
+    trace: bool = True  # write trace.jsonl beside report.json (a sweep keeps it only with --keep)
 
 
 class RunCrashed(CutpourError):
@@ -70,7 +71,7 @@ def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Rep
                          origins.get(where, "cutpour")) from None
     finally:
         session.close()
-    report.write(out, trace)
+    report.write(out, trace if options.trace else None)
     return report, trace, loaded
 
 

@@ -34,6 +34,7 @@ OVERLAP_M2 = 1e-6
 #: and at least this share of its footprint is over the surface: a knife's handle may stick
 #: out over the edge, as it does in a kitchen, but what would tip over or float is refused.
 SUPPORT_MARGIN_M = 0.01
+EDGE_M = 1e-4  # what a footprint may overlap an edge by and still be inside (m)
 SUPPORTED_SHARE = 0.5
 
 Where = Callable[..., Location]
@@ -151,6 +152,12 @@ def _check_base(scenario, kitchen, prints: dict[str, _Footprint], where: Where) 
     blocked += [(f"the wall at {list(w.center)}", surface_outline(w.center, w.size)) for w in kitchen.walls]
     blocked += [(f"the {f.name}", f.outline) for f in prints.values() if f.bottom < PR2_BASE_TOP_M]
     problems = []
+    if kitchen.floor is not None:
+        room = box(kitchen.floor.x[0], kitchen.floor.y[0], kitchen.floor.x[1], kitchen.floor.y[1])
+        if not square.buffer(-EDGE_M).within(room):
+            problems.append(Diagnostic(where("robot", "base", "xy"), f"the robot's base at {list(base.xy)} is not "
+                                       "on the kitchen's floor", expected=f"a place on the floor, which spans "
+                                       f"{_span(room)}"))
     for what, outline in blocked:
         shared = square.intersection(outline).area
         if shared > OVERLAP_M2:

@@ -16,6 +16,8 @@ from .yamlsource import YMap, load_yaml, location_of
 __all__ = ["Report", "validate_paths", "file_kind"]
 
 _KINDS = {  # a key only that kind of file has
+    "vary": "sweep",
+    "cases": "sweep",
     "root": "tree",
     "surfaces": "kitchen",
     "task": "scenario",
@@ -67,6 +69,10 @@ def _check(kind: str, data: YMap, path: Path, display: str, tree_folders: Sequen
     if kind == "scenario":
         loaded, problems = check_scenario(display, object_dirs, data=data)
         return problems + (loaded.tree.warnings if loaded is not None else [])
+    if kind == "sweep":
+        from .sweep_file import check_sweep
+
+        return check_sweep(path, display, data)[1]
     if kind == "object":
         checked, data, problems = check_object_file(path, display)
         if checked is not None:
@@ -78,7 +84,7 @@ def _check(kind: str, data: YMap, path: Path, display: str, tree_folders: Sequen
 
 def _unknown_kind(data: object, name: str) -> Diagnostic:
     """Why the kind of a file cannot be told, with a near-miss key if there is one."""
-    expected = "a tree (root:), an object (shape:), a scenario (task:) or a kitchen (surfaces:)"
+    expected = "a tree (root:), an object (shape:), a scenario (task:), a kitchen (surfaces:) or a sweep (vary:)"
     if isinstance(data, YMap):
         for key in data:
             near = did_you_mean(key, _KINDS)

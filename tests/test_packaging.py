@@ -19,7 +19,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE_DIRS = {"cutpour": ROOT / "cutpour", "cutpour/nodes": ROOT / "nodes", "cutpour/kinematics": ROOT / "kinematics",
                 "cutpour/trees": ROOT / "trees", "cutpour/objects": ROOT / "objects",
-                "cutpour/scenarios": ROOT / "scenarios"}
+                "cutpour/scenarios": ROOT / "scenarios", "cutpour/sweeps": ROOT / "sweeps"}
 
 pytestmark = pytest.mark.xdist_group("wheel")
 

@@ -1,0 +1,263 @@
+"""Running a sweep's cases, locally or on Ray, with nothing lost.
+
+Every case runs through :func:`run_case`, whichever backend runs it, so its outcome is the same
+on the local pool and on a Ray worker. The local pool runs each case in a process of its own
+(forked, so nothing of one case's physics can reach the next), at most ``workers`` at once, and
+supervises them: a process that dies without an answer is run once more, then its case is
+recorded as ``error`` with the reason. On Ray each case is one task (retried once by Ray when
+its worker dies). Each finished case is appended to ``cases.jsonl`` and flushed before the next
+is counted, so a killed sweep loses at most the cases in flight, and ``--resume`` goes on from
+there (refusing when the sweep file changed since).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import multiprocessing
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from multiprocessing.connection import wait
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .errors import InputError
+
+__all__ = ["run_case", "LocalPool", "RayPool", "Results", "case_record", "sweep_fingerprint"]
+
+
+def case_record(case_id: int, values: dict, resampled: int, report: Any) -> dict:
+    """The line of cases.jsonl for a finished run: what was varied and what came of it."""
+    outcome = report.outcome or {}
+    slices = outcome.get("slices", [])
+    pours = outcome.get("pours", [])
+    thick = [s["thickness_m"] * 1000 for s in slices]
+    unrecovered = [f for f in report.failures if not f["recovered_by"] and not f.get("absorbed_by")]
+    reason = (report.error or {}).get("message") or (unrecovered[0]["reason"] if unrecovered else "")
+    if not reason and not report.expect["passed"]:
+        failed = [c for c in report.expect["checks"] if not c["passed"]]
+        reason = "; ".join(f"{c['check']}: expected {c['expected']}, got {c['actual']}" for c in failed)
+    return {
+        "id": case_id, "values": values, "resampled": resampled, "expect_met": bool(report.expect["passed"]),
+        "status": report.status, "reason": reason,
+        "failures": [[f["node"], f["reason"]] for f in report.failures],
+        "slices": len(slices), "thickness_mm": [round(min(thick), 2), round(max(thick), 2)] if thick else None,
+        "poured": min((p["in_target"] for p in pours), default=None),
+        "spilled": max((p["spilled"] for p in pours), default=None),
+        "retries": report.retries, "sim_time_s": round(report.sim_time_s, 4), "ticks": report.ticks,
+        "wall_time_s": round(report.wall_time_s, 3),
+    }
+
+
+def run_case(spec: dict) -> dict:
+    """Run one case (``spec``: its id, values, scenario as data, output folder, whether to keep
+    the trace) and return its record. Used by every backend."""
+    from .diagnostics import InputErrors
+    from .scenario_run import RunCrashed, RunOptions, run_scenario
+
+    started = time.perf_counter()
+    base = {"id": spec["id"], "values": spec["values"], "resampled": spec.get("resampled", 0)}
+    if spec.get("problem"):
+        return {**base, "expect_met": False, "status": "error", "reason": "no possible case: " + spec["problem"],
+                "failures": [], "wall_time_s": 0.0}
+    out = Path(spec["out"])
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "scenario.yaml"
+    path.write_text(yaml.safe_dump(spec["scenario"], sort_keys=False))
+    try:
+        report, _, _ = run_scenario(str(path), RunOptions(out=out, trace=spec.get("keep", False)))
+    except RunCrashed as crash:
+        return {**case_record(spec["id"], spec["values"], base["resampled"], crash.report), "status": "error"}
+    except InputErrors as errors:  # validated when drawn: a bug if it happens
+        return {**base, "expect_met": False, "status": "error", "reason": str(errors.diagnostics[0]),
+                "failures": [], "wall_time_s": round(time.perf_counter() - started, 3)}
+    return case_record(spec["id"], spec["values"], base["resampled"], report)
+
+
+def sweep_fingerprint(*files: Path) -> str:
+    """What the results were made from: the sweep file and its base scenario, hashed."""
+    digest = hashlib.sha256()
+    for file in files:
+        digest.update(file.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+class Results:
+    """The sweep's folder: ``sweep.json`` (what it was made from), ``cases.jsonl`` (a line per
+    finished case, flushed at once), each case's folder, and ``summary.json``."""
+
+    def __init__(self, folder: Path, fingerprint: str, cases: int, resume: bool):
+        self.folder = folder
+        self.file = folder / "cases.jsonl"
+        meta = folder / "sweep.json"
+        self.done: dict[int, dict] = {}
+        if resume and meta.is_file():
+            written = json.loads(meta.read_text())
+            if written.get("fingerprint") != fingerprint:
+                raise InputError(f"--resume: the sweep file or its scenario changed since {self.file} was written "
+                                 "(run it without --resume to start again)")
+            for line in self.file.read_text().splitlines() if self.file.is_file() else []:
+                try:
+                    record = json.loads(line)
+                except json.JSONDecodeError:
+                    continue  # a line cut short by a kill: that case runs again
+                self.done[record["id"]] = record
+        elif not resume and self.file.exists():
+            self.file.unlink()
+        folder.mkdir(parents=True, exist_ok=True)
+        meta.write_text(json.dumps({"fingerprint": fingerprint, "cases": cases}) + "\n")
+        self._out = self.file.open("a")
+        if self.done:  # a torn last line is left out of the file as well
+            self._out.close()
+            self.file.write_text("".join(json.dumps(r) + "\n" for r in self.done.values()))
+            self._out = self.file.open("a")
+
+    def add(self, record: dict) -> None:
+        self.done[record["id"]] = record
+        self._out.write(json.dumps(record) + "\n")
+        self._out.flush()
+        os.fsync(self._out.fileno())
+
+    def close(self) -> None:
+        self._out.close()
+
+
+def _child(spec: dict, conn: Any) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the supervisor stops the sweep, not each case
+    try:
+        conn.send(run_case(spec))
+    finally:
+        conn.close()
+
+
+@dataclass
+class _Running:
+    spec: dict
+    process: Any
+    conn: Any
+    tries: int
+
+
+class LocalPool:
+    """At most ``workers`` cases at once, each in a forked process of its own, supervised."""
+
+    name = "pool"
+
+    def __init__(self, workers: int):
+        self.workers = max(1, workers)
+        self.context = multiprocessing.get_context("fork")
+
+    def run(self, specs: list[dict]) -> Iterator[dict]:
+        waiting = list(specs)
+        running: dict[Any, _Running] = {}
+        try:
+            while waiting or running:
+                while waiting and len(running) < self.workers:
+                    self._start(waiting.pop(0), 1, running)
+                ready = wait([r.process.sentinel for r in running.values()] + [r.conn for r in running.values()])
+                for key, job in list(running.items()):
+                    if job.conn in ready or job.process.sentinel in ready:
+                        record = job.conn.recv() if job.conn.poll() else None
+                        job.process.join()
+                        job.conn.close()
+                        del running[key]
+                        if record is not None:
+                            yield record
+                        elif job.tries < 2:  # the process died without an answer: once more
+                            self._start(job.spec, job.tries + 1, running)
+                        else:
+                            yield {"id": job.spec["id"], "values": job.spec["values"], "expect_met": False,
+                                   "status": "error", "failures": [], "resampled": job.spec.get("resampled", 0),
+                                   "reason": f"the worker died twice (exit code {job.process.exitcode})"}
+        finally:
+            for job in running.values():
+                job.process.kill()
+                job.process.join()
+
+    def _start(self, spec: dict, tries: int, running: dict) -> None:
+        receive, send = self.context.Pipe(duplex=False)
+        process = self.context.Process(target=_child, args=(spec, send), daemon=True)
+        process.start()
+        send.close()
+        running[process.sentinel] = _Running(spec, process, receive, tries)
+
+
+#: Where a sweep notes the local Ray cluster it started, to find one a killed sweep left behind.
+RAY_NOTE = Path(os.environ.get("CUTPOUR_RAY_NOTE", Path.home() / ".cache" / "cutpour" / "ray-cluster.json"))
+
+
+class RayPool:
+    """One Ray task per case (the same :func:`run_case`), on an existing cluster (``address``)
+    or on a local one it starts and shuts down when the sweep ends (on SIGINT too). A local
+    cluster that a killed sweep left behind is stopped before a new one starts."""
+
+    name = "ray"
+
+    def __init__(self, address: str | None, workers: int):
+        self.address, self.workers = address, max(1, workers)
+
+    def run(self, specs: list[dict]) -> Iterator[dict]:
+        import ray
+
+        started_here = self.address is None
+        if started_here:
+            _stop_left_behind()
+            ray.init(num_cpus=self.workers, include_dashboard=False, log_to_driver=False,
+                     runtime_env={"env_vars": {"PYTHONPATH": os.pathsep.join(sys.path)}})
+            _note_cluster(ray)
+        else:
+            ray.init(address=self.address, log_to_driver=False)
+        try:
+            task = ray.remote(max_retries=1, num_cpus=1)(run_case)
+            pending = {task.remote(spec): spec for spec in specs}
+            while pending:
+                ready, _ = ray.wait(list(pending), num_returns=1)
+                spec = pending.pop(ready[0])
+                try:
+                    yield ray.get(ready[0])
+                except Exception as error:  # noqa: BLE001 - a task whose worker died twice
+                    yield {"id": spec["id"], "values": spec["values"], "expect_met": False, "status": "error",
+                           "failures": [], "resampled": spec.get("resampled", 0),
+                           "reason": f"the Ray task failed twice: {type(error).__name__}: {str(error)[:200]}"}
+        finally:
+            ray.shutdown()
+            if started_here:
+                RAY_NOTE.unlink(missing_ok=True)
+
+
+def _note_cluster(ray: Any) -> None:
+    RAY_NOTE.parent.mkdir(parents=True, exist_ok=True)
+    RAY_NOTE.write_text(json.dumps({"pid": os.getpid(), "address": ray.get_runtime_context().gcs_address}))
+
+
+def _stop_left_behind() -> None:
+    """A local cluster whose sweep is gone (killed) is stopped, so that no Ray processes pile up."""
+    if not RAY_NOTE.is_file():
+        return
+    try:
+        note = json.loads(RAY_NOTE.read_text())
+        os.kill(int(note["pid"]), 0)
+        return  # its sweep is still running: leave it to that sweep
+    except (ProcessLookupError, ValueError, KeyError, json.JSONDecodeError):
+        pass
+    except PermissionError:
+        return
+    subprocess.run([sys.executable, "-m", "ray.scripts.scripts", "stop", "--force"], capture_output=True, timeout=60)
+    RAY_NOTE.unlink(missing_ok=True)
+
+
+def pick_backend(workers: int | None, ray: str | bool | None) -> Any:
+    count = workers or os.cpu_count() or 1
+    if ray:
+        return RayPool(None if ray is True else str(ray), count)
+    return LocalPool(count)
+
+
+ProgressHook = Callable[[dict, int, int], None]
