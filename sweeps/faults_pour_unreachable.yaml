@@ -1,0 +1,15 @@
+name: faults_pour_unreachable
+doc: >
+  pour_unreachable (scenarios/faults/) moved about: each object by up to 2 cm and 5 degrees, another
+  seed (other noise samples), and the fault at another moment (a slip, a tough crust or a
+  locked arm at the 1st to 8th start of its node; a displacement 0.5 to 1.5 times as late).
+  The recovery rate per fault kind (benchmarks/faults.py, docs/faults.md).
+scenario: pour_unreachable
+cases: 20
+seed: 7
+vary:
+  objects.cup1.at: {uniform: [[-0.92, 0.68], [-0.88, 0.72]]}
+  objects.cup1.yaw_deg: {uniform: [-5.0, 5.0]}
+  objects.cup2.at: {uniform: [[-0.97, 0.93], [-0.93, 0.97]]}
+  objects.cup2.yaw_deg: {uniform: [-5.0, 5.0]}
+  seed: {integers: [0, 1000]}
