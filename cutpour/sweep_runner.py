@@ -145,6 +145,14 @@ class _Running:
     tries: int
 
 
+def _receive(conn: Any) -> dict | None:
+    """The record a case's process sent, or None when it died without sending one."""
+    try:
+        return conn.recv() if conn.poll() else None
+    except (EOFError, OSError):
+        return None
+
+
 class LocalPool:
     """At most ``workers`` cases at once, each in a forked process of its own, supervised."""
 
@@ -164,7 +172,7 @@ class LocalPool:
                 ready = wait([r.process.sentinel for r in running.values()] + [r.conn for r in running.values()])
                 for key, job in list(running.items()):
                     if job.conn in ready or job.process.sentinel in ready:
-                        record = job.conn.recv() if job.conn.poll() else None
+                        record = _receive(job.conn)
                         job.process.join()
                         job.conn.close()
                         del running[key]

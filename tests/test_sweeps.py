@@ -1,0 +1,172 @@
+"""Sweeps: the same seed gives the same cases and, case by case, the same outcomes, from the
+process pool and from Ray, in a fresh process or a reused one; a sweep killed halfway and
+resumed ends with every case exactly once; a worker killed mid-case is run again and recorded;
+a malformed sweep file is exit 2 with file:line."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from shapely.geometry import Point, box
+
+from cutpour.cli import main
+from cutpour.sampling import standing_region
+from cutpour.scenario import load_scenario
+from cutpour.sweep_runner import LocalPool, run_case
+from cutpour.sweeping import dry_run, run_sweep, wilson
+
+pytestmark = pytest.mark.xdist_group("sweeps")
+
+#: What must be the same whoever ran a case (not the wall time).
+SAME = ("id", "values", "expect_met", "status", "reason", "failures", "slices", "thickness_mm", "poured", "spilled",
+        "retries", "sim_time_s", "ticks")
+
+SMALL = """name: small
+doc: weisswurst_island with the sausage and its knife moved about a little, and a slip now and then.
+scenario: weisswurst_island
+cases: 4
+seed: 11
+vary:
+  objects.weisswurst.at: {uniform: [[-0.94, 0.86], [-0.90, 0.90]]}
+  objects.weisswurst.yaw_deg: {uniform: [-10, 10]}
+  seed: {integers: [0, 1000]}
+  faults: {choice: [[], [{kind: slip, object: knife, at: {node: slice_down, start: 2}}]]}
+expect: {success_rate: {min: 0.5}}
+"""
+
+
+@pytest.fixture
+def small(tmp_path: Path) -> Path:
+    path = tmp_path / "small.yaml"
+    path.write_text(SMALL)
+    return path
+
+
+def _same(records: list[dict]) -> list[tuple]:
+    return sorted(tuple(json.dumps(r.get(k), sort_keys=True) for k in SAME) for r in records)
+
+
+def _records(folder: Path) -> list[dict]:
+    return [json.loads(line) for line in (folder / "cases.jsonl").read_text().splitlines()]
+
+
+def test_the_same_seed_gives_the_same_cases(small: Path) -> None:
+    first, again = dry_run(str(small)), dry_run(str(small))
+    assert first == again and len(first) == 4
+    assert len({json.dumps(c["values"], sort_keys=True) for c in first}) == 4
+    more = dry_run(str(small), cases=6)
+    assert more[:4] == first  # a case is the same whatever the number of cases around it
+
+
+def test_pool_and_ray_give_the_same_outcomes_case_by_case(small: Path, tmp_path: Path) -> None:
+    pool = run_sweep(str(small), workers=2, out=tmp_path / "pool")
+    ray = run_sweep(str(small), workers=2, ray=True, out=tmp_path / "ray")
+    assert _same(_records(tmp_path / "pool")) == _same(_records(tmp_path / "ray"))
+    assert pool.data["success_rate"] == ray.data["success_rate"] and pool.data["cases"] == 4
+    assert any(r["slices"] >= 2 for r in _records(tmp_path / "pool"))  # they really cut
+    summary = json.loads((tmp_path / "pool" / "summary.json").read_text())
+    assert summary["success_interval_95"] == [round(x, 4) for x in wilson(pool.data["met"], 4)]
+    assert (tmp_path / "pool" / "cases" / "00000" / "report.json").is_file()
+    assert not (tmp_path / "pool" / "cases" / "00000" / "trace.jsonl").exists()  # kept only with --keep
+
+
+def test_a_reused_process_gives_the_outcome_of_a_fresh_one(small: Path, tmp_path: Path) -> None:
+    """The physics carries nothing from one case to the next: a case run after another in the
+    same process (as on a Ray worker) equals the same case in a process of its own."""
+    from cutpour.sweeping import _specs
+
+    _, specs, _, _, _ = _specs(str(small), None, tmp_path / "out", False)
+    in_this_process = [run_case(specs[1]), run_case(specs[0]), run_case(specs[1])]
+    fresh = list(LocalPool(1).run([specs[1]]))
+    assert _same([in_this_process[0]]) == _same([in_this_process[2]]) == _same(fresh)
+
+
+def test_a_killed_sweep_resumes_with_every_case_exactly_once(small: Path, tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    sweep = subprocess.Popen([sys.executable, "-m", "cutpour.cli", "sweep", str(small), "--workers", "1",
+                              "--out", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    results = out / "cases.jsonl"
+    deadline = time.time() + 120
+    while time.time() < deadline and not (results.is_file() and results.read_text().count("\n") >= 1):
+        time.sleep(0.05)
+    sweep.send_signal(signal.SIGKILL)
+    sweep.wait()
+    done = len(_records(out))
+    assert 1 <= done < 4
+    with (results).open("a") as torn:  # a line cut short by the kill
+        torn.write('{"id": 3, "val')
+    assert main(["sweep", str(small), "--workers", "2", "--out", str(out), "--resume"]) in (0, 1)
+    assert sorted(r["id"] for r in _records(out)) == [0, 1, 2, 3]
+    small.write_text(SMALL.replace("seed: 11", "seed: 12"))
+    assert main(["sweep", str(small), "--out", str(out), "--resume"]) == 2  # changed since: refused
+
+
+def test_a_worker_killed_mid_case_is_run_again_then_recorded(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The first try of case 0 dies (SIGKILL); its second try runs; a case whose every try
+    dies is recorded as an error with the reason, and the others go on."""
+    marker = tmp_path / "died-once"
+
+    def dying(spec: dict) -> dict:
+        if spec["id"] == 0 and not marker.exists():
+            marker.write_text("x")
+            os.kill(os.getpid(), signal.SIGKILL)
+        if spec["id"] == 1:
+            os.kill(os.getpid(), signal.SIGKILL)
+        return {"id": spec["id"], "values": {}, "expect_met": True, "status": "success", "failures": []}
+
+    monkeypatch.setattr("cutpour.sweep_runner.run_case", dying)
+    specs = [{"id": i, "values": {}} for i in range(3)]
+    records = {r["id"]: r for r in LocalPool(2).run(specs)}
+    assert records[0]["status"] == "success" and records[2]["status"] == "success"
+    assert records[1]["status"] == "error" and records[1]["reason"] == "the worker died twice (exit code -9)"
+
+
+@pytest.mark.parametrize("change, message", [
+    ("cases: 4", "cases: Input should be greater than or equal to 1"),
+    ("objects.weisswurst.at:", "vary 'objects.wurst.at': objects has no 'wurst'; did you mean 'weisswurst'?"),
+    ("{integers: [0, 1000]}", "integers: [low, high] with low <= high"),
+    ("scenario: weisswurst_island", "no scenario file or built-in scenario 'weisswurst_iland'"),
+])
+def test_a_malformed_sweep_file_is_exit_2_with_its_place(change: str, message: str, small: Path,
+                                                         capsys: pytest.CaptureFixture[str]) -> None:
+    broken = {"cases: 4": "cases: 0", "objects.weisswurst.at:": "objects.wurst.at:",
+              "{integers: [0, 1000]}": "{integers: [1000, 0]}",
+              "scenario: weisswurst_island": "scenario: weisswurst_iland"}[change]
+    small.write_text(SMALL.replace(change, broken))
+    for argv in (["validate", str(small)], ["sweep", str(small)]):
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        assert message in err and f"{small}:" in err and "Traceback" not in err, err
+
+
+def test_on_surface_keeps_to_what_the_robot_can_stand_at() -> None:
+    kitchen = load_scenario("bread_sink").kitchen
+    region = standing_region(kitchen, "sink_area", margin=0.12, reach=0.40)
+    x0, y0, x1, y1 = region.bounds
+    assert x0 >= 1.1 + 0.12 - 1e-9 and x1 <= 1.75 - 0.12 + 1e-9  # the margin from the edges
+    basin = kitchen.sink
+    assert region.intersection(box(basin.center[0] - basin.size[0] / 2, basin.center[1] - basin.size[1] / 2,
+                                   basin.center[0] + basin.size[0] / 2, basin.center[1] + basin.size[1] / 2)).area == 0
+    # the wall behind the sink area: no standing there, so nothing is placed only in reach of it
+    assert not region.contains(Point(1.62, 0.0)) and region.contains(Point(1.3, 0.0))
+
+
+def test_the_python_api_runs_a_dict_and_a_sweep(small: Path, tmp_path: Path) -> None:
+    import yaml
+
+    import cutpour
+
+    from cutpour.scenario import builtin_scenarios_dir
+
+    scenario = yaml.safe_load((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text())
+    report = cutpour.run(scenario, out=str(tmp_path / "run"), seed=2)  # a YAML 1.1 `on:` key comes back
+    assert report.status == "success" and len(report.outcome["slices"]) == 3
+    summary = cutpour.sweep(small, workers=2, cases=2, out=tmp_path / "sweep")
+    assert summary.data["cases"] == 2 and 0.0 <= summary.success_rate <= 1.0
