@@ -40,7 +40,7 @@ def wilson(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
 
 
 def _reason_class(reason: str) -> str:
-    return re.sub(r"-?\d+(\.\d+)?", "N", reason or "no reason given")
+    return re.sub(r"(?<![A-Za-z_])-?\d+(\.\d+)?", "N", reason or "no reason given")
 
 
 def _stats(values: list[float]) -> dict | None:
@@ -80,6 +80,8 @@ def _bins(records: list[dict], path: str) -> list[dict]:
         key = json.dumps(v, sort_keys=True)
         counts[key][0] += ok
         counts[key][1] += 1
+    if len(counts) < 2:
+        return []  # the same value in every case: nothing to compare
     return [{"value": f"{path} = {k if len(k) < 60 else k[:57] + '...'}", "cases": n, "success_rate": round(m / n, 3)}
             for k, (m, n) in counts.items()]
 
