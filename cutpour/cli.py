@@ -300,6 +300,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except InputError as error:
         print(f"bt-run: error: {error}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:  # what finished is kept (a sweep's cases.jsonl: --resume goes on)
+        print("bt-run: interrupted", file=sys.stderr)
+        return 130
     except Exception as error:  # a bug in cutpour: one line here, the traceback in a file
         from .scenario_run import RunCrashed
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import logging
 import multiprocessing
 import os
 import signal
@@ -217,11 +218,11 @@ class RayPool:
         started_here = self.address is None
         if started_here:
             _stop_left_behind()
-            ray.init(num_cpus=self.workers, include_dashboard=False, log_to_driver=False,
+            ray.init(num_cpus=self.workers, include_dashboard=False, log_to_driver=False, logging_level=logging.ERROR,
                      runtime_env={"env_vars": {"PYTHONPATH": os.pathsep.join(sys.path)}})
             _note_cluster(ray)
         else:
-            ray.init(address=self.address, log_to_driver=False)
+            ray.init(address=self.address, log_to_driver=False, logging_level=logging.ERROR)
         try:
             task = ray.remote(max_retries=1, num_cpus=1)(run_case)
             pending = {task.remote(spec): spec for spec in specs}

@@ -201,7 +201,7 @@ def run_sweep(reference: str, *, workers: int | None = None, ray: str | bool | N
     go to ``out`` (default runs/sweeps/<name>/) as they come."""
     started = time.perf_counter()
     sweep, specs, path, scenario_path, folder = _specs(reference, cases, out, keep)
-    results = Results(folder, sweep_fingerprint(path, scenario_path) + f"-{len(specs)}", len(specs), resume)
+    results = Results(folder, sweep_fingerprint(path, scenario_path), len(specs), resume)
     todo = [s for s in specs if s["id"] not in results.done]
     backend = pick_backend(workers, ray)
     bar = _progress(progress, len(specs), len(specs) - len(todo))
