@@ -76,7 +76,8 @@ def main(argv: list[str] | None = None) -> int:
     for row in rows.values():
         print(f"| {row['backend']} | {row['workers']} | {row['cases']} | {row['wall_s']} | {row['cases_per_min']} |")
     print(f"Ray: a local cluster starts in {overhead['cluster_start_s']} s; a task's round trip takes "
-          f"{overhead['task_round_trip_ms']} ms; with 1 worker a case costs {overhead['per_case_s_vs_pool_1_worker']} s "
+          f"{overhead['task_round_trip_ms']} ms; with 1 worker a case costs "
+          f"{overhead['per_case_s_vs_pool_1_worker']} s "
           "more on Ray than on the pool (the cluster's start included)")
     if args.json:
         args.json.write_text(json.dumps({"rows": rows, "ray_overhead": overhead}, indent=2) + "\n")

@@ -274,7 +274,8 @@ def _sweep(args: argparse.Namespace) -> int:
     return 0 if summary.passed else 1
 
 
-_COMMANDS = {"run": _run, "sweep": _sweep, "robot": _robot, "validate": _validate, "render": _render, "nodes": _nodes, "schema": _schema}
+_COMMANDS = {"run": _run, "sweep": _sweep, "robot": _robot, "validate": _validate, "render": _render, "nodes": _nodes,
+             "schema": _schema}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -11,7 +11,8 @@ from typing import Any
 
 from .scenario import Expect
 
-__all__ = ["Report", "TreeShape", "check_expect", "count_retries", "failures_from_trace", "summary_table", "RECOVERERS", "ABSORBERS"]
+__all__ = ["Report", "TreeShape", "check_expect", "count_retries", "failures_from_trace", "summary_table", "RECOVERERS",
+           "ABSORBERS"]
 
 #: What takes a failure up and goes on (another try, another branch), and what turns it into
 #: a success: the failure's ``recovered_by`` and ``absorbed_by``.

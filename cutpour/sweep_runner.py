@@ -21,7 +21,7 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from dataclasses import dataclass
 from multiprocessing.connection import wait
 from pathlib import Path
@@ -268,5 +268,3 @@ def pick_backend(workers: int | None, ray: str | bool | None) -> Any:
         return RayPool(None if ray is True else str(ray), count)
     return LocalPool(count)
 
-
-ProgressHook = Callable[[dict, int, int], None]
