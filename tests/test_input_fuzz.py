@@ -30,7 +30,8 @@ NAMES = ["bread", "knife", "cup1", "cup2", "island", "sink_area", "big_knife", "
          "{slices}", "{tool}", "$object", "auto", "front"]
 #: Examples per kind of file in the suite; CUTPOUR_FUZZ_EXAMPLES=N for a longer hunt.
 _EXAMPLES = os.environ.get("CUTPOUR_FUZZ_EXAMPLES")
-EXAMPLES = {kind: int(_EXAMPLES) if _EXAMPLES else n for kind, n in (("scenario", 60), ("object", 80), ("tree", 80))}
+EXAMPLES = {kind: int(_EXAMPLES) if _EXAMPLES else n
+            for kind, n in (("scenario", 60), ("object", 80), ("tree", 80), ("sweep", 40))}
 NUMBERS = [math.nan, math.inf, -math.inf, -1.0, 0.0, 1e300, -1e300, 7]
 
 
@@ -135,3 +136,25 @@ def test_mutated_trees_are_valid_or_refused(mutant: tuple[str, str]) -> None:
     name, text = mutant
     with tempfile.TemporaryDirectory() as folder:
         _check(name, text, Path(folder))
+
+
+SWEEPS = sorted((ROOT / "sweeps").glob("*.yaml"))
+
+
+@settings(max_examples=EXAMPLES["sweep"], deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(mutants(SWEEPS))
+def test_mutated_sweeps_are_valid_or_refused(mutant: tuple[str, str]) -> None:
+    """A valid mutant draws its first cases (each possible, or said to be impossible)."""
+    from cutpour.sampling import draw_cases
+    from cutpour.sweep_file import load_sweep
+
+    name, text = mutant
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / name
+        path.write_text(text)
+        report = validate_paths([str(path)])
+        event("valid" if report.problems == 0 else "refused")
+        if report.problems == 0 and "valid sweep" in "\n".join(report.lines):
+            sweep, _, scenario_path, base, loaded = load_sweep(str(path))
+            for case in draw_cases(sweep, base, scenario_path.parent, loaded.kitchen, 2):
+                assert case.problem or case.scenario["name"].startswith(sweep.name)
