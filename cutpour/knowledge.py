@@ -15,8 +15,7 @@ from typing import Annotated, Any, Literal
 from pydantic import Field, model_validator
 
 from .diagnostics import InputErrors
-from .modelcheck import Strict, check_model
-from .yamlsource import load_yaml
+from .modelcheck import Strict, check_file
 
 __all__ = [
     "AFFORDANCES", "POSE_NAMES", "Pose", "Shape", "Cylinder", "Container", "Neck", "Mesh", "CutKnowledge",
@@ -226,11 +225,9 @@ def check_object_file(path: Path, display: str | None = None) -> tuple[ObjectKno
     from .yamlsource import location_of
 
     display = display or str(path)
-    try:
-        data = load_yaml(path, display)
-    except InputErrors as errors:
-        return None, None, errors.diagnostics
-    model, problems = check_model(ObjectKnowledge, data, display)
+    model, data, problems = check_file(ObjectKnowledge, path, display)
+    if data is None:
+        return None, None, problems
     if model is not None and model.type != path.stem:
         problems.append(Diagnostic(location_of(data, "type") or Location(display, 1, 1),
                                    f"the object type {model.type!r} must match the file name", expected=path.stem))

@@ -16,7 +16,7 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 from .diagnostics import Diagnostic, Location, did_you_mean
 from .yamlsource import YMap, YSeq, location_of
 
-__all__ = ["Strict", "check_model"]
+__all__ = ["Strict", "check_model", "check_file"]
 
 M = TypeVar("M", bound=BaseModel)
 
@@ -141,6 +141,21 @@ def check_model(model: type[M], document: Any, file: str) -> tuple[M | None, lis
                 near = did_you_mean(value, re.findall(r"'([^']*)'", str(item.get("ctx", {}).get("expected", ""))))
             diagnostics.append(Diagnostic(where, message, path=_dotted(path), found=found, suggestion=near))
         return None, diagnostics
+
+
+def check_file(model: type[M], path: Any, display: str, data: Any = None) -> tuple[M | None, Any, list[Diagnostic]]:
+    """A file read (unless its ``data`` was read already) and checked against ``model``: (the
+    model or None, the document, the problems)."""
+    from .diagnostics import InputErrors
+    from .yamlsource import load_yaml
+
+    if data is None:
+        try:
+            data = load_yaml(path, display)
+        except InputErrors as errors:
+            return None, None, errors.diagnostics
+    checked, problems = check_model(model, data, display)
+    return checked, data, problems
 
 
 def _dotted(path: tuple) -> str:

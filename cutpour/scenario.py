@@ -16,8 +16,8 @@ from pydantic import Field, model_validator
 from .diagnostics import Diagnostic, InputErrors, Location, did_you_mean
 from .faults import Fault
 from .knowledge import Contents, ObjectKnowledge, Pose, builtin_objects_dir
-from .modelcheck import Strict, check_model
-from .yamlsource import YMap, YSeq, load_yaml, location_of
+from .modelcheck import Strict, check_file, check_model
+from .yamlsource import YMap, load_yaml, location_at
 
 __all__ = [
     "Surface", "Box2D", "Sink", "Kitchen", "RobotPlacement", "Placement", "Task", "Range", "Expect", "Scenario",
@@ -243,7 +243,7 @@ def tool_problems(known: ObjectKnowledge, data: Any, display: str, types: dict[s
     """A cut's ``tool`` names an object type that exists and is a tool (``cut_with``)."""
     if known.cut is None:
         return []
-    where = _deep_location(data, ("cut", "tool")) or Location(display, 1, 1)
+    where = location_at(data, ("cut", "tool")) or Location(display, 1, 1)
     tool = known.cut.tool
     if tool not in types:
         return [Diagnostic(where, f"the {known.type} is cut with {tool!r}, which is no known object type",
@@ -265,7 +265,7 @@ def _references(scenario: Scenario, data: YMap, path: Path, display: str) -> _Re
     from .scene_checks import check_scene
 
     problems: list[Diagnostic] = []
-    where = lambda *keys: _deep_location(data, keys) or Location(display, 1, 1)  # noqa: E731
+    where = lambda *keys: location_at(data, keys) or Location(display, 1, 1)  # noqa: E731
     kitchen_file = _kitchen_path(scenario.kitchen, path)
     kitchen: Kitchen | None = None
     if kitchen_file is None:
@@ -399,18 +399,6 @@ def _fault_references(scenario: Scenario, where: Any, registry: Any) -> list[Dia
     return problems
 
 
-def _deep_location(data: Any, keys: tuple) -> Location | None:
-    node, found = data, None
-    for key in keys:
-        if (isinstance(node, YMap) and key in node) or (isinstance(node, YSeq) and isinstance(key, int)
-                                                        and 0 <= key < len(node)):
-            found = location_of(node, key)
-            node = node[key]
-        else:
-            break
-    return found
-
-
 
 @dataclass
 class LoadedScenario:
@@ -448,12 +436,7 @@ def check_scenario(reference: str, extra_object_dirs: Sequence[str] = (), data: 
     file's document when it has been read already."""
     path = resolve_scenario(reference).resolve()
     display = reference if Path(reference).is_file() else str(path)
-    if data is None:
-        try:
-            data = load_yaml(path, display)
-        except InputErrors as errors:
-            return None, errors.diagnostics
-    scenario, problems = check_model(Scenario, data, display)
+    scenario, data, problems = check_file(Scenario, path, display, data)
     if scenario is None:
         return None, problems
     if extra_object_dirs:

@@ -15,8 +15,8 @@ from typing import Annotated, Any
 from pydantic import Field, model_validator
 
 from .diagnostics import Diagnostic, InputErrors, Location, did_you_mean
-from .modelcheck import Strict, check_model
-from .yamlsource import YMap, load_yaml, location_of
+from .modelcheck import Strict, check_file
+from .yamlsource import YMap, load_yaml, location_at, location_of
 
 __all__ = ["Sweep", "Distribution", "OnSurface", "Constraints", "SweepExpect", "load_sweep", "check_sweep",
            "builtin_sweeps_dir", "resolve_sweep", "set_path", "get_path", "plain", "DISTRIBUTIONS"]
@@ -210,15 +210,10 @@ def check_sweep(path: Path, display: str, data: Any = None) -> tuple[Any, list[D
     base scenario (checked as a run checks it), and every dotted path of ``vary``."""
     from .scenario import check_scenario, resolve_scenario
 
-    if data is None:
-        try:
-            data = load_yaml(path, display)
-        except InputErrors as errors:
-            return None, errors.diagnostics
-    sweep, problems = check_model(Sweep, data, display)
+    sweep, data, problems = check_file(Sweep, path, display, data)
     if sweep is None:
         return None, problems
-    where = (lambda *keys: _location(data, keys) or Location(display, 1, 1))  # noqa: E731
+    where = (lambda *keys: location_at(data, keys) or Location(display, 1, 1))  # noqa: E731
     reference = sweep.scenario
     candidate = (path.parent / reference) if reference.endswith((".yaml", ".yml")) else None
     try:
@@ -256,17 +251,6 @@ def check_sweep(path: Path, display: str, data: Any = None) -> tuple[Any, list[D
     if problems:
         return None, problems
     return (sweep, scenario_path, base, loaded), []
-
-
-def _location(data: Any, keys: tuple) -> Location | None:
-    node, found = data, None
-    for key in keys:
-        if isinstance(node, YMap) and key in node:
-            found = location_of(node, key)
-            node = node[key]
-        else:
-            break
-    return found
 
 
 def _key_location(data: Any, key: str) -> Location | None:

@@ -25,7 +25,7 @@ import yaml
 
 from .diagnostics import Diagnostic, InputErrors, Location
 
-__all__ = ["YMap", "YSeq", "load_yaml", "load_yaml_text", "location_of", "MAX_VALUES", "MAX_BYTES", "MAX_DEPTH"]
+__all__ = ["YMap", "YSeq", "load_yaml", "load_yaml_text", "location_of", "location_at", "MAX_VALUES", "MAX_BYTES", "MAX_DEPTH"]
 
 #: More values than this (counting every alias expansion) and the file is refused.
 MAX_VALUES = 100_000
@@ -66,6 +66,20 @@ def location_of(container: object, key: object = None, *, of_key: bool = False) 
 
 
 _LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's parser: ten times faster
+
+
+def location_at(document: object, keys: tuple) -> Location | None:
+    """Where the value at a path of keys (and list indices) was written: the deepest of them
+    that the document has."""
+    node, found = document, None
+    for key in keys:
+        if (isinstance(node, YMap) and key in node) or (isinstance(node, YSeq) and isinstance(key, int)
+                                                        and 0 <= key < len(node)):
+            found = location_of(node, key)
+            node = node[key]
+        else:
+            break
+    return found
 
 
 class _Open:
