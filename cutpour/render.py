@@ -8,7 +8,7 @@ stable (the snapshot tests compare them with golden files).
 from __future__ import annotations
 
 import json
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import Any
 
 import py_trees
@@ -120,28 +120,38 @@ def _grouped(tree: CompiledTree) -> Iterator[tuple[str, Any]]:
     yield from walk(tree.root, 0)
 
 
-def _dot(tree: CompiledTree, with_params: bool) -> Iterator[str]:
-    shapes = {"sequence": "box", "fallback": "octagon", "parallel": "parallelogram", "decorator": "ellipse",
-              "leaf": "box"}
-    yield f"digraph {json.dumps(tree.name)} {{"
-    yield f"  label={json.dumps(_header(tree))}; labelloc=t;"
-    yield "  node [fontname=\"Helvetica\"];"
+def _nested(tree: CompiledTree, opening: Callable[[str, str], list[str]], closing: str,
+            node: Callable[[str, Any], str]) -> Iterator[str]:
+    """The nodes' lines, each subtree's inside the lines ``opening`` gives it and ``closing``,
+    indented by how deep they are."""
     depth = 1
     for what, item in _grouped(tree):
         pad = "  " * depth
         if what == "open":
-            ident, name = item
-            yield f"{pad}subgraph cluster_{ident} {{"
-            yield f"{pad}  label={json.dumps('subtree ' + name)}; style=dashed;"
+            yield from (pad + line for line in opening(*item))
             depth += 1
         elif what == "close":
             depth -= 1
-            yield "  " * depth + "}"
+            yield "  " * depth + closing
         else:
-            ident, behaviour = item
-            kind = _kind(behaviour)
-            style = ', style="rounded,filled", fillcolor="#eeeeee"' if kind == "leaf" else ""
-            yield f"{pad}{ident} [label={json.dumps(_label(behaviour, with_params))}, shape={shapes[kind]}{style}];"
+            yield pad + node(*item)
+
+
+def _dot(tree: CompiledTree, with_params: bool) -> Iterator[str]:
+    shapes = {"sequence": "box", "fallback": "octagon", "parallel": "parallelogram", "decorator": "ellipse",
+              "leaf": "box"}
+
+    def node(ident: str, behaviour: Any) -> str:
+        kind = _kind(behaviour)
+        style = ', style="rounded,filled", fillcolor="#eeeeee"' if kind == "leaf" else ""
+        return f"{ident} [label={json.dumps(_label(behaviour, with_params))}, shape={shapes[kind]}{style}];"
+
+    yield f"digraph {json.dumps(tree.name)} {{"
+    yield f"  label={json.dumps(_header(tree))}; labelloc=t;"
+    yield "  node [fontname=\"Helvetica\"];"
+    yield from _nested(tree, lambda ident, name: [f"subgraph cluster_{ident} {{",
+                                                  f"  label={json.dumps('subtree ' + name)}; style=dashed;"],
+                       "}", node)
     for ident, _, parent in _numbered(tree):
         if parent is not None:
             yield f"  {parent} -> {ident};"
@@ -151,25 +161,16 @@ def _dot(tree: CompiledTree, with_params: bool) -> Iterator[str]:
 def _mermaid(tree: CompiledTree, with_params: bool) -> Iterator[str]:
     brackets = {"sequence": ("[", "]"), "fallback": ("{{", "}}"), "parallel": ("[/", "/]"),
                 "decorator": ("([", "])"), "leaf": ("[", "]")}
+
+    def node(ident: str, behaviour: Any) -> str:
+        left, right = brackets[_kind(behaviour)]
+        return f"{ident}{left}\"{_label(behaviour, with_params).replace(chr(34), '#quot;')}\"{right}"
+
     yield "---"
     yield f"title: {json.dumps(_header(tree))}"
     yield "---"
     yield "flowchart TD"
-    depth = 1
-    for what, item in _grouped(tree):
-        pad = "  " * depth
-        if what == "open":
-            ident, name = item
-            yield f"{pad}subgraph s{ident}[\"subtree {name}\"]"
-            depth += 1
-        elif what == "close":
-            depth -= 1
-            yield "  " * depth + "end"
-        else:
-            ident, behaviour = item
-            left, right = brackets[_kind(behaviour)]
-            text = _label(behaviour, with_params).replace('"', "#quot;")
-            yield f"{pad}{ident}{left}\"{text}\"{right}"
+    yield from _nested(tree, lambda ident, name: [f"subgraph s{ident}[\"subtree {name}\"]"], "end", node)
     for ident, _, parent in _numbered(tree):
         if parent is not None:
             yield f"  {parent} --> {ident}"
