@@ -99,7 +99,7 @@ def test_a_killed_sweep_resumes_with_every_case_exactly_once(small: Path, tmp_pa
     sweep.send_signal(signal.SIGKILL)
     sweep.wait()
     done = len(_records(out))
-    assert 1 <= done < 4
+    assert 0 < done < 4  # killed halfway: some cases done, not all
     with (results).open("a") as torn:  # a line cut short by the kill
         torn.write('{"id": 3, "val')
     assert main(["sweep", str(small), "--workers", "2", "--out", str(out), "--resume"]) in (0, 1)
