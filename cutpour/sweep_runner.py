@@ -18,7 +18,6 @@ import logging
 import multiprocessing
 import os
 import signal
-import subprocess
 import sys
 import time
 from collections.abc import Iterator
@@ -242,24 +241,45 @@ class RayPool:
 
 
 def _note_cluster(ray: Any) -> None:
+    """Note the sweep and the session folder of the local cluster it started: every process of
+    that cluster names the folder on its command line."""
+    session = ray._private.worker._global_node.get_session_dir_path()
     RAY_NOTE.parent.mkdir(parents=True, exist_ok=True)
-    RAY_NOTE.write_text(json.dumps({"pid": os.getpid(), "address": ray.get_runtime_context().gcs_address}))
+    RAY_NOTE.write_text(json.dumps({"pid": os.getpid(), "session": session}))
 
 
 def _stop_left_behind() -> None:
-    """A local cluster whose sweep is gone (killed) is stopped, so that no Ray processes pile up."""
+    """The processes of a local cluster whose sweep is gone (killed) are stopped, and only
+    those: other Ray clusters on the machine are left alone."""
     if not RAY_NOTE.is_file():
         return
     try:
         note = json.loads(RAY_NOTE.read_text())
         os.kill(int(note["pid"]), 0)
         return  # its sweep is still running: leave it to that sweep
-    except (ProcessLookupError, ValueError, KeyError, json.JSONDecodeError):
+    except (ProcessLookupError, ValueError, KeyError, TypeError, json.JSONDecodeError):
         pass
     except PermissionError:
         return
-    subprocess.run([sys.executable, "-m", "ray.scripts.scripts", "stop", "--force"], capture_output=True, timeout=60)
+    session = note.get("session") if isinstance(note, dict) else None
+    for pid in _processes_naming(session) if session else []:
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except (ProcessLookupError, PermissionError):
+            pass
     RAY_NOTE.unlink(missing_ok=True)
+
+
+def _processes_naming(text: str) -> list[int]:
+    """The processes whose command line holds ``text``."""
+    found = []
+    for entry in Path("/proc").glob("[0-9]*"):
+        try:
+            if text in (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace"):
+                found.append(int(entry.name))
+        except OSError:
+            continue
+    return [pid for pid in found if pid != os.getpid()]
 
 
 def pick_backend(workers: int | None, ray: str | bool | None) -> Any:

@@ -170,3 +170,28 @@ def test_the_python_api_runs_a_dict_and_a_sweep(small: Path, tmp_path: Path) -> 
     assert report.status == "success" and len(report.outcome["slices"]) == 3
     summary = cutpour.sweep(small, workers=2, cases=2, out=tmp_path / "sweep")
     assert summary.data["cases"] == 2 and 0.0 <= summary.success_rate <= 1.0
+
+
+def test_a_ray_cluster_left_by_a_killed_sweep_is_stopped_and_no_other(tmp_path: Path,
+                                                                        monkeypatch: pytest.MonkeyPatch) -> None:
+    from cutpour import sweep_runner
+
+    session = f"/tmp/ray/session_left_behind_{os.getpid()}"
+    left = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(600)", session])
+    other = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(600)", "/tmp/ray/session_other"])
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    note = tmp_path / "ray-cluster.json"
+    note.write_text(json.dumps({"pid": dead.pid, "session": session}))  # its sweep is gone
+    monkeypatch.setattr(sweep_runner, "RAY_NOTE", note)
+    try:
+        sweep_runner._stop_left_behind()
+        assert left.wait(timeout=10) == -signal.SIGKILL and not note.exists()
+        assert other.poll() is None  # another cluster's process is left alone
+        note.write_text(json.dumps({"pid": os.getpid(), "session": "/tmp/ray/session_other"}))
+        sweep_runner._stop_left_behind()  # its sweep still runs: nothing is stopped
+        assert other.poll() is None and note.exists()
+    finally:
+        for process in (left, other):
+            process.kill()
+            process.wait()
