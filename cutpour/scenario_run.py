@@ -31,7 +31,7 @@ class RunOptions:
     max_seconds: float = 600.0
     object_dirs: tuple[str, ...] = ()
     live: Callable[[str], None] | None = None
-    trace: bool = True  # write trace.jsonl beside report.json (a sweep keeps it only with --keep)
+    trace: bool = True  # write trace.jsonl and states.npz beside report.json (a sweep: only with --keep)
 
 
 class RunCrashed(CutpourError):
@@ -72,6 +72,8 @@ def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Rep
     finally:
         session.close()
     report.write(out, trace if options.trace else None)
+    if session.states is not None:
+        session.states.write(out / "states.npz")
     return report, trace, loaded
 
 
@@ -83,6 +85,7 @@ class _Session:
         self.world: Any = None
         self.recorder: Any = None
         self.result: Any = None
+        self.states: Any = None  # the StateRecorder, when the run keeps its files
         self.runner_trace: list[dict] = []
 
     def sim_time(self) -> float:
@@ -99,6 +102,7 @@ class _Session:
         from .world.injector import FaultInjector, missing_objects
         from .world.interface import RobotInterface
         from .world.scene import World
+        from .world.states import StateRecorder
 
         loaded, options, seed = self.loaded, self.options, self.seed
         scenario, tree = loaded.scenario, loaded.tree
@@ -106,6 +110,7 @@ class _Session:
                                          show_robot=options.gui or options.record is not None,
                                          leave_out=missing_objects(scenario.faults))
         injector = FaultInjector(world, scenario.faults, seed)
+        self.states = StateRecorder(world) if options.trace else None
         if options.record is not None:
             from .world.camera import Recorder
 
@@ -118,6 +123,8 @@ class _Session:
 
         def on_tick(runner) -> None:
             injector.tick()
+            if self.states is not None:  # the world as this tick's nodes saw it
+                self.states.record()
             if self.recorder is not None:
                 self.recorder.tick(context.clock())
             if options.live is not None:

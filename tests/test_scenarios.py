@@ -124,3 +124,44 @@ def test_the_other_arm_takes_over_when_the_asked_one_cannot_reach(tmp_path: Path
     assert first["node"] == "resolve_cut" and first["recovered_by"] == "fallback"
     assert "the right arm cannot reach the knife" in first["reason"]
     assert report.retries == 0  # a fallback took it up: nothing was tried again
+
+
+@pytest.mark.parametrize("name", by_scenario("pour_front"))
+def test_every_run_records_its_states_for_a_replay(name: str) -> None:
+    """states.npz (docs/states.md): every tick, every joint, every object while it exists,
+    what each gripper holds, the beads in each container."""
+    import numpy as np
+
+    report, trace, loaded, out = scenario_run(name)
+    states = np.load(out / "states.npz")
+    ticks = report.ticks
+    assert states["t"].shape == (ticks,) and states["q"].shape == (ticks, len(states["joint_names"]))
+    assert {"torso_lift_joint", "r_gripper_l_finger_joint", "l_gripper_r_finger_tip_joint"} <= set(states["joint_names"])
+    assert states["base"].shape == (ticks, 3) and states["held"].shape == (ticks, 2)
+    names = list(states["object_names"])
+    assert names == ["cup1", "cup2"]
+    held = states["held"][:, 0]  # the right gripper (pour_front pours with it)
+    assert set(held) == {-1, names.index("cup1")}  # it takes cup1, then puts it back
+    assert states["cup1.pose"].shape == (ticks, 7) and not np.isnan(states["cup1.pose"]).any()
+    total = states["cup1.beads"] + states["cup2.beads"]
+    assert total[0] == 60 and states["cup2.beads"][-1] >= 54 and (total <= 60).all()
+
+
+def test_the_replay_check_finds_a_robot_inside_the_furniture(tmp_path: Path) -> None:
+    """benchmarks/replay.py, independent of the planner: the parked robot where bread_island
+    puts it touches nothing; the same robot moved into the island is found inside it."""
+    import importlib.util
+
+    import numpy as np
+
+    spec = importlib.util.spec_from_file_location("replay", Path(__file__).parents[1] / "benchmarks" / "replay.py")
+    replay = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(replay)
+    run_scenario("bread_island", RunOptions(out=tmp_path / "run", max_seconds=0.1))
+    states = dict(np.load(tmp_path / "run" / "states.npz"))
+    np.savez(tmp_path / "parked.npz", **states)
+    assert replay.replay(tmp_path / "parked.npz", "bread_island")["frames"] == 0
+    states["base"] = states["base"] + np.array([-0.6, 0.0, 0.0])  # 0.6 m further: into the island
+    np.savez(tmp_path / "inside.npz", **states)
+    found = replay.replay(tmp_path / "inside.npz", "bread_island")
+    assert found["frames"] == len(states["t"]) and found["deepest_mm"] > 100 and found["into"] == "island"

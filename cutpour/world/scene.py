@@ -26,6 +26,7 @@ from .bodies import BEAD_MASS_KG, dynamic_box, half_extents, object_body, partic
 from .containers import floor_thickness_for
 from .kitchen import build_kitchen
 from .pr2 import PR2Body, connect, load_pr2
+from .states import FINGER_JOINTS, finger_angle
 
 __all__ = ["World", "SceneObject", "Grasp", "CutEvent"]
 
@@ -109,6 +110,7 @@ class World:
     base: pin.SE3  # the robot's base_footprint in the world
     objects: dict[str, SceneObject] = field(default_factory=dict)
     furniture: dict[str, list[int]] = field(default_factory=dict)  # surface name (and "walls") -> static bodies
+    openings: dict[str, float] = field(default_factory=lambda: {"left": GRIPPER_OPENING_M, "right": GRIPPER_OPENING_M})
     grasps: dict[str, Grasp] = field(default_factory=dict)  # by arm
     cuts: list[CutEvent] = field(default_factory=list)
     time: float = 0.0
@@ -367,12 +369,13 @@ class World:
         pybullet.resetBaseVelocity(body, linear.tolist(), angular.tolist(), physicsClientId=self.client)
 
     def set_gripper(self, arm: str, opening: float) -> None:
-        """Open the fingers to ``opening`` m (what is seen; the grasp itself is the attachment)."""
+        """Open the fingers to ``opening`` m (what is seen and recorded; the grasp itself is the
+        attachment)."""
+        self.openings[arm] = opening
         if self.robot is None:
             return
-        angle = 0.548 * max(0.0, min(opening, 0.09)) / 0.09
-        names = [n for n in self.robot.joint_index if n.startswith(arm[0] + "_gripper_") and "finger" in n]
-        self.robot.set_joint_positions(names, np.full(len(names), angle))
+        names = [n for n in FINGER_JOINTS[arm] if n in self.robot.joint_index]
+        self.robot.set_joint_positions(names, np.full(len(names), finger_angle(opening)))
 
     def _positions(self, bodies: list[int]) -> np.ndarray:
         """The world positions of ``bodies`` (n x 3)."""

@@ -1,0 +1,85 @@
+"""``states.npz``: the robot and every object at every tick, for any tool to replay a run (a
+viewer, an independent collision check) without cutpour.
+
+The arrays (docs/states.md): ``t`` (T,) simulated s; ``joint_names`` (J,) and ``q`` (T, J),
+every joint the world moves (torso, arms, the grippers' finger joints, radians and metres);
+``base`` (T, 3) x, y, yaw; ``object_names`` (N,), every object that existed (slices appear as
+they are cut); per object ``<name>.pose`` (T, 7) xyz + quaternion xyzw and ``<name>.extents``
+(T, 3) its bounding box, NaN while it does not exist; ``held`` (T, 2) the index into
+``object_names`` held by the right and the left gripper (-1 none); per container
+``<name>.beads`` (T,) the beads inside it.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pybullet
+
+__all__ = ["StateRecorder", "FINGER_JOINTS", "finger_angle"]
+
+#: The finger joints of each gripper, all at one angle (the URDF's mimic joints).
+FINGER_JOINTS = {arm: tuple(f"{arm[0]}_gripper_{side}_finger{tip}_joint" for side in ("l", "r") for tip in ("", "_tip"))
+                 for arm in ("right", "left")}
+#: The finger angle (rad) of a fully opened gripper, and the opening it gives (m).
+FINGER_OPEN_RAD, FINGER_OPEN_M = 0.548, 0.09
+
+
+def finger_angle(opening_m: float) -> float:
+    """The finger joints' angle for a gripper opened ``opening_m`` (what the PR2 model shows)."""
+    return FINGER_OPEN_RAD * max(0.0, min(opening_m, FINGER_OPEN_M)) / FINGER_OPEN_M
+
+
+class StateRecorder:
+    """Collects a world's state once per tick and writes states.npz."""
+
+    def __init__(self, world: Any):
+        self.world = world
+        self.joint_names = [*world.kinematics.joint_names, *FINGER_JOINTS["right"], *FINGER_JOINTS["left"]]
+        self.t: list[float] = []
+        self.q: list[np.ndarray] = []
+        self.base: list[tuple[float, float, float]] = []
+        self.held: list[tuple[int, int]] = []
+        self.objects: dict[str, dict[int, tuple[np.ndarray, np.ndarray]]] = {}  # name -> tick -> (pose, extents)
+        self.beads: dict[str, list[int]] = {}
+
+    def record(self) -> None:
+        world = self.world
+        tick = len(self.t)
+        self.t.append(float(world.time))
+        fingers = [finger_angle(world.openings[arm]) for arm in ("right", "left") for _ in range(4)]
+        self.q.append(np.concatenate([world.positions, fingers]))
+        base = world.base
+        self.base.append((float(base.translation[0]), float(base.translation[1]),
+                          math.atan2(base.rotation[1, 0], base.rotation[0, 0])))
+        for name, thing in world.objects.items():
+            position, orientation = pybullet.getBasePositionAndOrientation(thing.body, physicsClientId=world.client)
+            self.objects.setdefault(name, {})[tick] = (np.array([*position, *orientation]), 2 * thing.half)
+        names = list(self.objects)
+        self.held.append(tuple(names.index(world.holding(arm)) if world.holding(arm) in names else -1
+                               for arm in ("right", "left")))
+        for name, thing in world.objects.items():
+            if thing.knowledge.shape.container is not None:
+                self.beads.setdefault(name, [0] * tick)
+        for name, counts in self.beads.items():
+            counts.append(world.beads_inside(name) if name in world.objects else 0)
+
+    def write(self, path: Path) -> None:
+        ticks = len(self.t)
+        arrays: dict[str, np.ndarray] = {
+            "t": np.array(self.t), "joint_names": np.array(self.joint_names), "q": np.array(self.q).reshape(ticks, -1),
+            "base": np.array(self.base).reshape(ticks, 3), "object_names": np.array(list(self.objects)),
+            "held": np.array(self.held, dtype=np.int32).reshape(ticks, 2),
+        }
+        for name, frames in self.objects.items():
+            pose, extents = np.full((ticks, 7), np.nan), np.full((ticks, 3), np.nan)
+            for tick, (p, e) in frames.items():
+                pose[tick], extents[tick] = p, e
+            arrays[f"{name}.pose"], arrays[f"{name}.extents"] = pose, extents
+        for name, counts in self.beads.items():
+            arrays[f"{name}.beads"] = np.array(counts + [0] * (ticks - len(counts)), dtype=np.int32)
+        np.savez_compressed(path, **arrays)
+
