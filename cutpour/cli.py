@@ -100,7 +100,7 @@ def _parser() -> argparse.ArgumentParser:
     robot.add_argument("--torso", type=_finite, default=None, help="lock the torso at this height (m)")
 
     validate = commands.add_parser(
-        "validate", help="check trees, objects, scenarios and kitchens, reporting every problem",
+        "validate", help="check trees, objects, scenarios, kitchens and sweeps, reporting every problem",
         description="Check files, told apart by their top-level keys; a scenario with every file it pulls in, "
         "with exactly the checks of a run. Every problem is reported with file:line:column; the exit code is 2 "
         "if there is any.",
