@@ -124,6 +124,7 @@ class World:
     _sawn: dict[tuple[str, str], float] = field(default_factory=dict)  # (arm, food) -> blade travel along its edge
     _locked: set[str] = field(default_factory=set)  # arms whose joints do not follow their commands
     _bead_in: dict[int, str] = field(default_factory=dict)  # bead -> the container it was last inside
+    bead_counts: dict[str, int] = field(default_factory=dict)  # container -> beads inside, at the last step
     _driven: set[str] = field(default_factory=set)  # held containers, moved by their velocities
     _armed: dict[tuple[str, str], bool] = field(default_factory=dict)
     _last_edge: dict[str, np.ndarray] = field(default_factory=dict)
@@ -423,7 +424,12 @@ class World:
         """Keep the record of beads arriving in another container than the one they were last
         in (:class:`BeadTransfer`); a bead in the air is on its way, where it lands decides."""
         moves: dict[tuple[str, str], int] = {}
-        for bead, container in self._bead_containers().items():
+        now = self._bead_containers()
+        self.bead_counts = {name: 0 for name, thing in self.objects.items() if thing.knowledge.shape.container}
+        for container in now.values():
+            if container is not None:
+                self.bead_counts[container] += 1
+        for bead, container in now.items():
             if container is None:
                 continue
             last = self._bead_in.get(bead)

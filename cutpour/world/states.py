@@ -64,8 +64,8 @@ class StateRecorder:
         for name, thing in world.objects.items():
             if thing.knowledge.shape.container is not None:
                 self.beads.setdefault(name, [0] * tick)
-        for name, counts in self.beads.items():
-            counts.append(world.beads_inside(name) if name in world.objects else 0)
+        for name, counts in self.beads.items():  # as the world's own bead record counted them
+            counts.append(world.bead_counts.get(name, 0))
 
     def write(self, path: Path) -> None:
         ticks = len(self.t)
