@@ -14,18 +14,37 @@ from cutpour.report import Report
 from cutpour.scenario_run import RunOptions, run_scenario
 from cutpour.scenario import LoadedScenario, builtin_scenarios_dir
 
-__all__ = ["SCENARIOS", "scenario_run", "by_scenario"]
+__all__ = ["SCENARIOS", "scenario_run", "by_scenario", "MODELS"]
 
 SCENARIOS = sorted(builtin_scenarios_dir().glob("*.yaml")) + sorted((builtin_scenarios_dir() / "faults").glob("*.yaml"))
 _OUT = Path(tempfile.mkdtemp(prefix="cutpour-runs-"))
 
 
+#: The kinematic models each run built (the world's and the planner's), by scenario.
+MODELS: dict[str, list] = {}
+
+
 @lru_cache(maxsize=None)
 def scenario_run(name: str) -> tuple[Report, list[dict], LoadedScenario, Path]:
     """The one run of built-in scenario ``name``: its report, trace, loaded scenario and the
-    folder its files were written to."""
+    folder its files were written to; the models it built go to MODELS."""
+    from cutpour.kinematics import RobotModel
+
     out = _OUT / name
-    report, trace, loaded = run_scenario(name, RunOptions(out=out))
+    original = RobotModel.__dict__["pr2"]
+    built: list = []
+
+    def recording(cls, *args, **kwargs):  # noqa: ANN001, ANN202
+        model = original.__func__(cls, *args, **kwargs)
+        built.append(model)
+        return model
+
+    RobotModel.pr2 = classmethod(recording)
+    try:
+        report, trace, loaded = run_scenario(name, RunOptions(out=out))
+    finally:
+        RobotModel.pr2 = original
+    MODELS[name] = built
     return report, trace, loaded, out
 
 

@@ -125,28 +125,23 @@ def test_a_node_stuck_running_fails_at_its_timeout_and_is_reported(tmp_path: Pat
     assert failures[0]["reason"].startswith("timed out after 2.") and "in wait" in failures[0]["reason"]
 
 
-@pytest.mark.parametrize("name", ["cut_unreachable", "pour_unreachable"])
-def test_no_fault_touches_the_planners_model(name: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+FAULT_SCENARIOS = sorted(p.stem for p in FAULTS.glob("*.yaml"))
+
+
+@pytest.mark.parametrize("name", by_scenario(*FAULT_SCENARIOS))
+def test_no_fault_touches_the_planners_model(name: str) -> None:
     """The nodes plan with a kinematic model of their own; after the run it still equals a
-    fresh one (limits, velocities, joints, the URDF's frames): the fault acted on the world."""
+    fresh one (limits, velocities, joints, the URDF's frames): every fault acted on the world."""
     import numpy as np
 
     from cutpour.kinematics import RobotModel
+    from shared_runs import MODELS
 
-    built: list[RobotModel] = []
-    original = RobotModel.pr2.__func__
-
-    def recording(cls, *args, **kwargs):  # noqa: ANN001, ANN202
-        model = original(cls, *args, **kwargs)
-        built.append(model)
-        return model
-
-    monkeypatch.setattr(RobotModel, "pr2", classmethod(recording))
-    report, _, _ = run_scenario(str(FAULTS / f"{name}.yaml"), RunOptions(out=tmp_path))
-    assert report.expect["passed"] and report.faults
-    fresh = original(RobotModel)
-    assert len(built) == 2  # the world's, and the planner's own
-    for model in built:
+    report, _, _, _ = scenario_run(name)
+    assert report.faults and report.expect["passed"]
+    fresh = RobotModel.pr2()
+    assert len(MODELS[name]) == 2  # the world's, and the planner's own
+    for model in MODELS[name]:
         assert model.joint_names == fresh.joint_names
         for attribute in ("lower", "upper", "velocity_limit"):
             assert np.array_equal(getattr(model, attribute), getattr(fresh, attribute)), attribute
