@@ -10,7 +10,6 @@ from pathlib import Path
 
 import pytest
 
-from cutpour.scenario_run import RunOptions, run_scenario
 from cutpour.scenario import builtin_scenarios_dir
 from shared_runs import by_scenario, scenario_run
 
