@@ -15,11 +15,10 @@ from typing import Annotated, Literal, Union
 
 from pydantic import Field, model_validator
 
-from .modelcheck import Strict
+from .modelcheck import Name, Strict
 
 __all__ = ["Strike", "Slip", "Tough", "Unreachable", "Moved", "Noise", "Missing", "Fault", "FAULT_KINDS"]
 
-Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
 NonNegative = Annotated[float, Field(ge=0)]
 
 

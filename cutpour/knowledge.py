@@ -15,7 +15,7 @@ from typing import Annotated, Any, Literal
 from pydantic import Field, model_validator
 
 from .diagnostics import InputErrors
-from .modelcheck import Strict, check_file
+from .modelcheck import Name, Strict, check_file
 
 __all__ = [
     "AFFORDANCES", "POSE_NAMES", "Pose", "Shape", "Cylinder", "Container", "Neck", "Mesh", "CutKnowledge",
@@ -30,7 +30,6 @@ AFFORDANCES = ("cut", "cut_with", "hold", "pick_up", "pour_from", "pour_into", "
 
 Positive = Annotated[float, Field(gt=0)]
 Vec3 = tuple[float, float, float]
-Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
 
 
 def builtin_objects_dir() -> Path:

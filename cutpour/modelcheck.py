@@ -9,16 +9,20 @@ lines pointing into the file, with a "did you mean" for a mistyped key.
 from __future__ import annotations
 
 import re
-from typing import Any, TypeVar
+from typing import Annotated, Any, TypeVar
 
-from pydantic import BaseModel, ConfigDict, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from .diagnostics import Diagnostic, Location, did_you_mean
 from .yamlsource import YMap, YSeq, location_of
 
-__all__ = ["Strict", "check_model", "check_file"]
+__all__ = ["Strict", "Name", "check_model", "check_file"]
 
 M = TypeVar("M", bound=BaseModel)
+
+#: A name in a file (a node type, an object, a surface): letters, digits and _, not starting
+#: with a digit, the same word the blackboard's keys are.
+Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
 
 
 class Strict(BaseModel):

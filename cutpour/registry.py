@@ -49,11 +49,13 @@ _TYPES = tuple(TYPE_WORDS)
 KEY_PATTERN = r"[A-Za-z_][A-Za-z0-9_]*"
 
 
-def is_key(text: object) -> bool:
-    """Whether ``text`` is a blackboard key (:data:`KEY_PATTERN`)."""
-    import re
+_KEY = re.compile(KEY_PATTERN)
 
-    return isinstance(text, str) and re.fullmatch(KEY_PATTERN, text) is not None
+
+def is_key(text: object) -> bool:
+    """Whether ``text`` is a blackboard key (:data:`KEY_PATTERN`): also what a node type's or a
+    parameter's name must be."""
+    return isinstance(text, str) and _KEY.fullmatch(text) is not None
 
 
 @dataclass(frozen=True)
@@ -202,7 +204,6 @@ class NodeType:
 #: Words a tree file gives a meaning of its own: no node type or parameter may take them.
 RESERVED_TYPES = ("subtree",)
 RESERVED_KEYS = ("name", "children", "child", "recovery")
-_WORD = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
 
 def declaration_problems(node_type: NodeType) -> list[str]:
@@ -211,13 +212,13 @@ def declaration_problems(node_type: NodeType) -> list[str]:
     reserved keys, and each default fits its own declaration."""
     problems = []
     for name in (node_type.name, *node_type.aliases):
-        if not isinstance(name, str) or not _WORD.match(name):
+        if not is_key(name):
             problems.append(f"the name {name!r} is not a word (letters, digits and _)")
         elif name in RESERVED_TYPES:
             problems.append(f"{name!r} is reserved for the tree language")
     seen = set()
     for param in node_type.params:
-        if not isinstance(param.name, str) or not _WORD.match(param.name):
+        if not is_key(param.name):
             problems.append(f"the parameter name {param.name!r} is not a word")
         elif param.name in RESERVED_KEYS or param.name in node_type.child_keys:
             problems.append(f"the parameter name {param.name!r} is reserved ({', '.join(RESERVED_KEYS)})")

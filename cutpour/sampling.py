@@ -7,21 +7,19 @@ together) is drawn again from the same stream; how often is counted.
 from __future__ import annotations
 
 import copy
-import tempfile
+from collections.abc import Container
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 from shapely.geometry import Point, box
 from shapely.geometry.base import BaseGeometry
 from shapely.ops import unary_union
 
-from .diagnostics import InputErrors
 from .sweep_file import Distribution, Sweep, plain, set_path
 
-__all__ = ["Case", "draw_case", "draw_cases", "standing_region", "STAND_CLEARANCE_M", "MAX_RESAMPLES"]
+__all__ = ["Case", "NoPlace", "draw_case", "draw_cases", "standing_region", "STAND_CLEARANCE_M", "MAX_RESAMPLES"]
 
 #: The free floor the robot needs beyond a surface's edge to stand at it (m): its base's depth.
 STAND_CLEARANCE_M = 0.7
@@ -82,6 +80,11 @@ def standing_region(kitchen: Any, surface_name: str, margin: float, reach: float
     return region
 
 
+class NoPlace(Exception):
+    """No place on a surface is far enough from its edges and in reach of one the robot can
+    stand at: every draw of the case would be impossible."""
+
+
 class _Drawer:
     """Draws values for one case from its own stream."""
 
@@ -111,13 +114,13 @@ class _Drawer:
             self.regions[key] = standing_region(self.kitchen, *key)
         region = self.regions[key]
         if region.is_empty:
-            raise InputErrors([])  # reported by the caller as an impossible case
+            raise NoPlace()
         x0, y0, x1, y1 = region.bounds
         for _ in range(10_000):
             point = rng.uniform([x0, y0], [x1, y1])
             if region.contains(Point(point)):
                 return _round(point)
-        raise InputErrors([])
+        raise NoPlace()
 
 
 def _too_close(scenario: dict, min_distance: float) -> str:
@@ -155,14 +158,12 @@ def _absolute(scenario: dict, folder: Path) -> dict:
     return scenario
 
 
-def _problem(scenario: dict) -> str:
-    """Why a case's scenario cannot run (its first problem), or "" when it can."""
+def _problem(scenario: dict, base_path: Path) -> str:
+    """Why a case's scenario cannot run (its first problem), or "" when it can: the checks of a
+    run, on the data as it is (its paths are absolute; ``base_path`` only names it)."""
     from .scenario import check_scenario
 
-    with tempfile.TemporaryDirectory() as folder:
-        path = Path(folder) / "case.yaml"
-        path.write_text(yaml.safe_dump(scenario, sort_keys=False))
-        loaded, problems = check_scenario(str(path))
+    loaded, problems = check_scenario(str(base_path), data=scenario)
     errors = [d for d in problems if d.is_error]
     if loaded is not None or not errors:
         return ""
@@ -170,34 +171,38 @@ def _problem(scenario: dict) -> str:
     return first.message + (f" ({first.expected})" if first.expected else "")
 
 
-def draw_case(sweep: Sweep, base: dict, base_folder: Path, kitchen: Any, index: int,
+def draw_case(sweep: Sweep, base: dict, base_path: Path, kitchen: Any, index: int,
               drawer: _Drawer | None = None) -> Case:
-    """Case ``index`` of ``sweep``: drawn from the stream (seed, index), drawn again while it is
-    impossible (at most MAX_RESAMPLES times)."""
+    """Case ``index`` of ``sweep`` (``base``, the scenario read from ``base_path``): drawn from
+    the stream (seed, index), drawn again while it is impossible (at most MAX_RESAMPLES times)."""
     rng = np.random.default_rng([sweep.seed, index])
     drawer = drawer or _Drawer(kitchen)
+    absolute = _absolute(base, base_path.parent)
     resampled, problem = 0, ""
     for attempt in range(MAX_RESAMPLES + 1):
-        scenario = _absolute(base, base_folder)
+        scenario = copy.deepcopy(absolute)
         values: dict[str, Any] = {}
         try:
             for path, distribution in sweep.vary.items():
                 values[path] = drawer.draw(distribution, rng)
                 set_path(scenario, path, copy.deepcopy(values[path]))
-        except InputErrors:
+        except NoPlace:
             problem = "no place on the surface is far enough from its edges and in reach of one the robot stands at"
             break
         scenario["name"] = f"{sweep.name}_{index}"
         problem = _too_close(scenario, sweep.constraints.min_distance) \
             if sweep.constraints and sweep.constraints.min_distance else ""
-        problem = problem or _problem(scenario)
+        problem = problem or _problem(scenario, base_path)
         if not problem:
             return Case(index, values, scenario, resampled)
         resampled = attempt + 1
     return Case(index, values, scenario, resampled, problem=problem or "impossible")
 
 
-def draw_cases(sweep: Sweep, base: dict, base_folder: Path, kitchen: Any, count: int | None = None) -> list[Case]:
+def draw_cases(sweep: Sweep, base: dict, base_path: Path, kitchen: Any, count: int | None = None,
+               skip: Container[int] = ()) -> list[Case]:
+    """Cases 0 to ``count`` (default: the sweep's), but those in ``skip`` (already run)."""
     drawer = _Drawer(kitchen)
-    return [draw_case(sweep, base, base_folder, kitchen, i, drawer) for i in range(count or sweep.cases)]
+    return [draw_case(sweep, base, base_path, kitchen, i, drawer)
+            for i in range(count or sweep.cases) if i not in skip]
 

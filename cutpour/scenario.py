@@ -16,7 +16,7 @@ from pydantic import Field, model_validator
 from .diagnostics import Diagnostic, InputErrors, Location, did_you_mean
 from .faults import Fault
 from .knowledge import Contents, ObjectKnowledge, Pose, builtin_objects_dir
-from .modelcheck import Strict, check_file, check_model
+from .modelcheck import Name, Strict, check_file, check_model
 from .yamlsource import YMap, load_yaml, location_at
 
 __all__ = [
@@ -27,7 +27,6 @@ __all__ = [
 
 Positive = Annotated[float, Field(gt=0)]
 Vec2 = tuple[float, float]
-Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
 
 
 def builtin_scenarios_dir() -> Path:

@@ -84,7 +84,6 @@ class _Session:
         self.loaded, self.options, self.seed = loaded, options, seed
         self.world: Any = None
         self.recorder: Any = None
-        self.result: Any = None
         self.states: Any = None  # the StateRecorder, when the run keeps its files
         self.runner_trace: list[dict] = []
 

@@ -15,13 +15,12 @@ from typing import Annotated, Any
 from pydantic import Field, model_validator
 
 from .diagnostics import Diagnostic, InputErrors, Location, did_you_mean
-from .modelcheck import Strict, check_file
+from .modelcheck import Name, Strict, check_file
 from .yamlsource import YMap, load_yaml, location_at, location_of
 
 __all__ = ["Sweep", "Distribution", "OnSurface", "Constraints", "SweepExpect", "load_sweep", "check_sweep",
            "builtin_sweeps_dir", "resolve_sweep", "set_path", "get_path", "plain", "DISTRIBUTIONS"]
 
-Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
 DISTRIBUTIONS = ("uniform", "normal", "choice", "integers", "on_surface")
 
 

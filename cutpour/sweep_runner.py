@@ -30,7 +30,7 @@ import yaml
 
 from .errors import InputError
 
-__all__ = ["run_case", "LocalPool", "RayPool", "Results", "case_record", "sweep_fingerprint"]
+__all__ = ["run_case", "LocalPool", "RayPool", "Results", "case_record", "error_record", "sweep_fingerprint"]
 
 
 def case_record(case_id: int, values: dict, resampled: int, report: Any) -> dict:
@@ -56,6 +56,12 @@ def case_record(case_id: int, values: dict, resampled: int, report: Any) -> dict
     }
 
 
+def error_record(spec: dict, reason: str, wall_time_s: float = 0.0) -> dict:
+    """The line of cases.jsonl for a case that gave no report (impossible, or its worker died)."""
+    return {"id": spec["id"], "values": spec["values"], "resampled": spec.get("resampled", 0), "expect_met": False,
+            "status": "error", "reason": reason, "failures": [], "wall_time_s": round(wall_time_s, 3)}
+
+
 def run_case(spec: dict) -> dict:
     """Run one case (``spec``: its id, values, scenario as data, output folder, whether to keep
     the trace) and return its record. Used by every backend."""
@@ -63,10 +69,9 @@ def run_case(spec: dict) -> dict:
     from .scenario_run import RunCrashed, RunOptions, run_scenario
 
     started = time.perf_counter()
-    base = {"id": spec["id"], "values": spec["values"], "resampled": spec.get("resampled", 0)}
+    resampled = spec.get("resampled", 0)
     if spec.get("problem"):
-        return {**base, "expect_met": False, "status": "error", "reason": "no possible case: " + spec["problem"],
-                "failures": [], "wall_time_s": 0.0}
+        return error_record(spec, "no possible case: " + spec["problem"])
     out = Path(spec["out"])
     out.mkdir(parents=True, exist_ok=True)
     path = out / "scenario.yaml"
@@ -74,11 +79,10 @@ def run_case(spec: dict) -> dict:
     try:
         report, _, _ = run_scenario(str(path), RunOptions(out=out, trace=spec.get("keep", False)))
     except RunCrashed as crash:
-        return {**case_record(spec["id"], spec["values"], base["resampled"], crash.report), "status": "error"}
+        return {**case_record(spec["id"], spec["values"], resampled, crash.report), "status": "error"}
     except InputErrors as errors:  # validated when drawn: a bug if it happens
-        return {**base, "expect_met": False, "status": "error", "reason": str(errors.diagnostics[0]),
-                "failures": [], "wall_time_s": round(time.perf_counter() - started, 3)}
-    return case_record(spec["id"], spec["values"], base["resampled"], report)
+        return error_record(spec, str(errors.diagnostics[0]), time.perf_counter() - started)
+    return case_record(spec["id"], spec["values"], resampled, report)
 
 
 def sweep_fingerprint(*files: Path) -> str:
@@ -109,15 +113,11 @@ class Results:
                 except json.JSONDecodeError:
                     continue  # a line cut short by a kill: that case runs again
                 self.done[record["id"]] = record
-        elif not resume and self.file.exists():
-            self.file.unlink()
         folder.mkdir(parents=True, exist_ok=True)
         meta.write_text(json.dumps({"fingerprint": fingerprint, "cases": cases}) + "\n")
+        # what is kept, without a torn last line; nothing when starting again
+        self.file.write_text("".join(json.dumps(r) + "\n" for r in self.done.values()))
         self._out = self.file.open("a")
-        if self.done:  # a torn last line is left out of the file as well
-            self._out.close()
-            self.file.write_text("".join(json.dumps(r) + "\n" for r in self.done.values()))
-            self._out = self.file.open("a")
 
     def add(self, record: dict) -> None:
         self.done[record["id"]] = record
@@ -181,9 +181,7 @@ class LocalPool:
                         elif job.tries < 2:  # the process died without an answer: once more
                             self._start(job.spec, job.tries + 1, running)
                         else:
-                            yield {"id": job.spec["id"], "values": job.spec["values"], "expect_met": False,
-                                   "status": "error", "failures": [], "resampled": job.spec.get("resampled", 0),
-                                   "reason": f"the worker died twice (exit code {job.process.exitcode})"}
+                            yield error_record(job.spec, f"the worker died twice (exit code {job.process.exitcode})")
         finally:
             for job in running.values():
                 job.process.kill()
@@ -231,9 +229,7 @@ class RayPool:
                 try:
                     yield ray.get(ready[0])
                 except Exception as error:  # noqa: BLE001 - a task whose worker died twice
-                    yield {"id": spec["id"], "values": spec["values"], "expect_met": False, "status": "error",
-                           "failures": [], "resampled": spec.get("resampled", 0),
-                           "reason": f"the Ray task failed twice: {type(error).__name__}: {str(error)[:200]}"}
+                    yield error_record(spec, f"the Ray task failed twice: {type(error).__name__}: {str(error)[:200]}")
         finally:
             ray.shutdown()
             if started_here:
@@ -255,13 +251,19 @@ def _stop_left_behind() -> None:
         return
     try:
         note = json.loads(RAY_NOTE.read_text())
-        os.kill(int(note["pid"]), 0)
+    except json.JSONDecodeError:
+        note = None
+    if not isinstance(note, dict):
+        RAY_NOTE.unlink(missing_ok=True)  # nothing to find by it
+        return
+    try:
+        os.kill(int(note.get("pid")), 0)
         return  # its sweep is still running: leave it to that sweep
-    except (ProcessLookupError, ValueError, KeyError, TypeError, json.JSONDecodeError):
+    except (ProcessLookupError, ValueError, TypeError):
         pass
     except PermissionError:
         return
-    session = note.get("session") if isinstance(note, dict) else None
+    session = note.get("session")
     for pid in _processes_naming(session) if session else []:
         try:
             os.kill(pid, signal.SIGKILL)

@@ -16,6 +16,7 @@ import re
 import statistics
 import time
 from collections import defaultdict
+from collections.abc import Container
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -176,22 +177,19 @@ def summarize(name: str, records: list[dict], expect: Any, backend: str, wall: f
     return SweepSummary(data)
 
 
-def _specs(reference: str, cases: int | None, out: Path | None, keep: bool
-           ) -> tuple[Any, list[dict], Path, Path, Path]:
-    """(the sweep, a spec per case, the sweep's file, its base scenario's file, the folder)."""
-    sweep, path, scenario_path, base, loaded = load_sweep(reference)
-    folder = out or Path("runs") / "sweeps" / sweep.name
-    drawn = draw_cases(sweep, base, scenario_path.parent, loaded.kitchen, cases)
-    specs = [{"id": c.id, "values": c.values, "resampled": c.resampled, "problem": c.problem,
-              "scenario": c.scenario, "out": str(folder / "cases" / f"{c.id:05d}"), "keep": keep} for c in drawn]
-    return sweep, specs, path, scenario_path, folder
+def _specs(sweep: Any, base: dict, scenario_path: Path, kitchen: Any, folder: Path, keep: bool,
+           count: int | None, skip: Container[int] = ()) -> list[dict]:
+    """A spec per case to run (those in ``skip`` ran already: they are not drawn again)."""
+    return [{"id": c.id, "values": c.values, "resampled": c.resampled, "problem": c.problem, "scenario": c.scenario,
+             "out": str(folder / "cases" / f"{c.id:05d}"), "keep": keep}
+            for c in draw_cases(sweep, base, scenario_path, kitchen, count, skip)]
 
 
 def dry_run(reference: str, cases: int | None = None) -> list[dict]:
     """The cases a sweep would run: their ids, values and how often each was drawn again."""
-    _, specs, _, _, _ = _specs(reference, cases, None, False)
+    sweep, _, scenario_path, base, loaded = load_sweep(reference)
     return [{"id": s["id"], "values": s["values"], "resampled": s["resampled"], "problem": s["problem"]}
-            for s in specs]
+            for s in _specs(sweep, base, scenario_path, loaded.kitchen, Path("."), False, cases)]
 
 
 def run_sweep(reference: str, *, workers: int | None = None, ray: str | bool | None = None, resume: bool = False,
@@ -200,11 +198,13 @@ def run_sweep(reference: str, *, workers: int | None = None, ray: str | bool | N
     """Run a sweep (a sweep file's path or a built-in name) and return its summary; the results
     go to ``out`` (default runs/sweeps/<name>/) as they come."""
     started = time.perf_counter()
-    sweep, specs, path, scenario_path, folder = _specs(reference, cases, out, keep)
-    results = Results(folder, sweep_fingerprint(path, scenario_path), len(specs), resume)
-    todo = [s for s in specs if s["id"] not in results.done]
+    sweep, path, scenario_path, base, loaded = load_sweep(reference)
+    folder = out or Path("runs") / "sweeps" / sweep.name
+    count = cases or sweep.cases
+    results = Results(folder, sweep_fingerprint(path, scenario_path), count, resume)
+    todo = _specs(sweep, base, scenario_path, loaded.kitchen, folder, keep, count, skip=results.done)
     backend = pick_backend(workers, ray)
-    bar = _progress(progress, len(specs), len(specs) - len(todo))
+    bar = _Bar(count, count - len(todo)) if progress else None
     try:
         for record in backend.run(todo):
             results.add(record)
@@ -236,7 +236,3 @@ class _Bar:
 
     def stop(self) -> None:
         self.progress.stop()
-
-
-def _progress(show: bool, total: int, done: int) -> _Bar | None:
-    return _Bar(total, done) if show else None

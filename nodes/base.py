@@ -55,6 +55,7 @@ class Leaf(py_trees.behaviour.Behaviour):
     def __init__(self, name: str, params: dict[str, Any], namespace: str = ""):
         super().__init__(name=name)
         self.params = params
+        self._declared = {p.name: p for p in self.PARAMS}  # what value() checks a read against
         self.namespace = namespace
         self.context: Any = None
         self.blackboard = self.attach_blackboard_client(name=name)
@@ -117,7 +118,7 @@ class Leaf(py_trees.behaviour.Behaviour):
             if not self.blackboard.exists(value.path):
                 raise MissingInput(f"{name} reads {value} but nothing has written {value.key!r} yet")
             value = self.blackboard.get(value.path)
-            param = next((p for p in self.PARAMS if p.name == name), None)
+            param = self._declared.get(name)
             problem = check_value(param, value) if param is not None else None
             if problem:
                 raise MissingInput(f"{name} reads {self.params[name]}: {problem} (expected {param.describe()}, "

@@ -156,5 +156,5 @@ def test_mutated_sweeps_are_valid_or_refused(mutant: tuple[str, str]) -> None:
         event("valid" if report.problems == 0 else "refused")
         if report.problems == 0 and "valid sweep" in "\n".join(report.lines):
             sweep, _, scenario_path, base, loaded = load_sweep(str(path))
-            for case in draw_cases(sweep, base, scenario_path.parent, loaded.kitchen, 2):
+            for case in draw_cases(sweep, base, scenario_path, loaded.kitchen, 2):
                 assert case.problem or case.scenario["name"].startswith(sweep.name)

@@ -195,7 +195,11 @@ class World:
                 break
 
     def _dynamic_bodies(self) -> list[int]:
-        return [o.body for o in self.objects.values()] + [b for beads in self.contents.values() for b in beads]
+        return [o.body for o in self.objects.values()] + self._beads()
+
+    def _beads(self) -> list[int]:
+        """Every bead of every container's contents."""
+        return [b for beads in self.contents.values() for b in beads]
 
     def _wake(self, body: int) -> None:
         pybullet.changeDynamics(body, -1, activationState=pybullet.ACTIVATION_STATE_WAKE_UP,
@@ -337,7 +341,7 @@ class World:
             return 0.0
         body = self.objects[name].body
         mass = pybullet.getDynamicsInfo(body, -1, physicsClientId=self.client)[0]
-        beads = [b for bodies in self.contents.values() for b in bodies]
+        beads = self._beads()
         if beads:
             inside = self._inside(name, self._positions(beads))
             mass += BEAD_MASS_KG * int(np.count_nonzero(inside))
@@ -345,7 +349,7 @@ class World:
 
     def beads_inside(self, container: str) -> int:
         """How many beads (of any container) are inside ``container`` now."""
-        beads = [b for bodies in self.contents.values() for b in bodies]
+        beads = self._beads()
         if not beads or container not in self.objects or self.objects[container].knowledge.shape.container is None:
             return 0
         return int(np.count_nonzero(self._inside(container, self._positions(beads))))
@@ -408,7 +412,7 @@ class World:
 
     def _bead_containers(self) -> dict[int, str | None]:
         """Every bead, and the container it is inside now (None: in the air, or spilled)."""
-        beads = [b for bodies in self.contents.values() for b in bodies]
+        beads = self._beads()
         now: dict[int, str | None] = dict.fromkeys(beads)
         if not beads:
             return now
