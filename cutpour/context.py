@@ -34,5 +34,6 @@ class RunContext:
     world: Any = None  # cutpour.world.interface.RobotInterface, when a scenario runs
     robot: Any = None  # cutpour.kinematics.RobotModel: the planner's own, no fault touches it
     knowledge: Any = None  # object knowledge by type
+    kitchen: Any = None  # cutpour.scenario.Kitchen: the robot's map of the kitchen it works in
     on_start: list[Any] = field(default_factory=list)  # called with each leaf as it starts
     extras: dict[str, Any] = field(default_factory=dict)

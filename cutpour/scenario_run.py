@@ -3,6 +3,7 @@ in simulated time, measure the outcome, write the report (and the video)."""
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 import traceback
@@ -10,6 +11,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from .context import RunContext
 from .errors import CutpourError
@@ -109,14 +112,15 @@ class _Session:
                                          show_robot=options.gui or options.record is not None,
                                          leave_out=missing_objects(scenario.faults))
         injector = FaultInjector(world, scenario.faults, seed)
-        self.states = StateRecorder(world) if options.trace else None
         if options.record is not None:
             from .world.camera import Recorder
 
             self.recorder = Recorder(world, options.record)
         # the nodes see the world through the robot's senses and actuators, and plan with a
         # kinematic model of their own, which no fault can touch
-        context = RunContext(world=RobotInterface(world), robot=RobotModel.pr2(), knowledge=loaded.knowledge)
+        context = RunContext(world=RobotInterface(world), robot=RobotModel.pr2(), knowledge=loaded.knowledge,
+                             kitchen=loaded.kitchen)
+        self.states = StateRecorder(world, lambda: _clearance_now(context, world)) if options.trace else None
         context.extras["seed"] = seed
         context.on_start.append(injector.node_started)
 
@@ -153,6 +157,16 @@ class _Session:
             self.recorder.close()
         if self.world is not None:
             self.world.close()
+
+
+def _clearance_now(context: RunContext, world: Any) -> float:
+    """The least clearance of the robot now to anything the last motion may not touch, by the
+    planner's collision model (NaN before the first motion)."""
+    guard = context.extras.get("motion_guard")
+    if guard is None:
+        return math.nan
+    moving = np.ones(context.robot.nv, dtype=bool)
+    return guard.scene.clearance(world.positions, guard.allowed, moving).distance_m
 
 
 def live_printer() -> Callable[[str], None] | None:

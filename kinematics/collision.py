@@ -1,24 +1,52 @@
-"""The robot's collision geometry and the obstacles around it, for clearance queries.
+"""The robot's collision geometry and everything around it, for clearance queries and for IK
+that keeps away from obstacles.
 
-Pinocchio's GeometryModel with coal: the PR2 URDF's collision meshes on the reduced model's
-joints, self-collision pairs as the SRDF that example-robot-data ships leaves them (its
-disabled pairs removed), and obstacles as boxes fixed in the robot's base frame (a counter, a
-wall). :meth:`CollisionModel.clearance` is the least distance between a robot link and an
-obstacle (negative: how deep inside) at some joint positions. Everything is in the URDF root
-frame (base_footprint), as the rest of ``kinematics`` is.
+Pinocchio and coal: the PR2 URDF's collision meshes as their convex hulls (what PyBullet
+collides, so a replay there agrees), on the reduced model's joints, the fingers as an open
+gripper has them; self-collision pairs as the SRDF that example-robot-data ships leaves them.
+Obstacles (a counter, a wall, a cup) are boxes and cylinders at poses in the world; a held
+object is a body fixed to its gripper. Everything the queries return is in the URDF root frame
+(base_footprint), as the rest of ``kinematics`` is; :meth:`CollisionScene.set_base` says where
+that frame stands in the world.
+
+Each pair of bodies has a *floor*: the least distance allowed between them (m). It is
+:data:`SAFETY_MARGIN_M` unless an :class:`Allowance` lowers it (the fingers on the object they
+grasp) or raises it (a blade kept above the board). A pair closer than its floor is a
+collision. A cheap first pass (a bounding sphere per moving body against each obstacle's box)
+leaves only the near pairs for coal's exact distance.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
 
-from .robot import RobotModel, pr2_urdf_path
+from .robot import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, RobotModel, pr2_urdf_path
 
-__all__ = ["CollisionModel", "Clearance", "pr2_srdf_path"]
+__all__ = ["CollisionScene", "CollisionModel", "Shape", "Allowance", "Proximity", "PathCheck", "pr2_srdf_path",
+           "SAFETY_MARGIN_M", "CHECK_STEP_M", "INFLUENCE_M", "TOUCH"]
+
+#: The least clearance a motion keeps to anything it may not touch (m): a replay with other
+#: convex hulls, and the tracking error of the controller, stay clear of contact.
+SAFETY_MARGIN_M = 0.005
+#: No point of any moving body moves further than this between two checks of a motion (m).
+CHECK_STEP_M = 0.01
+#: Pairs nearer than this become constraints of a collision-avoiding IK step (m).
+INFLUENCE_M = 0.05
+#: The floor of a contact allowed at any depth (the fingers on what they grasp).
+TOUCH = -math.inf
+#: The fraction of the way to its floor a pair may close in one IK step (a velocity damper).
+_DAMPER = 0.5
+#: The PR2 finger joints, held open in the collision model (an approaching gripper is open).
+_FINGERS = tuple(f"{side}_gripper_{finger}_joint" for side in "lr"
+                 for finger in ("l_finger", "r_finger", "l_finger_tip", "r_finger_tip"))
+_FINGER_OPEN_RAD = 0.548
 
 
 def pr2_srdf_path() -> Path:
@@ -27,53 +55,457 @@ def pr2_srdf_path() -> Path:
 
 
 @dataclass(frozen=True)
-class Clearance:
-    """The least distance found (m; negative: the depth inside), and between what."""
+class Shape:
+    """A box (``half`` its half extents) or a cylinder about its z axis (``half``: radius,
+    radius, half length), in its own frame."""
+
+    kind: str
+    half: tuple[float, float, float]
+
+    @classmethod
+    def box(cls, half: Sequence[float]) -> "Shape":
+        return cls("box", tuple(float(h) for h in half))
+
+    @classmethod
+    def cylinder(cls, radius: float, length: float) -> "Shape":
+        return cls("cylinder", (float(radius), float(radius), float(length) / 2))
+
+    def geometry(self) -> Any:
+        import coal
+
+        if self.kind == "cylinder":
+            return coal.Cylinder(self.half[0], 2 * self.half[2])
+        return coal.Box(*(2 * np.asarray(self.half)))
+
+
+@dataclass(frozen=True)
+class Allowance:
+    """Which contacts a motion may make: floors (m) by (body, obstacle) name. A body name may
+    be a link, a held object, or ``"<arm> gripper"`` for the palm and fingers of that arm."""
+
+    floors: Mapping[tuple[str, str], float] = field(default_factory=dict)
+
+    def floor(self, body: str, group: str, obstacle: str) -> float:
+        floors = self.floors
+        for key in ((body, obstacle), (group, obstacle), (obstacle, body), (obstacle, group)):
+            if key in floors:
+                return floors[key]
+        return SAFETY_MARGIN_M
+
+    def merged(self, other: Mapping[tuple[str, str], float]) -> "Allowance":
+        return Allowance({**self.floors, **other})
+
+
+@dataclass(frozen=True)
+class Proximity:
+    """The distance between two bodies (m; negative: how deep one is in the other), the floor
+    of that pair, the nearest points (base frame) and the normal pushing ``body`` away."""
 
     distance_m: float
-    link: str
+    body: str
     obstacle: str
+    floor_m: float = SAFETY_MARGIN_M
+    point: np.ndarray | None = None
+    normal: np.ndarray | None = None
+
+    @property
+    def colliding(self) -> bool:
+        return self.distance_m < self.floor_m
+
+    def describe(self, way: str = "would pass") -> str:
+        """In words: "the right upper arm would pass 120 mm into the sink_area"."""
+        body, other = _words(self.body), _words(self.obstacle)
+        if self.distance_m < 0:
+            return f"the {body} {way} {-self.distance_m * 1000:.0f} mm into the {other}"
+        return (f"the {body} {way} {self.distance_m * 1000:.0f} mm from the {other} "
+                f"(it keeps {self.floor_m * 1000:.0f} mm)")
+
+
+def _words(name: str) -> str:
+    """A link name as words ("r_upper_arm_link" -> "right upper arm"), others unchanged."""
+    if name.endswith("_link"):
+        name = name[: -len("_link")]
+        side = {"l": "left", "r": "right"}.get(name[:1]) if name[1:2] == "_" else None
+        words = name[2:] if side else name
+        return f"{side + ' ' if side else ''}{words.replace('_', ' ')}"
+    return name
+
+
+@dataclass(frozen=True)
+class PathCheck:
+    """A motion's check: its least clearance to anything it may not touch (``least.body`` is
+    empty when nothing came within :data:`INFLUENCE_M`), the first collision (None: it is
+    free; an allowed contact deeper than allowed is one too) and how many configurations were
+    checked."""
+
+    least: Proximity
+    collision: Proximity | None
+    at: int
+    checks: int
+
+
+@dataclass
+class _Body:
+    """A geometry that moves with the robot (a link's hull, a held object) or stands still
+    (an obstacle: joint 0, placed in the world)."""
+
+    name: str
+    joint: int
+    placement: pin.SE3  # in its joint's frame; for an obstacle, in the world
+    geometry: Any
+    center: np.ndarray  # of its bounding sphere, in its own frame
+    radius: float
+    half: np.ndarray  # of its bounding box, in its own frame
+    arm: str = ""  # the arm it belongs to ('' for the body, the head, obstacles)
+    group: str = ""  # "<arm> gripper" for palm and fingers
+
+
+class CollisionScene:
+    """The collision geometry of a :class:`RobotModel` and of the world around it.
+
+    Not thread-safe (it shares the robot model's ``data`` in :meth:`constraints`); build one
+    per planner.
+    """
+
+    def __init__(self, robot: RobotModel, self_collisions: bool = True):
+        import coal
+
+        self.robot = robot
+        geometry_robot = RobotModel.pr2(locked={name: _FINGER_OPEN_RAD for name in _FINGERS})
+        package_dir = str(pr2_urdf_path().parents[4])  # package://example-robot-data/... resolves below it
+        model = pin.buildGeomFromUrdf(geometry_robot.model, str(robot.urdf_path), pin.GeometryType.COLLISION,
+                                      package_dirs=[package_dir])
+        self.links: list[_Body] = []
+        for obj in model.geometryObjects:
+            shape = obj.geometry
+            if isinstance(shape, coal.BVHModelBase):
+                shape.buildConvexRepresentation(False)
+                shape = shape.convex
+                points = np.asarray(shape.points())
+            else:
+                points = _box_corners(np.asarray(getattr(shape, "halfSide", np.full(3, 0.05))))
+            link = obj.name.rsplit("_", 1)[0]
+            lo, hi = points.min(axis=0), points.max(axis=0)
+            center = (lo + hi) / 2
+            self.links.append(_Body(
+                link, obj.parentJoint, obj.placement, shape, center,
+                float(np.max(np.linalg.norm(points - center, axis=1))), (hi - lo) / 2,
+                arm={"l": "left", "r": "right"}.get(link[:1], "") if link[1:2] == "_" else "",
+                group=(f"{'left' if link[0] == 'l' else 'right'} gripper"
+                       if "_gripper_" in link and link[1:2] == "_" else "")))
+        self.self_pairs: list[tuple[int, int]] = []
+        if self_collisions:
+            model.addAllCollisionPairs()
+            pin.removeCollisionPairs(geometry_robot.model, model, str(pr2_srdf_path()))
+            self.self_pairs = [(p.first, p.second) for p in model.collisionPairs]
+        self._moved_by = self._supports()
+        self._reach = self._joint_reach()
+        self.obstacles: list[_Body] = []
+        self.held: dict[str, _Body] = {}  # by arm
+        self.base = pin.SE3.Identity()
+        self._data = robot.model.createData()
+        self._request = coal.DistanceRequest()
+        self._result = coal.DistanceResult()
+        self._obstacle_arrays: tuple | None = None
+        self._pair_cache: dict = {}
+        self._floor_cache: tuple | None = None
+        self._radii_cache: tuple | None = None
+
+    # -- the world -----------------------------------------------------------------------------
+
+    def set_base(self, base_world: pin.SE3) -> None:
+        """Where the robot's base_footprint stands in the world."""
+        self.base = base_world.copy()
+        self._obstacle_arrays = None
+
+    def set_obstacles(self, obstacles: Iterable[tuple[str, Shape, pin.SE3]]) -> None:
+        """The obstacles (name, shape, pose in the world), replacing those set before. Several
+        may share a name (the pieces of a worktop around its sink)."""
+        self.obstacles = [_Body(name, 0, pose.copy(), shape.geometry(), np.zeros(3), float(np.linalg.norm(shape.half)),
+                                np.asarray(shape.half)) for name, shape, pose in obstacles]
+        self._obstacle_arrays = None
+
+    def hold(self, arm: str, name: str, shape: Shape, in_gripper: pin.SE3) -> None:
+        """``arm``'s gripper holds object ``name`` at ``in_gripper`` (its pose in the gripper frame)."""
+        frame = self.robot.model.frames[self.robot.frame_id(PR2_GRIPPER_FRAMES[arm])]
+        self.held[arm] = _Body(name, frame.parentJoint, frame.placement * in_gripper, shape.geometry(), np.zeros(3),
+                               float(np.linalg.norm(shape.half)), np.asarray(shape.half), arm=arm,
+                               group=f"{arm} held")
+        self._pair_cache.clear()
+
+    def let_go(self, arm: str) -> None:
+        self.held.pop(arm, None)
+        self._pair_cache.clear()
+
+    # -- queries -------------------------------------------------------------------------------
+
+    def moving_bodies(self, moving: np.ndarray) -> list[_Body]:
+        """The robot's bodies (links, held objects) that the joints of mask ``moving`` carry."""
+        joints = {int(j) for j in np.flatnonzero(moving)}
+        return [b for b in [*self.links, *self.held.values()] if self._moved_by[b.joint] & joints]
+
+    def proximities(self, positions: np.ndarray, allowance: Allowance, moving: np.ndarray,
+                    within: float = INFLUENCE_M) -> list[Proximity]:
+        """Exact distances of the pairs with a body that ``moving`` carries, among those the
+        first pass finds within ``within`` of their floor, nearest first."""
+        q = self.robot.to_q(positions)
+        pin.forwardKinematics(self.robot.model, self._data, q)
+        return self._proximities(self._data, allowance, self.moving_bodies(moving), within, with_points=False)
+
+    def clearance(self, positions: np.ndarray, allowance: Allowance | None = None,
+                  moving: np.ndarray | None = None, within: float = INFLUENCE_M) -> Proximity:
+        """The least clearance (m) of the bodies ``moving`` carries (default: every joint) to
+        anything they may not touch, as a :class:`Proximity`; when nothing is within
+        ``within``, a Proximity of that distance between no bodies."""
+        moving = np.ones(self.robot.nv, dtype=bool) if moving is None else moving
+        found = self.proximities(positions, allowance or Allowance(), moving, within)
+        return _least(found, within)
+
+    def check_path(self, waypoints: np.ndarray, allowance: Allowance, stop_at_first: bool = True) -> PathCheck:
+        """Check the configurations of a piecewise-linear joint path, finely enough that no
+        point of a moving body moves more than :data:`CHECK_STEP_M` between two checks (a bound
+        from each joint's reach, so it holds in every configuration)."""
+        waypoints = np.atleast_2d(np.asarray(waypoints, dtype=float))
+        moving = np.any(np.abs(waypoints - waypoints[0]) > 1e-12, axis=0)
+        bodies = self.moving_bodies(moving)
+        least, first, at, checks = Proximity(math.inf, "", ""), None, -1, 0
+        if not bodies:
+            return PathCheck(least, None, -1, 0)
+        configs = [waypoints[0]]
+        for a, b in zip(waypoints[:-1], waypoints[1:]):
+            sweep = float(np.abs(b - a) @ self._reach)
+            n = max(1, math.ceil(sweep / CHECK_STEP_M))
+            configs.extend(a + (b - a) * (k / n) for k in range(1, n + 1))
+        model, data = self.robot.model, self._data
+        for index, positions in enumerate(configs):
+            pin.forwardKinematics(model, data, self.robot.to_q(positions))
+            found = self._proximities(data, allowance, bodies, INFLUENCE_M, with_points=False)
+            checks += 1
+            near = _least(found, math.inf)
+            if near.distance_m < least.distance_m:
+                least = near
+            hit = next((p for p in found if p.colliding), None)
+            if hit is not None and (first is None or hit.distance_m - hit.floor_m < first.distance_m - first.floor_m):
+                first, at = hit, index
+                if stop_at_first:
+                    break
+        return PathCheck(least, first, at, checks)
+
+    def constraints(self, positions: np.ndarray, allowance: Allowance, moving: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray] | None:
+        """Rows ``G dq <= h`` that keep every pair within :data:`INFLUENCE_M` from closing on
+        its floor faster than a damper allows, in one IK step ``dq``. The robot model's data
+        must hold the joint Jacobians at ``positions`` (``pin.computeJointJacobians``)."""
+        model, data = self.robot.model, self.robot.data
+        rows, bounds = [], []
+        for near in self._proximities(data, allowance, self.moving_bodies(moving), INFLUENCE_M, with_points=True):
+            if near.floor_m == TOUCH:
+                continue
+            row = np.zeros(self.robot.nv)
+            for joint, point, sign in near.point:  # (joint, point, +1 for the body, -1 for the other)
+                if joint == 0:
+                    continue
+                jacobian = pin.getJointJacobian(model, data, joint, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+                lever = point - data.oMi[joint].translation
+                linear = jacobian[:3] - pin.skew(lever) @ jacobian[3:]
+                row += sign * (near.normal @ linear)
+            rows.append(-row)
+            bounds.append(_DAMPER * (near.distance_m - near.floor_m))
+        if not rows:
+            return None
+        return np.array(rows), np.array(bounds)
+
+    # -- internals -----------------------------------------------------------------------------
+
+    def _supports(self) -> list[set[int]]:
+        """For each joint of the model, the velocity indices of the joints that move it."""
+        model = self.robot.model
+        moved = []
+        for jid in range(model.njoints):
+            moved.append({model.joints[j].idx_v for j in model.supports[jid] if j > 0})
+        return moved
+
+    def _joint_reach(self) -> np.ndarray:
+        """Per joint (velocity index), how far a point of a body it carries can be from it: the
+        link lengths down the chain plus the body's size (m), so that a step of ``dq`` moves no
+        point further than ``|dq| @ reach``. A prismatic joint moves points by its own travel."""
+        model = self.robot.model
+        reach = np.zeros(self.robot.nv)
+        bodies = [*self.links]
+        for jid in range(1, model.njoints):
+            joint = model.joints[jid]
+            if joint.shortname().startswith("JointModelP") and "Planar" not in joint.shortname():
+                reach[joint.idx_v] = 1.0
+                continue
+            longest = 0.0
+            for body in bodies:
+                if jid not in model.supports[body.joint]:
+                    continue
+                chain = [j for j in model.supports[body.joint] if j > jid or j == body.joint]
+                length = sum(np.linalg.norm(model.jointPlacements[j].translation) for j in chain if j != jid)
+                length += np.linalg.norm(body.placement.act(body.center)) + body.radius
+                longest = max(longest, length)
+            # a held object can reach further than the gripper: the longest tool the PR2 holds
+            reach[joint.idx_v] = longest + _HELD_REACH_M
+        return reach
+
+    def _arrays(self) -> tuple:
+        """Obstacles in the base frame: rotations, translations, half extents of their boxes."""
+        if self._obstacle_arrays is None:
+            to_base = self.base.inverse()
+            items = list(self.obstacles)
+            poses = [to_base * o.placement for o in items]
+            self._obstacle_arrays = (
+                items, poses,
+                np.array([p.rotation for p in poses]).reshape(-1, 3, 3),
+                np.array([p.translation for p in poses]).reshape(-1, 3),
+                np.array([o.half for o in items]).reshape(-1, 3),
+            )
+        return self._obstacle_arrays
+
+    def _proximities(self, data: pin.Data, allowance: Allowance, bodies: list[_Body], within: float,
+                     with_points: bool) -> list[Proximity]:
+        import coal
+
+        items, poses, rotations, translations, halves = self._arrays()
+        robot_bodies = [*self.links, *self.held.values()]
+        placed = [data.oMi[b.joint] * b.placement for b in robot_bodies]
+        centers = np.array([pose.act(b.center) for b, pose in zip(robot_bodies, placed)])
+        radii = self._radii(robot_bodies)
+        index = {id(b): i for i, b in enumerate(robot_bodies)}
+        moving = [index[id(b)] for b in bodies if id(b) in index]
+        obstacle_floors, pairs, pair_floors = self._floors(allowance, robot_bodies, items, frozenset(moving))
+        reach = within + _FIRST_PASS_SLACK_M
+        candidates: list[tuple[int, _Body, pin.SE3, float]] = []
+        if items and moving:
+            # first pass: each moving body's bounding sphere against each obstacle's box
+            local = np.einsum("mji,bmj->bmi", rotations, centers[moving][:, None, :] - translations[None])
+            outside = np.maximum(np.abs(local) - halves[None], 0.0)
+            floors = obstacle_floors[moving]
+            gap = np.linalg.norm(outside, axis=2) - radii[moving][:, None] - floors
+            for row, m in zip(*np.nonzero(gap < reach)):
+                candidates.append((moving[row], items[m], poses[m], float(floors[row, m])))
+        if len(pairs):
+            gap = (np.linalg.norm(centers[pairs[:, 0]] - centers[pairs[:, 1]], axis=1)
+                   - radii[pairs[:, 0]] - radii[pairs[:, 1]] - pair_floors)
+            for k in np.flatnonzero(gap < reach):
+                a, b = pairs[k]
+                candidates.append((int(a), robot_bodies[b], placed[b], float(pair_floors[k])))
+        found: list[Proximity] = []
+        request, result = self._request, self._result
+        for i, other, other_pose, floor in candidates:
+            body, pose = robot_bodies[i], placed[i]
+            result.clear()
+            distance = coal.distance(body.geometry, coal.Transform3s(pose.rotation, pose.translation),
+                                     other.geometry, coal.Transform3s(other_pose.rotation, other_pose.translation),
+                                     request, result)
+            if within > 0 and distance - floor >= within:
+                continue
+            if with_points:
+                points = [(body.joint, np.asarray(result.getNearestPoint1()), 1.0),
+                          (other.joint, np.asarray(result.getNearestPoint2()), -1.0)]
+                found.append(Proximity(float(distance), body.name, other.name, floor, points,
+                                       -np.asarray(result.normal)))
+            else:
+                found.append(Proximity(float(distance), body.name, other.name, floor))
+        found.sort(key=lambda p: p.distance_m - p.floor_m)
+        return found
+
+    def _radii(self, robot_bodies: list[_Body]) -> np.ndarray:
+        key = len(robot_bodies), tuple(id(b) for b in self.held.values())
+        if self._radii_cache is None or self._radii_cache[0] != key:
+            self._radii_cache = (key, np.array([b.radius for b in robot_bodies]))
+        return self._radii_cache[1]
+
+    def _floors(self, allowance: Allowance, robot_bodies: list[_Body], items: list[_Body], moving: frozenset[int]
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The floors of every robot body against every obstacle, the robot pairs to check
+        (moving body first) and their floors; a pair allowed to touch at any depth has the floor
+        -inf, which the first pass never keeps. Cached for one allowance."""
+        key = (id(allowance), id(self.obstacles), moving, tuple(id(b) for b in self.held.values()))
+        if self._floor_cache is not None and self._floor_cache[0] == key and self._floor_cache[1] is allowance:
+            return self._floor_cache[2]
+
+        def floor(a: _Body, b: _Body) -> float:
+            value = allowance.floor(a.name, a.group, b.name)
+            if value == SAFETY_MARGIN_M and b.group:
+                value = allowance.floor(a.name, a.group, b.group)
+            return value
+
+        obstacle_floors = np.array([[floor(body, obstacle) for obstacle in items] for body in robot_bodies]
+                                   ).reshape(len(robot_bodies), len(items))
+        pairs = np.array(self._pairs_between(robot_bodies, moving), dtype=int).reshape(-1, 2)
+        pair_floors = np.array([floor(robot_bodies[a], robot_bodies[b]) for a, b in pairs], dtype=float)
+        value = (obstacle_floors, pairs, pair_floors)
+        self._floor_cache = (key, allowance, value)
+        return value
+
+    def _pairs_between(self, robot_bodies: list[_Body], moving: frozenset[int]) -> list[tuple[int, int]]:
+        """Pairs of two robot bodies with at least one of them moving (the moving one first):
+        the SRDF's self-collision pairs, and each held object against the robot's links (but
+        its own gripper's) and against the object the other gripper holds."""
+        key = (moving, tuple(sorted((arm, id(b)) for arm, b in self.held.items())))
+        cached = self._pair_cache.get(key)
+        if cached is not None:
+            return cached
+        pairs = set(self.self_pairs)
+        links = len(self.links)
+        for k, (arm, thing) in enumerate(self.held.items()):
+            i = links + k
+            for j, other in enumerate(robot_bodies):
+                if j != i and not (other.arm == arm and other.joint == thing.joint):
+                    pairs.add((min(i, j), max(i, j)))
+        out = []
+        for a, b in sorted(pairs):
+            if a in moving:
+                out.append((a, b))
+            elif b in moving:
+                out.append((b, a))
+        self._pair_cache[key] = out
+        return out
+
+
+#: How far beyond the distances asked for the first pass keeps pairs (m): it bounds with
+#: spheres, so a near pair must not be lost to its rounding.
+_FIRST_PASS_SLACK_M = 0.02
+#: How much further than the gripper a held object reaches (m): the big knife's blade tip is
+#: 0.31 m from where it is held.
+_HELD_REACH_M = 0.35
+
+
+def _least(found: list[Proximity], otherwise: float) -> Proximity:
+    """The nearest of the pairs that may not touch at all (the clearance a report gives)."""
+    free = [p for p in found if p.floor_m == SAFETY_MARGIN_M]
+    if not free:
+        return Proximity(otherwise, "", "")
+    return min(free, key=lambda p: p.distance_m)
+
+
+def _box_corners(half: np.ndarray) -> np.ndarray:
+    return np.array([[sx * half[0], sy * half[1], sz * half[2]] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
 
 
 class CollisionModel:
-    """The collision geometry of a :class:`RobotModel` and the obstacles added to it."""
+    """A robot and fixed boxes only: the clearance between any link and any box (the
+    benchmark's and the model test's view of :class:`CollisionScene`)."""
 
     def __init__(self, robot: RobotModel, self_collisions: bool = False):
+        self.scene = CollisionScene(robot, self_collisions=self_collisions)
+        self._boxes: list[tuple[str, Shape, pin.SE3]] = []
         self.robot = robot
-        package_dir = str(pr2_urdf_path().parents[4])  # package://example-robot-data/... resolves below it
-        self.geometry = pin.buildGeomFromUrdf(robot.model, str(robot.urdf_path), pin.GeometryType.COLLISION,
-                                              package_dirs=[package_dir])
-        self.links = self.geometry.ngeoms  # the first ``links`` geometry objects are the robot's
-        if self_collisions:
-            self.geometry.addAllCollisionPairs()
-            pin.removeCollisionPairs(robot.model, self.geometry, str(pr2_srdf_path()))
-        self.obstacles: list[str] = []
-        self._data: pin.GeometryData | None = None
-        self._model_data = robot.model.createData()
+
+    @property
+    def obstacles(self) -> list[str]:
+        return [name for name, _, _ in self._boxes]
 
     def add_box(self, name: str, pose_in_base: pin.SE3, half_extents: np.ndarray) -> None:
-        """A fixed box obstacle (a counter, a wall) at ``pose_in_base``, every robot link
-        paired with it."""
-        import coal
+        """A fixed box obstacle (a counter, a wall) at ``pose_in_base``."""
+        self._boxes.append((name, Shape.box(half_extents), pose_in_base))
+        self.scene.set_obstacles(self._boxes)
 
-        shape = coal.Box(*(2 * np.asarray(half_extents, dtype=float)))
-        index = self.geometry.addGeometryObject(pin.GeometryObject(name, 0, pose_in_base, shape))
-        for link in range(self.links):
-            self.geometry.addCollisionPair(pin.CollisionPair(link, index))
-        self.obstacles.append(name)
-        self._data = None
-
-    def clearance(self, positions: np.ndarray) -> Clearance:
-        """The least distance between a robot link and an obstacle at ``positions`` (joint
-        positions of the robot model)."""
-        if self._data is None:
-            self._data = pin.GeometryData(self.geometry)
-        q = self.robot.to_q(self.robot.check_positions(positions))
-        pin.computeDistances(self.robot.model, self._model_data, self.geometry, self._data, q)
-        distances = [result.min_distance for result in self._data.distanceResults]
-        if not distances:
-            return Clearance(float("inf"), "", "")
-        k = int(np.argmin(distances))
-        pair = self.geometry.collisionPairs[k]
-        return Clearance(float(distances[k]), self.geometry.geometryObjects[pair.first].name,
-                         self.geometry.geometryObjects[pair.second].name)
+    def clearance(self, positions: np.ndarray) -> Proximity:
+        """The least distance between a robot link and a box at ``positions``."""
+        found = self.scene.proximities(self.robot.check_positions(positions), Allowance({}),
+                                       np.ones(self.robot.nv, dtype=bool), within=math.inf)
+        obstacle_pairs = [p for p in found if p.obstacle in self.obstacles]
+        return _least(obstacle_pairs, math.inf)

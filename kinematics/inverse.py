@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,7 +24,7 @@ import pinocchio as pin
 from .exceptions import QPSolverError, ShapeError
 from .frame_task import FrameTask
 from .posture_task import PostureTask
-from .qp import DEFAULT_SOLVER, solve_box_qp
+from .qp import DEFAULT_SOLVER, solve_box_qp, solve_constrained_qp
 from .robot import RobotModel
 from .solve_ik import build_qp
 
@@ -80,6 +80,7 @@ def solve_pose(
     solver: str = DEFAULT_SOLVER,
     damping: float = 1e-9,
     error_damping: float = 1e-3,
+    avoid: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray] | None] | None = None,
 ) -> IKResult:
     """Joint positions that put every frame task on its target.
 
@@ -95,6 +96,10 @@ def solve_pose(
     fraction of the distance to a joint limit one iteration may cover (pink's
     ``config_limit_gain``): below 1 an attempt slows down before a limit instead of
     sticking to it, which cuts the restarts four-fold on the PR2.
+
+    ``avoid``, given joint positions (with the joint Jacobians computed there), returns rows
+    ``G dq <= h`` that every step must keep (a collision scene's distance constraints): the
+    iterates then slide along obstacles instead of passing through them.
     """
     if not any(isinstance(t, FrameTask) for t in tasks):
         raise ShapeError("IK tasks", "at least one FrameTask", [type(t).__name__ for t in tasks])
@@ -158,7 +163,11 @@ def solve_pose(
         step_upper = gained_upper - shift
         np.minimum(step_upper, step_ceiling, out=step_upper)
         try:
-            step = solve_box_qp(qp.hessian, qp.linear, step_lower, step_upper, solver)
+            rows = avoid(positions) if avoid is not None else None
+            if rows is None:
+                step = solve_box_qp(qp.hessian, qp.linear, step_lower, step_upper, solver)
+            else:
+                step = solve_constrained_qp(qp.hessian, qp.linear, step_lower, step_upper, *rows)
         except QPSolverError:  # an iterative backend gave up: treat it as a stalled attempt
             qp_failed = True
             continue

@@ -16,7 +16,7 @@ import qpsolvers
 
 from .exceptions import QPSolverError, UnknownNameError
 
-__all__ = ["DEFAULT_SOLVER", "available_solvers", "solve_box_qp"]
+__all__ = ["DEFAULT_SOLVER", "available_solvers", "solve_box_qp", "solve_constrained_qp"]
 
 #: Chosen from benchmarks/ik.py (see docs/kinematics.md).
 DEFAULT_SOLVER = "daqp-box"
@@ -79,4 +79,24 @@ def solve_box_qp(
     x = qpsolvers.solve_qp(hessian, linear, lb=lower, ub=upper, solver=solver, **kwargs)
     if x is None:
         raise QPSolverError(solver)
+    return np.asarray(x)
+
+
+def solve_constrained_qp(
+    hessian: np.ndarray,
+    linear: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    rows: np.ndarray,
+    bounds: np.ndarray,
+) -> np.ndarray:
+    """The minimiser of the box QP with the extra inequalities ``rows x <= bounds`` (the
+    distance constraints of a collision-avoiding step), by DAQP; or :class:`QPSolverError`."""
+    n = linear.shape[0]
+    upper_all = np.concatenate([upper, bounds])
+    lower_all = np.concatenate([lower, np.full(bounds.shape[0], -1e30)])
+    x, _, exitflag, _ = daqp.solve(hessian, linear, np.ascontiguousarray(rows, dtype=float), upper_all, lower_all,
+                                   np.zeros(n + bounds.shape[0], dtype=np.int32))
+    if exitflag < 1:
+        raise QPSolverError("daqp", f"exit flag {exitflag} with {bounds.shape[0]} distance constraints")
     return np.asarray(x)

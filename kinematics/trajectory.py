@@ -12,7 +12,7 @@ reached, or that would need a joint to jump, makes the whole motion fail with a
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -94,6 +94,7 @@ def cartesian_motion(
     tolerance_m: float = 1e-4,
     tolerance_rad: float = 1e-3,
     max_joint_step_rad: float = 0.25,
+    avoid: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray] | None] | None = None,
 ) -> JointTrajectory:
     """Move each frame of ``goals`` along a straight line to its goal, from joint positions ``start``.
 
@@ -103,6 +104,8 @@ def cartesian_motion(
     ``active`` masks the joints that may move; by default the arms that carry the goal
     frames (and the torso if ``use_torso``). Speeds are m/s and rad/s; ``velocity_scale``
     is the fraction of each joint's URDF velocity limit the motion may use.
+
+    ``avoid`` adds distance constraints to every IK step (see :func:`solve_pose`).
 
     Raises :class:`MotionError` when a waypoint cannot be reached within tolerance or a
     joint would move more than ``max_joint_step_rad`` between two waypoints.
@@ -143,7 +146,7 @@ def cartesian_motion(
             task.set_target(interpolate_pose(a, b, s))
         result = solve_pose(
             robot, tasks + holds, waypoints[-1], tolerance_m=tolerance_m, tolerance_rad=tolerance_rad,
-            max_iterations=60, restarts=False, active=active, max_step=max_joint_step_rad,
+            max_iterations=60, restarts=False, active=active, max_step=max_joint_step_rad, avoid=avoid,
         )
         if not result.success:
             raise MotionError(

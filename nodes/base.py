@@ -31,10 +31,12 @@ class HeldThing:
 @dataclass
 class Memory:
     """The robot's own record of its grasps (not the world's): what each arm took, at which
-    offset, and where each object was when it was picked up (to put it back there)."""
+    offset, where each object was when it was picked up (to put it back there), and what each
+    gripper last let go of (its fingers are still around it until they move away)."""
 
     grasps: dict[str, HeldThing] = field(default_factory=dict)
     picked_from: dict[str, pin.SE3] = field(default_factory=dict)
+    let_go: dict[str, str] = field(default_factory=dict)
 
 
 class MissingInput(Exception):

@@ -15,6 +15,7 @@ import numpy as np
 import pinocchio as pin
 from py_trees.common import Status
 
+from cutpour.kinematics.collision import SAFETY_MARGIN_M
 from cutpour.kinematics.robot import PR2_GRIPPER_OPENING_M
 from cutpour.kinematics import (
     MotionError,
@@ -26,6 +27,7 @@ from cutpour.registry import Param
 
 from .base import Leaf
 from .pouring import side_pickup, tilt_approach_segments
+from .collisions import Contacts, closing_on, cutting, putting_down, surface_under
 from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, gripper_reach,
                      held_pose, looked_at, scene_object)
 
@@ -40,8 +42,12 @@ SLICE = Param("slice", "dict", doc="one entry of the slice plan ({index, of, at:
 ABOVE_M = 0.03  # the blade's slice-up height above the food (m)
 BOARD_M = 0.002  # the slice-down pose above the food's bottom (m), thesis: 2 mm
 LIFT_M = 0.15  # pregrasp and lift height (m)
+RETRACT_ASIDE_M = 0.10  # how far a retract that cannot go straight up goes aside as well (m)
 SAW_STROKES = 6
 SAW_AMPLITUDE_M = 0.025
+#: How far the PR2's finger links reach to either side of the plane they close in (m, their
+#: collision hulls: 55 mm wide).
+FINGER_HALF_WIDTH_M = 0.0275
 SLICING_SPEED = 0.08  # the blade through the food (m/s)
 BLADE_STOPPED_M = 0.003  # the blade this far above its slice-down pose: the food stopped it (m)
 
@@ -177,7 +183,7 @@ class ResolveCut(ResolverLeaf):
         thickness = cut.thickness if thickness == "auto" else float(thickness)
         reasons = []
         for arm in choices:
-            plan = self._plan(food, cut, thickness, arm)
+            plan = self._plan(food, cut, thickness, arm, tool)
             natural = handle_to_robot(world, food)
             for turned in (natural, not natural):
                 problem = self._unreachable(food, scene_object(self, tool), arm, plan, turned)
@@ -198,7 +204,7 @@ class ResolveCut(ResolverLeaf):
         self.feedback_message = (f"{len(points)} slices of {thickness * 1000:.0f} mm with the {tool} in the {arm} hand,"
                                  f" the {hold_arm} hand holds")
 
-    def _plan(self, food: Any, cut: Any, thickness: float, arm: str) -> tuple[str, float, list]:
+    def _plan(self, food: Any, cut: Any, thickness: float, arm: str, tool: str) -> tuple[str, float, list]:
         """Which arm holds where, and the cut points (world), when ``arm`` takes the knife."""
         world = self.context.world
         hold_arm = "left" if arm == "right" else "right"
@@ -213,7 +219,11 @@ class ResolveCut(ResolverLeaf):
         hold_x = hold_sign * (half[0] - margin)
         n = round(2 * half[0] / thickness) - cut.skip_last
         xs = [-hold_sign * half[0] + hold_sign * k * thickness for k in range(1, max(n, 0) + 1)]
-        xs = [x for x in xs if abs(x - hold_x) >= 0.02 and abs(x) < half[0] - 0.004]
+        # the blade keeps clear of the holding fingers: their half width along the food, the
+        # blade's half thickness and the safety margin
+        blade = float(np.min(scene_object(self, tool).half))
+        keep_out = FINGER_HALF_WIDTH_M + blade + SAFETY_MARGIN_M
+        xs = [x for x in xs if abs(x - hold_x) >= keep_out and abs(x) < half[0] - 0.004]
         if not xs:
             raise NodeFailure(f"the {food.name} is too short for {thickness * 1000:.0f} mm slices")
         # cut points in the world: the held food does not move, but each cut changes its body
@@ -262,6 +272,7 @@ class PickUp(MotionLeaf):
             above = pin.SE3(grasp.rotation, point - _pregrasp_height(thing) * grasp.rotation[:, 0])  # back along x
             lifted = pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
         gripper = self.gripper(arm)
+        taking = closing_on(arm, thing.name)
 
         def close() -> None:
             close_on(self, arm, thing.name)
@@ -272,7 +283,8 @@ class PickUp(MotionLeaf):
 
         return [
             self.move_to(arm, gripper, above, f"to the {thing.name}"),
-            Segment(f"reach the {thing.name}", self.line_to(arm, gripper, grasp, "grasp").plan, close),
+            Segment(f"reach the {thing.name}", self.line_to(arm, gripper, grasp, "grasp", taking).plan, close,
+                    contacts=taking),
             self.line_or_move(arm, gripper, lifted, f"lift the {thing.name}"),
         ]
 
@@ -294,13 +306,15 @@ class Hold(MotionLeaf):
         grasp = down_pose(point, pose.rotation[:, 1])
         above = pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
         gripper = self.gripper(arm)
+        taking = closing_on(arm, food.name)
 
         def close() -> None:
             close_on(self, arm, food.name)
 
         return [
             self.move_to(arm, gripper, above, f"to above the {food.name}"),
-            Segment(f"down to the {food.name}", self.line_to(arm, gripper, grasp, "hold").plan, close),
+            Segment(f"down to the {food.name}", self.line_to(arm, gripper, grasp, "hold", taking).plan, close,
+                    contacts=taking),
         ]
 
 
@@ -315,6 +329,10 @@ class _BladeLeaf(MotionLeaf):
         plan = self.value("slice")
         turned = plan.get("turned", handle_to_robot(self.world, food))
         return blade_target(self.world, food, np.array(plan["at"]), height, turned)
+
+    def contacts(self) -> Contacts | None:
+        knife = self.world.holding(self.value("arm"))
+        return cutting(knife, self.value("object")) if knife is not None else None
 
     def blade(self) -> str:
         arm = self.value("arm")
@@ -431,16 +449,44 @@ class SliceUp(_BladeLeaf):
 
 
 class Retract(MotionLeaf):
-    """Lift the gripper straight up, away from the work."""
+    """Lift the gripper away from the work: straight up when that is free, else up and back
+    towards the robot, else up and away from the other gripper (the arm that holds the food
+    may be in the way)."""
 
     NODE_TYPE = "retract"
     PARAMS = (ARM, Param("height", "float", 0.12, "how far up", unit="m", minimum=0.0))
 
     def segments(self) -> list[Segment]:
         arm = self.value("arm")
-        here = self.frame_pose(self.gripper(arm))
-        up = pin.SE3(here.rotation, here.translation + [0, 0, float(self.value("height"))])
-        return [self.line_or_move(arm, self.gripper(arm), up, "retract")]
+        gripper = self.gripper(arm)
+        here = self.frame_pose(gripper)
+        up = np.array([0.0, 0.0, float(self.value("height"))])
+        back = self.world.base.translation - here.translation
+        back[2] = 0.0
+        other = self.frame_pose(self.gripper("left" if arm == "right" else "right")).translation
+        away = here.translation - other
+        away[2] = 0.0
+        ways = [up] + [up + RETRACT_ASIDE_M * d / np.linalg.norm(d) for d in (back, away) if np.linalg.norm(d) > 1e-6]
+        left = self.memory.let_go.get(arm)
+        leaving = closing_on(arm, left) if left is not None and self.world.holding(arm) is None else None
+        routes = [self.line_to(arm, gripper, pin.SE3(here.rotation, here.translation + way), "retract", leaving)
+                  for way in ways]
+        fallback = self.move_to(arm, gripper, pin.SE3(here.rotation, here.translation + up), "retract",
+                                contacts=leaving)
+
+        def plan(positions: np.ndarray) -> Any:
+            first = None
+            for route in routes:
+                try:
+                    return route.plan(positions)
+                except NodeFailure as problem:
+                    first = first or problem
+            try:
+                return fallback.plan(positions)
+            except NodeFailure:
+                raise first from None
+
+        return [Segment("retract", plan, contacts=leaving)]
 
 
 class ParkArms(MotionLeaf):
@@ -486,11 +532,14 @@ class Place(MotionLeaf):
 
         def let_go() -> None:
             world.release(arm)
+            self.memory.let_go[arm] = name
 
+        down = putting_down(arm, name, surface_under(self, start))
         return [
             self.move_to(arm, gripper, above, f"to above where the {name} was"),
-            Segment(f"put the {name} down", self.line_to(arm, gripper, grasp, "place").plan, let_go),
-            self.line_or_move(arm, gripper, above, "retract"),
+            Segment(f"put the {name} down", self.line_to(arm, gripper, grasp, "place", down).plan, let_go,
+                    contacts=down),
+            self.line_or_move(arm, gripper, above, "retract", closing_on(arm, name)),
         ]
 
 
@@ -502,6 +551,8 @@ class Release(Leaf):
 
     def update(self) -> Status:
         name = self.context.world.release(self.value("arm"))
+        if name is not None:
+            self.memory.let_go[self.value("arm")] = name
         self.feedback_message = f"released the {name}" if name else "held nothing"
         return Status.SUCCESS
 

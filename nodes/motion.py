@@ -30,6 +30,8 @@ from cutpour.kinematics import (
 )
 
 from .base import HeldThing, Leaf, MissingInput
+from .collisions import Contacts, Guard
+from cutpour.kinematics.collision import Proximity
 
 __all__ = ["MotionLeaf", "ResolverLeaf", "Segment", "NodeFailure", "down_pose", "scene_object", "gripper_reach",
            "looked_at", "frame_pose", "held_pose", "close_on", "SPEED", "REACH_TOLERANCE",
@@ -41,6 +43,8 @@ SPEED = {"velocity_scale": 0.8, "linear_speed": 0.25}
 LOOKS = 4
 #: How many arm configurations (IK from seeded random starts) a reach tries before it gives up.
 REACH_ATTEMPTS = 24
+#: How high above the higher end a motion that cannot go straight goes over obstacles (m).
+VIA_HEIGHT_M = 0.12
 #: How far a joint may be from where its trajectory commands it before the motion has failed
 #: (rad; metres for the torso): an arm that does not follow its commands is found out by it.
 TRACKING_TOLERANCE_RAD = 0.01
@@ -72,6 +76,8 @@ class Segment:
     plan: Callable[[np.ndarray], JointTrajectory | None]
     then: Callable[[], None] | None = None
     until: Callable[[], bool] | None = None
+    contacts: Contacts | None = None  # contacts it may make beyond the standing ones
+    target: tuple[str, pin.SE3] | None = None  # the frame a move brings to a world pose, and the pose
 
 
 def down_pose(point: np.ndarray, closing: np.ndarray) -> pin.SE3:
@@ -162,10 +168,17 @@ class ResolverLeaf(Leaf):
 
 
 class MotionLeaf(Leaf):
-    """Subclasses implement :meth:`segments`."""
+    """Subclasses implement :meth:`segments`. Every trajectory is checked for collisions
+    before it runs (see :mod:`cutpour.nodes.collisions` for what it may touch); the IK of
+    :meth:`move_to` and :meth:`line_to` keeps away from obstacles, and a joint move that would
+    collide goes along the straight line or over the top instead."""
 
     def segments(self) -> list[Segment]:
         raise NotImplementedError
+
+    def contacts(self) -> Contacts | None:
+        """Contacts every segment of this leaf may make (a blade in its food): none by default."""
+        return None
 
     # -- helpers for subclasses ---------------------------------------------------------
 
@@ -178,37 +191,102 @@ class MotionLeaf(Leaf):
     def frame_pose(self, frame: str) -> pin.SE3:
         return frame_pose(self, frame)
 
-    def move_to(self, arm: str, frame: str, goal_world: pin.SE3, what: str, velocity_scale: float | None = None
-                ) -> Segment:
-        """A joint-space move of ``arm`` to where ``frame`` is at ``goal_world``."""
+    def guard(self, arms: str | list[str], contacts: Contacts | None = None) -> Guard:
+        """The collision rules of a motion of ``arms`` now, with the leaf's and ``contacts``'s
+        allowed contacts."""
+        own = self.contacts()
+        if own is not None and contacts is not None:
+            both = (own, contacts)
+            merged: Contacts | None = lambda leaf, poses: {**both[0](leaf, poses), **both[1](leaf, poses)}
+        else:
+            merged = own or contacts
+        return Guard.for_arms(self, [arms] if isinstance(arms, str) else arms, merged)
+
+    def move_to(self, arm: str, frame: str, goal_world: pin.SE3, what: str, velocity_scale: float | None = None,
+                contacts: Contacts | None = None) -> Segment:
+        """A move of ``arm`` to where ``frame`` is at ``goal_world``: to an IK solution clear
+        of obstacles, straight in joint space when that is free (see :meth:`path_to`)."""
 
         def plan(positions: np.ndarray) -> JointTrajectory:
             kin = self.robot
+            guard = self.guard(arm, contacts)
             result = solve_pose(kin, [FrameTask(frame, self.to_base(goal_world))], positions,
-                                active=self.arm_mask(arm), max_iterations=400, **REACH_TOLERANCE)
+                                active=self.arm_mask(arm), max_iterations=400, avoid=guard.constraints,
+                                **REACH_TOLERANCE)
             if not result.success:
                 raise NodeFailure(f"{what}: unreachable with the {arm} arm ({result.reason})")
-            return joint_motion(kin, positions, result.positions,
-                                velocity_scale=velocity_scale or SPEED["velocity_scale"])
+            return self.path_to(arm, frame, goal_world, positions, result.positions, guard, what,
+                                velocity_scale or SPEED["velocity_scale"])
 
-        return Segment(what, plan)
+        return Segment(what, plan, contacts=contacts, target=(frame, goal_world))
 
-    def line_to(self, arm: str, frame: str, goal_world: pin.SE3, what: str, **options: Any) -> Segment:
-        """A straight line of ``frame`` to ``goal_world``, only ``arm`` moving."""
+    def path_to(self, arm: str, frame: str, goal_world: pin.SE3, positions: np.ndarray, goal: np.ndarray,
+                guard: Guard, what: str, velocity_scale: float) -> JointTrajectory:
+        """A collision-free motion of ``arm`` from ``positions`` to ``goal`` (where ``frame`` is
+        at ``goal_world``): straight in joint space when that is free; else ``frame`` along its
+        straight line with the arm kept off obstacles; else up, across above both ends and down.
+        NodeFailure naming the collision when none is free."""
+        kin, mask = self.robot, self.arm_mask(arm)
+        trajectory = joint_motion(kin, positions, goal, velocity_scale=velocity_scale)
+        check = guard.check(trajectory.positions)
+        if check.collision is None:
+            return self._checked(trajectory, check, guard)
+        first = check.collision
+        options = {**SPEED, "velocity_scale": velocity_scale}
+        here = frame_pose(self, frame, positions)
+        height = max(here.translation[2], goal_world.translation[2]) + VIA_HEIGHT_M
+        routes = [
+            [goal_world],
+            [pin.SE3(here.rotation, np.array([*here.translation[:2], height])),
+             pin.SE3(goal_world.rotation, np.array([*goal_world.translation[:2], height])), goal_world],
+        ]
+        for route in routes:
+            try:
+                pieces, start = [], positions
+                for pose in route:
+                    piece = cartesian_motion(kin, start, {frame: self.to_base(pose)}, active=mask,
+                                             avoid=guard.constraints, **options)
+                    pieces.append(piece)
+                    start = piece.final
+            except MotionError:
+                continue
+            trajectory = concatenate(pieces)
+            check = guard.check(trajectory.positions)
+            if check.collision is None:
+                return self._checked(trajectory, check, guard)
+        raise NodeFailure(f"{what}: {first.describe()}")
+
+    def line_to(self, arm: str, frame: str, goal_world: pin.SE3, what: str, contacts: Contacts | None = None,
+                **options: Any) -> Segment:
+        """A straight line of ``frame`` to ``goal_world``, only ``arm`` moving, the rest of the
+        arm kept off obstacles."""
 
         def plan(positions: np.ndarray) -> JointTrajectory:
             kin = self.robot
+            guard = self.guard(arm, contacts)
             try:
-                return cartesian_motion(kin, positions, {frame: self.to_base(goal_world)},
-                                        active=self.arm_mask(arm), **{**SPEED, **options})
+                trajectory = cartesian_motion(kin, positions, {frame: self.to_base(goal_world)},
+                                              active=self.arm_mask(arm), avoid=guard.constraints,
+                                              **{**SPEED, **options})
             except MotionError as error:
                 raise NodeFailure(f"{what}: {error.reason}") from None
+            check = guard.check(trajectory.positions)
+            if check.collision is not None:
+                raise NodeFailure(f"{what}: {check.collision.describe()}")
+            return self._checked(trajectory, check, guard)
 
-        return Segment(what, plan)
+        return Segment(what, plan, contacts=contacts)
 
-    def line_or_move(self, arm: str, frame: str, goal_world: pin.SE3, what: str, **options: Any) -> Segment:
+    def _checked(self, trajectory: JointTrajectory, check: Any, guard: Guard) -> JointTrajectory:
+        """Remember the check of a trajectory this leaf planned (so it is not checked twice)."""
+        self._checks[id(trajectory)] = (trajectory, check, guard)
+        return trajectory
+
+    def line_or_move(self, arm: str, frame: str, goal_world: pin.SE3, what: str, contacts: Contacts | None = None,
+                     **options: Any) -> Segment:
         """A straight line when one exists, else a joint-space move (a retreat need not be straight)."""
-        line, move = self.line_to(arm, frame, goal_world, what, **options), self.move_to(arm, frame, goal_world, what)
+        line = self.line_to(arm, frame, goal_world, what, contacts, **options)
+        move = self.move_to(arm, frame, goal_world, what, contacts=contacts)
 
         def plan(positions: np.ndarray) -> JointTrajectory:
             try:
@@ -216,7 +294,7 @@ class MotionLeaf(Leaf):
             except NodeFailure:
                 return move.plan(positions)
 
-        return Segment(what, plan)
+        return Segment(what, plan, contacts=contacts)
 
     def reach_for(
         self,
@@ -246,15 +324,23 @@ class MotionLeaf(Leaf):
                     pass
             rng = np.random.default_rng(seed)
             last = None
+            frame, goal = move.target
+            guard = self.guard(arm, move.contacts)
+            task = FrameTask(frame, self.to_base(goal))
             for attempt in range(REACH_ATTEMPTS):
                 start = positions if attempt == 0 else np.where(mask, kin.random_positions(rng), positions)
+                result = solve_pose(kin, [task], start, active=mask, max_iterations=400, avoid=guard.constraints,
+                                    **REACH_TOLERANCE)
+                if not result.success:
+                    last = NodeFailure(f"{move.what}: unreachable with the {arm} arm ({result.reason})")
+                    continue
+                if not then_possible(result.positions):
+                    continue
                 try:
-                    trajectory = move.plan(start)
+                    return self.path_to(arm, frame, goal, positions, result.positions, guard, move.what,
+                                        velocity_scale)
                 except NodeFailure as problem:
                     last = problem
-                    continue
-                if then_possible(trajectory.final):
-                    return joint_motion(kin, positions, trajectory.final, velocity_scale=velocity_scale)
             raise NodeFailure(failure + (f" ({last})" if last else ""))
 
         return plan
@@ -267,6 +353,8 @@ class MotionLeaf(Leaf):
     def initialise(self) -> None:
         self.failure = ""
         self.motion_key = self.name
+        self._checks: dict[int, tuple[JointTrajectory, Any, Guard]] = {}
+        self.least_clearance: Proximity | None = None
         self._held = self._grasped()
         self.commanded: _Command | None = None
         try:
@@ -301,6 +389,8 @@ class MotionLeaf(Leaf):
             segment = self.queue.pop(0)
             try:
                 trajectory = segment.plan(world.joint_positions())
+                if trajectory is not None and trajectory.duration > 0:
+                    self._verify(segment, trajectory)
             except NodeFailure as failure:
                 self.feedback_message = self.failure = str(failure)
                 return Status.FAILURE
@@ -314,6 +404,24 @@ class MotionLeaf(Leaf):
                 return Status.FAILURE
         self.feedback_message = "done"
         return Status.SUCCESS
+
+    def _verify(self, segment: Segment, trajectory: JointTrajectory) -> None:
+        """Check a trajectory for collisions before it runs (unless its plan did already):
+        NodeFailure naming the bodies and the depth; the leaf's least clearance kept."""
+        checked = self._checks.pop(id(trajectory), None)
+        if checked is not None and checked[0] is trajectory:
+            _, check, guard = checked
+        else:
+            moving = np.any(np.abs(trajectory.positions - trajectory.positions[0]) > 1e-12, axis=0)
+            arms = [arm for arm in ("left", "right") if np.any(moving & self.arm_mask(arm))]
+            guard = self.guard(arms, segment.contacts)
+            check = guard.check(trajectory.positions)
+            if check.collision is not None:
+                raise NodeFailure(f"{segment.what}: {check.collision.describe()}")
+        least = check.least
+        if least.body and (self.least_clearance is None or least.distance_m < self.least_clearance.distance_m):
+            self.least_clearance = least
+        self.context.extras["motion_guard"] = guard  # what the clearance of each tick is measured by
 
     def _not_following(self) -> str:
         """Why the arm is not where its running trajectory commands it (the joint states read

@@ -6,8 +6,10 @@ every joint the world moves (torso, arms, the grippers' finger joints, radians a
 ``base`` (T, 3) x, y, yaw; ``object_names`` (N,), every object that existed (slices appear as
 they are cut); per object ``<name>.pose`` (T, 7) xyz + quaternion xyzw and ``<name>.extents``
 (T, 3) its bounding box, NaN while it does not exist; ``held`` (T, 2) the index into
-``object_names`` held by the right and the left gripper (-1 none); per container
-``<name>.beads`` (T,) the beads inside it.
+``object_names`` held by the right and the left gripper (-1 none); ``clearance`` (T,) the
+least clearance (m) of the robot and what it holds to anything they may not touch, as the
+planner's collision model measures it (capped at its 5 cm range; NaN before the first
+motion); per container ``<name>.beads`` (T,) the beads inside it.
 """
 
 from __future__ import annotations
@@ -36,8 +38,10 @@ def finger_angle(opening_m: float) -> float:
 class StateRecorder:
     """Collects a world's state once per tick and writes states.npz."""
 
-    def __init__(self, world: Any):
+    def __init__(self, world: Any, clearance: Any = None):
         self.world = world
+        self.measure_clearance = clearance  # () -> m, the least clearance to anything not allowed now
+        self.clearance: list[float] = []
         self.joint_names = [*world.kinematics.joint_names, *FINGER_JOINTS["right"], *FINGER_JOINTS["left"]]
         self.t: list[float] = []
         self.q: list[np.ndarray] = []
@@ -66,6 +70,7 @@ class StateRecorder:
                 self.beads.setdefault(name, [0] * tick)
         for name, counts in self.beads.items():  # as the world's own bead record counted them
             counts.append(world.bead_counts.get(name, 0))
+        self.clearance.append(float(self.measure_clearance()) if self.measure_clearance else math.nan)
 
     def write(self, path: Path) -> None:
         ticks = len(self.t)
@@ -73,6 +78,7 @@ class StateRecorder:
             "t": np.array(self.t), "joint_names": np.array(self.joint_names), "q": np.array(self.q).reshape(ticks, -1),
             "base": np.array(self.base).reshape(ticks, 3), "object_names": np.array(list(self.objects)),
             "held": np.array(self.held, dtype=np.int32).reshape(ticks, 2),
+            "clearance": np.array(self.clearance, dtype=float),
         }
         for name, frames in self.objects.items():
             pose, extents = np.full((ticks, 7), np.nan), np.full((ticks, 3), np.nan)

@@ -1,0 +1,198 @@
+"""What a motion may not pass through, and which contacts it may make.
+
+The robot plans against its own picture of the space around it: the kitchen's map (every
+worktop a solid counter from the floor up, the sink basin, the walls), each object where
+detection sees it now, and what its grippers hold where it remembers grasping them. The
+contacts a motion may make are stated here, once for every leaf:
+
+- the fingers (and palm) on the object their gripper holds, is closing on or has just let go
+  of, at any depth;
+- while holding or taking an object, those fingers, and the object itself, on the surface
+  under it, no deeper than :data:`SURFACE_TOUCH_M` (a food held for cutting lies on its
+  board; a cup put down touches its worktop);
+- the blade in the food being cut and its slices, and no nearer to the surface under that
+  food than :data:`BLADE_ABOVE_SURFACE_M`.
+
+Everything else keeps :data:`~cutpour.kinematics.collision.SAFETY_MARGIN_M`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterable
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES
+from cutpour.kinematics.collision import TOUCH, Allowance, CollisionScene, PathCheck, Shape
+
+__all__ = ["planning_scene", "allowance", "closing_on", "putting_down", "cutting", "Guard", "object_shape", "Contacts",
+           "SURFACE_TOUCH_M", "BLADE_ABOVE_SURFACE_M"]
+
+#: How deep fingers, or the object they hold, may press into the surface under it (m).
+SURFACE_TOUCH_M = -0.005
+#: The least height of a blade over the surface under the food it cuts (m): 2 mm, less half a
+#: millimetre for the map's and detection's rounding (the slice-down pose is 2 mm up).
+BLADE_ABOVE_SURFACE_M = 0.0015
+
+_ARMS = ("left", "right")
+_TURN_TO = {"z": pin.SE3.Identity(),
+            "x": pin.SE3(pin.rpy.rpyToMatrix(0.0, math.pi / 2, 0.0), np.zeros(3)),
+            "y": pin.SE3(pin.rpy.rpyToMatrix(-math.pi / 2, 0.0, 0.0), np.zeros(3))}
+
+
+def object_shape(seen: Any) -> tuple[Shape, pin.SE3]:
+    """The collision shape of a perceived object and its placement in the object's frame: a
+    cylinder or a container as a cylinder (a cup is solid to the arm), anything else its box."""
+    shape = seen.knowledge.shape
+    if shape.cylinder is not None:
+        c = shape.cylinder
+        return Shape.cylinder(c.radius, 2 * seen.half["xyz".index(c.axis)]), _TURN_TO[c.axis]
+    if shape.container is not None:
+        return Shape.cylinder(shape.container.radius, 2 * seen.half[2]), pin.SE3.Identity()
+    return Shape.box(seen.half), pin.SE3.Identity()
+
+
+def planning_scene(leaf: Any) -> tuple[CollisionScene, dict[str, pin.SE3]]:
+    """The run's collision scene, brought up to date with what the robot senses and remembers,
+    and where it places each object now (one detection each; a held one by its grasp)."""
+    from .motion import frame_pose
+
+    context = leaf.context
+    scene = context.extras.get("collision_scene")
+    if scene is None:
+        scene = context.extras["collision_scene"] = CollisionScene(leaf.robot)
+    world = leaf.world
+    scene.set_base(world.base)
+    held = _held(leaf)
+    obstacles = [(box.part_of if box.part_of != "walls" else "wall", Shape.box(box.half),
+                  pin.SE3(np.eye(3), np.array(box.center))) for box in _furniture(context)]
+    poses: dict[str, pin.SE3] = {}
+    for arm, name in held.items():
+        poses[name] = frame_pose(leaf, PR2_GRIPPER_FRAMES[arm]) * leaf.memory.grasps[arm].in_gripper
+    for name in world.visible():
+        if name in poses:
+            continue
+        shape, placement = object_shape(world.perceive(name))
+        poses[name] = world.detect(name)
+        obstacles.append((name, shape, poses[name] * placement))
+    scene.set_obstacles(obstacles)
+    for arm in _ARMS:
+        if arm in held:
+            thing = leaf.memory.grasps[arm]
+            shape, placement = object_shape(world.perceive(thing.name))
+            scene.hold(arm, thing.name, shape, thing.in_gripper * placement)
+        else:
+            scene.let_go(arm)
+    return scene, poses
+
+
+def _held(leaf: Any) -> dict[str, str]:
+    """What each gripper holds by the robot's own record of its grasps, where it still feels it."""
+    out = {}
+    for arm in _ARMS:
+        thing = leaf.memory.grasps.get(arm)
+        if thing is not None and leaf.world.holding(arm) == thing.name and leaf.world.perceive(thing.name):
+            out[arm] = thing.name
+    return out
+
+
+def _furniture(context: Any) -> list:
+    from cutpour.world.kitchen import furniture_boxes
+
+    boxes = context.extras.get("furniture")
+    if boxes is None:
+        boxes = context.extras["furniture"] = furniture_boxes(context.kitchen) if context.kitchen else []
+    return boxes
+
+
+def surface_under(leaf: Any, pose: pin.SE3 | None) -> str | None:
+    """The surface of the map whose footprint holds ``pose`` (its world x, y)."""
+    kitchen = leaf.context.kitchen
+    if kitchen is None or pose is None:
+        return None
+    position = pose.translation
+    for name, surface in kitchen.surfaces.items():
+        if all(abs(position[i] - surface.center[i]) <= surface.size[i] / 2 for i in (0, 1)):
+            return name
+    return None
+
+
+#: Contacts a motion adds to the standing ones: a function of the leaf and of where the
+#: objects are now (by name), giving floors by (body, obstacle).
+Contacts = Callable[[Any, dict[str, pin.SE3]], dict[tuple[str, str], float]]
+
+
+def allowance(leaf: Any, poses: dict[str, pin.SE3], extra: Contacts | None = None) -> Allowance:
+    """The contacts every motion may make now (see the module's rules), and ``extra`` ones."""
+    floors: dict[tuple[str, str], float] = {}
+    for arm, name in _held(leaf).items():
+        floors[(f"{arm} gripper", name)] = TOUCH
+        surface = surface_under(leaf, poses.get(name))
+        if surface is not None:
+            floors[(f"{arm} gripper", surface)] = SURFACE_TOUCH_M
+            floors[(name, surface)] = SURFACE_TOUCH_M
+    if extra is not None:
+        floors.update(extra(leaf, poses))
+    return Allowance(floors)
+
+
+def closing_on(arm: str, name: str) -> Contacts:
+    """The contacts of ``arm``'s fingers closing on object ``name``."""
+
+    def contacts(leaf: Any, poses: dict[str, pin.SE3]) -> dict[tuple[str, str], float]:
+        floors = {(f"{arm} gripper", name): TOUCH}
+        surface = surface_under(leaf, poses.get(name))
+        if surface is not None:
+            floors[(f"{arm} gripper", surface)] = SURFACE_TOUCH_M
+        return floors
+
+    return contacts
+
+
+def putting_down(arm: str, name: str, surface: str | None) -> Contacts:
+    """The contacts of an object put down on ``surface`` (and of the fingers letting it go)."""
+
+    def contacts(leaf: Any, poses: dict[str, pin.SE3]) -> dict[tuple[str, str], float]:
+        if surface is None:
+            return {}
+        return {(name, surface): SURFACE_TOUCH_M, (f"{arm} gripper", surface): SURFACE_TOUCH_M}
+
+    return contacts
+
+
+def cutting(knife: str, food: str) -> Contacts:
+    """The contacts of a blade cutting ``food``: the food and the slices cut from it."""
+
+    def contacts(leaf: Any, poses: dict[str, pin.SE3]) -> dict[tuple[str, str], float]:
+        floors = {(knife, piece): TOUCH for piece in poses if piece == food or piece.startswith(f"{food}_slice_")}
+        surface = surface_under(leaf, poses.get(food))
+        if surface is not None:
+            floors[(knife, surface)] = BLADE_ABOVE_SURFACE_M
+        return floors
+
+    return contacts
+
+
+class Guard:
+    """One motion's collision rules: the scene, the contacts allowed and the joints that move.
+    It gives an IK step its distance constraints and checks a planned trajectory."""
+
+    def __init__(self, scene: CollisionScene, allowed: Allowance, moving: np.ndarray):
+        self.scene, self.allowed, self.moving = scene, allowed, moving
+
+    @classmethod
+    def for_arms(cls, leaf: Any, arms: Iterable[str], extra: Contacts | None = None) -> "Guard":
+        mask = np.zeros(leaf.robot.nv, dtype=bool)
+        for arm in arms:
+            mask |= leaf.robot.joint_mask(PR2_ARM_JOINTS[arm])
+        scene, poses = planning_scene(leaf)
+        return cls(scene, allowance(leaf, poses, extra), mask)
+
+    def constraints(self, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+        return self.scene.constraints(positions, self.allowed, self.moving)
+
+    def check(self, positions: np.ndarray) -> PathCheck:
+        return self.scene.check_path(positions, self.allowed)
