@@ -34,7 +34,7 @@ from .robot import (
 )
 from .solve_ik import solve_ik
 from .se3 import interpolate_pose, pose_error, pose_from_xyz_rpy
-from .trajectory import JointTrajectory, cartesian_motion, joint_motion
+from .trajectory import JointTrajectory, cartesian_motion, concatenate, joint_motion
 
 __all__ = [
     "RobotModel",
@@ -55,6 +55,7 @@ __all__ = [
     "JointTrajectory",
     "cartesian_motion",
     "joint_motion",
+    "concatenate",
     "interpolate_pose",
     "pose_error",
     "pose_from_xyz_rpy",

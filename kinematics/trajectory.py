@@ -24,7 +24,7 @@ from .inverse import solve_pose
 from .robot import PR2_TORSO, RobotModel
 from .se3 import interpolate_pose, pose_error
 
-__all__ = ["JointTrajectory", "cartesian_motion", "joint_motion"]
+__all__ = ["JointTrajectory", "cartesian_motion", "joint_motion", "concatenate"]
 
 
 @dataclass(frozen=True)
@@ -182,3 +182,12 @@ def joint_motion(
     duration = float(np.max(np.abs(b - a) / (robot.velocity_limit * velocity_scale)))
     s = np.linspace(0.0, 1.0, steps + 1)
     return JointTrajectory(robot.joint_names, s * duration, a + s[:, None] * (b - a))
+
+
+def concatenate(pieces: list[JointTrajectory]) -> JointTrajectory:
+    """One trajectory through ``pieces`` in turn (each starts where the one before ends)."""
+    times, positions = [pieces[0].times], [pieces[0].positions]
+    for piece in pieces[1:]:
+        times.append(times[-1][-1] + piece.times[1:])
+        positions.append(piece.positions[1:])
+    return JointTrajectory(pieces[0].joint_names, np.concatenate(times), np.concatenate(positions))

@@ -255,7 +255,8 @@ class PickUp(MotionLeaf):
     """Grasp an object from above (a tool at its grip) and lift it."""
 
     NODE_TYPE = "pick_up"
-    PARAMS = (OBJECT, ARM)
+    PARAMS = (OBJECT, ARM, Param("pour", "any", None, "for a container: the pour it is taken for, usually "
+                                 "\"{pour}\" (taken from the side away from the target, no finger between them)"))
 
     def segments(self) -> list[Segment]:
         world, arm = self.world, self.value("arm")
@@ -265,7 +266,10 @@ class PickUp(MotionLeaf):
         pose = world.detect(thing.name)
         tool = thing.knowledge.tool
         if thing.knowledge.shape.container is not None:  # a cup or a bottle: from the side
-            above, grasp, lifted = side_pickup(world, thing, pose)
+            pour = self.value("pour")
+            direction = np.array(pour["direction"], dtype=float) if isinstance(pour, dict) else None
+            above, grasp, lifted = side_pickup(world, thing, pose, direction,
+                                               lambda target: gripper_reach(self, arm, target).success)
         else:
             grasp = _reachable_top_grasp(self, arm, thing, top_grasp(thing, pose))
             point = grasp.translation
@@ -331,8 +335,11 @@ class _BladeLeaf(MotionLeaf):
         return blade_target(self.world, food, np.array(plan["at"]), height, turned)
 
     def contacts(self) -> Contacts | None:
-        knife = self.world.holding(self.value("arm"))
-        return cutting(knife, self.value("object")) if knife is not None else None
+        """The blade in the food it cuts (an approach to pour holds no blade)."""
+        arm = self.value("arm")
+        if blade_edge(self, arm) is None:
+            return None
+        return cutting(self.world.holding(arm), self.value("object"))
 
     def blade(self) -> str:
         arm = self.value("arm")

@@ -25,6 +25,7 @@ from cutpour.kinematics import (
     JointTrajectory,
     MotionError,
     cartesian_motion,
+    concatenate,
     joint_motion,
     solve_pose,
 )

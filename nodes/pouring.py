@@ -41,7 +41,7 @@ CARRY = {"linear_speed": 0.2, "velocity_scale": 0.5}
 # turns and moves while nothing flows (to horizontal, down, and all the way back)
 TURNING = {"angular_speed": math.radians(90.0), "linear_speed": 0.15, "max_angular_step_rad": math.radians(4.0)}
 LIFT_M = 0.08
-RIM_MARGIN_M = 0.004  # the lip beyond the target's rim (m)
+RIM_MARGIN_M = 0.010  # the lip this far outside the target's opening before the tilt (m): the bodies side by side keep the safety margin
 POUR_INSET_M = 0.008  # the lip inside the target's rim at the end of the tilt (m)
 TARGET_TOLERANCE_M = 0.015  # how far the lip may be from where the target wants it before a tilt (m)
 CLEARANCE_M = 0.01  # the source above the target's rim, where it is over it (m)
@@ -60,26 +60,52 @@ def lip_frame(arm: str) -> str:
     return f"{arm}_held_lip"
 
 
-def side_grasp(world: Any, thing: Any, pose: pin.SE3) -> pin.SE3:
-    """The gripper pose that takes an upright container from the side, reaching horizontally
-    from the robot towards its axis at 55% of its body's height."""
+#: How far a side grasp points down from the horizontal (deg): the PR2's forearm, 5 cm
+#: under its axis, would otherwise sweep the worktop a cup stands on.
+SIDE_GRASP_PITCH_DEG = 35.0
+#: The furthest a grasp away from the pour's target may turn from a grasp from the robot (deg).
+AWAY_GRASP_MAX_TURN_DEG = 135.0
+
+
+def side_grasp(world: Any, thing: Any, pose: pin.SE3, toward: np.ndarray | None = None) -> pin.SE3:
+    """The gripper pose that takes an upright container from the side, reaching towards its
+    axis at 55% of its body's height (horizontally ``toward``, by default from the robot),
+    pitched down by :data:`SIDE_GRASP_PITCH_DEG` so that the forearm behind it stays above the
+    worktop."""
     _, total, _ = container_geometry(thing)
     body = thing.knowledge.shape.container.height
-    toward = pose.translation - world.base.translation
-    toward[2] = 0.0
-    x = toward / np.linalg.norm(toward)
+    if toward is None:
+        toward = pose.translation - world.base.translation
+    toward = np.array([toward[0], toward[1], 0.0])
+    pitch = math.radians(SIDE_GRASP_PITCH_DEG)
+    x = toward / np.linalg.norm(toward) * math.cos(pitch) + np.array([0.0, 0.0, -math.sin(pitch)])
     y = np.cross([0.0, 0.0, 1.0], x)
+    y /= np.linalg.norm(y)
     point = pose.translation + np.array([0.0, 0.0, -total / 2 + 0.55 * body])
     return pin.SE3(np.column_stack([x, y, np.cross(x, y)]), point)
 
 
-def side_pickup(world: Any, thing: Any, pose: pin.SE3) -> tuple[pin.SE3, pin.SE3, pin.SE3]:
+def side_pickup(world: Any, thing: Any, pose: pin.SE3, pour_direction: np.ndarray | None = None,
+                reachable: Any = None) -> tuple[pin.SE3, pin.SE3, pin.SE3]:
     """The gripper poses of picking a container up from the side: before (back and up), at
-    the grasp, lifted."""
-    grasp = side_grasp(world, thing, pose)
-    point = grasp.translation
-    above = pin.SE3(grasp.rotation, point - 0.08 * grasp.rotation[:, 0] + [0, 0, 0.04])
-    return above, grasp, pin.SE3(grasp.rotation, point + [0, 0, 0.08])
+    the grasp, lifted. For a pour (``pour_direction``, source to target), from the side away
+    from the target when the arm reaches it (``reachable(pose)``), so that no finger comes
+    between the two: else from the robot."""
+    ways = [None]
+    if pour_direction is not None:
+        from_robot = pose.translation - world.base.translation
+        cosine = float(pour_direction[:2] @ from_robot[:2]) / (np.linalg.norm(pour_direction[:2]) *
+                                                               np.linalg.norm(from_robot[:2]))
+        if cosine > math.cos(math.radians(AWAY_GRASP_MAX_TURN_DEG)):
+            ways.insert(0, np.asarray(pour_direction, dtype=float))
+    for k, toward in enumerate(ways):
+        grasp = side_grasp(world, thing, pose, toward)
+        point = grasp.translation
+        above = pin.SE3(grasp.rotation, point - 0.08 * grasp.rotation[:, 0] + [0, 0, 0.04])
+        poses = above, grasp, pin.SE3(grasp.rotation, point + [0, 0, 0.08])
+        if k == len(ways) - 1 or reachable is None or all(reachable(p) for p in poses[:2]):
+            return poses
+    raise AssertionError("unreachable")
 
 
 def _direction(world: Any, side: str, target_pose: pin.SE3) -> np.ndarray:

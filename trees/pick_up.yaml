@@ -5,6 +5,7 @@ doc: >
 params:
   object: {required: true, type: object, doc: the object to pick up}
   arm: {required: true, doc: left or right}
+  pour: {default: null, doc: "for a container, the pour it is for (\"{pour}\"): taken from the side away from the target"}
 root:
   retry:
     attempts: 3
@@ -12,4 +13,4 @@ root:
       sequence:
         children:
           - detect: {object: $object}
-          - pick_up: {object: $object, arm: $arm}
+          - pick_up: {object: $object, arm: $arm, pour: $pour}

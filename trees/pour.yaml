@@ -21,14 +21,14 @@ root:
       - fallback:
           children:
             - check: {name: already_held, value: "{held}", equals: true}
-            - subtree: {tree: pick_up, with: {object: $source, arm: "{pour_arm}"}}
+            - subtree: {tree: pick_up, with: {object: $source, arm: "{pour_arm}", pour: "{pour}"}}
             # that arm does not move, or cannot take the source: plan with the other one
             - sequence:
                 name: other_arm
                 children:
                   - resolve_pour: {name: without_that_arm, source: $source, target: $target, angle_deg: $angle_deg,
                                    not_arm: "{pour_arm}"}
-                  - subtree: {tree: pick_up, with: {object: $source, arm: "{pour_arm}"}}
+                  - subtree: {tree: pick_up, with: {object: $source, arm: "{pour_arm}", pour: "{pour}"}}
       # the target is not where the source was brought (it moved): look again, bring it again
       - retry:
           attempts: 3
