@@ -13,7 +13,9 @@ contacts a motion may make are stated here, once for every leaf:
 - the blade in the food being cut and its slices, and no nearer to the surface under that
   food than :data:`BLADE_ABOVE_SURFACE_M`.
 
-Everything else keeps :data:`~cutpour.kinematics.collision.SAFETY_MARGIN_M`.
+Everything else keeps :data:`~cutpour.kinematics.collision.SAFETY_MARGIN_M`; a contact the
+robot is already in when a motion starts (a fault moved an object into its fingers) may be
+left, never deepened.
 """
 
 from __future__ import annotations
@@ -36,6 +38,9 @@ SURFACE_TOUCH_M = -0.005
 #: The least height of a blade over the surface under the food it cuts (m): 2 mm, less half a
 #: millimetre for the map's and detection's rounding (the slice-down pose is 2 mm up).
 BLADE_ABOVE_SURFACE_M = 0.0015
+
+#: How much deeper than it started a contact the robot is already in may get (m): the IK's rounding.
+LEAVING_TOLERANCE_M = 0.001
 
 _ARMS = ("left", "right")
 _TURN_TO = {"z": pin.SE3.Identity(),
@@ -189,7 +194,12 @@ class Guard:
         for arm in arms:
             mask |= leaf.robot.joint_mask(PR2_ARM_JOINTS[arm])
         scene, poses = planning_scene(leaf)
-        return cls(scene, allowance(leaf, poses, extra), mask)
+        allowed = allowance(leaf, poses, extra)
+        # a contact the robot is in already (something was moved into its fingers) may be left,
+        # never deepened
+        stuck = {(p.body, p.obstacle): p.distance_m - LEAVING_TOLERANCE_M
+                 for p in scene.proximities(leaf.world.joint_positions(), allowed, mask, within=0.0) if p.colliding}
+        return cls(scene, allowed.merged(stuck) if stuck else allowed, mask)
 
     def constraints(self, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
         return self.scene.constraints(positions, self.allowed, self.moving)

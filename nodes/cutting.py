@@ -26,7 +26,7 @@ from cutpour.kinematics import (
 from cutpour.registry import Param
 
 from .base import Leaf
-from .pouring import side_pickup, tilt_approach_segments
+from .pouring import beside_target, side_pickup, tilt_approach_segments
 from .collisions import Contacts, closing_on, cutting, putting_down, surface_under
 from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, gripper_reach,
                      held_pose, looked_at, scene_object)
@@ -267,7 +267,11 @@ class PickUp(MotionLeaf):
         tool = thing.knowledge.tool
         if thing.knowledge.shape.container is not None:  # a cup or a bottle: from the side
             pour = self.value("pour")
-            direction = np.array(pour["direction"], dtype=float) if isinstance(pour, dict) else None
+            direction = None
+            if isinstance(pour, dict) and world.perceive(pour.get("target", "")) is not None:
+                direction = np.array(pour["direction"], dtype=float)
+                if not beside_target(thing, scene_object(self, pour["target"]), direction):
+                    direction = None  # held above the target: no finger comes between them
             above, grasp, lifted = side_pickup(world, thing, pose, direction,
                                                lambda target: gripper_reach(self, arm, target).success)
         else:

@@ -56,6 +56,14 @@ def container_geometry(thing: Any) -> tuple[float, float, float]:
     return opening, c.total_height, c.radius
 
 
+def beside_target(source: Any, target: Any, direction: np.ndarray) -> bool:
+    """Whether the source, at its tilt-approach, stands beside the target (its bottom below the
+    target's rim, as a cup's does) rather than above it (a bottle raised over the opening):
+    then the gripper must hold it from the side away from the target."""
+    _, s_height, _ = container_geometry(source)
+    return float(approach_offset(source, target, direction, np.eye(3))[2]) < s_height
+
+
 def lip_frame(arm: str) -> str:
     return f"{arm}_held_lip"
 
@@ -63,6 +71,9 @@ def lip_frame(arm: str) -> str:
 #: How far a side grasp points down from the horizontal (deg): the PR2's forearm, 5 cm
 #: under its axis, would otherwise sweep the worktop a cup stands on.
 SIDE_GRASP_PITCH_DEG = 35.0
+#: The most a side grasp may point away from the pour's direction (deg): further, a finger or
+#: the palm is between the source and the target.
+FINGERS_CLEAR_DEG = 50.0
 #: The furthest a grasp away from the pour's target may turn from a grasp from the robot (deg).
 AWAY_GRASP_MAX_TURN_DEG = 135.0
 
@@ -305,9 +316,15 @@ class ResolvePour(ResolverLeaf):
         direction = _direction(world, side, world.detect(target.name))
         held = world.holding(arm) == source.name
         source_pose = held_pose(self, arm) if held else world.detect(source.name)
-        before, grasp, _ = side_pickup(world, source, source_pose)
+        before, grasp, _ = side_pickup(world, source, source_pose,
+                                       direction if beside_target(source, target, direction) else None,
+                                       lambda pose: gripper_reach(self, arm, pose).success)
         if held:
             grasp = frame_pose(self, PR2_GRIPPER_FRAMES[arm])
+        pointing = np.array([grasp.rotation[0, 0], grasp.rotation[1, 0]])
+        if beside_target(source, target, direction) and float(pointing @ direction[:2]) < math.cos(math.radians(FINGERS_CLEAR_DEG)) * np.linalg.norm(pointing):
+            return (f"the {arm} gripper {'holds' if held else 'can only take'} the {source.name} from a side where "
+                    f"its palm or a finger would come between it and the {target.name}")
         lip = lip_in_source(source, direction, source_pose.rotation)
         lip_in_gripper = grasp.actInv(source_pose * lip)
         start = lip_pose(world, source, target, direction, source_pose.rotation)

@@ -9,5 +9,5 @@ objects:
   cup2: {type: cup, on: island, at: [-0.95, 0.95], contents: {particles: 0, radius: 0.003}}
 task: {tree: pour, with: {source: cup1, target: cup2, side: front}}
 faults:
-  - {kind: moved, object: cup1, offset: [0.0, -0.03, 0.0], at: {node: pick_up, start: 1, after_s: 0.5}}
+  - {kind: moved, object: cup1, offset: [0.03, -0.03, 0.0], at: {node: pick_up, start: 1, after_s: 0.5}}
 expect: {status: success, poured: {min: 0.9}, spilled: {max: 0.05}, retries: {min: 1}}
