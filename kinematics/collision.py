@@ -21,13 +21,14 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pinocchio as pin
 
-from .robot import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, RobotModel, pr2_urdf_path
+from .robot import PR2_FINGER_JOINTS, PR2_FINGER_OPEN_RAD, PR2_GRIPPER_FRAMES, RobotModel, pr2_urdf_path
 
 __all__ = ["CollisionScene", "CollisionModel", "Shape", "Allowance", "Proximity", "PathCheck", "pr2_srdf_path",
            "SAFETY_MARGIN_M", "CHECK_STEP_M", "INFLUENCE_M", "TOUCH"]
@@ -43,10 +44,6 @@ INFLUENCE_M = 0.05
 TOUCH = -math.inf
 #: The fraction of the way to its floor a pair may close in one IK step (a velocity damper).
 _DAMPER = 0.5
-#: The PR2 finger joints, held open in the collision model (an approaching gripper is open).
-_FINGERS = tuple(f"{side}_gripper_{finger}_joint" for side in "lr"
-                 for finger in ("l_finger", "r_finger", "l_finger_tip", "r_finger_tip"))
-_FINGER_OPEN_RAD = 0.548
 
 
 def pr2_srdf_path() -> Path:
@@ -171,10 +168,7 @@ class CollisionScene:
         import coal
 
         self.robot = robot
-        geometry_robot = RobotModel.pr2(locked={name: _FINGER_OPEN_RAD for name in _FINGERS})
-        package_dir = str(pr2_urdf_path().parents[4])  # package://example-robot-data/... resolves below it
-        model = pin.buildGeomFromUrdf(geometry_robot.model, str(robot.urdf_path), pin.GeometryType.COLLISION,
-                                      package_dirs=[package_dir])
+        geometry_robot, model = _geometry(PR2_FINGER_OPEN_RAD)
         self.links: list[_Body] = []
         for obj in model.geometryObjects:
             shape = obj.geometry
@@ -208,8 +202,34 @@ class CollisionScene:
         self._result = coal.DistanceResult()
         self._obstacle_arrays: tuple | None = None
         self._pair_cache: dict = {}
+        self._finger_angles = {"left": round(PR2_FINGER_OPEN_RAD, 2), "right": round(PR2_FINGER_OPEN_RAD, 2)}
         self._floor_cache: tuple | None = None
         self._radii_cache: tuple | None = None
+
+    def set_fingers(self, arm: str, angle: float) -> None:
+        """Put ``arm``'s finger links at ``angle`` (rad, :func:`~cutpour.kinematics.robot.pr2_finger_angle`
+        of its opening): a gripper closed on a knife reaches lower than an open one."""
+        key = round(float(angle), 2)
+        if self._finger_angles.get(arm) == key:
+            return
+        placements = _finger_placements(key)
+        for body in self.links:
+            if body.arm == arm and body.name in placements:
+                body.placement = placements[body.name]
+        self._finger_angles[arm] = key
+
+    def lowest_finger_point(self, arm: str, angle: float) -> float:
+        """How far beyond ``arm``'s gripper frame (along its approach axis, m) its fingers
+        reach at ``angle``: how high over a worktop a grasp must be for them to stay clear."""
+        placements = _finger_placements(round(float(angle), 2))
+        frame = self.robot.model.frames[self.robot.frame_id(PR2_GRIPPER_FRAMES[arm])]
+        reach = -math.inf
+        for body in self.links:
+            if body.arm == arm and body.name in placements:
+                in_frame = frame.placement.inverse() * placements[body.name]
+                reach = max(reach, float(np.max(np.asarray(body.geometry.points()) @ in_frame.rotation[0]
+                                                + in_frame.translation[0])))
+        return reach
 
     # -- the world -----------------------------------------------------------------------------
 
@@ -468,6 +488,24 @@ class CollisionScene:
 #: How far beyond the distances asked for the first pass keeps pairs (m): it bounds with
 #: spheres, so a near pair must not be lost to its rounding.
 _FIRST_PASS_SLACK_M = 0.02
+@lru_cache(maxsize=64)
+def _geometry(finger_angle: float) -> tuple[RobotModel, Any]:
+    """The PR2's collision geometry with every finger at ``finger_angle`` (rad)."""
+    fingers = [name for names in PR2_FINGER_JOINTS.values() for name in names]
+    geometry_robot = RobotModel.pr2(locked={name: finger_angle for name in fingers})
+    package_dir = str(pr2_urdf_path().parents[4])  # package://example-robot-data/... resolves below it
+    model = pin.buildGeomFromUrdf(geometry_robot.model, str(geometry_robot.urdf_path), pin.GeometryType.COLLISION,
+                                  package_dirs=[package_dir])
+    return geometry_robot, model
+
+
+@lru_cache(maxsize=64)
+def _finger_placements(finger_angle: float) -> dict[str, pin.SE3]:
+    """Where each finger link's geometry sits on its joint with the fingers at ``finger_angle``."""
+    _, model = _geometry(finger_angle)
+    return {obj.name.rsplit("_", 1)[0]: obj.placement for obj in model.geometryObjects if "finger" in obj.name}
+
+
 #: How much further than the gripper a held object reaches (m): the big knife's blade tip is
 #: 0.31 m from where it is held.
 _HELD_REACH_M = 0.35

@@ -30,6 +30,10 @@ __all__ = [
     "PR2_WRIST_FRAMES",
     "PR2_PARK",
     "PR2_GRIPPER_OPENING_M",
+    "PR2_FINGER_JOINTS",
+    "PR2_FINGER_OPEN_RAD",
+    "PR2_FINGER_OPEN_M",
+    "pr2_finger_angle",
 ]
 
 PR2_TORSO = "torso_lift_joint"
@@ -58,6 +62,19 @@ PR2_PARK: dict[str, tuple[float, ...]] = {
 }
 #: How far the gripper opens for food and household objects (the thesis' 10 cm), m.
 PR2_GRIPPER_OPENING_M = 0.10
+#: The finger joints of each gripper, all at one angle (the URDF's mimic joints, as the world
+#: and a replay set them).
+PR2_FINGER_JOINTS = {arm: tuple(f"{arm[0]}_gripper_{side}_finger{tip}_joint" for side in ("l", "r") for tip in ("", "_tip"))
+                     for arm in ("right", "left")}
+#: The finger angle (rad) of a fully opened gripper, and the opening it gives (m).
+PR2_FINGER_OPEN_RAD, PR2_FINGER_OPEN_M = 0.548, 0.09
+
+
+def pr2_finger_angle(opening_m: float) -> float:
+    """The finger joints' angle for a gripper opened ``opening_m`` (m)."""
+    return PR2_FINGER_OPEN_RAD * max(0.0, min(opening_m, PR2_FINGER_OPEN_M)) / PR2_FINGER_OPEN_M
+
+
 #: The last link of each arm (the frame of the TRAC-IK benchmark).
 PR2_WRIST_FRAMES = {"left": "l_wrist_roll_link", "right": "r_wrist_roll_link"}
 

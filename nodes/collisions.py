@@ -28,9 +28,10 @@ import numpy as np
 import pinocchio as pin
 
 from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES
+from cutpour.kinematics.robot import pr2_finger_angle
 from cutpour.kinematics.collision import TOUCH, Allowance, CollisionScene, PathCheck, Shape
 
-__all__ = ["planning_scene", "allowance", "closing_on", "putting_down", "cutting", "Guard", "object_shape", "Contacts",
+__all__ = ["clear_of_surface", "planning_scene", "allowance", "closing_on", "putting_down", "cutting", "Guard", "object_shape", "Contacts",
            "SURFACE_TOUCH_M", "BLADE_ABOVE_SURFACE_M"]
 
 #: How deep fingers, or the object they hold, may press into the surface under it (m).
@@ -85,6 +86,8 @@ def planning_scene(leaf: Any) -> tuple[CollisionScene, dict[str, pin.SE3]]:
         obstacles.append((name, shape, poses[name] * placement))
     scene.set_obstacles(obstacles)
     for arm in _ARMS:
+        scene.set_fingers(arm, pr2_finger_angle(world.gripper_opening(arm)))
+    for arm in _ARMS:
         if arm in held:
             thing = leaf.memory.grasps[arm]
             shape, placement = object_shape(world.perceive(thing.name))
@@ -123,6 +126,27 @@ def surface_under(leaf: Any, pose: pin.SE3 | None) -> str | None:
         if all(abs(position[i] - surface.center[i]) <= surface.size[i] / 2 for i in (0, 1)):
             return name
     return None
+
+
+def clear_of_surface(leaf: Any, arm: str, grasp: pin.SE3, width: float, surface: str | None) -> pin.SE3:
+    """``grasp`` (a gripper pose over a surface) raised as far as it takes for the fingers,
+    closed on a ``width`` m wide object, to go no deeper into ``surface`` than
+    :data:`GRASP_TIPS_INTO_M`: a thin knife is taken higher up its handle."""
+    kitchen = leaf.context.kitchen
+    if surface is None or kitchen is None:
+        return grasp
+    scene = leaf.context.extras.get("collision_scene") or planning_scene(leaf)[0]
+    reach = scene.lowest_finger_point(arm, pr2_finger_angle(width))
+    lowest = grasp.translation[2] + reach * grasp.rotation[2, 0]  # along the approach axis
+    deficit = kitchen.surfaces[surface].height - GRASP_TIPS_INTO_M - lowest
+    if deficit <= 0:
+        return grasp
+    return pin.SE3(grasp.rotation, grasp.translation + np.array([0.0, 0.0, deficit]))
+
+
+#: How deep a grasp plans its fingertips into the surface under what it takes (m): within
+#: :data:`SURFACE_TOUCH_M`, with two millimetres for the motion's tracking.
+GRASP_TIPS_INTO_M = 0.003
 
 
 #: Contacts a motion adds to the standing ones: a function of the leaf and of where the

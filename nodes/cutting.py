@@ -27,7 +27,7 @@ from cutpour.registry import Param
 
 from .base import Leaf
 from .pouring import beside_target, side_pickup, tilt_approach_segments
-from .collisions import Contacts, closing_on, cutting, putting_down, surface_under
+from .collisions import Contacts, clear_of_surface, closing_on, cutting, putting_down, surface_under
 from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, gripper_reach,
                      held_pose, looked_at, scene_object)
 
@@ -98,6 +98,12 @@ def _reachable_top_grasp(leaf: Leaf, arm: str, thing: Any, grasp: pin.SE3) -> pi
             if all(gripper_reach(leaf, arm, pose).success for pose in (candidate, way_in)):
                 return candidate
     return grasp
+
+
+def _width_across(thing: Any, pose: pin.SE3, grasp: pin.SE3) -> float:
+    """The object's extent between the fingers of ``grasp`` (along its closing axis, m)."""
+    axes = pose.rotation.T @ grasp.rotation[:, 1]
+    return float(np.abs(axes) @ (2 * np.asarray(thing.half)))
 
 
 def _pregrasp_height(thing: Any) -> float:
@@ -276,6 +282,8 @@ class PickUp(MotionLeaf):
                                                lambda target: gripper_reach(self, arm, target).success)
         else:
             grasp = _reachable_top_grasp(self, arm, thing, top_grasp(thing, pose))
+            grasp = clear_of_surface(self, arm, grasp, _width_across(thing, pose, grasp),
+                                     surface_under(self, pose))
             point = grasp.translation
             above = pin.SE3(grasp.rotation, point - _pregrasp_height(thing) * grasp.rotation[:, 0])  # back along x
             lifted = pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
@@ -312,6 +320,8 @@ class Hold(MotionLeaf):
         pose = world.detect(food.name)
         point = pose * np.array([float(self.value("x")), 0.0, 0.0])
         grasp = down_pose(point, pose.rotation[:, 1])
+        grasp = clear_of_surface(self, arm, grasp, _width_across(food, pose, grasp), surface_under(self, pose))
+        point = grasp.translation
         above = pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
         gripper = self.gripper(arm)
         taking = closing_on(arm, food.name)

@@ -81,6 +81,10 @@ class RobotInterface:
         """What the ``arm``'s gripper holds (its fingers closed on something)."""
         return self._world.holding(arm)
 
+    def gripper_opening(self, arm: str) -> float:
+        """How far the ``arm``'s gripper is open (m): its finger joints, read back."""
+        return self._world.openings[arm]
+
     def held_weight(self, arm: str) -> float:
         """The mass the ``arm``'s wrist force sensor feels (kg): what it holds, contents included."""
         return self._world.held_mass(arm)

@@ -5,7 +5,8 @@ The arrays (docs/states.md): ``t`` (T,) simulated s; ``joint_names`` (J,) and ``
 every joint the world moves (torso, arms, the grippers' finger joints, radians and metres);
 ``base`` (T, 3) x, y, yaw; ``object_names`` (N,), every object that existed (slices appear as
 they are cut); per object ``<name>.pose`` (T, 7) xyz + quaternion xyzw and ``<name>.extents``
-(T, 3) its bounding box, NaN while it does not exist; ``held`` (T, 2) the index into
+(T, 3) its bounding box, NaN while it does not exist; ``object_shapes`` (N,) what each box
+bounds (``box``, ``cylinder_x``/``_y``/``_z``, ``container``); ``held`` (T, 2) the index into
 ``object_names`` held by the right and the left gripper (-1 none); ``clearance`` (T,) the
 least clearance (m) of the robot and what it holds to anything they may not touch, as the
 planner's collision model measures it (capped at its 5 cm range; NaN before the first
@@ -23,16 +24,19 @@ import pybullet
 
 __all__ = ["StateRecorder", "FINGER_JOINTS", "finger_angle"]
 
-#: The finger joints of each gripper, all at one angle (the URDF's mimic joints).
-FINGER_JOINTS = {arm: tuple(f"{arm[0]}_gripper_{side}_finger{tip}_joint" for side in ("l", "r") for tip in ("", "_tip"))
-                 for arm in ("right", "left")}
-#: The finger angle (rad) of a fully opened gripper, and the opening it gives (m).
-FINGER_OPEN_RAD, FINGER_OPEN_M = 0.548, 0.09
+from cutpour.kinematics.robot import PR2_FINGER_JOINTS as FINGER_JOINTS
+from cutpour.kinematics.robot import pr2_finger_angle as finger_angle
 
 
-def finger_angle(opening_m: float) -> float:
-    """The finger joints' angle for a gripper opened ``opening_m`` (what the PR2 model shows)."""
-    return FINGER_OPEN_RAD * max(0.0, min(opening_m, FINGER_OPEN_M)) / FINGER_OPEN_M
+def shape_name(knowledge: Any) -> str:
+    """What an object's extents bound: ``box``, ``cylinder_x``/``_y``/``_z`` (its axis) or
+    ``container`` (a cup or a bottle standing along z)."""
+    shape = knowledge.shape
+    if shape.container is not None:
+        return "container"
+    if shape.cylinder is not None:
+        return f"cylinder_{shape.cylinder.axis}"
+    return "box"
 
 
 class StateRecorder:
@@ -48,6 +52,7 @@ class StateRecorder:
         self.base: list[tuple[float, float, float]] = []
         self.held: list[tuple[int, int]] = []
         self.objects: dict[str, dict[int, tuple[np.ndarray, np.ndarray]]] = {}  # name -> tick -> (pose, extents)
+        self.shapes: dict[str, str] = {}
         self.beads: dict[str, list[int]] = {}
 
     def record(self) -> None:
@@ -62,6 +67,7 @@ class StateRecorder:
         for name, thing in world.objects.items():
             position, orientation = pybullet.getBasePositionAndOrientation(thing.body, physicsClientId=world.client)
             self.objects.setdefault(name, {})[tick] = (np.array([*position, *orientation]), 2 * thing.half)
+            self.shapes.setdefault(name, shape_name(thing.knowledge))
         names = list(self.objects)
         self.held.append(tuple(names.index(world.holding(arm)) if world.holding(arm) in names else -1
                                for arm in ("right", "left")))
@@ -79,6 +85,7 @@ class StateRecorder:
             "base": np.array(self.base).reshape(ticks, 3), "object_names": np.array(list(self.objects)),
             "held": np.array(self.held, dtype=np.int32).reshape(ticks, 2),
             "clearance": np.array(self.clearance, dtype=float),
+            "object_shapes": np.array([self.shapes[n] for n in self.objects]),
         }
         for name, frames in self.objects.items():
             pose, extents = np.full((ticks, 7), np.nan), np.full((ticks, 3), np.nan)
