@@ -17,6 +17,7 @@ import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -50,12 +51,15 @@ class IKResult:
     rotation_error_rad: float
     iterations: int
     restarts: int
+    collision: Any = None  # a Proximity: what the solution found would pass into
 
     @property
     def reason(self) -> str:
         """Why it failed, in words ('' on success)."""
         if self.success:
             return ""
+        if self.collision is not None:
+            return f"the only joint positions found put {self.collision.describe('').replace('  ', ' ')}"
         return (
             f"no joint positions reach the target within the limits: "
             f"{self.position_error_m * 1000:.1f} mm and {math.degrees(self.rotation_error_rad):.2f} deg "

@@ -230,3 +230,11 @@ class Guard:
 
     def check(self, positions: np.ndarray) -> PathCheck:
         return self.scene.check_path(positions, self.allowed)
+
+    def first_collision(self, positions: np.ndarray) -> Any:
+        """The deepest collision of the moving bodies at ``positions`` (None: clear)."""
+        found = [p for p in self.scene.proximities(positions, self.allowed, self.moving, within=0.0) if p.colliding]
+        return min(found, key=lambda p: p.distance_m - p.floor_m) if found else None
+
+    def clear(self, positions: np.ndarray) -> bool:
+        return self.first_collision(positions) is None

@@ -45,6 +45,8 @@ LIFT_M = 0.15  # pregrasp and lift height (m)
 RETRACT_ASIDE_M = 0.10  # how far a retract that cannot go straight up goes aside as well (m)
 SAW_STROKES = 6
 SAW_AMPLITUDE_M = 0.025
+#: How far a hold leans in over the food from straight down (deg).
+HOLD_LEAN_DEG = 30.0
 #: How far the PR2's finger links reach to either side of the plane they close in (m, their
 #: collision hulls: 55 mm wide).
 FINGER_HALF_WIDTH_M = 0.0275
@@ -306,7 +308,8 @@ class PickUp(MotionLeaf):
 
 
 class Hold(MotionLeaf):
-    """Grasp a food at one end from above, closing across it, and keep holding it in place."""
+    """Grasp a food at one end from above, closing across it, leaning in over it (the forearm
+    outside its end, out of the knife's way), and keep holding it in place."""
 
     NODE_TYPE = "hold"
     PARAMS = (OBJECT, ARM, Param("x", "float", doc="where along the food's x to hold it, usually \"{hold_x}\"",
@@ -318,8 +321,17 @@ class Hold(MotionLeaf):
         if 2 * food.half[1] > PR2_GRIPPER_OPENING_M + 1e-9:
             raise NodeFailure(f"the {food.name} is {2 * food.half[1] * 100:.1f} cm wide: wider than the gripper opens")
         pose = world.detect(food.name)
-        point = pose * np.array([float(self.value("x")), 0.0, 0.0])
-        grasp = down_pose(point, pose.rotation[:, 1])
+        x = float(self.value("x"))
+        point = pose * np.array([x, 0.0, 0.0])
+        # from above, leaning in over the food: the wrist and forearm stay outside its end,
+        # out of the knife's way
+        inward = -math.copysign(1.0, x) * pose.rotation[:, 0]
+        inward[2] = 0.0
+        lean = math.radians(HOLD_LEAN_DEG)
+        approach = np.array([0.0, 0.0, -math.cos(lean)]) + math.sin(lean) * inward / max(np.linalg.norm(inward), 1e-9)
+        closing = pose.rotation[:, 1] - (pose.rotation[:, 1] @ approach) * approach
+        closing /= np.linalg.norm(closing)
+        grasp = pin.SE3(np.column_stack([approach, closing, np.cross(approach, closing)]), point)
         grasp = clear_of_surface(self, arm, grasp, _width_across(food, pose, grasp), surface_under(self, pose))
         point = grasp.translation
         above = pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])

@@ -9,6 +9,7 @@ or its check fails. An interrupted motion is stopped in ``terminate``.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -209,17 +210,31 @@ class MotionLeaf(Leaf):
         of obstacles, straight in joint space when that is free (see :meth:`path_to`)."""
 
         def plan(positions: np.ndarray) -> JointTrajectory:
-            kin = self.robot
             guard = self.guard(arm, contacts)
-            result = solve_pose(kin, [FrameTask(frame, self.to_base(goal_world))], positions,
-                                active=self.arm_mask(arm), max_iterations=400, avoid=guard.constraints,
-                                **REACH_TOLERANCE)
+            result = self.clear_solution(arm, FrameTask(frame, self.to_base(goal_world)), positions, guard)
             if not result.success:
                 raise NodeFailure(f"{what}: unreachable with the {arm} arm ({result.reason})")
             return self.path_to(arm, frame, goal_world, positions, result.positions, guard, what,
                                 velocity_scale or SPEED["velocity_scale"])
 
         return Segment(what, plan, contacts=contacts, target=(frame, goal_world))
+
+    def clear_solution(self, arm: str, task: FrameTask, seed: np.ndarray, guard: Guard, avoid: bool = True) -> Any:
+        """IK of ``task`` for ``arm`` from ``seed`` to joint positions clear of obstacles: the
+        plain solution when it is clear, else (``avoid``) one whose iterates kept off obstacles
+        (slower, and it may stall behind one). A solution that collides is no success."""
+        kin, mask = self.robot, self.arm_mask(arm)
+        result = solve_pose(kin, [task], seed, active=mask, max_iterations=400, **REACH_TOLERANCE)
+        if result.success and guard.clear(result.positions):
+            return result
+        if avoid:
+            avoided = solve_pose(kin, [task], seed, active=mask, max_iterations=400, avoid=guard.constraints,
+                                 **REACH_TOLERANCE)
+            if avoided.success and guard.clear(avoided.positions):
+                return avoided
+        if result.success:  # it reaches, but only through something
+            return dataclasses.replace(result, success=False, collision=guard.first_collision(result.positions))
+        return result
 
     def path_to(self, arm: str, frame: str, goal_world: pin.SE3, positions: np.ndarray, goal: np.ndarray,
                 guard: Guard, what: str, velocity_scale: float) -> JointTrajectory:
@@ -330,8 +345,7 @@ class MotionLeaf(Leaf):
             task = FrameTask(frame, self.to_base(goal))
             for attempt in range(REACH_ATTEMPTS):
                 start = positions if attempt == 0 else np.where(mask, kin.random_positions(rng), positions)
-                result = solve_pose(kin, [task], start, active=mask, max_iterations=400, avoid=guard.constraints,
-                                    **REACH_TOLERANCE)
+                result = self.clear_solution(arm, task, start, guard, avoid=attempt == 0)
                 if not result.success:
                     last = NodeFailure(f"{move.what}: unreachable with the {arm} arm ({result.reason})")
                     continue
