@@ -31,7 +31,7 @@ from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES
 from cutpour.kinematics.robot import pr2_finger_angle
 from cutpour.kinematics.collision import TOUCH, Allowance, CollisionScene, PathCheck, Shape
 
-__all__ = ["clear_of_surface", "planning_scene", "allowance", "closing_on", "putting_down", "cutting", "Guard", "object_shape", "Contacts",
+__all__ = ["clear_of_surface", "surface_height", "planning_scene", "allowance", "closing_on", "putting_down", "cutting", "Guard", "object_shape", "Contacts",
            "SURFACE_TOUCH_M", "BLADE_ABOVE_SURFACE_M"]
 
 #: How deep fingers, or the object they hold, may press into the surface under it (m).
@@ -128,17 +128,24 @@ def surface_under(leaf: Any, pose: pin.SE3 | None) -> str | None:
     return None
 
 
-def clear_of_surface(leaf: Any, arm: str, grasp: pin.SE3, width: float, surface: str | None) -> pin.SE3:
-    """``grasp`` (a gripper pose over a surface) raised as far as it takes for the fingers,
-    closed on a ``width`` m wide object, to go no deeper into ``surface`` than
-    :data:`GRASP_TIPS_INTO_M`: a thin knife is taken higher up its handle."""
+def surface_height(leaf: Any, surface: str | None) -> float | None:
+    """The height of a surface's top in the map (m), None for no surface."""
     kitchen = leaf.context.kitchen
-    if surface is None or kitchen is None:
+    return None if surface is None or kitchen is None else float(kitchen.surfaces[surface].height)
+
+
+def clear_of_surface(leaf: Any, arm: str, grasp: pin.SE3, width: float, floor_z: float | None,
+                     into: float = 0.0) -> pin.SE3:
+    """``grasp`` (a gripper pose from above) raised as far as it takes for the fingers, closed
+    on a ``width`` m wide object, to reach no lower than ``into`` m under the height
+    ``floor_z`` (a worktop; a knife's own bottom, which goes down to the board when it cuts):
+    a thin knife is taken higher up its handle."""
+    if floor_z is None:
         return grasp
     scene = leaf.context.extras.get("collision_scene") or planning_scene(leaf)[0]
     reach = scene.lowest_finger_point(arm, pr2_finger_angle(width))
     lowest = grasp.translation[2] + reach * grasp.rotation[2, 0]  # along the approach axis
-    deficit = kitchen.surfaces[surface].height - GRASP_TIPS_INTO_M - lowest
+    deficit = floor_z - into - lowest
     if deficit <= 0:
         return grasp
     return pin.SE3(grasp.rotation, grasp.translation + np.array([0.0, 0.0, deficit]))

@@ -27,7 +27,8 @@ from cutpour.registry import Param
 
 from .base import Leaf
 from .pouring import beside_target, side_pickup, tilt_approach_segments
-from .collisions import Contacts, clear_of_surface, closing_on, cutting, putting_down, surface_under
+from .collisions import (GRASP_TIPS_INTO_M, Contacts, clear_of_surface, closing_on, cutting, putting_down,
+                         surface_height, surface_under)
 from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, gripper_reach,
                      held_pose, looked_at, scene_object)
 
@@ -86,7 +87,8 @@ def top_grasp(thing: Any, pose: pin.SE3) -> pin.SE3:
     return down_pose(point, pose.rotation[:, narrow])
 
 
-def _reachable_top_grasp(leaf: Leaf, arm: str, thing: Any, grasp: pin.SE3) -> pin.SE3:
+def _reachable_top_grasp(leaf: Leaf, arm: str, thing: Any, grasp: pin.SE3,
+                         adjust: Any = lambda pose: pose) -> pin.SE3:
     """``grasp``, or the first of its variants whose grasp and way in the arm reaches: turned
     half a turn about the vertical (the fingers close across the object either way: a knife
     that fell may lie the other way round), tipped by 20 or 35 degrees about the closing axis
@@ -95,11 +97,11 @@ def _reachable_top_grasp(leaf: Leaf, arm: str, thing: Any, grasp: pin.SE3) -> pi
     for flip in (0.0, math.pi):
         for tip in (0.0, math.radians(20), -math.radians(20), math.radians(35), -math.radians(35)):
             turn = pin.rpy.rpyToMatrix(flip, 0.0, 0.0) @ pin.rpy.rpyToMatrix(0.0, tip, 0.0)
-            candidate = pin.SE3(grasp.rotation @ turn, grasp.translation)
+            candidate = adjust(pin.SE3(grasp.rotation @ turn, grasp.translation))
             way_in = pin.SE3(candidate.rotation, candidate.translation - rise * candidate.rotation[:, 0])
             if all(gripper_reach(leaf, arm, pose).success for pose in (candidate, way_in)):
                 return candidate
-    return grasp
+    return adjust(grasp)
 
 
 def _width_across(thing: Any, pose: pin.SE3, grasp: pin.SE3) -> float:
@@ -283,9 +285,16 @@ class PickUp(MotionLeaf):
             above, grasp, lifted = side_pickup(world, thing, pose, direction,
                                                lambda target: gripper_reach(self, arm, target).success)
         else:
-            grasp = _reachable_top_grasp(self, arm, thing, top_grasp(thing, pose))
-            grasp = clear_of_surface(self, arm, grasp, _width_across(thing, pose, grasp),
-                                     surface_under(self, pose))
+            # closed fingers no deeper than allowed into the worktop; a tool's no lower than its
+            # own bottom, which goes down to the board when it cuts
+            floor_z, into = surface_height(self, surface_under(self, pose)), GRASP_TIPS_INTO_M
+            if tool is not None:
+                floor_z, into = pose.translation[2] - float(np.abs(pose.rotation[2]) @ thing.half), 0.0
+
+            def clear(candidate: pin.SE3) -> pin.SE3:
+                return clear_of_surface(self, arm, candidate, _width_across(thing, pose, candidate), floor_z, into)
+
+            grasp = _reachable_top_grasp(self, arm, thing, top_grasp(thing, pose), clear)
             point = grasp.translation
             above = pin.SE3(grasp.rotation, point - _pregrasp_height(thing) * grasp.rotation[:, 0])  # back along x
             lifted = pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
@@ -294,7 +303,9 @@ class PickUp(MotionLeaf):
 
         def close() -> None:
             close_on(self, arm, thing.name)
-            self.memory.picked_from[thing.name] = pose
+            # where it was first taken from: one that slipped and is taken again from where it
+            # fell still goes back to its place
+            self.memory.picked_from.setdefault(thing.name, pose)
             if tool is not None:
                 self.robot.add_tool_frame(_edge_frame(arm), gripper,
                                           self.memory.grasps[arm].in_gripper * edge_pose(thing))
@@ -332,7 +343,8 @@ class Hold(MotionLeaf):
         closing = pose.rotation[:, 1] - (pose.rotation[:, 1] @ approach) * approach
         closing /= np.linalg.norm(closing)
         grasp = pin.SE3(np.column_stack([approach, closing, np.cross(approach, closing)]), point)
-        grasp = clear_of_surface(self, arm, grasp, _width_across(food, pose, grasp), surface_under(self, pose))
+        grasp = clear_of_surface(self, arm, grasp, _width_across(food, pose, grasp),
+                                 surface_height(self, surface_under(self, pose)), GRASP_TIPS_INTO_M)
         point = grasp.translation
         above = pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
         gripper = self.gripper(arm)
@@ -566,6 +578,7 @@ class Place(MotionLeaf):
         def let_go() -> None:
             world.release(arm)
             self.memory.let_go[arm] = name
+            self.memory.picked_from.pop(name, None)
 
         down = putting_down(arm, name, surface_under(self, start))
         return [

@@ -8,4 +8,4 @@ cut: {tool: knife, thickness: 0.02, skip_last: 3}
 poses:
   hold:       {xyz: [0.04, 0.0, 0.0], rpy_deg: [0, 90, 0]}
   slice_up:   {xyz: [0.0, 0.0, 0.037]}
-  slice_down: {xyz: [0.0, 0.0, 0.001]}
+  slice_down: {xyz: [0.0, 0.0, 0.002]}   # 2 mm above the board, as a blade may go (the thesis: 1 mm)
