@@ -173,7 +173,7 @@ class CollisionScene:
         for obj in model.geometryObjects:
             shape = obj.geometry
             if isinstance(shape, coal.BVHModelBase):
-                shape.buildConvexRepresentation(False)
+                shape.buildConvexHull(True, "Qt")  # the true hull: GJK needs its neighbours to be right
                 shape = shape.convex
                 points = np.asarray(shape.points())
             else:
