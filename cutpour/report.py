@@ -11,7 +11,7 @@ from typing import Any
 
 from .scenario import Expect
 
-__all__ = ["Report", "TreeShape", "check_expect", "count_retries", "failures_from_trace", "summary_table", "RECOVERERS",
+__all__ = ["Report", "TreeShape", "check_expect", "clearance_report", "count_retries", "failures_from_trace", "summary_table", "RECOVERERS",
            "ABSORBERS"]
 
 #: What takes a failure up and goes on (another try, another branch), and what turns it into
@@ -34,6 +34,7 @@ class Report:
     failures: list[dict] = field(default_factory=list)
     faults: list[dict] = field(default_factory=list)  # what the scenario's faults did, and when
     error: dict | None = None  # status error: the node (or None: the world), the exception and its message
+    clearance: dict | None = None  # the least clearance of the run and of each motion leaf (clearance_report)
 
     def to_json(self) -> dict:
         return {
@@ -41,6 +42,7 @@ class Report:
             "sim_time_s": round(self.sim_time_s, 3), "wall_time_s": round(self.wall_time_s, 3),
             "ticks": self.ticks, "retries": self.retries, "expect": self.expect, "outcome": self.outcome,
             "failures": self.failures, "faults": self.faults,
+            **({"clearance": self.clearance} if self.clearance is not None else {}),
             **({"error": self.error} if self.error is not None else {}),
         }
 
@@ -169,6 +171,24 @@ def check_expect(expect: Expect | None, status: str, outcome: dict, retries: int
     return {"passed": all(c["passed"] for c in checks), "checks": checks}
 
 
+def clearance_report(least: dict[str, tuple[float, str, str]], range_m: float) -> dict:
+    """report.json's ``clearance``: per motion leaf (by path) that moved, the least clearance
+    (m) of the robot and what it held to anything it might not touch, and between what; and
+    the run's least. ``least_m`` is null where nothing came within ``range_m``."""
+
+    def entry(value: tuple[float, str, str] | None) -> dict:
+        if value is None or not value[1]:
+            return {"least_m": None, "between": None}
+        return {"least_m": round(value[0], 4), "between": [value[1], value[2]]}
+
+    motions = {node: entry(value) for node, value in least.items()}
+    found = [(v[0], node) for node, v in least.items() if v[1]]
+    worst = min(found) if found else None
+    return {"least_m": round(worst[0], 4) if worst else None,
+            "between": entry(least[worst[1]])["between"] if worst else None,
+            "node": worst[1] if worst else None, "range_m": range_m, "motions": motions}
+
+
 def summary_table(report: Report) -> str:
     """The end-of-run summary: outcome, failures, checks."""
     lines = [f"{report.scenario}: {report.status} in {report.sim_time_s:.1f} s simulated, "
@@ -182,6 +202,13 @@ def summary_table(report: Report) -> str:
         by = (f"recovered by {failure['recovered_by']}" if failure["recovered_by"]
               else f"absorbed by {failure['absorbed_by']}" if failure.get("absorbed_by") else "not recovered")
         lines.append(f"  failure at {failure['sim_time_s']:.1f} s, {failure['node']}: {failure['reason']} ({by})")
+    clearance = report.clearance or {}
+    if clearance.get("least_m") is not None:
+        a, b = clearance["between"]
+        lines.append(f"  least clearance {clearance['least_m'] * 1000:.1f} mm ({a} to {b}, "
+                     f"in {clearance['node'].rsplit('/', 1)[-1]})")
+    elif clearance:
+        lines.append(f"  least clearance: nothing came within {clearance['range_m'] * 1000:.0f} mm")
     for check in report.expect["checks"]:
         mark = "ok  " if check["passed"] else "FAIL"
         lines.append(f"  {mark} {check['check']}: expected {check['expected']}, got {check['actual']}")

@@ -16,7 +16,7 @@ import numpy as np
 
 from .context import RunContext
 from .errors import CutpourError
-from .report import Report, TreeShape, check_expect, count_retries, failures_from_trace
+from .report import Report, TreeShape, check_expect, clearance_report, count_retries, failures_from_trace
 from .runner import tick_tree
 from .scenario import LoadedScenario, load_scenario
 
@@ -148,8 +148,11 @@ class _Session:
         failures = failures_from_trace(result.trace, TreeShape.of(tree.root))
         retries = count_retries(tree.root)
         expect = check_expect(scenario.expect, status, outcome, retries, result.sim_time_s)
+        from .kinematics.collision import INFLUENCE_M
+
         report = Report(scenario.name, status, seed, result.sim_time_s, time.perf_counter() - started, result.ticks,
-                        retries, expect, outcome, failures, injector.struck + injector.not_struck())
+                        retries, expect, outcome, failures, injector.struck + injector.not_struck(),
+                        clearance=clearance_report(context.extras.get("clearances", {}), INFLUENCE_M))
         return report, result.trace
 
     def close(self) -> None:

@@ -259,12 +259,15 @@ class CollisionScene:
 
     # -- queries -------------------------------------------------------------------------------
 
-    def moving_bodies(self, moving: np.ndarray) -> list[_Body]:
-        """The robot's bodies (links, held objects) that the joints of mask ``moving`` carry."""
+    def moving_bodies(self, moving: np.ndarray | None) -> list[_Body]:
+        """The robot's bodies (links, held objects) that the joints of mask ``moving`` carry
+        (None: every body, the base's too)."""
+        if moving is None:
+            return [*self.links, *self.held.values()]
         joints = {int(j) for j in np.flatnonzero(moving)}
         return [b for b in [*self.links, *self.held.values()] if self._moved_by[b.joint] & joints]
 
-    def proximities(self, positions: np.ndarray, allowance: Allowance, moving: np.ndarray,
+    def proximities(self, positions: np.ndarray, allowance: Allowance, moving: np.ndarray | None,
                     within: float = INFLUENCE_M) -> list[Proximity]:
         """Exact distances of the pairs with a body that ``moving`` carries, among those the
         first pass finds within ``within`` of their floor, nearest first."""
@@ -274,10 +277,9 @@ class CollisionScene:
 
     def clearance(self, positions: np.ndarray, allowance: Allowance | None = None,
                   moving: np.ndarray | None = None, within: float = INFLUENCE_M) -> Proximity:
-        """The least clearance (m) of the bodies ``moving`` carries (default: every joint) to
+        """The least clearance (m) of the bodies ``moving`` carries (default: every body) to
         anything they may not touch, as a :class:`Proximity`; when nothing is within
         ``within``, a Proximity of that distance between no bodies."""
-        moving = np.ones(self.robot.nv, dtype=bool) if moving is None else moving
         found = self.proximities(positions, allowance or Allowance(), moving, within)
         return _least(found, within)
 
@@ -291,11 +293,7 @@ class CollisionScene:
         least, first, at, checks = Proximity(math.inf, "", ""), None, -1, 0
         if not bodies:
             return PathCheck(least, None, -1, 0)
-        configs = [waypoints[0]]
-        for a, b in zip(waypoints[:-1], waypoints[1:]):
-            sweep = float(np.abs(b - a) @ self._reach)
-            n = max(1, math.ceil(sweep / CHECK_STEP_M))
-            configs.extend(a + (b - a) * (k / n) for k in range(1, n + 1))
+        configs = self.configurations(waypoints)
         model, data = self.robot.model, self._data
         for index, positions in enumerate(configs):
             pin.forwardKinematics(model, data, self.robot.to_q(positions))
@@ -310,6 +308,18 @@ class CollisionScene:
                 if stop_at_first:
                     break
         return PathCheck(least, first, at, checks)
+
+    def configurations(self, waypoints: np.ndarray) -> list[np.ndarray]:
+        """The configurations a check of the piecewise-linear path through ``waypoints``
+        visits: each segment cut so that ``|dq| @ reach`` (the furthest any point of a body can
+        move) stays within :data:`CHECK_STEP_M`."""
+        waypoints = np.atleast_2d(np.asarray(waypoints, dtype=float))
+        configs = [waypoints[0]]
+        for a, b in zip(waypoints[:-1], waypoints[1:]):
+            sweep = float(np.abs(b - a) @ self._reach)
+            n = max(1, math.ceil(sweep / CHECK_STEP_M))
+            configs.extend(a + (b - a) * (k / n) for k in range(1, n + 1))
+        return configs
 
     def constraints(self, positions: np.ndarray, allowance: Allowance, moving: np.ndarray
                     ) -> tuple[np.ndarray, np.ndarray] | None:
@@ -543,7 +553,6 @@ class CollisionModel:
 
     def clearance(self, positions: np.ndarray) -> Proximity:
         """The least distance between a robot link and a box at ``positions``."""
-        found = self.scene.proximities(self.robot.check_positions(positions), Allowance({}),
-                                       np.ones(self.robot.nv, dtype=bool), within=math.inf)
+        found = self.scene.proximities(self.robot.check_positions(positions), Allowance({}), None, within=math.inf)
         obstacle_pairs = [p for p in found if p.obstacle in self.obstacles]
         return _least(obstacle_pairs, math.inf)

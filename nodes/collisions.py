@@ -235,8 +235,10 @@ class Guard:
     def constraints(self, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
         return self.scene.constraints(positions, self.allowed, self.moving)
 
-    def check(self, positions: np.ndarray) -> PathCheck:
-        return self.scene.check_path(positions, self.allowed)
+    def check(self, positions: np.ndarray, deepest: bool = False) -> PathCheck:
+        """The path's check; ``deepest``: go on past the first collision to the deepest (what a
+        failure names), else stop at the first."""
+        return self.scene.check_path(positions, self.allowed, stop_at_first=not deepest)
 
     def first_collision(self, positions: np.ndarray) -> Any:
         """The deepest collision of the moving bodies at ``positions`` (None: clear)."""

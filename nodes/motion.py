@@ -33,7 +33,7 @@ from cutpour.kinematics import (
 
 from .base import HeldThing, Leaf, MissingInput
 from .collisions import Contacts, Guard
-from cutpour.kinematics.collision import Proximity
+from cutpour.kinematics.collision import INFLUENCE_M, Proximity
 
 __all__ = ["MotionLeaf", "ResolverLeaf", "Segment", "NodeFailure", "down_pose", "scene_object", "gripper_reach",
            "looked_at", "frame_pose", "held_pose", "close_on", "SPEED", "REACH_TOLERANCE",
@@ -244,7 +244,7 @@ class MotionLeaf(Leaf):
         NodeFailure naming the collision when none is free."""
         kin, mask = self.robot, self.arm_mask(arm)
         trajectory = joint_motion(kin, positions, goal, velocity_scale=velocity_scale)
-        check = guard.check(trajectory.positions)
+        check = guard.check(trajectory.positions, deepest=True)
         if check.collision is None:
             return self._checked(trajectory, check, guard)
         first = check.collision
@@ -436,6 +436,11 @@ class MotionLeaf(Leaf):
         least = check.least
         if least.body and (self.least_clearance is None or least.distance_m < self.least_clearance.distance_m):
             self.least_clearance = least
+        # the run's record, over every time this leaf ran (report.json's clearance)
+        record = self.context.extras.setdefault("clearances", {})
+        before = record.get(self.name)
+        if before is None or (least.body and (not before[1] or least.distance_m < before[0])):
+            record[self.name] = (least.distance_m, least.body, least.obstacle) if least.body else (INFLUENCE_M, "", "")
         self.context.extras["motion_guard"] = guard  # what the clearance of each tick is measured by
 
     def _not_following(self) -> str:

@@ -41,14 +41,15 @@ def test_scenario_meets_its_expect_block(name: str) -> None:
 
 
 @pytest.mark.parametrize("name", by_scenario("bread_island"))
-def test_bread_island_cuts_ten_slices_of_20_mm(name: str) -> None:
+def test_bread_island_cuts_nine_slices_of_20_mm(name: str) -> None:
+    """Nine: a tenth would bring the blade within the safety margin of the holding fingers."""
     report, trace, _, _ = scenario_run(name)
     slices = report.outcome["slices"]
-    assert report.status == "success" and len(slices) == 10
-    assert [s["slice"] for s in slices] == [f"bread_slice_{i}" for i in range(1, 11)]
+    assert report.status == "success" and len(slices) == 9
+    assert [s["slice"] for s in slices] == [f"bread_slice_{i}" for i in range(1, 10)]
     assert all(0.016 <= s["thickness_m"] <= 0.024 for s in slices)
     down = [e for e in trace if e["node"].endswith("/slice_down") and e["status"] == "SUCCESS"]
-    assert len(down) == 10
+    assert len(down) == 9
 
 
 def test_a_wrong_scenario_exits_2_and_a_failed_expect_exits_1(tmp_path: Path) -> None:
@@ -148,20 +149,43 @@ def test_every_run_records_its_states_for_a_replay(name: str) -> None:
 
 
 def test_the_replay_check_finds_a_robot_inside_the_furniture(tmp_path: Path) -> None:
-    """benchmarks/replay.py, independent of the planner: the parked robot where bread_island
-    puts it touches nothing; the same robot moved into the island is found inside it."""
-    import importlib.util
-
+    """cutpour.replay, independent of the planner: the parked robot where bread_island puts it
+    touches nothing; the same robot moved into the island is found inside it."""
     import numpy as np
 
-    spec = importlib.util.spec_from_file_location("replay", Path(__file__).parents[1] / "benchmarks" / "replay.py")
-    replay = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(replay)
-    run_scenario("bread_island", RunOptions(out=tmp_path / "run", max_seconds=0.1))
+    from cutpour.replay import replay
+
+    _, _, loaded = run_scenario("bread_island", RunOptions(out=tmp_path / "run", max_seconds=0.1))
     states = dict(np.load(tmp_path / "run" / "states.npz"))
     np.savez(tmp_path / "parked.npz", **states)
-    assert replay.replay(tmp_path / "parked.npz", "bread_island")["frames"] == 0
+    assert replay(tmp_path / "parked.npz", loaded.kitchen).frames == 0
     states["base"] = states["base"] + np.array([-0.6, 0.0, 0.0])  # 0.6 m further: into the island
     np.savez(tmp_path / "inside.npz", **states)
-    found = replay.replay(tmp_path / "inside.npz", "bread_island")
+    found = replay(tmp_path / "inside.npz", loaded.kitchen).as_row()
     assert found["frames"] == len(states["t"]) and found["deepest_mm"] > 100 and found["into"] == "island"
+
+
+@pytest.mark.parametrize("name", by_scenario(*(p.stem for p in SCENARIOS)))
+def test_no_motion_passes_through_anything(name: str) -> None:
+    """Every shipped scenario's states.npz replayed in PyBullet (cutpour.replay, its own contact
+    rules): no robot link and no held object goes more than 5 mm into anything not allowed.
+    report.json gives the least clearance the planner kept, per motion and for the run."""
+    import numpy as np
+
+    from cutpour.kinematics.collision import SAFETY_MARGIN_M
+    from cutpour.replay import PENETRATION_M, replay
+
+    report, _, loaded, out = scenario_run(name)
+    result = replay(out / "states.npz", loaded.kitchen)
+    assert result.frames == 0, result.as_row()
+    assert result.deepest[0] <= PENETRATION_M
+    states = np.load(out / "states.npz")
+    assert states["clearance"].shape == states["t"].shape
+    assert len(states["object_shapes"]) == len(states["object_names"])
+    clearance = json.loads((out / "report.json").read_text())["clearance"]
+    assert set(clearance) == {"least_m", "between", "node", "range_m", "motions"}
+    if report.ticks > 1:
+        assert clearance["motions"], "no motion leaf reported its clearance"
+    if clearance["least_m"] is not None:
+        assert clearance["least_m"] >= SAFETY_MARGIN_M - 0.0005  # what the plan kept
+        assert clearance["node"] in clearance["motions"]
