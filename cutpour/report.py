@@ -123,7 +123,8 @@ def failures_from_trace(trace: list[dict], shape: TreeShape) -> list[dict]:
                 recovered_by = kind
         if node in shape.conditions and (recovered_by or absorbed_by):
             continue
-        failures.append({"node": shape.labels.get(node, _type_of(node)), "path": node, "reason": event["message"],
+        failures.append({"node": shape.labels.get(node, _type_of(node)), "type": shape.types.get(node, _type_of(node)),
+                         "path": node, "reason": event["message"],
                          "sim_time_s": event["sim_time_s"], "recovered_by": recovered_by,
                          "absorbed_by": absorbed_by})
     return failures

@@ -28,7 +28,8 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from .robot import PR2_FINGER_JOINTS, PR2_FINGER_OPEN_RAD, PR2_GRIPPER_FRAMES, RobotModel, pr2_urdf_path
+from .robot import (PR2_FINGER_JOINTS, PR2_FINGER_OPEN_RAD, PR2_GRIPPER_FRAMES, PR2_TASK_JOINTS, RobotModel,
+                    pr2_urdf_path)
 
 __all__ = ["CollisionScene", "CollisionModel", "Shape", "Allowance", "Proximity", "PathCheck", "pr2_srdf_path",
            "SAFETY_MARGIN_M", "CHECK_STEP_M", "INFLUENCE_M", "TOUCH"]
@@ -502,7 +503,8 @@ _FIRST_PASS_SLACK_M = 0.02
 def _geometry(finger_angle: float) -> tuple[RobotModel, Any]:
     """The PR2's collision geometry with every finger at ``finger_angle`` (rad)."""
     fingers = [name for names in PR2_FINGER_JOINTS.values() for name in names]
-    geometry_robot = RobotModel.pr2(locked={name: finger_angle for name in fingers})
+    # a model for its geometry only (the fingers placed), never for planning
+    geometry_robot = RobotModel(pr2_urdf_path(), PR2_TASK_JOINTS, locked={name: finger_angle for name in fingers})
     package_dir = str(pr2_urdf_path().parents[4])  # package://example-robot-data/... resolves below it
     model = pin.buildGeomFromUrdf(geometry_robot.model, str(geometry_robot.urdf_path), pin.GeometryType.COLLISION,
                                   package_dirs=[package_dir])

@@ -18,6 +18,7 @@ from py_trees.common import Status
 from cutpour.kinematics.collision import SAFETY_MARGIN_M
 from cutpour.kinematics.robot import PR2_GRIPPER_OPENING_M
 from cutpour.kinematics import (
+    PR2_ARM_JOINTS,
     MotionError,
     cartesian_motion,
     joint_motion,
@@ -46,8 +47,8 @@ LIFT_M = 0.15  # pregrasp and lift height (m)
 RETRACT_ASIDE_M = 0.10  # how far a retract that cannot go straight up goes aside as well (m)
 SAW_STROKES = 6
 SAW_AMPLITUDE_M = 0.025
-#: How far a hold leans in over the food from straight down (deg).
-HOLD_LEAN_DEG = 30.0
+#: How far a hold leans in over the food from straight down (deg), the first the arm reaches.
+HOLD_LEANS_DEG = (30.0, 15.0, 0.0)
 #: How far the PR2's finger links reach to either side of the plane they close in (m, their
 #: collision hulls: 55 mm wide).
 FINGER_HALF_WIDTH_M = 0.0275
@@ -192,11 +193,16 @@ class ResolveCut(ResolverLeaf):
         thickness = self.value("thickness")
         thickness = cut.thickness if thickness == "auto" else float(thickness)
         reasons = []
+        natural = handle_to_robot(world, food)
         for arm in choices:
-            plan = self._plan(food, cut, thickness, arm, tool)
-            natural = handle_to_robot(world, food)
-            for turned in (natural, not natural):
-                problem = self._unreachable(food, scene_object(self, tool), arm, plan, turned)
+            # the end on the holding arm's side first, then the other; the knife's handle
+            # towards the robot first, then away
+            for far_end in (False, True):
+                plan = self._plan(food, cut, thickness, arm, tool, far_end)
+                for turned in (natural, not natural):
+                    problem = self._unreachable(food, scene_object(self, tool), arm, plan, turned)
+                    if problem is None:
+                        break
                 if problem is None:
                     break
             if problem is None:
@@ -214,8 +220,10 @@ class ResolveCut(ResolverLeaf):
         self.feedback_message = (f"{len(points)} slices of {thickness * 1000:.0f} mm with the {tool} in the {arm} hand,"
                                  f" the {hold_arm} hand holds")
 
-    def _plan(self, food: Any, cut: Any, thickness: float, arm: str, tool: str) -> tuple[str, float, list]:
-        """Which arm holds where, and the cut points (world), when ``arm`` takes the knife."""
+    def _plan(self, food: Any, cut: Any, thickness: float, arm: str, tool: str, far_end: bool = False
+              ) -> tuple[str, float, list]:
+        """Which arm holds where, and the cut points (world), when ``arm`` takes the knife: the
+        holding hand at the end on its side (``far_end``: the other one)."""
         world = self.context.world
         hold_arm = "left" if arm == "right" else "right"
         pose = looked_at(world, food.name)  # the slices are planned from it: look a few times
@@ -224,6 +232,8 @@ class ResolveCut(ResolverLeaf):
         ends = {sign: pose * np.array([sign * half[0], 0.0, 0.0]) for sign in (1.0, -1.0)}
         score = {sign: float((p - world.base.translation) @ left) for sign, p in ends.items()}
         hold_sign = max(score, key=score.get) if hold_arm == "left" else min(score, key=score.get)
+        if far_end:
+            hold_sign = -hold_sign
         hold_pose = food.knowledge.poses.get("hold")
         margin = half[0] - abs(hold_pose.xyz[0]) if hold_pose is not None else min(0.03, half[0] / 3)
         hold_x = hold_sign * (half[0] - margin)
@@ -335,18 +345,20 @@ class Hold(MotionLeaf):
         x = float(self.value("x"))
         point = pose * np.array([x, 0.0, 0.0])
         # from above, leaning in over the food: the wrist and forearm stay outside its end,
-        # out of the knife's way
+        # out of the knife's way; less, or not at all, where the arm does not reach so
         inward = -math.copysign(1.0, x) * pose.rotation[:, 0]
         inward[2] = 0.0
-        lean = math.radians(HOLD_LEAN_DEG)
-        approach = np.array([0.0, 0.0, -math.cos(lean)]) + math.sin(lean) * inward / max(np.linalg.norm(inward), 1e-9)
-        closing = pose.rotation[:, 1] - (pose.rotation[:, 1] @ approach) * approach
-        closing /= np.linalg.norm(closing)
-        grasp = pin.SE3(np.column_stack([approach, closing, np.cross(approach, closing)]), point)
-        grasp = clear_of_surface(self, arm, grasp, _width_across(food, pose, grasp),
-                                 surface_height(self, surface_under(self, pose)), GRASP_TIPS_INTO_M)
-        point = grasp.translation
-        above = pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
+        inward /= max(np.linalg.norm(inward), 1e-9)
+        for lean in HOLD_LEANS_DEG:
+            approach = np.array([0.0, 0.0, -math.cos(math.radians(lean))]) + math.sin(math.radians(lean)) * inward
+            closing = pose.rotation[:, 1] - (pose.rotation[:, 1] @ approach) * approach
+            closing /= np.linalg.norm(closing)
+            grasp = pin.SE3(np.column_stack([approach, closing, np.cross(approach, closing)]), point)
+            grasp = clear_of_surface(self, arm, grasp, _width_across(food, pose, grasp),
+                                     surface_height(self, surface_under(self, pose)), GRASP_TIPS_INTO_M)
+            above = pin.SE3(grasp.rotation, grasp.translation + [0, 0, LIFT_M])
+            if all(gripper_reach(self, arm, target).success for target in (grasp, above)):
+                break
         gripper = self.gripper(arm)
         taking = closing_on(arm, food.name)
 

@@ -32,7 +32,7 @@ def test_no_node_reads_the_fault_list() -> None:
 FOUND = {
     "cut_slip": ("slice_down", "the knife slipped out of the right gripper", "retry"),
     "cut_tough": ("slice_down", "slice 4: the bread is not cut, the blade stopped 15 mm above the board", "retry"),
-    "pour_moved": ("pick_up", "the cup1 is not between the right fingers", "retry"),
+    "pour_moved": ("pick_up", "the cup1 is not between the left fingers", "retry"),
     "pour_target_moved": ("tilt", "the cup2 is not where the cup1 was brought: 40 mm off", "retry"),
     "pour_unreachable": ("pick_up", "the left arm does not move: l_", "retry"),
     "cut_unreachable": ("approach", "the right arm does not move: r_", "retry"),
@@ -45,16 +45,20 @@ def test_each_fault_is_found_from_the_world_and_recovered(name: str) -> None:
     report, _, _, _ = scenario_run(name)
     assert report.status == "success" and report.expect["passed"], (report.failures, report.faults)
     assert report.faults and report.faults[0]["what"] != "never struck"
-    first = report.failures[0]
-    assert first["node"] == node and first["reason"].startswith(reason) and first["recovered_by"] == recovered_by
+    # resolvers turn down sides an arm cannot pour from (and a fallback takes the next): the
+    # fault is found by the first other failure, after it struck
+    found = [f for f in report.failures if not f["type"].startswith("resolve_")]
+    assert all(f["recovered_by"] for f in report.failures if f not in found)
+    first = found[0]
     assert first["sim_time_s"] >= report.faults[0]["sim_time_s"]  # found out after it struck, not before
+    assert first["node"] == node and first["reason"].startswith(reason) and first["recovered_by"] == recovered_by
 
 
 @pytest.mark.parametrize("name", by_scenario("cut_slip"))
 def test_the_cut_goes_on_from_the_slice_the_knife_slipped_on(name: str) -> None:
     report, trace, _, _ = scenario_run(name)
     slices = report.outcome["slices"]
-    assert [s["slice"] for s in slices] == [f"bread_slice_{i}" for i in range(1, 11)]  # none skipped, none twice
+    assert [s["slice"] for s in slices] == [f"bread_slice_{i}" for i in range(1, 10)]  # none skipped, none twice
     picked = [e for e in trace if e["node"].endswith("recover/fallback#2/pick_up/sequence/pick_up")
               and e["status"] == "SUCCESS"]
     assert len(picked) == 1  # the knife, picked up again from where it fell
@@ -64,7 +68,7 @@ def test_the_cut_goes_on_from_the_slice_the_knife_slipped_on(name: str) -> None:
 def test_a_tough_slice_is_sawn_through(name: str) -> None:
     report, trace, _, _ = scenario_run(name)
     sawn = [e for e in trace if e["node"].endswith("/saw/slice_down") and e["status"] == "SUCCESS"]
-    assert len(sawn) == 1 and len(report.outcome["slices"]) == 10
+    assert len(sawn) == 1 and len(report.outcome["slices"]) == 9
     # the first stop is tried again (the retry), the second sawn through (the fallback)
     assert [f["recovered_by"] for f in report.failures] == ["retry", "fallback"] and report.retries == 1
 
@@ -155,7 +159,7 @@ def test_the_nodes_see_the_world_only_through_its_interface() -> None:
     from cutpour.world.interface import RobotInterface
 
     public = {n for n in dir(RobotInterface) if not n.startswith("_")}
-    assert public == {"time", "base", "joint_positions", "visible", "perceive", "detect", "holding", "held_weight",
+    assert public == {"time", "base", "joint_positions", "visible", "perceive", "detect", "holding", "gripper_opening", "held_weight",
                       "beads_seen", "execute", "stop", "moving", "grasp", "release"}
     for path in (ROOT / "nodes").glob("*.py"):
         text = path.read_text()

@@ -17,7 +17,7 @@ from cutpour.scenario_run import RunOptions, run_scenario
 from cutpour.scenario import builtin_scenarios_dir, load_scenario
 from cutpour.world.containers import container_pieces
 from cutpour.world.scene import World
-from cutpour.nodes.pouring import FlowWatch, _direction, lip_pose, tilt_waypoints
+from cutpour.nodes.pouring import RIM_MARGIN_M, FlowWatch, _direction, lip_pose, tilt_waypoints
 
 BOTTLE = Container(radius=0.036, height=0.13, wall=0.003, neck=Neck(radius=0.014, height=0.051, shoulder=0.04))
 
@@ -59,13 +59,14 @@ def test_a_bottle_over_the_cup_turns_level_comes_down_then_pours_and_a_cup_just_
             assert [what for what, _, _ in turns] == expected
             lip = turns[-1][1].translation
             # poured with the lip over the opening: a bottle's well inside, a wide cup's moved in
-            # from just beyond the rim (upright) to 8 mm inside it
+            # from beyond the rim (upright, RIM_MARGIN_M out: the two bodies keep the safety
+            # margin) to 8 mm inside it
             reach = np.hypot(*(lip - world.object_pose("cup2").translation)[:2])
             if source == "bottle":
                 assert reach < target.half[0] - 0.01
             else:
                 start = np.hypot(*(upright.translation - world.object_pose("cup2").translation)[:2])
-                assert abs(start - target.half[0] - 0.004) < 1e-6 and abs(reach - target.half[0] + 0.008) < 1e-6
+                assert abs(start - target.half[0] - RIM_MARGIN_M) < 1e-6 and abs(reach - target.half[0] + 0.008) < 1e-6
             # poured from Z = height / 5 above the rim, the thesis' offset, whatever the way there
             assert abs(lip[2] - rim - 2 * thing.half[2] / 5) < 1e-6
             if source == "bottle":  # upright, its bottom clears the rim

@@ -64,7 +64,7 @@ def test_a_wrong_scenario_exits_2_and_a_failed_expect_exits_1(tmp_path: Path) ->
     run = subprocess.run([sys.executable, "-m", "cutpour.cli", str(strict), "--out", str(tmp_path / "s")],
                          capture_output=True, text=True)
     assert run.returncode == 1
-    assert "FAIL slices.min: expected 5.0, got 3.0" in run.stdout and "expect: NOT met" in run.stdout
+    assert "FAIL slices.min: expected 5.0, got 2.0" in run.stdout and "expect: NOT met" in run.stdout
     run = subprocess.run([sys.executable, "-m", "cutpour.cli", str(strict), "--no-expect", "--out",
                           str(tmp_path / "s")], capture_output=True, text=True)
     assert run.returncode == 0  # the task itself succeeded
@@ -92,7 +92,7 @@ def test_a_missing_tool_is_a_clear_failure(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize("yaw", [33.0, 141.0, -100.0])
-def test_a_new_food_without_poses_is_cut_at_any_yaw(yaw: float, tmp_path: Path) -> None:
+def test_a_new_food_without_poses_is_cut_at_a_yaw_the_arms_allow(yaw: float, tmp_path: Path) -> None:
     scenario = tmp_path / "carrot.yaml"
     objects = Path(__file__).parent / "objects"
     scenario.write_text(f"""
@@ -107,6 +107,13 @@ task: {{tree: cut, with: {{object: carrot}}}}
 expect: {{status: success, slices: {{min: 3}}, thickness_mm: {{min: 16, max: 24}}}}
 """)
     report, _, _ = run_scenario(str(scenario), RunOptions(out=tmp_path / "out"))
+    if yaw == 33.0:
+        # turned so, the knife over the first slice would put the right gripper into the left
+        # forearm that holds the carrot, in every arm configuration found: a truthful failure
+        # (the fixed base leaves no other way; letting the base move is the next step)
+        assert report.status == "failure"
+        assert any("into the left forearm" in f["reason"] for f in report.failures), report.failures
+        return
     assert report.expect["passed"], (report.expect, report.failures)
 
 
@@ -141,8 +148,9 @@ def test_every_run_records_its_states_for_a_replay(name: str) -> None:
     assert states["base"].shape == (ticks, 3) and states["held"].shape == (ticks, 2)
     names = list(states["object_names"])
     assert names == ["cup1", "cup2"]
-    held = states["held"][:, 0]  # the right gripper (pour_front pours with it)
+    held = states["held"][:, 1]  # the left gripper (pour_front pours with it)
     assert set(held) == {-1, names.index("cup1")}  # it takes cup1, then puts it back
+    assert set(states["held"][:, 0]) == {-1}
     assert states["cup1.pose"].shape == (ticks, 7) and not np.isnan(states["cup1.pose"]).any()
     total = states["cup1.beads"] + states["cup2.beads"]
     assert total[0] == 60 and states["cup2.beads"][-1] >= 54 and (total <= 60).all()

@@ -169,7 +169,7 @@ def test_the_python_api_runs_a_dict_and_a_sweep(small: Path, tmp_path: Path) -> 
 
     scenario = yaml.safe_load((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text())
     report = cutpour.run(scenario, out=str(tmp_path / "run"), seed=2)  # a YAML 1.1 `on:` key comes back
-    assert report.status == "success" and len(report.outcome["slices"]) == 3
+    assert report.status == "success" and len(report.outcome["slices"]) == 2  # clear of the holding fingers
     summary = cutpour.sweep(small, workers=2, cases=2, out=tmp_path / "sweep")
     assert summary.data["cases"] == 2 and 0.0 <= summary.success_rate <= 1.0
 
