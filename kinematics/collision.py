@@ -193,10 +193,10 @@ class CollisionScene:
             model.addAllCollisionPairs()
             pin.removeCollisionPairs(geometry_robot.model, model, str(pr2_srdf_path()))
             self.self_pairs = [(p.first, p.second) for p in model.collisionPairs]
-        self._moved_by = self._supports()
-        self._reach = self._joint_reach()
         self.obstacles: list[_Body] = []
         self.held: dict[str, _Body] = {}  # by arm
+        self._moved_by = self._supports()
+        self._reach = self._joint_reach()
         self.base = pin.SE3.Identity()
         self._data = robot.model.createData()
         self._request = coal.DistanceRequest()
@@ -253,10 +253,12 @@ class CollisionScene:
                                float(np.linalg.norm(shape.half)), np.asarray(shape.half), arm=arm,
                                group=f"{arm} held")
         self._pair_cache.clear()
+        self._reach = self._joint_reach()
 
     def let_go(self, arm: str) -> None:
-        self.held.pop(arm, None)
-        self._pair_cache.clear()
+        if self.held.pop(arm, None) is not None:
+            self._pair_cache.clear()
+            self._reach = self._joint_reach()
 
     # -- queries -------------------------------------------------------------------------------
 
@@ -357,12 +359,13 @@ class CollisionScene:
         return moved
 
     def _joint_reach(self) -> np.ndarray:
-        """Per joint (velocity index), how far a point of a body it carries can be from it: the
-        link lengths down the chain plus the body's size (m), so that a step of ``dq`` moves no
-        point further than ``|dq| @ reach``. A prismatic joint moves points by its own travel."""
+        """Per joint (velocity index), how far a point of a body it carries (a link, a held
+        object) can be from it: the link lengths down the chain plus the body's size (m), so
+        that a step of ``dq`` moves no point further than ``|dq| @ reach``, in any
+        configuration. A prismatic joint moves points by its own travel."""
         model = self.robot.model
         reach = np.zeros(self.robot.nv)
-        bodies = [*self.links]
+        bodies = [*self.links, *self.held.values()]
         for jid in range(1, model.njoints):
             joint = model.joints[jid]
             if joint.shortname().startswith("JointModelP") and "Planar" not in joint.shortname():
@@ -372,12 +375,11 @@ class CollisionScene:
             for body in bodies:
                 if jid not in model.supports[body.joint]:
                     continue
-                chain = [j for j in model.supports[body.joint] if j > jid or j == body.joint]
-                length = sum(np.linalg.norm(model.jointPlacements[j].translation) for j in chain if j != jid)
+                chain = [j for j in model.supports[body.joint] if j > jid]
+                length = sum(np.linalg.norm(model.jointPlacements[j].translation) for j in chain)
                 length += np.linalg.norm(body.placement.act(body.center)) + body.radius
                 longest = max(longest, length)
-            # a held object can reach further than the gripper: the longest tool the PR2 holds
-            reach[joint.idx_v] = longest + _HELD_REACH_M
+            reach[joint.idx_v] = longest
         return reach
 
     def _arrays(self) -> tuple:
@@ -516,11 +518,6 @@ def _finger_placements(finger_angle: float) -> dict[str, pin.SE3]:
     """Where each finger link's geometry sits on its joint with the fingers at ``finger_angle``."""
     _, model = _geometry(finger_angle)
     return {obj.name.rsplit("_", 1)[0]: obj.placement for obj in model.geometryObjects if "finger" in obj.name}
-
-
-#: How much further than the gripper a held object reaches (m): the big knife's blade tip is
-#: 0.31 m from where it is held.
-_HELD_REACH_M = 0.35
 
 
 def _least(found: list[Proximity], otherwise: float) -> Proximity:
