@@ -97,13 +97,15 @@ class Allowance:
 @dataclass(frozen=True)
 class Proximity:
     """The distance between two bodies (m; negative: how deep one is in the other), the floor
-    of that pair, the nearest points (base frame) and the normal pushing ``body`` away."""
+    of that pair, and for an IK constraint its witnesses (the joint each nearest point moves
+    with, the point in the base frame, +1 for ``body`` and -1 for the other) and the normal
+    pushing ``body`` away."""
 
     distance_m: float
     body: str
     obstacle: str
     floor_m: float = SAFETY_MARGIN_M
-    point: np.ndarray | None = None
+    witnesses: tuple | None = None
     normal: np.ndarray | None = None
 
     @property
@@ -335,7 +337,7 @@ class CollisionScene:
             if near.floor_m == TOUCH:
                 continue
             row = np.zeros(self.robot.nv)
-            for joint, point, sign in near.point:  # (joint, point, +1 for the body, -1 for the other)
+            for joint, point, sign in near.witnesses:
                 if joint == 0:
                     continue
                 jacobian = pin.getJointJacobian(model, data, joint, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
@@ -435,9 +437,9 @@ class CollisionScene:
             if within > 0 and distance - floor >= within:
                 continue
             if with_points:
-                points = [(body.joint, np.asarray(result.getNearestPoint1()), 1.0),
-                          (other.joint, np.asarray(result.getNearestPoint2()), -1.0)]
-                found.append(Proximity(float(distance), body.name, other.name, floor, points,
+                witnesses = ((body.joint, np.asarray(result.getNearestPoint1()), 1.0),
+                             (other.joint, np.asarray(result.getNearestPoint2()), -1.0))
+                found.append(Proximity(float(distance), body.name, other.name, floor, witnesses,
                                        -np.asarray(result.normal)))
             else:
                 found.append(Proximity(float(distance), body.name, other.name, floor))

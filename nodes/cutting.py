@@ -18,7 +18,6 @@ from py_trees.common import Status
 from cutpour.kinematics.collision import SAFETY_MARGIN_M
 from cutpour.kinematics.robot import PR2_GRIPPER_OPENING_M
 from cutpour.kinematics import (
-    PR2_ARM_JOINTS,
     MotionError,
     cartesian_motion,
     joint_motion,

@@ -197,11 +197,11 @@ class MotionLeaf(Leaf):
         """The collision rules of a motion of ``arms`` now, with the leaf's and ``contacts``'s
         allowed contacts."""
         own = self.contacts()
-        if own is not None and contacts is not None:
-            both = (own, contacts)
-            merged: Contacts | None = lambda leaf, poses: {**both[0](leaf, poses), **both[1](leaf, poses)}
-        else:
-            merged = own or contacts
+
+        def both(leaf: Any, poses: dict) -> dict:
+            return {**own(leaf, poses), **contacts(leaf, poses)}
+
+        merged = both if own is not None and contacts is not None else own or contacts
         return Guard.for_arms(self, [arms] if isinstance(arms, str) else arms, merged)
 
     def move_to(self, arm: str, frame: str, goal_world: pin.SE3, what: str, velocity_scale: float | None = None,
