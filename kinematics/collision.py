@@ -273,12 +273,13 @@ class CollisionScene:
         return [b for b in [*self.links, *self.held.values()] if self._moved_by[b.joint] & joints]
 
     def proximities(self, positions: np.ndarray, allowance: Allowance, moving: np.ndarray | None,
-                    within: float = INFLUENCE_M) -> list[Proximity]:
+                    within: float = INFLUENCE_M, robot_pairs: bool = True) -> list[Proximity]:
         """Exact distances of the pairs with a body that ``moving`` carries, among those the
         first pass finds within ``within`` of their floor, nearest first."""
         q = self.robot.to_q(positions)
         pin.forwardKinematics(self.robot.model, self._data, q)
-        return self._proximities(self._data, allowance, self.moving_bodies(moving), within, with_points=False)
+        return self._proximities(self._data, allowance, self.moving_bodies(moving), within, with_points=False,
+                                 robot_pairs=robot_pairs)
 
     def clearance(self, positions: np.ndarray, allowance: Allowance | None = None,
                   moving: np.ndarray | None = None, within: float = INFLUENCE_M) -> Proximity:
@@ -399,7 +400,7 @@ class CollisionScene:
         return self._obstacle_arrays
 
     def _proximities(self, data: pin.Data, allowance: Allowance, bodies: list[_Body], within: float,
-                     with_points: bool) -> list[Proximity]:
+                     with_points: bool, robot_pairs: bool = True) -> list[Proximity]:
         import coal
 
         items, poses, rotations, translations, halves = self._arrays()
@@ -420,7 +421,7 @@ class CollisionScene:
             gap = np.linalg.norm(outside, axis=2) - radii[moving][:, None] - floors
             for row, m in zip(*np.nonzero(gap < reach)):
                 candidates.append((moving[row], items[m], poses[m], float(floors[row, m])))
-        if len(pairs):
+        if robot_pairs and len(pairs):
             gap = (np.linalg.norm(centers[pairs[:, 0]] - centers[pairs[:, 1]], axis=1)
                    - radii[pairs[:, 0]] - radii[pairs[:, 1]] - pair_floors)
             for k in np.flatnonzero(gap < reach):

@@ -160,7 +160,7 @@ def test_the_nodes_see_the_world_only_through_its_interface() -> None:
 
     public = {n for n in dir(RobotInterface) if not n.startswith("_")}
     assert public == {"time", "base", "joint_positions", "visible", "perceive", "detect", "holding", "gripper_opening", "held_weight",
-                      "beads_seen", "execute", "stop", "moving", "grasp", "release"}
+                      "beads_seen", "execute", "drive", "stop", "moving", "grasp", "release"}
     for path in (ROOT / "nodes").glob("*.py"):
         text = path.read_text()
         for internal in ("world.objects", "world.kinematics", "world.cuts", "world.transfers", "world.grasps",

@@ -13,7 +13,7 @@ here: a node cannot mark its own work.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
@@ -98,6 +98,11 @@ class RobotInterface:
     def execute(self, key: str, trajectory: "JointTrajectory") -> None:
         """Command the joints along ``trajectory`` from now (``key`` names the motion)."""
         self._world.execute(key, trajectory)
+
+    def drive(self, key: str, path: Any) -> None:
+        """Drive the base along ``path`` (a :class:`~cutpour.kinematics.base_motion.BasePath`)
+        from now (``key`` names the motion, as for :meth:`execute`)."""
+        self._world.drive(key, path)
 
     def stop(self, key: str) -> None:
         self._world.stop(key)

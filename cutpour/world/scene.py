@@ -10,6 +10,7 @@ simulated: objects rest on the worktops, slices fall where they are cut.
 from __future__ import annotations
 
 import math
+from typing import Any
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -116,6 +117,7 @@ class World:
     time: float = 0.0
     positions: np.ndarray = field(default_factory=lambda: np.zeros(0))
     motions: dict[str, _Motion] = field(default_factory=dict)
+    drive_motion: tuple[str, Any, float] | None = None  # the base's: (key, BasePath, started)
     contents: dict[str, list[int]] = field(default_factory=dict)  # container -> its particles' bodies
     transfers: list[BeadTransfer] = field(default_factory=list)  # the world's record of beads moving
     detection_noise: tuple[float, float, set] | None = None  # sigma m, sigma rad, objects (empty: all)
@@ -242,9 +244,10 @@ class World:
         return grasp.object if grasp else None
 
     def moving(self, arm: str | None = None) -> bool:
+        driving = self.drive_motion is not None
         if arm is None:
-            return bool(self.motions)
-        return arm in self.motions
+            return bool(self.motions) or driving
+        return arm in self.motions or (driving and self.drive_motion[0] == arm)
 
     def detect(self, name: str) -> pin.SE3:
         """What detection sees of an object: its pose, with the detection noise when there is
@@ -294,6 +297,12 @@ class World:
 
     def stop(self, key: str) -> None:
         self.motions.pop(key, None)
+        if self.drive_motion is not None and self.drive_motion[0] == key:
+            self.drive_motion = None  # it stops where it is (a real base brakes in a few cm)
+
+    def drive(self, key: str, path: Any) -> None:
+        """Start driving the base along ``path`` (a BasePath of x, y, yaw) from now."""
+        self.drive_motion = (key, path, self.time)
 
     def attach(self, arm: str, name: str) -> None:
         gripper = self.frame_pose(PR2_GRIPPER_FRAMES[arm])
@@ -483,6 +492,16 @@ class World:
                 finished.append(key)
         for key in finished:
             del self.motions[key]
+        if self.drive_motion is not None:
+            key, path, started = self.drive_motion
+            x, y, yaw = path.sample(self.time - started)
+            self.base = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, yaw), np.array([x, y, 0.0]))
+            if self.robot is not None:
+                pybullet.resetBasePositionAndOrientation(self.robot.body, [x, y, 0.0],
+                                                         pybullet.getQuaternionFromEuler([0.0, 0.0, yaw]),
+                                                         physicsClientId=self.client)
+            if self.time - started >= path.duration:
+                self.drive_motion = None
         if self.robot is not None and (self.motions or finished):
             self.robot.set_joint_positions(self.kinematics.joint_names, self.positions)
         for arm, grasp in self.grasps.items():

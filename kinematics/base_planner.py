@@ -1,0 +1,255 @@
+"""Paths for the base on the floor: A* over a grid of base positions, the robot's footprint (the
+base and the arms as they are, what the grippers hold included) kept clear of the obstacles,
+then every pose along the path checked with the collision model.
+
+Seen from above: an obstacle is its outline and its top's height; the robot, against it, is
+the outline of those of its bodies (the bounding boxes of its hulls, what it holds included)
+that reach lower than that top. So arms held above a counter may pass over it, a base may not
+come nearer it than the margin, and an arm at a cup's height keeps off the cup.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from collections.abc import Sequence
+
+import numpy as np
+import pinocchio as pin
+from shapely.geometry import MultiPoint, Point, Polygon
+from shapely.ops import unary_union
+from shapely.prepared import prep
+
+from .collision import SAFETY_MARGIN_M, Allowance, CollisionScene
+from .exceptions import MotionError
+
+__all__ = ["plan_base_path", "footprint", "GRID_M"]
+
+#: The robot's parts lower than this stand on the floor and must stay on it (m): the base.
+FLOOR_BAND_M = 0.3
+#: The grid of base positions the search runs on (m).
+GRID_M = 0.05
+#: How far apart the poses of a path are checked with the collision model (m, rad).
+_CHECK_M, _CHECK_RAD = 0.02, 0.05
+
+
+def footprint(scene: CollisionScene, positions: np.ndarray, below: float = math.inf) -> Polygon:
+    """The outline seen from above, in the base frame, of the robot's bodies at ``positions``
+    that reach lower than ``below`` (m above the floor)."""
+    robot = scene.robot
+    data = robot.model.createData()
+    pin.forwardKinematics(robot.model, data, robot.to_q(positions))
+    points = []
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+    for body in [*scene.links, *scene.held.values()]:
+        pose = data.oMi[body.joint] * body.placement
+        corners = (pose.rotation @ (signs * body.half + body.center).T).T + pose.translation
+        if corners[:, 2].min() < below:
+            points.extend(corners)
+    return MultiPoint([tuple(p[:2]) for p in points]).convex_hull if points else Polygon()
+
+
+def _obstacles(scene: CollisionScene, margin: float) -> dict[float, list[np.ndarray]]:
+    """Every obstacle's outline seen from above (world, the corners of its box grown by
+    ``margin``), grouped by the height of its top (to the cm)."""
+    groups: dict[float, list[np.ndarray]] = {}
+    for body in scene.obstacles:
+        half = body.half
+        corners = np.array([[sx * half[0], sy * half[1], sz * half[2]] for sx in (-1, 1) for sy in (-1, 1)
+                            for sz in (-1, 1)])
+        world = (body.placement.rotation @ corners.T).T + body.placement.translation
+        top = round(float(world[:, 2].max()), 2)
+        flat = np.asarray(MultiPoint([tuple(p[:2]) for p in world]).convex_hull.buffer(
+            margin, join_style=2).exterior.coords)[:-1]
+        groups.setdefault(top, []).append(flat)
+    return groups
+
+
+class _FreeSpace:
+    """Where the base's origin may be, per heading: outside every obstacle grown by the robot's
+    outline turned to that heading (their Minkowski sums, exact for these convex pieces), and
+    inside the floor shrunk by the base's outline. One point test per query."""
+
+    def __init__(self, layers: list[tuple[np.ndarray, list[np.ndarray]]], base: np.ndarray,
+                 floor: tuple[float, float, float, float] | None):
+        self.layers, self.base, self.floor = layers, base, floor
+        self._cache: dict[int, tuple] = {}
+
+    def _at(self, yaw: float) -> tuple:
+        k = int(round(yaw / _CHECK_RAD / 2))
+        if k not in self._cache:
+            angle = k * _CHECK_RAD * 2
+            turn = np.array([[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]])
+            pieces = []
+            for outline, boxes in self.layers:
+                turned = outline @ turn.T
+                for corners in boxes:
+                    sums = (corners[:, None, :] - turned[None, :, :]).reshape(-1, 2)
+                    pieces.append(MultiPoint([tuple(p) for p in sums]).convex_hull)
+            blocked = prep(unary_union(pieces)) if pieces else None
+            bounds = None
+            if self.floor is not None and len(self.base):
+                turned = self.base @ turn.T
+                bounds = (self.floor[0] - turned[:, 0].min(), self.floor[1] - turned[:, 0].max(),
+                          self.floor[2] - turned[:, 1].min(), self.floor[3] - turned[:, 1].max())
+            self._cache[k] = (blocked, bounds)
+        return self._cache[k]
+
+    def free(self, pose: Sequence[float]) -> bool:
+        blocked, bounds = self._at(float(pose[2]))
+        x, y = float(pose[0]), float(pose[1])
+        if bounds is not None and not (bounds[0] <= x <= bounds[1] and bounds[2] <= y <= bounds[3]):
+            return False
+        return blocked is None or not blocked.contains(Point(x, y))
+
+
+def plan_base_path(scene: CollisionScene, positions: np.ndarray, start: Sequence[float], goal: Sequence[float],
+                   floor: tuple[float, float, float, float] | None, allowance: Allowance | None = None,
+                   margin: float = SAFETY_MARGIN_M) -> np.ndarray:
+    """Waypoints (x, y, yaw) from ``start`` to ``goal`` for a base carrying the arms at
+    ``positions``: turn to the goal's yaw where that is clear (at the start, else at the goal),
+    and go around the obstacles on the grid, within ``floor`` (x low, x high, y low, y high).
+    :class:`MotionError` with the reason when there is no way."""
+    start, goal = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
+    # against each height of obstacle, the robot's parts that reach below its top
+    layers = []
+    for top, boxes in _obstacles(scene, margin).items():
+        part = footprint(scene, positions, top + margin)
+        if not part.is_empty:
+            layers.append((np.asarray(part.exterior.coords)[:-1], boxes))
+    base_outline = footprint(scene, positions, below=FLOOR_BAND_M)  # what stands on the floor: the base
+    space = _FreeSpace(layers, np.asarray(base_outline.exterior.coords)[:-1] if not base_outline.is_empty
+                       else np.zeros((0, 2)), floor)
+    free = space.free
+
+    def turn_free(at: Sequence[float], a: float, b: float) -> bool:
+        steps = max(1, math.ceil(abs(b - a) / _CHECK_RAD))
+        return all(free((at[0], at[1], a + (b - a) * k / steps)) for k in range(steps + 1))
+
+    yaw_goal = start[2] + (goal[2] - start[2] + math.pi) % (2 * math.pi) - math.pi  # the short way round
+    if not free(goal):
+        raise MotionError(f"the base cannot stand at [{goal[0]:.2f}, {goal[1]:.2f}] turned {math.degrees(goal[2]):.0f} "
+                          f"deg: it, or an arm as it is, would come within {margin * 1000:.0f} mm of the furniture or "
+                          f"an object there, or leave the floor")
+    route = _search(free, turn_free, start, np.array([*goal[:2], yaw_goal]))
+    if route is not None:
+        return _checked(scene, positions, np.array(route), allowance or Allowance())
+    whole = footprint(scene, positions)
+    raise MotionError(f"no way on the floor for the base from [{start[0]:.2f}, {start[1]:.2f}] to "
+                      f"[{goal[0]:.2f}, {goal[1]:.2f}]: the robot, {_size(whole)} seen from above with the arms as "
+                      f"they are, does not pass between the furniture and the objects")
+
+
+def _size(outline: Polygon) -> str:
+    x0, y0, x1, y1 = outline.bounds
+    return f"{x1 - x0:.2f} x {y1 - y0:.2f} m"
+
+
+#: The headings the search turns between (rad): eight, a turn on the spot of 45 degrees each.
+_HEADINGS = 8
+
+
+def _search(free, turn_free, start: np.ndarray, goal: np.ndarray) -> list[np.ndarray] | None:
+    """A* over (grid cell, heading): a step to a neighbouring cell at the heading it has, or a
+    turn on the spot to the next heading; straight to the goal where that line is free. Then
+    the fewest straight legs (a turn is a leg of its own) whose every pose is free."""
+    if not free(start):
+        return None
+    if turn_free(start, start[2], goal[2]) and _line_free(free, start[:2], goal[:2], goal[2]):
+        legs = [start] + ([np.array([*start[:2], goal[2]])] if abs(goal[2] - start[2]) > 1e-9 else []) + [goal]
+        return legs
+    turn = 2 * math.pi / _HEADINGS
+
+    def key(x: int, y: int, h: int) -> tuple[int, int, int]:
+        return x, y, h % _HEADINGS
+
+    def pose(k: tuple[int, int, int]) -> np.ndarray:
+        return np.array([k[0] * GRID_M, k[1] * GRID_M, start[2] + k[2] * turn])
+
+    first = key(int(round(start[0] / GRID_M)), int(round(start[1] / GRID_M)), 0)
+    known: dict = {}
+
+    def ok(k: tuple[int, int, int]) -> bool:
+        if k not in known:
+            known[k] = free(pose(k))
+        return known[k]
+
+    def heading_to_goal(k: tuple[int, int, int]) -> float:
+        return abs((pose(k)[2] - goal[2] + math.pi) % (2 * math.pi) - math.pi)
+
+    frontier = [(0.0, first)]
+    came: dict = {first: None}
+    cost = {first: 0.0}
+    found = None
+    while frontier and len(came) < _MAX_STATES:
+        _, here = heapq.heappop(frontier)
+        at = pose(here)
+        if np.linalg.norm(at[:2] - goal[:2]) < 3 * GRID_M and turn_free(at, at[2], at[2] + (goal[2] - at[2] + math.pi)
+                                                                       % (2 * math.pi) - math.pi) \
+                and _line_free(free, at[:2], goal[:2], goal[2]):
+            found = here
+            break
+        steps = [(key(here[0] + dx, here[1] + dy, here[2]), math.hypot(dx, dy) * GRID_M)
+                 for dx in (-1, 0, 1) for dy in (-1, 0, 1) if dx or dy]
+        steps += [(key(here[0], here[1], here[2] + d), TURN_COST_M) for d in (-1, 1)]
+        for step, length in steps:
+            new = cost[here] + length
+            if step in cost and new >= cost[step]:
+                continue
+            if not ok(step):
+                continue
+            if step[2] != here[2] and not turn_free(at, at[2], pose(step)[2]):
+                continue
+            cost[step], came[step] = new, here
+            rest = float(np.linalg.norm(pose(step)[:2] - goal[:2]))
+            heapq.heappush(frontier, (new + rest, step))
+    if found is None:
+        return None
+    chain = []
+    while found is not None:
+        chain.append(pose(found))
+        found = came[found]
+    chain.reverse()
+    at = chain[-1]
+    final_turn = at[2] + (goal[2] - at[2] + math.pi) % (2 * math.pi) - math.pi
+    route = [start] + chain[1:] + [np.array([*goal[:2], at[2]]), np.array([*goal[:2], final_turn])]
+    # the fewest legs: from each kept pose, the furthest at the same heading in a free line
+    kept, i = [route[0]], 0
+    while i < len(route) - 1:
+        j = i + 1
+        while (j + 1 < len(route) and abs(route[j + 1][2] - route[i][2]) < 1e-9
+               and _line_free(free, route[i][:2], route[j + 1][:2], route[i][2])):
+            j += 1
+        kept.append(route[j])
+        i = j
+    return [p for k, p in enumerate(kept) if k == 0 or np.abs(p - kept[k - 1]).max() > 1e-9]
+
+
+#: What a turn of 45 degrees on the spot costs in the search, as metres driven.
+TURN_COST_M = 0.1
+#: The most states the search visits before it gives up.
+_MAX_STATES = 60000
+
+
+def _line_free(free, a: np.ndarray, b: np.ndarray, yaw: float) -> bool:
+    steps = max(1, math.ceil(float(np.linalg.norm(b - a)) / _CHECK_M))
+    return all(free((*(a + (b - a) * k / steps), yaw)) for k in range(steps + 1))
+
+
+def _checked(scene: CollisionScene, positions: np.ndarray, waypoints: np.ndarray, allowance: Allowance) -> np.ndarray:
+    """The path's poses checked with the collision model (robot and held objects against the
+    obstacles): MotionError naming the bodies and the depth when one collides."""
+    base = scene.base
+    try:
+        for a, b in zip(waypoints[:-1], waypoints[1:]):
+            n = max(1, math.ceil(max(np.hypot(*(b[:2] - a[:2])) / _CHECK_M, abs(b[2] - a[2]) / _CHECK_RAD)))
+            for k in range(n + 1):
+                x, y, yaw = a + (b - a) * (k / n)
+                scene.set_base(pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, yaw), np.array([x, y, 0.0])))
+                hits = [p for p in scene.proximities(positions, allowance, None, within=0.0, robot_pairs=False)
+                        if p.colliding]
+                if hits:
+                    raise MotionError(f"driving, {hits[0].describe()}")
+    finally:
+        scene.set_base(base)
+    return waypoints

@@ -1,0 +1,79 @@
+"""The base drives: timed paths within the PR2's speed and acceleration limits, and move_base,
+which goes around the island on the floor with nothing of the robot passing through anything
+(the replay check of the collision tests), and says why when it cannot."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cutpour.kinematics.base_motion import PR2_BASE_LIMITS, base_path
+from cutpour.replay import replay
+from cutpour.scenario_run import RunOptions, run_scenario
+
+DRIVE_TREE = """name: drive_to
+doc: park both arms, drive to a pose.
+params:
+  pose: {required: true}
+root:
+  sequence:
+    children:
+      - park_arms: {arms: both}
+      - move_base: {pose: $pose}
+"""
+
+
+def test_a_base_path_keeps_to_the_speed_and_acceleration_limits() -> None:
+    path = base_path([[0.0, 0.0, 0.0], [1.0, 0.5, 0.0], [1.0, 0.5, 3.0], [1.02, 0.5, 3.0]])
+    dt = 1 / 240
+    poses = np.array([path.sample(t) for t in np.arange(0.0, path.duration + dt, dt)])
+    velocity = np.diff(poses, axis=0) / dt
+    speed = np.hypot(velocity[:, 0], velocity[:, 1])
+    assert speed.max() <= PR2_BASE_LIMITS.speed_m_s + 1e-6
+    assert np.abs(velocity[:, 2]).max() <= PR2_BASE_LIMITS.turn_rad_s + 1e-6
+    assert np.abs(np.diff(speed) / dt).max() <= PR2_BASE_LIMITS.accel_m_s2 + 1e-3
+    assert np.abs(np.diff(velocity[:, 2]) / dt).max() <= PR2_BASE_LIMITS.turn_accel_rad_s2 + 1e-3
+    assert np.allclose(path.sample(path.duration), [1.02, 0.5, 3.0])
+    assert base_path([[0, 0, 3.0], [0, 0, -3.0]]).final[2] == pytest.approx(2 * math.pi - 3.0)  # the short way
+
+
+def _scenario(tmp_path: Path, pose: str) -> Path:
+    trees = tmp_path / "trees"
+    trees.mkdir(exist_ok=True)
+    (trees / "drive_to.yaml").write_text(DRIVE_TREE)
+    scenario = tmp_path / "drive.yaml"
+    scenario.write_text(f"""name: drive
+kitchen: kitchen
+robot: {{base: {{xy: [-0.3, 0.9], yaw_deg: 180}}, torso: 0.2}}
+objects:
+  cup1: {{type: cup, on: island, at: [-0.85, 0.65]}}
+tree_dirs: [{trees}]
+task: {{tree: drive_to, with: {{pose: {pose}}}}}
+expect: {{status: success}}
+""")
+    return scenario
+
+
+def test_move_base_goes_around_the_island_touching_nothing(tmp_path: Path) -> None:
+    report, _, loaded = run_scenario(str(_scenario(tmp_path, "{xy: [-2.0, 0.9], yaw_deg: 0}")),
+                                     RunOptions(out=tmp_path / "out"))
+    assert report.status == "success", report.failures
+    states = np.load(tmp_path / "out" / "states.npz")
+    base = states["base"]
+    assert np.allclose(base[0], [-0.3, 0.9, math.pi], atol=1e-6)
+    assert np.linalg.norm(base[-1][:2] - [-2.0, 0.9]) < 0.01 and abs(base[-1][2]) < 0.02
+    steps = np.diff(base[:, :2], axis=0) / np.diff(states["t"])[:, None]
+    assert np.hypot(steps[:, 0], steps[:, 1]).max() <= PR2_BASE_LIMITS.speed_m_s + 1e-3
+    assert (base[:, 1] < -0.2).any() or (base[:, 1] > 2.0).any()  # around an end: the island is in the way
+    assert replay(tmp_path / "out" / "states.npz", loaded.kitchen).frames == 0
+
+
+def test_move_base_says_why_it_cannot(tmp_path: Path) -> None:
+    report, _, _ = run_scenario(str(_scenario(tmp_path, "{xy: [-1.1, 0.9], yaw_deg: 0}")),  # inside the island
+                                RunOptions(out=tmp_path / "out"))
+    assert report.status == "failure"
+    reason = report.failures[0]["reason"]
+    assert reason.startswith("the base cannot stand at [-1.10, 0.90]") and "within 5 mm" in reason
