@@ -16,7 +16,8 @@ from collections.abc import Sequence
 
 import numpy as np
 import pinocchio as pin
-from shapely.geometry import MultiPoint, Point, Polygon
+import shapely
+from shapely.geometry import Point, Polygon
 from shapely.ops import unary_union
 from shapely.prepared import prep
 
@@ -25,8 +26,15 @@ from .exceptions import MotionError
 
 __all__ = ["plan_base_path", "footprint", "GRID_M"]
 
+#: How far the search keeps the robot's outline from obstacles (m): the safety margin that
+#: every pose is then checked against with the collision model, and a centimetre for the
+#: hulls' bounding outlines and the grid.
+DRIVE_MARGIN_M = SAFETY_MARGIN_M + 0.01
 #: The robot's parts lower than this stand on the floor and must stay on it (m): the base.
 FLOOR_BAND_M = 0.3
+#: How finely headings are told apart when the free space is built for one (rad): at the
+#: base's corners, 0.47 m from its centre, that is 2 mm.
+_HEADING_RESOLUTION_RAD = 0.005
 #: The grid of base positions the search runs on (m).
 GRID_M = 0.05
 #: How far apart the poses of a path are checked with the collision model (m, rad).
@@ -35,18 +43,45 @@ _CHECK_M, _CHECK_RAD = 0.02, 0.05
 
 def footprint(scene: CollisionScene, positions: np.ndarray, below: float = math.inf) -> Polygon:
     """The outline seen from above, in the base frame, of the robot's bodies at ``positions``
-    that reach lower than ``below`` (m above the floor)."""
+    that reach lower than ``below`` (m above the floor): one hull of all of them."""
+    parts = footprint_parts(scene, positions, below)
+    return shapely.multipoints(np.concatenate(parts)).convex_hull if parts else Polygon()
+
+
+def footprint_parts(scene: CollisionScene, positions: np.ndarray, below: float = math.inf) -> list[np.ndarray]:
+    """The robot's parts lower than ``below``, seen from above: one outline for the base and
+    the torso, one for each arm with what it holds (base frame): the outline of their hulls'
+    vertices under that height and of where the hulls cross it. An arm held above a counter
+    has none."""
     robot = scene.robot
     data = robot.model.createData()
     pin.forwardKinematics(robot.model, data, robot.to_q(positions))
-    points = []
-    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+    groups: dict[str, list[np.ndarray]] = {}
     for body in [*scene.links, *scene.held.values()]:
         pose = data.oMi[body.joint] * body.placement
-        corners = (pose.rotation @ (signs * body.half + body.center).T).T + pose.translation
-        if corners[:, 2].min() < below:
-            points.extend(corners)
-    return MultiPoint([tuple(p[:2]) for p in points]).convex_hull if points else Polygon()
+        points = np.asarray(body.geometry.points()) if hasattr(body.geometry, "points") else _corners(body)
+        placed = (pose.rotation @ points.T).T + pose.translation
+        under = placed[:, 2] < below
+        low = placed[under]
+        if low.size and (~under).any():
+            # where the hull crosses the height: on the segments between a vertex under it and
+            # one over it (their hull holds the convex body's cross-section)
+            high = placed[~under]
+            share = (below - low[:, None, 2]) / (high[None, :, 2] - low[:, None, 2])
+            crossing = low[:, None, :] + share[..., None] * (high[None, :, :] - low[:, None, :])
+            low = np.concatenate([low, crossing.reshape(-1, 3)])
+        if len(low):
+            groups.setdefault(body.arm, []).append(low[:, :2])
+    parts = []
+    for points in groups.values():
+        outline = shapely.multipoints(np.concatenate(points)).convex_hull
+        if outline.geom_type == "Polygon":
+            parts.append(np.asarray(outline.exterior.coords)[:-1])
+    return parts
+
+
+def _corners(body) -> np.ndarray:
+    return np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * body.half + body.center
 
 
 def _obstacles(scene: CollisionScene, margin: float) -> dict[float, list[np.ndarray]]:
@@ -59,33 +94,34 @@ def _obstacles(scene: CollisionScene, margin: float) -> dict[float, list[np.ndar
                             for sz in (-1, 1)])
         world = (body.placement.rotation @ corners.T).T + body.placement.translation
         top = round(float(world[:, 2].max()), 2)
-        flat = np.asarray(MultiPoint([tuple(p[:2]) for p in world]).convex_hull.buffer(
+        flat = np.asarray(shapely.multipoints(world[:, :2]).convex_hull.buffer(
             margin, join_style=2).exterior.coords)[:-1]
         groups.setdefault(top, []).append(flat)
     return groups
 
 
 class _FreeSpace:
-    """Where the base's origin may be, per heading: outside every obstacle grown by the robot's
-    outline turned to that heading (their Minkowski sums, exact for these convex pieces), and
+    """Where the base's origin may be, per heading: outside every obstacle grown by each of the
+    robot's bodies turned to that heading (their Minkowski sums, exact for these convex pieces), and
     inside the floor shrunk by the base's outline. One point test per query."""
 
-    def __init__(self, layers: list[tuple[np.ndarray, list[np.ndarray]]], base: np.ndarray,
+    def __init__(self, layers: list[tuple[list[np.ndarray], list[np.ndarray]]], base: np.ndarray,
                  floor: tuple[float, float, float, float] | None):
         self.layers, self.base, self.floor = layers, base, floor
         self._cache: dict[int, tuple] = {}
 
     def _at(self, yaw: float) -> tuple:
-        k = int(round(yaw / _CHECK_RAD / 2))
+        k = int(round(yaw / _HEADING_RESOLUTION_RAD))
         if k not in self._cache:
-            angle = k * _CHECK_RAD * 2
+            angle = k * _HEADING_RESOLUTION_RAD
             turn = np.array([[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]])
             pieces = []
-            for outline, boxes in self.layers:
-                turned = outline @ turn.T
-                for corners in boxes:
-                    sums = (corners[:, None, :] - turned[None, :, :]).reshape(-1, 2)
-                    pieces.append(MultiPoint([tuple(p) for p in sums]).convex_hull)
+            for outlines, boxes in self.layers:
+                for outline in outlines:
+                    turned = outline @ turn.T
+                    for corners in boxes:
+                        sums = (corners[:, None, :] - turned[None, :, :]).reshape(-1, 2)
+                        pieces.append(shapely.multipoints(sums).convex_hull)
             blocked = prep(unary_union(pieces)) if pieces else None
             bounds = None
             if self.floor is not None and len(self.base):
@@ -105,7 +141,7 @@ class _FreeSpace:
 
 def plan_base_path(scene: CollisionScene, positions: np.ndarray, start: Sequence[float], goal: Sequence[float],
                    floor: tuple[float, float, float, float] | None, allowance: Allowance | None = None,
-                   margin: float = SAFETY_MARGIN_M) -> np.ndarray:
+                   margin: float = DRIVE_MARGIN_M) -> np.ndarray:
     """Waypoints (x, y, yaw) from ``start`` to ``goal`` for a base carrying the arms at
     ``positions``: turn to the goal's yaw where that is clear (at the start, else at the goal),
     and go around the obstacles on the grid, within ``floor`` (x low, x high, y low, y high).
@@ -114,9 +150,9 @@ def plan_base_path(scene: CollisionScene, positions: np.ndarray, start: Sequence
     # against each height of obstacle, the robot's parts that reach below its top
     layers = []
     for top, boxes in _obstacles(scene, margin).items():
-        part = footprint(scene, positions, top + margin)
-        if not part.is_empty:
-            layers.append((np.asarray(part.exterior.coords)[:-1], boxes))
+        parts = footprint_parts(scene, positions, top + margin)
+        if parts:
+            layers.append((parts, boxes))
     base_outline = footprint(scene, positions, below=FLOOR_BAND_M)  # what stands on the floor: the base
     space = _FreeSpace(layers, np.asarray(base_outline.exterior.coords)[:-1] if not base_outline.is_empty
                        else np.zeros((0, 2)), floor)
@@ -128,9 +164,10 @@ def plan_base_path(scene: CollisionScene, positions: np.ndarray, start: Sequence
 
     yaw_goal = start[2] + (goal[2] - start[2] + math.pi) % (2 * math.pi) - math.pi  # the short way round
     if not free(goal):
+        what = _in_the_way(scene, positions, goal, margin) or ["the floor's edge"]
         raise MotionError(f"the base cannot stand at [{goal[0]:.2f}, {goal[1]:.2f}] turned {math.degrees(goal[2]):.0f} "
-                          f"deg: it, or an arm as it is, would come within {margin * 1000:.0f} mm of the furniture or "
-                          f"an object there, or leave the floor")
+                          f"deg: the robot, arms as they are, would come within {margin * 1000:.0f} mm of "
+                          + ", ".join(what))
     route = _search(free, turn_free, start, np.array([*goal[:2], yaw_goal]))
     if route is not None:
         return _checked(scene, positions, np.array(route), allowance or Allowance())
@@ -138,6 +175,25 @@ def plan_base_path(scene: CollisionScene, positions: np.ndarray, start: Sequence
     raise MotionError(f"no way on the floor for the base from [{start[0]:.2f}, {start[1]:.2f}] to "
                       f"[{goal[0]:.2f}, {goal[1]:.2f}]: the robot, {_size(whole)} seen from above with the arms as "
                       f"they are, does not pass between the furniture and the objects")
+
+
+def _in_the_way(scene: CollisionScene, positions: np.ndarray, pose: np.ndarray, margin: float) -> list[str]:
+    """What the robot at base ``pose`` comes within ``margin`` of (seen from above, each obstacle
+    against the robot's bodies lower than its top), with which body."""
+    turn = np.array([[math.cos(pose[2]), -math.sin(pose[2])], [math.sin(pose[2]), math.cos(pose[2])]])
+    names = []
+    for body in scene.obstacles:
+        half = body.half
+        corners = np.array([[sx * half[0], sy * half[1], sz * half[2]] for sx in (-1, 1) for sy in (-1, 1)
+                            for sz in (-1, 1)])
+        world = (body.placement.rotation @ corners.T).T + body.placement.translation
+        outline = shapely.multipoints(world[:, :2]).convex_hull.buffer(margin)
+        for part in footprint_parts(scene, positions, float(world[:, 2].max()) + margin):
+            placed = shapely.multipoints(part @ turn.T + pose[:2]).convex_hull
+            if placed.intersects(outline):
+                names.append(f"the {body.name}")
+                break
+    return sorted(set(names))
 
 
 def _size(outline: Polygon) -> str:
@@ -184,9 +240,9 @@ def _search(free, turn_free, start: np.ndarray, goal: np.ndarray) -> list[np.nda
     while frontier and len(came) < _MAX_STATES:
         _, here = heapq.heappop(frontier)
         at = pose(here)
-        if np.linalg.norm(at[:2] - goal[:2]) < 3 * GRID_M and turn_free(at, at[2], at[2] + (goal[2] - at[2] + math.pi)
-                                                                       % (2 * math.pi) - math.pi) \
-                and _line_free(free, at[:2], goal[:2], goal[2]):
+        # the last leg: straight to the goal at this heading, then the turn to the goal's there
+        if np.linalg.norm(at[:2] - goal[:2]) < 3 * GRID_M and _line_free(free, at[:2], goal[:2], at[2]) \
+                and turn_free(goal, at[2], at[2] + (goal[2] - at[2] + math.pi) % (2 * math.pi) - math.pi):
             found = here
             break
         steps = [(key(here[0] + dx, here[1] + dy, here[2]), math.hypot(dx, dy) * GRID_M)

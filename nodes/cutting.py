@@ -29,6 +29,7 @@ from .base import Leaf
 from .pouring import beside_target, side_pickup, tilt_approach_segments
 from .collisions import (GRASP_TIPS_INTO_M, Contacts, clear_of_surface, closing_on, cutting, putting_down,
                          surface_height, surface_under)
+from .standing import stand_candidates, stand_value, standing_at
 from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, gripper_reach,
                      held_pose, looked_at, scene_object)
 
@@ -104,6 +105,19 @@ def _reachable_top_grasp(leaf: Leaf, arm: str, thing: Any, grasp: pin.SE3,
     return adjust(grasp)
 
 
+#: How far (horizontally) from a shoulder the PR2's gripper reaches (m): a place to stand
+#: from which a needed point is further from both shoulders is not tried.
+SHOULDER_REACH_M = 0.85
+
+
+def _within_reach(leaf: Leaf, stand: np.ndarray, points: list[np.ndarray]) -> bool:
+    """Whether every point is within SHOULDER_REACH_M of a shoulder, the base at ``stand``."""
+    base = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, float(stand[2])), np.array([stand[0], stand[1], 0.0]))
+    shoulders = [(base * leaf.robot.frame_pose(leaf.world.joint_positions(), f"{side}_shoulder_pan_link")).translation
+                 for side in "lr"]
+    return all(min(np.linalg.norm((p - s)[:2]) for s in shoulders) <= SHOULDER_REACH_M for p in points)
+
+
 def _width_across(thing: Any, pose: pin.SE3, grasp: pin.SE3) -> float:
     """The object's extent between the fingers of ``grasp`` (along its closing axis, m)."""
     axes = pose.rotation.T @ grasp.rotation[:, 1]
@@ -167,8 +181,9 @@ class ResolveCut(ResolverLeaf):
         Param("tool", "str", "auto", "the tool object, or auto: the food's cut.tool"),
         Param("arm", "str", "auto", "the knife arm, or auto: a free arm", choices=("auto", "left", "right")),
         Param("thickness", "any", "auto", "slice thickness in m, or auto: the food's cut.thickness"),
+        Param("move", "bool", True, "whether the robot may stand elsewhere (stand, knife_stand: where it drives to)"),
     )
-    OUTPUTS = ("tool", "knife_arm", "hold_arm", "slices", "hold_x")
+    OUTPUTS = ("tool", "knife_arm", "hold_arm", "slices", "hold_x", "stand", "knife_stand")
 
     def resolve(self) -> None:
         world = self.context.world
@@ -191,25 +206,34 @@ class ResolveCut(ResolverLeaf):
             raise NodeFailure("no free arm for the knife")
         thickness = self.value("thickness")
         thickness = cut.thickness if thickness == "auto" else float(thickness)
-        reasons = []
-        natural = handle_to_robot(world, food)
-        for arm in choices:
-            # the end on the holding arm's side first, then the other; the knife's handle
-            # towards the robot first, then away
-            for far_end in (False, True):
-                plan = self._plan(food, cut, thickness, arm, tool, far_end)
-                for turned in (natural, not natural):
-                    problem = self._unreachable(food, scene_object(self, tool), arm, plan, turned)
-                    if problem is None:
-                        break
-                if problem is None:
-                    break
-            if problem is None:
+        knife_at = world.detect(tool).translation
+        food_at = world.detect(food.name).translation
+        candidates = stand_candidates(self, [food_at, knife_at])
+        if not self.value("move"):
+            candidates = candidates[:1]
+        here_reasons: list[str] = []
+        for k, stand in enumerate(candidates):
+            if k > 0 and not _within_reach(self, stand, [food_at, knife_at]):
+                continue
+            with standing_at(self, stand):
+                found, reasons = self._assign(food, cut, thickness, choices, tool)
+            if k == 0:
+                here_reasons = reasons
+            if found is not None:
+                knife_stand = stand  # one place for all
                 break
-            reasons.append(problem)
         else:
-            raise NodeFailure("; ".join(reasons))
+            two = self._two_places(food, cut, thickness, choices, tool, food_at, knife_at) if self.value("move") else None
+            if two is None and not self.value("move"):
+                raise NodeFailure("; ".join(here_reasons))
+            if two is None:
+                raise NodeFailure("; ".join(here_reasons) + f"; and from no place to stand along the worktop, nor "
+                                  f"from one for the {tool} and one for the {food.name}")
+            stand, knife_stand, found = two
+        arm, plan, turned = found
         hold_arm, hold_x, points = plan
+        self.write("stand", stand_value(stand))
+        self.write("knife_stand", stand_value(knife_stand))
         self.write("tool", tool)
         self.write("knife_arm", arm)
         self.write("hold_arm", hold_arm)
@@ -217,7 +241,49 @@ class ResolveCut(ResolverLeaf):
         self.write("slices", [{"index": i + 1, "of": len(points), "at": p, "turned": turned}
                               for i, p in enumerate(points)])
         self.feedback_message = (f"{len(points)} slices of {thickness * 1000:.0f} mm with the {tool} in the {arm} hand,"
-                                 f" the {hold_arm} hand holds")
+                                 f" the {hold_arm} hand holds" + ("" if stand is candidates[0] else
+                                                                  f", standing at {stand_value(stand)['xy']}"))
+
+    def _assign(self, food: Any, cut: Any, thickness: float, choices: list[str], tool: str, knife: bool = True,
+                cutting: bool = True) -> tuple[tuple | None, list[str]]:
+        """The knife arm, the plan and the blade's way round that work from where the robot
+        (as it sees itself) stands, for the knife's grasp and/or the cut; else None and why
+        not, per arm."""
+        reasons = []
+        natural = handle_to_robot(self.context.world, food)
+        for arm in choices:
+            # the end on the holding arm's side first, then the other; the knife's handle
+            # towards the robot first, then away
+            for far_end in (False, True):
+                plan = self._plan(food, cut, thickness, arm, tool, far_end)
+                for turned in (natural, not natural):
+                    problem = self._unreachable(food, scene_object(self, tool), arm, plan, turned, knife, cutting)
+                    if problem is None:
+                        return (arm, plan, turned), reasons
+            reasons.append(problem)
+        return None, reasons
+
+    def _two_places(self, food: Any, cut: Any, thickness: float, choices: list[str], tool: str,
+                    food_at: np.ndarray, knife_at: np.ndarray) -> tuple | None:
+        """No one place has the knife and the cut in reach: the nearest place for the cut, and
+        from there the nearest place the same arm takes the knife at (knife first, then the
+        cut). None when there are no two such places."""
+        for stand in stand_candidates(self, [food_at])[1:]:
+            if not _within_reach(self, stand, [food_at]):
+                continue
+            with standing_at(self, stand):
+                found, _ = self._assign(food, cut, thickness, choices, tool, knife=False)
+            if found is None:
+                continue
+            arm = found[0]
+            for knife_stand in stand_candidates(self, [knife_at])[1:]:
+                if not _within_reach(self, knife_stand, [knife_at]):
+                    continue
+                with standing_at(self, knife_stand):
+                    took, _ = self._assign(food, cut, thickness, [arm], tool, cutting=False)
+                if took is not None:
+                    return stand, knife_stand, found
+        return None
 
     def _plan(self, food: Any, cut: Any, thickness: float, arm: str, tool: str, far_end: bool = False
               ) -> tuple[str, float, list]:
@@ -249,9 +315,11 @@ class ResolveCut(ResolverLeaf):
         points = [(pose * np.array([x, 0.0, 0.0])).round(6).tolist() for x in xs]
         return hold_arm, float(hold_x), points
 
-    def _unreachable(self, food: Any, tool: Any, arm: str, plan: tuple, turned: bool) -> str | None:
+    def _unreachable(self, food: Any, tool: Any, arm: str, plan: tuple, turned: bool, knife: bool = True,
+                     cut: bool = True) -> str | None:
         """Why this assignment of arms cannot do the cut (None: every key pose is reachable):
-        the knife's grasp, the hold, and the blade over the first and the last slice."""
+        the knife's grasp (``knife``), and the hold and the blade over the first and the last
+        slice (``cut``)."""
         world = self.context.world
         hold_arm, hold_x, points = plan
         knife_pose = world.detect(tool.name)
@@ -259,10 +327,12 @@ class ResolveCut(ResolverLeaf):
         edge_in_gripper = grasp.actInv(knife_pose * edge_pose(tool))
         food_pose = world.detect(food.name)
         hold = down_pose(food_pose * np.array([hold_x, 0.0, 0.0]), food_pose.rotation[:, 1])
-        checks = [(arm, grasp, f"the {tool.name}"), (hold_arm, hold, f"the {food.name}'s end")]
-        for point in (points[0], points[-1]):
-            blade = blade_target(world, food, np.array(point), slice_height(food, "slice_down"), turned)
-            checks.append((arm, blade * edge_in_gripper.inverse(), "the slices"))
+        checks = [(arm, grasp, f"the {tool.name}")] if knife else []
+        if cut:
+            checks.append((hold_arm, hold, f"the {food.name}'s end"))
+            for point in (points[0], points[-1]):
+                blade = blade_target(world, food, np.array(point), slice_height(food, "slice_down"), turned)
+                checks.append((arm, blade * edge_in_gripper.inverse(), "the slices"))
         for who, target, what in checks:
             result = gripper_reach(self, who, target)
             if not result.success:

@@ -76,4 +76,4 @@ def test_move_base_says_why_it_cannot(tmp_path: Path) -> None:
                                 RunOptions(out=tmp_path / "out"))
     assert report.status == "failure"
     reason = report.failures[0]["reason"]
-    assert reason.startswith("the base cannot stand at [-1.10, 0.90]") and "within 5 mm" in reason
+    assert reason.startswith("the base cannot stand at [-1.10, 0.90]") and "of the cup1, the island" in reason

@@ -70,16 +70,35 @@ def test_a_wrong_scenario_exits_2_and_a_failed_expect_exits_1(tmp_path: Path) ->
     assert run.returncode == 0  # the task itself succeeded
 
 
-def test_an_unreachable_cut_fails_with_a_reason(tmp_path: Path) -> None:
+def test_a_cut_out_of_reach_drives_to_where_it_reaches(tmp_path: Path) -> None:
+    """The weisswurst at the island's far side: no arm reaches it from where the robot stands,
+    so the resolver finds a place to stand (the first resolver, asked not to move, says why not
+    here), the robot drives there and back, and nothing passes through anything on the way."""
+    import numpy as np
+
+    from cutpour.replay import replay
+
     far = tmp_path / "far.yaml"
     far.write_text((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text()
                    .replace("at: [-0.92, 0.88]", "at: [-1.5, 0.88]"))
-    report, _, _ = run_scenario(str(far), RunOptions(out=tmp_path))
-    assert report.status == "failure" and not report.expect["passed"]
-    # the resolver finds out before the robot moves: no arm assignment reaches every key pose
+    report, _, loaded = run_scenario(str(far), RunOptions(out=tmp_path / "out"))
+    assert report.status == "success" and report.expect["passed"], report.failures
+    first = report.failures[0]
+    assert first["type"] == "resolve_cut" and first["recovered_by"] == "fallback"
+    assert "cannot reach the weisswurst's end" in first["reason"]
+    base = np.load(tmp_path / "out" / "states.npz")["base"]
+    assert np.abs(base - base[0]).max() > 0.3  # it drove
+    assert replay(tmp_path / "out" / "states.npz", loaded.kitchen).frames == 0
+
+
+def test_a_cut_no_place_reaches_fails_before_the_robot_moves(tmp_path: Path) -> None:
+    centre = tmp_path / "centre.yaml"
+    centre.write_text((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text()
+                      .replace("at: [-0.92, 0.88]", "at: [-1.13, 0.9]"))
+    report, _, _ = run_scenario(str(centre), RunOptions(out=tmp_path / "out"))
+    assert report.status == "failure" and report.sim_time_s < 0.1, report.failures
     reasons = [f["reason"] for f in report.failures if f["recovered_by"] is None]
-    assert any("the right arm cannot reach the weisswurst's end" in r for r in reasons), report.failures
-    assert report.sim_time_s < 0.1
+    assert any("and from no place to stand along the worktop" in r for r in reasons), report.failures
 
 
 def test_a_missing_tool_is_a_clear_failure(tmp_path: Path) -> None:

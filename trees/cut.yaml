@@ -16,11 +16,16 @@ root:
     children:
       - fallback:
           children:
-            - resolve_cut: {object: $object, tool: $tool, arm: $arm, thickness: $thickness}
-            # the arm asked for cannot reach: any free arm that can
+            - resolve_cut: {object: $object, tool: $tool, arm: $arm, thickness: $thickness, move: false}
+            # the arm asked for cannot reach from here: any free arm that can, from here or from
+            # where the robot can drive to
             - resolve_cut: {name: other_arm, object: $object, tool: $tool, arm: auto, thickness: $thickness}
+      # where the knife is in reach (where it stands, if there), then where the food and the
+      # slices are (the same place when one has all in reach)
+      - move_base: {name: to_the_knife, pose: "{knife_stand}"}
       - subtree: {tree: pick_up, with: {object: "{tool}", arm: "{knife_arm}"}}
       - park_arms: {arms: free}
+      - move_base: {name: to_the_food, pose: "{stand}"}
       - subtree: {tree: hold, with: {object: $object, arm: "{hold_arm}", x: "{hold_x}"}}
       - for_each:
           items: "{slices}"
@@ -60,4 +65,6 @@ root:
       - retract: {arm: "{knife_arm}"}
       - release: {arm: "{hold_arm}"}
       - retract: {arm: "{hold_arm}"}
+      # the knife back where it was taken (driving back there if that is not here)
+      - move_base: {name: back_to_the_knife, pose: "{knife_stand}"}
       - subtree: {tree: place, with: {arm: "{knife_arm}"}}

@@ -1,0 +1,111 @@
+"""Where to stand: base poses facing the worktop that holds what a task needs, nearest first,
+and a resolver's view of the world as it would be from one of them.
+
+A resolver checks its key poses (a knife's grasp, the hold, the slices) from where the robot
+stands; when they are not all reachable it checks them from each candidate place along the
+worktop's edges the base can stand at, and writes the first that works (``stand``), which
+``move_base`` then drives to. The place the robot stands at is the first candidate: a task
+that needs no driving does not drive.
+"""
+
+from __future__ import annotations
+
+import math
+from contextlib import contextmanager
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+from shapely import affinity
+from shapely.geometry import box
+
+from .collisions import surface_under
+
+__all__ = ["stand_candidates", "standing_at", "stand_value", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M"]
+
+#: How far outside a worktop's edge the base's centre stands (m): half the PR2's base (0.337 m)
+#: and 5 cm.
+STAND_OFF_M = 0.387
+#: How far apart the places along an edge are (m).
+STAND_STEP_M = 0.10
+#: How far beyond the span of what is needed, along an edge, places are tried (m): the arms'
+#: reach to the side.
+STAND_SPAN_M = 0.6
+_BASE_HALF_M = 0.337
+
+
+def _here(world: Any) -> np.ndarray:
+    base = world.base
+    return np.array([base.translation[0], base.translation[1], math.atan2(base.rotation[1, 0], base.rotation[0, 0])])
+
+
+def stand_value(pose: np.ndarray) -> dict:
+    """A base pose as ``move_base`` takes it: ``{xy: [x, y], yaw_deg: a}``."""
+    return {"xy": [round(float(pose[0]), 4), round(float(pose[1]), 4)], "yaw_deg": round(math.degrees(pose[2]), 3)}
+
+
+def stand_candidates(leaf: Any, points: list[np.ndarray]) -> list[np.ndarray]:
+    """Places to stand (x, y, yaw) to work at the worktop under the first of ``points``:
+    where the robot stands now first, then along each edge of that worktop the base fits at
+    (on the floor, clear of the other furniture), facing it, within STAND_SPAN_M of the
+    points' span along the edge, nearest to the robot first."""
+    here = _here(leaf.world)
+    kitchen = leaf.context.kitchen
+    surface = surface_under(leaf, pin.SE3(np.eye(3), np.asarray(points[0], dtype=float)))
+    if kitchen is None or surface is None:
+        return [here]
+    top = kitchen.surfaces[surface]
+    (cx, cy), (sx, sy) = top.center, top.size
+    xs, ys = [p[0] for p in points], [p[1] for p in points]
+    blocked = [box(s.center[0] - s.size[0] / 2, s.center[1] - s.size[1] / 2, s.center[0] + s.size[0] / 2,
+                   s.center[1] + s.size[1] / 2) for n, s in kitchen.surfaces.items()]
+    blocked += [box(w.center[0] - w.size[0] / 2, w.center[1] - w.size[1] / 2, w.center[0] + w.size[0] / 2,
+                    w.center[1] + w.size[1] / 2) for w in kitchen.walls]
+    room = box(kitchen.floor.x[0], kitchen.floor.y[0], kitchen.floor.x[1], kitchen.floor.y[1]) \
+        if kitchen.floor is not None else None
+    found = []
+    # (fixed coordinate of the base's centre, along which axis it runs, yaw facing the worktop)
+    edges = [(cx - sx / 2 - STAND_OFF_M, 1, 0.0), (cx + sx / 2 + STAND_OFF_M, 1, math.pi),
+             (cy - sy / 2 - STAND_OFF_M, 0, math.pi / 2), (cy + sy / 2 + STAND_OFF_M, 0, -math.pi / 2)]
+    for fixed, along, yaw in edges:
+        span = (min(ys), max(ys)) if along == 1 else (min(xs), max(xs))
+        lo, hi = span[0] - STAND_SPAN_M, span[1] + STAND_SPAN_M
+        for t in np.arange(lo, hi + 1e-9, STAND_STEP_M):
+            x, y = (fixed, t) if along == 1 else (t, fixed)
+            square = affinity.rotate(box(x - _BASE_HALF_M, y - _BASE_HALF_M, x + _BASE_HALF_M, y + _BASE_HALF_M),
+                                     yaw, use_radians=True)
+            if room is not None and not square.within(room):
+                continue
+            if any(square.intersection(b).area > 1e-9 for b in blocked):
+                continue
+            found.append(np.array([x, y, yaw]))
+    found.sort(key=lambda p: float(np.linalg.norm(p[:2] - here[:2])))
+    return [here] + found
+
+
+class _Elsewhere:
+    """The robot's senses as they would be with its base at another pose (the arms as they
+    are): what a resolver checks a place to stand with."""
+
+    def __init__(self, world: Any, base: pin.SE3):
+        self._senses, self._base = world, base
+
+    @property
+    def base(self) -> pin.SE3:
+        return self._base
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._senses, name)
+
+
+@contextmanager
+def standing_at(leaf: Any, pose: np.ndarray):
+    """Within it, ``leaf`` (and the helpers it calls) see the world as from base ``pose``."""
+    context = leaf.context
+    world = context.world
+    context.world = _Elsewhere(world, pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, float(pose[2])),
+                                              np.array([float(pose[0]), float(pose[1]), 0.0])))
+    try:
+        yield
+    finally:
+        context.world = world
