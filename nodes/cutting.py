@@ -327,9 +327,13 @@ class ResolveCut(ResolverLeaf):
         edge_in_gripper = grasp.actInv(knife_pose * edge_pose(tool))
         food_pose = world.detect(food.name)
         hold = down_pose(food_pose * np.array([hold_x, 0.0, 0.0]), food_pose.rotation[:, 1])
-        checks = [(arm, grasp, f"the {tool.name}")] if knife else []
+        # the grasps and the ways in to them (from above: the pick-up's and the hold's)
+        way_in = pin.SE3(grasp.rotation, grasp.translation - _pregrasp_height(tool) * grasp.rotation[:, 0])
+        checks = [(arm, grasp, f"the {tool.name}"), (arm, way_in, f"the way to the {tool.name}")] if knife else []
         if cut:
             checks.append((hold_arm, hold, f"the {food.name}'s end"))
+            checks.append((hold_arm, pin.SE3(hold.rotation, hold.translation + [0, 0, LIFT_M]),
+                           f"the way to the {food.name}'s end"))
             for point in (points[0], points[-1]):
                 blade = blade_target(world, food, np.array(point), slice_height(food, "slice_down"), turned)
                 checks.append((arm, blade * edge_in_gripper.inverse(), "the slices"))
