@@ -29,7 +29,7 @@ from .base import Leaf
 from .pouring import beside_target, side_pickup, tilt_approach_segments
 from .collisions import (GRASP_TIPS_INTO_M, Contacts, clear_of_surface, closing_on, cutting, putting_down,
                          surface_height, surface_under)
-from .standing import stand_candidates, stand_value, standing_at
+from .standing import stand_candidates, stand_value, standing_at, within_reach
 from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, gripper_reach,
                      held_pose, looked_at, scene_object)
 
@@ -103,19 +103,6 @@ def _reachable_top_grasp(leaf: Leaf, arm: str, thing: Any, grasp: pin.SE3,
             if all(gripper_reach(leaf, arm, pose).success for pose in (candidate, way_in)):
                 return candidate
     return adjust(grasp)
-
-
-#: How far (horizontally) from a shoulder the PR2's gripper reaches (m): a place to stand
-#: from which a needed point is further from both shoulders is not tried.
-SHOULDER_REACH_M = 0.85
-
-
-def _within_reach(leaf: Leaf, stand: np.ndarray, points: list[np.ndarray]) -> bool:
-    """Whether every point is within SHOULDER_REACH_M of a shoulder, the base at ``stand``."""
-    base = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, float(stand[2])), np.array([stand[0], stand[1], 0.0]))
-    shoulders = [(base * leaf.robot.frame_pose(leaf.world.joint_positions(), f"{side}_shoulder_pan_link")).translation
-                 for side in "lr"]
-    return all(min(np.linalg.norm((p - s)[:2]) for s in shoulders) <= SHOULDER_REACH_M for p in points)
 
 
 def _width_across(thing: Any, pose: pin.SE3, grasp: pin.SE3) -> float:
@@ -213,7 +200,7 @@ class ResolveCut(ResolverLeaf):
             candidates = candidates[:1]
         here_reasons: list[str] = []
         for k, stand in enumerate(candidates):
-            if k > 0 and not _within_reach(self, stand, [food_at, knife_at]):
+            if k > 0 and not within_reach(self, stand, [food_at, knife_at]):
                 continue
             with standing_at(self, stand):
                 found, reasons = self._assign(food, cut, thickness, choices, tool)
@@ -269,7 +256,7 @@ class ResolveCut(ResolverLeaf):
         from there the nearest place the same arm takes the knife at (knife first, then the
         cut). None when there are no two such places."""
         for stand in stand_candidates(self, [food_at])[1:]:
-            if not _within_reach(self, stand, [food_at]):
+            if not within_reach(self, stand, [food_at]):
                 continue
             with standing_at(self, stand):
                 found, _ = self._assign(food, cut, thickness, choices, tool, knife=False)
@@ -277,7 +264,7 @@ class ResolveCut(ResolverLeaf):
                 continue
             arm = found[0]
             for knife_stand in stand_candidates(self, [knife_at])[1:]:
-                if not _within_reach(self, knife_stand, [knife_at]):
+                if not within_reach(self, knife_stand, [knife_at]):
                     continue
                 with standing_at(self, knife_stand):
                     took, _ = self._assign(food, cut, thickness, [arm], tool, cutting=False)

@@ -25,6 +25,8 @@ from cutpour.kinematics import (
 from cutpour.registry import Param
 
 from .base import Leaf
+from .standing import here_pose as _here_pose
+from .standing import stand_candidates, stand_value, standing_at, within_reach
 from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, frame_pose, gripper_reach, held_pose,
                      scene_object)
 
@@ -271,8 +273,9 @@ class ResolvePour(ResolverLeaf):
         Param("angle_deg", "any", "auto", "tilt angle in degrees, or auto: the source's knowledge"),
         Param("other_than", "any", None, "a pour plan (usually \"{pour}\") whose side not to try again"),
         Param("not_arm", "any", None, "an arm not to pour with (usually \"{pour_arm}\": one found not to move)"),
+        Param("move", "bool", False, "whether the robot may stand elsewhere to take the source and pour (stand)"),
     )
-    OUTPUTS = ("pour_arm", "pour", "held")
+    OUTPUTS = ("pour_arm", "pour", "held", "stand")
 
     def resolve(self) -> None:
         world = self.context.world
@@ -292,24 +295,52 @@ class ResolvePour(ResolverLeaf):
         angle = (source.knowledge.pour.angle_deg if source.knowledge.pour else 100.0) if angle == "auto" else angle
         side, avoid = self.value("side"), self.value("other_than")
         avoided = avoid.get("side") if isinstance(avoid, dict) else None
+        # where it stands first; with `move`, places along the worktop that have both in reach
+        points = [where, world.detect(target.name).translation]
+        candidates = stand_candidates(self, points) if self.value("move") and holder is None else [None]
+        here_reasons: list[str] = []
+        for k, stand in enumerate(candidates):
+            if k > 0 and not within_reach(self, stand, points):
+                continue
+            if stand is None or k == 0:
+                found, reasons = self._sides(arms, side, avoided, source, target, float(angle), holder)
+            else:
+                with standing_at(self, stand):
+                    found, reasons = self._sides(arms, side, avoided, source, target, float(angle), holder)
+            if k == 0:
+                here_reasons = reasons
+            if found:
+                here = _here_pose(self.context.world)
+                self.write("stand", stand_value(stand if stand is not None and k > 0 else here))
+                if k > 0:
+                    self.feedback_message += f", standing at {stand_value(stand)['xy']}"
+                return
+        raise NodeFailure("; ".join(here_reasons) + ("; and from no place to stand along the worktop"
+                                                      if len(candidates) > 1 else ""))
+
+    def _sides(self, arms: list[str], side: str, avoided: str | None, source: Any, target: Any, angle: float,
+               holder: str | None) -> tuple[bool, list[str]]:
+        """Choose (write) the first arm and side that work from where the robot (as it sees
+        itself) stands; else False and why not."""
+        world = self.context.world
         reasons = []
         for arm in arms:
             order = [side] if side != "auto" else [arm, "front", "back", "left" if arm == "right" else "right"]
             order = [c for c in order if c != avoided]
             for candidate in order:
-                problem = self._unreachable(arm, source, target, candidate, math.radians(float(angle)))
+                problem = self._unreachable(arm, source, target, candidate, math.radians(angle))
                 if problem is None:
                     direction = _direction(world, candidate, world.detect(target.name))
                     self.write("pour_arm", arm)
                     self.write("held", holder is not None)
                     self.write("pour", {"side": candidate, "direction": direction.round(6).tolist(),
-                                        "angle_deg": float(angle), "source": source.name, "target": target.name,
+                                        "angle_deg": angle, "source": source.name, "target": target.name,
                                         "beads": {"source": world.beads_seen(source.name),
                                                   "target": world.beads_seen(target.name)}})
                     self.feedback_message = f"pour from the {candidate} of the {target.name} with the {arm} arm"
-                    return
+                    return True, reasons
                 reasons.append(f"{candidate} side with the {arm} arm: {problem}")
-        raise NodeFailure("; ".join(reasons))
+        return False, reasons
 
     def _unreachable(self, arm: str, source: Any, target: Any, side: str, angle: float) -> str | None:
         world = self.context.world

@@ -21,7 +21,7 @@ from shapely.geometry import box
 
 from .collisions import surface_under
 
-__all__ = ["stand_candidates", "standing_at", "stand_value", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M"]
+__all__ = ["stand_candidates", "standing_at", "stand_value", "here_pose", "within_reach", "SHOULDER_REACH_M", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M"]
 
 #: How far outside a worktop's edge the base's centre stands (m): half the PR2's base (0.337 m)
 #: and 5 cm.
@@ -34,7 +34,7 @@ STAND_SPAN_M = 0.6
 _BASE_HALF_M = 0.337
 
 
-def _here(world: Any) -> np.ndarray:
+def here_pose(world: Any) -> np.ndarray:
     base = world.base
     return np.array([base.translation[0], base.translation[1], math.atan2(base.rotation[1, 0], base.rotation[0, 0])])
 
@@ -49,7 +49,7 @@ def stand_candidates(leaf: Any, points: list[np.ndarray]) -> list[np.ndarray]:
     where the robot stands now first, then along each edge of that worktop the base fits at
     (on the floor, clear of the other furniture), facing it, within STAND_SPAN_M of the
     points' span along the edge, nearest to the robot first."""
-    here = _here(leaf.world)
+    here = here_pose(leaf.world)
     kitchen = leaf.context.kitchen
     surface = surface_under(leaf, pin.SE3(np.eye(3), np.asarray(points[0], dtype=float)))
     if kitchen is None or surface is None:
@@ -109,3 +109,16 @@ def standing_at(leaf: Any, pose: np.ndarray):
         yield
     finally:
         context.world = world
+
+
+#: How far (horizontally) from a shoulder the PR2's gripper reaches (m): a place to stand
+#: from which a needed point is further from both shoulders is not tried.
+SHOULDER_REACH_M = 0.85
+
+
+def within_reach(leaf: Any, stand: np.ndarray, points: list[np.ndarray]) -> bool:
+    """Whether every point is within SHOULDER_REACH_M of a shoulder, the base at ``stand``."""
+    base = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, float(stand[2])), np.array([stand[0], stand[1], 0.0]))
+    shoulders = [(base * leaf.robot.frame_pose(leaf.world.joint_positions(), f"{side}_shoulder_pan_link")).translation
+                 for side in "lr"]
+    return all(min(np.linalg.norm((p - s)[:2]) for s in shoulders) <= SHOULDER_REACH_M for p in points)

@@ -17,7 +17,11 @@ root:
       - fallback:
           children:
             - resolve_pour: {source: $source, target: $target, arm: $arm, side: $side, angle_deg: $angle_deg}
-            - resolve_pour: {name: any_arm_or_side, source: $source, target: $target, angle_deg: $angle_deg}
+            # the arm or side asked for does not reach from here: any that does, from here or
+            # from where the robot can drive to
+            - resolve_pour: {name: any_arm_or_side, source: $source, target: $target, angle_deg: $angle_deg,
+                             move: true}
+      - move_base: {name: to_the_pour, pose: "{stand}"}
       - fallback:
           children:
             - check: {name: already_held, value: "{held}", equals: true}
