@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["BaseLimits", "BasePath", "PR2_BASE_LIMITS", "base_path"]
+__all__ = ["BaseLimits", "BasePath", "PR2_BASE_LIMITS", "base_path", "wrap_angle"]
 
 
 @dataclass(frozen=True)
@@ -33,7 +33,8 @@ class BaseLimits:
 PR2_BASE_LIMITS = BaseLimits(speed_m_s=0.5, turn_rad_s=1.0, accel_m_s2=0.25, turn_accel_rad_s2=0.5)
 
 
-def _wrap(angle: float) -> float:
+def wrap_angle(angle: float) -> float:
+    """``angle`` in [-pi, pi): a turn the short way round."""
     return (angle + math.pi) % (2 * math.pi) - math.pi
 
 
@@ -119,7 +120,7 @@ def base_path(waypoints: np.ndarray, limits: BaseLimits = PR2_BASE_LIMITS) -> Ba
     round between two), each leg rest to rest within ``limits``."""
     points = np.atleast_2d(np.asarray(waypoints, dtype=float)).copy()
     for k in range(1, len(points)):  # unwrap: each turn the short way
-        points[k, 2] = points[k - 1, 2] + _wrap(points[k, 2] - points[k - 1, 2])
+        points[k, 2] = points[k - 1, 2] + wrap_angle(points[k, 2] - points[k - 1, 2])
     times = [0.0]
     for a, b in zip(points[:-1], points[1:]):
         linear = float(np.hypot(*(b[:2] - a[:2])))

@@ -21,7 +21,8 @@ from shapely.geometry import Point, Polygon
 from shapely.ops import unary_union
 from shapely.prepared import prep
 
-from .collision import SAFETY_MARGIN_M, Allowance, CollisionScene
+from .base_motion import wrap_angle
+from .collision import SAFETY_MARGIN_M, Allowance, CollisionScene, _box_corners
 from .exceptions import MotionError
 
 __all__ = ["plan_base_path", "footprint", "GRID_M"]
@@ -81,22 +82,24 @@ def footprint_parts(scene: CollisionScene, positions: np.ndarray, below: float =
 
 
 def _corners(body) -> np.ndarray:
-    return np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * body.half + body.center
+    """The corners of a body's bounding box, in its own frame."""
+    return _box_corners(np.asarray(body.half)) + body.center
+
+
+def _from_above(body) -> tuple[Polygon, float]:
+    """An obstacle's outline seen from above (world) and the height of its top."""
+    world = (body.placement.rotation @ _corners(body).T).T + body.placement.translation
+    return shapely.multipoints(world[:, :2]).convex_hull, float(world[:, 2].max())
 
 
 def _obstacles(scene: CollisionScene, margin: float) -> dict[float, list[np.ndarray]]:
-    """Every obstacle's outline seen from above (world, the corners of its box grown by
-    ``margin``), grouped by the height of its top (to the cm)."""
+    """Every obstacle's outline seen from above (world, grown by ``margin``), grouped by the
+    height of its top (to the cm)."""
     groups: dict[float, list[np.ndarray]] = {}
     for body in scene.obstacles:
-        half = body.half
-        corners = np.array([[sx * half[0], sy * half[1], sz * half[2]] for sx in (-1, 1) for sy in (-1, 1)
-                            for sz in (-1, 1)])
-        world = (body.placement.rotation @ corners.T).T + body.placement.translation
-        top = round(float(world[:, 2].max()), 2)
-        flat = np.asarray(shapely.multipoints(world[:, :2]).convex_hull.buffer(
-            margin, join_style=2).exterior.coords)[:-1]
-        groups.setdefault(top, []).append(flat)
+        outline, top = _from_above(body)
+        flat = np.asarray(outline.buffer(margin, join_style=2).exterior.coords)[:-1]
+        groups.setdefault(round(top, 2), []).append(flat)
     return groups
 
 
@@ -162,7 +165,7 @@ def plan_base_path(scene: CollisionScene, positions: np.ndarray, start: Sequence
         steps = max(1, math.ceil(abs(b - a) / _CHECK_RAD))
         return all(free((at[0], at[1], a + (b - a) * k / steps)) for k in range(steps + 1))
 
-    yaw_goal = start[2] + (goal[2] - start[2] + math.pi) % (2 * math.pi) - math.pi  # the short way round
+    yaw_goal = start[2] + wrap_angle(goal[2] - start[2])
     if not free(goal):
         what = _in_the_way(scene, positions, goal, margin) or ["the floor's edge"]
         raise MotionError(f"the base cannot stand at [{goal[0]:.2f}, {goal[1]:.2f}] turned {math.degrees(goal[2]):.0f} "
@@ -183,12 +186,9 @@ def _in_the_way(scene: CollisionScene, positions: np.ndarray, pose: np.ndarray, 
     turn = np.array([[math.cos(pose[2]), -math.sin(pose[2])], [math.sin(pose[2]), math.cos(pose[2])]])
     names = []
     for body in scene.obstacles:
-        half = body.half
-        corners = np.array([[sx * half[0], sy * half[1], sz * half[2]] for sx in (-1, 1) for sy in (-1, 1)
-                            for sz in (-1, 1)])
-        world = (body.placement.rotation @ corners.T).T + body.placement.translation
-        outline = shapely.multipoints(world[:, :2]).convex_hull.buffer(margin)
-        for part in footprint_parts(scene, positions, float(world[:, 2].max()) + margin):
+        outline, top = _from_above(body)
+        outline = outline.buffer(margin)
+        for part in footprint_parts(scene, positions, top + margin):
             placed = shapely.multipoints(part @ turn.T + pose[:2]).convex_hull
             if placed.intersects(outline):
                 names.append(f"the {body.name}")
@@ -230,9 +230,6 @@ def _search(free, turn_free, start: np.ndarray, goal: np.ndarray) -> list[np.nda
             known[k] = free(pose(k))
         return known[k]
 
-    def heading_to_goal(k: tuple[int, int, int]) -> float:
-        return abs((pose(k)[2] - goal[2] + math.pi) % (2 * math.pi) - math.pi)
-
     frontier = [(0.0, first)]
     came: dict = {first: None}
     cost = {first: 0.0}
@@ -242,7 +239,7 @@ def _search(free, turn_free, start: np.ndarray, goal: np.ndarray) -> list[np.nda
         at = pose(here)
         # the last leg: straight to the goal at this heading, then the turn to the goal's there
         if np.linalg.norm(at[:2] - goal[:2]) < 3 * GRID_M and _line_free(free, at[:2], goal[:2], at[2]) \
-                and turn_free(goal, at[2], at[2] + (goal[2] - at[2] + math.pi) % (2 * math.pi) - math.pi):
+                and turn_free(goal, at[2], at[2] + wrap_angle(goal[2] - at[2])):
             found = here
             break
         steps = [(key(here[0] + dx, here[1] + dy, here[2]), math.hypot(dx, dy) * GRID_M)
@@ -267,7 +264,7 @@ def _search(free, turn_free, start: np.ndarray, goal: np.ndarray) -> list[np.nda
         found = came[found]
     chain.reverse()
     at = chain[-1]
-    final_turn = at[2] + (goal[2] - at[2] + math.pi) % (2 * math.pi) - math.pi
+    final_turn = at[2] + wrap_angle(goal[2] - at[2])
     route = [start] + chain[1:] + [np.array([*goal[:2], at[2]]), np.array([*goal[:2], final_turn])]
     # the fewest legs: from each kept pose, the furthest at the same heading in a free line
     kept, i = [route[0]], 0

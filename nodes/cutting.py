@@ -195,6 +195,9 @@ class ResolveCut(ResolverLeaf):
         thickness = cut.thickness if thickness == "auto" else float(thickness)
         knife_at = world.detect(tool).translation
         food_at = world.detect(food.name).translation
+        # the slices are planned from a few looks at the food, taken once for every place and
+        # arm tried
+        self._food_seen = looked_at(world, food.name)
         candidates = stand_candidates(self, [food_at, knife_at])
         if not self.value("move"):
             candidates = candidates[:1]
@@ -278,7 +281,7 @@ class ResolveCut(ResolverLeaf):
         holding hand at the end on its side (``far_end``: the other one)."""
         world = self.context.world
         hold_arm = "left" if arm == "right" else "right"
-        pose = looked_at(world, food.name)  # the slices are planned from it: look a few times
+        pose = self._food_seen
         half = food.half
         left = world.base.rotation[:, 1]
         ends = {sign: pose * np.array([sign * half[0], 0.0, 0.0]) for sign in (1.0, -1.0)}

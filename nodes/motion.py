@@ -33,7 +33,7 @@ from cutpour.kinematics import (
 
 from .base import HeldThing, Leaf, MissingInput
 from .collisions import Contacts, Guard
-from cutpour.kinematics.collision import INFLUENCE_M, Proximity
+from cutpour.kinematics.collision import INFLUENCE_M
 
 __all__ = ["MotionLeaf", "ResolverLeaf", "Segment", "NodeFailure", "down_pose", "scene_object", "gripper_reach",
            "looked_at", "frame_pose", "held_pose", "close_on", "SPEED", "REACH_TOLERANCE",
@@ -369,7 +369,6 @@ class MotionLeaf(Leaf):
         self.failure = ""
         self.motion_key = self.name
         self._checks: dict[int, tuple[JointTrajectory, Any, Guard]] = {}
-        self.least_clearance: Proximity | None = None
         self._held = self._grasped()
         self.commanded: _Command | None = None
         try:
@@ -434,8 +433,6 @@ class MotionLeaf(Leaf):
             if check.collision is not None:
                 raise NodeFailure(f"{segment.what}: {check.collision.describe()}")
         least = check.least
-        if least.body and (self.least_clearance is None or least.distance_m < self.least_clearance.distance_m):
-            self.least_clearance = least
         # the run's record, over every time this leaf ran (report.json's clearance)
         record = self.context.extras.setdefault("clearances", {})
         before = record.get(self.name)

@@ -10,12 +10,13 @@ import numpy as np
 from py_trees.common import Status
 
 from cutpour.kinematics import MotionError
-from cutpour.kinematics.base_motion import base_path
+from cutpour.kinematics.base_motion import base_path, wrap_angle
 from cutpour.kinematics.base_planner import plan_base_path
 from cutpour.registry import Param
 
 from .base import Leaf, MissingInput
 from .collisions import allowance, planning_scene
+from .standing import here_pose
 
 __all__ = ["MoveBase", "NAVIGATION_LEAVES", "ARRIVED_M", "ARRIVED_RAD"]
 
@@ -30,11 +31,6 @@ def _pose_of(value: Any) -> np.ndarray:
         raise MissingInput(f"a base pose is {{xy: [x, y], yaw_deg: a}}, not {value!r}")
     x, y = (float(v) for v in value["xy"])
     return np.array([x, y, math.radians(float(value.get("yaw_deg", 0.0)))])
-
-
-def _here(world: Any) -> np.ndarray:
-    base = world.base
-    return np.array([base.translation[0], base.translation[1], math.atan2(base.rotation[1, 0], base.rotation[0, 0])])
 
 
 class MoveBase(Leaf):
@@ -54,9 +50,8 @@ class MoveBase(Leaf):
         try:
             self.goal = _pose_of(self.value("pose"))
             world = self.world
-            start = _here(world)
-            if np.linalg.norm(self.goal[:2] - start[:2]) < ARRIVED_M and abs(
-                    (self.goal[2] - start[2] + math.pi) % (2 * math.pi) - math.pi) < ARRIVED_RAD:
+            start = here_pose(world)
+            if np.linalg.norm(self.goal[:2] - start[:2]) < ARRIVED_M and abs(wrap_angle(self.goal[2] - start[2])) < ARRIVED_RAD:
                 return  # already there
             scene, poses = planning_scene(self)
             kitchen = self.context.kitchen
@@ -77,9 +72,9 @@ class MoveBase(Leaf):
         if self.driving and self.world.moving(self.name):
             self.feedback_message = "driving"
             return Status.RUNNING
-        here = _here(self.world)
+        here = here_pose(self.world)
         off = float(np.linalg.norm(here[:2] - self.goal[:2]))
-        turn = abs((here[2] - self.goal[2] + math.pi) % (2 * math.pi) - math.pi)
+        turn = abs(wrap_angle(here[2] - self.goal[2]))
         if off > ARRIVED_M or turn > ARRIVED_RAD:
             self.feedback_message = f"the base stopped {off * 1000:.0f} mm and {math.degrees(turn):.0f} deg from its goal"
             return Status.FAILURE

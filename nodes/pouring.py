@@ -25,8 +25,7 @@ from cutpour.kinematics import (
 from cutpour.registry import Param
 
 from .base import Leaf
-from .standing import here_pose as _here_pose
-from .standing import stand_candidates, stand_value, standing_at, within_reach
+from .standing import here_pose, stand_candidates, stand_value, standing_at, within_reach
 from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, frame_pose, gripper_reach, held_pose,
                      scene_object)
 
@@ -297,21 +296,18 @@ class ResolvePour(ResolverLeaf):
         avoided = avoid.get("side") if isinstance(avoid, dict) else None
         # where it stands first; with `move`, places along the worktop that have both in reach
         points = [where, world.detect(target.name).translation]
-        candidates = stand_candidates(self, points) if self.value("move") and holder is None else [None]
+        moving = self.value("move") and holder is None
+        candidates = stand_candidates(self, points) if moving else [here_pose(world)]
         here_reasons: list[str] = []
         for k, stand in enumerate(candidates):
             if k > 0 and not within_reach(self, stand, points):
                 continue
-            if stand is None or k == 0:
+            with standing_at(self, stand):
                 found, reasons = self._sides(arms, side, avoided, source, target, float(angle), holder)
-            else:
-                with standing_at(self, stand):
-                    found, reasons = self._sides(arms, side, avoided, source, target, float(angle), holder)
             if k == 0:
                 here_reasons = reasons
             if found:
-                here = _here_pose(self.context.world)
-                self.write("stand", stand_value(stand if stand is not None and k > 0 else here))
+                self.write("stand", stand_value(stand))
                 if k > 0:
                     self.feedback_message += f", standing at {stand_value(stand)['xy']}"
                 return

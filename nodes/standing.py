@@ -19,22 +19,23 @@ import pinocchio as pin
 from shapely import affinity
 from shapely.geometry import box
 
+from cutpour.scene_checks import PR2_BASE_HALF_M, surface_outline
+
 from .collisions import surface_under
 
 __all__ = ["stand_candidates", "standing_at", "stand_value", "here_pose", "within_reach", "SHOULDER_REACH_M", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M"]
 
-#: How far outside a worktop's edge the base's centre stands (m): half the PR2's base (0.337 m)
-#: and 5 cm.
-STAND_OFF_M = 0.387
+#: How far outside a worktop's edge the base's centre stands (m): half the PR2's base and 5 cm.
+STAND_OFF_M = PR2_BASE_HALF_M + 0.05
 #: How far apart the places along an edge are (m).
 STAND_STEP_M = 0.10
 #: How far beyond the span of what is needed, along an edge, places are tried (m): the arms'
 #: reach to the side.
 STAND_SPAN_M = 0.6
-_BASE_HALF_M = 0.337
 
 
 def here_pose(world: Any) -> np.ndarray:
+    """Where the base stands: (x, y, yaw)."""
     base = world.base
     return np.array([base.translation[0], base.translation[1], math.atan2(base.rotation[1, 0], base.rotation[0, 0])])
 
@@ -57,10 +58,8 @@ def stand_candidates(leaf: Any, points: list[np.ndarray]) -> list[np.ndarray]:
     top = kitchen.surfaces[surface]
     (cx, cy), (sx, sy) = top.center, top.size
     xs, ys = [p[0] for p in points], [p[1] for p in points]
-    blocked = [box(s.center[0] - s.size[0] / 2, s.center[1] - s.size[1] / 2, s.center[0] + s.size[0] / 2,
-                   s.center[1] + s.size[1] / 2) for n, s in kitchen.surfaces.items()]
-    blocked += [box(w.center[0] - w.size[0] / 2, w.center[1] - w.size[1] / 2, w.center[0] + w.size[0] / 2,
-                    w.center[1] + w.size[1] / 2) for w in kitchen.walls]
+    blocked = [surface_outline(s.center, s.size) for s in kitchen.surfaces.values()]
+    blocked += [surface_outline(w.center, w.size) for w in kitchen.walls]
     room = box(kitchen.floor.x[0], kitchen.floor.y[0], kitchen.floor.x[1], kitchen.floor.y[1]) \
         if kitchen.floor is not None else None
     found = []
@@ -72,7 +71,7 @@ def stand_candidates(leaf: Any, points: list[np.ndarray]) -> list[np.ndarray]:
         lo, hi = span[0] - STAND_SPAN_M, span[1] + STAND_SPAN_M
         for t in np.arange(lo, hi + 1e-9, STAND_STEP_M):
             x, y = (fixed, t) if along == 1 else (t, fixed)
-            square = affinity.rotate(box(x - _BASE_HALF_M, y - _BASE_HALF_M, x + _BASE_HALF_M, y + _BASE_HALF_M),
+            square = affinity.rotate(box(x - PR2_BASE_HALF_M, y - PR2_BASE_HALF_M, x + PR2_BASE_HALF_M, y + PR2_BASE_HALF_M),
                                      yaw, use_radians=True)
             if room is not None and not square.within(room):
                 continue
