@@ -248,6 +248,11 @@ class CollisionScene:
                                 np.asarray(shape.half)) for name, shape, pose in obstacles]
         self._obstacle_arrays = None
 
+    def remove_obstacle(self, name: str) -> None:
+        """Take the obstacles called ``name`` out of the scene (an object about to be held)."""
+        self.obstacles = [b for b in self.obstacles if b.name != name]
+        self._obstacle_arrays = None
+
     def hold(self, arm: str, name: str, shape: Shape, in_gripper: pin.SE3) -> None:
         """``arm``'s gripper holds object ``name`` at ``in_gripper`` (its pose in the gripper frame)."""
         frame = self.robot.model.frames[self.robot.frame_id(PR2_GRIPPER_FRAMES[arm])]

@@ -27,11 +27,11 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES
+from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, FrameTask, solve_pose
 from cutpour.kinematics.robot import pr2_finger_angle
 from cutpour.kinematics.collision import TOUCH, Allowance, CollisionScene, PathCheck, Shape
 
-__all__ = ["clear_of_surface", "surface_height", "planning_scene", "allowance", "closing_on", "putting_down", "cutting", "Guard", "object_shape", "Contacts",
+__all__ = ["Rehearsal", "clear_of_surface", "surface_height", "planning_scene", "allowance", "closing_on", "putting_down", "cutting", "Guard", "object_shape", "Contacts",
            "SURFACE_TOUCH_M", "BLADE_ABOVE_SURFACE_M"]
 
 #: How deep fingers, or the object they hold, may press into the surface under it (m).
@@ -247,3 +247,55 @@ class Guard:
 
     def clear(self, positions: np.ndarray) -> bool:
         return self.first_collision(positions) is None
+
+
+class Rehearsal:
+    """A resolver's plan tried in the configurations it will put both arms in at once.
+
+    A resolver checks each key pose's reach one arm at a time; the arms meet only when both
+    are where the plan puts them together (the knife over a slice while the other hand holds
+    the food). Within ``with Rehearsal(...)`` the planning scene is as the plan will make it:
+    the grippers holding ``held`` (by arm: the object and its pose in the gripper), taken off
+    the obstacles, the fingers closed on ``fingers`` (by arm: a width, m), and ``floors``
+    allowed besides the safety margin. A configuration that collides is solved again with the
+    IK's distance constraints, as a motion would be.
+    """
+
+    def __init__(self, leaf: Any, held: dict[str, tuple[str, pin.SE3]], fingers: dict[str, float],
+                 floors: dict[tuple[str, str], float]):
+        self.leaf, self.held, self.fingers, self.allowed = leaf, held, fingers, Allowance(floors)
+
+    def __enter__(self) -> "Rehearsal":
+        self.scene, _ = planning_scene(self.leaf)
+        for arm, (name, in_gripper) in self.held.items():
+            self.scene.remove_obstacle(name)
+            shape, placement = object_shape(self.leaf.world.perceive(name))
+            self.scene.hold(arm, name, shape, in_gripper * placement)
+        for arm, width in self.fingers.items():
+            self.scene.set_fingers(arm, pr2_finger_angle(width))
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        planning_scene(self.leaf)  # the scene as the robot senses it again
+
+    def clash(self, positions: np.ndarray) -> Any:
+        """The deepest collision at ``positions`` (None: clear)."""
+        found = [p for p in self.scene.proximities(positions, self.allowed, None, within=0.0) if p.colliding]
+        return min(found, key=lambda p: p.distance_m - p.floor_m) if found else None
+
+    def clear_pose(self, arm: str, target_world: pin.SE3, seed: np.ndarray) -> np.ndarray | None:
+        """Joint positions putting ``arm``'s gripper at ``target_world``, the rest as in ``seed``,
+        clear of everything: solved from ``seed``, else kept off what it meets on the way, as a
+        motion's IK is (None: neither is clear)."""
+        from .motion import REACH_TOLERANCE
+
+        leaf = self.leaf
+        mask = leaf.robot.joint_mask(PR2_ARM_JOINTS[arm])
+        task = FrameTask(PR2_GRIPPER_FRAMES[arm], leaf.world.base.actInv(target_world))
+        result = solve_pose(leaf.robot, [task], seed, active=mask, max_iterations=400, **REACH_TOLERANCE)
+        if result.success and self.clash(result.positions) is None:
+            return result.positions
+        guard = Guard(self.scene, self.allowed, mask)
+        result = solve_pose(leaf.robot, [task], seed, active=mask, max_iterations=400, avoid=guard.constraints,
+                            **REACH_TOLERANCE)
+        return result.positions if result.success and self.clash(result.positions) is None else None

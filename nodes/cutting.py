@@ -15,9 +15,11 @@ import numpy as np
 import pinocchio as pin
 from py_trees.common import Status
 
-from cutpour.kinematics.collision import SAFETY_MARGIN_M
+from cutpour.kinematics.collision import SAFETY_MARGIN_M, TOUCH
 from cutpour.kinematics.robot import PR2_GRIPPER_OPENING_M
 from cutpour.kinematics import (
+    PR2_ARM_JOINTS,
+    FrameTask,
     MotionError,
     cartesian_motion,
     joint_motion,
@@ -27,11 +29,11 @@ from cutpour.registry import Param
 
 from .base import Leaf
 from .pouring import beside_target, side_pickup, tilt_approach_segments
-from .collisions import (GRASP_TIPS_INTO_M, Contacts, clear_of_surface, closing_on, cutting, putting_down,
-                         surface_height, surface_under)
+from .collisions import (BLADE_ABOVE_SURFACE_M, GRASP_TIPS_INTO_M, SURFACE_TOUCH_M, Contacts, clear_of_surface,
+                         closing_on, cutting, Rehearsal, putting_down, surface_height, surface_under)
 from .standing import stand_candidates, stand_value, standing_at, within_reach
-from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, gripper_reach,
-                     held_pose, looked_at, scene_object)
+from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, frame_pose,
+                     gripper_reach, held_pose, looked_at, scene_object)
 
 __all__ = [
     "Detect", "ResolveCut", "PickUp", "Hold", "Approach", "SliceDown", "SliceUp", "Retract", "ParkArms", "Place",
@@ -88,9 +90,14 @@ def top_grasp(thing: Any, pose: pin.SE3) -> pin.SE3:
     return down_pose(point, pose.rotation[:, narrow])
 
 
+#: How far short of a top grasp an arm may be for a tipped one to be tried (m): tipping the
+#: gripper 35 degrees moves its wrist about 0.10 m (0.18 m of gripper), so no further.
+TIPPED_GAIN_M = 0.12
+
+
 def _reachable_top_grasp(leaf: Leaf, arm: str, thing: Any, grasp: pin.SE3,
                          adjust: Any = lambda pose: pose) -> pin.SE3:
-    """``grasp``, or the first of its variants whose grasp and way in the arm reaches: turned
+    """``grasp``, or the first of its variants whose grasp, way in and lift the arm reaches: turned
     half a turn about the vertical (the fingers close across the object either way: a knife
     that fell may lie the other way round), tipped by 20 or 35 degrees about the closing axis
     (reaching a little further)."""
@@ -100,9 +107,32 @@ def _reachable_top_grasp(leaf: Leaf, arm: str, thing: Any, grasp: pin.SE3,
             turn = pin.rpy.rpyToMatrix(flip, 0.0, 0.0) @ pin.rpy.rpyToMatrix(0.0, tip, 0.0)
             candidate = adjust(pin.SE3(grasp.rotation @ turn, grasp.translation))
             way_in = pin.SE3(candidate.rotation, candidate.translation - rise * candidate.rotation[:, 0])
-            if all(gripper_reach(leaf, arm, pose).success for pose in (candidate, way_in)):
+            lifted = pin.SE3(candidate.rotation, candidate.translation + [0.0, 0.0, LIFT_M])
+            results = []
+            for pose in (candidate, way_in, lifted):
+                results.append(gripper_reach(leaf, arm, pose))
+                if not results[-1].success:
+                    break
+            if all(r.success for r in results):
                 return candidate
+            if flip == 0.0 and tip == 0.0 and results[-1].position_error_m > TIPPED_GAIN_M:
+                return adjust(grasp)  # too far for any variant
     return adjust(grasp)
+
+
+def top_pickup(leaf: Leaf, arm: str, thing: Any, pose: pin.SE3, reach: bool = True) -> pin.SE3:
+    """The grasp ``pick_up`` takes a thing from above with (the resolver checks the same one):
+    the closed fingers no deeper than allowed into the worktop; a tool's no lower than its own
+    bottom, which goes down to the board when it cuts; ``reach``: a variant the arm reaches
+    from where the robot stands."""
+    floor_z, into = surface_height(leaf, surface_under(leaf, pose)), GRASP_TIPS_INTO_M
+    if thing.knowledge.tool is not None:
+        floor_z, into = pose.translation[2] - float(np.abs(pose.rotation[2]) @ thing.half), 0.0
+
+    def clear(candidate: pin.SE3) -> pin.SE3:
+        return clear_of_surface(leaf, arm, candidate, _width_across(thing, pose, candidate), floor_z, into)
+
+    return _reachable_top_grasp(leaf, arm, thing, top_grasp(thing, pose), clear) if reach else clear(top_grasp(thing, pose))
 
 
 def _width_across(thing: Any, pose: pin.SE3, grasp: pin.SE3) -> float:
@@ -220,7 +250,7 @@ class ResolveCut(ResolverLeaf):
                 raise NodeFailure("; ".join(here_reasons) + f"; and from no place to stand along the worktop, nor "
                                   f"from one for the {tool} and one for the {food.name}")
             stand, knife_stand, found = two
-        arm, plan, turned = found
+        arm, plan, turned, _ = found
         hold_arm, hold_x, points = plan
         self.write("stand", stand_value(stand))
         self.write("knife_stand", stand_value(knife_stand))
@@ -235,10 +265,10 @@ class ResolveCut(ResolverLeaf):
                                                                   f", standing at {stand_value(stand)['xy']}"))
 
     def _assign(self, food: Any, cut: Any, thickness: float, choices: list[str], tool: str, knife: bool = True,
-                cutting: bool = True) -> tuple[tuple | None, list[str]]:
-        """The knife arm, the plan and the blade's way round that work from where the robot
-        (as it sees itself) stands, for the knife's grasp and/or the cut; else None and why
-        not, per arm."""
+                cutting: bool = True, knife_grasp: pin.SE3 | None = None) -> tuple[tuple | None, list[str]]:
+        """The knife arm, the plan, the blade's way round and the knife's grasp that work from
+        where the robot (as it sees itself) stands, for the knife's grasp and/or the cut (with
+        the knife taken by ``knife_grasp``, when known); else None and why not, per arm."""
         reasons = []
         natural = handle_to_robot(self.context.world, food)
         for arm in choices:
@@ -247,9 +277,10 @@ class ResolveCut(ResolverLeaf):
             for far_end in (False, True):
                 plan = self._plan(food, cut, thickness, arm, tool, far_end)
                 for turned in (natural, not natural):
-                    problem = self._unreachable(food, scene_object(self, tool), arm, plan, turned, knife, cutting)
+                    problem = self._unreachable(food, scene_object(self, tool), arm, plan, turned, knife, cutting,
+                                                knife_grasp)
                     if problem is None:
-                        return (arm, plan, turned), reasons
+                        return (arm, plan, turned, self._grasp), reasons
             reasons.append(problem)
         return None, reasons
 
@@ -271,7 +302,13 @@ class ResolveCut(ResolverLeaf):
                     continue
                 with standing_at(self, knife_stand):
                     took, _ = self._assign(food, cut, thickness, [arm], tool, cutting=False)
-                if took is not None:
+                if took is None:
+                    continue
+                # the knife sits in the hand as it was taken there: the cut checked with it
+                with standing_at(self, stand):
+                    problem = self._unreachable(food, scene_object(self, tool), arm, found[1], found[2], knife=False,
+                                                knife_grasp=took[3], knife_lifted=self._lifted)
+                if problem is None:
                     return stand, knife_stand, found
         return None
 
@@ -306,31 +343,104 @@ class ResolveCut(ResolverLeaf):
         return hold_arm, float(hold_x), points
 
     def _unreachable(self, food: Any, tool: Any, arm: str, plan: tuple, turned: bool, knife: bool = True,
-                     cut: bool = True) -> str | None:
+                     cut: bool = True, knife_grasp: pin.SE3 | None = None, knife_lifted: np.ndarray | None = None
+                     ) -> str | None:
         """Why this assignment of arms cannot do the cut (None: every key pose is reachable):
-        the knife's grasp (``knife``), and the hold and the blade over the first and the last
-        slice (``cut``)."""
+        the knife's grasp (``knife``: the one pick_up takes, noted as ``_grasp``), and the hold
+        and the blade down at every slice and over the first and the last (``cut``), the knife held as
+        ``knife_grasp`` (default: taken straight from above) or as it was just checked; then the
+        two arms together (:meth:`_clash`), the knife arm as it lifted the knife (``knife_lifted``,
+        or as just checked: noted as ``_lifted``)."""
         world = self.context.world
         hold_arm, hold_x, points = plan
         knife_pose = world.detect(tool.name)
-        grasp = top_grasp(tool, knife_pose)
+        if knife:
+            grasp = top_pickup(self, arm, tool, knife_pose)
+        else:
+            grasp = knife_grasp if knife_grasp is not None else top_pickup(self, arm, tool, knife_pose, reach=False)
+        self._grasp = grasp
         edge_in_gripper = grasp.actInv(knife_pose * edge_pose(tool))
-        food_pose = world.detect(food.name)
-        hold = down_pose(food_pose * np.array([hold_x, 0.0, 0.0]), food_pose.rotation[:, 1])
         # the grasps and the ways in to them (from above: the pick-up's and the hold's)
         way_in = pin.SE3(grasp.rotation, grasp.translation - _pregrasp_height(tool) * grasp.rotation[:, 0])
         checks = [(arm, grasp, f"the {tool.name}"), (arm, way_in, f"the way to the {tool.name}")] if knife else []
         if cut:
+            hold, hold_above = hold_grasp(self, hold_arm, food, world.detect(food.name), hold_x)
             checks.append((hold_arm, hold, f"the {food.name}'s end"))
-            checks.append((hold_arm, pin.SE3(hold.rotation, hold.translation + [0, 0, LIFT_M]),
-                           f"the way to the {food.name}'s end"))
-            for point in (points[0], points[-1]):
-                blade = blade_target(world, food, np.array(point), slice_height(food, "slice_down"), turned)
-                checks.append((arm, blade * edge_in_gripper.inverse(), "the slices"))
+            checks.append((hold_arm, hold_above, f"the way to the {food.name}'s end"))
+            # every slice down, and over the first and the last
+            for k, point in enumerate(points):
+                for height in ("slice_down", "slice_up") if k in (0, len(points) - 1) else ("slice_down",):
+                    blade = blade_target(world, food, np.array(point), slice_height(food, height), turned)
+                    checks.append((arm, blade * edge_in_gripper.inverse(), f"slice {k + 1}"))
+        reached = []
         for who, target, what in checks:
             result = gripper_reach(self, who, target)
             if not result.success:
                 return f"the {who} arm cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
+            reached.append((who, what, target, result.positions))
+        if knife:
+            lifted = pin.SE3(grasp.rotation, grasp.translation + [0.0, 0.0, LIFT_M])
+            result = gripper_reach(self, arm, lifted)
+            if not result.success:
+                return f"the {arm} arm cannot lift the {tool.name} ({result.position_error_m * 1000:.0f} mm short)"
+            self._lifted = result.positions
+        if not cut:
+            return None
+        return self._clash(food, tool, arm, hold_arm, grasp.actInv(knife_pose), reached,
+                           self._lifted if knife else knife_lifted)
+
+    def _clash(self, food: Any, tool: Any, arm: str, hold_arm: str, knife_in_gripper: pin.SE3,
+               reached: list[tuple[str, str, pin.SE3, np.ndarray]], lifted: np.ndarray | None) -> str | None:
+        """Why the arms would collide (None: clear) where the plan puts both at once: the food
+        held while the other hand has just lifted the knife (``lifted``, when known), and each
+        slice with the food held; a configuration that collides is solved again around it."""
+        world = self.context.world
+        kin = self.robot
+        hold_mask, knife_mask = kin.joint_mask(PR2_ARM_JOINTS[hold_arm]), kin.joint_mask(PR2_ARM_JOINTS[arm])
+        start = world.joint_positions().copy()
+        if lifted is not None:
+            start[knife_mask] = lifted[knife_mask]
+        surface = surface_under(self, world.detect(food.name))
+        floors = {(f"{hold_arm} gripper", food.name): TOUCH, (tool.name, food.name): TOUCH,
+                  (f"{arm} gripper", tool.name): TOUCH}
+        if surface is not None:
+            # as every motion allows (nodes.collisions): the fingers of both, on the surface
+            floors[(f"{hold_arm} gripper", surface)] = floors[(f"{arm} gripper", surface)] = SURFACE_TOUCH_M
+            floors[(tool.name, surface)] = BLADE_ABOVE_SURFACE_M
+        food_pose, knife_pose = world.detect(food.name), world.detect(tool.name)
+        widths = {arm: _width_across(tool, knife_pose, knife_pose * knife_in_gripper.inverse()),
+                  hold_arm: _width_across(food, food_pose, down_pose(food_pose.translation, food_pose.rotation[:, 1]))}
+        with Rehearsal(self, {arm: (tool.name, knife_in_gripper)}, widths, floors) as rehearsal:
+            def settled(who: str, mask: np.ndarray, target: pin.SE3, found: np.ndarray, seed: np.ndarray,
+                        what: str) -> np.ndarray | str:
+                """``seed`` with ``who``'s joints where they reach ``target`` clear of everything:
+                from ``seed`` on (as the motion from there goes), else as the reach check found
+                them; why not, when neither is clear."""
+                again = rehearsal.clear_pose(who, target, seed)
+                if again is not None:
+                    return again
+                q = seed.copy()
+                q[mask] = found[mask]
+                hit = rehearsal.clash(q)
+                return q if hit is None else f"{what}: {hit.describe('would be')}"
+
+            lifted_too = " with the knife lifted" if lifted is not None else ""
+            found = {what: (t, q) for who, what, t, q in reached if who == hold_arm}
+            above = settled(hold_arm, hold_mask, *found[f"the way to the {food.name}'s end"], start,
+                            f"over the {food.name}'s end" + lifted_too)
+            if isinstance(above, str):
+                return f"the {arm} and {hold_arm} arms would collide {above}"
+            holding = settled(hold_arm, hold_mask, *found[f"the {food.name}'s end"], above,
+                              f"holding the {food.name}" + lifted_too)
+            if isinstance(holding, str):
+                return f"the {arm} and {hold_arm} arms would collide {holding}"
+            # the slices one after another, each from the one before, as the blade goes
+            previous = holding
+            for who, what, target, q in reached:
+                if who == arm and what.startswith("slice "):
+                    previous = settled(arm, knife_mask, target, q, previous, f"at {what}")
+                    if isinstance(previous, str):
+                        return f"the {arm} and {hold_arm} arms would collide {previous}"
         return None
 
 
@@ -358,16 +468,7 @@ class PickUp(MotionLeaf):
             above, grasp, lifted = side_pickup(world, thing, pose, direction,
                                                lambda target: gripper_reach(self, arm, target).success)
         else:
-            # closed fingers no deeper than allowed into the worktop; a tool's no lower than its
-            # own bottom, which goes down to the board when it cuts
-            floor_z, into = surface_height(self, surface_under(self, pose)), GRASP_TIPS_INTO_M
-            if tool is not None:
-                floor_z, into = pose.translation[2] - float(np.abs(pose.rotation[2]) @ thing.half), 0.0
-
-            def clear(candidate: pin.SE3) -> pin.SE3:
-                return clear_of_surface(self, arm, candidate, _width_across(thing, pose, candidate), floor_z, into)
-
-            grasp = _reachable_top_grasp(self, arm, thing, top_grasp(thing, pose), clear)
+            grasp = top_pickup(self, arm, thing, pose)
             point = grasp.translation
             above = pin.SE3(grasp.rotation, point - _pregrasp_height(thing) * grasp.rotation[:, 0])  # back along x
             lifted = pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
@@ -391,6 +492,28 @@ class PickUp(MotionLeaf):
         ]
 
 
+def hold_grasp(leaf: Leaf, arm: str, food: Any, pose: pin.SE3, x: float) -> tuple[pin.SE3, pin.SE3]:
+    """Where ``hold`` grasps a food at ``x`` along it, and its way in from above (the resolver
+    checks the same): from above, leaning in over the food, so that the wrist and forearm stay
+    outside its end, out of the knife's way; less, or not at all, where the arm does not reach
+    so."""
+    point = pose * np.array([x, 0.0, 0.0])
+    inward = -math.copysign(1.0, x) * pose.rotation[:, 0]
+    inward[2] = 0.0
+    inward /= max(np.linalg.norm(inward), 1e-9)
+    for lean in HOLD_LEANS_DEG:
+        approach = np.array([0.0, 0.0, -math.cos(math.radians(lean))]) + math.sin(math.radians(lean)) * inward
+        closing = pose.rotation[:, 1] - (pose.rotation[:, 1] @ approach) * approach
+        closing /= np.linalg.norm(closing)
+        grasp = pin.SE3(np.column_stack([approach, closing, np.cross(approach, closing)]), point)
+        grasp = clear_of_surface(leaf, arm, grasp, _width_across(food, pose, grasp),
+                                 surface_height(leaf, surface_under(leaf, pose)), GRASP_TIPS_INTO_M)
+        above = pin.SE3(grasp.rotation, grasp.translation + [0, 0, LIFT_M])
+        if all(gripper_reach(leaf, arm, target).success for target in (grasp, above)):
+            break
+    return grasp, above
+
+
 class Hold(MotionLeaf):
     """Grasp a food at one end from above, closing across it, leaning in over it (the forearm
     outside its end, out of the knife's way), and keep holding it in place."""
@@ -404,24 +527,7 @@ class Hold(MotionLeaf):
         food = scene_object(self, self.value("object"))
         if 2 * food.half[1] > PR2_GRIPPER_OPENING_M + 1e-9:
             raise NodeFailure(f"the {food.name} is {2 * food.half[1] * 100:.1f} cm wide: wider than the gripper opens")
-        pose = world.detect(food.name)
-        x = float(self.value("x"))
-        point = pose * np.array([x, 0.0, 0.0])
-        # from above, leaning in over the food: the wrist and forearm stay outside its end,
-        # out of the knife's way; less, or not at all, where the arm does not reach so
-        inward = -math.copysign(1.0, x) * pose.rotation[:, 0]
-        inward[2] = 0.0
-        inward /= max(np.linalg.norm(inward), 1e-9)
-        for lean in HOLD_LEANS_DEG:
-            approach = np.array([0.0, 0.0, -math.cos(math.radians(lean))]) + math.sin(math.radians(lean)) * inward
-            closing = pose.rotation[:, 1] - (pose.rotation[:, 1] @ approach) * approach
-            closing /= np.linalg.norm(closing)
-            grasp = pin.SE3(np.column_stack([approach, closing, np.cross(approach, closing)]), point)
-            grasp = clear_of_surface(self, arm, grasp, _width_across(food, pose, grasp),
-                                     surface_height(self, surface_under(self, pose)), GRASP_TIPS_INTO_M)
-            above = pin.SE3(grasp.rotation, grasp.translation + [0, 0, LIFT_M])
-            if all(gripper_reach(self, arm, target).success for target in (grasp, above)):
-                break
+        grasp, above = hold_grasp(self, arm, food, world.detect(food.name), float(self.value("x")))
         gripper = self.gripper(arm)
         taking = closing_on(arm, food.name)
 
@@ -571,7 +677,8 @@ class SliceUp(_BladeLeaf):
 class Retract(MotionLeaf):
     """Lift the gripper away from the work: straight up when that is free, else up and back
     towards the robot, else up and away from the other gripper (the arm that holds the food
-    may be in the way)."""
+    may be in the way), else lower and further back; in straight lines first, then through
+    joint space."""
 
     NODE_TYPE = "retract"
     PARAMS = (ARM, Param("height", "float", 0.12, "how far up", unit="m", minimum=0.0))
@@ -586,13 +693,21 @@ class Retract(MotionLeaf):
         other = self.frame_pose(self.gripper("left" if arm == "right" else "right")).translation
         away = here.translation - other
         away[2] = 0.0
-        ways = [up] + [up + RETRACT_ASIDE_M * d / np.linalg.norm(d) for d in (back, away) if np.linalg.norm(d) > 1e-6]
+        sides = [d / np.linalg.norm(d) for d in (back, away) if np.linalg.norm(d) > 1e-6]
+        ways = [up] + [up + RETRACT_ASIDE_M * d for d in sides]
         left = self.memory.let_go.get(arm)
         leaving = closing_on(arm, left) if left is not None and self.world.holding(arm) is None else None
-        routes = [self.line_to(arm, gripper, pin.SE3(here.rotation, here.translation + way), "retract", leaving)
-                  for way in ways]
-        fallback = self.move_to(arm, gripper, pin.SE3(here.rotation, here.translation + up), "retract",
-                                contacts=leaving)
+        targets = [pin.SE3(here.rotation, here.translation + way) for way in ways]
+        routes = [self.line_to(arm, gripper, target, "retract", leaving) for target in targets]
+        # an arm at the end of its reach may not get straight up: half as high and twice as
+        # far back, then through joint space to any of them
+        if sides:
+            low = pin.SE3(here.rotation, here.translation + up / 2 + 2 * RETRACT_ASIDE_M * sides[0])
+            routes.append(self.line_to(arm, gripper, low, "retract", leaving))
+            targets.append(low)
+        routes += [self.move_to(arm, gripper, target, "retract", contacts=leaving) for target in targets]
+        # the way out matters, not the gripper's angle
+        routes += [self._loosely(arm, gripper, target, leaving) for target in targets]
 
         def plan(positions: np.ndarray) -> Any:
             first = None
@@ -601,12 +716,24 @@ class Retract(MotionLeaf):
                     return route.plan(positions)
                 except NodeFailure as problem:
                     first = first or problem
-            try:
-                return fallback.plan(positions)
-            except NodeFailure:
-                raise first from None
+            raise first
 
         return [Segment("retract", plan, contacts=leaving)]
+
+    def _loosely(self, arm: str, gripper: str, target: pin.SE3, leaving: Contacts | None) -> Segment:
+        """A joint move putting the gripper at ``target``'s position, turned any way."""
+
+        def plan(positions: np.ndarray) -> Any:
+            guard = self.guard(arm, leaving)
+            task = FrameTask(gripper, self.to_base(target), orientation_cost=0.0)
+            result = self.clear_solution(arm, task, positions, guard)
+            if not result.success:
+                raise NodeFailure(f"retract: unreachable with the {arm} arm ({result.reason})")
+            goal = pin.SE3(frame_pose(self, gripper, result.positions).rotation, target.translation)
+            return self.path_to(arm, gripper, goal, positions, result.positions, guard, "retract",
+                                SPEED["velocity_scale"])
+
+        return Segment("retract", plan, contacts=leaving)
 
 
 class ParkArms(MotionLeaf):

@@ -126,13 +126,8 @@ task: {{tree: cut, with: {{object: carrot}}}}
 expect: {{status: success, slices: {{min: 3}}, thickness_mm: {{min: 16, max: 24}}}}
 """)
     report, _, _ = run_scenario(str(scenario), RunOptions(out=tmp_path / "out"))
-    if yaw == 33.0:
-        # turned so, the knife over the first slice would put the right gripper into the left
-        # forearm that holds the carrot, in every arm configuration found: a truthful failure
-        # (the fixed base leaves no other way; letting the base move is the next step)
-        assert report.status == "failure"
-        assert any("into the left forearm" in f["reason"] for f in report.failures), report.failures
-        return
+    # turned 33 degrees, the first arms tried would meet over the carrot: the resolver finds
+    # that before the robot moves and takes another end, arm or place
     assert report.expect["passed"], (report.expect, report.failures)
 
 
