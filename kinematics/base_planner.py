@@ -51,9 +51,9 @@ def footprint(scene: CollisionScene, positions: np.ndarray, below: float = math.
 
 def footprint_parts(scene: CollisionScene, positions: np.ndarray, below: float = math.inf) -> list[np.ndarray]:
     """The robot's parts lower than ``below``, seen from above: one outline for the base and
-    the torso, one for each arm with what it holds (base frame): the outline of their hulls'
-    vertices under that height and of where the hulls cross it. An arm held above a counter
-    has none."""
+    the torso, one for each link of the arms and for what they hold (base frame): the outline
+    of their hulls' vertices under that height and of where the hulls cross it. An arm held
+    above a counter has none."""
     robot = scene.robot
     data = robot.model.createData()
     pin.forwardKinematics(robot.model, data, robot.to_q(positions))
@@ -72,7 +72,9 @@ def footprint_parts(scene: CollisionScene, positions: np.ndarray, below: float =
             crossing = low[:, None, :] + share[..., None] * (high[None, :, :] - low[:, None, :])
             low = np.concatenate([low, crossing.reshape(-1, 3)])
         if len(low):
-            groups.setdefault(body.arm, []).append(low[:, :2])
+            # an arm's links each on its own: the hull of a whole arm reaching over a cup would
+            # take in the cup under it
+            groups.setdefault((body.arm, body.name if body.arm else ""), []).append(low[:, :2])
     parts = []
     for points in groups.values():
         outline = shapely.multipoints(np.concatenate(points)).convex_hull
@@ -174,6 +176,10 @@ def plan_base_path(scene: CollisionScene, positions: np.ndarray, start: Sequence
     route = _search(free, turn_free, start, np.array([*goal[:2], yaw_goal]))
     if route is not None:
         return _checked(scene, positions, np.array(route), allowance or Allowance())
+    if not free(start):
+        what = _in_the_way(scene, positions, start, margin) or ["the floor's edge"]
+        raise MotionError(f"the base cannot leave [{start[0]:.2f}, {start[1]:.2f}]: the robot, arms as they are, is "
+                          f"within {margin * 1000:.0f} mm of " + ", ".join(what) + " where it stands")
     whole = footprint(scene, positions)
     raise MotionError(f"no way on the floor for the base from [{start[0]:.2f}, {start[1]:.2f}] to "
                       f"[{goal[0]:.2f}, {goal[1]:.2f}]: the robot, {_size(whole)} seen from above with the arms as "

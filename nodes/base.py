@@ -31,11 +31,13 @@ class HeldThing:
 @dataclass
 class Memory:
     """The robot's own record of its grasps (not the world's): what each arm took, at which
-    offset, where each object was when it was picked up (to put it back there), and what each
+    offset, where each object was when it was picked up and where the robot stood then (to
+    put it back there), and what each
     gripper last let go of (its fingers are still around it until they move away)."""
 
     grasps: dict[str, HeldThing] = field(default_factory=dict)
     picked_from: dict[str, pin.SE3] = field(default_factory=dict)
+    picked_at: dict[str, Any] = field(default_factory=dict)  # where the base stood (x, y, yaw)
     let_go: dict[str, str] = field(default_factory=dict)
 
 

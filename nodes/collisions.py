@@ -283,6 +283,19 @@ class Rehearsal:
         found = [p for p in self.scene.proximities(positions, self.allowed, None, within=0.0) if p.colliding]
         return min(found, key=lambda p: p.distance_m - p.floor_m) if found else None
 
+    def settle(self, arm: str, target_world: pin.SE3, found: np.ndarray, seed: np.ndarray) -> tuple[np.ndarray | None, Any]:
+        """``seed`` with ``arm``'s joints where they reach ``target_world`` clear of everything:
+        from ``seed`` on (as the motion from there goes), else as a reach check ``found``
+        them; (None, the collision found) when neither is clear."""
+        again = self.clear_pose(arm, target_world, seed)
+        if again is not None:
+            return again, None
+        q = seed.copy()
+        mask = self.leaf.robot.joint_mask(PR2_ARM_JOINTS[arm])
+        q[mask] = found[mask]
+        hit = self.clash(q)
+        return (q, None) if hit is None else (None, hit)
+
     def clear_pose(self, arm: str, target_world: pin.SE3, seed: np.ndarray) -> np.ndarray | None:
         """Joint positions putting ``arm``'s gripper at ``target_world``, the rest as in ``seed``,
         clear of everything: solved from ``seed``, else kept off what it meets on the way, as a

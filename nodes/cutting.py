@@ -31,7 +31,7 @@ from .base import Leaf
 from .pouring import beside_target, side_pickup, tilt_approach_segments
 from .collisions import (BLADE_ABOVE_SURFACE_M, GRASP_TIPS_INTO_M, SURFACE_TOUCH_M, Contacts, clear_of_surface,
                          closing_on, cutting, Rehearsal, putting_down, surface_height, surface_under)
-from .standing import stand_candidates, stand_value, standing_at, within_reach
+from .standing import here_pose, stand_candidates, stand_value, standing_at, within_reach
 from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, frame_pose,
                      gripper_reach, held_pose, looked_at, scene_object)
 
@@ -46,6 +46,7 @@ SLICE = Param("slice", "dict", doc="one entry of the slice plan ({index, of, at:
 ABOVE_M = 0.03  # the blade's slice-up height above the food (m)
 BOARD_M = 0.002  # the slice-down pose above the food's bottom (m), thesis: 2 mm
 LIFT_M = 0.15  # pregrasp and lift height (m)
+PLACE_HEIGHTS_M = (LIFT_M, 0.08, 0.04)  # how high over its place a held object is brought first (m), by reach
 RETRACT_ASIDE_M = 0.10  # how far a retract that cannot go straight up goes aside as well (m)
 SAW_STROKES = 6
 SAW_AMPLITUDE_M = 0.025
@@ -396,7 +397,7 @@ class ResolveCut(ResolverLeaf):
         slice with the food held; a configuration that collides is solved again around it."""
         world = self.context.world
         kin = self.robot
-        hold_mask, knife_mask = kin.joint_mask(PR2_ARM_JOINTS[hold_arm]), kin.joint_mask(PR2_ARM_JOINTS[arm])
+        knife_mask = kin.joint_mask(PR2_ARM_JOINTS[arm])
         start = world.joint_positions().copy()
         if lifted is not None:
             start[knife_mask] = lifted[knife_mask]
@@ -411,26 +412,18 @@ class ResolveCut(ResolverLeaf):
         widths = {arm: _width_across(tool, knife_pose, knife_pose * knife_in_gripper.inverse()),
                   hold_arm: _width_across(food, food_pose, down_pose(food_pose.translation, food_pose.rotation[:, 1]))}
         with Rehearsal(self, {arm: (tool.name, knife_in_gripper)}, widths, floors) as rehearsal:
-            def settled(who: str, mask: np.ndarray, target: pin.SE3, found: np.ndarray, seed: np.ndarray,
-                        what: str) -> np.ndarray | str:
-                """``seed`` with ``who``'s joints where they reach ``target`` clear of everything:
-                from ``seed`` on (as the motion from there goes), else as the reach check found
-                them; why not, when neither is clear."""
-                again = rehearsal.clear_pose(who, target, seed)
-                if again is not None:
-                    return again
-                q = seed.copy()
-                q[mask] = found[mask]
-                hit = rehearsal.clash(q)
+            def settled(who: str, target: pin.SE3, found: np.ndarray, seed: np.ndarray, what: str
+                        ) -> np.ndarray | str:
+                q, hit = rehearsal.settle(who, target, found, seed)
                 return q if hit is None else f"{what}: {hit.describe('would be')}"
 
             lifted_too = " with the knife lifted" if lifted is not None else ""
             found = {what: (t, q) for who, what, t, q in reached if who == hold_arm}
-            above = settled(hold_arm, hold_mask, *found[f"the way to the {food.name}'s end"], start,
+            above = settled(hold_arm, *found[f"the way to the {food.name}'s end"], start,
                             f"over the {food.name}'s end" + lifted_too)
             if isinstance(above, str):
                 return f"the {arm} and {hold_arm} arms would collide {above}"
-            holding = settled(hold_arm, hold_mask, *found[f"the {food.name}'s end"], above,
+            holding = settled(hold_arm, *found[f"the {food.name}'s end"], above,
                               f"holding the {food.name}" + lifted_too)
             if isinstance(holding, str):
                 return f"the {arm} and {hold_arm} arms would collide {holding}"
@@ -438,7 +431,7 @@ class ResolveCut(ResolverLeaf):
             previous = holding
             for who, what, target, q in reached:
                 if who == arm and what.startswith("slice "):
-                    previous = settled(arm, knife_mask, target, q, previous, f"at {what}")
+                    previous = settled(arm, target, q, previous, f"at {what}")
                     if isinstance(previous, str):
                         return f"the {arm} and {hold_arm} arms would collide {previous}"
         return None
@@ -480,6 +473,7 @@ class PickUp(MotionLeaf):
             # where it was first taken from: one that slipped and is taken again from where it
             # fell still goes back to its place
             self.memory.picked_from.setdefault(thing.name, pose)
+            self.memory.picked_at.setdefault(thing.name, here_pose(world))
             if tool is not None:
                 self.robot.add_tool_frame(_edge_frame(arm), gripper,
                                           self.memory.grasps[arm].in_gripper * edge_pose(thing))
@@ -775,12 +769,15 @@ class Place(MotionLeaf):
             raise NodeFailure(f"the {arm} gripper holds the {name}, which it did not pick up: no place to put it back")
         gripper = self.gripper(arm)
         grasp = start * held.in_gripper.inverse()
-        above = pin.SE3(grasp.rotation, grasp.translation + [0, 0, LIFT_M])
+        # from as high as the arm reaches over the place, down to it
+        aboves = [pin.SE3(grasp.rotation, grasp.translation + [0, 0, height]) for height in PLACE_HEIGHTS_M]
+        above = next((pose for pose in aboves if gripper_reach(self, arm, pose).success), aboves[0])
 
         def let_go() -> None:
             world.release(arm)
             self.memory.let_go[arm] = name
             self.memory.picked_from.pop(name, None)
+            self.memory.picked_at.pop(name, None)
 
         down = putting_down(arm, name, surface_under(self, start))
         return [

@@ -9,6 +9,7 @@ so the lip stays where it pours while the source tips towards the target.
 
 from __future__ import annotations
 
+import contextlib
 import math
 from typing import Any
 
@@ -22,9 +23,11 @@ from cutpour.kinematics import (
     MotionError,
     cartesian_motion,
 )
+from cutpour.kinematics.collision import TOUCH
 from cutpour.registry import Param
 
 from .base import Leaf
+from .collisions import Rehearsal
 from .standing import here_pose, stand_candidates, stand_value, standing_at, within_reach
 from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, frame_pose, gripper_reach, held_pose,
                      scene_object)
@@ -77,6 +80,11 @@ SIDE_GRASP_PITCH_DEG = 35.0
 FINGERS_CLEAR_DEG = 50.0
 #: The furthest a grasp away from the pour's target may turn from a grasp from the robot (deg).
 AWAY_GRASP_MAX_TURN_DEG = 135.0
+#: When no one place has source and target in reach: how many places to take the source at
+#: (the nearest that reach a grasp of it) and to pour from (the nearest to the target) are
+#: tried together, at most.
+TAKE_PLACES_TRIED = 4
+POUR_PLACES_TRIED = 6
 
 
 def side_grasp(world: Any, thing: Any, pose: pin.SE3, toward: np.ndarray | None = None) -> pin.SE3:
@@ -272,9 +280,10 @@ class ResolvePour(ResolverLeaf):
         Param("angle_deg", "any", "auto", "tilt angle in degrees, or auto: the source's knowledge"),
         Param("other_than", "any", None, "a pour plan (usually \"{pour}\") whose side not to try again"),
         Param("not_arm", "any", None, "an arm not to pour with (usually \"{pour_arm}\": one found not to move)"),
-        Param("move", "bool", False, "whether the robot may stand elsewhere to take the source and pour (stand)"),
+        Param("move", "bool", False, "whether the robot may stand elsewhere to take the source (source_stand) and "
+                                     "to pour (stand)"),
     )
-    OUTPUTS = ("pour_arm", "pour", "held", "stand")
+    OUTPUTS = ("pour_arm", "pour", "held", "stand", "source_stand")
 
     def resolve(self) -> None:
         world = self.context.world
@@ -299,6 +308,8 @@ class ResolvePour(ResolverLeaf):
         moving = self.value("move") and holder is None
         candidates = stand_candidates(self, points) if moving else [here_pose(world)]
         here_reasons: list[str] = []
+        # a source held is put back from where the robot stood when it took it
+        taken_at = self.memory.picked_at.get(source.name, here_pose(world)) if holder else None
         for k, stand in enumerate(candidates):
             if k > 0 and not within_reach(self, stand, points):
                 continue
@@ -307,24 +318,67 @@ class ResolvePour(ResolverLeaf):
             if k == 0:
                 here_reasons = reasons
             if found:
-                self.write("stand", stand_value(stand))
-                if k > 0:
-                    self.feedback_message += f", standing at {stand_value(stand)['xy']}"
+                self._write_stands(stand, stand if taken_at is None else taken_at, k > 0)
                 return
-        raise NodeFailure("; ".join(here_reasons) + ("; and from no place to stand along the worktop"
-                                                      if len(candidates) > 1 else ""))
+        if moving:
+            two = self._two_places(arms, side, avoided, source, target, float(angle), points)
+            if two is not None:
+                self._write_stands(*two, True)
+                return
+        raise NodeFailure("; ".join(here_reasons) + ("; and from no place to stand along the worktop, nor from one"
+                                                      " to take the source and one to pour" if moving else ""))
+
+    def _write_stands(self, stand: np.ndarray, source_stand: np.ndarray, moved: bool) -> None:
+        self.write("stand", stand_value(stand))
+        self.write("source_stand", stand_value(source_stand))
+        if moved:
+            self.feedback_message += f", standing at {stand_value(stand)['xy']}"
+            if not np.allclose(stand, source_stand):
+                self.feedback_message += f" (the {self.value('source')} taken at {stand_value(source_stand)['xy']})"
+
+    def _two_places(self, arms: list[str], side: str, avoided: str | None, source: Any, target: Any, angle: float,
+                    points: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray] | None:
+        """No one place has source and target in reach: a place to pour from (the nearest
+        first, of those with the target in reach) and one to take the source at (of the
+        nearest few that have a side grasp of it in reach), with the same arm. None when
+        there are no two such places."""
+        where = points[0]
+        takes = []
+        for take in stand_candidates(self, [where]):
+            if len(takes) == TAKE_PLACES_TRIED:
+                break
+            if not within_reach(self, take, [where]):
+                continue
+            with standing_at(self, take):
+                world = self.context.world
+                pose = world.detect(source.name)
+                reached = [arm for arm in arms if all(gripper_reach(self, arm, p).success
+                                                      for p in side_pickup(world, source, pose)[:2])]
+            if reached:
+                takes.append(take)
+        if not takes:
+            return None
+        pours = [p for p in stand_candidates(self, [points[1]])[1:] if within_reach(self, p, [points[1]])]
+        for stand in pours[:POUR_PLACES_TRIED]:
+            for take in takes:
+                with standing_at(self, stand):
+                    found, _ = self._sides(arms, side, avoided, source, target, angle, None, grasp_from=take)
+                if found:
+                    return stand, take
+        return None
 
     def _sides(self, arms: list[str], side: str, avoided: str | None, source: Any, target: Any, angle: float,
-               holder: str | None) -> tuple[bool, list[str]]:
+               holder: str | None, grasp_from: np.ndarray | None = None) -> tuple[bool, list[str]]:
         """Choose (write) the first arm and side that work from where the robot (as it sees
-        itself) stands; else False and why not."""
+        itself) stands (the source taken standing at ``grasp_from``, when given); else False
+        and why not."""
         world = self.context.world
         reasons = []
         for arm in arms:
             order = [side] if side != "auto" else [arm, "front", "back", "left" if arm == "right" else "right"]
             order = [c for c in order if c != avoided]
             for candidate in order:
-                problem = self._unreachable(arm, source, target, candidate, math.radians(angle))
+                problem = self._unreachable(arm, source, target, candidate, math.radians(angle), grasp_from)
                 if problem is None:
                     direction = _direction(world, candidate, world.detect(target.name))
                     self.write("pour_arm", arm)
@@ -338,14 +392,28 @@ class ResolvePour(ResolverLeaf):
                 reasons.append(f"{candidate} side with the {arm} arm: {problem}")
         return False, reasons
 
-    def _unreachable(self, arm: str, source: Any, target: Any, side: str, angle: float) -> str | None:
+    def _unreachable(self, arm: str, source: Any, target: Any, side: str, angle: float,
+                     grasp_from: np.ndarray | None = None) -> str | None:
+        """Why ``arm`` cannot pour from ``side`` (None: every key pose is reachable): the
+        source's grasp and the way to it (from ``grasp_from``, when given), the tilt-approach
+        and the tilt's poses, the source held as it was taken."""
         world = self.context.world
         direction = _direction(world, side, world.detect(target.name))
         held = world.holding(arm) == source.name
         source_pose = held_pose(self, arm) if held else world.detect(source.name)
-        before, grasp, _ = side_pickup(world, source, source_pose,
-                                       direction if beside_target(source, target, direction) else None,
-                                       lambda pose: gripper_reach(self, arm, pose).success)
+        away = direction if beside_target(source, target, direction) else None
+        takes = []
+        if not held:
+            with standing_at(self, grasp_from) if grasp_from is not None else contextlib.nullcontext():
+                before, grasp, _ = side_pickup(self.context.world, source, source_pose, away,
+                                               lambda pose: gripper_reach(self, arm, pose).success)
+                if grasp_from is not None:  # checked from there, now
+                    for what, pose in (("the way to the source", before), ("the source", grasp)):
+                        result = gripper_reach(self, arm, pose)
+                        if not result.success:
+                            return f"cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
+                else:
+                    takes = [("the way to the source", before), ("the source", grasp)]
         if held:
             grasp = frame_pose(self, PR2_GRIPPER_FRAMES[arm])
         pointing = np.array([grasp.rotation[0, 0], grasp.rotation[1, 0]])
@@ -355,15 +423,32 @@ class ResolvePour(ResolverLeaf):
         lip = lip_in_source(source, direction, source_pose.rotation)
         lip_in_gripper = grasp.actInv(source_pose * lip)
         start = lip_pose(world, source, target, direction, source_pose.rotation)
-        checks = [] if held else [("the way to the source", before), ("the source", grasp)]
-        checks += [("the tilt-approach pose", start * lip_in_gripper.inverse())]
+        checks = takes + [("the tilt-approach pose", start * lip_in_gripper.inverse())]
         checks += [(f"the pose of '{what}'", pose * lip_in_gripper.inverse())
                    for what, pose, _ in tilt_waypoints(world, source, target, direction, angle, start,
                                                        source_pose.rotation)]
+        reached = []
         for what, target_pose in checks:
             result = gripper_reach(self, arm, target_pose)
             if not result.success:
                 return f"cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
+            reached.append((what, target_pose, result.positions))
+        return self._clash(arm, source, None if held else grasp.actInv(source_pose), reached[len(takes):])
+
+    def _clash(self, arm: str, source: Any, in_gripper: pin.SE3 | None, reached: list[tuple]) -> str | None:
+        """Why the arm would collide bringing the source (held at ``in_gripper`` once taken;
+        None: held already) over the target and tilting it, each pose from the one before
+        (None: clear)."""
+        world = self.context.world
+        held = {} if in_gripper is None else {arm: (source.name, in_gripper)}
+        fingers = {} if in_gripper is None else {arm: 2 * float(source.half[0])}
+        floors = {(f"{arm} gripper", source.name): TOUCH}
+        with Rehearsal(self, held, fingers, floors) as rehearsal:
+            previous = world.joint_positions()
+            for what, target_pose, found in reached:
+                previous, hit = rehearsal.settle(arm, target_pose, found, previous)
+                if hit is not None:
+                    return f"at {what}: {hit.describe('would be')}"
         return None
 
 

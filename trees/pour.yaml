@@ -3,7 +3,8 @@ doc: >
   Pour from a source container into a target (thesis 4.2): pick up the source if it is not
   held, bring its lip over the target from one side, tilt, let it flow, tilt back, check
   what arrived, put the source back. When the arm or side asked for cannot reach, any arm
-  and side that can; when the arm that takes the source does not move, the other one; when the target is not where the source was brought, or the way there
+  and side that can, driving to where the source is in reach and then to where the pour is
+  when they are not in reach from where the robot stands; when the arm that takes the source does not move, the other one; when the target is not where the source was brought, or the way there
   does not exist any more, look again, plan again and bring it again.
 params:
   source: {required: true, type: object, doc: the container to pour from}
@@ -21,7 +22,9 @@ root:
             # from where the robot can drive to
             - resolve_pour: {name: any_arm_or_side, source: $source, target: $target, angle_deg: $angle_deg,
                              move: true}
-      - move_base: {name: to_the_pour, pose: "{stand}"}
+      # where the source is in reach (where it stands, if there), then where the pour is (the
+      # same place when one has both in reach)
+      - move_base: {name: to_the_source, pose: "{source_stand}"}
       - fallback:
           children:
             - check: {name: already_held, value: "{held}", equals: true}
@@ -33,6 +36,7 @@ root:
                   - resolve_pour: {name: without_that_arm, source: $source, target: $target, angle_deg: $angle_deg,
                                    not_arm: "{pour_arm}"}
                   - subtree: {tree: pick_up, with: {object: $source, arm: "{pour_arm}", pour: "{pour}"}}
+      - move_base: {name: to_the_pour, pose: "{stand}"}
       # the target is not where the source was brought (it moved): look again, bring it again
       - retry:
           attempts: 3
@@ -63,4 +67,8 @@ root:
                     - tilt: {arm: "{pour_arm}", pour: "{pour}"}
       - tilt_back: {arm: "{pour_arm}", pour: "{pour}"}
       - check_pour: {source: $source, target: $target, min: 0.9, pour: "{pour}"}
+      # the source back where it was taken (driving back there if that is not here), lifted
+      # off the target first
+      - retract: {name: lift_off_the_target, arm: "{pour_arm}"}
+      - move_base: {name: back_to_the_source, pose: "{source_stand}"}
       - subtree: {tree: place, with: {arm: "{pour_arm}"}}
