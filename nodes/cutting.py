@@ -275,9 +275,10 @@ class ResolveCut(ResolverLeaf):
         for arm in choices:
             # the end on the holding arm's side first, then the other; the knife's handle
             # towards the robot first, then away
-            for far_end in (False, True):
+            # (the knife alone is taken the same way whatever the plan)
+            for far_end in (False, True) if cutting else (False,):
                 plan = self._plan(food, cut, thickness, arm, tool, far_end)
-                for turned in (natural, not natural):
+                for turned in (natural, not natural) if cutting else (natural,):
                     problem = self._unreachable(food, scene_object(self, tool), arm, plan, turned, knife, cutting,
                                                 knife_grasp)
                     if problem is None:
@@ -290,6 +291,16 @@ class ResolveCut(ResolverLeaf):
         """No one place has the knife and the cut in reach: the nearest place for the cut, and
         from there the nearest place the same arm takes the knife at (knife first, then the
         cut). None when there are no two such places."""
+        knife_stands = [s for s in stand_candidates(self, [knife_at])[1:] if within_reach(self, s, [knife_at])]
+        takes: dict[tuple[int, str], tuple | None] = {}  # by knife stand and arm: the same for every cut stand
+
+        def taken(k: int, arm: str) -> tuple | None:
+            if (k, arm) not in takes:
+                with standing_at(self, knife_stands[k]):
+                    took, _ = self._assign(food, cut, thickness, [arm], tool, cutting=False)
+                takes[k, arm] = None if took is None else (took, self._lifted)
+            return takes[k, arm]
+
         for stand in stand_candidates(self, [food_at])[1:]:
             if not within_reach(self, stand, [food_at]):
                 continue
@@ -298,17 +309,14 @@ class ResolveCut(ResolverLeaf):
             if found is None:
                 continue
             arm = found[0]
-            for knife_stand in stand_candidates(self, [knife_at])[1:]:
-                if not within_reach(self, knife_stand, [knife_at]):
-                    continue
-                with standing_at(self, knife_stand):
-                    took, _ = self._assign(food, cut, thickness, [arm], tool, cutting=False)
+            for k, knife_stand in enumerate(knife_stands):
+                took = taken(k, arm)
                 if took is None:
                     continue
                 # the knife sits in the hand as it was taken there: the cut checked with it
                 with standing_at(self, stand):
                     problem = self._unreachable(food, scene_object(self, tool), arm, found[1], found[2], knife=False,
-                                                knife_grasp=took[3], knife_lifted=self._lifted)
+                                                knife_grasp=took[0][3], knife_lifted=took[1])
                 if problem is None:
                     return stand, knife_stand, found
         return None
