@@ -39,6 +39,7 @@ class Memory:
     picked_from: dict[str, pin.SE3] = field(default_factory=dict)
     picked_at: dict[str, Any] = field(default_factory=dict)  # where the base stood (x, y, yaw)
     let_go: dict[str, str] = field(default_factory=dict)
+    tipped_deg: dict[str, float] = field(default_factory=dict)  # how far each arm's source is tipped now
 
 
 class MissingInput(Exception):

@@ -10,6 +10,7 @@ so the lip stays where it pours while the source tips towards the target.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import math
 from typing import Any
 
@@ -46,6 +47,7 @@ CARRY = {"linear_speed": 0.2, "velocity_scale": 0.5}
 TURNING = {"angular_speed": math.radians(90.0), "linear_speed": 0.15, "max_angular_step_rad": math.radians(4.0)}
 LIFT_M = 0.08
 RIM_MARGIN_M = 0.010  # the lip this far outside the target's opening before the tilt (m): the bodies side by side keep the safety margin
+TIP_STEP_DEG = 15.0  # how much further a tilt tips at a time while contents are left (deg)
 POUR_INSET_M = 0.008  # the lip inside the target's rim at the end of the tilt (m)
 TARGET_TOLERANCE_M = 0.015  # how far the lip may be from where the target wants it before a tilt (m)
 CLEARANCE_M = 0.01  # the source above the target's rim, where it is over it (m)
@@ -455,13 +457,17 @@ class ResolvePour(ResolverLeaf):
 class Tilt(MotionLeaf):
     """Tip the held source about its lip by the pour's angle, then hold it there while the
     contents flow: until what the source holds (its weight, as a wrist force sensor feels
-    it) has not changed for ``settle`` seconds, at least ``settle`` and at most ``pause``."""
+    it) has not changed for ``settle`` seconds, at least ``settle`` and at most ``pause``.
+    While the wrist still feels contents, tip it further, TIP_STEP_DEG at a time up to
+    ``further_deg``, and let it flow again."""
 
     NODE_TYPE = "tilt"
     PARAMS = (ARM, POUR,
               Param("pause", "float", 3.0, "the longest the tilt is held", unit="s", minimum=0.0),
               Param("settle", "float", 1.0, "how long nothing must have flowed to stop holding", unit="s",
-                    minimum=0.0))
+                    minimum=0.0),
+              Param("further_deg", "float", 140.0, "how far the source may be tipped, a step at a time, while the "
+                    "flow has stopped and the wrist still feels contents", unit="deg", minimum=0.0))
 
     def segments(self) -> list[Segment]:
         world, arm = self.world, self.value("arm")
@@ -477,12 +483,53 @@ class Tilt(MotionLeaf):
         off = float(np.linalg.norm(wanted - self.frame_pose(frame).translation))
         if off > TARGET_TOLERANCE_M:
             raise NodeFailure(f"the {target.name} is not where the {source.name} was brought: {off * 1000:.0f} mm off")
-        turns = tilt_waypoints(world, source, target, direction, math.radians(plan["angle_deg"]),
+        angle = float(plan["angle_deg"])
+        turns = tilt_waypoints(world, source, target, direction, math.radians(angle),
                                self.frame_pose(frame), upright)
-        pause = float(self.value("pause"))
-        flow = FlowWatch(world, arm, source.knowledge.mass, float(self.value("settle")))
-        return [self.line_to(arm, frame, goal, what, **speeds) for what, goal, speeds in turns] + [
-            Segment("let it flow", lambda positions: _still(self.robot, positions, pause), until=flow.stopped)]
+        pause, settle = float(self.value("pause")), float(self.value("settle"))
+        self.memory.tipped_deg.pop(arm, None)
+
+        def tipped() -> None:
+            self.memory.tipped_deg[arm] = angle
+
+        segments = [self.line_to(arm, frame, goal, what, **speeds) for what, goal, speeds in turns]
+        segments[-1] = dataclasses.replace(segments[-1], then=tipped)
+        segments.append(self._flow(arm, source, pause, settle))
+        # the flow stopped with beads left: tip further, a step at a time, and let it flow again
+        further = float(self.value("further_deg"))
+        for k in range(math.ceil(max(0.0, further - angle) / TIP_STEP_DEG - 1e-9)):
+            step = min(TIP_STEP_DEG, further - angle - k * TIP_STEP_DEG)
+            segments += [self._tip(arm, frame, source, direction, step), self._flow(arm, source, pause, settle)]
+        return segments
+
+    def _flow(self, arm: str, source: Any, pause: float, settle: float) -> Segment:
+        """Hold still while the contents flow (nothing to hold once the source is empty)."""
+        flow = FlowWatch(self.world, arm, source.knowledge.mass, settle)
+
+        def plan(positions: np.ndarray) -> Any:
+            return None if flow.stopped() and flow.empty() else _still(self.robot, positions, pause)
+
+        return Segment("let it flow", plan, until=flow.stopped)
+
+    def _tip(self, arm: str, frame: str, source: Any, direction: np.ndarray, step_deg: float) -> Segment:
+        """``step_deg`` further about the lip, if what the wrist feels says beads are left."""
+        flow = FlowWatch(self.world, arm, source.knowledge.mass, 0.0)
+        line: list[Segment] = []
+
+        def plan(positions: np.ndarray) -> Any:
+            flow.stopped()
+            if flow.empty():
+                return None
+            here = frame_pose(self, frame, positions)
+            line[:] = [self.line_to(arm, frame, tilted(here, direction, math.radians(step_deg)),
+                                    f"tip {step_deg:.0f} deg further", **POURING)]
+            return line[0].plan(positions)
+
+        def then() -> None:
+            if line:
+                self.memory.tipped_deg[arm] = self.memory.tipped_deg.get(arm, 0.0) + step_deg
+
+        return Segment(f"tip further", plan, then=then)
 
 
 class FlowWatch:
@@ -499,7 +546,11 @@ class FlowWatch:
         weight = round(self.world.held_weight(self.arm), 6)
         if weight != self.weight:
             self.weight, self.since = weight, self.world.time
-        return weight <= self.empty_kg + 1e-6 or self.world.time - self.since >= self.settle
+        return self.empty() or self.world.time - self.since >= self.settle
+
+    def empty(self) -> bool:
+        """Whether the wrist feels no more than the empty source (as last read)."""
+        return self.weight is not None and self.weight <= self.empty_kg + 1e-6
 
 
 def _still(robot: Any, positions: np.ndarray, seconds: float) -> Any:
@@ -521,7 +572,9 @@ class TiltBack(MotionLeaf):
         frame = lip_frame(arm)
         source, target = scene_object(self, plan["source"]), scene_object(self, plan["target"])
         direction, angle = np.array(plan["direction"]), math.radians(plan["angle_deg"])
-        upright = tilted(held_pose(self, arm), direction, -angle).rotation
+        # upright from as far as the tilt tipped it
+        tipped = math.radians(self.memory.tipped_deg.get(arm, plan["angle_deg"]))
+        upright = tilted(held_pose(self, arm), direction, -tipped).rotation
         turns = untilt_waypoints(world, source, target, direction, angle, upright)
         # back about the lip when that motion exists; else any way upright (what is left in the
         # source is little by now, and it is measured either way)

@@ -8,9 +8,7 @@ robot: {base: {xy: [0.73, 0.6], yaw_deg: 0}, torso: 0.2}
 objects:
   cup1: {type: cup, on: sink_area, at: [1.3, -0.45]}
   cup2: {type: cup, on: sink_area, at: [1.3, 1.05], contents: {particles: 0, radius: 0.003}}
-# at the cup's own 100 degrees the beads flow slowly from this side and the tilt back comes
-# before the cup is empty (pouring by feel is the next issue): tipped further
-task: {tree: pour, with: {source: cup1, target: cup2, angle_deg: 115}}
+task: {tree: pour, with: {source: cup1, target: cup2}}
 expect:
   status: success
   poured: {min: 0.9}
