@@ -499,20 +499,26 @@ class Tilt(MotionLeaf):
         further = float(self.value("further_deg"))
         for k in range(math.ceil(max(0.0, further - angle) / TIP_STEP_DEG - 1e-9)):
             step = min(TIP_STEP_DEG, further - angle - k * TIP_STEP_DEG)
-            segments += [self._tip(arm, frame, source, direction, step), self._flow(arm, source, pause, settle)]
+            tip, tipping = self._tip(arm, frame, source, direction, step)
+            segments += [tip, self._flow(arm, source, pause, settle, after=tipping)]
         return segments
 
-    def _flow(self, arm: str, source: Any, pause: float, settle: float) -> Segment:
-        """Hold still while the contents flow (nothing to hold once the source is empty)."""
+    def _flow(self, arm: str, source: Any, pause: float, settle: float, after: list | None = None) -> Segment:
+        """Hold still while the contents flow (nothing to hold once the source is empty, or
+        when the tip ``after`` which it comes did not move)."""
         flow = FlowWatch(self.world, arm, source.knowledge.mass, settle)
 
         def plan(positions: np.ndarray) -> Any:
-            return None if flow.stopped() and flow.empty() else _still(self.robot, positions, pause)
+            if (after is not None and not after) or (flow.stopped() and flow.empty()):
+                return None
+            return _still(self.robot, positions, pause)
 
         return Segment("let it flow", plan, until=flow.stopped)
 
-    def _tip(self, arm: str, frame: str, source: Any, direction: np.ndarray, step_deg: float) -> Segment:
-        """``step_deg`` further about the lip, if what the wrist feels says beads are left."""
+    def _tip(self, arm: str, frame: str, source: Any, direction: np.ndarray, step_deg: float
+             ) -> tuple[Segment, list]:
+        """``step_deg`` further about the lip, if what the wrist feels says beads are left and
+        the arm can (else nothing)."""
         flow = FlowWatch(self.world, arm, source.knowledge.mass, 0.0)
         line: list[Segment] = []
 
@@ -523,13 +529,17 @@ class Tilt(MotionLeaf):
             here = frame_pose(self, frame, positions)
             line[:] = [self.line_to(arm, frame, tilted(here, direction, math.radians(step_deg)),
                                     f"tip {step_deg:.0f} deg further", **POURING)]
-            return line[0].plan(positions)
+            try:
+                return line[0].plan(positions)
+            except NodeFailure:  # as far as the arm tips it: what is left is measured after
+                line.clear()
+                return None
 
         def then() -> None:
             if line:
                 self.memory.tipped_deg[arm] = self.memory.tipped_deg.get(arm, 0.0) + step_deg
 
-        return Segment(f"tip further", plan, then=then)
+        return Segment("tip further", plan, then=then), line
 
 
 class FlowWatch:
