@@ -8,6 +8,7 @@ solved with cutpour.kinematics; every failure says what could not be done and wh
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Any
 
@@ -233,6 +234,7 @@ class ResolveCut(ResolverLeaf):
         if not self.value("move"):
             candidates = candidates[:1]
         here_reasons: list[str] = []
+        nearest: tuple | None = None  # the nearest other place tried, and why not there
         for k, stand in enumerate(candidates):
             if k > 0 and not within_reach(self, stand, [food_at, knife_at]):
                 continue
@@ -240,6 +242,8 @@ class ResolveCut(ResolverLeaf):
                 found, reasons = self._assign(food, cut, thickness, choices, tool)
             if k == 0:
                 here_reasons = reasons
+            elif nearest is None:
+                nearest = (stand, reasons)
             if found is not None:
                 knife_stand = stand  # one place for all
                 break
@@ -248,7 +252,9 @@ class ResolveCut(ResolverLeaf):
             if two is None and not self.value("move"):
                 raise NodeFailure("; ".join(here_reasons))
             if two is None:
-                raise NodeFailure("; ".join(here_reasons) + f"; and from no place to stand along the worktop, nor "
+                there = (f" (from the nearest, [{nearest[0][0]:.2f}, {nearest[0][1]:.2f}]: " + "; ".join(nearest[1]) + ")"
+                         if nearest is not None else " (none has both in reach of a shoulder)")
+                raise NodeFailure("; ".join(here_reasons) + f"; and from no place to stand along the worktop{there}, nor "
                                   f"from one for the {tool} and one for the {food.name}")
             stand, knife_stand, found = two
         arm, plan, turned, _ = found
@@ -490,8 +496,25 @@ class PickUp(MotionLeaf):
             self.move_to(arm, gripper, above, f"to the {thing.name}"),
             Segment(f"reach the {thing.name}", self.line_to(arm, gripper, grasp, "grasp", taking).plan, close,
                     contacts=taking),
-            self.line_or_move(arm, gripper, lifted, f"lift the {thing.name}"),
+            self._lift(arm, thing.name, self.line_or_move(arm, gripper, lifted, f"lift the {thing.name}")),
         ]
+
+    def _lift(self, arm: str, name: str, lift: Segment) -> Segment:
+        """``lift``, letting go of the object when there is no way to lift it: it stands where
+        it was taken, and a retry starts from an open gripper."""
+
+        def plan(positions: np.ndarray) -> Any:
+            try:
+                return lift.plan(positions)
+            except NodeFailure:
+                self.world.release(arm)
+                self.memory.let_go[arm] = name
+                self.memory.grasps.pop(arm, None)
+                self.memory.picked_from.pop(name, None)
+                self.memory.picked_at.pop(name, None)
+                raise
+
+        return dataclasses.replace(lift, plan=plan)
 
 
 def hold_grasp(leaf: Leaf, arm: str, food: Any, pose: pin.SE3, x: float) -> tuple[pin.SE3, pin.SE3]:

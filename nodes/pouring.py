@@ -82,11 +82,10 @@ SIDE_GRASP_PITCH_DEG = 35.0
 FINGERS_CLEAR_DEG = 50.0
 #: The furthest a grasp away from the pour's target may turn from a grasp from the robot (deg).
 AWAY_GRASP_MAX_TURN_DEG = 135.0
-#: When no one place has source and target in reach: how many places to take the source at
-#: (the nearest that reach a grasp of it) and to pour from (the nearest to the target) are
-#: tried together, at most.
-TAKE_PLACES_TRIED = 4
-POUR_PLACES_TRIED = 6
+#: When no one place has source and target in reach: how many places to pour from (the
+#: nearest to the target) and, for each side, to take the source at are tried together, at most.
+TAKE_PLACES_TRIED = 3
+POUR_PLACES_TRIED = 5
 
 
 def side_grasp(world: Any, thing: Any, pose: pin.SE3, toward: np.ndarray | None = None) -> pin.SE3:
@@ -310,6 +309,7 @@ class ResolvePour(ResolverLeaf):
         moving = self.value("move") and holder is None
         candidates = stand_candidates(self, points) if moving else [here_pose(world)]
         here_reasons: list[str] = []
+        nearest: tuple | None = None  # the nearest other place tried, and why not there
         # a source held is put back from where the robot stood when it took it
         taken_at = self.memory.picked_at.get(source.name, here_pose(world)) if holder else None
         for k, stand in enumerate(candidates):
@@ -319,6 +319,8 @@ class ResolvePour(ResolverLeaf):
                 found, reasons = self._sides(arms, side, avoided, source, target, float(angle), holder)
             if k == 0:
                 here_reasons = reasons
+            elif nearest is None:
+                nearest = (stand, reasons)
             if found:
                 self._write_stands(stand, stand if taken_at is None else taken_at, k > 0)
                 return
@@ -327,8 +329,10 @@ class ResolvePour(ResolverLeaf):
             if two is not None:
                 self._write_stands(*two, True)
                 return
-        raise NodeFailure("; ".join(here_reasons) + ("; and from no place to stand along the worktop, nor from one"
-                                                      " to take the source and one to pour" if moving else ""))
+        there = (f" (from the nearest, [{nearest[0][0]:.2f}, {nearest[0][1]:.2f}]: " + "; ".join(nearest[1]) + ")"
+                 if nearest is not None else " (none has both in reach of a shoulder)")
+        raise NodeFailure("; ".join(here_reasons) + (f"; and from no place to stand along the worktop{there}, nor from "
+                                                      "one to take the source and one to pour" if moving else ""))
 
     def _write_stands(self, stand: np.ndarray, source_stand: np.ndarray, moved: bool) -> None:
         self.write("stand", stand_value(stand))
@@ -341,33 +345,39 @@ class ResolvePour(ResolverLeaf):
     def _two_places(self, arms: list[str], side: str, avoided: str | None, source: Any, target: Any, angle: float,
                     points: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray] | None:
         """No one place has source and target in reach: a place to pour from (the nearest
-        first, of those with the target in reach) and one to take the source at (of the
-        nearest few that have a side grasp of it in reach), with the same arm. None when
-        there are no two such places."""
-        where = points[0]
-        takes = []
-        for take in stand_candidates(self, [where]):
-            if len(takes) == TAKE_PLACES_TRIED:
-                break
-            if not within_reach(self, take, [where]):
-                continue
-            with standing_at(self, take):
-                world = self.context.world
-                pose = world.detect(source.name)
-                reached = [arm for arm in arms if all(gripper_reach(self, arm, p).success
-                                                      for p in side_pickup(world, source, pose)[:2])]
-            if reached:
-                takes.append(take)
-        if not takes:
-            return None
-        pours = [p for p in stand_candidates(self, [points[1]])[1:] if within_reach(self, p, [points[1]])]
+        first, of those with the target in reach) and, for each side of the target, a place
+        to take the source at with the same arm: the nearest from which it can be taken, lifted,
+        and grasped from the side away from the target (no finger between them).
+        None when there are no two such places."""
+        where, at = points
+        sides = [side] if side != "auto" else [s for s in SIDES if s != avoided]
+        takes = [t for t in stand_candidates(self, [where]) if within_reach(self, t, [where]) and self._takes(arms, source, t)]
+        pours = [p for p in stand_candidates(self, [at])[1:] if within_reach(self, p, [at])]
         for stand in pours[:POUR_PLACES_TRIED]:
-            for take in takes:
+            for candidate in sides:
                 with standing_at(self, stand):
-                    found, _ = self._sides(arms, side, avoided, source, target, angle, None, grasp_from=take)
-                if found:
-                    return stand, take
+                    direction = _direction(self.context.world, candidate, self.context.world.detect(target.name))
+
+                def away(take: np.ndarray) -> bool:
+                    """Whether a grasp from there may be away from the target (see side_pickup)."""
+                    toward = where[:2] - take[:2]
+                    cosine = float(toward @ direction[:2]) / max(float(np.linalg.norm(toward)), 1e-9)
+                    return cosine > math.cos(math.radians(AWAY_GRASP_MAX_TURN_DEG))
+
+                for take in [t for t in takes if away(t)][:TAKE_PLACES_TRIED]:
+                    with standing_at(self, stand):
+                        found, _ = self._sides(arms, candidate, None, source, target, angle, None, grasp_from=take)
+                    if found:
+                        return stand, take
         return None
+
+    def _takes(self, arms: list[str], source: Any, stand: np.ndarray) -> bool:
+        """Whether one of ``arms`` takes the source from the side, lifts it and comes back,
+        standing at ``stand``."""
+        with standing_at(self, stand):
+            world = self.context.world
+            poses = side_pickup(world, source, world.detect(source.name))
+            return any(all(gripper_reach(self, arm, p).success for p in poses) for arm in arms)
 
     def _sides(self, arms: list[str], side: str, avoided: str | None, source: Any, target: Any, angle: float,
                holder: str | None, grasp_from: np.ndarray | None = None) -> tuple[bool, list[str]]:
