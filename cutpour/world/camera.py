@@ -13,6 +13,10 @@ __all__ = ["Recorder", "frame"]
 
 WIDTH, HEIGHT = 480, 360
 FPS = 15
+#: The camera, in the base's frame (m): it looks at WORK_AHEAD_M in front of the base at
+#: WORK_HEIGHT_M, from EYE_AHEAD_M in front, EYE_SIDE_M to its right, EYE_HEIGHT_M up.
+WORK_AHEAD_M, WORK_HEIGHT_M = 0.55, 0.85
+EYE_AHEAD_M, EYE_SIDE_M, EYE_HEIGHT_M = 1.9, 0.7, 1.75
 
 
 def frame(world, eye: np.ndarray, target: np.ndarray) -> np.ndarray:
@@ -35,7 +39,7 @@ def check_video_path(path: Path) -> None:
 
 
 class Recorder:
-    """Frames at FPS of simulated time, from beside the robot looking at its work."""
+    """Frames at FPS of simulated time, from the robot's front side looking at its work."""
 
     def __init__(self, world, path: Path):
         path = Path(path)
@@ -50,21 +54,23 @@ class Recorder:
         else:
             self.writer = imageio.get_writer(path, fps=FPS, codec="libx264", quality=7, macro_block_size=8)
         self.next_time = 0.0
-        objects = [world.object_pose(n).translation for n in world.objects] or [world.base.translation]
-        work = np.mean(objects, axis=0)
-        self.target = work + np.array([0.0, 0.0, 0.05])
-        # from across the worktop, a little to the side, looking back at the robot over the work
-        away = work[:2] - world.base.translation[:2]
-        away = away / (np.linalg.norm(away) or 1.0)
-        side = np.array([-away[1], away[0]])
-        self.eye = np.array([*(work[:2] + 0.75 * away + 0.45 * side), work[2] + 0.55])
         self.frames = 0
+
+    def view(self) -> tuple[np.ndarray, np.ndarray]:
+        """Eye and target: from the robot's front side (across the worktop it faces), a little
+        to its right and above, looking down at its hands; it follows the base as it drives."""
+        base = self.world.base
+        ahead, left = base.rotation[:, 0], base.rotation[:, 1]
+        origin = base.translation
+        target = origin + WORK_AHEAD_M * ahead + np.array([0.0, 0.0, WORK_HEIGHT_M])
+        eye = origin + EYE_AHEAD_M * ahead - EYE_SIDE_M * left + np.array([0.0, 0.0, EYE_HEIGHT_M])
+        return eye, target
 
     def tick(self, now: float) -> None:
         if now + 1e-9 < self.next_time:
             return
         self.next_time += 1.0 / FPS
-        self.writer.append_data(frame(self.world, self.eye, self.target))
+        self.writer.append_data(frame(self.world, *self.view()))
         self.frames += 1
 
     def close(self) -> None:
