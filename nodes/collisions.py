@@ -283,7 +283,8 @@ class Rehearsal:
         found = [p for p in self.scene.proximities(positions, self.allowed, None, within=0.0) if p.colliding]
         return min(found, key=lambda p: p.distance_m - p.floor_m) if found else None
 
-    def settle(self, arm: str, target_world: pin.SE3, found: np.ndarray, seed: np.ndarray) -> tuple[np.ndarray | None, Any]:
+    def settle(self, arm: str, target_world: pin.SE3, found: np.ndarray, seed: np.ndarray
+               ) -> tuple[np.ndarray | None, Any]:
         """``seed`` with ``arm``'s joints where they reach ``target_world`` clear of everything:
         from ``seed`` on (as the motion from there goes), else as a reach check ``found``
         them; (None, the collision found) when neither is clear."""

@@ -32,7 +32,7 @@ from .base import Leaf
 from .pouring import beside_target, side_pickup, tilt_approach_segments
 from .collisions import (BLADE_ABOVE_SURFACE_M, GRASP_TIPS_INTO_M, SURFACE_TOUCH_M, Contacts, clear_of_surface,
                          closing_on, cutting, Rehearsal, putting_down, surface_height, surface_under)
-from .standing import here_pose, stand_candidates, stand_value, standing_at, within_reach
+from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
 from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, frame_pose,
                      gripper_reach, held_pose, looked_at, scene_object)
 
@@ -134,7 +134,8 @@ def top_pickup(leaf: Leaf, arm: str, thing: Any, pose: pin.SE3, reach: bool = Tr
     def clear(candidate: pin.SE3) -> pin.SE3:
         return clear_of_surface(leaf, arm, candidate, _width_across(thing, pose, candidate), floor_z, into)
 
-    return _reachable_top_grasp(leaf, arm, thing, top_grasp(thing, pose), clear) if reach else clear(top_grasp(thing, pose))
+    return _reachable_top_grasp(leaf, arm, thing, top_grasp(thing, pose), clear) if reach else \
+        clear(top_grasp(thing, pose))
 
 
 def _width_across(thing: Any, pose: pin.SE3, grasp: pin.SE3) -> float:
@@ -248,13 +249,14 @@ class ResolveCut(ResolverLeaf):
                 knife_stand = stand  # one place for all
                 break
         else:
-            two = self._two_places(food, cut, thickness, choices, tool, food_at, knife_at) if self.value("move") else None
-            if two is None and not self.value("move"):
+            moving = self.value("move")
+            two = self._two_places(food, cut, thickness, choices, tool, food_at, knife_at) if moving else None
+            if two is None and not moving:
                 raise NodeFailure("; ".join(here_reasons))
             if two is None:
-                there = (f" (from the nearest, [{nearest[0][0]:.2f}, {nearest[0][1]:.2f}]: " + "; ".join(nearest[1]) + ")"
-                         if nearest is not None else " (none has both in reach of a shoulder)")
-                raise NodeFailure("; ".join(here_reasons) + f"; and from no place to stand along the worktop{there}, nor "
+                raise NodeFailure("; ".join(here_reasons) + "; and from no place to stand along the worktop"
+                                  + from_the_nearest(self, nearest, candidates, {food.name: food_at, tool: knife_at})
+                                  + ", nor "
                                   f"from one for the {tool} and one for the {food.name}")
             stand, knife_stand, found = two
         arm, plan, turned, _ = found
@@ -434,20 +436,20 @@ class ResolveCut(ResolverLeaf):
             lifted_too = " with the knife lifted" if lifted is not None else ""
             found = {what: (t, q) for who, what, t, q in reached if who == hold_arm}
             above = settled(hold_arm, *found[f"the way to the {food.name}'s end"], start,
-                            f"over the {food.name}'s end" + lifted_too)
+                            f"the {hold_arm} hand over the {food.name}'s end" + lifted_too)
             if isinstance(above, str):
-                return f"the {arm} and {hold_arm} arms would collide {above}"
+                return above
             holding = settled(hold_arm, *found[f"the {food.name}'s end"], above,
-                              f"holding the {food.name}" + lifted_too)
+                              f"the {hold_arm} hand holding the {food.name}" + lifted_too)
             if isinstance(holding, str):
-                return f"the {arm} and {hold_arm} arms would collide {holding}"
+                return holding
             # the slices one after another, each from the one before, as the blade goes
             previous = holding
             for who, what, target, q in reached:
                 if who == arm and what.startswith("slice "):
-                    previous = settled(arm, target, q, previous, f"at {what}")
+                    previous = settled(arm, target, q, previous, f"the knife at {what}, the {food.name} held")
                     if isinstance(previous, str):
-                        return f"the {arm} and {hold_arm} arms would collide {previous}"
+                        return previous
         return None
 
 

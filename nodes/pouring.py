@@ -29,7 +29,7 @@ from cutpour.registry import Param
 
 from .base import Leaf
 from .collisions import Rehearsal
-from .standing import here_pose, stand_candidates, stand_value, standing_at, within_reach
+from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
 from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, frame_pose, gripper_reach, held_pose,
                      scene_object)
 
@@ -329,10 +329,10 @@ class ResolvePour(ResolverLeaf):
             if two is not None:
                 self._write_stands(*two, True)
                 return
-        there = (f" (from the nearest, [{nearest[0][0]:.2f}, {nearest[0][1]:.2f}]: " + "; ".join(nearest[1]) + ")"
-                 if nearest is not None else " (none has both in reach of a shoulder)")
-        raise NodeFailure("; ".join(here_reasons) + (f"; and from no place to stand along the worktop{there}, nor from "
-                                                      "one to take the source and one to pour" if moving else ""))
+        raise NodeFailure("; ".join(here_reasons) + ("; and from no place to stand along the worktop"
+                                                      + from_the_nearest(self, nearest, candidates, dict(zip((source.name, target.name), points)))
+                                                      + ", nor from one to take the source "
+                                                      "and one to pour" if moving else ""))
 
     def _write_stands(self, stand: np.ndarray, source_stand: np.ndarray, moved: bool) -> None:
         self.write("stand", stand_value(stand))
@@ -351,7 +351,8 @@ class ResolvePour(ResolverLeaf):
         None when there are no two such places."""
         where, at = points
         sides = [side] if side != "auto" else [s for s in SIDES if s != avoided]
-        takes = [t for t in stand_candidates(self, [where]) if within_reach(self, t, [where]) and self._takes(arms, source, t)]
+        takes = [t for t in stand_candidates(self, [where])
+                 if within_reach(self, t, [where]) and self._takes(arms, source, t)]
         pours = [p for p in stand_candidates(self, [at])[1:] if within_reach(self, p, [at])]
         for stand in pours[:POUR_PLACES_TRIED]:
             for candidate in sides:

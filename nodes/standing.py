@@ -23,7 +23,7 @@ from cutpour.scene_checks import PR2_BASE_HALF_M, surface_outline
 
 from .collisions import surface_under
 
-__all__ = ["stand_candidates", "standing_at", "stand_value", "here_pose", "within_reach", "SHOULDER_REACH_M", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M"]
+__all__ = ["from_the_nearest", "stand_candidates", "standing_at", "stand_value", "here_pose", "within_reach", "SHOULDER_REACH_M", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M"]
 
 #: How far outside a worktop's edge the base's centre stands (m): half the PR2's base and 5 cm.
 STAND_OFF_M = PR2_BASE_HALF_M + 0.05
@@ -117,7 +117,32 @@ SHOULDER_REACH_M = 0.85
 
 def within_reach(leaf: Any, stand: np.ndarray, points: list[np.ndarray]) -> bool:
     """Whether every point is within SHOULDER_REACH_M of a shoulder, the base at ``stand``."""
+    return all(_from_shoulders(leaf, stand, p) <= SHOULDER_REACH_M for p in points)
+
+
+def _from_shoulders(leaf: Any, stand: np.ndarray, point: np.ndarray) -> float:
+    """How far (horizontally, m) ``point`` is from the nearer shoulder, the base at ``stand``."""
     base = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, float(stand[2])), np.array([stand[0], stand[1], 0.0]))
     shoulders = [(base * leaf.robot.frame_pose(leaf.world.joint_positions(), f"{side}_shoulder_pan_link")).translation
                  for side in "lr"]
-    return all(min(np.linalg.norm((p - s)[:2]) for s in shoulders) <= SHOULDER_REACH_M for p in points)
+    return min(float(np.linalg.norm((point - s)[:2])) for s in shoulders)
+
+
+def from_the_nearest(leaf: Any, nearest: tuple[np.ndarray, list[str]] | None, candidates: list[np.ndarray],
+                     points: dict[str, np.ndarray]) -> str:
+    """What a resolver says of the nearest other place it tried (its pose and why not there),
+    or, when no place had everything within SHOULDER_REACH_M of a shoulder, how far the
+    furthest thing is from the nearer shoulder at the place where it comes closest."""
+    if nearest is not None:
+        (x, y, _), reasons = nearest
+        return f" (from the nearest, [{x:.2f}, {y:.2f}]: " + "; ".join(reasons) + ")"
+    best = None
+    for stand in candidates[1:]:
+        far = max(((_from_shoulders(leaf, stand, p), name) for name, p in points.items()), key=lambda d: d[0])
+        if best is None or far[0] < best[0][0]:
+            best = (far, stand)
+    if best is None:
+        return " (the base fits at no place along it)"
+    (distance, name), (x, y, _) = best
+    return (f" (where it comes closest, [{x:.2f}, {y:.2f}], the {name} is {distance:.2f} m from a shoulder; "
+            f"an arm reaches {SHOULDER_REACH_M:.2f} m)")

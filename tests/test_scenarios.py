@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from cutpour.scenario_run import RunOptions, run_scenario
@@ -99,6 +101,21 @@ def test_a_cut_no_place_reaches_fails_before_the_robot_moves(tmp_path: Path) -> 
     assert report.status == "failure" and report.sim_time_s < 0.1, report.failures
     reasons = [f["reason"] for f in report.failures if f["recovered_by"] is None]
     assert any("and from no place to stand along the worktop" in r for r in reasons), report.failures
+    # what is out of reach, from where: here and the nearest place it could stand at
+    assert any(re.search(r"where it comes closest, \[-?\d+\.\d\d, -?\d+\.\d\d\], the weisswurst is 0\.\d\d m "
+                         r"from a shoulder; an arm reaches 0\.85 m", r) for r in reasons), reasons
+
+
+def test_a_pour_from_two_places_is_planned_before_the_robot_moves(tmp_path: Path) -> None:
+    """Cups 1.5 m apart at the sink: one place to take the source at, another to pour from."""
+    report, _, _ = run_scenario("pour_sink_apart", RunOptions(out=tmp_path / "out", max_seconds=0.05))
+    trace = [json.loads(line) for line in (tmp_path / "out" / "trace.jsonl").read_text().splitlines()]
+    plan = next(e for e in trace if e["node"].endswith("any_arm_or_side") and e["status"] == "SUCCESS")
+    taken = re.search(r"standing at \[(-?[\d.]+), (-?[\d.]+)\] \(the cup1 taken at \[(-?[\d.]+), (-?[\d.]+)\]\)",
+                      plan["message"])
+    assert taken, plan["message"]
+    pour_at, take_at = np.array(taken.groups()[:2], float), np.array(taken.groups()[2:], float)
+    assert np.linalg.norm(pour_at - take_at) > 0.3
 
 
 def test_a_missing_tool_is_a_clear_failure(tmp_path: Path) -> None:
