@@ -10,6 +10,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 import yaml
 
 from cutpour.knowledge import Container, Neck
@@ -18,6 +19,7 @@ from cutpour.scenario import builtin_scenarios_dir, load_scenario
 from cutpour.world.containers import container_pieces
 from cutpour.world.scene import World
 from cutpour.nodes.pouring import RIM_MARGIN_M, FlowWatch, _direction, lip_pose, tilt_waypoints
+from shared_runs import by_scenario, scenario_run
 
 BOTTLE = Container(radius=0.036, height=0.13, wall=0.003, neck=Neck(radius=0.014, height=0.051, shoulder=0.04))
 
@@ -130,3 +132,22 @@ def test_the_tilt_holds_until_nothing_has_flowed_for_the_settle_time() -> None:
     assert stopped_at == 0.8  # 0.1 left since 0.5 s: three quiet tenths later
     empty = FlowWatch(_Wrist([0.2]), "left", empty_kg=0.2, settle=5.0)
     assert empty.stopped()  # nothing left: no need to wait
+
+
+
+@pytest.mark.parametrize("name", by_scenario("pour_sink_apart"))
+def test_a_flow_that_stops_with_beads_left_is_tipped_further(name: str) -> None:
+    """From where the robot pours cup1 in pour_sink_apart, half the beads are still in it when
+    the flow at the cup's 100 degrees stops (42% had reached cup2 when the tilt held there
+    alone); the tilt feels them at the wrist and tips further, 15 degrees at a time, until they
+    have come out, and tilt_back turns the cup upright from there."""
+    report, _, _, out = scenario_run(name)
+    assert report.expect["passed"], (report.expect, report.failures)
+    states = np.load(out / "states.npz")
+    xyzw = states["cup1.pose"][:, 3:7]
+    # the cup's axis from the vertical over the run (its pose's quaternion x, y, z, w)
+    tilt = np.degrees(np.arccos(np.clip(1 - 2 * (xyzw[:, 0] ** 2 + xyzw[:, 1] ** 2), -1, 1)))
+    assert tilt.max() > 110.0, tilt.max()  # tipped past the 100 planned
+    assert tilt[-1] < 5.0  # upright again, put down
+    (pour,) = report.outcome["pours"]
+    assert pour["in_target"] >= 0.9
