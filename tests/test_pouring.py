@@ -1,5 +1,6 @@
 """Pouring beyond the scenarios' expect blocks: the containers' shapes, the tilt's plan, a
-pour that misses, the source's own tilt-approach pose, and when the tilt stops holding."""
+pour that misses, the source's own tilt-approach pose, when the tilt stops holding, and tipping
+further while beads are left."""
 
 from __future__ import annotations
 

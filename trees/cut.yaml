@@ -65,8 +65,9 @@ root:
       - retract: {arm: "{knife_arm}"}
       - release: {arm: "{hold_arm}"}
       - retract: {arm: "{hold_arm}"}
-      # the free hand out of the way of the knife going back
-      - park_arms: {name: park_the_free_arm, arms: free}
+      # the free hand out of the way of the knife going back, when the way there is clear
+      - force_success:
+          child: {park_arms: {name: park_the_free_arm, arms: free}}
       # the knife back where it was taken (driving back there if that is not here)
       - move_base: {name: back_to_the_knife, pose: "{knife_stand}"}
       - subtree: {tree: place, with: {arm: "{knife_arm}"}}
