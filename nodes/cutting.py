@@ -494,10 +494,15 @@ class PickUp(MotionLeaf):
                 self.robot.add_tool_frame(_edge_frame(arm), gripper,
                                           self.memory.grasps[arm].in_gripper * edge_pose(thing))
 
+        reach = Segment(f"reach the {thing.name}", self.line_to(arm, gripper, grasp, "grasp", taking).plan, close,
+                        contacts=taking)
+        # from above, in a configuration that can go straight down (a cup from the side: where
+        # the move takes it, and a retry looks again when the way in is not there)
+        to = (self.move_to(arm, gripper, above, f"to the {thing.name}") if thing.knowledge.shape.container is not None
+              else self.move_above(arm, gripper, above, reach, f"to the {thing.name}"))
         return [
-            self.move_to(arm, gripper, above, f"to the {thing.name}"),
-            Segment(f"reach the {thing.name}", self.line_to(arm, gripper, grasp, "grasp", taking).plan, close,
-                    contacts=taking),
+            to,
+            reach,
             self._lift(arm, thing.name, self.line_or_move(arm, gripper, lifted, f"lift the {thing.name}")),
         ]
 
@@ -561,11 +566,9 @@ class Hold(MotionLeaf):
         def close() -> None:
             close_on(self, arm, food.name)
 
-        return [
-            self.move_to(arm, gripper, above, f"to above the {food.name}"),
-            Segment(f"down to the {food.name}", self.line_to(arm, gripper, grasp, "hold", taking).plan, close,
-                    contacts=taking),
-        ]
+        down = Segment(f"down to the {food.name}", self.line_to(arm, gripper, grasp, "hold", taking).plan, close,
+                       contacts=taking)
+        return [self.move_above(arm, gripper, above, down, f"to above the {food.name}"), down]
 
 
 class _BladeLeaf(MotionLeaf):
