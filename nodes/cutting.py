@@ -471,7 +471,7 @@ class PickUp(MotionLeaf):
             pour = self.value("pour")
             direction = None
             if isinstance(pour, dict) and world.perceive(pour.get("target", "")) is not None:
-                direction = np.array(pour["direction"], dtype=float)
+                direction = np.array(pour.get("take_direction", pour["direction"]), dtype=float)
                 if not beside_target(thing, scene_object(self, pour["target"]), direction):
                     direction = None  # held above the target: no finger comes between them
             above, grasp, lifted = side_pickup(world, thing, pose, direction,

@@ -129,6 +129,11 @@ def side_pickup(world: Any, thing: Any, pose: pin.SE3, pour_direction: np.ndarra
     raise AssertionError("unreachable")
 
 
+def _base_pose(stand: np.ndarray) -> pin.SE3:
+    """A base pose (x, y, yaw) as the world's placement of the base."""
+    return pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, float(stand[2])), np.array([float(stand[0]), float(stand[1]), 0.0]))
+
+
 def _direction(world: Any, side: str, target_pose: pin.SE3) -> np.ndarray:
     """The horizontal pouring direction (source towards target) for a side of the target, as
     the robot sees it: front is between the robot and the target."""
@@ -397,6 +402,9 @@ class ResolvePour(ResolverLeaf):
                     self.write("pour_arm", arm)
                     self.write("held", holder is not None)
                     self.write("pour", {"side": candidate, "direction": direction.round(6).tolist(),
+                                        # where the grasp points, as the source is taken (before
+                                        # the base turns on the way to the pour)
+                                        "take_direction": self._take_direction.round(6).tolist(),
                                         "angle_deg": angle, "source": source.name, "target": target.name,
                                         "beads": {"source": world.beads_seen(source.name),
                                                   "target": world.beads_seen(target.name)}})
@@ -414,7 +422,13 @@ class ResolvePour(ResolverLeaf):
         direction = _direction(world, side, world.detect(target.name))
         held = world.holding(arm) == source.name
         source_pose = held_pose(self, arm) if held else world.detect(source.name)
-        away = direction if beside_target(source, target, direction) else None
+        # taken elsewhere, the source comes here in the hand as the base carries it: the grasp
+        # there is turned as the base turns on the way (so is the way it must point to pour)
+        carried = pin.SE3.Identity()
+        if grasp_from is not None:
+            carried = world.base * _base_pose(grasp_from).inverse()
+        self._take_direction = carried.rotation.T @ direction
+        away = self._take_direction if beside_target(source, target, direction) else None
         takes = []
         if not held:
             with standing_at(self, grasp_from) if grasp_from is not None else contextlib.nullcontext():
@@ -427,6 +441,7 @@ class ResolvePour(ResolverLeaf):
                             return f"cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
                 else:
                     takes = [("the way to the source", before), ("the source", grasp)]
+            grasp, source_pose = carried * grasp, carried * source_pose
         if held:
             grasp = frame_pose(self, PR2_GRIPPER_FRAMES[arm])
         pointing = np.array([grasp.rotation[0, 0], grasp.rotation[1, 0]])
