@@ -239,7 +239,7 @@ def check_sweep(path: Path, display: str, data: Any = None) -> tuple[Any, list[D
                                            f"kitchen {loaded.kitchen.name!r} has no surface {surface!r}",
                                            expected="one of " + ", ".join(loaded.kitchen.surfaces),
                                            suggestion=did_you_mean(surface, loaded.kitchen.surfaces)))
-        if distribution.kind == "choice" and any(isinstance(v, (dict, list)) for v in distribution.options):
+        if distribution.kind == "choice":  # any option may replace what the paths below it go into
             grown = []
             for doc in docs:
                 for option in distribution.options:

@@ -135,12 +135,15 @@ def test_a_worker_killed_mid_case_is_run_again_then_recorded(tmp_path: Path, mon
     ("objects.weisswurst.at:", "vary 'objects.wurst.at': objects has no 'wurst'; did you mean 'weisswurst'?"),
     ("{integers: [0, 1000]}", "integers: [low, high] with low <= high"),
     ("scenario: weisswurst_island", "no scenario file or built-in scenario 'weisswurst_iland'"),
+    # a choice that replaces the mapping a later path goes into (the fuzz test found it)
+    ("vary:\n", "vary 'objects.weisswurst.at': objects is a single value: nothing below it"),
 ])
 def test_a_malformed_sweep_file_is_exit_2_with_its_place(change: str, message: str, small: Path,
                                                          capsys: pytest.CaptureFixture[str]) -> None:
     broken = {"cases: 4": "cases: 0", "objects.weisswurst.at:": "objects.wurst.at:",
               "{integers: [0, 1000]}": "{integers: [1000, 0]}",
-              "scenario: weisswurst_island": "scenario: weisswurst_iland"}[change]
+              "scenario: weisswurst_island": "scenario: weisswurst_iland",
+              "vary:\n": "vary:\n  objects: {choice: [null]}\n"}[change]
     small.write_text(SMALL.replace(change, broken))
     for argv in (["validate", str(small)], ["sweep", str(small)]):
         assert main(argv) == 2
