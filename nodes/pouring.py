@@ -416,7 +416,7 @@ class ResolvePour(ResolverLeaf):
     def _unreachable(self, arm: str, source: Any, target: Any, side: str, angle: float,
                      grasp_from: np.ndarray | None = None) -> str | None:
         """Why ``arm`` cannot pour from ``side`` (None: every key pose is reachable): the
-        source's grasp and the way to it (from ``grasp_from``, when given), the tilt-approach
+        source's grasp, the way to it and its lift (from ``grasp_from``, when given), the tilt-approach
         and the tilt's poses, the source held as it was taken."""
         world = self.context.world
         direction = _direction(world, side, world.detect(target.name))
@@ -432,15 +432,16 @@ class ResolvePour(ResolverLeaf):
         takes = []
         if not held:
             with standing_at(self, grasp_from) if grasp_from is not None else contextlib.nullcontext():
-                before, grasp, _ = side_pickup(self.context.world, source, source_pose, away,
-                                               lambda pose: gripper_reach(self, arm, pose).success)
+                before, grasp, lifted = side_pickup(self.context.world, source, source_pose, away,
+                                                    lambda pose: gripper_reach(self, arm, pose).success)
+                taking = [("the way to the source", before), ("the source", grasp), ("the source lifted", lifted)]
                 if grasp_from is not None:  # checked from there, now
-                    for what, pose in (("the way to the source", before), ("the source", grasp)):
+                    for what, pose in taking:
                         result = gripper_reach(self, arm, pose)
                         if not result.success:
                             return f"cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
                 else:
-                    takes = [("the way to the source", before), ("the source", grasp)]
+                    takes = taking
             grasp, source_pose = carried * grasp, carried * source_pose
         if held:
             grasp = frame_pose(self, PR2_GRIPPER_FRAMES[arm])
