@@ -14,8 +14,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 
-__all__ = ["BaseLimits", "BasePath", "PR2_BASE_LIMITS", "base_path", "wrap_angle"]
+__all__ = ["BaseLimits", "BasePath", "PR2_BASE_LIMITS", "base_path", "base_placement", "wrap_angle"]
 
 
 @dataclass(frozen=True)
@@ -31,6 +32,12 @@ class BaseLimits:
 #: The PR2's base: 0.5 m/s and 1 rad/s (its manual's nominal top speeds), accelerations of
 #: 0.25 m/s² and 0.5 rad/s² (a quarter of what its casters do: a carried cup stays calm).
 PR2_BASE_LIMITS = BaseLimits(speed_m_s=0.5, turn_rad_s=1.0, accel_m_s2=0.25, turn_accel_rad_s2=0.5)
+
+
+def base_placement(pose) -> pin.SE3:
+    """A planar base pose (x, y, yaw) as the placement of the base in the world."""
+    x, y, yaw = (float(v) for v in pose[:3])
+    return pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, yaw), np.array([x, y, 0.0]))
 
 
 def wrap_angle(angle: float) -> float:

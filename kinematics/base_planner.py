@@ -21,7 +21,7 @@ from shapely.geometry import Point, Polygon
 from shapely.ops import unary_union
 from shapely.prepared import prep
 
-from .base_motion import wrap_angle
+from .base_motion import base_placement, wrap_angle
 from .collision import SAFETY_MARGIN_M, Allowance, CollisionScene, _box_corners
 from .exceptions import MotionError
 
@@ -304,7 +304,7 @@ def _checked(scene: CollisionScene, positions: np.ndarray, waypoints: np.ndarray
             n = max(1, math.ceil(max(np.hypot(*(b[:2] - a[:2])) / _CHECK_M, abs(b[2] - a[2]) / _CHECK_RAD)))
             for k in range(n + 1):
                 x, y, yaw = a + (b - a) * (k / n)
-                scene.set_base(pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, yaw), np.array([x, y, 0.0])))
+                scene.set_base(base_placement((x, y, yaw)))
                 hits = [p for p in scene.proximities(positions, allowance, None, within=0.0, robot_pairs=False)
                         if p.colliding]
                 if hits:

@@ -453,6 +453,15 @@ class ResolveCut(ResolverLeaf):
         return None
 
 
+def let_go_of(leaf: Leaf, arm: str, name: str) -> None:
+    """Open ``arm``'s gripper on ``name`` where it is now: its fingers are still around it
+    until they move away, and it is no longer one to put back."""
+    leaf.world.release(arm)
+    leaf.memory.let_go[arm] = name
+    leaf.memory.picked_from.pop(name, None)
+    leaf.memory.picked_at.pop(name, None)
+
+
 class PickUp(MotionLeaf):
     """Grasp an object from above (a tool at its grip) and lift it."""
 
@@ -514,11 +523,8 @@ class PickUp(MotionLeaf):
             try:
                 return lift.plan(positions)
             except NodeFailure:
-                self.world.release(arm)
-                self.memory.let_go[arm] = name
                 self.memory.grasps.pop(arm, None)
-                self.memory.picked_from.pop(name, None)
-                self.memory.picked_at.pop(name, None)
+                let_go_of(self, arm, name)
                 raise
 
         return dataclasses.replace(lift, plan=plan)
@@ -810,10 +816,7 @@ class Place(MotionLeaf):
         above = next((pose for pose in aboves if gripper_reach(self, arm, pose).success), aboves[0])
 
         def let_go() -> None:
-            world.release(arm)
-            self.memory.let_go[arm] = name
-            self.memory.picked_from.pop(name, None)
-            self.memory.picked_at.pop(name, None)
+            let_go_of(self, arm, name)
 
         down = putting_down(arm, name, surface_under(self, start))
         return [

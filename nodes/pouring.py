@@ -24,6 +24,7 @@ from cutpour.kinematics import (
     MotionError,
     cartesian_motion,
 )
+from cutpour.kinematics.base_motion import base_placement
 from cutpour.kinematics.collision import TOUCH
 from cutpour.registry import Param
 
@@ -127,11 +128,6 @@ def side_pickup(world: Any, thing: Any, pose: pin.SE3, pour_direction: np.ndarra
         if k == len(ways) - 1 or reachable is None or all(reachable(p) for p in poses[:2]):
             return poses
     raise AssertionError("unreachable")
-
-
-def _base_pose(stand: np.ndarray) -> pin.SE3:
-    """A base pose (x, y, yaw) as the world's placement of the base."""
-    return pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, float(stand[2])), np.array([float(stand[0]), float(stand[1]), 0.0]))
 
 
 def _direction(world: Any, side: str, target_pose: pin.SE3) -> np.ndarray:
@@ -426,7 +422,7 @@ class ResolvePour(ResolverLeaf):
         # there is turned as the base turns on the way (so is the way it must point to pour)
         carried = pin.SE3.Identity()
         if grasp_from is not None:
-            carried = world.base * _base_pose(grasp_from).inverse()
+            carried = world.base * base_placement(grasp_from).inverse()
         self._take_direction = carried.rotation.T @ direction
         away = self._take_direction if beside_target(source, target, direction) else None
         takes = []
@@ -546,12 +542,10 @@ class Tilt(MotionLeaf):
              ) -> tuple[Segment, list]:
         """``step_deg`` further about the lip, if what the wrist feels says beads are left and
         the arm can (else nothing)."""
-        flow = FlowWatch(self.world, arm, source.knowledge.mass, 0.0)
         line: list[Segment] = []
 
         def plan(positions: np.ndarray) -> Any:
-            flow.stopped()
-            if flow.empty():
+            if feels_empty(self.world.held_weight(arm), source.knowledge.mass):
                 return None
             here = frame_pose(self, frame, positions)
             line[:] = [self.line_to(arm, frame, tilted(here, direction, math.radians(step_deg)),
@@ -587,7 +581,12 @@ class FlowWatch:
 
     def empty(self) -> bool:
         """Whether the wrist feels no more than the empty source (as last read)."""
-        return self.weight is not None and self.weight <= self.empty_kg + 1e-6
+        return self.weight is not None and feels_empty(self.weight, self.empty_kg)
+
+
+def feels_empty(weight_kg: float, empty_kg: float) -> bool:
+    """Whether a weight the wrist feels is no more than the empty source's own mass."""
+    return round(weight_kg, 6) <= empty_kg + 1e-6
 
 
 def _still(robot: Any, positions: np.ndarray, seconds: float) -> Any:

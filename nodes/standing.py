@@ -19,6 +19,7 @@ import pinocchio as pin
 from shapely import affinity
 from shapely.geometry import box
 
+from cutpour.kinematics.base_motion import base_placement
 from cutpour.scene_checks import PR2_BASE_HALF_M, surface_outline
 
 from .collisions import surface_under
@@ -102,8 +103,7 @@ def standing_at(leaf: Any, pose: np.ndarray):
     """Within it, ``leaf`` (and the helpers it calls) see the world as from base ``pose``."""
     context = leaf.context
     world = context.world
-    context.world = _Elsewhere(world, pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, float(pose[2])),
-                                              np.array([float(pose[0]), float(pose[1]), 0.0])))
+    context.world = _Elsewhere(world, base_placement(pose))
     try:
         yield
     finally:
@@ -122,7 +122,7 @@ def within_reach(leaf: Any, stand: np.ndarray, points: list[np.ndarray]) -> bool
 
 def _from_shoulders(leaf: Any, stand: np.ndarray, point: np.ndarray) -> float:
     """How far (horizontally, m) ``point`` is from the nearer shoulder, the base at ``stand``."""
-    base = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, float(stand[2])), np.array([stand[0], stand[1], 0.0]))
+    base = base_placement(stand)
     shoulders = [(base * leaf.robot.frame_pose(leaf.world.joint_positions(), f"{side}_shoulder_pan_link")).translation
                  for side in "lr"]
     return min(float(np.linalg.norm((point - s)[:2])) for s in shoulders)

@@ -20,6 +20,7 @@ import pybullet
 from cutpour.knowledge import ObjectKnowledge
 from cutpour.kinematics import (PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, PR2_TORSO, JointTrajectory, RobotModel,
                                 pose_from_xyz_rpy)
+from cutpour.kinematics.base_motion import base_placement
 from cutpour.kinematics.robot import PR2_GRIPPER_OPENING_M as GRIPPER_OPENING_M
 from cutpour.scenario import Kitchen, Scenario
 
@@ -495,7 +496,7 @@ class World:
         if self.drive_motion is not None:
             key, path, started = self.drive_motion
             x, y, yaw = path.sample(self.time - started)
-            self.base = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, yaw), np.array([x, y, 0.0]))
+            self.base = base_placement((x, y, yaw))
             if self.robot is not None:
                 pybullet.resetBasePositionAndOrientation(self.robot.body, [x, y, 0.0],
                                                          pybullet.getQuaternionFromEuler([0.0, 0.0, yaw]),
