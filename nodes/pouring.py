@@ -19,6 +19,7 @@ import pinocchio as pin
 from py_trees.common import Status
 
 from cutpour.kinematics import (
+    PR2_ARM_JOINTS,
     PR2_GRIPPER_FRAMES,
     JointTrajectory,
     MotionError,
@@ -49,6 +50,11 @@ TURNING = {"angular_speed": math.radians(90.0), "linear_speed": 0.15, "max_angul
 LIFT_M = 0.08
 RIM_MARGIN_M = 0.010  # the lip this far outside the target's opening before the tilt (m): the bodies side by side keep the safety margin
 TIP_STEP_DEG = 15.0  # how much further a tilt tips at a time while contents are left (deg)
+#: How far past the pour's angle a resolver wants the arm able to tip the source, a line about
+#: its lip from the tilt pose (deg): at 100 degrees a cup's last beads can lie on its lower wall,
+#: and `tilt` tips further while the wrist feels them (an arm stretched to its wrist's limit
+#: at the tilt pose cannot, and the pour stops short).
+EMPTYING_EXTRA_DEG = 30.0
 POUR_INSET_M = 0.008  # the lip inside the target's rim at the end of the tilt (m)
 TARGET_TOLERANCE_M = 0.015  # how far the lip may be from where the target wants it before a tilt (m)
 CLEARANCE_M = 0.01  # the source above the target's rim, where it is over it (m)
@@ -309,31 +315,49 @@ class ResolvePour(ResolverLeaf):
         points = [where, world.detect(target.name).translation]
         moving = self.value("move") and holder is None
         candidates = stand_candidates(self, points) if moving else [here_pose(world)]
-        here_reasons: list[str] = []
-        nearest: tuple | None = None  # the nearest other place tried, and why not there
         # a source held is put back from where the robot stood when it took it
         taken_at = self.memory.picked_at.get(source.name, here_pose(world)) if holder else None
+        search = (arms, side, avoided, source, target, float(angle), holder, candidates, points, moving, taken_at)
+        self._must_empty, self._tips_short = True, False
+        here_reasons, nearest = self._search(*search)
+        if here_reasons is not None and self._tips_short:
+            # only pours that cannot tip the source far enough to empty it: better one of them
+            # than none (what is left in the source is measured after)
+            self._must_empty = False
+            here_reasons, nearest = self._search(*search)
+        if here_reasons is None:
+            return
+        raise NodeFailure("; ".join(here_reasons) + ("; and from no place to stand along the worktop"
+                                                      + from_the_nearest(self, nearest, candidates, dict(zip((source.name, target.name), points)))
+                                                      + ", nor from one to take the source "
+                                                      "and one to pour" if moving else ""))
+
+    def _search(self, arms: list[str], side: str, avoided: str | None, source: Any, target: Any, angle: float,
+                holder: str | None, candidates: list[np.ndarray], points: list[np.ndarray], moving: bool,
+                taken_at: np.ndarray | None) -> tuple[list[str] | None, tuple | None]:
+        """Choose (write) a place, arm and side: here first, then the other ``candidates``, then
+        two places. (None, None) when written; else why not from here, and the nearest other
+        place tried with why not there."""
+        here_reasons: list[str] = []
+        nearest: tuple | None = None
         for k, stand in enumerate(candidates):
             if k > 0 and not within_reach(self, stand, points):
                 continue
             with standing_at(self, stand):
-                found, reasons = self._sides(arms, side, avoided, source, target, float(angle), holder)
+                found, reasons = self._sides(arms, side, avoided, source, target, angle, holder)
             if k == 0:
                 here_reasons = reasons
             elif nearest is None:
                 nearest = (stand, reasons)
             if found:
                 self._write_stands(stand, stand if taken_at is None else taken_at, k > 0)
-                return
+                return None, None
         if moving:
-            two = self._two_places(arms, side, avoided, source, target, float(angle), points)
+            two = self._two_places(arms, side, avoided, source, target, angle, points)
             if two is not None:
                 self._write_stands(*two, True)
-                return
-        raise NodeFailure("; ".join(here_reasons) + ("; and from no place to stand along the worktop"
-                                                      + from_the_nearest(self, nearest, candidates, dict(zip((source.name, target.name), points)))
-                                                      + ", nor from one to take the source "
-                                                      "and one to pour" if moving else ""))
+                return None, None
+        return here_reasons, nearest
 
     def _write_stands(self, stand: np.ndarray, source_stand: np.ndarray, moved: bool) -> None:
         self.write("stand", stand_value(stand))
@@ -458,12 +482,36 @@ class ResolvePour(ResolverLeaf):
             if not result.success:
                 return f"cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
             reached.append((what, target_pose, result.positions))
-        return self._clash(arm, source, None if held else grasp.actInv(source_pose), reached[len(takes):])
+        clash = self._clash(arm, source, None if held else grasp.actInv(source_pose), reached[len(takes):])
+        if clash is not None:
+            return clash
+        if not self._must_empty:
+            return None
+        tipped = tilt_waypoints(world, source, target, direction, angle, start, source_pose.rotation)[-1][1]
+        short = self._cannot_empty(arm, source, lip_in_gripper, tipped, direction)
+        self._tips_short = self._tips_short or short is not None
+        return short
+
+    def _cannot_empty(self, arm: str, source: Any, lip_in_gripper: pin.SE3, tipped: pin.SE3,
+                      direction: np.ndarray) -> str | None:
+        """Why the arm could not tip the source EMPTYING_EXTRA_DEG further about its lip from
+        the tilt's last pose (``tipped``, the lip), from the arm's joints there as rehearsed,
+        the line `tilt` follows (None: it can)."""
+        robot, frame = self.robot, f"{arm}_planned_lip"
+        robot.add_tool_frame(frame, PR2_GRIPPER_FRAMES[arm], lip_in_gripper)
+        goal = self.context.world.base.actInv(tilted(tipped, direction, math.radians(EMPTYING_EXTRA_DEG)))
+        try:
+            cartesian_motion(robot, self._tilted_at, {frame: goal}, active=robot.joint_mask(PR2_ARM_JOINTS[arm]),
+                             **POURING)
+        except MotionError as error:
+            return (f"cannot tip the {source.name} {EMPTYING_EXTRA_DEG:.0f} deg past the pour's angle to empty it "
+                    f"({error.reason})")
+        return None
 
     def _clash(self, arm: str, source: Any, in_gripper: pin.SE3 | None, reached: list[tuple]) -> str | None:
         """Why the arm would collide bringing the source (held at ``in_gripper`` once taken;
         None: held already) over the target and tilting it, each pose from the one before
-        (None: clear)."""
+        (None: clear; the arm's joints at the last pose are kept in ``_tilted_at``)."""
         world = self.context.world
         held = {} if in_gripper is None else {arm: (source.name, in_gripper)}
         fingers = {} if in_gripper is None else {arm: 2 * float(source.half[0])}
@@ -474,6 +522,7 @@ class ResolvePour(ResolverLeaf):
                 previous, hit = rehearsal.settle(arm, target_pose, found, previous)
                 if hit is not None:
                     return f"at {what}: {hit.describe('would be')}"
+        self._tilted_at = previous
         return None
 
 
