@@ -37,7 +37,7 @@ from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, clos
                      gripper_reach, held_pose, looked_at, scene_object)
 
 __all__ = [
-    "Detect", "ResolveCut", "PickUp", "Hold", "Approach", "SliceDown", "SliceUp", "Retract", "ParkArms", "Place",
+    "Detect", "ResolveCut", "ResolvePickUp", "PickUp", "Hold", "Approach", "SliceDown", "SliceUp", "Retract", "ParkArms", "Place",
     "Release", "Holding", "CUTTING_LEAVES",
 ]
 
@@ -462,6 +462,67 @@ def let_go_of(leaf: Leaf, arm: str, name: str) -> None:
     leaf.memory.picked_at.pop(name, None)
 
 
+def pickup_poses(leaf: Leaf, arm: str, thing: Any, pose: pin.SE3, pour_direction: np.ndarray | None = None
+                 ) -> tuple[pin.SE3, pin.SE3, pin.SE3]:
+    """The gripper poses ``pick_up`` takes ``thing`` (at ``pose``) with: its way in, the grasp,
+    lifted. A container from the side (away from a pour's target, ``pour_direction``), anything
+    else from above (a tool at its grip), each the variant ``arm`` reaches from where the robot
+    stands when there is one."""
+    if thing.knowledge.shape.container is not None:
+        return side_pickup(leaf.world, thing, pose, pour_direction,
+                           lambda target: gripper_reach(leaf, arm, target).success)
+    grasp = top_pickup(leaf, arm, thing, pose)
+    point = grasp.translation
+    above = pin.SE3(grasp.rotation, point - _pregrasp_height(thing) * grasp.rotation[:, 0])  # back along x
+    return above, grasp, pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
+
+
+class ResolvePickUp(ResolverLeaf):
+    """Where to stand to pick an object up with ``arm`` (``take_stand``, for ``move_base``):
+    here when the arm reaches the grasp, its way in and the lift; else the nearest place along
+    the worktop the object lies on from which it does. A tree that finds a thing out of reach
+    where it stands (a knife that fell away) drives there. Fails before the robot moves, saying
+    what is out of reach from where."""
+
+    NODE_TYPE = "resolve_pick_up"
+    PARAMS = (OBJECT, ARM)
+    OUTPUTS = ("take_stand",)
+
+    def resolve(self) -> None:
+        arm = self.value("arm")
+        thing = scene_object(self, self.value("object"))
+        if self.world.holding(arm) is not None:
+            raise NodeFailure(f"the {arm} gripper already holds the {self.world.holding(arm)}")
+        at = self.world.detect(thing.name).translation
+        candidates = stand_candidates(self, [at])
+        here_problem, nearest = "", None
+        for k, stand in enumerate(candidates):
+            if k > 0 and not within_reach(self, stand, [at]):
+                continue
+            with standing_at(self, stand):
+                problem = self._unreachable(arm, thing)
+            if problem is None:
+                self.write("take_stand", stand_value(stand))
+                self.feedback_message = (f"the {thing.name} in reach of the {arm} arm"
+                                         + (f" standing at {stand_value(stand)['xy']}" if k > 0 else " here"))
+                return
+            if k == 0:
+                here_problem = problem
+            elif nearest is None:
+                nearest = (stand, [problem])
+        raise NodeFailure(f"{here_problem}; and from no place to stand along the worktop"
+                          + from_the_nearest(self, nearest, candidates, {thing.name: at}))
+
+    def _unreachable(self, arm: str, thing: Any) -> str | None:
+        """Why ``arm`` cannot take ``thing`` from where the robot (as it sees itself) stands."""
+        poses = pickup_poses(self, arm, thing, self.world.detect(thing.name))
+        for what, pose in zip((f"the way to the {thing.name}", f"the {thing.name}", f"the {thing.name} lifted"), poses):
+            result = gripper_reach(self, arm, pose)
+            if not result.success:
+                return f"the {arm} arm cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
+        return None
+
+
 class PickUp(MotionLeaf):
     """Grasp an object from above (a tool at its grip) and lift it."""
 
@@ -476,20 +537,14 @@ class PickUp(MotionLeaf):
             raise NodeFailure(f"the {arm} gripper already holds the {world.holding(arm)}")
         pose = world.detect(thing.name)
         tool = thing.knowledge.tool
-        if thing.knowledge.shape.container is not None:  # a cup or a bottle: from the side
-            pour = self.value("pour")
-            direction = None
-            if isinstance(pour, dict) and world.perceive(pour.get("target", "")) is not None:
-                direction = np.array(pour.get("take_direction", pour["direction"]), dtype=float)
-                if not beside_target(thing, scene_object(self, pour["target"]), direction):
-                    direction = None  # held above the target: no finger comes between them
-            above, grasp, lifted = side_pickup(world, thing, pose, direction,
-                                               lambda target: gripper_reach(self, arm, target).success)
-        else:
-            grasp = top_pickup(self, arm, thing, pose)
-            point = grasp.translation
-            above = pin.SE3(grasp.rotation, point - _pregrasp_height(thing) * grasp.rotation[:, 0])  # back along x
-            lifted = pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
+        direction = None
+        pour = self.value("pour")
+        if thing.knowledge.shape.container is not None and isinstance(pour, dict) \
+                and world.perceive(pour.get("target", "")) is not None:
+            direction = np.array(pour.get("take_direction", pour["direction"]), dtype=float)
+            if not beside_target(thing, scene_object(self, pour["target"]), direction):
+                direction = None  # held above the target: no finger comes between them
+        above, grasp, lifted = pickup_poses(self, arm, thing, pose, direction)
         gripper = self.gripper(arm)
         taking = closing_on(arm, thing.name)
 
@@ -856,5 +911,5 @@ class Holding(Leaf):
         return Status.SUCCESS if held == thing else Status.FAILURE
 
 
-CUTTING_LEAVES = (Detect, ResolveCut, PickUp, Hold, Approach, SliceDown, SliceUp, Retract, ParkArms, Place, Release,
+CUTTING_LEAVES = (Detect, ResolveCut, ResolvePickUp, PickUp, Hold, Approach, SliceDown, SliceUp, Retract, ParkArms, Place, Release,
                   Holding)

@@ -8,6 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from cutpour.scenario import builtin_scenarios_dir
@@ -31,6 +32,7 @@ def test_no_node_reads_the_fault_list() -> None:
 
 FOUND = {
     "cut_slip": ("slice_down", "the knife slipped out of the right gripper", "retry"),
+    "cut_knocked_away": ("slice_down", "the knife slipped out of the right gripper", "retry"),
     "cut_tough": ("slice_down", "slice 4: the bread is not cut, the blade stopped 15 mm above the board", "retry"),
     "pour_moved": ("pick_up", "the cup1 is not between the left fingers", "retry"),
     "pour_target_moved": ("tilt", "the cup2 is not where the cup1 was brought: 40 mm off", "retry"),
@@ -62,6 +64,29 @@ def test_the_cut_goes_on_from_the_slice_the_knife_slipped_on(name: str) -> None:
     picked = [e for e in trace if e["node"].endswith("recover/fallback#2/pick_up/sequence/pick_up")
               and e["status"] == "SUCCESS"]
     assert len(picked) == 1  # the knife, picked up again from where it fell
+
+
+@pytest.mark.parametrize("name", by_scenario("cut_knocked_away"))
+def test_a_knife_knocked_out_of_reach_is_fetched_and_the_cut_goes_on(name: str) -> None:
+    """Out of reach from where the robot stands, the knife is fetched: the food let go of, a
+    drive to where the knife arm takes it, back, the food held again, the slices from the one
+    it slipped on; the knife goes back to where it was first taken from."""
+    report, trace, _, out = scenario_run(name)
+    assert [s["slice"] for s in report.outcome["slices"]] == [f"bread_slice_{i}" for i in range(1, 10)]
+    done = [e["node"].split("/")[-1] for e in trace if "/fetch_the_knife/" in e["node"] and e["status"] == "SUCCESS"
+            and e["node"].split("/fetch_the_knife/")[1].count("/") == 0]
+    assert done == ["release", "retract", "resolve_pick_up", "to_the_fallen_knife", "pick_up", "park_arms",
+                    "back_to_the_food", "hold"]
+    here = [f for f in report.failures if f["type"] == "pick_up"]
+    assert here and all(f["recovered_by"] for f in here)  # it was tried from where the robot stood first
+    stand = next(e for e in trace if e["node"].endswith("/resolve_pick_up") and e["status"] == "SUCCESS")
+    assert "standing at" in stand["message"]
+    states = np.load(out / "states.npz")
+    knife, base = states["knife.pose"][:, :3], states["base"]
+    assert knife[:, 1].max() > 1.8  # it was knocked 0.9 m along the island...
+    fetch = [e["sim_time_s"] for e in trace if e["node"].endswith("/to_the_fallen_knife") and e["status"] == "SUCCESS"]
+    assert abs(base[np.searchsorted(states["t"], fetch[0]), 1] - base[0, 1]) > 0.2  # ...and driven to
+    assert np.linalg.norm(knife[-1, :2] - [-0.85, 1.25]) < 0.02  # put back where it was first taken from
 
 
 @pytest.mark.parametrize("name", by_scenario("cut_tough"))

@@ -3,8 +3,8 @@ doc: >
   Slice a food held by one gripper with a knife held by the other (thesis 4.1): pick up the
   knife, hold the food at one end, then approach, slice down and slice up once per slice,
   retrying a slice that did not go through, then sawing it; a knife that slipped out of the
-  gripper is picked up again and the cut goes on from the slice it was on; finally put the
-  knife back. When the arm asked for cannot reach the knife, the food's end or the slices,
+  gripper is picked up again (driving to it, the food let go of, when it fell out of reach)
+  and the cut goes on from the slice it was on; finally put the knife back. When the arm asked for cannot reach the knife, the food's end or the slices,
   the other arm is used.
 params:
   object: {required: true, type: object, doc: the food to cut}
@@ -62,6 +62,19 @@ root:
                   children:
                     - holding: {arm: "{knife_arm}", object: "{tool}"}
                     - subtree: {tree: pick_up, with: {object: "{tool}", arm: "{knife_arm}"}}
+                    # it fell out of reach: let go of the food, drive to where the knife arm
+                    # takes it, and come back to hold the food again
+                    - sequence:
+                        name: fetch_the_knife
+                        children:
+                          - release: {arm: "{hold_arm}"}
+                          - retract: {arm: "{hold_arm}"}
+                          - resolve_pick_up: {object: "{tool}", arm: "{knife_arm}"}
+                          - move_base: {name: to_the_fallen_knife, pose: "{take_stand}"}
+                          - subtree: {tree: pick_up, with: {object: "{tool}", arm: "{knife_arm}"}}
+                          - park_arms: {arms: free}
+                          - move_base: {name: back_to_the_food, pose: "{stand}"}
+                          - subtree: {tree: hold, with: {object: $object, arm: "{hold_arm}", x: "{hold_x}"}}
       - retract: {arm: "{knife_arm}"}
       - release: {arm: "{hold_arm}"}
       - retract: {arm: "{hold_arm}"}

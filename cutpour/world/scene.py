@@ -282,7 +282,8 @@ class World:
         for arm in [a for a, g in self.grasps.items() if g.object == name]:
             self.release(arm)
         beads = self.contents.get(name, [])
-        inside = [b for b, held in zip(beads, self._inside(name, self._positions(beads))) if held]  # they move with it
+        inside = [b for b, held in zip(beads, self._inside(name, self._positions(beads))) if held] \
+            if beads else []  # they move with it
         for body in [self.objects[name].body, *inside]:
             position, orientation = pybullet.getBasePositionAndOrientation(body, physicsClientId=self.client)
             pybullet.resetBasePositionAndOrientation(body, (np.array(position) + offset).tolist(), orientation,
