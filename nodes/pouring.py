@@ -58,6 +58,7 @@ EMPTYING_EXTRA_DEG = 30.0
 POUR_INSET_M = 0.008  # the lip inside the target's rim at the end of the tilt (m)
 TARGET_TOLERANCE_M = 0.015  # how far the lip may be from where the target wants it before a tilt (m)
 CLEARANCE_M = 0.01  # the source above the target's rim, where it is over it (m)
+ABOVE_TILT_APPROACH_M = 0.10  # the source is carried to this far over its tilt-approach pose, then lowered (m)
 
 
 def container_geometry(thing: Any) -> tuple[float, float, float]:
@@ -472,7 +473,9 @@ class ResolvePour(ResolverLeaf):
         lip = lip_in_source(source, direction, source_pose.rotation)
         lip_in_gripper = grasp.actInv(source_pose * lip)
         start = lip_pose(world, source, target, direction, source_pose.rotation)
-        checks = takes + [("the tilt-approach pose", start * lip_in_gripper.inverse())]
+        above = pin.SE3(start.rotation, start.translation + np.array([0.0, 0.0, ABOVE_TILT_APPROACH_M]))
+        checks = takes + [("the way down to the tilt-approach", above * lip_in_gripper.inverse()),
+                          ("the tilt-approach pose", start * lip_in_gripper.inverse())]
         checks += [(f"the pose of '{what}'", pose * lip_in_gripper.inverse())
                    for what, pose, _ in tilt_waypoints(world, source, target, direction, angle, start,
                                                        source_pose.rotation)]
@@ -720,7 +723,7 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
     leaf.robot.add_tool_frame(frame, leaf.gripper(arm),
                               leaf.memory.grasps[arm].in_gripper * lip_in_source(source, direction, upright))
     goal = lip_pose(world, source, target, direction, upright)
-    above = pin.SE3(goal.rotation, goal.translation + np.array([0.0, 0.0, 0.10]))
+    above = pin.SE3(goal.rotation, goal.translation + np.array([0.0, 0.0, ABOVE_TILT_APPROACH_M]))
     angle = math.radians(float(plan["angle_deg"]))
     turns = [(pose, speeds) for _, pose, speeds in
              tilt_waypoints(world, source, target, direction, angle, goal, upright)]
