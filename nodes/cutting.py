@@ -23,6 +23,7 @@ from cutpour.kinematics import (
     FrameTask,
     MotionError,
     cartesian_motion,
+    concatenate,
     joint_motion,
     pose_from_xyz_rpy,
 )
@@ -827,6 +828,10 @@ class Retract(MotionLeaf):
         return Segment("retract", plan, contacts=leaving)
 
 
+#: How far an arm in the way of something beside it is raised before it parks (m).
+PARK_RISE_M = 0.12
+
+
 class ParkArms(MotionLeaf):
     """Bring arms to the thesis' park posture (by default the arms that hold nothing)."""
 
@@ -840,13 +845,83 @@ class ParkArms(MotionLeaf):
         arms = {"both": ["left", "right"], "left": ["left"], "right": ["right"]}.get(
             choice, [a for a in ("left", "right") if world.holding(a) is None])
 
+        what = f"park {', '.join(arms) or 'no'} arm"
+
         def plan(positions: np.ndarray) -> Any:
             goal = self.robot.parked(positions, arms)
             if np.allclose(goal, positions):
                 return None
-            return joint_motion(self.robot, positions, goal, velocity_scale=SPEED["velocity_scale"])
+            straight = joint_motion(self.robot, positions, goal, velocity_scale=SPEED["velocity_scale"])
+            guard = self.guard(arms)
+            check = guard.check(straight.positions, deepest=True)
+            if check.collision is None:
+                return self._checked(straight, check, guard)
+            # in the way of something beside it (a held knife): one arm at a time, each
+            # straight up first
+            pieces, start = [], positions
+            for arm in arms:
+                pieces += self._up_and_park(arm, start, goal, what)
+                start = pieces[-1].final
+            trajectory = concatenate(pieces)
+            again = guard.check(trajectory.positions)
+            if again.collision is not None:
+                raise NodeFailure(f"{what}: {check.collision.describe()}")
+            return self._checked(trajectory, again, guard)
 
-        return [Segment(f"park {', '.join(arms) or 'no'} arm", plan)]
+        return [Segment(what, plan)]
+
+    def _up_and_park(self, arm: str, start: np.ndarray, parked: np.ndarray, what: str) -> list:
+        """``arm`` from ``start`` to its joints in ``parked``, clear of everything: from where it
+        is or after a first straight move of the gripper (turned any way: it holds nothing, and
+        an arm at a joint limit can still move so) up by PARK_RISE_M, up and back towards the
+        base, back, or to over where the hand parks; then in joint space, all joints at once or
+        in stages (the shoulder's lift last or first: a straight joint move can swing the hand
+        down through a worktop it starts above). The first clear way; NodeFailure naming what
+        the direct way meets."""
+        kin, mask, gripper = self.robot, self.arm_mask(arm), self.gripper(arm)
+        guard = self.guard(arm)
+        here = frame_pose(self, gripper, start)
+        back = self.world.base.translation - here.translation
+        back[2] = 0.0
+        back /= max(float(np.linalg.norm(back)), 1e-9)
+        up = np.array([0.0, 0.0, PARK_RISE_M])
+        hand_parked = frame_pose(self, gripper, np.where(mask, parked, start))
+        points = [here.translation + offset for offset in
+                  (up, PARK_RISE_M * back + up / 2, 2 * PARK_RISE_M * back + up, 2 * PARK_RISE_M * back)]
+        points.append(hand_parked.translation + up)
+        lift = np.zeros_like(mask)
+        lift[kin.joint_index(PR2_ARM_JOINTS[arm][1])] = True
+
+        def aways():
+            yield []
+            tasks = [FrameTask(gripper, self.to_base(pin.SE3(here.rotation, point)), orientation_cost=0.0)
+                     for point in points]
+            # the hand straight to where and as it parks: the joints left to move are the elbow's
+            tasks.append(FrameTask(gripper, self.to_base(hand_parked)))
+            for task in tasks:
+                try:
+                    yield [cartesian_motion(kin, start, {gripper: task}, active=mask, avoid=guard.constraints,
+                                            **SPEED)]
+                except MotionError:
+                    continue
+
+        def staged(q: np.ndarray) -> Any:
+            for first in (None, mask & ~lift, lift):
+                pieces, at = [], q
+                for joints in ([first] if first is not None else []) + [mask]:
+                    goal = np.where(joints, parked, at)
+                    pieces.append(joint_motion(kin, at, goal, velocity_scale=SPEED["velocity_scale"]))
+                    at = goal
+                yield pieces
+
+        direct = None
+        for away in aways():
+            for pieces in staged(away[-1].final if away else start):
+                check = guard.check(concatenate(away + pieces).positions)
+                if check.collision is None:
+                    return away + pieces
+                direct = direct or check.collision
+        raise NodeFailure(f"{what}: {direct.describe()}")
 
 
 class Place(MotionLeaf):
@@ -874,10 +949,13 @@ class Place(MotionLeaf):
             let_go_of(self, arm, name)
 
         down = putting_down(arm, name, surface_under(self, start))
+        put = Segment(f"put the {name} down", self.line_to(arm, gripper, grasp, "place", down).plan, let_go,
+                      contacts=down)
+        # over it in an arm configuration the way to which is clear (a held knife swung through
+        # its own forearm on the straight joint move) and from which the way down is straight
         return [
-            self.move_to(arm, gripper, above, f"to above where the {name} was"),
-            Segment(f"put the {name} down", self.line_to(arm, gripper, grasp, "place", down).plan, let_go,
-                    contacts=down),
+            self.move_above(arm, gripper, above, put, f"to above where the {name} was"),
+            put,
             self.line_or_move(arm, gripper, above, "retract", closing_on(arm, name)),
         ]
 
