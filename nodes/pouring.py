@@ -291,6 +291,8 @@ class ResolvePour(ResolverLeaf):
         Param("not_arm", "any", None, "an arm not to pour with (usually \"{pour_arm}\": one found not to move)"),
         Param("move", "bool", False, "whether the robot may stand elsewhere to take the source (source_stand) and "
                                      "to pour (stand)"),
+        Param("allow_short", "bool", True, "whether, when no pour found can tip the source "
+              f"{EMPTYING_EXTRA_DEG:.0f} deg past its angle (to empty it), one that cannot may be chosen"),
     )
     OUTPUTS = ("pour_arm", "pour", "held", "stand", "source_stand")
 
@@ -321,7 +323,7 @@ class ResolvePour(ResolverLeaf):
         search = (arms, side, avoided, source, target, float(angle), holder, candidates, points, moving, taken_at)
         self._must_empty, self._tips_short = True, False
         here_reasons, nearest = self._search(*search)
-        if here_reasons is not None and self._tips_short:
+        if here_reasons is not None and self._tips_short and self.value("allow_short"):
             # only pours that cannot tip the source far enough to empty it: better one of them
             # than none (what is left in the source is measured after)
             self._must_empty = False

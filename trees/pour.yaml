@@ -17,9 +17,11 @@ root:
     children:
       - fallback:
           children:
-            - resolve_pour: {source: $source, target: $target, arm: $arm, side: $side, angle_deg: $angle_deg}
+            # from here, as asked, a pour that empties the source
+            - resolve_pour: {source: $source, target: $target, arm: $arm, side: $side, angle_deg: $angle_deg,
+                             allow_short: false}
             # the arm or side asked for does not reach from here: any that does, from here or
-            # from where the robot can drive to
+            # from where the robot can drive to (one that cannot empty it when there is no other)
             - resolve_pour: {name: any_arm_or_side, source: $source, target: $target, angle_deg: $angle_deg,
                              move: true}
       # where the source is in reach (where it stands, if there), then where the pour is (the
