@@ -95,6 +95,7 @@ def cartesian_motion(
     tolerance_rad: float = 1e-3,
     max_joint_step_rad: float = 0.25,
     avoid: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray] | None] | None = None,
+    path_tolerance_m: float | None = None,
 ) -> JointTrajectory:
     """Move each frame of ``goals`` along a straight line to its goal, from joint positions ``start``.
 
@@ -106,6 +107,9 @@ def cartesian_motion(
     is the fraction of each joint's URDF velocity limit the motion may use.
 
     ``avoid`` adds distance constraints to every IK step (see :func:`solve_pose`).
+    ``path_tolerance_m`` (default ``tolerance_m``) is how far a waypoint before the last may
+    stay off the line: near the end of its reach an arm held by a joint limit can follow the
+    line only to within a fraction of a millimetre.
 
     Raises :class:`MotionError` when a waypoint cannot be reached within tolerance or a
     joint would move more than ``max_joint_step_rad`` between two waypoints.
@@ -145,8 +149,10 @@ def cartesian_motion(
         for task, a, b in zip(tasks, starts, ends):
             task.set_target(interpolate_pose(a, b, s))
         result = solve_pose(
-            robot, tasks + holds, waypoints[-1], tolerance_m=tolerance_m, tolerance_rad=tolerance_rad,
-            max_iterations=60, restarts=False, active=active, max_step=max_joint_step_rad, avoid=avoid,
+            robot, tasks + holds, waypoints[-1],
+            tolerance_m=tolerance_m if k == n or path_tolerance_m is None else path_tolerance_m,
+            tolerance_rad=tolerance_rad, max_iterations=60, restarts=False, active=active,
+            max_step=max_joint_step_rad, avoid=avoid,
         )
         if not result.success:
             raise MotionError(

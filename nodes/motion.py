@@ -93,6 +93,9 @@ def down_pose(point: np.ndarray, closing: np.ndarray) -> pin.SE3:
 
 #: How close a motion's IK must get (the world's, not the benchmark's 1e-5): m and rad.
 REACH_TOLERANCE = {"tolerance_m": 1e-4, "tolerance_rad": 1e-3}
+#: How far a straight motion may stray from its line before its end (m): a millimetre, what
+#: a real arm's controller tracks to, so that an arm near a joint limit can still follow it.
+PATH_TOLERANCE_M = 1e-3
 
 
 def gripper_reach(leaf: Leaf, arm: str, pose_world: pin.SE3, iterations: int = 300) -> Any:
@@ -283,7 +286,7 @@ class MotionLeaf(Leaf):
             try:
                 trajectory = cartesian_motion(kin, positions, {frame: self.to_base(goal_world)},
                                               active=self.arm_mask(arm), avoid=guard.constraints,
-                                              **{**SPEED, **options})
+                                              **{**SPEED, "path_tolerance_m": PATH_TOLERANCE_M, **options})
             except MotionError as error:
                 raise NodeFailure(f"{what}: {error.reason}") from None
             check = guard.check(trajectory.positions)

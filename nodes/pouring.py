@@ -32,7 +32,7 @@ from cutpour.registry import Param
 from .base import Leaf
 from .collisions import Rehearsal
 from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
-from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, frame_pose, gripper_reach, held_pose,
+from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, frame_pose, gripper_reach, held_pose, looked_at,
                      scene_object)
 
 __all__ = ["ResolvePour", "Tilt", "TiltBack", "CheckPour", "POURING_LEAVES", "side_grasp", "side_pickup", "lip_frame",
@@ -93,6 +93,9 @@ AWAY_GRASP_MAX_TURN_DEG = 135.0
 #: When no one place has source and target in reach: how many places to pour from (the
 #: nearest to the target) and, for each side, to take the source at are tried together, at most.
 TAKE_PLACES_TRIED = 3
+#: How many arm configurations along the straight joint move to a source's way in a resolver
+#: checks (the move from a parked arm sweeps the most room).
+TAKE_PATH_SAMPLES = 12
 POUR_PLACES_TRIED = 5
 
 
@@ -212,7 +215,7 @@ def lip_pose(world: Any, source: Any, target: Any, direction: np.ndarray, uprigh
     rim (a wide cup); a bottle's lip goes over the opening's inside, high enough for its
     bottom to clear the rim. The source's knowledge may say otherwise (:func:`approach_offset`)."""
     _, t_height, _ = container_geometry(target)
-    top = world.detect(target.name).translation + np.array([0.0, 0.0, t_height / 2])
+    top = looked_at(world, target.name).translation + np.array([0.0, 0.0, t_height / 2])
     return pin.SE3(upright, top + _pour_frame(direction) @ approach_offset(source, target, direction, upright))
 
 
@@ -224,7 +227,7 @@ def tilt_waypoints(world: Any, source: Any, target: Any, direction: np.ndarray, 
     rim), a turn to horizontal, down to the pouring height, and the rest of the turn there
     (nothing flows from a bottle before it is past horizontal)."""
     t_open, t_height, _ = container_geometry(target)
-    axis = world.detect(target.name).translation + np.array([0.0, 0.0, t_height / 2])
+    axis = looked_at(world, target.name).translation + np.array([0.0, 0.0, t_height / 2])
     lip_xy = upright.translation - axis
     # while it turns, the lip moves in over the opening: what trickles out last drops straight
     # down from it (the source's body swings up and away faster than the lip moves in); a
@@ -459,10 +462,9 @@ class ResolvePour(ResolverLeaf):
                                                     lambda pose: gripper_reach(self, arm, pose).success)
                 taking = [("the way to the source", before), ("the source", grasp), ("the source lifted", lifted)]
                 if grasp_from is not None:  # checked from there, now
-                    for what, pose in taking:
-                        result = gripper_reach(self, arm, pose)
-                        if not result.success:
-                            return f"cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
+                    problem = self._cannot_take(arm, source, taking)
+                    if problem is not None:
+                        return problem
                 else:
                     takes = taking
             grasp, source_pose = carried * grasp, carried * source_pose
@@ -481,13 +483,17 @@ class ResolvePour(ResolverLeaf):
         checks += [(f"the pose of '{what}'", pose * lip_in_gripper.inverse())
                    for what, pose, _ in tilt_waypoints(world, source, target, direction, angle, start,
                                                        source_pose.rotation)]
+        if takes:
+            problem = self._cannot_take(arm, source, takes)
+            if problem is not None:
+                return problem
         reached = []
-        for what, target_pose in checks:
+        for what, target_pose in checks[len(takes):]:
             result = gripper_reach(self, arm, target_pose)
             if not result.success:
                 return f"cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
             reached.append((what, target_pose, result.positions))
-        clash = self._clash(arm, source, None if held else grasp.actInv(source_pose), reached[len(takes):])
+        clash = self._clash(arm, source, None if held else grasp.actInv(source_pose), reached)
         if clash is not None:
             return clash
         if not self._must_empty:
@@ -511,6 +517,32 @@ class ResolvePour(ResolverLeaf):
         except MotionError as error:
             return (f"cannot tip the {source.name} {EMPTYING_EXTRA_DEG:.0f} deg past the pour's angle to empty it "
                     f"({error.reason})")
+        return None
+
+    def _cannot_take(self, arm: str, source: Any, taking: list[tuple[str, pin.SE3]]) -> str | None:
+        """Why ``arm`` cannot take the source from where the robot (as it sees itself) stands:
+        the way to it, the grasp and the lift, each reached, and each clear of everything from
+        the one before (the fingers may touch the source); None: it can."""
+        reached = []
+        for what, pose in taking:
+            result = gripper_reach(self, arm, pose)
+            if not result.success:
+                return f"cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
+            reached.append((what, pose, result.positions))
+        with Rehearsal(self, {}, {}, {(f"{arm} gripper", source.name): TOUCH}) as rehearsal:
+            previous = start = self.context.world.joint_positions()
+            for what, pose, found in reached:
+                previous, hit = rehearsal.settle(arm, pose, found, previous)
+                if hit is not None:
+                    return f"at {what}: {hit.describe('would be')}"
+                if previous is not None and start is not None:
+                    # the move there from where the arm is, straight in joint space, as pick_up tries first
+                    hit = next((h for h in (rehearsal.clash(start + f * (previous - start))
+                                            for f in np.linspace(0.0, 1.0, TAKE_PATH_SAMPLES)[1:]) if h is not None),
+                               None)
+                    if hit is not None:
+                        return f"on the way to the source: {hit.describe('would be')}"
+                    start = None
         return None
 
     def _clash(self, arm: str, source: Any, in_gripper: pin.SE3 | None, reached: list[tuple]) -> str | None:
@@ -734,11 +766,14 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
     slow = CARRY["velocity_scale"]
 
     def pours_from(positions: np.ndarray) -> bool:
-        """Whether, from ``positions`` above the target, the lowering and the tilt exist."""
+        """Whether, from ``positions`` above the target, the lowering and the tilt exist, kept
+        off obstacles as their motions will be."""
+        avoid = leaf.guard(arm).constraints
         try:
-            reached = cartesian_motion(kin, positions, {frame: leaf.to_base(goal)}, active=mask, **CARRY).final
+            reached = cartesian_motion(kin, positions, {frame: leaf.to_base(goal)}, active=mask, avoid=avoid,
+                                       **CARRY).final
             for pose, speeds in turns:
-                reached = cartesian_motion(kin, reached, {frame: leaf.to_base(pose)}, active=mask,
+                reached = cartesian_motion(kin, reached, {frame: leaf.to_base(pose)}, active=mask, avoid=avoid,
                                            **{**SPEED, **speeds}).final
             return True
         except MotionError:

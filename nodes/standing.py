@@ -27,7 +27,7 @@ from .collisions import surface_under
 __all__ = ["from_the_nearest", "stand_candidates", "standing_at", "stand_value", "here_pose", "within_reach", "SHOULDER_REACH_M", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M"]
 
 #: How far outside a worktop's edge the base's centre stands (m): half the PR2's base and 5 cm.
-STAND_OFF_M = PR2_BASE_HALF_M + 0.05
+STAND_OFF_M = PR2_BASE_HALF_M + 0.02
 #: How far apart the places along an edge are (m).
 STAND_STEP_M = 0.10
 #: How far beyond the span of what is needed, along an edge, places are tried (m): the arms'
