@@ -26,7 +26,8 @@ from .collisions import surface_under
 
 __all__ = ["from_the_nearest", "stand_candidates", "standing_at", "stand_value", "here_pose", "within_reach", "SHOULDER_REACH_M", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M"]
 
-#: How far outside a worktop's edge the base's centre stands (m): half the PR2's base and 5 cm.
+#: How far outside a worktop's edge the base's centre stands (m): half the PR2's base and 2 cm
+#: (the base planner keeps 5 mm of the furniture, a drive ends within 1 cm of its goal).
 STAND_OFF_M = PR2_BASE_HALF_M + 0.02
 #: How far apart the places along an edge are (m).
 STAND_STEP_M = 0.10
