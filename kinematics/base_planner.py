@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import heapq
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 import pinocchio as pin
@@ -25,7 +25,7 @@ from .base_motion import base_placement, wrap_angle
 from .collision import SAFETY_MARGIN_M, Allowance, CollisionScene, _box_corners
 from .exceptions import MotionError
 
-__all__ = ["plan_base_path", "footprint", "GRID_M"]
+__all__ = ["plan_base_path", "standable", "footprint", "GRID_M"]
 
 #: How far the search keeps the robot's outline from obstacles (m): the safety margin that
 #: every pose is then checked against with the collision model, and a centimetre for the
@@ -144,6 +144,22 @@ class _FreeSpace:
         return blocked is None or not blocked.contains(Point(x, y))
 
 
+def standable(scene: CollisionScene, positions: np.ndarray, floor: tuple[float, float, float, float] | None,
+              margin: float = DRIVE_MARGIN_M) -> Callable[[Sequence[float]], bool]:
+    """Whether the base, carrying the arms at ``positions``, can stand at a pose (x, y, yaw):
+    seen from above, each part of the robot ``margin`` clear of every obstacle that reaches as
+    high as it does, within ``floor``."""
+    # against each height of obstacle, the robot's parts that reach below its top
+    layers = []
+    for top, boxes in _obstacles(scene, margin).items():
+        parts = footprint_parts(scene, positions, top + margin)
+        if parts:
+            layers.append((parts, boxes))
+    base_outline = footprint(scene, positions, below=FLOOR_BAND_M)  # what stands on the floor: the base
+    return _FreeSpace(layers, np.asarray(base_outline.exterior.coords)[:-1] if not base_outline.is_empty
+                      else np.zeros((0, 2)), floor).free
+
+
 def plan_base_path(scene: CollisionScene, positions: np.ndarray, start: Sequence[float], goal: Sequence[float],
                    floor: tuple[float, float, float, float] | None, allowance: Allowance | None = None,
                    margin: float = DRIVE_MARGIN_M) -> np.ndarray:
@@ -152,16 +168,7 @@ def plan_base_path(scene: CollisionScene, positions: np.ndarray, start: Sequence
     and go around the obstacles on the grid, within ``floor`` (x low, x high, y low, y high).
     :class:`MotionError` with the reason when there is no way."""
     start, goal = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
-    # against each height of obstacle, the robot's parts that reach below its top
-    layers = []
-    for top, boxes in _obstacles(scene, margin).items():
-        parts = footprint_parts(scene, positions, top + margin)
-        if parts:
-            layers.append((parts, boxes))
-    base_outline = footprint(scene, positions, below=FLOOR_BAND_M)  # what stands on the floor: the base
-    space = _FreeSpace(layers, np.asarray(base_outline.exterior.coords)[:-1] if not base_outline.is_empty
-                       else np.zeros((0, 2)), floor)
-    free = space.free
+    free = standable(scene, positions, floor, margin)
 
     def turn_free(at: Sequence[float], a: float, b: float) -> bool:
         steps = max(1, math.ceil(abs(b - a) / _CHECK_RAD))

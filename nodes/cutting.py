@@ -608,6 +608,10 @@ def hold_grasp(leaf: Leaf, arm: str, food: Any, pose: pin.SE3, x: float) -> tupl
     return grasp, above
 
 
+#: The lower heights a hold comes down from when it cannot from LIFT_M (m).
+HOLD_LOWER_WAYS_IN_M = (0.05, 0.03)
+
+
 class Hold(MotionLeaf):
     """Grasp a food at one end from above, closing across it, leaning in over it (the forearm
     outside its end, out of the knife's way), and keep holding it in place."""
@@ -630,7 +634,23 @@ class Hold(MotionLeaf):
 
         down = Segment(f"down to the {food.name}", self.line_to(arm, gripper, grasp, "hold", taking).plan, close,
                        contacts=taking)
-        return [self.move_above(arm, gripper, above, down, f"to above the {food.name}"), down]
+        # from lower over it when no arm configuration at the end of the reach goes straight
+        # down from higher up
+        what = f"to above the {food.name}"
+        moves = [self.move_above(arm, gripper, above, down, what)]
+        moves += [self.move_above(arm, gripper, pin.SE3(grasp.rotation, grasp.translation + [0.0, 0.0, height]),
+                                  down, what) for height in HOLD_LOWER_WAYS_IN_M]
+
+        def plan(positions: np.ndarray) -> Any:
+            first = None
+            for move in moves:
+                try:
+                    return move.plan(positions)
+                except NodeFailure as problem:
+                    first = first or problem
+            raise first
+
+        return [Segment(what, plan, target=moves[0].target), down]
 
 
 class _BladeLeaf(MotionLeaf):

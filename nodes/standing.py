@@ -20,9 +20,10 @@ from shapely import affinity
 from shapely.geometry import box
 
 from cutpour.kinematics.base_motion import base_placement
+from cutpour.kinematics.base_planner import standable
 from cutpour.scene_checks import PR2_BASE_HALF_M, surface_outline
 
-from .collisions import surface_under
+from .collisions import planning_scene, surface_under
 
 __all__ = ["from_the_nearest", "stand_candidates", "standing_at", "stand_value", "here_pose", "within_reach", "SHOULDER_REACH_M", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M"]
 
@@ -51,7 +52,8 @@ def stand_candidates(leaf: Any, points: list[np.ndarray]) -> list[np.ndarray]:
     """Places to stand (x, y, yaw) to work at the worktop under the first of ``points``:
     where the robot stands now first, then along each edge of that worktop the base fits at
     (on the floor, clear of the other furniture), facing it, within STAND_SPAN_M of the
-    points' span along the edge, nearest to the robot first."""
+    points' span along the edge, where the base with the arms as they are keeps clear of the
+    objects, nearest to the robot first."""
     here = here_pose(leaf.world)
     kitchen = leaf.context.kitchen
     surface = surface_under(leaf, pin.SE3(np.eye(3), np.asarray(points[0], dtype=float)))
@@ -80,6 +82,11 @@ def stand_candidates(leaf: Any, points: list[np.ndarray]) -> list[np.ndarray]:
             if any(square.intersection(b).area > 1e-9 for b in blocked):
                 continue
             found.append(np.array([x, y, yaw]))
+    # where the base, the arms as they are, would come too near an object at the edge: no place
+    scene, _ = planning_scene(leaf)
+    floor = (*kitchen.floor.x, *kitchen.floor.y) if kitchen.floor is not None else None
+    free = standable(scene, leaf.world.joint_positions(), floor)
+    found = [p for p in found if free(p)]
     found.sort(key=lambda p: float(np.linalg.norm(p[:2] - here[:2])))
     return [here] + found
 
