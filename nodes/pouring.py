@@ -276,6 +276,21 @@ def tilted(pose: pin.SE3, direction: np.ndarray, angle: float) -> pin.SE3:
     return pin.SE3(pin.exp3(axis / np.linalg.norm(axis) * angle) @ pose.rotation, pose.translation)
 
 
+@dataclasses.dataclass(frozen=True)
+class PourAsk:
+    """What a pour asks its resolver for: the arms it may use, the side of the target (or
+    "auto") and one not to try again, the two containers, the tilt (deg), and the arm that
+    already holds the source (None: it is to be taken)."""
+
+    arms: list[str]
+    side: str
+    avoided: str | None
+    source: Any
+    target: Any
+    angle: float
+    holder: str | None
+
+
 class ResolvePour(ResolverLeaf):
     """Fill in what a pour leaves open: the arm (the one holding the source, else a free arm),
     the side of the target to pour from (the first of front, left, right, back, the holding
@@ -323,14 +338,14 @@ class ResolvePour(ResolverLeaf):
         candidates = stand_candidates(self, points) if moving else [here_pose(world)]
         # a source held is put back from where the robot stood when it took it
         taken_at = self.memory.picked_at.get(source.name, here_pose(world)) if holder else None
-        search = (arms, side, avoided, source, target, float(angle), holder, candidates, points, moving, taken_at)
+        ask = PourAsk(arms, side, avoided, source, target, float(angle), holder)
         self._must_empty, self._tips_short = True, False
-        here_reasons, nearest = self._search(*search)
+        here_reasons, nearest = self._search(ask, candidates, points, moving, taken_at)
         if here_reasons is not None and self._tips_short and self.value("allow_short"):
             # only pours that cannot tip the source far enough to empty it: better one of them
             # than none (what is left in the source is measured after)
             self._must_empty = False
-            here_reasons, nearest = self._search(*search)
+            here_reasons, nearest = self._search(ask, candidates, points, moving, taken_at)
         if here_reasons is None:
             return
         raise NodeFailure("; ".join(here_reasons) + ("; and from no place to stand along the worktop"
@@ -338,8 +353,7 @@ class ResolvePour(ResolverLeaf):
                                                       + ", nor from one to take the source "
                                                       "and one to pour" if moving else ""))
 
-    def _search(self, arms: list[str], side: str, avoided: str | None, source: Any, target: Any, angle: float,
-                holder: str | None, candidates: list[np.ndarray], points: list[np.ndarray], moving: bool,
+    def _search(self, ask: "PourAsk", candidates: list[np.ndarray], points: list[np.ndarray], moving: bool,
                 taken_at: np.ndarray | None) -> tuple[list[str] | None, tuple | None]:
         """Choose (write) a place, arm and side: here first, then the other ``candidates``, then
         two places. (None, None) when written; else why not from here, and the nearest other
@@ -350,7 +364,7 @@ class ResolvePour(ResolverLeaf):
             if k > 0 and not within_reach(self, stand, points):
                 continue
             with standing_at(self, stand):
-                found, reasons = self._sides(arms, side, avoided, source, target, angle, holder)
+                found, reasons = self._sides(ask)
             if k == 0:
                 here_reasons = reasons
             elif nearest is None:
@@ -359,7 +373,7 @@ class ResolvePour(ResolverLeaf):
                 self._write_stands(stand, stand if taken_at is None else taken_at, k > 0)
                 return None, None
         if moving:
-            two = self._two_places(arms, side, avoided, source, target, angle, points)
+            two = self._two_places(ask, points)
             if two is not None:
                 self._write_stands(*two, True)
                 return None, None
@@ -373,22 +387,21 @@ class ResolvePour(ResolverLeaf):
             if not np.allclose(stand, source_stand):
                 self.feedback_message += f" (the {self.value('source')} taken at {stand_value(source_stand)['xy']})"
 
-    def _two_places(self, arms: list[str], side: str, avoided: str | None, source: Any, target: Any, angle: float,
-                    points: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray] | None:
+    def _two_places(self, ask: "PourAsk", points: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray] | None:
         """No one place has source and target in reach: a place to pour from (the nearest
         first, of those with the target in reach) and, for each side of the target, a place
         to take the source at with the same arm: the nearest from which it can be taken, lifted,
         and grasped from the side away from the target (no finger between them).
         None when there are no two such places."""
         where, at = points
-        sides = [side] if side != "auto" else [s for s in SIDES if s != avoided]
+        sides = [ask.side] if ask.side != "auto" else [s for s in SIDES if s != ask.avoided]
         takes = [t for t in stand_candidates(self, [where])
-                 if within_reach(self, t, [where]) and self._takes(arms, source, t)]
+                 if within_reach(self, t, [where]) and self._takes(ask.arms, ask.source, t)]
         pours = [p for p in stand_candidates(self, [at])[1:] if within_reach(self, p, [at])]
         for stand in pours[:POUR_PLACES_TRIED]:
             for candidate in sides:
                 with standing_at(self, stand):
-                    direction = _direction(self.context.world, candidate, self.context.world.detect(target.name))
+                    direction = _direction(self.context.world, candidate, self.context.world.detect(ask.target.name))
 
                 def away(take: np.ndarray) -> bool:
                     """Whether a grasp from there may be away from the target (see side_pickup)."""
@@ -398,7 +411,8 @@ class ResolvePour(ResolverLeaf):
 
                 for take in [t for t in takes if away(t)][:TAKE_PLACES_TRIED]:
                     with standing_at(self, stand):
-                        found, _ = self._sides(arms, candidate, None, source, target, angle, None, grasp_from=take)
+                        found, _ = self._sides(dataclasses.replace(ask, side=candidate, avoided=None, holder=None),
+                                               grasp_from=take)
                     if found:
                         return stand, take
         return None
@@ -411,12 +425,13 @@ class ResolvePour(ResolverLeaf):
             poses = side_pickup(world, source, world.detect(source.name))
             return any(all(gripper_reach(self, arm, p).success for p in poses) for arm in arms)
 
-    def _sides(self, arms: list[str], side: str, avoided: str | None, source: Any, target: Any, angle: float,
-               holder: str | None, grasp_from: np.ndarray | None = None) -> tuple[bool, list[str]]:
+    def _sides(self, ask: "PourAsk", grasp_from: np.ndarray | None = None) -> tuple[bool, list[str]]:
         """Choose (write) the first arm and side that work from where the robot (as it sees
         itself) stands (the source taken standing at ``grasp_from``, when given); else False
         and why not."""
         world = self.context.world
+        arms, side, avoided, source, target = ask.arms, ask.side, ask.avoided, ask.source, ask.target
+        angle, holder = ask.angle, ask.holder
         reasons = []
         for arm in arms:
             order = [side] if side != "auto" else [arm, "front", "back", "left" if arm == "right" else "right"]
