@@ -35,7 +35,7 @@ from .collisions import (BLADE_ABOVE_SURFACE_M, GRASP_TIPS_INTO_M, SURFACE_TOUCH
                          closing_on, cutting, Rehearsal, putting_down, surface_height, surface_under)
 from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
 from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, frame_pose,
-                     gripper_reach, held_pose, looked_at, scene_object)
+                     first_that_plans, gripper_reach, held_pose, looked_at, scene_object)
 
 __all__ = [
     "Detect", "ResolveCut", "ResolvePickUp", "PickUp", "Hold", "Approach", "SliceDown", "SliceUp", "Retract", "ParkArms", "Place",
@@ -641,16 +641,7 @@ class Hold(MotionLeaf):
         moves += [self.move_above(arm, gripper, pin.SE3(grasp.rotation, grasp.translation + [0.0, 0.0, height]),
                                   down, what) for height in HOLD_LOWER_WAYS_IN_M]
 
-        def plan(positions: np.ndarray) -> Any:
-            first = None
-            for move in moves:
-                try:
-                    return move.plan(positions)
-                except NodeFailure as problem:
-                    first = first or problem
-            raise first
-
-        return [Segment(what, plan, target=moves[0].target), down]
+        return [Segment(what, first_that_plans(moves), target=moves[0].target), down]
 
 
 class _BladeLeaf(MotionLeaf):
@@ -821,16 +812,7 @@ class Retract(MotionLeaf):
         # the way out matters, not the gripper's angle
         routes += [self._loosely(arm, gripper, target, leaving) for target in targets]
 
-        def plan(positions: np.ndarray) -> Any:
-            first = None
-            for route in routes:
-                try:
-                    return route.plan(positions)
-                except NodeFailure as problem:
-                    first = first or problem
-            raise first
-
-        return [Segment("retract", plan, contacts=leaving)]
+        return [Segment("retract", first_that_plans(routes), contacts=leaving)]
 
     def _loosely(self, arm: str, gripper: str, target: pin.SE3, leaving: Contacts | None) -> Segment:
         """A joint move putting the gripper at ``target``'s position, turned any way."""

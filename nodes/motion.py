@@ -36,7 +36,7 @@ from .collisions import Contacts, Guard
 from cutpour.kinematics.collision import INFLUENCE_M
 
 __all__ = ["MotionLeaf", "ResolverLeaf", "Segment", "NodeFailure", "down_pose", "scene_object", "gripper_reach",
-           "looked_at", "frame_pose", "held_pose", "close_on", "SPEED", "REACH_TOLERANCE",
+           "looked_at", "first_that_plans", "frame_pose", "held_pose", "close_on", "SPEED", "REACH_TOLERANCE",
            "TRACKING_TOLERANCE_RAD"]
 
 #: The fraction of the URDF velocity limits motions use, and their Cartesian speeds.
@@ -145,6 +145,22 @@ def looked_at(world: Any, name: str, looks: int = LOOKS) -> pin.SE3:
     first = poses[0].rotation
     turn = pin.rpy.rpyToMatrix(0.0, 0.0, yaw - math.atan2(first[1, 0], first[0, 0]))
     return pin.SE3(turn @ first, position)
+
+
+def first_that_plans(segments: list["Segment"]) -> Callable[[np.ndarray], Any]:
+    """A plan that is the first of ``segments``' plans that exists (the first one's failure
+    when none does): other ways to the same place, tried in order."""
+
+    def plan(positions: np.ndarray) -> Any:
+        first = None
+        for segment in segments:
+            try:
+                return segment.plan(positions)
+            except NodeFailure as problem:
+                first = first or problem
+        raise first
+
+    return plan
 
 
 def scene_object(leaf: Leaf, name: str) -> Any:
