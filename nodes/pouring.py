@@ -353,7 +353,7 @@ class ResolvePour(ResolverLeaf):
                                                       + ", nor from one to take the source "
                                                       "and one to pour" if moving else ""))
 
-    def _search(self, ask: "PourAsk", candidates: list[np.ndarray], points: list[np.ndarray], moving: bool,
+    def _search(self, ask: PourAsk, candidates: list[np.ndarray], points: list[np.ndarray], moving: bool,
                 taken_at: np.ndarray | None) -> tuple[list[str] | None, tuple | None]:
         """Choose (write) a place, arm and side: here first, then the other ``candidates``, then
         two places. (None, None) when written; else why not from here, and the nearest other
@@ -387,7 +387,7 @@ class ResolvePour(ResolverLeaf):
             if not np.allclose(stand, source_stand):
                 self.feedback_message += f" (the {self.value('source')} taken at {stand_value(source_stand)['xy']})"
 
-    def _two_places(self, ask: "PourAsk", points: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray] | None:
+    def _two_places(self, ask: PourAsk, points: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray] | None:
         """No one place has source and target in reach: a place to pour from (the nearest
         first, of those with the target in reach) and, for each side of the target, a place
         to take the source at with the same arm: the nearest from which it can be taken, lifted,
@@ -425,7 +425,7 @@ class ResolvePour(ResolverLeaf):
             poses = side_pickup(world, source, world.detect(source.name))
             return any(all(gripper_reach(self, arm, p).success for p in poses) for arm in arms)
 
-    def _sides(self, ask: "PourAsk", grasp_from: np.ndarray | None = None) -> tuple[bool, list[str]]:
+    def _sides(self, ask: PourAsk, grasp_from: np.ndarray | None = None) -> tuple[bool, list[str]]:
         """Choose (write) the first arm and side that work from where the robot (as it sees
         itself) stands (the source taken standing at ``grasp_from``, when given); else False
         and why not."""
