@@ -283,6 +283,15 @@ class Rehearsal:
         found = [p for p in self.scene.proximities(positions, self.allowed, None, within=0.0) if p.colliding]
         return min(found, key=lambda p: p.distance_m - p.floor_m) if found else None
 
+    def path_clash(self, start: np.ndarray, end: np.ndarray, samples: int) -> Any:
+        """The first collision along the straight joint move from ``start`` to ``end``, checked
+        at ``samples`` configurations after the start (None: clear)."""
+        for f in np.linspace(0.0, 1.0, samples + 1)[1:]:
+            hit = self.clash(start + f * (end - start))
+            if hit is not None:
+                return hit
+        return None
+
     def settle(self, arm: str, target_world: pin.SE3, found: np.ndarray, seed: np.ndarray
                ) -> tuple[np.ndarray | None, Any]:
         """``seed`` with ``arm``'s joints where they reach ``target_world`` clear of everything:

@@ -35,7 +35,7 @@ from .collisions import (BLADE_ABOVE_SURFACE_M, GRASP_TIPS_INTO_M, SURFACE_TOUCH
                          closing_on, cutting, Rehearsal, putting_down, surface_height, surface_under)
 from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
 from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, frame_pose,
-                     first_that_plans, gripper_reach, held_pose, looked_at, scene_object)
+                     first_that_plans, gripper_reach, held_pose, looked_at, reach_each, scene_object)
 
 __all__ = [
     "Detect", "ResolveCut", "ResolvePickUp", "PickUp", "Hold", "Approach", "SliceDown", "SliceUp", "Retract", "ParkArms", "Place",
@@ -517,11 +517,9 @@ class ResolvePickUp(ResolverLeaf):
     def _unreachable(self, arm: str, thing: Any) -> str | None:
         """Why ``arm`` cannot take ``thing`` from where the robot (as it sees itself) stands."""
         poses = pickup_poses(self, arm, thing, self.world.detect(thing.name))
-        for what, pose in zip((f"the way to the {thing.name}", f"the {thing.name}", f"the {thing.name} lifted"), poses):
-            result = gripper_reach(self, arm, pose)
-            if not result.success:
-                return f"the {arm} arm cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
-        return None
+        _, problem = reach_each(self, arm, list(zip((f"the way to the {thing.name}", f"the {thing.name}",
+                                                     f"the {thing.name} lifted"), poses)))
+        return None if problem is None else f"the {arm} arm {problem}"
 
 
 class PickUp(MotionLeaf):

@@ -36,7 +36,7 @@ from .collisions import Contacts, Guard
 from cutpour.kinematics.collision import INFLUENCE_M
 
 __all__ = ["MotionLeaf", "ResolverLeaf", "Segment", "NodeFailure", "down_pose", "scene_object", "gripper_reach",
-           "looked_at", "first_that_plans", "frame_pose", "held_pose", "close_on", "SPEED", "REACH_TOLERANCE",
+           "looked_at", "first_that_plans", "reach_each", "frame_pose", "held_pose", "close_on", "SPEED", "REACH_TOLERANCE",
            "TRACKING_TOLERANCE_RAD"]
 
 #: The fraction of the URDF velocity limits motions use, and their Cartesian speeds.
@@ -105,6 +105,19 @@ def gripper_reach(leaf: Leaf, arm: str, pose_world: pin.SE3, iterations: int = 3
     return solve_pose(kin, [FrameTask(PR2_GRIPPER_FRAMES[arm], leaf.world.base.actInv(pose_world))],
                       leaf.world.joint_positions(), active=kin.joint_mask(PR2_ARM_JOINTS[arm]),
                       max_iterations=iterations, **REACH_TOLERANCE)
+
+
+def reach_each(leaf: Leaf, arm: str, poses: list[tuple[str, pin.SE3]]) -> tuple[list[tuple], str | None]:
+    """Each named world pose reached by ``arm`` (:func:`gripper_reach`): (what, pose, joint
+    positions) for each, and None; or those before it and why the first it does not reach
+    ("cannot reach the source (26 mm short)")."""
+    reached = []
+    for what, pose in poses:
+        result = gripper_reach(leaf, arm, pose)
+        if not result.success:
+            return reached, f"cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
+        reached.append((what, pose, result.positions))
+    return reached, None
 
 
 def frame_pose(leaf: Leaf, frame: str, positions: np.ndarray | None = None) -> pin.SE3:

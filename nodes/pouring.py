@@ -33,7 +33,7 @@ from .base import Leaf
 from .collisions import Rehearsal
 from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
 from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, frame_pose, gripper_reach, held_pose, looked_at,
-                     scene_object)
+                     reach_each, scene_object)
 
 __all__ = ["ResolvePour", "Tilt", "TiltBack", "CheckPour", "POURING_LEAVES", "side_grasp", "side_pickup", "lip_frame",
            "SIDES", "container_geometry", "lip_pose"]
@@ -93,9 +93,9 @@ AWAY_GRASP_MAX_TURN_DEG = 135.0
 #: When no one place has source and target in reach: how many places to pour from (the
 #: nearest to the target) and, for each side, to take the source at are tried together, at most.
 TAKE_PLACES_TRIED = 3
-#: How many arm configurations along the straight joint move to a source's way in a resolver
-#: checks (the move from a parked arm sweeps the most room).
-TAKE_PATH_SAMPLES = 12
+#: How many arm configurations after the start along the straight joint move to a source's way
+#: in a resolver checks (the move from a parked arm sweeps the most room).
+TAKE_PATH_SAMPLES = 11
 POUR_PLACES_TRIED = 5
 
 
@@ -480,7 +480,7 @@ class ResolvePour(ResolverLeaf):
                     problem = self._cannot_take(arm, source, taking)
                     if problem is not None:
                         return problem
-                else:
+                else:  # checked from here, once the grasp is known to keep the fingers clear
                     takes = taking
             grasp, source_pose = carried * grasp, carried * source_pose
         if held:
@@ -493,41 +493,36 @@ class ResolvePour(ResolverLeaf):
         lip_in_gripper = grasp.actInv(source_pose * lip)
         start = lip_pose(world, source, target, direction, source_pose.rotation)
         above = pin.SE3(start.rotation, start.translation + np.array([0.0, 0.0, ABOVE_TILT_APPROACH_M]))
-        checks = takes + [("the way down to the tilt-approach", above * lip_in_gripper.inverse()),
-                          ("the tilt-approach pose", start * lip_in_gripper.inverse())]
-        checks += [(f"the pose of '{what}'", pose * lip_in_gripper.inverse())
-                   for what, pose, _ in tilt_waypoints(world, source, target, direction, angle, start,
-                                                       source_pose.rotation)]
+        turns = tilt_waypoints(world, source, target, direction, angle, start, source_pose.rotation)
+        checks = [("the way down to the tilt-approach", above * lip_in_gripper.inverse()),
+                  ("the tilt-approach pose", start * lip_in_gripper.inverse())]
+        checks += [(f"the pose of '{what}'", pose * lip_in_gripper.inverse()) for what, pose, _ in turns]
         if takes:
             problem = self._cannot_take(arm, source, takes)
             if problem is not None:
                 return problem
-        reached = []
-        for what, target_pose in checks[len(takes):]:
-            result = gripper_reach(self, arm, target_pose)
-            if not result.success:
-                return f"cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
-            reached.append((what, target_pose, result.positions))
-        clash = self._clash(arm, source, None if held else grasp.actInv(source_pose), reached)
+        reached, problem = reach_each(self, arm, checks)
+        if problem is not None:
+            return problem
+        clash, tilted_at = self._clash(arm, source, None if held else grasp.actInv(source_pose), reached)
         if clash is not None:
             return clash
         if not self._must_empty:
             return None
-        tipped = tilt_waypoints(world, source, target, direction, angle, start, source_pose.rotation)[-1][1]
-        short = self._cannot_empty(arm, source, lip_in_gripper, tipped, direction)
+        short = self._cannot_empty(arm, source, lip_in_gripper, turns[-1][1], direction, tilted_at)
         self._tips_short = self._tips_short or short is not None
         return short
 
     def _cannot_empty(self, arm: str, source: Any, lip_in_gripper: pin.SE3, tipped: pin.SE3,
-                      direction: np.ndarray) -> str | None:
+                      direction: np.ndarray, tilted_at: np.ndarray) -> str | None:
         """Why the arm could not tip the source EMPTYING_EXTRA_DEG further about its lip from
-        the tilt's last pose (``tipped``, the lip), from the arm's joints there as rehearsed,
-        the line `tilt` follows (None: it can)."""
+        the tilt's last pose (``tipped``, the lip), from the arm's joints there as rehearsed
+        (``tilted_at``), the line `tilt` follows (None: it can)."""
         robot, frame = self.robot, f"{arm}_planned_lip"
         robot.add_tool_frame(frame, PR2_GRIPPER_FRAMES[arm], lip_in_gripper)
         goal = self.context.world.base.actInv(tilted(tipped, direction, math.radians(EMPTYING_EXTRA_DEG)))
         try:
-            cartesian_motion(robot, self._tilted_at, {frame: goal}, active=robot.joint_mask(PR2_ARM_JOINTS[arm]),
+            cartesian_motion(robot, tilted_at, {frame: goal}, active=robot.joint_mask(PR2_ARM_JOINTS[arm]),
                              **POURING)
         except MotionError as error:
             return (f"cannot tip the {source.name} {EMPTYING_EXTRA_DEG:.0f} deg past the pour's angle to empty it "
@@ -538,32 +533,27 @@ class ResolvePour(ResolverLeaf):
         """Why ``arm`` cannot take the source from where the robot (as it sees itself) stands:
         the way to it, the grasp and the lift, each reached, and each clear of everything from
         the one before (the fingers may touch the source); None: it can."""
-        reached = []
-        for what, pose in taking:
-            result = gripper_reach(self, arm, pose)
-            if not result.success:
-                return f"cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
-            reached.append((what, pose, result.positions))
+        reached, problem = reach_each(self, arm, taking)
+        if problem is not None:
+            return problem
         with Rehearsal(self, {}, {}, {(f"{arm} gripper", source.name): TOUCH}) as rehearsal:
-            previous = start = self.context.world.joint_positions()
-            for what, pose, found in reached:
+            start = previous = self.context.world.joint_positions()
+            for k, (what, pose, found) in enumerate(reached):
                 previous, hit = rehearsal.settle(arm, pose, found, previous)
                 if hit is not None:
                     return f"at {what}: {hit.describe('would be')}"
-                if previous is not None and start is not None:
-                    # the move there from where the arm is, straight in joint space, as pick_up tries first
-                    hit = next((h for h in (rehearsal.clash(start + f * (previous - start))
-                                            for f in np.linspace(0.0, 1.0, TAKE_PATH_SAMPLES)[1:]) if h is not None),
-                               None)
-                    if hit is not None:
-                        return f"on the way to the source: {hit.describe('would be')}"
-                    start = None
+                # the move to the way in from where the arm is, straight in joint space, as
+                # pick_up tries first
+                hit = rehearsal.path_clash(start, previous, TAKE_PATH_SAMPLES) if k == 0 else None
+                if hit is not None:
+                    return f"on the way to the source: {hit.describe('would be')}"
         return None
 
-    def _clash(self, arm: str, source: Any, in_gripper: pin.SE3 | None, reached: list[tuple]) -> str | None:
+    def _clash(self, arm: str, source: Any, in_gripper: pin.SE3 | None, reached: list[tuple]
+               ) -> tuple[str | None, np.ndarray | None]:
         """Why the arm would collide bringing the source (held at ``in_gripper`` once taken;
         None: held already) over the target and tilting it, each pose from the one before
-        (None: clear; the arm's joints at the last pose are kept in ``_tilted_at``)."""
+        (None: clear), and the arm's joints at the last pose."""
         world = self.context.world
         held = {} if in_gripper is None else {arm: (source.name, in_gripper)}
         fingers = {} if in_gripper is None else {arm: 2 * float(source.half[0])}
@@ -573,9 +563,8 @@ class ResolvePour(ResolverLeaf):
             for what, target_pose, found in reached:
                 previous, hit = rehearsal.settle(arm, target_pose, found, previous)
                 if hit is not None:
-                    return f"at {what}: {hit.describe('would be')}"
-        self._tilted_at = previous
-        return None
+                    return f"at {what}: {hit.describe('would be')}", None
+        return None, previous
 
 
 class Tilt(MotionLeaf):
