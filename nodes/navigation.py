@@ -1,5 +1,7 @@
 """Driving the base: ``move_base`` plans a way on the kitchen floor around the furniture and
-the objects (the arms as they are, what they hold included) and follows it in simulated time."""
+the objects (the arms as they are, what they hold included) and follows it in simulated time;
+``carry`` lifts what a gripper holds over what stands on the worktop before it drives, so that
+the base may stand where the held thing would otherwise come down on another."""
 
 from __future__ import annotations
 
@@ -7,6 +9,7 @@ import math
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 from py_trees.common import Status
 
 from cutpour.kinematics import MotionError
@@ -15,10 +18,11 @@ from cutpour.kinematics.base_planner import plan_base_path
 from cutpour.registry import Param
 
 from .base import Leaf, MissingInput
-from .collisions import allowance, planning_scene
+from .collisions import allowance, planning_scene, surface_under
+from .motion import MotionLeaf, NodeFailure, Segment, first_that_plans, held_pose, scene_object
 from .standing import here_pose
 
-__all__ = ["MoveBase", "NAVIGATION_LEAVES", "ARRIVED_M", "ARRIVED_RAD"]
+__all__ = ["MoveBase", "Carry", "NAVIGATION_LEAVES", "ARRIVED_M", "ARRIVED_RAD", "CARRY_CLEARANCE_M"]
 
 #: How near the goal the base must end (m, rad): the world follows its path exactly, so more
 #: is a base that did not drive where it was sent.
@@ -86,4 +90,61 @@ class MoveBase(Leaf):
             self.world.stop(self.name)
 
 
-NAVIGATION_LEAVES = (MoveBase,)
+#: How far over the tallest thing on the worktop a carried object's lowest point is lifted (m):
+#: the base planner's margin and a centimetre, so that from above it passes over the others.
+CARRY_CLEARANCE_M = 0.03
+#: A carried container moves upright and slowly (nothing sloshes out).
+CARRY_SPEED = {"linear_speed": 0.15, "velocity_scale": 0.5}
+
+
+def lowest_z(seen: Any, pose: pin.SE3) -> float:
+    """The height of an object's lowest point (its box's lowest corner) at ``pose`` (m)."""
+    return float(pose.translation[2] - np.abs(pose.rotation[2, :]) @ np.asarray(seen.half, dtype=float))
+
+
+def highest_z(seen: Any, pose: pin.SE3) -> float:
+    """The height of an object's highest point (its box's highest corner) at ``pose`` (m)."""
+    return float(pose.translation[2] + np.abs(pose.rotation[2, :]) @ np.asarray(seen.half, dtype=float))
+
+
+class Carry(MotionLeaf):
+    """Lift what ``arm`` holds, straight up and turned as it is, until its lowest point is
+    CARRY_CLEARANCE_M over the tallest object on the worktop under it: the base drives with it
+    there, and where it stops the held thing is over the others, not among them (a cup carried
+    at the height it was lifted to would come down beside the cup it is to pour into). Nothing
+    to do when it is that high already."""
+
+    NODE_TYPE = "carry"
+    PARAMS = (Param("arm", "str", doc="the arm that holds what is carried", choices=("left", "right")),
+              Param("clearance", "float", CARRY_CLEARANCE_M, "how far over the tallest object", unit="m",
+                    minimum=0.0))
+
+    def segments(self) -> list[Segment]:
+        arm = self.value("arm")
+        held = self.memory.grasps.get(arm)
+        pose = held_pose(self, arm)
+        thing = scene_object(self, held.name)
+        world = self.world
+        surface = surface_under(self, pose)
+        tops = [highest_z(scene_object(self, name), world.detect(name)) for name in world.visible()
+                if name != held.name and surface_under(self, world.detect(name)) == surface]
+        if surface is not None:
+            tops.append(float(self.context.kitchen.surfaces[surface].height))
+        if not tops:
+            self.feedback_message = f"nothing under the {held.name}"
+            return []
+        rise = max(tops) + float(self.value("clearance")) - lowest_z(thing, pose)
+        if rise <= 0.0:
+            self.feedback_message = f"the {held.name} is over everything already"
+            return []
+        gripper = self.gripper(arm)
+        here = self.frame_pose(gripper)
+        goal = pin.SE3(here.rotation, here.translation + np.array([0.0, 0.0, rise]))
+        what = f"lift the {held.name} {rise * 100:.0f} cm to carry it"
+        self.feedback_message = what
+        routes = [self.line_to(arm, gripper, goal, what, **CARRY_SPEED),
+                  self.move_to(arm, gripper, goal, what, velocity_scale=CARRY_SPEED["velocity_scale"])]
+        return [Segment(what, first_that_plans(routes))]
+
+
+NAVIGATION_LEAVES = (MoveBase, Carry)

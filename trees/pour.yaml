@@ -38,6 +38,13 @@ root:
                   - resolve_pour: {name: without_that_arm, source: $source, target: $target, angle_deg: $angle_deg,
                                    not_arm: "{pour_arm}"}
                   - subtree: {tree: pick_up, with: {object: $source, arm: "{pour_arm}", pour: "{pour}"}}
+      # driving with it: over what stands on the worktop, so that where the base stops the
+      # source is above the target, not beside it at its height
+      - fallback:
+          name: carry_if_driving
+          children:
+            - check: {name: pours_where_taken, value: "{stand}", equals: "{source_stand}"}
+            - carry: {arm: "{pour_arm}"}
       - move_base: {name: to_the_pour, pose: "{stand}"}
       # the target is not where the source was brought (it moved): look again, bring it again
       - retry:
