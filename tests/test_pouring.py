@@ -152,3 +152,25 @@ def test_a_flow_that_stops_with_beads_left_is_tipped_further(name: str) -> None:
     assert tilt[-1] < 5.0  # upright again, put down
     (pour,) = report.outcome["pours"]
     assert pour["in_target"] >= 0.9
+
+
+@pytest.mark.parametrize("name", by_scenario("pour_sink_apart"))
+def test_a_source_carried_to_the_pour_is_driven_over_the_other_cup(name: str) -> None:
+    """pour_sink_apart takes cup1 at one place and pours at another, 0.4 m along the worktop:
+    `carry` lifts cup1 before the base drives, so that, at every moment the base moves with it
+    in the gripper, its bottom is over cup2's top by the carry's clearance (held at the height
+    it was lifted to, 8 cm, it is at cup2's height: in sweep cases the base could then not stop
+    where it pours, the cup it carried within 15 mm of the other)."""
+    from cutpour.nodes.navigation import CARRY_CLEARANCE_M
+
+    report, _, _, out = scenario_run(name)
+    assert report.expect["passed"], (report.expect, report.failures)
+    states = np.load(out / "states.npz")
+    base = states["base"]
+    driving = np.r_[False, np.linalg.norm(np.diff(base[:, :2], axis=0), axis=1) > 1e-6]
+    names = list(states["object_names"])
+    carrying = driving & (states["held"] == names.index("cup1")).any(axis=1)
+    assert carrying.sum() > 20  # the base drove with it
+    bottom = states["cup1.pose"][:, 2] - states["cup1.extents"][:, 2] / 2
+    top = states["cup2.pose"][:, 2] + states["cup2.extents"][:, 2] / 2
+    assert (bottom[carrying] - top[carrying]).min() > CARRY_CLEARANCE_M - 0.005
