@@ -37,7 +37,7 @@ from cutpour.kinematics.collision import INFLUENCE_M
 
 __all__ = ["MotionLeaf", "ResolverLeaf", "Segment", "NodeFailure", "down_pose", "scene_object", "gripper_reach",
            "looked_at", "first_that_plans", "reach_each", "frame_pose", "held_pose", "close_on", "SPEED", "REACH_TOLERANCE",
-           "TRACKING_TOLERANCE_RAD"]
+           "TRACKING_TOLERANCE_RAD", "CARRY_TILT_MAX_DEG"]
 
 #: The fraction of the URDF velocity limits motions use, and their Cartesian speeds.
 SPEED = {"velocity_scale": 0.8, "linear_speed": 0.25}
@@ -47,6 +47,12 @@ LOOKS = 4
 REACH_ATTEMPTS = 24
 #: How high above the higher end a motion that cannot go straight goes over obstacles (m).
 VIA_HEIGHT_M = 0.12
+#: How far from upright a motion that is not a pour's tilt may turn a container that has
+#: contents in it (deg): a joint move between two upright poses can swing the gripper through
+#: anything on the way, and a full cup spills from about 30 degrees.
+CARRY_TILT_MAX_DEG = 20.0
+#: How many configurations of a trajectory the upright rule checks at most.
+_UPRIGHT_SAMPLES = 60
 #: How far a joint may be from where its trajectory commands it before the motion has failed
 #: (rad; metres for the torso): an arm that does not follow its commands is found out by it.
 TRACKING_TOLERANCE_RAD = 0.01
@@ -207,8 +213,35 @@ class MotionLeaf(Leaf):
     :meth:`move_to` and :meth:`line_to` keeps away from obstacles, and a joint move that would
     collide goes along the straight line or over the top instead."""
 
+    #: Whether this leaf's motions may tip a held container with contents (a pour's tilt).
+    TIPS_CONTENTS: bool = False
+
     def segments(self) -> list[Segment]:
         raise NotImplementedError
+
+    def tipping(self, positions: np.ndarray) -> str | None:
+        """Why a trajectory (its configurations, one per row) must not run: it turns a held
+        container that has contents in it more than CARRY_TILT_MAX_DEG from upright (or further
+        than it starts, if it starts beyond); None when it does not, or when this leaf pours."""
+        if self.TIPS_CONTENTS:
+            return None
+        world = self.world
+        for arm in ("left", "right"):
+            held = self.memory.grasps.get(arm)
+            if held is None or world.holding(arm) != held.name:
+                continue
+            seen = world.perceive(held.name)
+            if seen is None or seen.knowledge.shape.container is None or world.beads_seen(held.name) == 0:
+                continue
+            rows = positions[np.unique(np.linspace(0, len(positions) - 1, _UPRIGHT_SAMPLES).round().astype(int))]
+            # the base only turns about the vertical: the tilt in its frame is the tilt
+            ups = [(self.robot.frame_pose(q, PR2_GRIPPER_FRAMES[arm]).rotation @ held.in_gripper.rotation)[2, 2]
+                   for q in rows]
+            tilts = np.degrees(np.arccos(np.clip(ups, -1.0, 1.0)))
+            if tilts.max() > max(CARRY_TILT_MAX_DEG, tilts[0] + 1.0):
+                return (f"it would tip the {held.name} {tilts.max():.0f} deg with {world.beads_seen(held.name)} beads "
+                        f"in it (at most {CARRY_TILT_MAX_DEG:.0f} deg while carried)")
+        return None
 
     def contacts(self) -> Contacts | None:
         """Contacts every segment of this leaf may make (a blade in its food): none by default."""
@@ -277,9 +310,10 @@ class MotionLeaf(Leaf):
         kin, mask = self.robot, self.arm_mask(arm)
         trajectory = joint_motion(kin, positions, goal, velocity_scale=velocity_scale)
         check = guard.check(trajectory.positions, deepest=True)
-        if check.collision is None:
+        tips = self.tipping(trajectory.positions)
+        if check.collision is None and tips is None:
             return self._checked(trajectory, check, guard)
-        first = check.collision
+        first = check.collision.describe() if check.collision is not None else tips
         options = {**SPEED, "velocity_scale": velocity_scale}
         here = frame_pose(self, frame, positions)
         height = max(here.translation[2], goal_world.translation[2]) + VIA_HEIGHT_M
@@ -300,9 +334,9 @@ class MotionLeaf(Leaf):
                 continue
             trajectory = concatenate(pieces)
             check = guard.check(trajectory.positions)
-            if check.collision is None:
+            if check.collision is None and self.tipping(trajectory.positions) is None:
                 return self._checked(trajectory, check, guard)
-        raise NodeFailure(f"{what}: {first.describe()}")
+        raise NodeFailure(f"{what}: {first}")
 
     def line_to(self, arm: str, frame: str, goal_world: pin.SE3, what: str, contacts: Contacts | None = None,
                 **options: Any) -> Segment:
@@ -471,6 +505,9 @@ class MotionLeaf(Leaf):
     def _verify(self, segment: Segment, trajectory: JointTrajectory) -> None:
         """Check a trajectory for collisions before it runs (unless its plan did already):
         NodeFailure naming the bodies and the depth; the leaf's least clearance kept."""
+        tips = self.tipping(trajectory.positions)
+        if tips is not None:
+            raise NodeFailure(f"{segment.what}: {tips}")
         checked = self._checks.pop(id(trajectory), None)
         if checked is not None and checked[0] is trajectory:
             _, check, guard = checked

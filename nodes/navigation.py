@@ -93,6 +93,9 @@ class MoveBase(Leaf):
 #: How far over the tallest thing on the worktop a carried object's lowest point is lifted (m):
 #: the base planner's margin and a centimetre, so that from above it passes over the others.
 CARRY_CLEARANCE_M = 0.03
+#: How far a carried thing may be drawn back towards the robot as it is lifted, in the order
+#: tried (m).
+CARRY_DRAW_BACK_M = (0.0, 0.10, 0.20)
 #: A carried container moves upright and slowly (nothing sloshes out).
 CARRY_SPEED = {"linear_speed": 0.15, "velocity_scale": 0.5}
 
@@ -108,7 +111,8 @@ def highest_z(seen: Any, pose: pin.SE3) -> float:
 
 
 class Carry(MotionLeaf):
-    """Lift what ``arm`` holds, straight up and turned as it is, until its lowest point is
+    """Lift what ``arm`` holds, turned as it is (straight up, else drawn back towards the
+    robot), until its lowest point is
     CARRY_CLEARANCE_M over the tallest object on the worktop under it: the base drives with it
     there, and where it stops the held thing is over the others, not among them (a cup carried
     at the height it was lifted to would come down beside the cup it is to pour into). Nothing
@@ -139,11 +143,16 @@ class Carry(MotionLeaf):
             return []
         gripper = self.gripper(arm)
         here = self.frame_pose(gripper)
-        goal = pin.SE3(here.rotation, here.translation + np.array([0.0, 0.0, rise]))
+        # straight up; an arm at the end of its reach may only get up drawn back towards the robot
+        back = world.base.translation - here.translation
+        back[2] = 0.0
+        back /= max(float(np.linalg.norm(back)), 1e-9)
+        goals = [pin.SE3(here.rotation, here.translation + np.array([0.0, 0.0, rise]) + d * back)
+                 for d in CARRY_DRAW_BACK_M]
         what = f"lift the {held.name} {rise * 100:.0f} cm to carry it"
         self.feedback_message = what
-        routes = [self.line_to(arm, gripper, goal, what, **CARRY_SPEED),
-                  self.move_to(arm, gripper, goal, what, velocity_scale=CARRY_SPEED["velocity_scale"])]
+        routes = [self.line_to(arm, gripper, goal, what, **CARRY_SPEED) for goal in goals]
+        routes += [self.move_to(arm, gripper, goal, what, velocity_scale=CARRY_SPEED["velocity_scale"]) for goal in goals]
         return [Segment(what, first_that_plans(routes))]
 
 

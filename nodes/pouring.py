@@ -575,6 +575,7 @@ class Tilt(MotionLeaf):
     ``further_deg``, and let it flow again."""
 
     NODE_TYPE = "tilt"
+    TIPS_CONTENTS = True
     PARAMS = (ARM, POUR,
               Param("pause", "float", 3.0, "the longest the tilt is held", unit="s", minimum=0.0),
               Param("settle", "float", 1.0, "how long nothing must have flowed to stop holding", unit="s",
@@ -690,6 +691,7 @@ class TiltBack(MotionLeaf):
     """Turn the held source back upright about its lip."""
 
     NODE_TYPE = "tilt_back"
+    TIPS_CONTENTS = True
     PARAMS = (ARM, POUR)
 
     def segments(self) -> list[Segment]:

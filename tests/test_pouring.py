@@ -174,3 +174,57 @@ def test_a_source_carried_to_the_pour_is_driven_over_the_other_cup(name: str) ->
     bottom = states["cup1.pose"][:, 2] - states["cup1.extents"][:, 2] / 2
     top = states["cup2.pose"][:, 2] + states["cup2.extents"][:, 2] / 2
     assert (bottom[carrying] - top[carrying]).min() > CARRY_CLEARANCE_M - 0.005
+
+
+class _Holding:
+    """A world in which the left gripper holds cup1 with ``beads`` in it."""
+
+    def __init__(self, beads: int) -> None:
+        from types import SimpleNamespace
+
+        self.beads = beads
+        self.cup = SimpleNamespace(knowledge=SimpleNamespace(shape=SimpleNamespace(container=object())))
+
+    def holding(self, arm: str) -> str | None:
+        return "cup1" if arm == "left" else None
+
+    def perceive(self, name: str):  # noqa: ANN201
+        return self.cup
+
+    def beads_seen(self, name: str) -> int:
+        return self.beads
+
+
+@pytest.mark.parametrize("beads, pours, refused", [(30, False, True), (0, False, False), (30, True, False)])
+def test_a_motion_may_not_tip_a_held_cup_with_beads_in_it(beads: int, pours: bool, refused: bool) -> None:
+    """A joint move between two upright poses can swing the gripper through anything: one that
+    turns a cup with beads in it 69 degrees is refused, saying so (a path_to then looks for a
+    straight way instead); an empty cup may be turned, and a pour's tilt tips it on purpose."""
+    from types import SimpleNamespace
+
+    import pinocchio as pin
+
+    from cutpour.kinematics import RobotModel
+    from cutpour.kinematics.robot import PR2_GRIPPER_FRAMES
+    from cutpour.nodes.base import HeldThing, Memory
+    from cutpour.nodes.motion import CARRY_TILT_MAX_DEG, MotionLeaf
+
+    class Leaf(MotionLeaf):
+        NODE_TYPE = "test_motion"
+        TIPS_CONTENTS = pours
+
+    robot = RobotModel.pr2()
+    start = robot.parked(robot.neutral())
+    gripper = robot.frame_pose(start, PR2_GRIPPER_FRAMES["left"])
+    memory = Memory(grasps={"left": HeldThing("cup1", pin.SE3(gripper.rotation.T, np.zeros(3)))})  # upright now
+    leaf = Leaf("move", {})
+    leaf.context = SimpleNamespace(world=_Holding(beads), robot=robot, extras={"memory": memory})
+    end = start.copy()
+    end[robot.joint_index("l_wrist_flex_joint")] += 1.2  # rad: 69 degrees
+    path = np.linspace(start, end, 30)
+    problem = leaf.tipping(path)
+    assert (problem is not None) == refused, problem
+    if refused:
+        assert re.fullmatch(rf"it would tip the cup1 69 deg with 30 beads in it \(at most {CARRY_TILT_MAX_DEG:.0f} "
+                            r"deg while carried\)", problem), problem
+    assert leaf.tipping(np.linspace(start, start, 5)) is None  # held still, upright
