@@ -93,10 +93,10 @@ AWAY_GRASP_MAX_TURN_DEG = 135.0
 #: When no one place has source and target in reach: how many places to pour from (the
 #: nearest to the target) and, for each side, to take the source at are tried together, at most.
 TAKE_PLACES_TRIED = 3
+POUR_PLACES_TRIED = 5
 #: How many arm configurations after the start along the straight joint move to a source's way
 #: in a resolver checks (the move from a parked arm sweeps the most room).
 TAKE_PATH_SAMPLES = 11
-POUR_PLACES_TRIED = 5
 
 
 def side_grasp(world: Any, thing: Any, pose: pin.SE3, toward: np.ndarray | None = None) -> pin.SE3:
@@ -404,9 +404,13 @@ class ResolvePour(ResolverLeaf):
                     direction = _direction(self.context.world, candidate, self.context.world.detect(ask.target.name))
 
                 def away(take: np.ndarray) -> bool:
-                    """Whether a grasp from there may be away from the target (see side_pickup)."""
+                    """Whether a grasp from there may be away from the target (see side_pickup),
+                    the pour's direction as the base carries the grasp there: it turns with the
+                    base on the way from ``take`` to ``stand``."""
                     toward = where[:2] - take[:2]
-                    cosine = float(toward @ direction[:2]) / max(float(np.linalg.norm(toward)), 1e-9)
+                    carried = base_placement(stand) * base_placement(take).inverse()
+                    pointing = (carried.rotation.T @ direction)[:2]
+                    cosine = float(toward @ pointing) / max(float(np.linalg.norm(toward) * np.linalg.norm(pointing)), 1e-9)
                     return cosine > math.cos(math.radians(AWAY_GRASP_MAX_TURN_DEG))
 
                 for take in [t for t in takes if away(t)][:TAKE_PLACES_TRIED]:
