@@ -249,6 +249,12 @@ class Guard:
         return self.first_collision(positions) is None
 
 
+#: How many other arm configurations (IK from seeded random starts) a rehearsal tries for a
+#: pose the arm reaches only through something from where it is.
+REHEARSAL_RESTARTS = 6
+REHEARSAL_SEED = 11
+
+
 class Rehearsal:
     """A resolver's plan tried in the configurations it will put both arms in at once.
 
@@ -321,4 +327,14 @@ class Rehearsal:
         guard = Guard(self.scene, self.allowed, mask)
         result = solve_pose(leaf.robot, [task], seed, active=mask, max_iterations=400, avoid=guard.constraints,
                             **REACH_TOLERANCE)
-        return result.positions if result.success and self.clash(result.positions) is None else None
+        if result.success and self.clash(result.positions) is None:
+            return result.positions
+        # from where the arm is, IK may only find configurations through something (an elbow
+        # down into the worktop); the motion that gets there tries other arm configurations too
+        rng = np.random.default_rng(REHEARSAL_SEED)
+        for _ in range(REHEARSAL_RESTARTS):
+            start = np.where(mask, leaf.robot.random_positions(rng), seed)
+            result = solve_pose(leaf.robot, [task], start, active=mask, max_iterations=400, **REACH_TOLERANCE)
+            if result.success and self.clash(result.positions) is None:
+                return result.positions
+        return None

@@ -389,10 +389,13 @@ class MotionLeaf(Leaf):
         seed: int,
         velocity_scale: float,
         try_line: Callable[[], bool] = lambda: True,
+        starts: list[np.ndarray] = (),
     ) -> Callable[[np.ndarray], JointTrajectory]:
         """A plan to a pose from which the next motion exists (``then_possible`` at the end):
         the straight ``line`` when ``try_line()`` and it qualifies, else joint moves to IK
-        solutions found from other seeds (seeded: reproducible) until one qualifies."""
+        solutions found from the arm's joints now, then from ``starts`` (the arm's joints in
+        each: a configuration a resolver rehearsed), then from random ones (seeded:
+        reproducible), until one qualifies."""
         kin = self.robot
         mask = self.arm_mask(arm)
 
@@ -409,9 +412,11 @@ class MotionLeaf(Leaf):
             frame, goal = move.target
             guard = self.guard(arm, move.contacts)
             task = FrameTask(frame, self.to_base(goal))
-            for attempt in range(REACH_ATTEMPTS):
-                start = positions if attempt == 0 else np.where(mask, kin.random_positions(rng), positions)
-                result = self.clear_solution(arm, task, start, guard, avoid=attempt == 0)
+            given = [np.where(mask, np.asarray(q, dtype=float), positions) for q in starts]
+            for attempt in range(REACH_ATTEMPTS + len(given)):
+                start = positions if attempt == 0 else given[attempt - 1] if attempt <= len(given) else \
+                    np.where(mask, kin.random_positions(rng), positions)
+                result = self.clear_solution(arm, task, start, guard, avoid=attempt <= len(given))
                 if not result.success:
                     last = NodeFailure(f"{move.what}: unreachable with the {arm} arm ({result.reason})")
                     continue

@@ -30,10 +30,10 @@ from cutpour.kinematics.collision import TOUCH
 from cutpour.registry import Param
 
 from .base import Leaf
-from .collisions import Rehearsal
+from .collisions import Guard, Rehearsal
 from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
-from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, frame_pose, gripper_reach, held_pose, looked_at,
-                     reach_each, scene_object)
+from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, first_that_plans, frame_pose, gripper_reach,
+                     held_pose, looked_at, reach_each, scene_object)
 
 __all__ = ["ResolvePour", "Tilt", "TiltBack", "CheckPour", "POURING_LEAVES", "side_grasp", "side_pickup", "lip_frame",
            "SIDES", "container_geometry", "lip_pose"]
@@ -451,6 +451,10 @@ class ResolvePour(ResolverLeaf):
                                         # the base turns on the way to the pour)
                                         "take_direction": self._take_direction.round(6).tolist(),
                                         "angle_deg": angle, "source": source.name, "target": target.name,
+                                        # the arm's joints over the tilt-approach as rehearsed:
+                                        # from there the lowering, the tilt (and the tip to
+                                        # empty it) were found to exist
+                                        "above_joints": self._above_joints.round(5).tolist(),
                                         "beads": {"source": world.beads_seen(source.name),
                                                   "target": world.beads_seen(target.name)}})
                     self.feedback_message = f"pour from the {candidate} of the {target.name} with the {arm} arm"
@@ -508,29 +512,41 @@ class ResolvePour(ResolverLeaf):
         reached, problem = reach_each(self, arm, checks)
         if problem is not None:
             return problem
-        clash, tilted_at = self._clash(arm, source, None if held else grasp.actInv(source_pose), reached)
+        in_gripper = None if held else grasp.actInv(source_pose)
+        clash, above_at = self._clash(arm, source, in_gripper, reached)
         if clash is not None:
             return clash
+        self._above_joints = above_at[self.robot.joint_mask(PR2_ARM_JOINTS[arm])]
         if not self._must_empty:
             return None
-        short = self._cannot_empty(arm, source, lip_in_gripper, turns[-1][1], direction, tilted_at)
+        short = self._cannot_empty(arm, source, in_gripper, lip_in_gripper, start, turns, direction, above_at)
         self._tips_short = self._tips_short or short is not None
         return short
 
-    def _cannot_empty(self, arm: str, source: Any, lip_in_gripper: pin.SE3, tipped: pin.SE3,
-                      direction: np.ndarray, tilted_at: np.ndarray) -> str | None:
-        """Why the arm could not tip the source EMPTYING_EXTRA_DEG further about its lip from
-        the tilt's last pose (``tipped``, the lip), from the arm's joints there as rehearsed
-        (``tilted_at``), the line `tilt` follows (None: it can)."""
+    def _cannot_empty(self, arm: str, source: Any, in_gripper: pin.SE3 | None, lip_in_gripper: pin.SE3,
+                      start: pin.SE3, turns: list[tuple], direction: np.ndarray, above_at: np.ndarray) -> str | None:
+        """Why the arm could not tip the source EMPTYING_EXTRA_DEG past the pour's angle about
+        its lip (None: it can), going the way `approach` and `tilt` go: from the arm's joints over
+        the tilt-approach as rehearsed (``above_at``), the lip straight down to ``start``, along
+        the tilt's ``turns`` and on about the lip, each line kept off obstacles. Reached one IK
+        solution at a time, the tilt's poses say little of this: an arm that follows the lines
+        can end at a joint limit where another configuration of the same pose would not."""
         robot, frame = self.robot, f"{arm}_planned_lip"
         robot.add_tool_frame(frame, PR2_GRIPPER_FRAMES[arm], lip_in_gripper)
-        goal = self.context.world.base.actInv(tilted(tipped, direction, math.radians(EMPTYING_EXTRA_DEG)))
-        try:
-            cartesian_motion(robot, tilted_at, {frame: goal}, active=robot.joint_mask(PR2_ARM_JOINTS[arm]),
-                             **POURING)
-        except MotionError as error:
-            return (f"cannot tip the {source.name} {EMPTYING_EXTRA_DEG:.0f} deg past the pour's angle to empty it "
-                    f"({error.reason})")
+        base = self.context.world.base
+        mask = robot.joint_mask(PR2_ARM_JOINTS[arm])
+        emptied = tilted(turns[-1][1], direction, math.radians(EMPTYING_EXTRA_DEG))
+        lines = [(start, CARRY)] + [(pose, {**SPEED, **speeds}) for _, pose, speeds in turns] + [(emptied, POURING)]
+        with self._rehearsal(arm, source, in_gripper) as rehearsal:
+            avoid = Guard(rehearsal.scene, rehearsal.allowed, mask).constraints
+            positions = above_at
+            try:
+                for pose, speeds in lines:
+                    positions = cartesian_motion(robot, positions, {frame: base.actInv(pose)}, active=mask, avoid=avoid,
+                                                 **speeds).final
+            except MotionError as error:
+                return (f"cannot tip the {source.name} {EMPTYING_EXTRA_DEG:.0f} deg past the pour's angle to empty "
+                        f"it ({error.reason})")
         return None
 
     def _cannot_take(self, arm: str, source: Any, taking: list[tuple[str, pin.SE3]]) -> str | None:
@@ -557,18 +573,24 @@ class ResolvePour(ResolverLeaf):
                ) -> tuple[str | None, np.ndarray | None]:
         """Why the arm would collide bringing the source (held at ``in_gripper`` once taken;
         None: held already) over the target and tilting it, each pose from the one before
-        (None: clear), and the arm's joints at the last pose."""
+        (None: clear), and the arm's joints at the first pose (over the tilt-approach)."""
         world = self.context.world
-        held = {} if in_gripper is None else {arm: (source.name, in_gripper)}
-        fingers = {} if in_gripper is None else {arm: 2 * float(source.half[0])}
-        floors = {(f"{arm} gripper", source.name): TOUCH}
-        with Rehearsal(self, held, fingers, floors) as rehearsal:
+        with self._rehearsal(arm, source, in_gripper) as rehearsal:
             previous = world.joint_positions()
+            settled = []
             for what, target_pose, found in reached:
                 previous, hit = rehearsal.settle(arm, target_pose, found, previous)
                 if hit is not None:
                     return f"at {what}: {hit.describe('would be')}", None
-        return None, previous
+                settled.append(previous)
+        return None, settled[0]
+
+    def _rehearsal(self, arm: str, source: Any, in_gripper: pin.SE3 | None) -> Rehearsal:
+        """The scene as the pour makes it: ``arm`` holding the source at ``in_gripper`` (None:
+        it holds it already), its fingers on it."""
+        held = {} if in_gripper is None else {arm: (source.name, in_gripper)}
+        fingers = {} if in_gripper is None else {arm: 2 * float(source.half[0])}
+        return Rehearsal(self, held, fingers, {(f"{arm} gripper", source.name): TOUCH})
 
 
 class Tilt(MotionLeaf):
@@ -775,9 +797,17 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
     kin, mask = leaf.robot, leaf.arm_mask(arm)
     slow = CARRY["velocity_scale"]
 
-    def pours_from(positions: np.ndarray) -> bool:
-        """Whether, from ``positions`` above the target, the lowering and the tilt exist, kept
-        off obstacles as their motions will be."""
+    rehearsed = []
+    if plan.get("above_joints") is not None:
+        rehearsed = [np.zeros(kin.nv)]
+        rehearsed[0][mask] = plan["above_joints"]
+    # as far as `tilt` tips the source while beads are left in it, the line about its lip
+    emptied = tilted(turns[-1][0], direction, math.radians(EMPTYING_EXTRA_DEG))
+
+    def pours_from(positions: np.ndarray, empties: bool) -> bool:
+        """Whether, from ``positions`` above the target, the lowering and the tilt exist (and,
+        ``empties``, the tip EMPTYING_EXTRA_DEG further), kept off obstacles as their motions
+        will be."""
         avoid = leaf.guard(arm).constraints
         try:
             reached = cartesian_motion(kin, positions, {frame: leaf.to_base(goal)}, active=mask, avoid=avoid,
@@ -785,15 +815,25 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
             for pose, speeds in turns:
                 reached = cartesian_motion(kin, reached, {frame: leaf.to_base(pose)}, active=mask, avoid=avoid,
                                            **{**SPEED, **speeds}).final
+            if empties:
+                cartesian_motion(kin, reached, {frame: leaf.to_base(emptied)}, active=mask, avoid=avoid, **POURING)
             return True
         except MotionError:
             return False
+
+    def emptying_first(line: Segment, move: Segment) -> Any:
+        """A plan to an arm configuration from which the source can be tipped far enough to
+        empty it (the resolver chose such a pour: not every configuration at the same pose can);
+        else one from which it can at least be tilted."""
+        plans = [leaf.reach_for(arm, line, move, lambda q, e=empties: pours_from(q, e), failure, seed=7,
+                                velocity_scale=slow, starts=rehearsed) for empties in (True, False)]
+        return first_that_plans([Segment(what, p) for p in plans])
 
     line = leaf.line_to(arm, frame, above, what, **CARRY)
     move = leaf.move_to(arm, frame, above, what, velocity_scale=slow)
 
     failure = f"{what}: no arm configuration there can lower and tilt the {source.name}"
-    plan_above = leaf.reach_for(arm, line, move, pours_from, failure, seed=7, velocity_scale=slow)
+    plan_above = emptying_first(line, move)
 
     down = leaf.line_to(arm, frame, goal, f"lower the {source.name}", linear_speed=0.15, velocity_scale=slow)
     here = leaf.frame_pose(frame)
@@ -805,7 +845,7 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
     over = pin.SE3(above.rotation, np.array([*above.translation[:2], travel]))
     lift, carry = leaf.line_to(arm, frame, rise, "raise", **CARRY), leaf.line_to(arm, frame, over, what, **CARRY)
 
-    plan_carry = leaf.reach_for(arm, carry, move, pours_from, failure, seed=7, velocity_scale=slow)
+    plan_carry = emptying_first(carry, move)
 
     def plan_rise(positions: np.ndarray) -> Any:
         try:
