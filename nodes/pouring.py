@@ -140,6 +140,21 @@ def side_pickup(world: Any, thing: Any, pose: pin.SE3, pour_direction: np.ndarra
     raise AssertionError("unreachable")
 
 
+def fingers_clear(grasp: pin.SE3, direction: np.ndarray) -> bool:
+    """Whether a side grasp (gripper pose) points within FINGERS_CLEAR_DEG of the pour's
+    ``direction``: no finger, nor the palm, between the source and the target."""
+    pointing = grasp.rotation[:2, 0]
+    return float(pointing @ direction[:2]) >= math.cos(math.radians(FINGERS_CLEAR_DEG)) * float(np.linalg.norm(pointing))
+
+
+def pour_turn(grasp: pin.SE3, direction: np.ndarray) -> float:
+    """The turn about the vertical (rad) that makes the gripper at ``grasp`` point along the
+    pour's ``direction`` (seen from above)."""
+    pointing = grasp.rotation[:2, 0]
+    return float(math.remainder(math.atan2(direction[1], direction[0]) - math.atan2(pointing[1], pointing[0]),
+                                2 * math.pi))
+
+
 def _direction(world: Any, side: str, target_pose: pin.SE3) -> np.ndarray:
     """The horizontal pouring direction (source towards target) for a side of the target, as
     the robot sees it: front is between the robot and the target."""
@@ -455,6 +470,10 @@ class ResolvePour(ResolverLeaf):
                                         # from there the lowering, the tilt (and the tip to
                                         # empty it) were found to exist
                                         "above_joints": self._above_joints.round(5).tolist(),
+                                        # the source turned about the vertical in the hand, as
+                                        # the resolver found it held, so that the gripper points
+                                        # where it pours (0: as it is)
+                                        "turn_deg": round(self._turn_deg, 3),
                                         "beads": {"source": world.beads_seen(source.name),
                                                   "target": world.beads_seen(target.name)}})
                     self.feedback_message = f"pour from the {candidate} of the {target.name} with the {arm} arm"
@@ -493,10 +512,15 @@ class ResolvePour(ResolverLeaf):
             grasp, source_pose = carried * grasp, carried * source_pose
         if held:
             grasp = frame_pose(self, PR2_GRIPPER_FRAMES[arm])
-        pointing = np.array([grasp.rotation[0, 0], grasp.rotation[1, 0]])
-        if beside_target(source, target, direction) and float(pointing @ direction[:2]) < math.cos(math.radians(FINGERS_CLEAR_DEG)) * np.linalg.norm(pointing):
-            return (f"the {arm} gripper {'holds' if held else 'can only take'} the {source.name} from a side where "
-                    f"its palm or a finger would come between it and the {target.name}")
+        self._turn_deg = 0.0
+        if beside_target(source, target, direction) and not fingers_clear(grasp, direction):
+            # a finger or the palm would come between the cups: the hand turns the source about
+            # the vertical on the way, until the gripper points where it pours
+            yaw = pour_turn(grasp, direction)
+            turn = pin.rpy.rpyToMatrix(0.0, 0.0, yaw)
+            grasp = pin.SE3(turn @ grasp.rotation, grasp.translation)
+            source_pose = pin.SE3(turn @ source_pose.rotation, source_pose.translation)
+            self._turn_deg = math.degrees(yaw)
         lip = lip_in_source(source, direction, source_pose.rotation)
         lip_in_gripper = grasp.actInv(source_pose * lip)
         start = lip_pose(world, source, target, direction, source_pose.rotation)
@@ -785,6 +809,9 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
         raise NodeFailure(f"the {arm} gripper does not hold the {source.name}")
     direction = np.array(plan["direction"])
     upright = held_pose(leaf, arm).rotation
+    if plan.get("turn_deg"):
+        # turned in the hand on the way so that the gripper points where it pours
+        upright = pin.rpy.rpyToMatrix(0.0, 0.0, pour_turn(leaf.frame_pose(leaf.gripper(arm)), direction)) @ upright
     frame = lip_frame(arm)
     leaf.robot.add_tool_frame(frame, leaf.gripper(arm),
                               leaf.memory.grasps[arm].in_gripper * lip_in_source(source, direction, upright))
