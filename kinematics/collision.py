@@ -45,10 +45,6 @@ INFLUENCE_M = 0.05
 TOUCH = -math.inf
 #: The fraction of the way to its floor a pair may close in one IK step (a velocity damper).
 _DAMPER = 0.5
-#: How far above each pair's floor the IK's constraints aim (m): they are linear in the step,
-#: the distance is not, and a pair held at its floor by them ended a hair under it, a path the
-#: check then refused ("would pass 5 mm from the sink_area (it keeps 5 mm)").
-AIM_ABOVE_FLOOR_M = 0.0005
 
 
 def pr2_srdf_path() -> Path:
@@ -355,7 +351,7 @@ class CollisionScene:
                 linear = jacobian[:3] - pin.skew(lever) @ jacobian[3:]
                 row += sign * (near.normal @ linear)
             rows.append(-row)
-            bounds.append(_DAMPER * (near.distance_m - near.floor_m - AIM_ABOVE_FLOOR_M))
+            bounds.append(_DAMPER * (near.distance_m - near.floor_m))
         if not rows:
             return None
         return np.array(rows), np.array(bounds)
