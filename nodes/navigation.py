@@ -100,20 +100,16 @@ CARRY_DRAW_BACK_M = (0.0, 0.10, 0.20)
 CARRY_SPEED = {"linear_speed": 0.15, "velocity_scale": 0.5}
 
 
-def lowest_z(seen: Any, pose: pin.SE3) -> float:
-    """The height of an object's lowest point (its box's lowest corner) at ``pose`` (m)."""
-    return float(pose.translation[2] - np.abs(pose.rotation[2, :]) @ np.asarray(seen.half, dtype=float))
-
-
-def highest_z(seen: Any, pose: pin.SE3) -> float:
-    """The height of an object's highest point (its box's highest corner) at ``pose`` (m)."""
-    return float(pose.translation[2] + np.abs(pose.rotation[2, :]) @ np.asarray(seen.half, dtype=float))
+def height_range(seen: Any, pose: pin.SE3) -> tuple[float, float]:
+    """The heights of an object's lowest and highest points (its box's corners) at ``pose`` (m)."""
+    reach = float(np.abs(pose.rotation[2, :]) @ np.asarray(seen.half, dtype=float))
+    return float(pose.translation[2]) - reach, float(pose.translation[2]) + reach
 
 
 class Carry(MotionLeaf):
     """Lift what ``arm`` holds, turned as it is (straight up, else drawn back towards the
-    robot), until its lowest point is
-    CARRY_CLEARANCE_M over the tallest object on the worktop under it: the base drives with it
+    robot), until its lowest point is CARRY_CLEARANCE_M over the tallest object on the worktop
+    under it: the base drives with it
     there, and where it stops the held thing is over the others, not among them (a cup carried
     at the height it was lifted to would come down beside the cup it is to pour into). Nothing
     to do when it is that high already."""
@@ -130,14 +126,15 @@ class Carry(MotionLeaf):
         thing = scene_object(self, held.name)
         world = self.world
         surface = surface_under(self, pose)
-        tops = [highest_z(scene_object(self, name), world.detect(name)) for name in world.visible()
-                if name != held.name and surface_under(self, world.detect(name)) == surface]
+        seen = {name: world.detect(name) for name in world.visible() if name != held.name}  # one look each
+        tops = [height_range(scene_object(self, name), at)[1] for name, at in seen.items()
+                if surface_under(self, at) == surface]
         if surface is not None:
             tops.append(float(self.context.kitchen.surfaces[surface].height))
         if not tops:
             self.feedback_message = f"nothing under the {held.name}"
             return []
-        rise = max(tops) + float(self.value("clearance")) - lowest_z(thing, pose)
+        rise = max(tops) + float(self.value("clearance")) - height_range(thing, pose)[0]
         if rise <= 0.0:
             self.feedback_message = f"the {held.name} is over everything already"
             return []

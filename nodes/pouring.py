@@ -291,6 +291,25 @@ def tilted(pose: pin.SE3, direction: np.ndarray, angle: float) -> pin.SE3:
     return pin.SE3(pin.exp3(axis / np.linalg.norm(axis) * angle) @ pose.rotation, pose.translation)
 
 
+def pour_lines(start: pin.SE3, turns: list[tuple[pin.SE3, dict]], emptied: pin.SE3 | None) -> list[tuple[pin.SE3, dict]]:
+    """The straight lines of the lip from over the tilt-approach on, each with its speeds: down
+    to ``start``, along the tilt's ``turns`` (pose, speeds), and on to ``emptied`` (the tip to
+    empty the source) when given; as `approach` and `tilt` move it."""
+    lines = [(start, CARRY)] + [(pose, {**SPEED, **speeds}) for pose, speeds in turns]
+    return lines + ([(emptied, POURING)] if emptied is not None else [])
+
+
+def follow(robot: Any, positions: np.ndarray, frame: str, base: pin.SE3, lines: list[tuple[pin.SE3, dict]],
+           mask: np.ndarray, avoid: Any) -> np.ndarray:
+    """The arm's joints at the end of ``lines`` (world poses of ``frame``, each a straight
+    motion from the one before, kept off obstacles by ``avoid``), from ``positions``:
+    MotionError when one does not exist."""
+    for pose, speeds in lines:
+        positions = cartesian_motion(robot, positions, {frame: base.actInv(pose)}, active=mask, avoid=avoid,
+                                     **speeds).final
+    return positions
+
+
 @dataclasses.dataclass(frozen=True)
 class PourAsk:
     """What a pour asks its resolver for: the arms it may use, the side of the target (or
@@ -560,14 +579,10 @@ class ResolvePour(ResolverLeaf):
         base = self.context.world.base
         mask = robot.joint_mask(PR2_ARM_JOINTS[arm])
         emptied = tilted(turns[-1][1], direction, math.radians(EMPTYING_EXTRA_DEG))
-        lines = [(start, CARRY)] + [(pose, {**SPEED, **speeds}) for _, pose, speeds in turns] + [(emptied, POURING)]
+        lines = pour_lines(start, [(pose, speeds) for _, pose, speeds in turns], emptied)
         with self._rehearsal(arm, source, in_gripper) as rehearsal:
-            avoid = Guard(rehearsal.scene, rehearsal.allowed, mask).constraints
-            positions = above_at
             try:
-                for pose, speeds in lines:
-                    positions = cartesian_motion(robot, positions, {frame: base.actInv(pose)}, active=mask, avoid=avoid,
-                                                 **speeds).final
+                follow(robot, above_at, frame, base, lines, mask, Guard(rehearsal.scene, rehearsal.allowed, mask).constraints)
             except MotionError as error:
                 return (f"cannot tip the {source.name} {EMPTYING_EXTRA_DEG:.0f} deg past the pour's angle to empty "
                         f"it ({error.reason})")
@@ -835,15 +850,9 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
         """Whether, from ``positions`` above the target, the lowering and the tilt exist (and,
         ``empties``, the tip EMPTYING_EXTRA_DEG further), kept off obstacles as their motions
         will be."""
-        avoid = leaf.guard(arm).constraints
         try:
-            reached = cartesian_motion(kin, positions, {frame: leaf.to_base(goal)}, active=mask, avoid=avoid,
-                                       **CARRY).final
-            for pose, speeds in turns:
-                reached = cartesian_motion(kin, reached, {frame: leaf.to_base(pose)}, active=mask, avoid=avoid,
-                                           **{**SPEED, **speeds}).final
-            if empties:
-                cartesian_motion(kin, reached, {frame: leaf.to_base(emptied)}, active=mask, avoid=avoid, **POURING)
+            follow(kin, positions, frame, world.base, pour_lines(goal, turns, emptied if empties else None), mask,
+                   leaf.guard(arm).constraints)
             return True
         except MotionError:
             return False
