@@ -22,7 +22,7 @@ from shapely.geometry.base import BaseGeometry
 from .diagnostics import Diagnostic, Location
 from .knowledge import ObjectKnowledge
 
-__all__ = ["check_scene", "PR2_BASE_HALF_M", "PR2_BASE_TOP_M", "surface_outline", "basin_outline"]
+__all__ = ["check_scene", "PR2_BASE_HALF_M", "PR2_BASE_TOP_M", "surface_outline", "basin_outline", "footprint_outline"]
 
 #: Half the side of the PR2's square base (m): its collision mesh's bounding box in the URDF.
 PR2_BASE_HALF_M = 0.337
@@ -59,7 +59,7 @@ def basin_outline(kitchen) -> BaseGeometry | None:
     return None if sink is None else surface_outline(sink.center, sink.size)
 
 
-def _outline(knowledge: ObjectKnowledge, xy: tuple[float, float], rotation: np.ndarray) -> BaseGeometry:
+def footprint_outline(knowledge: ObjectKnowledge, xy: tuple[float, float], rotation: np.ndarray) -> BaseGeometry:
     """The footprint of an object at ``xy`` turned by ``rotation``: a circle for a round
     shape standing upright, else the outline of its bounding box's corners seen from above."""
     radius = knowledge.shape.round_footprint
@@ -88,12 +88,12 @@ def _footprints(scenario, kitchen, knowledge: dict[str, ObjectKnowledge]) -> dic
         half_z = known.shape.half_extents()[2]
         if placed.pose is not None:
             rotation = _rotation(0.0, placed.pose.rpy_deg)
-            outline = _outline(known, tuple(placed.pose.xyz[:2]), rotation)
+            outline = footprint_outline(known, tuple(placed.pose.xyz[:2]), rotation)
             extent = float(np.abs(rotation @ np.diag(known.shape.half_extents())).sum(axis=1)[2])
             found[name] = _Footprint(name, outline, placed.pose.xyz[2] - extent, placed.pose.xyz[2] + extent)
         elif placed.on in kitchen.surfaces:
             height = kitchen.surfaces[placed.on].height
-            outline = _outline(known, tuple(placed.at), _rotation(placed.yaw_deg))
+            outline = footprint_outline(known, tuple(placed.at), _rotation(placed.yaw_deg))
             found[name] = _Footprint(name, outline, height, height + 2 * half_z)
     return found
 

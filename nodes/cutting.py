@@ -925,10 +925,12 @@ class ParkArms(MotionLeaf):
 
 
 class Place(MotionLeaf):
-    """Put a held object back down where it was picked up, and let go."""
+    """Put a held object back down where it was picked up (or at ``at``, on the same worktop),
+    and let go."""
 
     NODE_TYPE = "place"
-    PARAMS = (ARM,)
+    PARAMS = (ARM, Param("at", "any", None, "where to put it down instead: [x, y] on the worktop it was taken "
+                         "from, usually \"{target_at}\" (null: where it was taken)"))
 
     def segments(self) -> list[Segment]:
         world, arm = self.world, self.value("arm")
@@ -939,6 +941,11 @@ class Place(MotionLeaf):
         held = self.memory.grasps.get(arm)
         if start is None or held is None or held.name != name:
             raise NodeFailure(f"the {arm} gripper holds the {name}, which it did not pick up: no place to put it back")
+        at = self.value("at")
+        if at is not None:
+            if not (isinstance(at, (list, tuple)) and len(at) == 2 and all(isinstance(v, (int, float)) for v in at)):
+                raise NodeFailure(f"place at {at!r}: expected [x, y], where on the worktop to put the {name} (m)")
+            start = pin.SE3(start.rotation, np.array([float(at[0]), float(at[1]), start.translation[2]]))
         gripper = self.gripper(arm)
         grasp = start * held.in_gripper.inverse()
         # from as high as the arm reaches over the place, down to it
@@ -954,7 +961,7 @@ class Place(MotionLeaf):
         # over it in an arm configuration the way to which is clear (a held knife swung through
         # its own forearm on the straight joint move) and from which the way down is straight
         return [
-            self.move_above(arm, gripper, above, put, f"to above where the {name} was"),
+            self.move_above(arm, gripper, above, put, f"to above where the {name} goes"),
             put,
             self.line_or_move(arm, gripper, above, "retract", closing_on(arm, name)),
         ]

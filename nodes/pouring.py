@@ -31,6 +31,7 @@ from cutpour.registry import Param
 
 from .base import Leaf
 from .collisions import Guard, Rehearsal
+from .rearranging import moved_to, nearer_spots
 from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
 from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, first_that_plans, frame_pose, gripper_reach,
                      held_pose, looked_at, reach_each, scene_object)
@@ -94,6 +95,10 @@ AWAY_GRASP_MAX_TURN_DEG = 135.0
 #: nearest to the target) and, for each side, to take the source at are tried together, at most.
 TAKE_PLACES_TRIED = 3
 POUR_PLACES_TRIED = 5
+#: How many spots nearer an edge a target out of reach is tried at, and how many places to
+#: stand at to move it there, besides where the robot stands.
+NEARER_SPOTS_TRIED = 4
+MOVER_PLACES_TRIED = 4
 #: How many arm configurations after the start along the straight joint move to a source's way
 #: in a resolver checks (the move from a parked arm sweeps the most room).
 TAKE_PATH_SAMPLES = 11
@@ -345,8 +350,11 @@ class ResolvePour(ResolverLeaf):
                                      "to pour (stand)"),
         Param("allow_short", "bool", True, "whether, when no pour found can tip the source "
               f"{EMPTYING_EXTRA_DEG:.0f} deg past its angle (to empty it), one that cannot may be chosen"),
+        Param("move_target", "bool", False, "instead of a pour from here: where to put the target down nearer an "
+              "edge of its worktop so that a pour into it is found there (target_at), and the arm and the place to "
+              "stand at to move it (target_arm, target_stand)"),
     )
-    OUTPUTS = ("pour_arm", "pour", "held", "stand", "source_stand")
+    OUTPUTS = ("pour_arm", "pour", "held", "stand", "source_stand", "target_arm", "target_stand", "target_at")
 
     def resolve(self) -> None:
         world = self.context.world
@@ -373,6 +381,21 @@ class ResolvePour(ResolverLeaf):
         # a source held is put back from where the robot stood when it took it
         taken_at = self.memory.picked_at.get(source.name, here_pose(world)) if holder else None
         ask = PourAsk(arms, side, avoided, source, target, float(angle), holder)
+        if self.value("move_target"):
+            self._move_target(ask, where)
+            return
+        here_reasons, nearest = self._search_any(ask, candidates, points, moving, taken_at)
+        if here_reasons is None:
+            return
+        raise NodeFailure("; ".join(here_reasons) + ("; and from no place to stand along the worktop"
+                                                      + from_the_nearest(self, nearest, candidates, dict(zip((source.name, target.name), points)))
+                                                      + ", nor from one to take the source "
+                                                      "and one to pour" if moving else ""))
+
+    def _search_any(self, ask: PourAsk, candidates: list[np.ndarray], points: list[np.ndarray], moving: bool,
+                    taken_at: np.ndarray | None) -> tuple[list[str] | None, tuple | None]:
+        """:meth:`_search` for a pour that can empty the source; for one that cannot, when there
+        is no other and ``allow_short`` lets it."""
         self._must_empty, self._tips_short = True, False
         here_reasons, nearest = self._search(ask, candidates, points, moving, taken_at)
         if here_reasons is not None and self._tips_short and self.value("allow_short"):
@@ -380,12 +403,67 @@ class ResolvePour(ResolverLeaf):
             # than none (what is left in the source is measured after)
             self._must_empty = False
             here_reasons, nearest = self._search(ask, candidates, points, moving, taken_at)
-        if here_reasons is None:
+        return here_reasons, nearest
+
+    def _move_target(self, ask: PourAsk, where: np.ndarray) -> None:
+        """Write where to put the target nearer an edge (the nearest spot first, NEARER_SPOTS_TRIED
+        of them), from which place and with which free arm it can be taken and put there, such
+        that a pour into it is found with it there (rehearsed in full, as ``move`` would)."""
+        world, target = self.context.world, ask.target
+        if ask.holder is not None:
+            raise NodeFailure(f"the {ask.source.name} is held already: a target is moved nearer before it is taken")
+        if "pick_up" not in target.knowledge.affordances:
+            raise NodeFailure(f"the {target.name} cannot be picked up to be put nearer")
+        at = world.detect(target.name)
+        spots = nearer_spots(self, target.name, stand_candidates(self, [at.translation])[1:])
+        if not spots:
+            raise NodeFailure(f"there is no free spot for the {target.name} nearer an edge the robot can stand at")
+        reasons = []
+        for spot in spots[:NEARER_SPOTS_TRIED]:
+            moved = pin.SE3(at.rotation, spot)
+            xy = [round(float(spot[0]), 4), round(float(spot[1]), 4)]
+            mover = self._mover(ask.arms, target, at, moved)
+            if isinstance(mover, str):
+                reasons.append(f"at {xy}: {mover}")
+                continue
+            with moved_to(self, target.name, moved):
+                points = [where, spot]
+                why, _ = self._search_any(ask, stand_candidates(self, points), points, True, None)
+            if why is not None:
+                reasons.append(f"at {xy}: no pour into it from anywhere ({why[0]})")
+                continue
+            arm, stand = mover
+            self.write("target_arm", arm)
+            self.write("target_stand", stand_value(stand))
+            self.write("target_at", xy)
+            self.feedback_message = (f"put the {target.name} at {xy} with the {arm} arm, standing at "
+                                     f"{stand_value(stand)['xy']}; then " + self.feedback_message)
             return
-        raise NodeFailure("; ".join(here_reasons) + ("; and from no place to stand along the worktop"
-                                                      + from_the_nearest(self, nearest, candidates, dict(zip((source.name, target.name), points)))
-                                                      + ", nor from one to take the source "
-                                                      "and one to pour" if moving else ""))
+        raise NodeFailure(f"no pour into the {target.name} moved nearer an edge: " + "; ".join(reasons))
+
+    def _mover(self, arms: list[str], target: Any, at: pin.SE3, moved: pin.SE3) -> tuple[str, np.ndarray] | str:
+        """The arm and the place to stand at (here first, then the nearest along the worktop)
+        from which the target at ``at`` can be taken from the side, lifted, and put down at
+        ``moved``; else why not from the nearest place tried."""
+        ends = [at.translation, moved.translation]
+        stands = [s for k, s in enumerate(stand_candidates(self, ends)) if k == 0 or within_reach(self, s, ends)]
+        why = "no place to stand along the worktop has both in reach"
+        for stand in stands[:MOVER_PLACES_TRIED + 1]:
+            with standing_at(self, stand):
+                for arm in arms:
+                    before, grasp, lifted = side_pickup(self.context.world, target, at, None,
+                                                        lambda pose: gripper_reach(self, arm, pose).success)
+                    problem = self._cannot_take(arm, target, [(f"the way to the {target.name}", before),
+                                                              (f"the {target.name}", grasp),
+                                                              (f"the {target.name} lifted", lifted)])
+                    if problem is None:
+                        put = pin.SE3(grasp.rotation, grasp.translation + (moved.translation - at.translation))
+                        over = pin.SE3(put.rotation, put.translation + np.array([0.0, 0.0, LIFT_M]))
+                        _, problem = reach_each(self, arm, [("over where it goes", over), ("where it goes", put)])
+                    if problem is None:
+                        return arm, stand
+                    why = f"with the {arm} arm from {stand_value(stand)['xy']}: {problem}"
+        return why
 
     def _search(self, ask: PourAsk, candidates: list[np.ndarray], points: list[np.ndarray], moving: bool,
                 taken_at: np.ndarray | None) -> tuple[list[str] | None, tuple | None]:

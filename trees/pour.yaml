@@ -4,8 +4,10 @@ doc: >
   held, bring its lip over the target from one side, tilt, let it flow, tilt back, check
   what arrived, put the source back. When the arm or side asked for cannot reach, any arm
   and side that can, driving to where the source is in reach and then to where the pour is
-  when they are not in reach from where the robot stands; when the arm that takes the source does not move, the other one; when the target is not where the source was brought, or the way there
-  does not exist any more, look again, plan again and bring it again.
+  when they are not in reach from where the robot stands; when the target is too far into its
+  worktop for a pour from anywhere, put it nearer an edge first; when the arm that takes the
+  source does not move, the other one; when the target is not where the source was brought, or
+  the way there does not exist any more, look again, plan again and bring it again.
 params:
   source: {required: true, type: object, doc: the container to pour from}
   target: {required: true, type: object, doc: the container to pour into}
@@ -24,6 +26,17 @@ root:
             # from where the robot can drive to (one that cannot empty it when there is no other)
             - resolve_pour: {name: any_arm_or_side, source: $source, target: $target, angle_deg: $angle_deg,
                              move: true}
+            # no pour reaches the target from anywhere (too far in): put it nearer an edge first
+            - sequence:
+                name: target_nearer
+                children:
+                  - resolve_pour: {name: where_to_put_the_target, source: $source, target: $target,
+                                   angle_deg: $angle_deg, move_target: true}
+                  - move_base: {name: to_the_target, pose: "{target_stand}"}
+                  - subtree: {tree: pick_up, with: {object: $target, arm: "{target_arm}"}}
+                  - subtree: {tree: place, with: {arm: "{target_arm}", at: "{target_at}"}}
+                  - resolve_pour: {name: with_the_target_nearer, source: $source, target: $target,
+                                   angle_deg: $angle_deg, move: true}
       # where the source is in reach (where it stands, if there), then where the pour is (the
       # same place when one has both in reach)
       - move_base: {name: to_the_source, pose: "{source_stand}"}

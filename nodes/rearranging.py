@@ -1,0 +1,116 @@
+"""Moving an object nearer an edge of its worktop: where to put it, and the world as it would
+be with it there.
+
+A pour into a target further into a worktop than an arm can tip a source over (about 0.35 m
+from an edge with the torso at 0.2 m) cannot be done from anywhere along it; a person, and a
+PR2, would first move the target nearer. ``resolve_pour`` with ``move_target`` looks for a
+spot for it here and rehearses the pour as it would be with the target there.
+"""
+
+from __future__ import annotations
+
+import math
+from contextlib import contextmanager
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from cutpour.scene_checks import basin_outline, footprint_outline, surface_outline
+
+from .collisions import surface_under
+
+__all__ = ["nearer_spots", "moved_to", "NEARER_IN_M", "NEARER_CLEAR_M", "NEARER_SLIDES_M"]
+
+#: How far from the edge a target moved nearer is put (m, its centre): well inside the reach
+#: of a pour from that edge.
+NEARER_IN_M = 0.20
+#: How far a spot keeps the moved object's footprint from every other object's and from the
+#: sink basin (m): room for the fingers that put it down and for the source beside it.
+NEARER_CLEAR_M = 0.08
+#: How far along the edge a spot is slid, either way, when straight in from the object the
+#: place is taken (m, the nearest first).
+NEARER_SLIDES_M = (0.0, 0.12, -0.12, 0.24, -0.24)
+#: How much nearer an edge a spot must be than the object is (m): a move that gains less
+#: does not bring a pour into reach.
+NEARER_GAIN_M = 0.05
+#: How far a footprint keeps inside the worktop's edge (m).
+EDGE_KEEP_M = 0.04
+
+
+def nearer_spots(leaf: Any, name: str, stands: list[np.ndarray]) -> list[np.ndarray]:
+    """Where object ``name`` could be put nearer an edge of the worktop it stands on: for each
+    edge the robot can stand at (one of ``stands``, the places ``stand_candidates`` gives, faces
+    it), NEARER_IN_M in from it, straight in from where the object is or slid along, its
+    footprint inside the worktop, off the basin, and NEARER_CLEAR_M clear of every other
+    object seen; the least far from where it is first. World (x, y, z): the height it stands
+    at now."""
+    world = leaf.context.world
+    kitchen = leaf.context.kitchen
+    pose = world.detect(name)
+    surface = surface_under(leaf, pose)
+    if kitchen is None or surface is None:
+        return []
+    top = kitchen.surfaces[surface]
+    inside = surface_outline(top.center, top.size).buffer(-EDGE_KEEP_M)
+    basin = basin_outline(kitchen) if kitchen.sink is not None and kitchen.sink.surface == surface else None
+    seen = world.perceive(name)
+    others = []
+    for other in world.visible():
+        if other == name:
+            continue
+        held = [arm for arm in ("left", "right") if world.holding(arm) == other]
+        if held:
+            continue
+        there = world.detect(other)
+        others.append(footprint_outline(world.perceive(other).knowledge, tuple(there.translation[:2]), there.rotation))
+    (cx, cy), (sx, sy) = top.center, top.size
+    # (the axis across the edge, its coordinate, the way in, the yaw of a base facing it)
+    sides = [(0, cx - sx / 2, 1.0, 0.0), (0, cx + sx / 2, -1.0, math.pi),
+             (1, cy - sy / 2, 1.0, math.pi / 2), (1, cy + sy / 2, -1.0, -math.pi / 2)]
+    edges = [(axis, edge, inward) for axis, edge, inward, yaw in sides
+             if any(abs(math.remainder(float(p[2]) - yaw, 2 * math.pi)) < 1e-6 for p in stands)]
+    spots = []
+    for axis, edge, inward in edges:
+        if inward * (pose.translation[axis] - edge) < NEARER_IN_M + NEARER_GAIN_M:
+            continue  # near that edge already
+        for slide in NEARER_SLIDES_M:
+            xy = np.array(pose.translation[:2], dtype=float)
+            xy[axis] = edge + inward * NEARER_IN_M
+            xy[1 - axis] += slide
+            outline = footprint_outline(seen.knowledge, tuple(xy), pose.rotation)
+            if not outline.within(inside):
+                continue
+            if basin is not None and outline.distance(basin) < NEARER_CLEAR_M:
+                continue
+            if any(outline.distance(o) < NEARER_CLEAR_M for o in others):
+                continue
+            spots.append(np.array([xy[0], xy[1], pose.translation[2]]))
+    spots.sort(key=lambda s: float(np.linalg.norm(s[:2] - pose.translation[:2])))
+    return spots
+
+
+class _Moved:
+    """The robot's senses as they would be with one object elsewhere: what a resolver checks
+    a task with before it moves the object there."""
+
+    def __init__(self, world: Any, name: str, pose: pin.SE3):
+        self._senses, self._name, self._pose = world, name, pose
+
+    def detect(self, name: str) -> pin.SE3:
+        return self._pose if name == self._name else self._senses.detect(name)
+
+    def __getattr__(self, attribute: str) -> Any:
+        return getattr(self._senses, attribute)
+
+
+@contextmanager
+def moved_to(leaf: Any, name: str, pose: pin.SE3):
+    """Within it, ``leaf`` (and the helpers it calls) see object ``name`` at ``pose``."""
+    context = leaf.context
+    world = context.world
+    context.world = _Moved(world, name, pose)
+    try:
+        yield
+    finally:
+        context.world = world
