@@ -418,28 +418,44 @@ class ResolvePour(ResolverLeaf):
         spots = nearer_spots(self, target.name, stand_candidates(self, [at.translation])[1:])
         if not spots:
             raise NodeFailure(f"there is no free spot for the {target.name} nearer an edge the robot can stand at")
-        reasons = []
-        for spot in spots[:NEARER_SPOTS_TRIED]:
-            moved = pin.SE3(at.rotation, spot)
+        reasons: dict[int, str] = {}
+        movers: dict[int, tuple[str, np.ndarray]] = {}
+        # a spot from which a pour can empty the source first; then, if allowed, one that cannot
+        found = None
+        short: list[int] = []
+        for emptying in (True, False):
+            if not emptying and not self.value("allow_short"):
+                break
+            for k in range(min(len(spots), NEARER_SPOTS_TRIED)) if emptying else short:
+                if k not in movers:
+                    mover = self._mover(ask.arms, target, at, pin.SE3(at.rotation, spots[k]))
+                    if isinstance(mover, str):
+                        reasons[k] = mover
+                        continue
+                    movers[k] = mover
+                self._must_empty, self._tips_short = emptying, False
+                with moved_to(self, target.name, pin.SE3(at.rotation, spots[k])):
+                    points = [where, spots[k]]
+                    why, _ = self._search(ask, stand_candidates(self, points), points, True, None)
+                if why is None:
+                    found = k
+                    break
+                if self._tips_short:
+                    short.append(k)
+                reasons[k] = "no pour into it from anywhere" + (f" ({why[0]})" if why else "")
+            if found is not None:
+                break
+        if found is not None:
+            spot, (arm, stand) = spots[found], movers[found]
             xy = [round(float(spot[0]), 4), round(float(spot[1]), 4)]
-            mover = self._mover(ask.arms, target, at, moved)
-            if isinstance(mover, str):
-                reasons.append(f"at {xy}: {mover}")
-                continue
-            with moved_to(self, target.name, moved):
-                points = [where, spot]
-                why, _ = self._search_any(ask, stand_candidates(self, points), points, True, None)
-            if why is not None:
-                reasons.append(f"at {xy}: no pour into it from anywhere ({why[0]})")
-                continue
-            arm, stand = mover
             self.write("target_arm", arm)
             self.write("target_stand", stand_value(stand))
             self.write("target_at", xy)
             self.feedback_message = (f"put the {target.name} at {xy} with the {arm} arm, standing at "
                                      f"{stand_value(stand)['xy']}; then " + self.feedback_message)
             return
-        raise NodeFailure(f"no pour into the {target.name} moved nearer an edge: " + "; ".join(reasons))
+        raise NodeFailure(f"no pour into the {target.name} moved nearer an edge: " + "; ".join(
+            f"at [{spots[k][0]:.2f}, {spots[k][1]:.2f}]: {why}" for k, why in sorted(reasons.items())))
 
     def _mover(self, arms: list[str], target: Any, at: pin.SE3, moved: pin.SE3) -> tuple[str, np.ndarray] | str:
         """The arm and the place to stand at (here first, then the nearest along the worktop)

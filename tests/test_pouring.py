@@ -228,3 +228,29 @@ def test_a_motion_may_not_tip_a_held_cup_with_beads_in_it(beads: int, pours: boo
         assert re.fullmatch(rf"it would tip the cup1 69 deg with 30 beads in it \(at most {CARRY_TILT_MAX_DEG:.0f} "
                             r"deg while carried\)", problem), problem
     assert leaf.tipping(np.linspace(start, start, 5)) is None  # held still, upright
+
+
+@pytest.mark.parametrize("name", by_scenario("pour_target_far_in"))
+def test_a_target_too_far_in_is_put_nearer_the_edge_before_the_pour(name: str) -> None:
+    """In pour_target_far_in cup2 is 0.42 m into the island and 0.48 m from its far side, further
+    in than a tilt reaches from anywhere along it: the robot first takes cup2 and puts it
+    down upright 0.2 m in from the near edge (before it takes cup1, with nothing in it), then
+    pours into it there."""
+    from cutpour.nodes.rearranging import NEARER_IN_M
+
+    report, _, _, out = scenario_run(name)
+    assert report.expect["passed"], (report.expect, report.failures)
+    states = np.load(out / "states.npz")
+    names = list(states["object_names"])
+    held = states["held"]
+    cup1_held = np.flatnonzero((held == names.index("cup1")).any(axis=1))
+    cup2_held = np.flatnonzero((held == names.index("cup2")).any(axis=1))
+    assert len(cup2_held) > 0 and cup2_held.max() < cup1_held.min()  # moved first, then the pour
+    near_edge = -0.68
+    start, end = states["cup2.pose"][0, :3], states["cup2.pose"][-1, :3]
+    assert abs((near_edge - end[0]) - NEARER_IN_M) < 0.02  # put down where the resolver chose
+    assert np.linalg.norm(end[:2] - start[:2]) > 0.15
+    xyzw = states["cup2.pose"][-1, 3:7]
+    assert 1 - 2 * (xyzw[0] ** 2 + xyzw[1] ** 2) > math.cos(math.radians(3.0))  # upright
+    (pour,) = report.outcome["pours"]
+    assert pour["in_target"] >= 0.9
