@@ -45,6 +45,11 @@ INFLUENCE_M = 0.05
 TOUCH = -math.inf
 #: The fraction of the way to its floor a pair may close in one IK step (a velocity damper).
 _DAMPER = 0.5
+#: How far above the safety margin the IK's constraints hold a pair that keeps it (m): they are
+#: linear in the step and the distance is not, so a pair held at the margin ended a hair under
+#: it, and the check of the path refused the motion ("would pass 5 mm from the sink_area (it
+#: keeps 5 mm)"). Pairs with a floor of their own (a blade over its board) are held at it.
+AIM_ABOVE_MARGIN_M = 0.0005
 
 
 def pr2_srdf_path() -> Path:
@@ -351,7 +356,8 @@ class CollisionScene:
                 linear = jacobian[:3] - pin.skew(lever) @ jacobian[3:]
                 row += sign * (near.normal @ linear)
             rows.append(-row)
-            bounds.append(_DAMPER * (near.distance_m - near.floor_m))
+            aim = near.floor_m + (AIM_ABOVE_MARGIN_M if near.floor_m == SAFETY_MARGIN_M else 0.0)
+            bounds.append(_DAMPER * (near.distance_m - aim))
         if not rows:
             return None
         return np.array(rows), np.array(bounds)
