@@ -40,6 +40,7 @@ class Memory:
     picked_at: dict[str, Any] = field(default_factory=dict)  # where the base stood (x, y, yaw)
     let_go: dict[str, str] = field(default_factory=dict)
     tipped_deg: dict[str, float] = field(default_factory=dict)  # how far each arm's source is tipped now
+    tip_stopped: dict[str, str] = field(default_factory=dict)  # why a tilt could tip its source no further
 
 
 class MissingInput(Exception):

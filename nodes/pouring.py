@@ -761,6 +761,7 @@ class Tilt(MotionLeaf):
                                self.frame_pose(frame), upright)
         pause, settle = float(self.value("pause")), float(self.value("settle"))
         self.memory.tipped_deg.pop(arm, None)
+        self.memory.tip_stopped.pop(arm, None)
 
         def tipped() -> None:
             self.memory.tipped_deg[arm] = angle
@@ -802,8 +803,10 @@ class Tilt(MotionLeaf):
                                     f"tip {step_deg:.0f} deg further", **POURING)]
             try:
                 return line[0].plan(positions)
-            except NodeFailure:  # as far as the arm tips it: what is left is measured after
+            except NodeFailure as failure:  # as far as the arm tips it: what is left is measured after
                 line.clear()
+                tipped = self.memory.tipped_deg.get(arm, 0.0)
+                self.memory.tip_stopped.setdefault(arm, f"tipped {tipped:.0f} deg, no further: {failure}")
                 return None
 
         def then() -> None:
@@ -898,6 +901,10 @@ class CheckPour(Leaf):
         left = world.beads_seen(source.name) / counts["source"]
         self.feedback_message = (f"{arrived * 100:.0f}% in the {target.name}, {left * 100:.0f}% left in the "
                                  f"{source.name}, {max(0.0, 1 - arrived - left) * 100:.0f}% elsewhere")
+        arm = next((a for a in ("left", "right") if world.holding(a) == source.name), None)
+        stopped = self.memory.tip_stopped.get(arm) if arm else None
+        if left > 0 and stopped:
+            self.feedback_message += f" (the tilt {stopped})"
         return Status.SUCCESS if arrived >= float(self.value("min")) else Status.FAILURE
 
 
