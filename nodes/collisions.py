@@ -291,7 +291,11 @@ class Rehearsal:
 
     def path_clash(self, start: np.ndarray, end: np.ndarray, samples: int) -> Any:
         """The first collision along the straight joint move from ``start`` to ``end``, checked
-        at ``samples`` configurations after the start (None: clear)."""
+        at ``samples`` configurations after the start (None: clear); a continuous joint turns
+        the short way, as ``joint_motion`` turns it."""
+        wrap = self.leaf.robot.continuous
+        end = np.array(end, dtype=float)
+        end[wrap] += 2 * math.pi * np.round((start[wrap] - end[wrap]) / (2 * math.pi))
         for f in np.linspace(0.0, 1.0, samples + 1)[1:]:
             hit = self.clash(start + f * (end - start))
             if hit is not None:

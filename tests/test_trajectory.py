@@ -98,6 +98,23 @@ def test_both_grippers_move_together(pr2: RobotModel) -> None:
         assert np.linalg.norm(pr2.frame_pose(motion.final, f).translation - goal.translation) < 1e-4
 
 
+def test_a_joint_motion_turns_a_continuous_joint_the_short_way(pr2: RobotModel) -> None:
+    """An IK solution from a random seed can put the wrist roll a whole turn from where it is
+    at the same pose: the move there turns it the short way, to the same gripper pose, instead
+    of spinning what the gripper holds through 360 degrees."""
+    a = pr2.neutral()
+    b = a.copy()
+    roll, flex = pr2.joint_index("r_wrist_roll_joint"), pr2.joint_index("r_elbow_flex_joint")
+    b[roll] += 2 * np.pi + 0.3
+    b[flex] -= 0.2  # a bounded joint goes where it is told
+    motion = joint_motion(pr2, a, b)
+    assert motion.final[roll] == pytest.approx(a[roll] + 0.3)
+    assert motion.final[flex] == pytest.approx(b[flex])
+    assert np.abs(np.diff(motion.positions[:, roll])).sum() == pytest.approx(0.3)
+    gripper = "r_gripper_tool_frame"
+    assert np.allclose(pr2.frame_pose(motion.final, gripper).homogeneous, pr2.frame_pose(b, gripper).homogeneous)
+
+
 def test_joint_motion_is_timed_by_the_slowest_joint(pr2: RobotModel) -> None:
     a = pr2.neutral()
     b = a.copy()
