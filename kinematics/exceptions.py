@@ -58,7 +58,8 @@ class MotionError(KinematicsError):
     """A Cartesian motion cannot be executed as asked: the reason says where and why.
 
     ``waypoint`` is the index of the first waypoint that failed (of ``waypoints``),
-    ``position_error_m`` / ``rotation_error_rad`` what remained there, when known.
+    ``position_error_m`` / ``rotation_error_rad`` what remained there, and ``positions`` the
+    joint positions the IK got to (what held it back is to be found there), when known.
     """
 
     def __init__(
@@ -69,8 +70,10 @@ class MotionError(KinematicsError):
         waypoints: int | None = None,
         position_error_m: float | None = None,
         rotation_error_rad: float | None = None,
+        positions: "object | None" = None,
     ):
         self.reason = reason
+        self.positions = positions
         self.waypoint = waypoint
         self.waypoints = waypoints
         self.position_error_m = position_error_m

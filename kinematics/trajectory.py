@@ -159,6 +159,7 @@ def cartesian_motion(
                 f"waypoint {k}/{n} of the motion of {', '.join(frames)} is out of reach: {result.reason}",
                 waypoint=k, waypoints=n,
                 position_error_m=result.position_error_m, rotation_error_rad=result.rotation_error_rad,
+                positions=result.positions,
             )
         delta = result.positions - waypoints[-1]
         worst = int(np.argmax(np.abs(delta)))

@@ -191,6 +191,25 @@ def scene_object(leaf: Leaf, name: str) -> Any:
     return seen
 
 
+#: A pair this near its floor where a line's IK stopped held the IK back (m).
+HELD_BACK_M = 0.001
+
+
+def held_back(guard: Guard, error: MotionError) -> str:
+    """What kept a straight line's IK from its waypoint, in words (" (held back keeping clear:
+    the right upper arm is 5 mm from the island (it keeps 5 mm))"): the pair nearest its floor where the IK
+    stopped, when within HELD_BACK_M of it; "" when nothing was that near (a joint limit, or
+    the end of the reach)."""
+    if error.positions is None:
+        return ""
+    found = [p for p in guard.scene.proximities(np.asarray(error.positions, dtype=float), guard.allowed, guard.moving,
+                                                 within=HELD_BACK_M) if math.isfinite(p.floor_m)]
+    near = min(found, key=lambda p: p.distance_m - p.floor_m, default=None)
+    if near is None or near.distance_m - near.floor_m > HELD_BACK_M:
+        return ""
+    return f" (held back keeping clear: {near.describe('is')})"
+
+
 class ResolverLeaf(Leaf):
     """A leaf that decides in one tick (fills in what a description leaves open): subclasses
     implement :meth:`resolve`, which writes its outputs or raises NodeFailure."""
@@ -351,7 +370,7 @@ class MotionLeaf(Leaf):
                                               active=self.arm_mask(arm), avoid=guard.constraints,
                                               **{**SPEED, "path_tolerance_m": PATH_TOLERANCE_M, **options})
             except MotionError as error:
-                raise NodeFailure(f"{what}: {error.reason}") from None
+                raise NodeFailure(f"{what}: {error.reason}{held_back(guard, error)}") from None
             check = guard.check(trajectory.positions)
             if check.collision is not None:
                 raise NodeFailure(f"{what}: {check.collision.describe()}")

@@ -189,3 +189,24 @@ def test_proximity_words() -> None:
         "the right upper arm would pass 120 mm into the sink_area"
     assert "keeps 5 mm" in Proximity(0.002, "cup1", "cup2").describe()
     assert not math.isinf(SAFETY_MARGIN_M)
+
+
+def test_a_line_the_counter_holds_back_says_what_held_it(pr2) -> None:
+    """The IK of a straight line into the counter stops at the margin: the failure names the
+    pair that held it there, not only the millimetres left; one that nothing held names none."""
+    from cutpour.nodes.collisions import Guard
+    from cutpour.nodes.motion import held_back
+
+    scene = _counter_scene(pr2, top_m=0.70)
+    mask = pr2.joint_mask(PR2_ARM_JOINTS["right"])
+    start = pr2.parked(pr2.neutral())
+    frame = "r_gripper_tool_frame"
+    here = pr2.frame_pose(start, frame)
+    reach = pin.SE3(here.rotation, np.array([0.75, -0.2, 0.62]))  # 8 cm under the counter's top
+    guard = Guard(scene, Allowance(), mask)
+    with pytest.raises(MotionError) as stopped:
+        cartesian_motion(pr2, start, {frame: reach}, active=mask, max_joint_step_rad=0.5, avoid=guard.constraints)
+    words = held_back(guard, stopped.value)
+    assert words.startswith(" (held back keeping clear: the right ") and "the island" in words, words
+    assert held_back(guard, MotionError("out of reach", positions=start)) == ""  # parked, nothing near
+    assert held_back(guard, MotionError("out of reach")) == ""
