@@ -39,7 +39,7 @@ REQUIRED: Any = _Required()
 #: the scenario (checked against the scenario's objects when the tree runs in one); ``key``
 #: a blackboard key (see :data:`KEY_PATTERN`).
 TYPE_WORDS = {"str": "a string", "int": "an integer", "float": "a number", "bool": "true or false",
-              "list": "a list", "dict": "a mapping", "any": "a value",
+              "list": "a list", "dict": "a mapping", "any": "a value", "xy": "a point [x, y] (m)",
               "object": "the name of an object of the scenario", "key": "a blackboard key"}
 _TYPES = tuple(TYPE_WORDS)
 
@@ -89,7 +89,7 @@ class Param:
     """One declared parameter of a node type."""
 
     name: str
-    type: str = "any"  # str, int, float, bool, list, dict, any
+    type: str = "any"  # str, int, float, bool, list, dict, any, object, key, xy
     default: Any = REQUIRED
     doc: str = ""
     unit: str = ""
@@ -141,6 +141,10 @@ def check_value(param: Param, value: Any) -> str | None:
         "list": isinstance(value, list),
         "dict": isinstance(value, dict),
         "any": True,
+        # a point; null where the parameter's default is null (nowhere given)
+        "xy": (value is None and param.default is None) or (
+            isinstance(value, list) and len(value) == 2
+            and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value)),
     }[kind]
     if not ok:
         return "not a blackboard key (letters, digits and _, not starting with a digit)" if kind == "key" \

@@ -24,6 +24,9 @@ def _param_schema(param: Param) -> dict[str, Any]:
         schema["type"] = _JSON_TYPES[param.type]
     if param.type == "key":
         schema["pattern"] = "^" + KEY_PATTERN + "$"
+    if param.type == "xy":
+        schema["type"] = ["array", "null"] if param.default is None else "array"
+        schema.update(items={"type": "number"}, minItems=2, maxItems=2)
     if param.choices:
         schema["enum"] = list(param.choices)
     if param.minimum is not None:

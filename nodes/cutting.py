@@ -929,7 +929,7 @@ class Place(MotionLeaf):
     and let go."""
 
     NODE_TYPE = "place"
-    PARAMS = (ARM, Param("at", "any", None, "where to put it down instead: [x, y] on the worktop it was taken "
+    PARAMS = (ARM, Param("at", "xy", None, "where to put it down instead: [x, y] on the worktop it was taken "
                          "from, usually \"{target_at}\" (null: where it was taken)"))
 
     def segments(self) -> list[Segment]:
@@ -943,8 +943,6 @@ class Place(MotionLeaf):
             raise NodeFailure(f"the {arm} gripper holds the {name}, which it did not pick up: no place to put it back")
         at = self.value("at")
         if at is not None:
-            if not (isinstance(at, (list, tuple)) and len(at) == 2 and all(isinstance(v, (int, float)) for v in at)):
-                raise NodeFailure(f"place at {at!r}: expected [x, y], where on the worktop to put the {name} (m)")
             start = pin.SE3(start.rotation, np.array([float(at[0]), float(at[1]), start.translation[2]]))
         gripper = self.gripper(arm)
         grasp = start * held.in_gripper.inverse()

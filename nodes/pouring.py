@@ -420,29 +420,25 @@ class ResolvePour(ResolverLeaf):
             raise NodeFailure(f"there is no free spot for the {target.name} nearer an edge the robot can stand at")
         reasons: dict[int, str] = {}
         movers: dict[int, tuple[str, np.ndarray]] = {}
-        # a spot from which a pour can empty the source first; then, if allowed, one that cannot
+        short: list[int] = []  # spots with only pours that cannot empty the source
         found = None
-        short: list[int] = []
-        for emptying in (True, False):
-            if not emptying and not self.value("allow_short"):
-                break
-            for k in range(min(len(spots), NEARER_SPOTS_TRIED)) if emptying else short:
+        tried = range(min(len(spots), NEARER_SPOTS_TRIED))
+        # a spot from which a pour can empty the source first; then, if allowed, one that cannot
+        for emptying, ks in ((True, tried), (False, short if self.value("allow_short") else [])):
+            for k in list(ks):
                 if k not in movers:
                     mover = self._mover(ask.arms, target, at, pin.SE3(at.rotation, spots[k]))
                     if isinstance(mover, str):
                         reasons[k] = mover
                         continue
                     movers[k] = mover
-                self._must_empty, self._tips_short = emptying, False
-                with moved_to(self, target.name, pin.SE3(at.rotation, spots[k])):
-                    points = [where, spots[k]]
-                    why, _ = self._search(ask, stand_candidates(self, points), points, True, None)
+                why = self._pour_into_moved(ask, where, pin.SE3(at.rotation, spots[k]), emptying)
                 if why is None:
                     found = k
                     break
-                if self._tips_short:
+                if emptying and self._tips_short:
                     short.append(k)
-                reasons[k] = "no pour into it from anywhere" + (f" ({why[0]})" if why else "")
+                reasons[k] = why
             if found is not None:
                 break
         if found is not None:
@@ -456,6 +452,18 @@ class ResolvePour(ResolverLeaf):
             return
         raise NodeFailure(f"no pour into the {target.name} moved nearer an edge: " + "; ".join(
             f"at [{spots[k][0]:.2f}, {spots[k][1]:.2f}]: {why}" for k, why in sorted(reasons.items())))
+
+    def _pour_into_moved(self, ask: PourAsk, where: np.ndarray, moved: pin.SE3, emptying: bool) -> str | None:
+        """Why no pour (one that can empty the source, if ``emptying``) is found from anywhere
+        with the target at ``moved``; None when one is (written, as ``move`` writes it, to be
+        planned again once the target is there)."""
+        self._must_empty, self._tips_short = emptying, False
+        with moved_to(self, ask.target.name, moved):
+            points = [where, moved.translation]
+            why, _ = self._search(ask, stand_candidates(self, points), points, True, None)
+        if why is None:
+            return None
+        return "no pour into it from anywhere" + (f" ({why[0]})" if why else "")
 
     def _mover(self, arms: list[str], target: Any, at: pin.SE3, moved: pin.SE3) -> tuple[str, np.ndarray] | str:
         """The arm and the place to stand at (here first, then the nearest along the worktop)
