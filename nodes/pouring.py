@@ -21,9 +21,11 @@ from py_trees.common import Status
 from cutpour.kinematics import (
     PR2_ARM_JOINTS,
     PR2_GRIPPER_FRAMES,
+    FrameTask,
     JointTrajectory,
     MotionError,
     cartesian_motion,
+    solve_pose,
 )
 from cutpour.kinematics.base_motion import base_placement
 from cutpour.kinematics.collision import TOUCH
@@ -33,7 +35,7 @@ from .base import Leaf
 from .collisions import Guard, Rehearsal
 from .rearranging import moved_to, nearer_spots
 from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
-from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, first_that_plans, frame_pose, gripper_reach,
+from .motion import (REACH_TOLERANCE, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, first_that_plans, frame_pose, gripper_reach,
                      held_pose, looked_at, reach_each, scene_object)
 
 __all__ = ["ResolvePour", "Tilt", "TiltBack", "CheckPour", "POURING_LEAVES", "side_grasp", "side_pickup", "lip_frame",
@@ -56,6 +58,10 @@ TIP_STEP_DEG = 15.0  # how much further a tilt tips at a time while contents are
 #: and `tilt` tips further while the wrist feels them (an arm stretched to its wrist's limit
 #: at the tilt pose cannot, and the pour stops short).
 EMPTYING_EXTRA_DEG = 30.0
+#: How many other arm configurations over the tilt-approach a resolver follows the emptying
+#: tip from when the one it rehearsed cannot (seeded IK restarts: reproducible).
+EMPTYING_RESTARTS = 3
+EMPTYING_SEED = 5
 POUR_INSET_M = 0.008  # the lip inside the target's rim at the end of the tilt (m)
 TARGET_TOLERANCE_M = 0.015  # how far the lip may be from where the target wants it before a tilt (m)
 CLEARANCE_M = 0.01  # the source above the target's rim, where it is over it (m)
@@ -639,8 +645,12 @@ class ResolvePour(ResolverLeaf):
             # the vertical on the way, until the gripper points where it pours
             yaw = pour_turn(grasp, direction)
             turn = pin.rpy.rpyToMatrix(0.0, 0.0, yaw)
-            grasp = pin.SE3(turn @ grasp.rotation, grasp.translation)
-            source_pose = pin.SE3(turn @ source_pose.rotation, source_pose.translation)
+            # hand and source turn together, about the source's axis: the grasp stays the same
+            # in the hand (turning the gripper where it is would move the source in it by up
+            # to twice its radius, and every pose planned from it with it)
+            axis = source_pose.translation
+            grasp = pin.SE3(turn @ grasp.rotation, axis + turn @ (grasp.translation - axis))
+            source_pose = pin.SE3(turn @ source_pose.rotation, axis)
             self._turn_deg = math.degrees(yaw)
         lip = lip_in_source(source, direction, source_pose.rotation)
         lip_in_gripper = grasp.actInv(source_pose * lip)
@@ -682,13 +692,32 @@ class ResolvePour(ResolverLeaf):
         mask = robot.joint_mask(PR2_ARM_JOINTS[arm])
         emptied = tilted(turns[-1][1], direction, math.radians(EMPTYING_EXTRA_DEG))
         lines = pour_lines(start, [(pose, speeds) for _, pose, speeds in turns], emptied)
+        over = pin.SE3(start.rotation, start.translation + np.array([0.0, 0.0, ABOVE_TILT_APPROACH_M])) \
+            * lip_in_gripper.inverse()
+        task = FrameTask(PR2_GRIPPER_FRAMES[arm], base.actInv(over))
+        rng = np.random.default_rng(EMPTYING_SEED)
         with self._rehearsal(arm, source, in_gripper) as rehearsal:
-            try:
-                follow(robot, above_at, frame, base, lines, mask, Guard(rehearsal.scene, rehearsal.allowed, mask).constraints)
-            except MotionError as error:
-                return (f"cannot tip the {source.name} {EMPTYING_EXTRA_DEG:.0f} deg past the pour's angle to empty "
-                        f"it ({error.reason})")
-        return None
+            avoid = Guard(rehearsal.scene, rehearsal.allowed, mask).constraints
+            first = None
+            # from the configuration rehearsed, else from a few others over the same pose: near
+            # a singularity one configuration's lines jump where another's do not
+            for attempt in range(1 + EMPTYING_RESTARTS):
+                positions = above_at
+                if attempt > 0:
+                    found = solve_pose(robot, [task], np.where(mask, robot.random_positions(rng), above_at), active=mask,
+                                       max_iterations=400, avoid=avoid, **REACH_TOLERANCE)
+                    if not found.success or rehearsal.clash(found.positions) is not None:
+                        continue
+                    positions = found.positions
+                try:
+                    follow(robot, positions, frame, base, lines, mask, avoid)
+                except MotionError as error:
+                    first = first or error
+                    continue
+                self._above_joints = positions[mask]
+                return None
+        return (f"cannot tip the {source.name} {EMPTYING_EXTRA_DEG:.0f} deg past the pour's angle to empty "
+                f"it ({first.reason})")
 
     def _cannot_take(self, arm: str, source: Any, taking: list[tuple[str, pin.SE3]]) -> str | None:
         """Why ``arm`` cannot take the source from where the robot (as it sees itself) stands:
