@@ -141,15 +141,20 @@ def test_checks_are_close_enough_that_no_point_moves_more_than_a_centimetre(pr2)
     assert len(configurations) > 20  # a 1 rad swing of the shoulder is not checked at its ends only
 
 
+def _line_into_the_counter(pr2):
+    """A counter 0.70 m high, the right arm's joints, the parked arms, the gripper frame and a
+    goal for it 8 cm under the counter's top."""
+    scene = _counter_scene(pr2, top_m=0.70)
+    start = pr2.parked(pr2.neutral())
+    frame = "r_gripper_tool_frame"
+    reach = pin.SE3(pr2.frame_pose(start, frame).rotation, np.array([0.75, -0.2, 0.62]))
+    return scene, pr2.joint_mask(PR2_ARM_JOINTS["right"]), start, frame, reach
+
+
 def test_ik_with_distance_constraints_keeps_the_arm_out_of_the_counter(pr2) -> None:
     """A straight line of the gripper down into the counter: without constraints the arm goes
     in; with them no waypoint comes nearer the counter than the margin (the line stops short)."""
-    scene = _counter_scene(pr2, top_m=0.70)
-    mask = pr2.joint_mask(PR2_ARM_JOINTS["right"])
-    start = pr2.parked(pr2.neutral())
-    frame = "r_gripper_tool_frame"
-    here = pr2.frame_pose(start, frame)
-    reach = pin.SE3(here.rotation, np.array([0.75, -0.2, 0.62]))  # 8 cm under the counter's top
+    scene, mask, start, frame, reach = _line_into_the_counter(pr2)
     plain = cartesian_motion(pr2, start, {frame: reach}, active=mask, max_joint_step_rad=0.5)
     assert scene.clearance(plain.final, moving=mask).distance_m < 0
     allowance = Allowance()
@@ -197,12 +202,7 @@ def test_a_line_the_counter_holds_back_says_what_held_it(pr2) -> None:
     from cutpour.nodes.collisions import Guard
     from cutpour.nodes.motion import held_back
 
-    scene = _counter_scene(pr2, top_m=0.70)
-    mask = pr2.joint_mask(PR2_ARM_JOINTS["right"])
-    start = pr2.parked(pr2.neutral())
-    frame = "r_gripper_tool_frame"
-    here = pr2.frame_pose(start, frame)
-    reach = pin.SE3(here.rotation, np.array([0.75, -0.2, 0.62]))  # 8 cm under the counter's top
+    scene, mask, start, frame, reach = _line_into_the_counter(pr2)
     guard = Guard(scene, Allowance(), mask)
     with pytest.raises(MotionError) as stopped:
         cartesian_motion(pr2, start, {frame: reach}, active=mask, max_joint_step_rad=0.5, avoid=guard.constraints)
