@@ -250,7 +250,8 @@ def test_a_target_too_far_in_is_put_nearer_the_edge_before_the_pour(name: str) -
     start, end = states["cup2.pose"][0, :3], states["cup2.pose"][-1, :3]
     assert abs((near_edge - end[0]) - NEARER_IN_M) < 0.02  # put down where the resolver chose
     assert np.linalg.norm(end[:2] - start[:2]) > 0.15
-    xyzw = states["cup2.pose"][-1, 3:7]
-    assert 1 - 2 * (xyzw[0] ** 2 + xyzw[1] ** 2) > math.cos(math.radians(3.0))  # upright
+    x, y = states["cup2.pose"][-1, 3:5]  # its quaternion's x and y: the axis from the vertical
+    tilt_deg = math.degrees(math.acos(min(1.0, 1 - 2 * (x ** 2 + y ** 2))))
+    assert tilt_deg < 3.0, tilt_deg  # put down upright
     (pour,) = report.outcome["pours"]
     assert pour["in_target"] >= 0.9
