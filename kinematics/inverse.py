@@ -184,9 +184,5 @@ def solve_pose(
         q = pin.integrate(model, q, step)
         q[single_q] = positions[single_v]  # exact, and clamped like positions
 
-    found = best[1]
-    if robot.continuous.any():
-        wrap = robot.continuous
-        found = found.copy()
-        found[wrap] += 2 * math.pi * np.round((seed[wrap] - found[wrap]) / (2 * math.pi))
+    found = robot.nearest_turn(best[1], seed)
     return IKResult(found, success, best[2], best[3], iteration, n_restarts)

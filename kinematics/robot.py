@@ -193,6 +193,14 @@ class RobotModel:
             mask[self.joint_index(name)] = True
         return mask
 
+    def nearest_turn(self, positions: np.ndarray, reference: np.ndarray) -> np.ndarray:
+        """``positions`` with each continuous joint on the turn nearest ``reference`` (the same
+        pose): a move between the two then never spins one through a whole turn."""
+        out = np.array(positions, dtype=float)
+        wrap = self.continuous
+        out[wrap] += 2 * math.pi * np.round((np.asarray(reference, dtype=float)[wrap] - out[wrap]) / (2 * math.pi))
+        return out
+
     def parked(self, positions: np.ndarray, arms: Iterable[str] = ("left", "right")) -> np.ndarray:
         """``positions`` with ``arms`` in the thesis' park posture (:data:`PR2_PARK`); a
         continuous joint takes the turn nearest to where it is, never a spin."""

@@ -187,9 +187,7 @@ def joint_motion(
     A continuous joint turns the short way: an IK solution found from a random seed can be a
     whole turn of the forearm or wrist away from the same pose, a spin nothing held survives."""
     a = robot.clip(robot.check_positions(start, "motion start"))
-    b = robot.clip(robot.check_positions(goal, "motion goal"))
-    wrap = robot.continuous
-    b[wrap] += 2 * math.pi * np.round((a[wrap] - b[wrap]) / (2 * math.pi))
+    b = robot.nearest_turn(robot.clip(robot.check_positions(goal, "motion goal")), a)
     duration = float(np.max(np.abs(b - a) / (robot.velocity_limit * velocity_scale)))
     s = np.linspace(0.0, 1.0, steps + 1)
     return JointTrajectory(robot.joint_names, s * duration, a + s[:, None] * (b - a))

@@ -293,9 +293,7 @@ class Rehearsal:
         """The first collision along the straight joint move from ``start`` to ``end``, checked
         at ``samples`` configurations after the start (None: clear); a continuous joint turns
         the short way, as ``joint_motion`` turns it."""
-        wrap = self.leaf.robot.continuous
-        end = np.array(end, dtype=float)
-        end[wrap] += 2 * math.pi * np.round((start[wrap] - end[wrap]) / (2 * math.pi))
+        end = self.leaf.robot.nearest_turn(end, start)
         for f in np.linspace(0.0, 1.0, samples + 1)[1:]:
             hit = self.clash(start + f * (end - start))
             if hit is not None:

@@ -10,7 +10,6 @@ spot for it here and rehearses the pour as it would be with the target there.
 from __future__ import annotations
 
 import math
-from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
@@ -19,6 +18,7 @@ import pinocchio as pin
 from cutpour.scene_checks import basin_outline, footprint_outline, surface_outline
 
 from .collisions import surface_under
+from .standing import seeing
 
 __all__ = ["nearer_spots", "moved_to", "NEARER_IN_M", "NEARER_CLEAR_M", "NEARER_SLIDES_M"]
 
@@ -59,9 +59,8 @@ def nearer_spots(leaf: Any, name: str, stands: list[np.ndarray]) -> list[np.ndar
     for other in world.visible():
         if other == name:
             continue
-        held = [arm for arm in ("left", "right") if world.holding(arm) == other]
-        if held:
-            continue
+        if any(world.holding(arm) == other for arm in ("left", "right")):
+            continue  # carried: it goes where the hand goes
         there = world.detect(other)
         others.append(footprint_outline(world.perceive(other).knowledge, tuple(there.translation[:2]), there.rotation))
     (cx, cy), (sx, sy) = top.center, top.size
@@ -104,13 +103,6 @@ class _Moved:
         return getattr(self._senses, attribute)
 
 
-@contextmanager
 def moved_to(leaf: Any, name: str, pose: pin.SE3):
     """Within it, ``leaf`` (and the helpers it calls) see object ``name`` at ``pose``."""
-    context = leaf.context
-    world = context.world
-    context.world = _Moved(world, name, pose)
-    try:
-        yield
-    finally:
-        context.world = world
+    return seeing(leaf, _Moved(leaf.context.world, name, pose))

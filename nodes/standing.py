@@ -25,7 +25,7 @@ from cutpour.scene_checks import PR2_BASE_HALF_M, surface_outline
 
 from .collisions import planning_scene, surface_under
 
-__all__ = ["from_the_nearest", "stand_candidates", "standing_at", "stand_value", "here_pose", "within_reach", "SHOULDER_REACH_M", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M"]
+__all__ = ["from_the_nearest", "stand_candidates", "standing_at", "seeing", "stand_value", "here_pose", "within_reach", "SHOULDER_REACH_M", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M"]
 
 #: How far outside a worktop's edge the base's centre stands (m): half the PR2's base and 2 cm
 #: (the base planner keeps 5 mm of the furniture, a drive ends within 1 cm of its goal).
@@ -107,15 +107,21 @@ class _Elsewhere:
 
 
 @contextmanager
-def standing_at(leaf: Any, pose: np.ndarray):
-    """Within it, ``leaf`` (and the helpers it calls) see the world as from base ``pose``."""
+def seeing(leaf: Any, view: Any):
+    """Within it, ``leaf`` (and the helpers it calls) sense the world through ``view``, a
+    wrapper of the senses they had (a resolver's what-if)."""
     context = leaf.context
     world = context.world
-    context.world = _Elsewhere(world, base_placement(pose))
+    context.world = view
     try:
         yield
     finally:
         context.world = world
+
+
+def standing_at(leaf: Any, pose: np.ndarray):
+    """Within it, ``leaf`` (and the helpers it calls) see the world as from base ``pose``."""
+    return seeing(leaf, _Elsewhere(leaf.context.world, base_placement(pose)))
 
 
 #: How far (horizontally) from a shoulder the PR2's gripper reaches (m): a place to stand
