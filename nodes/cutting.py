@@ -20,21 +20,23 @@ from cutpour.kinematics.collision import SAFETY_MARGIN_M, TOUCH
 from cutpour.kinematics.robot import PR2_GRIPPER_OPENING_M
 from cutpour.kinematics import (
     PR2_ARM_JOINTS,
+    PR2_GRIPPER_FRAMES,
     FrameTask,
     MotionError,
     cartesian_motion,
     concatenate,
     joint_motion,
     pose_from_xyz_rpy,
+    solve_pose,
 )
 from cutpour.registry import Param
 
 from .base import Leaf
 from .pouring import beside_target, side_pickup, tilt_approach_segments
-from .collisions import (BLADE_ABOVE_SURFACE_M, GRASP_TIPS_INTO_M, SURFACE_TOUCH_M, Contacts, clear_of_surface,
+from .collisions import (BLADE_ABOVE_SURFACE_M, GRASP_TIPS_INTO_M, SURFACE_TOUCH_M, Contacts, Guard, clear_of_surface,
                          closing_on, cutting, Rehearsal, putting_down, surface_height, surface_under)
 from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
-from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, frame_pose,
+from .motion import (PATH_TOLERANCE_M, REACH_TOLERANCE, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, frame_pose,
                      first_that_plans, gripper_reach, held_pose, looked_at, reach_each, scene_object)
 
 __all__ = [
@@ -59,6 +61,10 @@ HOLD_LEANS_DEG = (30.0, 15.0, 0.0)
 FINGER_HALF_WIDTH_M = 0.0275
 SLICING_SPEED = 0.08  # the blade through the food (m/s)
 BLADE_STOPPED_M = 0.003  # the blade this far above its slice-down pose: the food stopped it (m)
+#: Arm configurations over a slice tried besides the rehearsed one for the straight cut down,
+#: and the seed they are drawn with (reproducible).
+CUT_DOWN_RESTARTS = 3
+CUT_DOWN_SEED = 13
 
 
 def blade_edge(leaf: Leaf, arm: str) -> pin.SE3 | None:
@@ -268,7 +274,11 @@ class ResolveCut(ResolverLeaf):
         self.write("knife_arm", arm)
         self.write("hold_arm", hold_arm)
         self.write("hold_x", float(hold_x))
-        self.write("slices", [{"index": i + 1, "of": len(points), "at": p, "turned": turned}
+        # over the first and the last slice: the knife arm's joints the straight cut down was
+        # found from (approach starts its search there)
+        over = self._over_joints
+        self.write("slices", [{"index": i + 1, "of": len(points), "at": p, "turned": turned,
+                               **({"over_joints": over[i + 1]} if i + 1 in over else {})}
                               for i, p in enumerate(points)])
         self.feedback_message = (f"{len(points)} slices of {thickness * 1000:.0f} mm with the {tool} in the {arm} hand,"
                                  f" the {hold_arm} hand holds" + ("" if stand is candidates[0] else
@@ -445,13 +455,55 @@ class ResolveCut(ResolverLeaf):
             if isinstance(holding, str):
                 return holding
             # the slices one after another, each from the one before, as the blade goes
-            previous = holding
+            previous, slices = holding, []
+            self._over_joints = {}
             for who, what, target, q in reached:
                 if who == arm and what.startswith("slice "):
                     previous = settled(arm, target, q, previous, f"the knife at {what}, the {food.name} held")
                     if isinstance(previous, str):
                         return previous
+                    slices.append((what, target, previous))
+            # over the first and the last slice (after its slice down in the list), the cut
+            # straight down from there, as approach and slice_down go
+            for (what, down, _), (over, up, at) in zip(slices, slices[1:]):
+                if what == over:
+                    problem = self._cannot_cut_down(arm, rehearsal, at, up, down)
+                    if problem is not None:
+                        return f"the knife at {what}, the {food.name} held: {problem}"
+                    self._over_joints[int(what.split()[1])] = self._cut_from
         return None
+
+    def _cannot_cut_down(self, arm: str, rehearsal: Rehearsal, at: np.ndarray, up: pin.SE3, down: pin.SE3
+                         ) -> str | None:
+        """Why the gripper cannot go straight down from ``up`` to ``down`` (the blade from over a
+        slice through it), kept off what it meets, from the configuration ``at`` or a few others
+        over the same pose (None: it can, and ``_cut_from`` is the arm's joints it goes from).
+        Near the end of the reach both poses have IK solutions while no arm motion goes
+        straight from one to the other."""
+        robot, base = self.robot, self.context.world.base
+        mask = robot.joint_mask(PR2_ARM_JOINTS[arm])
+        frame = PR2_GRIPPER_FRAMES[arm]
+        avoid = Guard(rehearsal.scene, rehearsal.allowed, mask).constraints
+        task = FrameTask(frame, base.actInv(up))
+        rng = np.random.default_rng(CUT_DOWN_SEED)
+        first = None
+        for attempt in range(1 + CUT_DOWN_RESTARTS):
+            positions = at
+            if attempt > 0:
+                found = solve_pose(robot, [task], np.where(mask, robot.random_positions(rng), at), active=mask,
+                                   max_iterations=400, avoid=avoid, **REACH_TOLERANCE)
+                if not found.success or rehearsal.clash(found.positions) is not None:
+                    continue
+                positions = found.positions
+            try:
+                cartesian_motion(robot, positions, {frame: base.actInv(down)}, active=mask, avoid=avoid,
+                                 **{**SPEED, "linear_speed": SLICING_SPEED, "path_tolerance_m": PATH_TOLERANCE_M})
+            except MotionError as error:
+                first = first or error
+                continue
+            self._cut_from = positions[mask].round(5).tolist()
+            return None
+        return f"no straight cut down ({first.reason if first else 'no clear arm configuration over it'})"
 
 
 def let_go_of(leaf: Leaf, arm: str, name: str) -> None:
@@ -559,10 +611,13 @@ class PickUp(MotionLeaf):
 
         reach = Segment(f"reach the {thing.name}", self.line_to(arm, gripper, grasp, "grasp", taking).plan, close,
                         contacts=taking)
-        # from above, in a configuration that can go straight down (a cup from the side: where
-        # the move takes it, and a retry looks again when the way in is not there)
-        to = (self.move_to(arm, gripper, above, f"to the {thing.name}") if thing.knowledge.shape.container is not None
-              else self.move_above(arm, gripper, above, reach, f"to the {thing.name}"))
+        # from above, in a configuration that can go straight down
+        # (a container for a pour: first in the configuration its resolver found goes straight in)
+        rehearsed = []
+        if isinstance(pour, dict) and pour.get("take_joints") is not None:
+            rehearsed = [world.joint_positions().copy()]
+            rehearsed[0][self.arm_mask(arm)] = pour["take_joints"]
+        to = self.move_above(arm, gripper, above, reach, f"to the {thing.name}", starts=rehearsed)
         return [
             to,
             reach,
@@ -701,21 +756,28 @@ class Approach(_BladeLeaf):
         down = self.blade_pose(self.height("slice_down"))
         what = f"knife over slice {self.value('slice')['index']}"
         line, move = self.line_to(arm, frame, up, what), self.move_to(arm, frame, up, what)
+        # the cut down as slice_down plans it: kept off the worktop and the other arm
+        cut_down = self.line_to(arm, frame, down, f"slice {self.value('slice')['index']} down",
+                                linear_speed=SLICING_SPEED)
 
         def can_slice_from(positions: np.ndarray) -> bool:
             try:
-                cartesian_motion(self.robot, positions, {frame: self.to_base(down)},
-                                 active=self.arm_mask(arm), **SPEED)
+                cut_down.plan(positions)
                 return True
-            except MotionError:
+            except NodeFailure:
                 return False
 
         # the slice-up pose, in a configuration from which the straight cut down exists: the
         # straight line when near, else IK solutions tried one after another
+        starts = []
+        if self.value("slice").get("over_joints") is not None:  # as resolve_cut found it
+            starts = [self.world.joint_positions().copy()]
+            starts[0][self.arm_mask(arm)] = self.value("slice")["over_joints"]
         plan = self.reach_for(
             arm, line, move, can_slice_from, f"{what}: no arm configuration over the slice can cut straight down",
             seed=int(self.value("slice")["index"]), velocity_scale=SPEED["velocity_scale"],
             try_line=lambda: np.linalg.norm(self.frame_pose(frame).translation - up.translation) <= 0.08,
+            starts=starts,
         )
         return [Segment(what, plan)]
 

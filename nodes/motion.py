@@ -450,10 +450,12 @@ class MotionLeaf(Leaf):
 
         return plan
 
-    def move_above(self, arm: str, frame: str, above: pin.SE3, then: Segment, what: str, seed: int = 0) -> Segment:
+    def move_above(self, arm: str, frame: str, above: pin.SE3, then: Segment, what: str, seed: int = 0,
+                   starts: list[np.ndarray] = ()) -> Segment:
         """A move of ``arm`` to where ``frame`` is at ``above``, in an arm configuration from
         which the motion ``then`` (a grasp's straight way in) can be planned: near the end of
-        the arm's reach, not every configuration over it can go straight down."""
+        the arm's reach, not every configuration over it can go straight down. ``starts``: arm
+        joints to solve from first (a configuration a resolver found can go on)."""
         move = self.move_to(arm, frame, above, what)
 
         def can_go_on(positions: np.ndarray) -> bool:
@@ -464,7 +466,8 @@ class MotionLeaf(Leaf):
                 return False
 
         plan = self.reach_for(arm, move, move, can_go_on, f"{what}: no arm configuration there can go on to "
-                              f"{then.what}", seed=seed, velocity_scale=SPEED["velocity_scale"], try_line=lambda: False)
+                              f"{then.what}", seed=seed, velocity_scale=SPEED["velocity_scale"], try_line=lambda: False,
+                              starts=starts)
         return Segment(what, plan, target=move.target)
 
     def gripper(self, arm: str) -> str:

@@ -35,7 +35,7 @@ from .base import Leaf
 from .collisions import Guard, Rehearsal
 from .rearranging import moved_to, nearer_spots
 from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
-from .motion import (REACH_TOLERANCE, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, first_that_plans, frame_pose, gripper_reach,
+from .motion import (PATH_TOLERANCE_M, REACH_TOLERANCE, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, first_that_plans, frame_pose, gripper_reach,
                      held_pose, looked_at, reach_each, scene_object)
 
 __all__ = ["ResolvePour", "Tilt", "TiltBack", "CheckPour", "POURING_LEAVES", "side_grasp", "side_pickup", "lip_frame",
@@ -62,6 +62,10 @@ EMPTYING_EXTRA_DEG = 30.0
 #: tip from when the one it rehearsed cannot (seeded IK restarts: reproducible).
 EMPTYING_RESTARTS = 3
 EMPTYING_SEED = 5
+#: Arm configurations over a source's way in tried besides the rehearsed one for the straight
+#: way in to its grasp, and the seed they are drawn with (reproducible).
+TAKE_RESTARTS = 3
+TAKE_SEED = 9
 POUR_INSET_M = 0.008  # the lip inside the target's rim at the end of the tilt (m)
 TARGET_TOLERANCE_M = 0.015  # how far the lip may be from where the target wants it before a tilt (m)
 CLEARANCE_M = 0.01  # the source above the target's rim, where it is over it (m)
@@ -601,6 +605,10 @@ class ResolvePour(ResolverLeaf):
                                         # the resolver found it held, so that the gripper points
                                         # where it pours (0: as it is)
                                         "turn_deg": round(self._turn_deg, 3),
+                                        # the arm's joints over the source's way in, from which
+                                        # the straight way in to its grasp was found (None: held)
+                                        "take_joints": None if self._take_joints is None
+                                        else self._take_joints.round(5).tolist(),
                                         "beads": {"source": world.beads_seen(source.name),
                                                   "target": world.beads_seen(target.name)}})
                     self.feedback_message = f"pour from the {candidate} of the {target.name} with the {arm} arm"
@@ -623,6 +631,7 @@ class ResolvePour(ResolverLeaf):
         if grasp_from is not None:
             carried = world.base * base_placement(grasp_from).inverse()
         self._take_direction = carried.rotation.T @ direction
+        self._take_joints = None
         away = self._take_direction if beside_target(source, target, direction) else None
         takes = []
         if not held:
@@ -728,6 +737,7 @@ class ResolvePour(ResolverLeaf):
             return problem
         with Rehearsal(self, {}, {}, {(f"{arm} gripper", source.name): TOUCH}) as rehearsal:
             start = previous = self.context.world.joint_positions()
+            way_in = None
             for k, (what, pose, found) in enumerate(reached):
                 previous, hit = rehearsal.settle(arm, pose, found, previous)
                 if hit is not None:
@@ -737,7 +747,40 @@ class ResolvePour(ResolverLeaf):
                 hit = rehearsal.path_clash(start, previous, TAKE_PATH_SAMPLES) if k == 0 else None
                 if hit is not None:
                     return f"on the way to the source: {hit.describe('would be')}"
-        return None
+                way_in = previous if k == 0 else way_in
+            return self._cannot_go_in(arm, rehearsal, way_in, taking[0][1], taking[1][1])
+
+    def _cannot_go_in(self, arm: str, rehearsal: Rehearsal, way_in: np.ndarray, before: pin.SE3,
+                      grasp: pin.SE3) -> str | None:
+        """Why the gripper cannot go straight from ``before`` in to the ``grasp``, as pick_up
+        goes (None: it can, and ``_take_joints`` is the arm's configuration at ``before`` it
+        goes from): from ``way_in`` (as rehearsed), else from a few other configurations over
+        the same pose. Near the end of the reach the poses each have an IK solution while no
+        arm motion goes straight from one to the other."""
+        robot, base = self.robot, self.context.world.base
+        mask = robot.joint_mask(PR2_ARM_JOINTS[arm])
+        frame = PR2_GRIPPER_FRAMES[arm]
+        avoid = Guard(rehearsal.scene, rehearsal.allowed, mask).constraints
+        task = FrameTask(frame, base.actInv(before))
+        rng = np.random.default_rng(TAKE_SEED)
+        first = None
+        for attempt in range(1 + TAKE_RESTARTS):
+            positions = way_in
+            if attempt > 0:
+                found = solve_pose(robot, [task], np.where(mask, robot.random_positions(rng), way_in), active=mask,
+                                   max_iterations=400, avoid=avoid, **REACH_TOLERANCE)
+                if not found.success or rehearsal.clash(found.positions) is not None:
+                    continue
+                positions = found.positions
+            try:
+                follow(robot, positions, frame, base, [(grasp, {**SPEED, "path_tolerance_m": PATH_TOLERANCE_M})],
+                       mask, avoid)
+            except MotionError as error:
+                first = first or error
+                continue
+            self._take_joints = positions[mask]
+            return None
+        return f"cannot go straight in to the source's grasp ({first.reason if first else 'no clear arm configuration'})"
 
     def _clash(self, arm: str, source: Any, in_gripper: pin.SE3 | None, reached: list[tuple]
                ) -> tuple[str | None, np.ndarray | None]:
