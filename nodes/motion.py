@@ -47,6 +47,10 @@ LOOKS = 4
 REACH_ATTEMPTS = 24
 #: How high above the higher end a motion that cannot go straight goes over obstacles (m).
 VIA_HEIGHT_M = 0.12
+#: How far beside its goal a motion that can come neither straight nor down from above comes
+#: down, to go in level from there (m): a knife over a slice beside the hand holding the food
+#: meets that hand's palm coming down, not coming in along its own blade.
+SIDE_IN_M = 0.12
 #: How far from upright a motion that is not a pour's tilt may turn a container that has
 #: contents in it (deg): a joint move between two upright poses can swing the gripper through
 #: anything on the way, and a full cup spills from about 30 degrees.
@@ -321,11 +325,13 @@ class MotionLeaf(Leaf):
         return result
 
     def path_to(self, arm: str, frame: str, goal_world: pin.SE3, positions: np.ndarray, goal: np.ndarray,
-                guard: Guard, what: str, velocity_scale: float) -> JointTrajectory:
+                guard: Guard, what: str, velocity_scale: float, sideways: bool = True) -> JointTrajectory:
         """A collision-free motion of ``arm`` from ``positions`` to ``goal`` (where ``frame`` is
         at ``goal_world``): straight in joint space when that is free; else ``frame`` along its
-        straight line with the arm kept off obstacles; else up, across above both ends and down.
-        NodeFailure naming the collision when none is free."""
+        straight line with the arm kept off obstacles; else up, across above both ends and down;
+        else (``sideways``) to SIDE_IN_M beside the goal along one of its frame's level axes,
+        straight or up, across and down, and in level from there. NodeFailure naming the collision when none
+        is free."""
         kin, mask = self.robot, self.arm_mask(arm)
         trajectory = joint_motion(kin, positions, goal, velocity_scale=velocity_scale)
         check = guard.check(trajectory.positions, deepest=True)
@@ -341,6 +347,17 @@ class MotionLeaf(Leaf):
             [pin.SE3(here.rotation, np.array([*here.translation[:2], height])),
              pin.SE3(goal_world.rotation, np.array([*goal_world.translation[:2], height])), goal_world],
         ]
+        if sideways:
+            for axis in goal_world.rotation.T:
+                level = np.array([axis[0], axis[1], 0.0])
+                if np.linalg.norm(level) < 0.5:  # nearly vertical: no way in level along it
+                    continue
+                for side in (level, -level):
+                    beside = goal_world.translation + SIDE_IN_M * side / np.linalg.norm(side)
+                    routes.append([pin.SE3(goal_world.rotation, beside), goal_world])
+                    routes.append([pin.SE3(here.rotation, np.array([*here.translation[:2], height])),
+                                   pin.SE3(goal_world.rotation, np.array([*beside[:2], height])),
+                                   pin.SE3(goal_world.rotation, beside), goal_world])
         for route in routes:
             try:
                 pieces, start = [], positions
@@ -442,10 +459,17 @@ class MotionLeaf(Leaf):
                 if not then_possible(result.positions):
                     continue
                 try:
-                    return self.path_to(arm, frame, goal, positions, result.positions, guard, move.what,
-                                        velocity_scale)
+                    # the ways round (beside the goal) only to configurations found near
+                    # where the arm is or as rehearsed: tried for every random one, they
+                    # would multiply the time a reach that cannot be made takes
+                    trajectory = self.path_to(arm, frame, goal, positions, result.positions, guard, move.what,
+                                              velocity_scale, sideways=attempt <= len(given))
                 except NodeFailure as problem:
                     last = problem
+                    continue
+                # a way round may arrive in another configuration of the same pose
+                if then_possible(trajectory.final):
+                    return trajectory
             raise NodeFailure(failure + (f" ({last})" if last else ""))
 
         return plan
