@@ -1008,9 +1008,11 @@ class Place(MotionLeaf):
             start = pin.SE3(start.rotation, np.array([float(at[0]), float(at[1]), start.translation[2]]))
         gripper = self.gripper(arm)
         grasp = start * held.in_gripper.inverse()
-        # from as high as the arm reaches over the place, down to it
+        # from as high as the arm reaches over the place, down to it (lower when no arm
+        # configuration that high goes straight down)
         aboves = [pin.SE3(grasp.rotation, grasp.translation + [0, 0, height]) for height in PLACE_HEIGHTS_M]
-        above = next((pose for pose in aboves if gripper_reach(self, arm, pose).success), aboves[0])
+        reached = [pose for pose in aboves if gripper_reach(self, arm, pose).success] or aboves[:1]
+        above = reached[0]
 
         def let_go() -> None:
             let_go_of(self, arm, name)
@@ -1020,8 +1022,9 @@ class Place(MotionLeaf):
                       contacts=down)
         # over it in an arm configuration the way to which is clear (a held knife swung through
         # its own forearm on the straight joint move) and from which the way down is straight
+        what = f"to above where the {name} goes"
         return [
-            self.move_above(arm, gripper, above, put, f"to above where the {name} goes"),
+            Segment(what, first_that_plans([self.move_above(arm, gripper, pose, put, what) for pose in reached])),
             put,
             self.line_or_move(arm, gripper, above, "retract", closing_on(arm, name)),
         ]

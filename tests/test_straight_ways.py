@@ -1,8 +1,9 @@
 """The straight motions a resolver's plan relies on are checked as lines, not only at their
 ends: the way in to a source's side grasp, and the cut down from over the first and the last
-slice. Near the end of the reach every key pose has an IK solution while no arm motion goes
-straight from one to the next (the placements are sweep cases, pour_sink 25 and cut_sink 5 of
-seed 7, where the robot had stopped at the line's first waypoints)."""
+slice; and a motion that can go neither straight nor over the top comes in level from beside
+its goal. Near the end of the reach every key pose has an IK solution while no arm motion goes
+straight from one to the next (the placements are sweep cases of seed 7, pour_sink 25 and
+cut_sink 5 and 41, where the robot had stopped)."""
 
 from __future__ import annotations
 
@@ -55,3 +56,42 @@ expect: {status: success, slices: {min: 2}, thickness_mm: {min: 16, max: 24}}
 """)
     assert report.expect["passed"], (report.expect, report.failures)
     assert not [f for f in report.failures if f["node"] in ("slice_down", "approach")], report.failures
+
+
+def test_a_knife_comes_in_level_to_a_slice_beside_the_holding_hand(tmp_path: Path) -> None:
+    """A weisswurst turned 136 degrees at the sink area, its knife 0.4 m away: the knife, lifted
+    at the end of the arm's reach, could neither come down over slice 1 (it met the palm of
+    the hand holding the weisswurst: "the knife would pass 45 mm into the left gripper palm")
+    nor rise to go over the top (7 mm short). It now comes to 12 cm beside the slice at its
+    height and in level from there."""
+    report = _run(tmp_path, """
+name: knife_in_from_beside
+kitchen: kitchen
+robot: {base: {xy: [0.73, 0.6], yaw_deg: 0}, torso: 0.2}
+objects:
+  food: {type: weisswurst, on: sink_area, at: [1.439915, 0.284724], yaw_deg: 135.838093}
+  knife: {type: knife, on: sink_area, at: [1.227972, 0.631354], yaw_deg: 314.953429}
+task: {tree: cut, with: {object: food}}
+expect: {status: success, slices: {min: 2}, thickness_mm: {min: 16, max: 24}}
+""")
+    assert report.expect["passed"], (report.expect, report.failures)
+    assert not [f for f in report.failures if f["node"] in ("slice_down", "approach")], report.failures
+
+
+def test_a_knife_is_put_back_from_lower_when_no_way_down_from_higher(tmp_path: Path) -> None:
+    """Bread and its big knife at the sink area: the cut done, the knife goes back where it
+    was, but from 15 cm over its place no arm configuration of the left arm went straight down
+    (each put the left forearm into the held knife: "the left forearm 27 mm into the knife").
+    `place` now tries from 8 and 4 cm over it too (cut_sink case 59 of seed 7)."""
+    report = _run(tmp_path, """
+name: knife_put_back_from_lower
+kitchen: kitchen
+robot: {base: {xy: [0.73, 0.6], yaw_deg: 0}, torso: 0.2}
+objects:
+  food: {type: bread, on: sink_area, at: [1.300723, 0.175378], yaw_deg: 83.875529}
+  knife: {type: big_knife, on: sink_area, at: [1.269769, 1.127101], yaw_deg: 327.982382}
+task: {tree: cut, with: {object: food}}
+expect: {status: success, slices: {min: 2}, thickness_mm: {min: 16, max: 24}}
+""")
+    assert report.expect["passed"], (report.expect, report.failures)
+    assert not [f for f in report.failures if f["node"] == "place"], report.failures
