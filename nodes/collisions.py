@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, FrameTask, solve_pose
+from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, FrameTask, MotionError, solve_pose
 from cutpour.kinematics.robot import pr2_finger_angle
 from cutpour.kinematics.collision import TOUCH, Allowance, CollisionScene, PathCheck, Shape
 
@@ -313,6 +313,39 @@ class Rehearsal:
         q[mask] = found[mask]
         hit = self.clash(q)
         return (q, None) if hit is None else (None, hit)
+
+    def going_on(self, arm: str, over: pin.SE3, at: np.ndarray, go: Callable[[np.ndarray, Any], Any],
+                 restarts: int, seed: int) -> tuple[np.ndarray | None, MotionError | None]:
+        """The first configuration with ``arm``'s gripper at ``over`` (world) from which the
+        motion ``go`` exists (``go(positions, avoid)`` plans it with the IK's distance
+        constraints ``avoid``, raising MotionError when it cannot): ``at`` (as rehearsed), else
+        one of ``restarts`` others solved from random starts drawn with ``seed`` and clear of
+        everything; (None, the first MotionError) when none. Near the end of the reach, or a
+        singularity, the key poses each have an IK solution while no arm motion goes straight
+        from one to the next, and one configuration's lines jump where another's do not."""
+        from .motion import REACH_TOLERANCE
+
+        robot = self.leaf.robot
+        mask = robot.joint_mask(PR2_ARM_JOINTS[arm])
+        avoid = Guard(self.scene, self.allowed, mask).constraints
+        task = FrameTask(PR2_GRIPPER_FRAMES[arm], self.leaf.world.base.actInv(over))
+        rng = np.random.default_rng(seed)
+        first = None
+        for attempt in range(1 + restarts):
+            positions = at
+            if attempt > 0:
+                found = solve_pose(robot, [task], np.where(mask, robot.random_positions(rng), at), active=mask,
+                                   max_iterations=400, avoid=avoid, **REACH_TOLERANCE)
+                if not found.success or self.clash(found.positions) is not None:
+                    continue
+                positions = found.positions
+            try:
+                go(positions, avoid)
+            except MotionError as error:
+                first = first or error
+                continue
+            return positions, None
+        return None, first
 
     def clear_pose(self, arm: str, target_world: pin.SE3, seed: np.ndarray) -> np.ndarray | None:
         """Joint positions putting ``arm``'s gripper at ``target_world``, the rest as in ``seed``,

@@ -27,16 +27,15 @@ from cutpour.kinematics import (
     concatenate,
     joint_motion,
     pose_from_xyz_rpy,
-    solve_pose,
 )
 from cutpour.registry import Param
 
 from .base import Leaf
 from .pouring import beside_target, side_pickup, tilt_approach_segments
-from .collisions import (BLADE_ABOVE_SURFACE_M, GRASP_TIPS_INTO_M, SURFACE_TOUCH_M, Contacts, Guard, clear_of_surface,
+from .collisions import (BLADE_ABOVE_SURFACE_M, GRASP_TIPS_INTO_M, SURFACE_TOUCH_M, Contacts, clear_of_surface,
                          closing_on, cutting, Rehearsal, putting_down, surface_height, surface_under)
 from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
-from .motion import (PATH_TOLERANCE_M, REACH_TOLERANCE, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, frame_pose,
+from .motion import (PATH_TOLERANCE_M, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, frame_pose,
                      first_that_plans, gripper_reach, held_pose, looked_at, reach_each, scene_object)
 
 __all__ = [
@@ -477,30 +476,18 @@ class ResolveCut(ResolverLeaf):
                          ) -> str | None:
         """Why the gripper cannot go straight down from ``up`` to ``down`` (the blade from over a
         slice through it), kept off what it meets, from the configuration ``at`` or a few others
-        over the same pose (None: it can, and ``_cut_from`` is the arm's joints it goes from).
-        Near the end of the reach both poses have IK solutions while no arm motion goes
-        straight from one to the other."""
+        over the same pose (None: it can, and ``_cut_from`` is the arm's joints it goes from;
+        :meth:`Rehearsal.going_on`)."""
         robot, base = self.robot, self.context.world.base
         mask = robot.joint_mask(PR2_ARM_JOINTS[arm])
         frame = PR2_GRIPPER_FRAMES[arm]
-        avoid = Guard(rehearsal.scene, rehearsal.allowed, mask).constraints
-        task = FrameTask(frame, base.actInv(up))
-        rng = np.random.default_rng(CUT_DOWN_SEED)
-        first = None
-        for attempt in range(1 + CUT_DOWN_RESTARTS):
-            positions = at
-            if attempt > 0:
-                found = solve_pose(robot, [task], np.where(mask, robot.random_positions(rng), at), active=mask,
-                                   max_iterations=400, avoid=avoid, **REACH_TOLERANCE)
-                if not found.success or rehearsal.clash(found.positions) is not None:
-                    continue
-                positions = found.positions
-            try:
-                cartesian_motion(robot, positions, {frame: base.actInv(down)}, active=mask, avoid=avoid,
-                                 **{**SPEED, "linear_speed": SLICING_SPEED, "path_tolerance_m": PATH_TOLERANCE_M})
-            except MotionError as error:
-                first = first or error
-                continue
+
+        def cut_down(positions: np.ndarray, avoid: Any) -> None:
+            cartesian_motion(robot, positions, {frame: base.actInv(down)}, active=mask, avoid=avoid,
+                             **{**SPEED, "linear_speed": SLICING_SPEED, "path_tolerance_m": PATH_TOLERANCE_M})
+
+        positions, first = rehearsal.going_on(arm, up, at, cut_down, CUT_DOWN_RESTARTS, CUT_DOWN_SEED)
+        if positions is not None:
             self._cut_from = positions[mask].round(5).tolist()
             return None
         return f"no straight cut down ({first.reason if first else 'no clear arm configuration over it'})"

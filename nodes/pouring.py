@@ -21,21 +21,19 @@ from py_trees.common import Status
 from cutpour.kinematics import (
     PR2_ARM_JOINTS,
     PR2_GRIPPER_FRAMES,
-    FrameTask,
     JointTrajectory,
     MotionError,
     cartesian_motion,
-    solve_pose,
 )
 from cutpour.kinematics.base_motion import base_placement
 from cutpour.kinematics.collision import TOUCH
 from cutpour.registry import Param
 
 from .base import Leaf
-from .collisions import Guard, Rehearsal
+from .collisions import Rehearsal
 from .rearranging import moved_to, nearer_spots
 from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
-from .motion import (PATH_TOLERANCE_M, REACH_TOLERANCE, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, first_that_plans, frame_pose, gripper_reach,
+from .motion import (PATH_TOLERANCE_M, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, first_that_plans, frame_pose, gripper_reach,
                      held_pose, looked_at, reach_each, scene_object)
 
 __all__ = ["ResolvePour", "Tilt", "TiltBack", "CheckPour", "POURING_LEAVES", "side_grasp", "side_pickup", "lip_frame",
@@ -703,28 +701,14 @@ class ResolvePour(ResolverLeaf):
         lines = pour_lines(start, [(pose, speeds) for _, pose, speeds in turns], emptied)
         over = pin.SE3(start.rotation, start.translation + np.array([0.0, 0.0, ABOVE_TILT_APPROACH_M])) \
             * lip_in_gripper.inverse()
-        task = FrameTask(PR2_GRIPPER_FRAMES[arm], base.actInv(over))
-        rng = np.random.default_rng(EMPTYING_SEED)
         with self._rehearsal(arm, source, in_gripper) as rehearsal:
-            avoid = Guard(rehearsal.scene, rehearsal.allowed, mask).constraints
-            first = None
-            # from the configuration rehearsed, else from a few others over the same pose: near
-            # a singularity one configuration's lines jump where another's do not
-            for attempt in range(1 + EMPTYING_RESTARTS):
-                positions = above_at
-                if attempt > 0:
-                    found = solve_pose(robot, [task], np.where(mask, robot.random_positions(rng), above_at), active=mask,
-                                       max_iterations=400, avoid=avoid, **REACH_TOLERANCE)
-                    if not found.success or rehearsal.clash(found.positions) is not None:
-                        continue
-                    positions = found.positions
-                try:
-                    follow(robot, positions, frame, base, lines, mask, avoid)
-                except MotionError as error:
-                    first = first or error
-                    continue
-                self._above_joints = positions[mask]
-                return None
+            # from the configuration rehearsed, else from a few others over the same pose
+            positions, first = rehearsal.going_on(
+                arm, over, above_at, lambda q, avoid: follow(robot, q, frame, base, lines, mask, avoid),
+                EMPTYING_RESTARTS, EMPTYING_SEED)
+        if positions is not None:
+            self._above_joints = positions[mask]
+            return None
         return (f"cannot tip the {source.name} {EMPTYING_EXTRA_DEG:.0f} deg past the pour's angle to empty "
                 f"it ({first.reason})")
 
@@ -755,29 +739,16 @@ class ResolvePour(ResolverLeaf):
         """Why the gripper cannot go straight from ``before`` in to the ``grasp``, as pick_up
         goes (None: it can, and ``_take_joints`` is the arm's configuration at ``before`` it
         goes from): from ``way_in`` (as rehearsed), else from a few other configurations over
-        the same pose. Near the end of the reach the poses each have an IK solution while no
-        arm motion goes straight from one to the other."""
+        the same pose (:meth:`Rehearsal.going_on`)."""
         robot, base = self.robot, self.context.world.base
         mask = robot.joint_mask(PR2_ARM_JOINTS[arm])
-        frame = PR2_GRIPPER_FRAMES[arm]
-        avoid = Guard(rehearsal.scene, rehearsal.allowed, mask).constraints
-        task = FrameTask(frame, base.actInv(before))
-        rng = np.random.default_rng(TAKE_SEED)
-        first = None
-        for attempt in range(1 + TAKE_RESTARTS):
-            positions = way_in
-            if attempt > 0:
-                found = solve_pose(robot, [task], np.where(mask, robot.random_positions(rng), way_in), active=mask,
-                                   max_iterations=400, avoid=avoid, **REACH_TOLERANCE)
-                if not found.success or rehearsal.clash(found.positions) is not None:
-                    continue
-                positions = found.positions
-            try:
-                follow(robot, positions, frame, base, [(grasp, {**SPEED, "path_tolerance_m": PATH_TOLERANCE_M})],
-                       mask, avoid)
-            except MotionError as error:
-                first = first or error
-                continue
+        line = [(grasp, {**SPEED, "path_tolerance_m": PATH_TOLERANCE_M})]
+
+        def go_in(positions: np.ndarray, avoid: Any) -> None:
+            follow(robot, positions, PR2_GRIPPER_FRAMES[arm], base, line, mask, avoid)
+
+        positions, first = rehearsal.going_on(arm, before, way_in, go_in, TAKE_RESTARTS, TAKE_SEED)
+        if positions is not None:
             self._take_joints = positions[mask]
             return None
         return f"cannot go straight in to the source's grasp ({first.reason if first else 'no clear arm configuration'})"

@@ -19,6 +19,23 @@ def _run(tmp_path: Path, text: str):  # noqa: ANN202
     return report
 
 
+def _cut_at_the_sink(tmp_path: Path, name: str, food: str, knife: str):  # noqa: ANN202
+    """A cut of ``food`` with ``knife`` (flow-style YAML of each object) on the sink area, the
+    robot where bread_sink puts it: the run's report, its expect met."""
+    report = _run(tmp_path, f"""
+name: {name}
+kitchen: kitchen
+robot: {{base: {{xy: [0.73, 0.6], yaw_deg: 0}}, torso: 0.2}}
+objects:
+  food: {food}
+  knife: {knife}
+task: {{tree: cut, with: {{object: food}}}}
+expect: {{status: success, slices: {{min: 2}}, thickness_mm: {{min: 16, max: 24}}}}
+""")
+    assert report.expect["passed"], (report.expect, report.failures)
+    return report
+
+
 def test_a_source_is_taken_from_a_configuration_that_goes_straight_in(tmp_path: Path) -> None:
     """cup1 at the sink area's room end, 1.2 m from cup2: from the place chosen, the IK from
     where the left arm was put it over the way in in a configuration whose straight line in
@@ -44,17 +61,9 @@ def test_a_cut_is_planned_from_where_the_knife_goes_straight_down(tmp_path: Path
     slice's pose is reached, but over slice 2 no arm configuration went straight down (8.7 mm
     short at waypoint 2 of 4, then sawing, four times). The resolver now follows the cut down
     over the first and the last slice and chooses another arm or place when it stops."""
-    report = _run(tmp_path, """
-name: turned_weisswurst_at_the_sink
-kitchen: kitchen
-robot: {base: {xy: [0.73, 0.6], yaw_deg: 0}, torso: 0.2}
-objects:
-  food: {type: weisswurst, on: sink_area, at: [1.406641, 0.372324], yaw_deg: 165.614192}
-  knife: {type: knife, on: sink_area, at: [1.33496, 0.621112], yaw_deg: 211.770717}
-task: {tree: cut, with: {object: food}}
-expect: {status: success, slices: {min: 2}, thickness_mm: {min: 16, max: 24}}
-""")
-    assert report.expect["passed"], (report.expect, report.failures)
+    report = _cut_at_the_sink(tmp_path, "turned_weisswurst_at_the_sink",
+                              "{type: weisswurst, on: sink_area, at: [1.406641, 0.372324], yaw_deg: 165.614192}",
+                              "{type: knife, on: sink_area, at: [1.33496, 0.621112], yaw_deg: 211.770717}")
     assert not [f for f in report.failures if f["node"] in ("slice_down", "approach")], report.failures
 
 
@@ -64,17 +73,9 @@ def test_a_knife_comes_in_level_to_a_slice_beside_the_holding_hand(tmp_path: Pat
     the hand holding the weisswurst: "the knife would pass 45 mm into the left gripper palm")
     nor rise to go over the top (7 mm short). It now comes to 12 cm beside the slice at its
     height and in level from there."""
-    report = _run(tmp_path, """
-name: knife_in_from_beside
-kitchen: kitchen
-robot: {base: {xy: [0.73, 0.6], yaw_deg: 0}, torso: 0.2}
-objects:
-  food: {type: weisswurst, on: sink_area, at: [1.439915, 0.284724], yaw_deg: 135.838093}
-  knife: {type: knife, on: sink_area, at: [1.227972, 0.631354], yaw_deg: 314.953429}
-task: {tree: cut, with: {object: food}}
-expect: {status: success, slices: {min: 2}, thickness_mm: {min: 16, max: 24}}
-""")
-    assert report.expect["passed"], (report.expect, report.failures)
+    report = _cut_at_the_sink(tmp_path, "knife_in_from_beside",
+                              "{type: weisswurst, on: sink_area, at: [1.439915, 0.284724], yaw_deg: 135.838093}",
+                              "{type: knife, on: sink_area, at: [1.227972, 0.631354], yaw_deg: 314.953429}")
     assert not [f for f in report.failures if f["node"] in ("slice_down", "approach")], report.failures
 
 
@@ -83,15 +84,7 @@ def test_a_knife_is_put_back_from_lower_when_no_way_down_from_higher(tmp_path: P
     was, but from 15 cm over its place no arm configuration of the left arm went straight down
     (each put the left forearm into the held knife: "the left forearm 27 mm into the knife").
     `place` now tries from 8 and 4 cm over it too (cut_sink case 59 of seed 7)."""
-    report = _run(tmp_path, """
-name: knife_put_back_from_lower
-kitchen: kitchen
-robot: {base: {xy: [0.73, 0.6], yaw_deg: 0}, torso: 0.2}
-objects:
-  food: {type: bread, on: sink_area, at: [1.300723, 0.175378], yaw_deg: 83.875529}
-  knife: {type: big_knife, on: sink_area, at: [1.269769, 1.127101], yaw_deg: 327.982382}
-task: {tree: cut, with: {object: food}}
-expect: {status: success, slices: {min: 2}, thickness_mm: {min: 16, max: 24}}
-""")
-    assert report.expect["passed"], (report.expect, report.failures)
+    report = _cut_at_the_sink(tmp_path, "knife_put_back_from_lower",
+                              "{type: bread, on: sink_area, at: [1.300723, 0.175378], yaw_deg: 83.875529}",
+                              "{type: big_knife, on: sink_area, at: [1.269769, 1.127101], yaw_deg: 327.982382}")
     assert not [f for f in report.failures if f["node"] == "place"], report.failures
