@@ -600,10 +600,7 @@ class PickUp(MotionLeaf):
                         contacts=taking)
         # from above, in a configuration that can go straight down
         # (a container for a pour: first in the configuration its resolver found goes straight in)
-        rehearsed = []
-        if isinstance(pour, dict) and pour.get("take_joints") is not None:
-            rehearsed = [world.joint_positions().copy()]
-            rehearsed[0][self.arm_mask(arm)] = pour["take_joints"]
+        rehearsed = [pour["take_joints"]] if isinstance(pour, dict) and pour.get("take_joints") is not None else []
         to = self.move_above(arm, gripper, above, reach, f"to the {thing.name}", starts=rehearsed)
         return [
             to,
@@ -756,15 +753,12 @@ class Approach(_BladeLeaf):
 
         # the slice-up pose, in a configuration from which the straight cut down exists: the
         # straight line when near, else IK solutions tried one after another
-        starts = []
-        if self.value("slice").get("over_joints") is not None:  # as resolve_cut found it
-            starts = [self.world.joint_positions().copy()]
-            starts[0][self.arm_mask(arm)] = self.value("slice")["over_joints"]
+        over = self.value("slice").get("over_joints")  # as resolve_cut found it
         plan = self.reach_for(
             arm, line, move, can_slice_from, f"{what}: no arm configuration over the slice can cut straight down",
             seed=int(self.value("slice")["index"]), velocity_scale=SPEED["velocity_scale"],
             try_line=lambda: np.linalg.norm(self.frame_pose(frame).translation - up.translation) <= 0.08,
-            starts=starts,
+            starts=[over] if over is not None else [],
         )
         return [Segment(what, plan)]
 

@@ -330,8 +330,8 @@ class MotionLeaf(Leaf):
         at ``goal_world``): straight in joint space when that is free; else ``frame`` along its
         straight line with the arm kept off obstacles; else up, across above both ends and down;
         else (``sideways``) to SIDE_IN_M beside the goal along one of its frame's level axes,
-        straight or up, across and down, and in level from there. NodeFailure naming the collision when none
-        is free."""
+        straight or up, across and down, and in level from there. NodeFailure naming the
+        collision when none is free."""
         kin, mask = self.robot, self.arm_mask(arm)
         trajectory = joint_motion(kin, positions, goal, velocity_scale=velocity_scale)
         check = guard.check(trajectory.positions, deepest=True)
@@ -429,8 +429,8 @@ class MotionLeaf(Leaf):
     ) -> Callable[[np.ndarray], JointTrajectory]:
         """A plan to a pose from which the next motion exists (``then_possible`` at the end):
         the straight ``line`` when ``try_line()`` and it qualifies, else joint moves to IK
-        solutions found from the arm's joints now, then from ``starts`` (the arm's joints in
-        each: a configuration a resolver rehearsed), then from random ones (seeded:
+        solutions found from the arm's joints now, then from ``starts`` (each the arm's joints
+        in a configuration a resolver rehearsed), then from random ones (seeded:
         reproducible), until one qualifies."""
         kin = self.robot
         mask = self.arm_mask(arm)
@@ -448,7 +448,10 @@ class MotionLeaf(Leaf):
             frame, goal = move.target
             guard = self.guard(arm, move.contacts)
             task = FrameTask(frame, self.to_base(goal))
-            given = [np.where(mask, np.asarray(q, dtype=float), positions) for q in starts]
+            given = []
+            for joints in starts:
+                given.append(positions.copy())
+                given[-1][mask] = joints
             for attempt in range(REACH_ATTEMPTS + len(given)):
                 start = positions if attempt == 0 else given[attempt - 1] if attempt <= len(given) else \
                     np.where(mask, kin.random_positions(rng), positions)
@@ -478,8 +481,8 @@ class MotionLeaf(Leaf):
                    starts: list[np.ndarray] = ()) -> Segment:
         """A move of ``arm`` to where ``frame`` is at ``above``, in an arm configuration from
         which the motion ``then`` (a grasp's straight way in) can be planned: near the end of
-        the arm's reach, not every configuration over it can go straight down. ``starts``: arm
-        joints to solve from first (a configuration a resolver found can go on)."""
+        the arm's reach, not every configuration over it can go straight down. ``starts``: the
+        arm's joints to solve from first (a configuration a resolver found can go on)."""
         move = self.move_to(arm, frame, above, what)
 
         def can_go_on(positions: np.ndarray) -> bool:

@@ -991,10 +991,7 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
     kin, mask = leaf.robot, leaf.arm_mask(arm)
     slow = CARRY["velocity_scale"]
 
-    rehearsed = []
-    if plan.get("above_joints") is not None:
-        rehearsed = [np.zeros(kin.nv)]
-        rehearsed[0][mask] = plan["above_joints"]
+    rehearsed = [plan["above_joints"]] if plan.get("above_joints") is not None else []
     # as far as `tilt` tips the source while beads are left in it, the line about its lip
     emptied = tilted(turns[-1][0], direction, math.radians(EMPTYING_EXTRA_DEG))
 
