@@ -470,8 +470,9 @@ class MotionLeaf(Leaf):
                 except NodeFailure as problem:
                     last = problem
                     continue
-                # a way round may arrive in another configuration of the same pose
-                if then_possible(trajectory.final):
+                # a way round may arrive in another configuration of the same pose (the joint
+                # move arrives in the one just checked: not planned again)
+                if np.allclose(trajectory.final[mask], result.positions[mask]) or then_possible(trajectory.final):
                     return trajectory
             raise NodeFailure(failure + (f" ({last})" if last else ""))
 
