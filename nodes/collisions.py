@@ -200,13 +200,19 @@ def putting_down(arm: str, name: str, surface: str | None) -> Contacts:
 
 
 def cutting(knife: str, food: str) -> Contacts:
-    """The contacts of a blade cutting ``food``: the food and the slices cut from it."""
+    """The contacts of a blade cutting ``food``: the food and the slices cut from it; over the
+    surface under the food, the blade no nearer than BLADE_ABOVE_SURFACE_M and the fingers
+    holding the knife as a held object's may be (wherever the knife is when the motion is
+    planned: one carried in from beside the worktop comes down to it)."""
 
     def contacts(leaf: Any, poses: dict[str, pin.SE3]) -> dict[tuple[str, str], float]:
         floors = {(knife, piece): TOUCH for piece in poses if piece == food or piece.startswith(f"{food}_slice_")}
         surface = surface_under(leaf, poses.get(food))
         if surface is not None:
             floors[(knife, surface)] = BLADE_ABOVE_SURFACE_M
+            for arm, name in _held(leaf).items():
+                if name == knife:
+                    floors[(f"{arm} gripper", surface)] = SURFACE_TOUCH_M
         return floors
 
     return contacts

@@ -309,12 +309,14 @@ class ResolveCut(ResolverLeaf):
         """No one place has the knife and the cut in reach: the nearest place for the cut, and
         from there the nearest place the same arm takes the knife at (knife first, then the
         cut). None when there are no two such places."""
-        knife_stands = [s for s in stand_candidates(self, [knife_at])[1:] if within_reach(self, s, [knife_at])]
+        # per arm: facing the worktop, then that arm's side to it (to reach further in)
+        knife_stands = {arm: [s for s in stand_candidates(self, [knife_at], side_to=(arm,))[1:]
+                              if within_reach(self, s, [knife_at], arm)] for arm in choices}
         takes: dict[tuple[int, str], tuple | None] = {}  # by knife stand and arm: the same for every cut stand
 
         def taken(k: int, arm: str) -> tuple | None:
             if (k, arm) not in takes:
-                with standing_at(self, knife_stands[k]):
+                with standing_at(self, knife_stands[arm][k]):
                     took, _ = self._assign(food, cut, thickness, [arm], tool, cutting=False)
                 takes[k, arm] = None if took is None else (took, self._lifted)
             return takes[k, arm]
@@ -327,7 +329,7 @@ class ResolveCut(ResolverLeaf):
             if found is None:
                 continue
             arm = found[0]
-            for k, knife_stand in enumerate(knife_stands):
+            for k, knife_stand in enumerate(knife_stands[arm]):
                 took = taken(k, arm)
                 if took is None:
                     continue
@@ -534,10 +536,11 @@ class ResolvePickUp(ResolverLeaf):
         if self.world.holding(arm) is not None:
             raise NodeFailure(f"the {arm} gripper already holds the {self.world.holding(arm)}")
         at = self.world.detect(thing.name).translation
-        candidates = stand_candidates(self, [at])
+        # facing the worktop, then the arm's side to it (to reach further in)
+        candidates = stand_candidates(self, [at], side_to=(arm,))
         here_problem, nearest = "", None
         for k, stand in enumerate(candidates):
-            if k > 0 and not within_reach(self, stand, [at]):
+            if k > 0 and not within_reach(self, stand, [at], arm):
                 continue
             with standing_at(self, stand):
                 problem = self._unreachable(arm, thing)

@@ -10,6 +10,7 @@ that needs no driving does not drive.
 
 from __future__ import annotations
 
+import itertools
 import math
 from contextlib import contextmanager
 from typing import Any
@@ -25,7 +26,7 @@ from cutpour.scene_checks import PR2_BASE_HALF_M, surface_outline
 
 from .collisions import planning_scene, surface_under
 
-__all__ = ["from_the_nearest", "stand_candidates", "standing_at", "seeing", "stand_value", "here_pose", "within_reach", "SHOULDER_REACH_M", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M"]
+__all__ = ["from_the_nearest", "stand_candidates", "standing_at", "seeing", "stand_value", "here_pose", "within_reach", "SHOULDER_REACH_M", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M", "TURNED_TO"]
 
 #: How far outside a worktop's edge the base's centre stands (m): half the PR2's base and 2 cm
 #: (the base planner keeps 5 mm of the furniture, a drive ends within 1 cm of its goal).
@@ -35,6 +36,12 @@ STAND_STEP_M = 0.10
 #: How far beyond the span of what is needed, along an edge, places are tried (m): the arms'
 #: reach to the side.
 STAND_SPAN_M = 0.6
+#: How far the base turns from facing a worktop to put an arm's side to it (rad,
+#: counter-clockwise): the right side a quarter turn to the left.
+TURNED_TO = {"right": math.pi / 2, "left": -math.pi / 2}
+#: How much further off the edge than STAND_OFF_M a base with a side to the worktop may stand,
+#: the nearest that is clear first (m): a parked arm reaches 7 cm out at the side.
+TURNED_BACK_OFF_M = (0.0, 0.03, 0.06, 0.09, 0.12)
 
 
 def here_pose(world: Any) -> np.ndarray:
@@ -48,12 +55,16 @@ def stand_value(pose: np.ndarray) -> dict:
     return {"xy": [round(float(pose[0]), 4), round(float(pose[1]), 4)], "yaw_deg": round(math.degrees(pose[2]), 3)}
 
 
-def stand_candidates(leaf: Any, points: list[np.ndarray]) -> list[np.ndarray]:
+def stand_candidates(leaf: Any, points: list[np.ndarray], side_to: tuple[str, ...] = ()) -> list[np.ndarray]:
     """Places to stand (x, y, yaw) to work at the worktop under the first of ``points``:
     where the robot stands now first, then along each edge of that worktop the base fits at
     (on the floor, clear of the other furniture), facing it, within STAND_SPAN_M of the
     points' span along the edge, where the base with the arms as they are keeps clear of the
-    objects, nearest to the robot first."""
+    objects, nearest to the robot first. Then, for each arm in ``side_to``, the same places
+    with the base turned a quarter turn, that arm's side to the worktop, as near it as the
+    arms as they are let it stand: that shoulder up to 0.24 m nearer the edge than facing it
+    (0.15 m with the arms parked), for the arm to reach further in (to take a thing; a cut or
+    a pour needs both arms, or the target in front of the robot)."""
     here = here_pose(leaf.world)
     kitchen = leaf.context.kitchen
     surface = surface_under(leaf, pin.SE3(np.eye(3), np.asarray(points[0], dtype=float)))
@@ -66,29 +77,40 @@ def stand_candidates(leaf: Any, points: list[np.ndarray]) -> list[np.ndarray]:
     blocked += [surface_outline(w.center, w.size) for w in kitchen.walls]
     room = box(kitchen.floor.x[0], kitchen.floor.y[0], kitchen.floor.x[1], kitchen.floor.y[1]) \
         if kitchen.floor is not None else None
-    found = []
-    # (fixed coordinate of the base's centre, along which axis it runs, yaw facing the worktop)
-    edges = [(cx - sx / 2 - STAND_OFF_M, 1, 0.0), (cx + sx / 2 + STAND_OFF_M, 1, math.pi),
-             (cy - sy / 2 - STAND_OFF_M, 0, math.pi / 2), (cy + sy / 2 + STAND_OFF_M, 0, -math.pi / 2)]
-    for fixed, along, yaw in edges:
-        span = (min(ys), max(ys)) if along == 1 else (min(xs), max(xs))
-        lo, hi = span[0] - STAND_SPAN_M, span[1] + STAND_SPAN_M
-        for t in np.arange(lo, hi + 1e-9, STAND_STEP_M):
-            x, y = (fixed, t) if along == 1 else (t, fixed)
-            square = affinity.rotate(box(x - PR2_BASE_HALF_M, y - PR2_BASE_HALF_M, x + PR2_BASE_HALF_M, y + PR2_BASE_HALF_M),
-                                     yaw, use_radians=True)
-            if room is not None and not square.within(room):
-                continue
-            if any(square.intersection(b).area > 1e-9 for b in blocked):
-                continue
-            found.append(np.array([x, y, yaw]))
     # where the base, the arms as they are, would come too near an object at the edge: no place
     scene, _ = planning_scene(leaf)
     floor = (*kitchen.floor.x, *kitchen.floor.y) if kitchen.floor is not None else None
     free = standable(scene, leaf.world.joint_positions(), floor)
-    found = [p for p in found if free(p)]
-    found.sort(key=lambda p: float(np.linalg.norm(p[:2] - here[:2])))
-    return [here] + found
+
+    def fits(x: float, y: float, yaw: float) -> bool:
+        square = affinity.rotate(box(x - PR2_BASE_HALF_M, y - PR2_BASE_HALF_M, x + PR2_BASE_HALF_M, y + PR2_BASE_HALF_M),
+                                 yaw, use_radians=True)
+        if room is not None and not square.within(room):
+            return False
+        if any(square.intersection(b).area > 1e-9 for b in blocked):
+            return False
+        return free((x, y, yaw))
+
+    found = []
+    # (fixed coordinate of the base's centre, along which axis it runs, which way is away from
+    # the worktop, yaw facing it)
+    edges = [(cx - sx / 2 - STAND_OFF_M, 1, -1.0, 0.0), (cx + sx / 2 + STAND_OFF_M, 1, 1.0, math.pi),
+             (cy - sy / 2 - STAND_OFF_M, 0, -1.0, math.pi / 2), (cy + sy / 2 + STAND_OFF_M, 0, 1.0, -math.pi / 2)]
+    turns = (0.0, *(TURNED_TO[arm] for arm in side_to))
+    for fixed, along, away, facing in edges:
+        span = (min(ys), max(ys)) if along == 1 else (min(xs), max(xs))
+        lo, hi = span[0] - STAND_SPAN_M, span[1] + STAND_SPAN_M
+        for t, turn in itertools.product(np.arange(lo, hi + 1e-9, STAND_STEP_M), turns):
+            yaw = math.remainder(facing + turn, 2 * math.pi)
+            # a side to the worktop: back off as far as the parked arm reaches out at that side
+            for back in (0.0,) if turn == 0.0 else TURNED_BACK_OFF_M:
+                x, y = (fixed + away * back, t) if along == 1 else (t, fixed + away * back)
+                if fits(x, y, yaw):
+                    found.append((turn != 0.0, np.array([x, y, yaw])))
+                    break
+    # facing the worktop first: a side to it only where no facing place will do
+    found.sort(key=lambda p: (p[0], float(np.linalg.norm(p[1][:2] - here[:2]))))
+    return [here] + [pose for _, pose in found]
 
 
 class _Elsewhere:
@@ -129,16 +151,18 @@ def standing_at(leaf: Any, pose: np.ndarray):
 SHOULDER_REACH_M = 0.85
 
 
-def within_reach(leaf: Any, stand: np.ndarray, points: list[np.ndarray]) -> bool:
-    """Whether every point is within SHOULDER_REACH_M of a shoulder, the base at ``stand``."""
-    return all(_from_shoulders(leaf, stand, p) <= SHOULDER_REACH_M for p in points)
+def within_reach(leaf: Any, stand: np.ndarray, points: list[np.ndarray], arm: str | None = None) -> bool:
+    """Whether every point is within SHOULDER_REACH_M of a shoulder (``arm``'s, when given),
+    the base at ``stand``."""
+    return all(_from_shoulders(leaf, stand, p, arm) <= SHOULDER_REACH_M for p in points)
 
 
-def _from_shoulders(leaf: Any, stand: np.ndarray, point: np.ndarray) -> float:
-    """How far (horizontally, m) ``point`` is from the nearer shoulder, the base at ``stand``."""
+def _from_shoulders(leaf: Any, stand: np.ndarray, point: np.ndarray, arm: str | None = None) -> float:
+    """How far (horizontally, m) ``point`` is from the nearer shoulder (``arm``'s, when
+    given), the base at ``stand``."""
     base = base_placement(stand)
-    shoulders = [(base * leaf.robot.frame_pose(leaf.world.joint_positions(), f"{side}_shoulder_pan_link")).translation
-                 for side in "lr"]
+    shoulders = [(base * leaf.robot.frame_pose(leaf.world.joint_positions(), f"{side[0]}_shoulder_pan_link")).translation
+                 for side in ((arm,) if arm else ("right", "left"))]
     return min(float(np.linalg.norm((point - s)[:2])) for s in shoulders)
 
 

@@ -77,3 +77,32 @@ def test_move_base_says_why_it_cannot(tmp_path: Path) -> None:
     assert report.status == "failure"
     reason = report.failures[0]["reason"]
     assert reason.startswith("the base cannot stand at [-1.10, 0.90]") and "of the cup1, the island" in reason
+
+
+def test_a_knife_too_far_in_is_taken_with_the_arm_side_to_the_worktop(tmp_path: Path) -> None:
+    """A knife 0.39 m into the sink area (cut_sink case 58 of seed 7): from every place facing
+    the worktop both arms fall 6 to 53 mm short of it. The base turns its right side to the
+    worktop to take it (that shoulder 0.15 m nearer the edge), then cuts facing it, and drives
+    back so to put it back; nothing of the robot passes through anything."""
+    path = tmp_path / "case.yaml"
+    path.write_text("""
+name: knife_far_in_at_the_sink
+kitchen: kitchen
+robot: {base: {xy: [0.73, 0.6], yaw_deg: 0}, torso: 0.2}
+objects:
+  food: {type: weisswurst, on: sink_area, at: [1.30344, 0.45119], yaw_deg: 349.587625}
+  knife: {type: knife, on: sink_area, at: [1.486741, 0.697736], yaw_deg: 277.299813}
+task: {tree: cut, with: {object: food}}
+expect: {status: success, slices: {min: 2}, thickness_mm: {min: 16, max: 24}}
+""")
+    report, _, loaded = run_scenario(str(path), RunOptions(out=tmp_path / "out"))
+    assert report.expect["passed"], (report.expect, report.failures)
+    states = np.load(tmp_path / "out" / "states.npz")
+    yaw, t = states["base"][:, 2], states["t"]
+    turned = np.abs(yaw - math.pi / 2) < 0.02
+    facing = np.abs(yaw) < 0.02
+    # turned to take the knife, facing to cut, turned again to put it back, and facing nothing else
+    assert turned.any() and facing.any()
+    changes = np.flatnonzero(np.diff(turned.astype(int)))
+    assert len(changes) == 3, t[changes]
+    assert replay(tmp_path / "out" / "states.npz", loaded.kitchen).frames == 0
