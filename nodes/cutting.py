@@ -34,6 +34,7 @@ from .base import Leaf
 from .pouring import beside_target, side_pickup, tilt_approach_segments
 from .collisions import (BLADE_ABOVE_SURFACE_M, GRASP_TIPS_INTO_M, SURFACE_TOUCH_M, Contacts, clear_of_surface,
                          closing_on, cutting, Rehearsal, putting_down, surface_height, surface_under)
+from .rearranging import moved_to, nearer_spots
 from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
 from .motion import (PATH_TOLERANCE_M, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, frame_pose,
                      first_that_plans, gripper_reach, held_pose, looked_at, reach_each, scene_object)
@@ -59,6 +60,10 @@ HOLD_LEANS_DEG = (30.0, 15.0, 0.0)
 #: collision hulls: 55 mm wide).
 FINGER_HALF_WIDTH_M = 0.0275
 SLICING_SPEED = 0.08  # the blade through the food (m/s)
+#: How many spots nearer an edge a food too far in for any cut is tried at, the nearest first,
+#: and from how many places (besides where the robot stands) per arm it is tried to be moved.
+NEARER_SPOTS_TRIED = 4
+FOOD_MOVER_PLACES_TRIED = 6
 BLADE_STOPPED_M = 0.003  # the blade this far above its slice-down pose: the food stopped it (m)
 #: Arm configurations over a slice tried besides the rehearsed one for the straight cut down,
 #: and the seed they are drawn with (reproducible).
@@ -208,8 +213,11 @@ class ResolveCut(ResolverLeaf):
         Param("arm", "str", "auto", "the knife arm, or auto: a free arm", choices=("auto", "left", "right")),
         Param("thickness", "any", "auto", "slice thickness in m, or auto: the food's cut.thickness"),
         Param("move", "bool", True, "whether the robot may stand elsewhere (stand, knife_stand: where it drives to)"),
+        Param("move_food", "bool", False, "instead, where to put the food nearer an edge first, for a cut from "
+              "anywhere with it there (food_arm, food_stand, food_at)"),
     )
-    OUTPUTS = ("tool", "knife_arm", "hold_arm", "slices", "hold_x", "stand", "knife_stand")
+    OUTPUTS = ("tool", "knife_arm", "hold_arm", "slices", "hold_x", "stand", "knife_stand", "food_arm", "food_stand",
+               "food_at")
 
     def resolve(self) -> None:
         world = self.context.world
@@ -232,13 +240,23 @@ class ResolveCut(ResolverLeaf):
             raise NodeFailure("no free arm for the knife")
         thickness = self.value("thickness")
         thickness = cut.thickness if thickness == "auto" else float(thickness)
+        if self.value("move_food"):
+            self._move_food(food, cut, thickness, choices, tool)
+        else:
+            self._search(food, cut, thickness, choices, tool, self.value("move"))
+
+    def _search(self, food: Any, cut: Any, thickness: float, choices: list[str], tool: str, moving: bool) -> None:
+        """Choose (write) the place or places, the arms and the slice plan: from here first,
+        then (``moving``) from one place along the worktop, then from one for the knife and
+        one for the cut; else NodeFailure with why not."""
+        world = self.context.world
         knife_at = world.detect(tool).translation
         food_at = world.detect(food.name).translation
         # the slices are planned from a few looks at the food, taken once for every place and
         # arm tried
         self._food_seen = looked_at(world, food.name)
         candidates = stand_candidates(self, [food_at, knife_at])
-        if not self.value("move"):
+        if not moving:
             candidates = candidates[:1]
         here_reasons: list[str] = []
         nearest: tuple | None = None  # the nearest other place tried, and why not there
@@ -255,7 +273,6 @@ class ResolveCut(ResolverLeaf):
                 knife_stand = stand  # one place for all
                 break
         else:
-            moving = self.value("move")
             two = self._two_places(food, cut, thickness, choices, tool, food_at, knife_at) if moving else None
             if two is None and not moving:
                 raise NodeFailure("; ".join(here_reasons))
@@ -282,6 +299,108 @@ class ResolveCut(ResolverLeaf):
         self.feedback_message = (f"{len(points)} slices of {thickness * 1000:.0f} mm with the {tool} in the {arm} hand,"
                                  f" the {hold_arm} hand holds" + ("" if stand is candidates[0] else
                                                                   f", standing at {stand_value(stand)['xy']}"))
+
+    def _move_food(self, food: Any, cut: Any, thickness: float, choices: list[str], tool: str) -> None:
+        """Write where to put the food nearer an edge (the nearest spot first, NEARER_SPOTS_TRIED
+        of them), from which place and with which free arm it can be taken and put there, such
+        that a cut is found with it there (as ``move`` would find it, written again once it is
+        there); else NodeFailure with why not at each spot."""
+        world = self.context.world
+        if "pick_up" not in food.knowledge.affordances:
+            raise NodeFailure(f"the {food.name} cannot be picked up to be put nearer")
+        at = world.detect(food.name)
+        spots = nearer_spots(self, food.name, stand_candidates(self, [at.translation])[1:])
+        if not spots:
+            raise NodeFailure(f"there is no free spot for the {food.name} nearer an edge the robot can stand at")
+        arms = [a for a in ("right", "left") if world.holding(a) is None]
+        reasons = []
+        for spot in spots[:NEARER_SPOTS_TRIED]:
+            moved = pin.SE3(at.rotation, spot)
+            where = f"at [{spot[0]:.2f}, {spot[1]:.2f}]"
+            mover = self._mover(arms, food, at, moved)
+            if isinstance(mover, str):
+                reasons.append(f"{where}: {mover}")
+                continue
+            with moved_to(self, food.name, moved):
+                try:
+                    self._search(food, cut, thickness, choices, tool, True)
+                except NodeFailure as why:
+                    reasons.append(f"{where}: no cut from anywhere ({why})")
+                    continue
+            arm, stand = mover
+            xy = [round(float(spot[0]), 4), round(float(spot[1]), 4)]
+            self.write("food_arm", arm)
+            self.write("food_stand", stand_value(stand))
+            self.write("food_at", xy)
+            self.feedback_message = (f"put the {food.name} at {xy} with the {arm} arm, standing at "
+                                     f"{stand_value(stand)['xy']}; then " + self.feedback_message)
+            return
+        raise NodeFailure(f"no cut with the {food.name} moved nearer an edge: " + "; ".join(reasons))
+
+    def _mover(self, arms: list[str], food: Any, at: pin.SE3, moved: pin.SE3) -> tuple[str, np.ndarray] | str:
+        """The arm and the place to stand at (here first, then the nearest along the worktop,
+        facing it or with that arm's side to it) from which the food at ``at`` can be taken from
+        above and put down at ``moved`` (:meth:`_cannot_move`); else why not from the nearest
+        place tried."""
+        ends = [at.translation, moved.translation]
+        why = "no place to stand along the worktop has both in reach"
+        for arm in arms:
+            stands = [s for k, s in enumerate(stand_candidates(self, ends, side_to=(arm,)))
+                      if k == 0 or within_reach(self, s, ends, arm)]
+            for stand in stands[:FOOD_MOVER_PLACES_TRIED + 1]:
+                with standing_at(self, stand):
+                    problem = self._cannot_move(arm, food, at, moved)
+                if problem is None:
+                    return arm, stand
+                why = f"with the {arm} arm from {stand_value(stand)['xy']}: {problem}"
+        return why
+
+    def _cannot_move(self, arm: str, food: Any, at: pin.SE3, moved: pin.SE3) -> str | None:
+        """Why ``arm`` cannot take the food from above and put it down at ``moved`` as pick_up
+        and place go, from where the robot (as it sees itself) stands: straight down to the
+        grasp from over it, and straight down to the spot from over it at one of
+        PLACE_HEIGHTS_M, each from a configuration clear of everything (None: it can)."""
+        above, grasp, _ = pickup_poses(self, arm, food, at)
+        put = pin.SE3(grasp.rotation, grasp.translation + (moved.translation - at.translation))
+        surface = surface_under(self, at)
+        floors = {(f"{arm} gripper", food.name): TOUCH}
+        if surface is not None:
+            floors[(f"{arm} gripper", surface)] = floors[(food.name, surface)] = SURFACE_TOUCH_M
+
+        with Rehearsal(self, {}, {}, floors) as rehearsal:
+            problem = self._cannot_go_down(rehearsal, arm, above, grasp, f"the {food.name}")
+        if problem is not None:
+            return problem
+        held = {arm: (food.name, grasp.actInv(at))}
+        with Rehearsal(self, held, {arm: _width_across(food, at, grasp)}, floors) as rehearsal:
+            for height in PLACE_HEIGHTS_M:
+                over = pin.SE3(put.rotation, put.translation + np.array([0.0, 0.0, height]))
+                problem = self._cannot_go_down(rehearsal, arm, over, put, "where it goes")
+                if problem is None:
+                    return None
+        return problem
+
+    def _cannot_go_down(self, rehearsal: Rehearsal, arm: str, start: pin.SE3, goal: pin.SE3, what: str) -> str | None:
+        """Why the gripper cannot go straight from ``start`` down to ``goal`` (a grasp's way in,
+        a put-down), as pick_up and place go: from a configuration over it clear of everything,
+        or a few others (:meth:`Rehearsal.going_on`); None: it can."""
+        robot, base = self.robot, self.context.world.base
+        mask, frame = robot.joint_mask(PR2_ARM_JOINTS[arm]), PR2_GRIPPER_FRAMES[arm]
+
+        def go(positions: np.ndarray, avoid: Any) -> None:
+            cartesian_motion(robot, positions, {frame: base.actInv(goal)}, active=mask, avoid=avoid,
+                             **{**SPEED, "path_tolerance_m": PATH_TOLERANCE_M})
+
+        reached = gripper_reach(self, arm, start)
+        if not reached.success:
+            return f"cannot reach over {what} ({reached.position_error_m * 1000:.0f} mm short)"
+        over = rehearsal.clear_pose(arm, start, reached.positions)
+        if over is None:
+            return f"no arm configuration over {what} is clear"
+        found, first = rehearsal.going_on(arm, start, over, go, CUT_DOWN_RESTARTS, CUT_DOWN_SEED)
+        if found is not None:
+            return None
+        return f"cannot go straight down to {what} ({first.reason if first else 'no clear arm configuration'})"
 
     def _assign(self, food: Any, cut: Any, thickness: float, choices: list[str], tool: str, knife: bool = True,
                 cutting: bool = True, knife_grasp: pin.SE3 | None = None) -> tuple[tuple | None, list[str]]:
@@ -413,6 +532,15 @@ class ResolveCut(ResolverLeaf):
             if not result.success:
                 return f"the {arm} arm cannot lift the {tool.name} ({result.position_error_m * 1000:.0f} mm short)"
             self._lifted = result.positions
+            # the way in straight down to the grasp, as pick_up goes
+            floors = {(f"{arm} gripper", tool.name): TOUCH}
+            surface = surface_under(self, knife_pose)
+            if surface is not None:
+                floors[(f"{arm} gripper", surface)] = SURFACE_TOUCH_M
+            with Rehearsal(self, {}, {}, floors) as rehearsal:
+                problem = self._cannot_go_down(rehearsal, arm, way_in, grasp, f"the {tool.name}")
+            if problem is not None:
+                return f"the {arm} arm {problem}"
         if not cut:
             return None
         return self._clash(food, tool, arm, hold_arm, grasp.actInv(knife_pose), reached,

@@ -5,7 +5,8 @@ doc: >
   retrying a slice that did not go through, then sawing it; a knife that slipped out of the
   gripper is picked up again (driving to it, the food let go of, when it fell out of reach)
   and the cut goes on from the slice it was on; finally put the knife back. When the arm asked for cannot reach the knife, the food's end or the slices,
-  the other arm is used.
+  the other arm is used; when no cut reaches the food from anywhere, it is first put nearer an
+  edge.
 params:
   object: {required: true, type: object, doc: the food to cut}
   tool: {default: auto, doc: "the knife, or auto: the food's cut.tool"}
@@ -20,6 +21,17 @@ root:
             # the arm asked for cannot reach from here: any free arm that can, from here or from
             # where the robot can drive to
             - resolve_cut: {name: other_arm, object: $object, tool: $tool, arm: auto, thickness: $thickness}
+            # no cut reaches the food from anywhere (too far in): put it nearer an edge first
+            - sequence:
+                name: food_nearer
+                children:
+                  - resolve_cut: {name: where_to_put_the_food, object: $object, tool: $tool, arm: auto,
+                                  thickness: $thickness, move_food: true}
+                  - move_base: {name: to_the_food_to_move, pose: "{food_stand}"}
+                  - subtree: {tree: pick_up, with: {object: $object, arm: "{food_arm}"}}
+                  - subtree: {tree: place, with: {arm: "{food_arm}", at: "{food_at}"}}
+                  - resolve_cut: {name: with_the_food_nearer, object: $object, tool: $tool, arm: auto,
+                                  thickness: $thickness}
       # where the knife is in reach (where it stands, if there), then where the food and the
       # slices are (the same place when one has all in reach)
       - move_base: {name: to_the_knife, pose: "{knife_stand}"}
