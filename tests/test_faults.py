@@ -104,7 +104,8 @@ def test_an_unrecoverable_fault_fails_truthfully(name: str, tmp_path: Path) -> N
     report, _, _, _ = scenario_run(name)
     assert report.status == "failure" and report.expect["passed"]
     assert [(f["node"], f["reason"], f["recovered_by"]) for f in report.failures] == [
-        ("resolve_cut", "no bread in the scene", None), ("other_arm", "no bread in the scene", None)]
+        ("resolve_cut", "no bread in the scene", None), ("other_arm", "no bread in the scene", None),
+        ("where_to_put_the_food", "no bread in the scene", None)]
     assert report.faults == [{"kind": "missing", "sim_time_s": 0.0, "what": "not in the scene", "object": "bread"}]
     ran = subprocess.run([sys.executable, "-m", "cutpour.cli", str(path), "--out", str(tmp_path / "a")],
                          capture_output=True, text=True)

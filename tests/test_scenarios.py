@@ -93,17 +93,47 @@ def test_a_cut_out_of_reach_drives_to_where_it_reaches(tmp_path: Path) -> None:
     assert replay(tmp_path / "out" / "states.npz", loaded.kitchen).frames == 0
 
 
-def test_a_cut_no_place_reaches_fails_before_the_robot_moves(tmp_path: Path) -> None:
+def test_a_food_no_place_reaches_is_put_nearer_an_edge_and_cut(tmp_path: Path) -> None:
+    """The weisswurst at the island's centre, 0.45 m from every edge: no cut reaches it from
+    anywhere (said before anything moves), so it is taken and put nearer an edge, then cut."""
+    from cutpour.replay import replay
+
     centre = tmp_path / "centre.yaml"
     centre.write_text((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text()
                       .replace("at: [-0.92, 0.88]", "at: [-1.13, 0.9]"))
-    report, _, _ = run_scenario(str(centre), RunOptions(out=tmp_path / "out"))
-    assert report.status == "failure" and report.sim_time_s < 0.1, report.failures
-    reasons = [f["reason"] for f in report.failures if f["recovered_by"] is None]
+    report, trace, loaded = run_scenario(str(centre), RunOptions(out=tmp_path / "out"))
+    assert report.status == "success" and report.expect["passed"], report.failures
+    reasons = [f["reason"] for f in report.failures if f["node"] == "other_arm"]
     assert any("and from no place to stand along the worktop" in r for r in reasons), report.failures
     # what is out of reach, from where: here and the nearest place it could stand at
     assert any(re.search(r"where it comes closest, \[-?\d+\.\d\d, -?\d+\.\d\d\], the weisswurst is 0\.\d\d m "
                          r"from a shoulder; an arm reaches 0\.85 m", r) for r in reasons), reasons
+    moved = [e for e in trace if e["node"].endswith("/where_to_put_the_food") and e["status"] == "SUCCESS"]
+    assert moved and moved[0]["message"].startswith("put the weisswurst at "), moved
+    states = np.load(tmp_path / "out" / "states.npz")
+    food = states["weisswurst.pose"][:, :2]
+    island_x = (-1.13 - 0.45, -1.13 + 0.45)
+    # put down nearer an edge (0.2 m in from it) and cut there
+    assert min(food[-1, 0] - island_x[0], island_x[1] - food[-1, 0]) < 0.3, food[-1]
+    assert replay(tmp_path / "out" / "states.npz", loaded.kitchen).frames == 0
+
+
+def test_a_cut_no_place_reaches_fails_before_the_robot_moves(tmp_path: Path) -> None:
+    """The same for a food that cannot be picked up (a carrot, as tests/objects describes it):
+    the cut fails before the robot moves, saying what is out of reach from where."""
+    centre = tmp_path / "centre.yaml"
+    objects = Path(__file__).parent / "objects"
+    centre.write_text((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text()
+                      .replace("weisswurst: {type: weisswurst, on: island, at: [-0.92, 0.88]",
+                               "weisswurst: {type: carrot, on: island, at: [-1.13, 0.9]")
+                      .replace("kitchen: kitchen", f"kitchen: kitchen\nobject_dirs: [{objects}]"))
+    report, _, _ = run_scenario(str(centre), RunOptions(out=tmp_path / "out"))
+    assert report.status == "failure" and report.sim_time_s < 0.1, report.failures
+    reasons = [f["reason"] for f in report.failures if f["node"] == "other_arm"]
+    assert any("and from no place to stand along the worktop" in r for r in reasons), report.failures
+    assert any(re.search(r"where it comes closest, \[-?\d+\.\d\d, -?\d+\.\d\d\], the weisswurst is 0\.\d\d m "
+                         r"from a shoulder; an arm reaches 0\.85 m", r) for r in reasons), reasons
+    assert report.failures[-1]["reason"] == "the weisswurst cannot be picked up to be put nearer", report.failures
 
 
 def test_a_pour_from_two_places_is_planned_before_the_robot_moves(tmp_path: Path) -> None:
