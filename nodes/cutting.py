@@ -34,7 +34,7 @@ from .base import Leaf
 from .pouring import beside_target, side_pickup, tilt_approach_segments
 from .collisions import (BLADE_ABOVE_SURFACE_M, GRASP_TIPS_INTO_M, SURFACE_TOUCH_M, Contacts, clear_of_surface,
                          closing_on, cutting, Rehearsal, putting_down, surface_height, surface_under)
-from .rearranging import moved_to, nearer_spots
+from .rearranging import moved_to, spots_to_move_to, write_move
 from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
 from .motion import (PATH_TOLERANCE_M, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, frame_pose,
                      first_that_plans, gripper_reach, held_pose, looked_at, reach_each, scene_object)
@@ -306,12 +306,7 @@ class ResolveCut(ResolverLeaf):
         that a cut is found with it there (as ``move`` would find it, written again once it is
         there); else NodeFailure with why not at each spot."""
         world = self.context.world
-        if "pick_up" not in food.knowledge.affordances:
-            raise NodeFailure(f"the {food.name} cannot be picked up to be put nearer")
-        at = world.detect(food.name)
-        spots = nearer_spots(self, food.name, stand_candidates(self, [at.translation])[1:])
-        if not spots:
-            raise NodeFailure(f"there is no free spot for the {food.name} nearer an edge the robot can stand at")
+        at, spots = spots_to_move_to(self, food)
         arms = [a for a in ("right", "left") if world.holding(a) is None]
         reasons = []
         for spot in spots[:NEARER_SPOTS_TRIED]:
@@ -327,13 +322,7 @@ class ResolveCut(ResolverLeaf):
                 except NodeFailure as why:
                     reasons.append(f"{where}: no cut from anywhere ({why})")
                     continue
-            arm, stand = mover
-            xy = [round(float(spot[0]), 4), round(float(spot[1]), 4)]
-            self.write("food_arm", arm)
-            self.write("food_stand", stand_value(stand))
-            self.write("food_at", xy)
-            self.feedback_message = (f"put the {food.name} at {xy} with the {arm} arm, standing at "
-                                     f"{stand_value(stand)['xy']}; then " + self.feedback_message)
+            write_move(self, "food", food.name, *mover, spot)
             return
         raise NodeFailure(f"no cut with the {food.name} moved nearer an edge: " + "; ".join(reasons))
 

@@ -31,7 +31,7 @@ from cutpour.registry import Param
 
 from .base import Leaf
 from .collisions import Rehearsal
-from .rearranging import moved_to, nearer_spots
+from .rearranging import moved_to, spots_to_move_to, write_move
 from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
 from .motion import (PATH_TOLERANCE_M, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, first_that_plans, frame_pose, gripper_reach,
                      held_pose, looked_at, reach_each, scene_object)
@@ -417,15 +417,10 @@ class ResolvePour(ResolverLeaf):
         """Write where to put the target nearer an edge (the nearest spot first, NEARER_SPOTS_TRIED
         of them), from which place and with which free arm it can be taken and put there, such
         that a pour into it is found with it there (rehearsed in full, as ``move`` would)."""
-        world, target = self.context.world, ask.target
+        target = ask.target
         if ask.holder is not None:
             raise NodeFailure(f"the {ask.source.name} is held already: a target is moved nearer before it is taken")
-        if "pick_up" not in target.knowledge.affordances:
-            raise NodeFailure(f"the {target.name} cannot be picked up to be put nearer")
-        at = world.detect(target.name)
-        spots = nearer_spots(self, target.name, stand_candidates(self, [at.translation])[1:])
-        if not spots:
-            raise NodeFailure(f"there is no free spot for the {target.name} nearer an edge the robot can stand at")
+        at, spots = spots_to_move_to(self, target)
         reasons: dict[int, str] = {}
         movers: dict[int, tuple[str, np.ndarray]] = {}
         short: list[int] = []  # spots with only pours that cannot empty the source
@@ -450,13 +445,7 @@ class ResolvePour(ResolverLeaf):
             if found is not None:
                 break
         if found is not None:
-            spot, (arm, stand) = spots[found], movers[found]
-            xy = [round(float(spot[0]), 4), round(float(spot[1]), 4)]
-            self.write("target_arm", arm)
-            self.write("target_stand", stand_value(stand))
-            self.write("target_at", xy)
-            self.feedback_message = (f"put the {target.name} at {xy} with the {arm} arm, standing at "
-                                     f"{stand_value(stand)['xy']}; then " + self.feedback_message)
+            write_move(self, "target", target.name, *movers[found], spots[found])
             return
         raise NodeFailure(f"no pour into the {target.name} moved nearer an edge: " + "; ".join(
             f"at [{spots[k][0]:.2f}, {spots[k][1]:.2f}]: {why}" for k, why in sorted(reasons.items())))

@@ -18,9 +18,10 @@ import pinocchio as pin
 from cutpour.scene_checks import basin_outline, footprint_outline, surface_outline
 
 from .collisions import surface_under
-from .standing import seeing
+from .motion import NodeFailure
+from .standing import seeing, stand_candidates, stand_value
 
-__all__ = ["nearer_spots", "moved_to", "NEARER_IN_M", "NEARER_CLEAR_M", "NEARER_SLIDES_M"]
+__all__ = ["nearer_spots", "spots_to_move_to", "moved_to", "write_move", "NEARER_IN_M", "NEARER_CLEAR_M", "NEARER_SLIDES_M"]
 
 #: How far from the edge a target moved nearer is put (m, its centre): well inside the reach
 #: of a pour from that edge.
@@ -89,6 +90,18 @@ def nearer_spots(leaf: Any, name: str, stands: list[np.ndarray]) -> list[np.ndar
     return spots
 
 
+def spots_to_move_to(leaf: Any, thing: Any) -> tuple[pin.SE3, list[np.ndarray]]:
+    """Where ``thing`` is and the spots nearer an edge it could be put at (:func:`nearer_spots`);
+    NodeFailure when it cannot be picked up or there is no such spot."""
+    if "pick_up" not in thing.knowledge.affordances:
+        raise NodeFailure(f"the {thing.name} cannot be picked up to be put nearer")
+    at = leaf.context.world.detect(thing.name)
+    spots = nearer_spots(leaf, thing.name, stand_candidates(leaf, [at.translation])[1:])
+    if not spots:
+        raise NodeFailure(f"there is no free spot for the {thing.name} nearer an edge the robot can stand at")
+    return at, spots
+
+
 class _Moved:
     """The robot's senses as they would be with one object elsewhere: what a resolver checks
     a task with before it moves the object there."""
@@ -106,3 +119,15 @@ class _Moved:
 def moved_to(leaf: Any, name: str, pose: pin.SE3):
     """Within it, ``leaf`` (and the helpers it calls) see object ``name`` at ``pose``."""
     return seeing(leaf, _Moved(leaf.context.world, name, pose))
+
+
+def write_move(leaf: Any, role: str, name: str, arm: str, stand: np.ndarray, spot: np.ndarray) -> None:
+    """Write where a resolver puts object ``name`` nearer an edge, and how: ``<role>_arm``,
+    ``<role>_stand`` and ``<role>_at`` (``target`` for a pour's target, ``food`` for a cut's
+    food), and say so before what the resolver found with it there."""
+    xy = [round(float(spot[0]), 4), round(float(spot[1]), 4)]
+    leaf.write(f"{role}_arm", arm)
+    leaf.write(f"{role}_stand", stand_value(stand))
+    leaf.write(f"{role}_at", xy)
+    leaf.feedback_message = (f"put the {name} at {xy} with the {arm} arm, standing at {stand_value(stand)['xy']}; "
+                             "then " + leaf.feedback_message)
