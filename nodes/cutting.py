@@ -34,7 +34,7 @@ from .base import Leaf
 from .pouring import beside_target, side_pickup, tilt_approach_segments
 from .collisions import (BLADE_ABOVE_SURFACE_M, GRASP_TIPS_INTO_M, SURFACE_TOUCH_M, Contacts, clear_of_surface,
                          closing_on, cutting, Rehearsal, putting_down, surface_height, surface_under)
-from .rearranging import moved_to, spots_to_move_to, write_move
+from .rearranging import NEARER_SPOTS_TRIED, moved_to, spots_to_move_to, write_move
 from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
 from .motion import (PATH_TOLERANCE_M, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, frame_pose,
                      first_that_plans, gripper_reach, held_pose, looked_at, reach_each, scene_object)
@@ -60,9 +60,8 @@ HOLD_LEANS_DEG = (30.0, 15.0, 0.0)
 #: collision hulls: 55 mm wide).
 FINGER_HALF_WIDTH_M = 0.0275
 SLICING_SPEED = 0.08  # the blade through the food (m/s)
-#: How many spots nearer an edge a food too far in for any cut is tried at, the nearest first,
-#: and from how many places (besides where the robot stands) per arm it is tried to be moved.
-NEARER_SPOTS_TRIED = 4
+#: From how many places (besides where the robot stands) per arm a food too far in for any
+#: cut is tried to be moved nearer (at NEARER_SPOTS_TRIED spots).
 FOOD_MOVER_PLACES_TRIED = 6
 BLADE_STOPPED_M = 0.003  # the blade this far above its slice-down pose: the food stopped it (m)
 #: Arm configurations over a slice tried besides the rehearsed one for the straight cut down,
@@ -250,6 +249,7 @@ class ResolveCut(ResolverLeaf):
         then (``moving``) from one place along the worktop, then from one for the knife and
         one for the cut; else NodeFailure with why not."""
         world = self.context.world
+        self._ways_in: dict[tuple, str | None] = {}  # the knife's way in, by arm, place and grasp, in this world
         knife_at = world.detect(tool).translation
         food_at = world.detect(food.name).translation
         # the slices are planned from a few looks at the food, taken once for every place and
@@ -521,19 +521,29 @@ class ResolveCut(ResolverLeaf):
             if not result.success:
                 return f"the {arm} arm cannot lift the {tool.name} ({result.position_error_m * 1000:.0f} mm short)"
             self._lifted = result.positions
-            # the way in straight down to the grasp, as pick_up goes
-            floors = {(f"{arm} gripper", tool.name): TOUCH}
-            surface = surface_under(self, knife_pose)
-            if surface is not None:
-                floors[(f"{arm} gripper", surface)] = SURFACE_TOUCH_M
-            with Rehearsal(self, {}, {}, floors) as rehearsal:
-                problem = self._cannot_go_down(rehearsal, arm, way_in, grasp, f"the {tool.name}")
+            problem = self._cannot_go_in(arm, tool, knife_pose, way_in, grasp)
             if problem is not None:
                 return f"the {arm} arm {problem}"
         if not cut:
             return None
         return self._clash(food, tool, arm, hold_arm, grasp.actInv(knife_pose), reached,
                            self._lifted if knife else knife_lifted)
+
+    def _cannot_go_in(self, arm: str, tool: Any, knife_pose: pin.SE3, way_in: pin.SE3, grasp: pin.SE3) -> str | None:
+        """Why the gripper cannot go straight down from ``way_in`` to the knife's ``grasp``, as
+        pick_up goes (:meth:`_cannot_go_down`); None: it can. Once per place, arm and grasp:
+        the plans tried from one place share the knife's take."""
+        base = self.context.world.base
+        key = (arm, *np.round(base.translation, 4), *np.round(base.rotation[:2, 0], 4), *np.round(grasp.translation, 4),
+               *np.round(grasp.rotation.ravel(), 4))
+        if key not in self._ways_in:
+            floors = {(f"{arm} gripper", tool.name): TOUCH}
+            surface = surface_under(self, knife_pose)
+            if surface is not None:
+                floors[(f"{arm} gripper", surface)] = SURFACE_TOUCH_M
+            with Rehearsal(self, {}, {}, floors) as rehearsal:
+                self._ways_in[key] = self._cannot_go_down(rehearsal, arm, way_in, grasp, f"the {tool.name}")
+        return self._ways_in[key]
 
     def _clash(self, food: Any, tool: Any, arm: str, hold_arm: str, knife_in_gripper: pin.SE3,
                reached: list[tuple[str, str, pin.SE3, np.ndarray]], lifted: np.ndarray | None) -> str | None:

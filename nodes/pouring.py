@@ -31,7 +31,7 @@ from cutpour.registry import Param
 
 from .base import Leaf
 from .collisions import Rehearsal
-from .rearranging import moved_to, spots_to_move_to, write_move
+from .rearranging import NEARER_SPOTS_TRIED, moved_to, spots_to_move_to, write_move
 from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
 from .motion import (PATH_TOLERANCE_M, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, first_that_plans, frame_pose, gripper_reach,
                      held_pose, looked_at, reach_each, scene_object)
@@ -103,9 +103,8 @@ AWAY_GRASP_MAX_TURN_DEG = 135.0
 #: nearest to the target) and, for each side, to take the source at are tried together, at most.
 TAKE_PLACES_TRIED = 3
 POUR_PLACES_TRIED = 5
-#: How many spots nearer an edge a target out of reach is tried at, and how many places to
-#: stand at to move it there, besides where the robot stands.
-NEARER_SPOTS_TRIED = 4
+#: How many places to stand at a target out of reach is tried to be moved nearer from,
+#: besides where the robot stands (at NEARER_SPOTS_TRIED spots).
 MOVER_PLACES_TRIED = 4
 #: How many arm configurations after the start along the straight joint move to a source's way
 #: in a resolver checks (the move from a parked arm sweeps the most room).

@@ -21,8 +21,10 @@ from .collisions import surface_under
 from .motion import NodeFailure
 from .standing import seeing, stand_candidates, stand_value
 
-__all__ = ["nearer_spots", "spots_to_move_to", "moved_to", "write_move", "NEARER_IN_M", "NEARER_CLEAR_M", "NEARER_SLIDES_M"]
+__all__ = ["NEARER_SPOTS_TRIED", "nearer_spots", "spots_to_move_to", "moved_to", "write_move", "NEARER_IN_M", "NEARER_CLEAR_M", "NEARER_SLIDES_M"]
 
+#: How many spots nearer an edge a target or a food out of reach is tried at, the nearest first.
+NEARER_SPOTS_TRIED = 4
 #: How far from the edge a target moved nearer is put (m, its centre): well inside the reach
 #: of a pour from that edge.
 NEARER_IN_M = 0.20
