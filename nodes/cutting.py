@@ -64,8 +64,9 @@ SLICING_SPEED = 0.08  # the blade through the food (m/s)
 #: cut is tried to be moved nearer (at NEARER_SPOTS_TRIED spots).
 FOOD_MOVER_PLACES_TRIED = 6
 BLADE_STOPPED_M = 0.003  # the blade this far above its slice-down pose: the food stopped it (m)
-#: Arm configurations over a slice tried besides the rehearsed one for the straight cut down,
-#: and the seed they are drawn with (reproducible).
+#: Arm configurations tried besides the rehearsed one for a straight line down (the cut down
+#: over a slice, the way in to a grasp, a put-down), and the seed they are drawn with
+#: (reproducible).
 CUT_DOWN_RESTARTS = 3
 CUT_DOWN_SEED = 13
 
@@ -371,25 +372,33 @@ class ResolveCut(ResolverLeaf):
 
     def _cannot_go_down(self, rehearsal: Rehearsal, arm: str, start: pin.SE3, goal: pin.SE3, what: str) -> str | None:
         """Why the gripper cannot go straight from ``start`` down to ``goal`` (a grasp's way in,
-        a put-down), as pick_up and place go: from a configuration over it clear of everything,
-        or a few others (:meth:`Rehearsal.going_on`); None: it can."""
-        robot, base = self.robot, self.context.world.base
-        mask, frame = robot.joint_mask(PR2_ARM_JOINTS[arm]), PR2_GRIPPER_FRAMES[arm]
-
-        def go(positions: np.ndarray, avoid: Any) -> None:
-            cartesian_motion(robot, positions, {frame: base.actInv(goal)}, active=mask, avoid=avoid,
-                             **{**SPEED, "path_tolerance_m": PATH_TOLERANCE_M})
-
+        a put-down), as pick_up and place go, from a configuration over it clear of everything
+        (:meth:`_down_from`); None: it can."""
         reached = gripper_reach(self, arm, start)
         if not reached.success:
             return f"cannot reach over {what} ({reached.position_error_m * 1000:.0f} mm short)"
         over = rehearsal.clear_pose(arm, start, reached.positions)
         if over is None:
             return f"no arm configuration over {what} is clear"
-        found, first = rehearsal.going_on(arm, start, over, go, CUT_DOWN_RESTARTS, CUT_DOWN_SEED)
-        if found is not None:
-            return None
-        return f"cannot go straight down to {what} ({first.reason if first else 'no clear arm configuration'})"
+        found, why = self._down_from(rehearsal, arm, start, goal, over)
+        return None if found is not None else \
+            f"cannot go straight down to {what} ({why or 'no clear arm configuration'})"
+
+    def _down_from(self, rehearsal: Rehearsal, arm: str, start: pin.SE3, goal: pin.SE3, at: np.ndarray,
+                   **line: Any) -> tuple[np.ndarray | None, str | None]:
+        """The configuration the gripper goes straight from ``start`` down to ``goal`` from,
+        kept off what it meets (``line``: the motion's options, a slice's speed): ``at`` (as
+        rehearsed) or one of a few others over the same pose (:meth:`Rehearsal.going_on`);
+        (None, why not, if known) when there is none."""
+        robot, base = self.robot, self.context.world.base
+        mask, frame = robot.joint_mask(PR2_ARM_JOINTS[arm]), PR2_GRIPPER_FRAMES[arm]
+
+        def go(positions: np.ndarray, avoid: Any) -> None:
+            cartesian_motion(robot, positions, {frame: base.actInv(goal)}, active=mask, avoid=avoid,
+                             **{**SPEED, "path_tolerance_m": PATH_TOLERANCE_M, **line})
+
+        found, first = rehearsal.going_on(arm, start, at, go, CUT_DOWN_RESTARTS, CUT_DOWN_SEED)
+        return found, (first.reason if first is not None else None)
 
     def _assign(self, food: Any, cut: Any, thickness: float, choices: list[str], tool: str, knife: bool = True,
                 cutting: bool = True, knife_grasp: pin.SE3 | None = None) -> tuple[tuple | None, list[str]]:
@@ -595,31 +604,12 @@ class ResolveCut(ResolverLeaf):
             # straight down from there, as approach and slice_down go
             for (what, down, _), (over, up, at) in zip(slices, slices[1:]):
                 if what == over:
-                    problem = self._cannot_cut_down(arm, rehearsal, at, up, down)
-                    if problem is not None:
-                        return f"the knife at {what}, the {food.name} held: {problem}"
-                    self._over_joints[int(what.split()[1])] = self._cut_from
+                    cut_from, why = self._down_from(rehearsal, arm, up, down, at, linear_speed=SLICING_SPEED)
+                    if cut_from is None:
+                        return (f"the knife at {what}, the {food.name} held: no straight cut down "
+                                f"({why or 'no clear arm configuration over it'})")
+                    self._over_joints[int(what.split()[1])] = cut_from[kin.joint_mask(PR2_ARM_JOINTS[arm])].round(5).tolist()
         return None
-
-    def _cannot_cut_down(self, arm: str, rehearsal: Rehearsal, at: np.ndarray, up: pin.SE3, down: pin.SE3
-                         ) -> str | None:
-        """Why the gripper cannot go straight down from ``up`` to ``down`` (the blade from over a
-        slice through it), kept off what it meets, from the configuration ``at`` or a few others
-        over the same pose (None: it can, and ``_cut_from`` is the arm's joints it goes from;
-        :meth:`Rehearsal.going_on`)."""
-        robot, base = self.robot, self.context.world.base
-        mask = robot.joint_mask(PR2_ARM_JOINTS[arm])
-        frame = PR2_GRIPPER_FRAMES[arm]
-
-        def cut_down(positions: np.ndarray, avoid: Any) -> None:
-            cartesian_motion(robot, positions, {frame: base.actInv(down)}, active=mask, avoid=avoid,
-                             **{**SPEED, "linear_speed": SLICING_SPEED, "path_tolerance_m": PATH_TOLERANCE_M})
-
-        positions, first = rehearsal.going_on(arm, up, at, cut_down, CUT_DOWN_RESTARTS, CUT_DOWN_SEED)
-        if positions is not None:
-            self._cut_from = positions[mask].round(5).tolist()
-            return None
-        return f"no straight cut down ({first.reason if first else 'no clear arm configuration over it'})"
 
 
 def let_go_of(leaf: Leaf, arm: str, name: str) -> None:
