@@ -51,6 +51,14 @@ VIA_HEIGHT_M = 0.12
 #: down, to go in level from there (m): a knife over a slice beside the hand holding the food
 #: meets that hand's palm coming down, not coming in along its own blade.
 SIDE_IN_M = 0.12
+#: How far over its goal a joint move that sweeps through something near the goal may end,
+#: to come down in a line from there (m), the lowest tried first: the hand holding the food
+#: reaches up beside a slice, its elbow 12 cm over it.
+SWING_OVER_M = (0.04, 0.08)
+#: How far a frame goes up, and away from the other gripper, before such a joint move when the
+#: move from where it is passes too near something (m): a knife lifted beside the fingers
+#: holding the food.
+SWING_LIFT_M = 0.05
 #: How far from upright a motion that is not a pour's tilt may turn a container that has
 #: contents in it (deg): a joint move between two upright poses can swing the gripper through
 #: anything on the way, and a full cup spills from about 30 degrees.
@@ -330,7 +338,8 @@ class MotionLeaf(Leaf):
         at ``goal_world``): straight in joint space when that is free; else ``frame`` along its
         straight line with the arm kept off obstacles; else up, across above both ends and down;
         else (``sideways``) to SIDE_IN_M beside the goal along one of its frame's level axes,
-        straight or up, across and down, and in level from there. NodeFailure naming the
+        straight or up, across and down, and in level from there; else (``sideways``) a joint
+        move to near the goal and a line in (:meth:`_swing`). NodeFailure naming the
         collision when none is free."""
         kin, mask = self.robot, self.arm_mask(arm)
         trajectory = joint_motion(kin, positions, goal, velocity_scale=velocity_scale)
@@ -372,7 +381,63 @@ class MotionLeaf(Leaf):
             check = guard.check(trajectory.positions)
             if check.collision is None and self.tipping(trajectory.positions) is None:
                 return self._checked(trajectory, check, guard)
+        swung = self._swing(arm, frame, goal_world, positions, goal, guard, options) if sideways else None
+        if swung is not None:
+            return swung
         raise NodeFailure(f"{what}: {first}")
+
+    def _swing(self, arm: str, frame: str, goal_world: pin.SE3, positions: np.ndarray, goal: np.ndarray,
+               guard: Guard, options: dict[str, Any]) -> JointTrajectory | None:
+        """A joint move to a configuration near the goal, solved from ``goal``'s, then ``frame``
+        in a line from there: over the goal (SWING_OVER_M, the lowest first), or SIDE_IN_M
+        beside it, nearer the robot first; each from here, then after ``frame`` goes up and
+        away from the other gripper by SWING_LIFT_M. The way for a long move that no line can follow (both ends near the end
+        of the reach) and that a joint move between the two ends sweeps through the other hand
+        near the goal. None when no such way is clear."""
+        kin, mask = self.robot, self.arm_mask(arm)
+        to_robot = self.world.base.translation - goal_world.translation
+        to_robot[2] = 0.0
+        sides = [np.array([axis[0], axis[1], 0.0]) for axis in goal_world.rotation.T]
+        sides = [s / np.linalg.norm(s) for s in sides if np.linalg.norm(s) >= 0.5]
+        sides = sorted([*sides, *(-s for s in sides)], key=lambda s: -float(s @ to_robot))
+        vias = [goal_world.translation + [0.0, 0.0, h] for h in SWING_OVER_M]
+        vias += [goal_world.translation + SIDE_IN_M * side for side in sides]
+        found = []
+        for at in vias:
+            via = self.clear_solution(arm, FrameTask(frame, self.to_base(pin.SE3(goal_world.rotation, at))),
+                                      goal, guard, avoid=False)
+            if via.success:
+                found.append(via.positions)
+        here = frame_pose(self, frame, positions)
+        other = frame_pose(self, self.gripper("left" if arm == "right" else "right"), positions).translation
+        away = here.translation - other
+        away[2] = 0.0
+        away *= SWING_LIFT_M / max(float(np.linalg.norm(away)), 1e-9)
+        up = pin.SE3(here.rotation, here.translation + away + [0.0, 0.0, SWING_LIFT_M])
+        starts: list[list[JointTrajectory]] = [[]]
+        for lift in (False, True):
+            if lift:
+                try:
+                    # turned any way: at the end of the reach the frame may rise only so
+                    lifting = FrameTask(frame, self.to_base(up), orientation_cost=0.0)
+                    starts = [[cartesian_motion(kin, positions, {frame: lifting}, active=mask,
+                                                avoid=guard.constraints, **options)]]
+                except MotionError:
+                    return None
+            for via in found:
+                pieces = list(starts[0])
+                try:
+                    pieces.append(joint_motion(kin, pieces[-1].final if pieces else positions, via,
+                                               velocity_scale=options["velocity_scale"]))
+                    pieces.append(cartesian_motion(kin, pieces[-1].final, {frame: self.to_base(goal_world)},
+                                                   active=mask, avoid=guard.constraints, **options))
+                except MotionError:
+                    continue
+                trajectory = concatenate(pieces)
+                check = guard.check(trajectory.positions)
+                if check.collision is None and self.tipping(trajectory.positions) is None:
+                    return self._checked(trajectory, check, guard)
+        return None
 
     def line_to(self, arm: str, frame: str, goal_world: pin.SE3, what: str, contacts: Contacts | None = None,
                 **options: Any) -> Segment:

@@ -1,9 +1,9 @@
 """The straight motions a resolver's plan relies on are checked as lines, not only at their
 ends: the way in to a source's side grasp, and the cut down from over the first and the last
 slice; and a motion that can go neither straight nor over the top comes in level from beside
-its goal. Near the end of the reach every key pose has an IK solution while no arm motion goes
-straight from one to the next (the placements are sweep cases of seed 7, pour_sink 25 and
-cut_sink 5 and 41, where the robot had stopped)."""
+its goal, or swings to near it first. Near the end of the reach every key pose has an IK
+solution while no arm motion goes straight from one to the next (the placements are sweep
+cases of seed 7, pour_sink 25 and cut_sink 5, 41 and 132, where the robot had stopped)."""
 
 from __future__ import annotations
 
@@ -77,6 +77,19 @@ def test_a_knife_comes_in_level_to_a_slice_beside_the_holding_hand(tmp_path: Pat
                               "{type: weisswurst, on: sink_area, at: [1.439915, 0.284724], yaw_deg: 135.838093}",
                               "{type: knife, on: sink_area, at: [1.227972, 0.631354], yaw_deg: 314.953429}")
     assert not [f for f in report.failures if f["node"] in ("slice_down", "approach")], report.failures
+
+
+def test_a_knife_swung_across_the_robot_comes_to_its_slice_from_nearer_the_robot(tmp_path: Path) -> None:
+    """Bread 0.26 m to the left of the robot, its big knife 0.8 m to the right: the knife,
+    lifted at the end of the right arm's reach, swung in joint space round the far side of the
+    bread, into the fingers of the hand holding it ("the knife would pass 30 mm into the left
+    gripper r finger"), and no line reaches across (both ends near the end of the reach): nine
+    tries failed. It now swings to 12 cm nearer the robot than slice 1 and comes in from there
+    (cut_sink case 132 of seed 7)."""
+    report = _cut_at_the_sink(tmp_path, "knife_swung_across",
+                              "{type: bread, on: sink_area, at: [1.220757, 0.8591], yaw_deg: 8.805039}",
+                              "{type: big_knife, on: sink_area, at: [1.459799, -0.174124], yaw_deg: 3.698738}")
+    assert not [f for f in report.failures if f["node"] == "approach"], report.failures
 
 
 def test_a_knife_is_put_back_from_lower_when_no_way_down_from_higher(tmp_path: Path) -> None:
