@@ -377,10 +377,9 @@ class MotionLeaf(Leaf):
                     start = piece.final
             except MotionError:
                 continue
-            trajectory = concatenate(pieces)
-            check = guard.check(trajectory.positions)
-            if check.collision is None and self.tipping(trajectory.positions) is None:
-                return self._checked(trajectory, check, guard)
+            clear = self._clear(pieces, guard)
+            if clear is not None:
+                return clear
         swung = self._swing(arm, frame, goal_world, positions, goal, guard, options) if sideways else None
         if swung is not None:
             return swung
@@ -433,10 +432,17 @@ class MotionLeaf(Leaf):
                                                    active=mask, avoid=guard.constraints, **options))
                 except MotionError:
                     continue
-                trajectory = concatenate(pieces)
-                check = guard.check(trajectory.positions)
-                if check.collision is None and self.tipping(trajectory.positions) is None:
-                    return self._checked(trajectory, check, guard)
+                clear = self._clear(pieces, guard)
+                if clear is not None:
+                    return clear
+        return None
+
+    def _clear(self, pieces: list[JointTrajectory], guard: Guard) -> JointTrajectory | None:
+        """The pieces as one motion when it is clear of everything and tips nothing held."""
+        trajectory = concatenate(pieces)
+        check = guard.check(trajectory.positions)
+        if check.collision is None and self.tipping(trajectory.positions) is None:
+            return self._checked(trajectory, check, guard)
         return None
 
     def line_to(self, arm: str, frame: str, goal_world: pin.SE3, what: str, contacts: Contacts | None = None,
