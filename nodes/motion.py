@@ -390,9 +390,9 @@ class MotionLeaf(Leaf):
         """A joint move to a configuration near the goal, solved from ``goal``'s, then ``frame``
         in a line from there: over the goal (SWING_OVER_M, the lowest first), or SIDE_IN_M
         beside it, nearer the robot first; each from here, then after ``frame`` goes up and
-        away from the other gripper by SWING_LIFT_M. The way for a long move that no line can follow (both ends near the end
-        of the reach) and that a joint move between the two ends sweeps through the other hand
-        near the goal. None when no such way is clear."""
+        away from the other gripper by SWING_LIFT_M. The way for a long move that no line can
+        follow (both ends near the end of the reach) and that a joint move between the two
+        ends sweeps through the other hand near the goal. None when no such way is clear."""
         kin, mask = self.robot, self.arm_mask(arm)
         to_robot = self.world.base.translation - goal_world.translation
         to_robot[2] = 0.0
@@ -407,24 +407,26 @@ class MotionLeaf(Leaf):
                                       goal, guard, avoid=False)
             if via.success:
                 found.append(via.positions)
+        if not found:
+            return None
         here = frame_pose(self, frame, positions)
         other = frame_pose(self, self.gripper("left" if arm == "right" else "right"), positions).translation
         away = here.translation - other
         away[2] = 0.0
         away *= SWING_LIFT_M / max(float(np.linalg.norm(away)), 1e-9)
         up = pin.SE3(here.rotation, here.translation + away + [0.0, 0.0, SWING_LIFT_M])
-        starts: list[list[JointTrajectory]] = [[]]
+        lead: list[JointTrajectory] = []
         for lift in (False, True):
             if lift:
                 try:
                     # turned any way: at the end of the reach the frame may rise only so
                     lifting = FrameTask(frame, self.to_base(up), orientation_cost=0.0)
-                    starts = [[cartesian_motion(kin, positions, {frame: lifting}, active=mask,
-                                                avoid=guard.constraints, **options)]]
+                    lead = [cartesian_motion(kin, positions, {frame: lifting}, active=mask,
+                                             avoid=guard.constraints, **options)]
                 except MotionError:
                     return None
             for via in found:
-                pieces = list(starts[0])
+                pieces = list(lead)
                 try:
                     pieces.append(joint_motion(kin, pieces[-1].final if pieces else positions, via,
                                                velocity_scale=options["velocity_scale"]))
