@@ -37,7 +37,7 @@ from .collisions import (BLADE_ABOVE_SURFACE_M, GRASP_TIPS_INTO_M, SURFACE_TOUCH
 from .rearranging import NEARER_SPOTS_TRIED, moved_to, spots_to_move_to, write_move
 from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
 from .motion import (PATH_TOLERANCE_M, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, frame_pose,
-                     first_that_plans, gripper_reach, held_pose, looked_at, reach_each, scene_object)
+                     first_that_plans, gripper_reach, held_pose, level_unit, looked_at, reach_each, scene_object)
 
 __all__ = [
     "Detect", "ResolveCut", "ResolvePickUp", "PickUp", "Hold", "Approach", "SliceDown", "SliceUp", "Retract", "ParkArms", "Place",
@@ -952,12 +952,9 @@ class Retract(MotionLeaf):
         gripper = self.gripper(arm)
         here = self.frame_pose(gripper)
         up = np.array([0.0, 0.0, float(self.value("height"))])
-        back = self.world.base.translation - here.translation
-        back[2] = 0.0
         other = self.frame_pose(self.gripper("left" if arm == "right" else "right")).translation
-        away = here.translation - other
-        away[2] = 0.0
-        sides = [d / np.linalg.norm(d) for d in (back, away) if np.linalg.norm(d) > 1e-6]
+        sides = [d for d in (level_unit(self.world.base.translation - here.translation),
+                             level_unit(here.translation - other)) if d is not None]
         ways = [up] + [up + RETRACT_ASIDE_M * d for d in sides]
         left = self.memory.let_go.get(arm)
         leaving = closing_on(arm, left) if left is not None and self.world.holding(arm) is None else None

@@ -36,7 +36,7 @@ from .collisions import Contacts, Guard
 from cutpour.kinematics.collision import INFLUENCE_M
 
 __all__ = ["MotionLeaf", "ResolverLeaf", "Segment", "NodeFailure", "down_pose", "scene_object", "gripper_reach",
-           "looked_at", "first_that_plans", "reach_each", "frame_pose", "held_pose", "close_on", "SPEED", "REACH_TOLERANCE",
+           "level_unit", "level_axes", "looked_at", "first_that_plans", "reach_each", "frame_pose", "held_pose", "close_on", "SPEED", "REACH_TOLERANCE",
            "TRACKING_TOLERANCE_RAD", "CARRY_TILT_MAX_DEG"]
 
 #: The fraction of the URDF velocity limits motions use, and their Cartesian speeds.
@@ -114,6 +114,20 @@ REACH_TOLERANCE = {"tolerance_m": 1e-4, "tolerance_rad": 1e-3}
 #: How far a straight motion may stray from its line before its end (m): a millimetre, what
 #: a real arm's controller tracks to, so that an arm near a joint limit can still follow it.
 PATH_TOLERANCE_M = 1e-3
+
+
+def level_unit(vector: np.ndarray) -> np.ndarray | None:
+    """``vector`` made level (its z dropped) and of unit length; None when it is (nearly) vertical."""
+    level = np.array([vector[0], vector[1], 0.0])
+    norm = float(np.linalg.norm(level))
+    return level / norm if norm > 1e-6 else None
+
+
+def level_axes(pose: pin.SE3) -> list[np.ndarray]:
+    """The axes of ``pose``'s frame that a motion can come in level along (unit, level): not
+    those within 30 degrees of vertical."""
+    axes = [np.array([axis[0], axis[1], 0.0]) for axis in pose.rotation.T]
+    return [axis / np.linalg.norm(axis) for axis in axes if np.linalg.norm(axis) >= 0.5]
 
 
 def gripper_reach(leaf: Leaf, arm: str, pose_world: pin.SE3, iterations: int = 300) -> Any:
@@ -357,12 +371,9 @@ class MotionLeaf(Leaf):
              pin.SE3(goal_world.rotation, np.array([*goal_world.translation[:2], height])), goal_world],
         ]
         if sideways:
-            for axis in goal_world.rotation.T:
-                level = np.array([axis[0], axis[1], 0.0])
-                if np.linalg.norm(level) < 0.5:  # nearly vertical: no way in level along it
-                    continue
+            for level in level_axes(goal_world):
                 for side in (level, -level):
-                    beside = goal_world.translation + SIDE_IN_M * side / np.linalg.norm(side)
+                    beside = goal_world.translation + SIDE_IN_M * side
                     routes.append([pin.SE3(goal_world.rotation, beside), goal_world])
                     routes.append([pin.SE3(here.rotation, np.array([*here.translation[:2], height])),
                                    pin.SE3(goal_world.rotation, np.array([*beside[:2], height])),
@@ -395,48 +406,47 @@ class MotionLeaf(Leaf):
         ends sweeps through the other hand near the goal. None when no such way is clear."""
         kin, mask = self.robot, self.arm_mask(arm)
         to_robot = self.world.base.translation - goal_world.translation
-        to_robot[2] = 0.0
-        sides = [np.array([axis[0], axis[1], 0.0]) for axis in goal_world.rotation.T]
-        sides = [s / np.linalg.norm(s) for s in sides if np.linalg.norm(s) >= 0.5]
-        sides = sorted([*sides, *(-s for s in sides)], key=lambda s: -float(s @ to_robot))
+        sides = [level for axis in level_axes(goal_world) for level in (axis, -axis)]
+        sides.sort(key=lambda side: -float(side @ to_robot))
         vias = [goal_world.translation + [0.0, 0.0, h] for h in SWING_OVER_M]
         vias += [goal_world.translation + SIDE_IN_M * side for side in sides]
-        found = []
+
+        def through(lead: list[JointTrajectory], via: np.ndarray) -> JointTrajectory | None:
+            try:
+                swing = joint_motion(kin, lead[-1].final if lead else positions, via,
+                                     velocity_scale=options["velocity_scale"])
+                line = cartesian_motion(kin, swing.final, {frame: self.to_base(goal_world)}, active=mask,
+                                        avoid=guard.constraints, **options)
+            except MotionError:
+                return None
+            return self._clear([*lead, swing, line], guard)
+
+        found = []  # the configurations near the goal that are clear, solved once for both passes
         for at in vias:
             via = self.clear_solution(arm, FrameTask(frame, self.to_base(pin.SE3(goal_world.rotation, at))),
                                       goal, guard, avoid=False)
             if via.success:
                 found.append(via.positions)
+                swung = through([], via.positions)
+                if swung is not None:
+                    return swung
         if not found:
             return None
         here = frame_pose(self, frame, positions)
         other = frame_pose(self, self.gripper("left" if arm == "right" else "right"), positions).translation
-        away = here.translation - other
-        away[2] = 0.0
-        away *= SWING_LIFT_M / max(float(np.linalg.norm(away)), 1e-9)
-        up = pin.SE3(here.rotation, here.translation + away + [0.0, 0.0, SWING_LIFT_M])
-        lead: list[JointTrajectory] = []
-        for lift in (False, True):
-            if lift:
-                try:
-                    # turned any way: at the end of the reach the frame may rise only so
-                    lifting = FrameTask(frame, self.to_base(up), orientation_cost=0.0)
-                    lead = [cartesian_motion(kin, positions, {frame: lifting}, active=mask,
-                                             avoid=guard.constraints, **options)]
-                except MotionError:
-                    return None
-            for via in found:
-                pieces = list(lead)
-                try:
-                    pieces.append(joint_motion(kin, pieces[-1].final if pieces else positions, via,
-                                               velocity_scale=options["velocity_scale"]))
-                    pieces.append(cartesian_motion(kin, pieces[-1].final, {frame: self.to_base(goal_world)},
-                                                   active=mask, avoid=guard.constraints, **options))
-                except MotionError:
-                    continue
-                clear = self._clear(pieces, guard)
-                if clear is not None:
-                    return clear
+        away = level_unit(here.translation - other)
+        up = here.translation + [0.0, 0.0, SWING_LIFT_M] + (SWING_LIFT_M * away if away is not None else 0.0)
+        try:
+            # turned any way: at the end of the reach the frame may rise only so
+            lifting = FrameTask(frame, self.to_base(pin.SE3(here.rotation, up)), orientation_cost=0.0)
+            lead = [cartesian_motion(kin, positions, {frame: lifting}, active=mask, avoid=guard.constraints,
+                                     **options)]
+        except MotionError:
+            return None
+        for via in found:
+            swung = through(lead, via)
+            if swung is not None:
+                return swung
         return None
 
     def _clear(self, pieces: list[JointTrajectory], guard: Guard) -> JointTrajectory | None:
