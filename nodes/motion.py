@@ -34,6 +34,7 @@ from cutpour.kinematics import (
 from .base import HeldThing, Leaf, MissingInput
 from .collisions import Contacts, Guard
 from cutpour.kinematics.collision import INFLUENCE_M
+from cutpour.kinematics.joint_planner import plan_joint_path
 
 __all__ = ["MotionLeaf", "ResolverLeaf", "Segment", "NodeFailure", "down_pose", "scene_object", "gripper_reach",
            "level_unit", "level_axes", "looked_at", "first_that_plans", "reach_each", "frame_pose", "held_pose", "close_on", "SPEED", "REACH_TOLERANCE",
@@ -59,6 +60,8 @@ SWING_OVER_M = (0.04, 0.08)
 #: move from where it is passes too near something (m): a knife lifted beside the fingers
 #: holding the food.
 SWING_LIFT_M = 0.05
+#: The seed of the sampling planner's random numbers: a run plans the same every time.
+PLANNER_SEED = 5
 #: How far from upright a motion that is not a pour's tilt may turn a container that has
 #: contents in it (deg): a joint move between two upright poses can swing the gripper through
 #: anything on the way, and a full cup spills from about 30 degrees.
@@ -353,8 +356,9 @@ class MotionLeaf(Leaf):
         straight line with the arm kept off obstacles; else up, across above both ends and down;
         else (``sideways``) to SIDE_IN_M beside the goal along one of its frame's level axes,
         straight or up, across and down, and in level from there; else (``sideways``) a joint
-        move to near the goal and a line in (:meth:`_swing`). NodeFailure naming the
-        collision when none is free."""
+        move to near the goal and a line in (:meth:`_swing`); else (``sideways``) a path a
+        sampling planner found (:meth:`_sampled`). NodeFailure naming the collision when none
+        is free."""
         kin, mask = self.robot, self.arm_mask(arm)
         trajectory = joint_motion(kin, positions, goal, velocity_scale=velocity_scale)
         check = guard.check(trajectory.positions, deepest=True)
@@ -391,10 +395,30 @@ class MotionLeaf(Leaf):
             clear = self._clear(pieces, guard)
             if clear is not None:
                 return clear
-        swung = self._swing(arm, frame, goal_world, positions, goal, guard, options) if sideways else None
-        if swung is not None:
-            return swung
+        if sideways:
+            way = self._swing(arm, frame, goal_world, positions, goal, guard, options)
+            if way is None:
+                way = self._sampled(arm, positions, goal, guard, velocity_scale)
+            if way is not None:
+                return way
         raise NodeFailure(f"{what}: {first}")
+
+    def _sampled(self, arm: str, positions: np.ndarray, goal: np.ndarray, guard: Guard,
+                 velocity_scale: float) -> JointTrajectory | None:
+        """Joint moves through the corners of a path that a sampling planner found round what is
+        in the way (kinematics.joint_planner), nothing held tipped on it: the last way tried,
+        for a passage too narrow for the others (a knife brought down beside the fingers
+        holding the food). None when none is found or its dense check fails."""
+        kin = self.robot
+
+        def clear(q: np.ndarray) -> bool:
+            return guard.clear(q) and self.tipping(np.stack([positions, q])) is None
+
+        corners = plan_joint_path(kin, positions, goal, self.arm_mask(arm), clear, seed=PLANNER_SEED)
+        if corners is None:
+            return None
+        return self._clear([joint_motion(kin, a, b, velocity_scale=velocity_scale)
+                            for a, b in zip(corners, corners[1:])], guard)
 
     def _swing(self, arm: str, frame: str, goal_world: pin.SE3, positions: np.ndarray, goal: np.ndarray,
                guard: Guard, options: dict[str, Any]) -> JointTrajectory | None:

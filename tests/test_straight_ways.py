@@ -1,9 +1,10 @@
 """The straight motions a resolver's plan relies on are checked as lines, not only at their
 ends: the way in to a source's side grasp, and the cut down from over the first and the last
 slice; and a motion that can go neither straight nor over the top comes in level from beside
-its goal, or swings to near it first. Near the end of the reach every key pose has an IK
-solution while no arm motion goes straight from one to the next (the placements are sweep
-cases of seed 7, pour_sink 25 and cut_sink 5, 41 and 132, where the robot had stopped)."""
+its goal, or swings to near it first, or follows a path a sampling planner found. Near the
+end of the reach every key pose has an IK solution while no arm motion goes straight from one
+to the next (the placements are sweep cases of seed 7, pour_sink 25, cut_sink 5, 22, 41 and 132
+and cut_island 110, where the robot had stopped)."""
 
 from __future__ import annotations
 
@@ -19,13 +20,18 @@ def _run(tmp_path: Path, text: str):  # noqa: ANN202
     return report
 
 
-def _cut_at_the_sink(tmp_path: Path, name: str, food: str, knife: str):  # noqa: ANN202
-    """A cut of ``food`` with ``knife`` (flow-style YAML of each object) on the sink area, the
-    robot where bread_sink puts it: the run's report, its expect met."""
+#: Where the cut sweeps start the robot: bread_sink's place, and bread_island's.
+AT_THE_SINK = "{xy: [0.73, 0.6], yaw_deg: 0}"
+AT_THE_ISLAND = "{xy: [-0.3, 0.9], yaw_deg: 180}"
+
+
+def _cut(tmp_path: Path, name: str, food: str, knife: str, base: str = AT_THE_SINK):  # noqa: ANN202
+    """A cut of ``food`` with ``knife`` (flow-style YAML of each object), the robot where
+    bread_sink puts it (or at ``base``): the run's report, its expect met."""
     report = _run(tmp_path, f"""
 name: {name}
 kitchen: kitchen
-robot: {{base: {{xy: [0.73, 0.6], yaw_deg: 0}}, torso: 0.2}}
+robot: {{base: {base}, torso: 0.2}}
 objects:
   food: {food}
   knife: {knife}
@@ -61,7 +67,7 @@ def test_a_cut_is_planned_from_where_the_knife_goes_straight_down(tmp_path: Path
     slice's pose is reached, but over slice 2 no arm configuration went straight down (8.7 mm
     short at waypoint 2 of 4, then sawing, four times). The resolver now follows the cut down
     over the first and the last slice and chooses another arm or place when it stops."""
-    report = _cut_at_the_sink(tmp_path, "turned_weisswurst_at_the_sink",
+    report = _cut(tmp_path, "turned_weisswurst_at_the_sink",
                               "{type: weisswurst, on: sink_area, at: [1.406641, 0.372324], yaw_deg: 165.614192}",
                               "{type: knife, on: sink_area, at: [1.33496, 0.621112], yaw_deg: 211.770717}")
     assert not [f for f in report.failures if f["node"] in ("slice_down", "approach")], report.failures
@@ -73,7 +79,7 @@ def test_a_knife_comes_in_level_to_a_slice_beside_the_holding_hand(tmp_path: Pat
     the hand holding the weisswurst: "the knife would pass 45 mm into the left gripper palm")
     nor rise to go over the top (7 mm short). It now comes to 12 cm beside the slice at its
     height and in level from there."""
-    report = _cut_at_the_sink(tmp_path, "knife_in_from_beside",
+    report = _cut(tmp_path, "knife_in_from_beside",
                               "{type: weisswurst, on: sink_area, at: [1.439915, 0.284724], yaw_deg: 135.838093}",
                               "{type: knife, on: sink_area, at: [1.227972, 0.631354], yaw_deg: 314.953429}")
     assert not [f for f in report.failures if f["node"] in ("slice_down", "approach")], report.failures
@@ -86,10 +92,37 @@ def test_a_knife_swung_across_the_robot_comes_to_its_slice_from_nearer_the_robot
     gripper r finger"), and no line reaches across (both ends near the end of the reach): nine
     tries failed. It now swings to 12 cm nearer the robot than slice 1 and comes in from there
     (cut_sink case 132 of seed 7)."""
-    report = _cut_at_the_sink(tmp_path, "knife_swung_across",
+    report = _cut(tmp_path, "knife_swung_across",
                               "{type: bread, on: sink_area, at: [1.220757, 0.8591], yaw_deg: 8.805039}",
                               "{type: big_knife, on: sink_area, at: [1.459799, -0.174124], yaw_deg: 3.698738}")
     assert not [f for f in report.failures if f["node"] == "approach"], report.failures
+
+
+def test_a_knife_beside_the_fingers_holding_a_short_food_comes_down_on_a_sampled_path(tmp_path: Path) -> None:
+    """A weisswurst on the island, its knife 0.3 m to one side: slice 1 lies a few centimetres
+    from the fingers holding it, and every straight, Cartesian and swung way of the knife
+    there passed within 5 mm of them ("the knife would pass 21 mm into the left gripper l
+    finger" on the straight joint move; nine tries). The sampling planner finds a path round
+    them (cut_island case 110 of seed 7)."""
+    report = _cut(tmp_path, "knife_beside_the_fingers",
+                              "{type: weisswurst, on: island, at: [-1.229601, 0.39548], yaw_deg: 174.081052}",
+                              "{type: knife, on: island, at: [-1.388085, 0.138093], yaw_deg: 334.751128}",
+                              base=AT_THE_ISLAND)
+    assert not [f for f in report.failures if f["node"] == "approach"], report.failures
+
+
+def test_the_knife_arm_in_the_way_of_the_holding_hand_is_parked_first(tmp_path: Path) -> None:
+    """A weisswurst at the sink area with its knife 0.3 m to its left, taken with the right arm
+    across the robot: the left hand coming to hold finds every configuration over the food
+    through the right upper arm ("the left upper arm 54 mm into the right upper arm"). The
+    tree parks the knife arm, knife in hand, and holds again (cut_sink case 22 of seed 7)."""
+    report = _cut(tmp_path, "knife_arm_in_the_way",
+                              "{type: weisswurst, on: sink_area, at: [1.435891, 0.678535], yaw_deg: 171.467541}",
+                              "{type: knife, on: sink_area, at: [1.342099, 0.997609], yaw_deg: 187.64915}")
+    holds = [f for f in report.failures if f["node"] == "hold"]
+    assert [(f["path"], f["recovered_by"]) for f in holds] == [("cut/hold_the_food/hold/hold", "fallback")], \
+        report.failures
+    assert len(report.failures) == 1, report.failures
 
 
 def test_a_knife_is_put_back_from_lower_when_no_way_down_from_higher(tmp_path: Path) -> None:
@@ -97,7 +130,7 @@ def test_a_knife_is_put_back_from_lower_when_no_way_down_from_higher(tmp_path: P
     was, but from 15 cm over its place no arm configuration of the left arm went straight down
     (each put the left forearm into the held knife: "the left forearm 27 mm into the knife").
     `place` now tries from 8 and 4 cm over it too (cut_sink case 59 of seed 7)."""
-    report = _cut_at_the_sink(tmp_path, "knife_put_back_from_lower",
+    report = _cut(tmp_path, "knife_put_back_from_lower",
                               "{type: bread, on: sink_area, at: [1.300723, 0.175378], yaw_deg: 83.875529}",
                               "{type: big_knife, on: sink_area, at: [1.269769, 1.127101], yaw_deg: 327.982382}")
     assert not [f for f in report.failures if f["node"] == "place"], report.failures

@@ -38,7 +38,17 @@ root:
       - subtree: {tree: pick_up, with: {object: "{tool}", arm: "{knife_arm}"}}
       - park_arms: {arms: free}
       - move_base: {name: to_the_food, pose: "{stand}"}
-      - subtree: {tree: hold, with: {object: $object, arm: "{hold_arm}", x: "{hold_x}"}}
+      - fallback:
+          name: hold_the_food
+          children:
+            - subtree: {tree: hold, with: {object: $object, arm: "{hold_arm}", x: "{hold_x}"}}
+            # the arm that took the knife (across the robot, at the end of its reach) is in the
+            # way of the hand coming to hold: park it, knife in hand, and hold again
+            - sequence:
+                name: knife_arm_out_of_the_way
+                children:
+                  - park_arms: {name: park_the_knife_arm, arms: "{knife_arm}"}
+                  - subtree: {tree: hold, with: {object: $object, arm: "{hold_arm}", x: "{hold_x}"}}
       - for_each:
           items: "{slices}"
           as: slice
