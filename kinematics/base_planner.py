@@ -2,10 +2,11 @@
 base and the arms as they are, what the grippers hold included) kept clear of the obstacles,
 then every pose along the path checked with the collision model.
 
-Seen from above: an obstacle is its outline and its top's height; the robot, against it, is
-the outline of those of its bodies (the bounding boxes of its hulls, what it holds included)
-that reach lower than that top. So arms held above a counter may pass over it, a base may not
-come nearer it than the margin, and an arm at a cup's height keeps off the cup.
+Seen from above: an obstacle is its outline and the heights of its bottom and top; the robot,
+against it, is the outline of those of its bodies (the bounding boxes of its hulls, what it
+holds included) that reach into those heights. So arms held above a counter may pass over it,
+a base may not come nearer it than the margin, an arm at a cup's height keeps off the cup, and
+the base may stand under a slice that lies at the worktop's edge.
 """
 
 from __future__ import annotations
@@ -49,11 +50,13 @@ def footprint(scene: CollisionScene, positions: np.ndarray, below: float = math.
     return shapely.multipoints(np.concatenate(parts)).convex_hull if parts else Polygon()
 
 
-def footprint_parts(scene: CollisionScene, positions: np.ndarray, below: float = math.inf) -> list[np.ndarray]:
+def footprint_parts(scene: CollisionScene, positions: np.ndarray, below: float = math.inf,
+                    above: float = -math.inf) -> list[np.ndarray]:
     """The robot's parts lower than ``below``, seen from above: one outline for the base and
     the torso, one for each link of the arms and for what they hold (base frame): the outline
     of their hulls' vertices under that height and of where the hulls cross it. An arm held
-    above a counter has none."""
+    above a counter has none; nor has a body wholly under ``above`` (the base, against a slice
+    lying on the worktop over it)."""
     robot = scene.robot
     data = robot.model.createData()
     pin.forwardKinematics(robot.model, data, robot.to_q(positions))
@@ -62,6 +65,8 @@ def footprint_parts(scene: CollisionScene, positions: np.ndarray, below: float =
         pose = data.oMi[body.joint] * body.placement
         points = np.asarray(body.geometry.points()) if hasattr(body.geometry, "points") else _corners(body)
         placed = (pose.rotation @ points.T).T + pose.translation
+        if placed[:, 2].max() < above:
+            continue
         under = placed[:, 2] < below
         low = placed[under]
         if low.size and (~under).any():
@@ -88,20 +93,20 @@ def _corners(body) -> np.ndarray:
     return _box_corners(np.asarray(body.half)) + body.center
 
 
-def _from_above(body) -> tuple[Polygon, float]:
-    """An obstacle's outline seen from above (world) and the height of its top."""
+def _from_above(body) -> tuple[Polygon, float, float]:
+    """An obstacle's outline seen from above (world) and the heights of its bottom and top."""
     world = (body.placement.rotation @ _corners(body).T).T + body.placement.translation
-    return shapely.multipoints(world[:, :2]).convex_hull, float(world[:, 2].max())
+    return shapely.multipoints(world[:, :2]).convex_hull, float(world[:, 2].min()), float(world[:, 2].max())
 
 
-def _obstacles(scene: CollisionScene, margin: float) -> dict[float, list[np.ndarray]]:
+def _obstacles(scene: CollisionScene, margin: float) -> dict[tuple[float, float], list[np.ndarray]]:
     """Every obstacle's outline seen from above (world, grown by ``margin``), grouped by the
-    height of its top (to the cm)."""
-    groups: dict[float, list[np.ndarray]] = {}
+    heights of its bottom and its top (to the cm)."""
+    groups: dict[tuple[float, float], list[np.ndarray]] = {}
     for body in scene.obstacles:
-        outline, top = _from_above(body)
+        outline, bottom, top = _from_above(body)
         flat = np.asarray(outline.buffer(margin, join_style=2).exterior.coords)[:-1]
-        groups.setdefault(round(top, 2), []).append(flat)
+        groups.setdefault((round(bottom, 2), round(top, 2)), []).append(flat)
     return groups
 
 
@@ -149,10 +154,11 @@ def standable(scene: CollisionScene, positions: np.ndarray, floor: tuple[float, 
     """Whether the base, carrying the arms at ``positions``, can stand at a pose (x, y, yaw):
     seen from above, each part of the robot ``margin`` clear of every obstacle that reaches as
     high as it does, within ``floor``."""
-    # against each height of obstacle, the robot's parts that reach below its top
+    # against each band of heights an obstacle fills, the robot's parts that reach into it: an
+    # arm over a counter passes over it, the base under a worktop passes under what lies on it
     layers = []
-    for top, boxes in _obstacles(scene, margin).items():
-        parts = footprint_parts(scene, positions, top + margin)
+    for (bottom, top), boxes in _obstacles(scene, margin).items():
+        parts = footprint_parts(scene, positions, top + margin, bottom - margin)
         if parts:
             layers.append((parts, boxes))
     base_outline = footprint(scene, positions, below=FLOOR_BAND_M)  # what stands on the floor: the base
@@ -195,13 +201,13 @@ def plan_base_path(scene: CollisionScene, positions: np.ndarray, start: Sequence
 
 def _in_the_way(scene: CollisionScene, positions: np.ndarray, pose: np.ndarray, margin: float) -> list[str]:
     """What the robot at base ``pose`` comes within ``margin`` of (seen from above, each obstacle
-    against the robot's bodies lower than its top), with which body."""
+    against the robot's bodies that reach into the heights it fills), with which body."""
     turn = np.array([[math.cos(pose[2]), -math.sin(pose[2])], [math.sin(pose[2]), math.cos(pose[2])]])
     names = []
     for body in scene.obstacles:
-        outline, top = _from_above(body)
+        outline, bottom, top = _from_above(body)
         outline = outline.buffer(margin)
-        for part in footprint_parts(scene, positions, top + margin):
+        for part in footprint_parts(scene, positions, top + margin, bottom - margin):
             placed = shapely.multipoints(part @ turn.T + pose[:2]).convex_hull
             if placed.intersects(outline):
                 names.append(f"the {body.name}")

@@ -8,9 +8,12 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 from cutpour.kinematics.base_motion import PR2_BASE_LIMITS, base_path
+from cutpour.kinematics.base_planner import standable
+from cutpour.kinematics.collision import CollisionScene, Shape
 from cutpour.replay import replay
 from cutpour.scenario_run import RunOptions, run_scenario
 
@@ -77,6 +80,23 @@ def test_move_base_says_why_it_cannot(tmp_path: Path) -> None:
     assert report.status == "failure"
     reason = report.failures[0]["reason"]
     assert reason.startswith("the base cannot stand at [-1.10, 0.90]") and "of the cup1, the island" in reason
+
+
+def test_the_base_stands_under_what_lies_on_the_worktop_not_beside_what_stands_on_the_floor(pr2) -> None:
+    """A slice lying at a worktop's edge, over the front of the base, is 0.9 m above it: the
+    base may stand there (it had been held where it stood, "within 15 mm of the food_slice_1",
+    cut_island case 167 of seed 7). A post of the same outline that stands on the floor
+    blocks it."""
+    worktop_half = np.array([0.3, 0.6, 0.45])
+    worktop = ("worktop", Shape.box(worktop_half), pin.SE3(np.eye(3), np.array([0.4 + 0.3, 0.0, 0.45])))
+    positions = pr2.parked(pr2.neutral())
+    here = (0.0, 0.0, 0.0)
+    for height, bottom, blocks in ((0.02, 0.9, False), (0.46, 0.0, True)):
+        piece = ("food_slice_1", Shape.box([0.03, 0.05, height]),
+                 pin.SE3(np.eye(3), np.array([0.36, 0.0, bottom + height])))  # over the base's front edge
+        scene = CollisionScene(pr2)
+        scene.set_obstacles([worktop, piece])
+        assert standable(scene, positions, None)(here) is not blocks, (bottom, blocks)
 
 
 def test_a_knife_too_far_in_is_taken_with_the_arm_side_to_the_worktop(tmp_path: Path) -> None:
