@@ -22,6 +22,7 @@ from cutpour.kinematics import (
     PR2_ARM_JOINTS,
     PR2_GRIPPER_FRAMES,
     FrameTask,
+    JointTrajectory,
     MotionError,
     cartesian_motion,
     concatenate,
@@ -34,7 +35,7 @@ from .base import Leaf
 from .pouring import beside_target, side_pickup, tilt_approach_segments
 from .collisions import (BLADE_ABOVE_SURFACE_M, GRASP_TIPS_INTO_M, SURFACE_TOUCH_M, Contacts, clear_of_surface,
                          closing_on, cutting, Rehearsal, putting_down, surface_height, surface_under)
-from .rearranging import NEARER_SPOTS_TRIED, moved_to, spots_to_move_to, write_move
+from .rearranging import NEARER_SPOTS_TRIED, moved_to, spots_beside, spots_to_move_to, write_move
 from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
 from .motion import (PATH_TOLERANCE_M, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, frame_pose,
                      first_that_plans, gripper_reach, held_pose, level_unit, looked_at, reach_each, scene_object)
@@ -1086,7 +1087,8 @@ class ParkArms(MotionLeaf):
 
 class Place(MotionLeaf):
     """Put a held object back down where it was picked up (or at ``at``, on the same worktop),
-    and let go."""
+    and let go; when no arm motion puts it down where it was taken, 5 or 10 cm beside that
+    (the food it cut lying too near), clear of everything else on the worktop."""
 
     NODE_TYPE = "place"
     PARAMS = (ARM, Param("at", "xy", None, "where to put it down instead: [x, y] on the worktop it was taken "
@@ -1105,26 +1107,51 @@ class Place(MotionLeaf):
         if at is not None:
             start = pin.SE3(start.rotation, np.array([float(at[0]), float(at[1]), start.translation[2]]))
         gripper = self.gripper(arm)
-        grasp = start * held.in_gripper.inverse()
-        # from as high as the arm reaches over the place, down to it (lower when no arm
-        # configuration that high goes straight down)
-        aboves = [pin.SE3(grasp.rotation, grasp.translation + [0, 0, height]) for height in PLACE_HEIGHTS_M]
-        reached = [pose for pose in aboves if gripper_reach(self, arm, pose).success] or aboves[:1]
-        above = reached[0]
+        surface = surface_under(self, start)
+        down = putting_down(arm, name, surface)
+        what = f"to above where the {name} goes"
 
         def let_go() -> None:
             let_go_of(self, arm, name)
 
-        down = putting_down(arm, name, surface_under(self, start))
-        put = Segment(f"put the {name} down", self.line_to(arm, gripper, grasp, "place", down).plan, let_go,
-                      contacts=down)
-        # over it in an arm configuration the way to which is clear (a held knife swung through
-        # its own forearm on the straight joint move) and from which the way down is straight
-        what = f"to above where the {name} goes"
+        def ways_at(spot: pin.SE3) -> tuple[Any, Segment, Segment]:
+            """The way over ``spot``, the way down to it, and the retract."""
+            grasp = spot * held.in_gripper.inverse()
+            # from as high as the arm reaches over the place, down to it (lower when no arm
+            # configuration that high goes straight down)
+            aboves = [pin.SE3(grasp.rotation, grasp.translation + [0, 0, height]) for height in PLACE_HEIGHTS_M]
+            reached = [pose for pose in aboves if gripper_reach(self, arm, pose).success] or aboves[:1]
+            put = Segment(f"put the {name} down", self.line_to(arm, gripper, grasp, "place", down).plan, let_go,
+                          contacts=down)
+            # over it in an arm configuration the way to which is clear (a held knife swung
+            # through its own forearm on the straight joint move) and from which the way down
+            # is straight
+            over = first_that_plans([self.move_above(arm, gripper, pose, put, what) for pose in reached])
+            return over, put, self.line_or_move(arm, gripper, reached[0], "retract", closing_on(arm, name))
+
+        chosen = []
+
+        def over_a_spot(positions: np.ndarray) -> JointTrajectory:
+            # where it was taken, else a few centimetres beside it (the food it cut lies too near)
+            first = None
+            for k, spot in enumerate([start] + (spots_beside(self, name, start, surface) if at is None else [])):
+                ways = ways_at(spot)
+                try:
+                    trajectory = ways[0](positions)
+                except NodeFailure as problem:
+                    first = first or problem
+                    continue
+                chosen.append(ways)
+                if k > 0:
+                    moved = float(np.linalg.norm(spot.translation[:2] - start.translation[:2]))
+                    self.done = f"the {name} put down {moved * 100:.0f} cm beside where it was taken"
+                return trajectory
+            raise first
+
         return [
-            Segment(what, first_that_plans([self.move_above(arm, gripper, pose, put, what) for pose in reached])),
-            put,
-            self.line_or_move(arm, gripper, above, "retract", closing_on(arm, name)),
+            Segment(what, over_a_spot),
+            Segment(f"put the {name} down", lambda positions: chosen[-1][1].plan(positions), let_go, contacts=down),
+            Segment("retract", lambda positions: chosen[-1][2].plan(positions), contacts=closing_on(arm, name)),
         ]
 
 

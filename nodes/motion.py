@@ -612,6 +612,7 @@ class MotionLeaf(Leaf):
 
     def initialise(self) -> None:
         self.failure = ""
+        self.done = "done"  # what the leaf says when it succeeds (a segment's plan may say more)
         self.motion_key = self.name
         self._checks: dict[int, tuple[JointTrajectory, Any, Guard]] = {}
         self._held = self._grasped()
@@ -661,7 +662,7 @@ class MotionLeaf(Leaf):
                 return Status.RUNNING
             if not self._finish(segment):
                 return Status.FAILURE
-        self.feedback_message = "done"
+        self.feedback_message = self.done
         return Status.SUCCESS
 
     def _verify(self, segment: Segment, trajectory: JointTrajectory) -> None:

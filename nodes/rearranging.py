@@ -21,7 +21,8 @@ from .collisions import surface_under
 from .motion import NodeFailure
 from .standing import seeing, stand_candidates, stand_value
 
-__all__ = ["NEARER_SPOTS_TRIED", "nearer_spots", "spots_to_move_to", "moved_to", "write_move", "NEARER_IN_M", "NEARER_CLEAR_M", "NEARER_SLIDES_M"]
+__all__ = ["NEARER_SPOTS_TRIED", "nearer_spots", "spots_to_move_to", "moved_to", "write_move", "NEARER_IN_M", "NEARER_CLEAR_M",
+           "NEARER_SLIDES_M", "spots_beside", "BESIDE_SHIFTS_M", "BESIDE_CLEAR_M"]
 
 #: How many spots nearer an edge a target or a food out of reach is tried at, the nearest first.
 NEARER_SPOTS_TRIED = 4
@@ -39,6 +40,52 @@ NEARER_SLIDES_M = (0.0, 0.12, -0.12, 0.24, -0.24)
 NEARER_GAIN_M = 0.05
 #: How far a footprint keeps inside the worktop's edge (m).
 EDGE_KEEP_M = 0.04
+#: How far from where it was taken an object put back may be put instead, along its own level
+#: axes (m, the nearest first): a knife's place beside the food it cut, the food's end now
+#: within the margin of the blade coming down.
+BESIDE_SHIFTS_M = (0.05, 0.10)
+#: How far such a spot keeps the object's footprint from every other object's (m).
+BESIDE_CLEAR_M = 0.02
+
+
+def _worktop_and_others(leaf: Any, name: str, surface: str) -> tuple[Any, Any, list]:
+    """The outline of ``surface`` shrunk by EDGE_KEEP_M, its basin's (None: none), and the
+    footprints of the objects that no gripper holds (a carried one goes where the hand goes),
+    ``name`` left out."""
+    world, kitchen = leaf.context.world, leaf.context.kitchen
+    top = kitchen.surfaces[surface]
+    inside = surface_outline(top.center, top.size).buffer(-EDGE_KEEP_M)
+    basin = basin_outline(kitchen) if kitchen.sink is not None and kitchen.sink.surface == surface else None
+    others = []
+    for other in world.visible():
+        if other == name or any(world.holding(arm) == other for arm in ("left", "right")):
+            continue
+        there = world.detect(other)
+        others.append(footprint_outline(world.perceive(other).knowledge, tuple(there.translation[:2]), there.rotation))
+    return inside, basin, others
+
+
+def spots_beside(leaf: Any, name: str, pose: pin.SE3, surface: str | None) -> list[pin.SE3]:
+    """Poses for held object ``name`` near ``pose`` (where it was taken, on ``surface``): moved
+    by BESIDE_SHIFTS_M along each of its level axes, either way, its footprint inside the
+    worktop, off the basin and BESIDE_CLEAR_M clear of every other object; the nearest first."""
+    if leaf.context.kitchen is None or surface is None:
+        return []
+    inside, basin, others = _worktop_and_others(leaf, name, surface)
+    knowledge = leaf.context.world.perceive(name).knowledge
+    axes = [np.array([a[0], a[1], 0.0]) / math.hypot(a[0], a[1]) for a in pose.rotation.T[:2] if math.hypot(a[0], a[1]) > 0.5]
+    spots = []
+    for shift in BESIDE_SHIFTS_M:
+        for axis in axes:
+            for way in (1.0, -1.0):
+                at = pose.translation + way * shift * axis
+                outline = footprint_outline(knowledge, tuple(at[:2]), pose.rotation)
+                if not outline.within(inside) or (basin is not None and outline.intersects(basin)):
+                    continue
+                if any(outline.distance(o) < BESIDE_CLEAR_M for o in others):
+                    continue
+                spots.append(pin.SE3(pose.rotation, at))
+    return spots
 
 
 def nearer_spots(leaf: Any, name: str, stands: list[np.ndarray]) -> list[np.ndarray]:
@@ -55,17 +102,8 @@ def nearer_spots(leaf: Any, name: str, stands: list[np.ndarray]) -> list[np.ndar
     if kitchen is None or surface is None:
         return []
     top = kitchen.surfaces[surface]
-    inside = surface_outline(top.center, top.size).buffer(-EDGE_KEEP_M)
-    basin = basin_outline(kitchen) if kitchen.sink is not None and kitchen.sink.surface == surface else None
+    inside, basin, others = _worktop_and_others(leaf, name, surface)
     seen = world.perceive(name)
-    others = []
-    for other in world.visible():
-        if other == name:
-            continue
-        if any(world.holding(arm) == other for arm in ("left", "right")):
-            continue  # carried: it goes where the hand goes
-        there = world.detect(other)
-        others.append(footprint_outline(world.perceive(other).knowledge, tuple(there.translation[:2]), there.rotation))
     (cx, cy), (sx, sy) = top.center, top.size
     # (the axis across the edge, its coordinate, the way in, the yaw of a base facing it)
     sides = [(0, cx - sx / 2, 1.0, 0.0), (0, cx + sx / 2, -1.0, math.pi),

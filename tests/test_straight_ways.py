@@ -8,6 +8,7 @@ and cut_island 110, where the robot had stopped)."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 from cutpour.scenario_run import RunOptions, run_scenario
@@ -134,3 +135,18 @@ def test_a_knife_is_put_back_from_lower_when_no_way_down_from_higher(tmp_path: P
                               "{type: bread, on: sink_area, at: [1.300723, 0.175378], yaw_deg: 83.875529}",
                               "{type: big_knife, on: sink_area, at: [1.269769, 1.127101], yaw_deg: 327.982382}")
     assert not [f for f in report.failures if f["node"] == "place"], report.failures
+
+
+def test_a_knife_whose_place_the_cut_food_lies_too_near_is_put_down_beside_it(tmp_path: Path) -> None:
+    """Bread at the sink area with its big knife beside it: after nine slices the loaf's end
+    lies so near the knife's place that the blade coming down is held back 1.3 mm short,
+    keeping its margin ("held back keeping clear: the knife is 6 mm from the food"), from every
+    arm configuration. `place` puts it 5 cm beside its place instead (cut_sink case 149 of
+    seed 7)."""
+    report = _cut(tmp_path, "knife_put_down_beside",
+                  "{type: bread, on: sink_area, at: [1.473257, 1.057325], yaw_deg: 218.098228}",
+                  "{type: big_knife, on: sink_area, at: [1.305828, 0.861245], yaw_deg: 304.665529}")
+    assert not [f for f in report.failures if f["node"] == "place"], report.failures
+    trace = [json.loads(line) for line in (tmp_path / "out" / "trace.jsonl").read_text().splitlines()]
+    placed = [e["message"] for e in trace if e["node"] == "cut/place/place" and e["status"] == "SUCCESS"]
+    assert placed == ["the knife put down 5 cm beside where it was taken"], placed
