@@ -69,6 +69,8 @@ def test_the_same_seed_plans_the_same_path(pr2, ends) -> None:
     start, goal, ball = ends
     mask = pr2.joint_mask(PR2_ARM_JOINTS["right"])
     first = plan_joint_path(pr2, start, goal, mask, _clear_of(pr2, ball), seed=4)
+    # another plan in between (OMPL's random numbers are the process's): the seed still rules
+    assert plan_joint_path(pr2, start, goal, mask, _clear_of(pr2, ball), seed=9) is not None
     again = plan_joint_path(pr2, start, goal, mask, _clear_of(pr2, ball), seed=4)
     assert first is not None and again is not None
     assert len(first) == len(again) and all(np.allclose(a, b) for a, b in zip(first, again))
