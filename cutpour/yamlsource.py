@@ -211,7 +211,13 @@ class _Builder:
         if tag not in _SCALAR_TAGS:
             self.fail(event, f"the tag {tag!r} is not allowed", expected="plain YAML values")
         node = yaml.ScalarNode(tag, event.value, event.start_mark, event.end_mark, event.style)
-        return self.constructor.construct_object(node, deep=True)
+        try:
+            return self.constructor.construct_object(node, deep=True)
+        except (ValueError, IndexError, TypeError, OverflowError):
+            # an explicit tag on a value that is not one (`!!int ''`, `!!float abc`)
+            kind = tag.rsplit(":", 1)[-1]
+            article = "an" if kind[:1] in "aeiou" else "a"
+            self.fail(event, f"{event.value!r} is not a valid {kind}", expected=f"{article} {kind} after !!{kind}")
 
 
 class _Nothing:

@@ -79,7 +79,8 @@ def test_move_base_says_why_it_cannot(tmp_path: Path) -> None:
                                 RunOptions(out=tmp_path / "out"))
     assert report.status == "failure"
     reason = report.failures[0]["reason"]
-    assert reason.startswith("the base cannot stand at [-1.10, 0.90]") and "of the cup1, the island" in reason
+    # the base is inside the island; the cup on the island's top stands over the base's height
+    assert reason.startswith("the base cannot stand at [-1.10, 0.90]") and reason.endswith("within 15 mm of the island")
 
 
 def test_the_base_stands_under_what_lies_on_the_worktop_not_beside_what_stands_on_the_floor(pr2) -> None:

@@ -42,6 +42,20 @@ def test_on_is_a_word_not_a_boolean() -> None:
     assert data["objects"]["bread"]["on"] == "island"
 
 
+@pytest.mark.parametrize("text, where, words", [
+    ("a: !!int ''", "t.yaml:1:4", "'' is not a valid int (expected an int after !!int)"),
+    ("a: 1\nb: !!float abc", "t.yaml:2:4", "'abc' is not a valid float (expected a float after !!float)"),
+])
+def test_a_tagged_value_that_is_not_of_its_tag_is_a_clear_error(text: str, where: str, words: str, tmp_path: Path,
+                                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    """An explicit tag on a value that is not one (found by the tree fuzzer: PyYAML's own
+    constructor raised IndexError on `type: !!int` with nothing after it)."""
+    path = tmp_path / "t.yaml"
+    path.write_text(text)
+    code, out = _validate(path, capsys)
+    assert code == 2 and f"{where}: {words}" in out, out
+
+
 OBJECT_CASES = {
     "unknown_key": ("colr: [1, 0, 0, 1]", "t.yaml:5:1", "unknown key 'colr'", "did you mean 'color'?"),
     "nan_mass": ("color: [1, 0, 0, 1]\nmass2: 1", "t.yaml:6:1", "unknown key 'mass2'", ""),
