@@ -1,5 +1,6 @@
 """Moving an object nearer an edge of its worktop: where to put it, and the world as it would
-be with it there.
+be with it there; and where to put a held object down beside where it was taken, when that
+place is no longer free.
 
 A pour into a target further into a worktop than an arm can tip a source over (about 0.35 m
 from an edge with the torso at 0.2 m) cannot be done from anywhere along it; a person, and a
@@ -18,7 +19,7 @@ import pinocchio as pin
 from cutpour.scene_checks import basin_outline, footprint_outline, surface_outline
 
 from .collisions import surface_under
-from .motion import NodeFailure
+from .motion import NodeFailure, level_axes
 from .standing import seeing, stand_candidates, stand_value
 
 __all__ = ["NEARER_SPOTS_TRIED", "nearer_spots", "spots_to_move_to", "moved_to", "write_move", "NEARER_IN_M", "NEARER_CLEAR_M",
@@ -73,10 +74,9 @@ def spots_beside(leaf: Any, name: str, pose: pin.SE3, surface: str | None) -> li
         return []
     inside, basin, others = _worktop_and_others(leaf, name, surface)
     knowledge = leaf.context.world.perceive(name).knowledge
-    axes = [np.array([a[0], a[1], 0.0]) / math.hypot(a[0], a[1]) for a in pose.rotation.T[:2] if math.hypot(a[0], a[1]) > 0.5]
     spots = []
     for shift in BESIDE_SHIFTS_M:
-        for axis in axes:
+        for axis in level_axes(pose):
             for way in (1.0, -1.0):
                 at = pose.translation + way * shift * axis
                 outline = footprint_outline(knowledge, tuple(at[:2]), pose.rotation)
