@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Any
+from collections.abc import Callable
+from typing import Any, NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -1085,6 +1086,14 @@ class ParkArms(MotionLeaf):
         raise NodeFailure(f"{what}: {direct.describe()}")
 
 
+class _PlaceWays(NamedTuple):
+    """How ``place`` puts a held object down at one spot: the way over it, down, and back up."""
+
+    over: Callable[[np.ndarray], JointTrajectory]
+    put: Segment
+    retract: Segment
+
+
 class Place(MotionLeaf):
     """Put a held object back down where it was picked up (or at ``at``, on the same worktop),
     and let go; when no arm motion puts it down where it was taken, 5 or 10 cm beside that
@@ -1114,8 +1123,7 @@ class Place(MotionLeaf):
         def let_go() -> None:
             let_go_of(self, arm, name)
 
-        def ways_at(spot: pin.SE3) -> tuple[Any, Segment, Segment]:
-            """The way over ``spot``, the way down to it, and the retract."""
+        def ways_at(spot: pin.SE3) -> _PlaceWays:
             grasp = spot * held.in_gripper.inverse()
             # from as high as the arm reaches over the place, down to it (lower when no arm
             # configuration that high goes straight down)
@@ -1127,17 +1135,22 @@ class Place(MotionLeaf):
             # through its own forearm on the straight joint move) and from which the way down
             # is straight
             over = first_that_plans([self.move_above(arm, gripper, pose, put, what) for pose in reached])
-            return over, put, self.line_or_move(arm, gripper, reached[0], "retract", closing_on(arm, name))
+            return _PlaceWays(over, put, self.line_or_move(arm, gripper, reached[0], "retract", closing_on(arm, name)))
 
-        chosen = []
+        def spots() -> Any:
+            # where it was taken, else a few centimetres beside it (the food it cut lies too near)
+            yield start
+            if at is None:
+                yield from spots_beside(self, name, start, surface)
+
+        chosen: list[_PlaceWays] = []
 
         def over_a_spot(positions: np.ndarray) -> JointTrajectory:
-            # where it was taken, else a few centimetres beside it (the food it cut lies too near)
             first = None
-            for k, spot in enumerate([start] + (spots_beside(self, name, start, surface) if at is None else [])):
+            for k, spot in enumerate(spots()):
                 ways = ways_at(spot)
                 try:
-                    trajectory = ways[0](positions)
+                    trajectory = ways.over(positions)
                 except NodeFailure as problem:
                     first = first or problem
                     continue
@@ -1150,8 +1163,8 @@ class Place(MotionLeaf):
 
         return [
             Segment(what, over_a_spot),
-            Segment(f"put the {name} down", lambda positions: chosen[-1][1].plan(positions), let_go, contacts=down),
-            Segment("retract", lambda positions: chosen[-1][2].plan(positions), contacts=closing_on(arm, name)),
+            Segment(f"put the {name} down", lambda positions: chosen[-1].put.plan(positions), let_go, contacts=down),
+            Segment("retract", lambda positions: chosen[-1].retract.plan(positions), contacts=closing_on(arm, name)),
         ]
 
 
