@@ -103,8 +103,8 @@ def plan_joint_path(
         ends.append(state)
     setup.setStartAndGoalStates(ends[0], ends[1])
     setup.setPlanner(og.RRTConnect(setup.getSpaceInformation()))
-    solved = setup.solve(ob.PlannerTerminationCondition(budget.spent))
-    if not solved or not setup.haveExactSolutionPath():
+    setup.solve(ob.PlannerTerminationCondition(budget.spent))
+    if not setup.haveExactSolutionPath():  # RRT-Connect may report an approximate one
         return None
     setup.simplifySolution()
     path = setup.getSolutionPath()
