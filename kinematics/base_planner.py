@@ -18,15 +18,13 @@ from collections.abc import Callable, Sequence
 import numpy as np
 import pinocchio as pin
 import shapely
-from shapely.geometry import Point, Polygon
-from shapely.ops import unary_union
-from shapely.prepared import prep
+from shapely.geometry import Polygon
 
 from .base_motion import base_placement, wrap_angle
 from .collision import SAFETY_MARGIN_M, Allowance, CollisionScene, _box_corners
 from .exceptions import MotionError
 
-__all__ = ["plan_base_path", "standable", "footprint", "GRID_M"]
+__all__ = ["plan_base_path", "standable", "free_space", "footprint", "GRID_M"]
 
 #: How far the search keeps the robot's outline from obstacles (m): the safety margin that
 #: every pose is then checked against with the collision model, and a centimetre for the
@@ -119,41 +117,70 @@ class _FreeSpace:
                  floor: tuple[float, float, float, float] | None):
         self.layers, self.base, self.floor = layers, base, floor
         self._cache: dict[int, tuple] = {}
+        self._by_yaw: dict[float, tuple] = {}
 
     def _at(self, yaw: float) -> tuple:
+        known = self._by_yaw.get(yaw)  # the search asks for the same few headings many times
+        if known is not None:
+            return known
         k = int(round(yaw / _HEADING_RESOLUTION_RAD))
         if k not in self._cache:
             angle = k * _HEADING_RESOLUTION_RAD
             turn = np.array([[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]])
-            pieces = []
+            sums, owners = [], []
             for outlines, boxes in self.layers:
                 for outline in outlines:
                     turned = outline @ turn.T
                     for corners in boxes:
-                        sums = (corners[:, None, :] - turned[None, :, :]).reshape(-1, 2)
-                        pieces.append(shapely.multipoints(sums).convex_hull)
-            blocked = prep(unary_union(pieces)) if pieces else None
+                        sums.append((corners[:, None, :] - turned[None, :, :]).reshape(-1, 2))
+                        owners.append(np.full(len(sums[-1]), len(owners)))
+            blocked = None
+            if sums:
+                # a line through a piece's points has their hull, and is built straight from the array
+                pieces = shapely.convex_hull(shapely.linestrings(np.concatenate(sums), indices=np.concatenate(owners)))
+                blocked = shapely.union_all(pieces)
+                shapely.prepare(blocked)
             bounds = None
             if self.floor is not None and len(self.base):
                 turned = self.base @ turn.T
                 bounds = (self.floor[0] - turned[:, 0].min(), self.floor[1] - turned[:, 0].max(),
                           self.floor[2] - turned[:, 1].min(), self.floor[3] - turned[:, 1].max())
             self._cache[k] = (blocked, bounds)
+        self._by_yaw[yaw] = self._cache[k]
         return self._cache[k]
+
+    def free_turning(self, x: float, y: float, yaws: Sequence[float]) -> bool:
+        """Whether the base may stand at (x, y) at each of ``yaws``."""
+        blocked = []
+        for yaw in yaws:
+            shapes, bounds = self._at(yaw)
+            if bounds is not None and not (bounds[0] <= x <= bounds[1] and bounds[2] <= y <= bounds[3]):
+                return False
+            if shapes is not None:
+                blocked.append(shapes)
+        return not blocked or not shapely.contains_xy(np.array(blocked, dtype=object), x, y).any()
+
+    def free_along(self, points: np.ndarray, yaw: float) -> bool:
+        """Whether the base may stand at each of ``points`` (x, y) at ``yaw``."""
+        blocked, bounds = self._at(yaw)
+        if bounds is not None and not ((bounds[0] <= points[:, 0]) & (points[:, 0] <= bounds[1])
+                                       & (bounds[2] <= points[:, 1]) & (points[:, 1] <= bounds[3])).all():
+            return False
+        return blocked is None or not shapely.contains_xy(blocked, points[:, 0], points[:, 1]).any()
 
     def free(self, pose: Sequence[float]) -> bool:
         blocked, bounds = self._at(float(pose[2]))
         x, y = float(pose[0]), float(pose[1])
         if bounds is not None and not (bounds[0] <= x <= bounds[1] and bounds[2] <= y <= bounds[3]):
             return False
-        return blocked is None or not blocked.contains(Point(x, y))
+        return blocked is None or not shapely.contains_xy(blocked, x, y)
 
 
-def standable(scene: CollisionScene, positions: np.ndarray, floor: tuple[float, float, float, float] | None,
-              margin: float = DRIVE_MARGIN_M) -> Callable[[Sequence[float]], bool]:
-    """Whether the base, carrying the arms at ``positions``, can stand at a pose (x, y, yaw):
-    seen from above, each part of the robot ``margin`` clear of every obstacle that reaches as
-    high as it does, within ``floor``."""
+def free_space(scene: CollisionScene, positions: np.ndarray, floor: tuple[float, float, float, float] | None,
+               margin: float = DRIVE_MARGIN_M) -> _FreeSpace:
+    """Where the base, carrying the arms at ``positions``, can stand (x, y, yaw): seen from
+    above, each part of the robot ``margin`` clear of every obstacle that reaches as high as it
+    does, within ``floor``."""
     # against each band of heights an obstacle fills, the robot's parts that reach into it: an
     # arm over a counter passes over it, the base under a worktop passes under what lies on it
     layers = []
@@ -163,7 +190,14 @@ def standable(scene: CollisionScene, positions: np.ndarray, floor: tuple[float, 
             layers.append((parts, boxes))
     base_outline = footprint(scene, positions, below=FLOOR_BAND_M)  # what stands on the floor: the base
     return _FreeSpace(layers, np.asarray(base_outline.exterior.coords)[:-1] if not base_outline.is_empty
-                      else np.zeros((0, 2)), floor).free
+                      else np.zeros((0, 2)), floor)
+
+
+def standable(scene: CollisionScene, positions: np.ndarray, floor: tuple[float, float, float, float] | None,
+              margin: float = DRIVE_MARGIN_M) -> Callable[[Sequence[float]], bool]:
+    """Whether the base, carrying the arms at ``positions``, can stand at a pose (x, y, yaw)
+    (:func:`free_space`)."""
+    return free_space(scene, positions, floor, margin).free
 
 
 def plan_base_path(scene: CollisionScene, positions: np.ndarray, start: Sequence[float], goal: Sequence[float],
@@ -174,11 +208,20 @@ def plan_base_path(scene: CollisionScene, positions: np.ndarray, start: Sequence
     and go around the obstacles on the grid, within ``floor`` (x low, x high, y low, y high).
     :class:`MotionError` with the reason when there is no way."""
     start, goal = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
-    free = standable(scene, positions, floor, margin)
+    space = free_space(scene, positions, floor, margin)
+    free = space.free
+
+    # a turn is checked at its ends and at the headings of one lattice between them (from the
+    # start's, finer than _CHECK_RAD), which the search's turns all share: the free space is
+    # built once for each
+    step = (2 * math.pi / _HEADINGS) / math.ceil(2 * math.pi / _HEADINGS / _CHECK_RAD)
 
     def turn_free(at: Sequence[float], a: float, b: float) -> bool:
-        steps = max(1, math.ceil(abs(b - a) / _CHECK_RAD))
-        return all(free((at[0], at[1], a + (b - a) * k / steps)) for k in range(steps + 1))
+        lo, hi = (a, b) if a <= b else (b, a)
+        first = math.floor((lo - start[2]) / step + 1e-9) + 1
+        last = math.ceil((hi - start[2]) / step - 1e-9) - 1
+        between = [start[2] + j * step for j in range(first, last + 1)]
+        return space.free_turning(float(at[0]), float(at[1]), [a, *between, b])
 
     yaw_goal = start[2] + wrap_angle(goal[2] - start[2])
     if not free(goal):
@@ -186,7 +229,7 @@ def plan_base_path(scene: CollisionScene, positions: np.ndarray, start: Sequence
         raise MotionError(f"the base cannot stand at [{goal[0]:.2f}, {goal[1]:.2f}] turned {math.degrees(goal[2]):.0f} "
                           f"deg: the robot, arms as they are, would come within {margin * 1000:.0f} mm of "
                           + ", ".join(what))
-    route = _search(free, turn_free, start, np.array([*goal[:2], yaw_goal]))
+    route = _search(space, turn_free, start, np.array([*goal[:2], yaw_goal]))
     if route is not None:
         return _checked(scene, positions, np.array(route), allowance or Allowance())
     if not free(start):
@@ -224,13 +267,14 @@ def _size(outline: Polygon) -> str:
 _HEADINGS = 8
 
 
-def _search(free, turn_free, start: np.ndarray, goal: np.ndarray) -> list[np.ndarray] | None:
+def _search(space: _FreeSpace, turn_free, start: np.ndarray, goal: np.ndarray) -> list[np.ndarray] | None:
     """A* over (grid cell, heading): a step to a neighbouring cell at the heading it has, or a
     turn on the spot to the next heading; straight to the goal where that line is free. Then
     the fewest straight legs (a turn is a leg of its own) whose every pose is free."""
+    free = space.free
     if not free(start):
         return None
-    if turn_free(start, start[2], goal[2]) and _line_free(free, start[:2], goal[:2], goal[2]):
+    if turn_free(start, start[2], goal[2]) and _line_free(space, start[:2], goal[:2], goal[2]):
         legs = [start] + ([np.array([*start[:2], goal[2]])] if abs(goal[2] - start[2]) > 1e-9 else []) + [goal]
         return legs
     turn = 2 * math.pi / _HEADINGS
@@ -257,7 +301,7 @@ def _search(free, turn_free, start: np.ndarray, goal: np.ndarray) -> list[np.nda
         _, here = heapq.heappop(frontier)
         at = pose(here)
         # the last leg: straight to the goal at this heading, then the turn to the goal's there
-        if np.linalg.norm(at[:2] - goal[:2]) < 3 * GRID_M and _line_free(free, at[:2], goal[:2], at[2]) \
+        if np.linalg.norm(at[:2] - goal[:2]) < 3 * GRID_M and _line_free(space, at[:2], goal[:2], at[2]) \
                 and turn_free(goal, at[2], at[2] + wrap_angle(goal[2] - at[2])):
             found = here
             break
@@ -290,7 +334,7 @@ def _search(free, turn_free, start: np.ndarray, goal: np.ndarray) -> list[np.nda
     while i < len(route) - 1:
         j = i + 1
         while (j + 1 < len(route) and abs(route[j + 1][2] - route[i][2]) < 1e-9
-               and _line_free(free, route[i][:2], route[j + 1][:2], route[i][2])):
+               and _line_free(space, route[i][:2], route[j + 1][:2], route[i][2])):
             j += 1
         kept.append(route[j])
         i = j
@@ -303,9 +347,11 @@ TURN_COST_M = 0.1
 _MAX_STATES = 60000
 
 
-def _line_free(free, a: np.ndarray, b: np.ndarray, yaw: float) -> bool:
+def _line_free(space: _FreeSpace, a: np.ndarray, b: np.ndarray, yaw: float) -> bool:
+    """Whether the base may stand at each pose along the line from ``a`` to ``b`` at ``yaw``."""
     steps = max(1, math.ceil(float(np.linalg.norm(b - a)) / _CHECK_M))
-    return all(free((*(a + (b - a) * k / steps), yaw)) for k in range(steps + 1))
+    share = np.arange(steps + 1)[:, None] / steps
+    return space.free_along(a[None, :] + share * (b - a)[None, :], yaw)
 
 
 def _checked(scene: CollisionScene, positions: np.ndarray, waypoints: np.ndarray, allowance: Allowance) -> np.ndarray:
