@@ -397,13 +397,16 @@ class CollisionScene:
         return reach
 
     def _arrays(self) -> tuple:
-        """Obstacles in the base frame: rotations, translations, half extents of their boxes."""
+        """Obstacles in the base frame: their poses as coal takes them, rotations, translations,
+        half extents of their boxes."""
+        import coal
+
         if self._obstacle_arrays is None:
             to_base = self.base.inverse()
             items = list(self.obstacles)
             poses = [to_base * o.placement for o in items]
             self._obstacle_arrays = (
-                items, poses,
+                items, [coal.Transform3s(p.rotation, p.translation) for p in poses],
                 np.array([p.rotation for p in poses]).reshape(-1, 3, 3),
                 np.array([p.translation for p in poses]).reshape(-1, 3),
                 np.array([o.half for o in items]).reshape(-1, 3),
@@ -414,7 +417,7 @@ class CollisionScene:
                      with_points: bool, robot_pairs: bool = True) -> list[Proximity]:
         import coal
 
-        items, poses, rotations, translations, halves = self._arrays()
+        items, obstacle_transforms, rotations, translations, halves = self._arrays()
         robot_bodies = [*self.links, *self.held.values()]
         placed = [data.oMi[b.joint] * b.placement for b in robot_bodies]
         centers = np.array([pose.act(b.center) for b, pose in zip(robot_bodies, placed)])
@@ -423,7 +426,7 @@ class CollisionScene:
         moving = [index[id(b)] for b in bodies if id(b) in index]
         obstacle_floors, pairs, pair_floors = self._floors(allowance, robot_bodies, items, frozenset(moving))
         reach = within + _FIRST_PASS_SLACK_M
-        candidates: list[tuple[int, _Body, pin.SE3, float]] = []
+        candidates: list[tuple[int, _Body, Any, float]] = []  # body, the other, its pose for coal, floor
         if items and moving:
             # first pass: each moving body's bounding sphere against each obstacle's box
             local = np.einsum("mji,bmj->bmi", rotations, centers[moving][:, None, :] - translations[None])
@@ -431,21 +434,26 @@ class CollisionScene:
             floors = obstacle_floors[moving]
             gap = np.linalg.norm(outside, axis=2) - radii[moving][:, None] - floors
             for row, m in zip(*np.nonzero(gap < reach)):
-                candidates.append((moving[row], items[m], poses[m], float(floors[row, m])))
+                candidates.append((moving[row], items[m], obstacle_transforms[m], float(floors[row, m])))
+        transforms: dict[int, Any] = {}  # each robot body's pose for coal, made once
+
+        def transform(i: int) -> Any:
+            if i not in transforms:
+                transforms[i] = coal.Transform3s(placed[i].rotation, placed[i].translation)
+            return transforms[i]
+
         if robot_pairs and len(pairs):
             gap = (np.linalg.norm(centers[pairs[:, 0]] - centers[pairs[:, 1]], axis=1)
                    - radii[pairs[:, 0]] - radii[pairs[:, 1]] - pair_floors)
             for k in np.flatnonzero(gap < reach):
                 a, b = pairs[k]
-                candidates.append((int(a), robot_bodies[b], placed[b], float(pair_floors[k])))
+                candidates.append((int(a), robot_bodies[b], transform(int(b)), float(pair_floors[k])))
         found: list[Proximity] = []
         request, result = self._request, self._result
-        for i, other, other_pose, floor in candidates:
-            body, pose = robot_bodies[i], placed[i]
+        for i, other, other_transform, floor in candidates:
+            body = robot_bodies[i]
             result.clear()
-            distance = coal.distance(body.geometry, coal.Transform3s(pose.rotation, pose.translation),
-                                     other.geometry, coal.Transform3s(other_pose.rotation, other_pose.translation),
-                                     request, result)
+            distance = coal.distance(body.geometry, transform(i), other.geometry, other_transform, request, result)
             if within > 0 and distance - floor >= within:
                 continue
             if with_points:
