@@ -54,12 +54,13 @@ def _words_for_booleans(node: Any) -> Any:
 
 
 def sweep(path: str | Path, *, workers: int | None = None, ray: str | bool | None = None, resume: bool = False,
-          cases: int | None = None, keep: bool = False, out: str | Path | None = None) -> Any:
-    """Run a sweep (a file or a built-in name) and return its
+          cases: int | None = None, keep: bool = False, out: str | Path | None = None, seed: int | None = None) -> Any:
+    """Run a sweep (a file or a built-in name; its cases drawn with ``seed`` instead of the
+    file's, when given) and return its
     :class:`~cutpour.sweeping.SweepSummary` (``success_rate``, ``passed``, ``data``: what
     summary.json holds, ``table()``). ``ray=True`` starts a local Ray cluster, ``ray="host:port"``
     uses an existing one; otherwise a local process pool of ``workers`` (default: the cores)."""
     from .sweeping import run_sweep
 
     return run_sweep(str(path), workers=workers, ray=ray, resume=resume, cases=cases, keep=keep,
-                     out=Path(out) if out is not None else None)
+                     out=Path(out) if out is not None else None, seed=seed)

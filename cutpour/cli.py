@@ -131,6 +131,8 @@ def _parser() -> argparse.ArgumentParser:
                        help="run on Ray: a local cluster, or the cluster at ADDRESS")
     sweep.add_argument("--resume", action="store_true", help="skip the cases already in cases.jsonl")
     sweep.add_argument("--cases", type=_count, help="run this many cases instead of the file's")
+    sweep.add_argument("--seed", type=_seed, help="draw the cases with this seed instead of the file's (results in "
+                       "runs/sweeps/<name>_seed<N>/ unless --out says where)")
     sweep.add_argument("--dry-run", action="store_true", help="print the cases that would run, run none")
     sweep.add_argument("--keep", action="store_true", help="keep each case's trace as well as its report")
     sweep.add_argument("--out", type=Path, metavar="DIR", help="where the results go (default runs/sweeps/<name>/)")
@@ -258,18 +260,18 @@ def _run(args: argparse.Namespace) -> int:
 def _sweep(args: argparse.Namespace) -> int:
     import json
 
-    from .sweeping import dry_run, run_sweep
+    from .sweeping import dry_run, results_folder, run_sweep
 
     if args.dry_run:
-        for case in dry_run(args.sweep, args.cases):
+        for case in dry_run(args.sweep, args.cases, args.seed):
             extra = f"  (drawn again {case['resampled']} times)" if case["resampled"] else ""
             extra += f"  IMPOSSIBLE: {case['problem']}" if case["problem"] else ""
             print(f"case {case['id']}: {json.dumps(case['values'])}{extra}")
         return 0
     summary = run_sweep(args.sweep, workers=args.workers, ray=args.ray, resume=args.resume, cases=args.cases,
-                        keep=args.keep, out=args.out, progress=sys.stderr.isatty())
+                        keep=args.keep, out=args.out, progress=sys.stderr.isatty(), seed=args.seed)
     print(summary.table(), end="")
-    folder = args.out or Path("runs") / "sweeps" / summary.data["name"]
+    folder = args.out or results_folder(summary.data["name"], args.seed)
     print(f"results: {folder / 'cases.jsonl'}, summary: {folder / 'summary.json'}")
     return 0 if summary.passed else 1
 

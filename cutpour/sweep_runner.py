@@ -85,11 +85,13 @@ def run_case(spec: dict) -> dict:
     return case_record(spec["id"], spec["values"], resampled, report)
 
 
-def sweep_fingerprint(*files: Path) -> str:
-    """What the results were made from: the sweep file and its base scenario, hashed."""
+def sweep_fingerprint(*files: Path, extra: str = "") -> str:
+    """What the results were made from: the sweep file and its base scenario (and ``extra``:
+    what was asked besides them, such as another seed), hashed."""
     digest = hashlib.sha256()
     for file in files:
         digest.update(file.read_bytes())
+    digest.update(extra.encode())
     return digest.hexdigest()[:16]
 
 

@@ -109,7 +109,8 @@ class SweepSummary:
         console = Console(file=io.StringIO(), record=True, width=120, force_terminal=False, color_system=None)
         d = self.data
         low, high = d["success_interval_95"]
-        console.print(f"{d['name']}: {d['met']}/{d['cases']} cases met their expect: success rate "
+        seed = f" (seed {d['seed']})" if "seed" in d else ""
+        console.print(f"{d['name']}{seed}: {d['met']}/{d['cases']} cases met their expect: success rate "
                       f"{d['success_rate']:.1%} (95% interval {low:.1%} to {high:.1%}); {d['errors']} errors, "
                       f"{d['resampled']} draws resampled; {d['backend']}, {d['wall_time_s']:.0f} s")
         if d["failures"]:
@@ -185,23 +186,41 @@ def _specs(sweep: Any, base: dict, scenario_path: Path, kitchen: Any, folder: Pa
             for c in draw_cases(sweep, base, scenario_path, kitchen, count, skip)]
 
 
-def dry_run(reference: str, cases: int | None = None) -> list[dict]:
-    """The cases a sweep would run: their ids, values and how often each was drawn again."""
-    sweep, _, scenario_path, base, loaded = load_sweep(reference)
+def results_folder(name: str, seed: int | None = None) -> Path:
+    """Where a sweep's results go unless told: runs/sweeps/<name>/, or <name>_seed<N>/ for
+    its cases drawn with another seed than its file's."""
+    return Path("runs") / "sweeps" / (name if seed is None else f"{name}_seed{seed}")
+
+
+def dry_run(reference: str, cases: int | None = None, seed: int | None = None) -> list[dict]:
+    """The cases a sweep would run (drawn with ``seed`` instead of the file's, when given):
+    their ids, values and how often each was drawn again."""
+    sweep, _, scenario_path, base, loaded = _loaded(reference, seed)
     return [{"id": s["id"], "values": s["values"], "resampled": s["resampled"], "problem": s["problem"]}
             for s in _specs(sweep, base, scenario_path, loaded.kitchen, Path("."), False, cases)]
 
 
+def _loaded(reference: str, seed: int | None) -> tuple:
+    """:func:`load_sweep`, the sweep drawn with ``seed`` instead of its file's when given."""
+    sweep, path, scenario_path, base, loaded = load_sweep(reference)
+    if seed is not None:
+        sweep = sweep.model_copy(update={"seed": seed})
+    return sweep, path, scenario_path, base, loaded
+
+
 def run_sweep(reference: str, *, workers: int | None = None, ray: str | bool | None = None, resume: bool = False,
               cases: int | None = None, keep: bool = False, out: Path | None = None,
-              progress: bool = False) -> SweepSummary:
-    """Run a sweep (a sweep file's path or a built-in name) and return its summary; the results
-    go to ``out`` (default runs/sweeps/<name>/) as they come."""
+              progress: bool = False, seed: int | None = None) -> SweepSummary:
+    """Run a sweep (a sweep file's path or a built-in name; its cases drawn with ``seed``
+    instead of the file's, when given) and return its summary; the results go to ``out``
+    (default :func:`results_folder`) as they come."""
     started = time.perf_counter()
-    sweep, path, scenario_path, base, loaded = load_sweep(reference)
-    folder = out or Path("runs") / "sweeps" / sweep.name
+    sweep, path, scenario_path, base, loaded = _loaded(reference, seed)
+    folder = out or results_folder(sweep.name, seed)
     count = cases or sweep.cases
-    results = Results(folder, sweep_fingerprint(path, scenario_path), count, resume)
+    # results of another seed are other cases: never resumed into these
+    fingerprint = sweep_fingerprint(path, scenario_path, extra="" if seed is None else f"seed={seed}")
+    results = Results(folder, fingerprint, count, resume)
     todo = _specs(sweep, base, scenario_path, loaded.kitchen, folder, keep, count, skip=results.done)
     backend = pick_backend(workers, ray)
     bar = _Bar(count, count - len(todo)) if progress else None
@@ -216,6 +235,7 @@ def run_sweep(reference: str, *, workers: int | None = None, ray: str | bool | N
             bar.stop()
     summary = summarize(sweep.name, list(results.done.values()), sweep.expect,
                         f"{backend.name} of {backend.workers}", time.perf_counter() - started)
+    summary.data["seed"] = sweep.seed
     (folder / "summary.json").write_text(json.dumps(summary.data, indent=2) + "\n")
     return summary
 

@@ -65,6 +65,30 @@ def test_the_same_seed_gives_the_same_cases(small: Path) -> None:
     assert more[:4] == first  # a case is the same whatever the number of cases around it
 
 
+def test_another_seed_draws_the_cases_of_a_file_with_that_seed(small: Path, tmp_path: Path, capsys) -> None:
+    """`--seed N` is the sweep file with `seed: N` (the contract's other seeds, without copying
+    the file), and its results are never resumed into those of the file's seed."""
+    copy = tmp_path / "small_seed3.yaml"
+    copy.write_text(SMALL.replace("seed: 11\n", "seed: 3\n"))
+    assert dry_run(str(small), seed=3) == dry_run(str(copy))
+    assert dry_run(str(small), seed=3) != dry_run(str(small))
+    assert main(["sweep", str(small), "--seed", "3", "--cases", "2", "--dry-run"]) == 0
+    printed = capsys.readouterr().out.splitlines()
+    assert printed == [line for line in _dry_lines(copy) if line.startswith(("case 0:", "case 1:"))]
+    bad = subprocess.run([sys.executable, "-m", "cutpour.cli", "sweep", str(small), "--seed", "-1", "--dry-run"],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "--seed: expected a seed of 0 or more" in bad.stderr and not bad.stdout
+    from cutpour.sweep_runner import sweep_fingerprint
+
+    assert sweep_fingerprint(small, extra="seed=3") != sweep_fingerprint(small)
+
+
+def _dry_lines(path: Path) -> list[str]:
+    run = subprocess.run([sys.executable, "-m", "cutpour.cli", "sweep", str(path), "--dry-run"], capture_output=True,
+                         text=True, check=True)
+    return run.stdout.splitlines()
+
+
 def test_pool_and_ray_give_the_same_outcomes_case_by_case(small: Path, tmp_path: Path) -> None:
     pool = run_sweep(str(small), workers=2, out=tmp_path / "pool")
     ray = run_sweep(str(small), workers=2, ray=True, out=tmp_path / "ray")
