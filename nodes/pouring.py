@@ -33,6 +33,7 @@ from .base import Leaf
 from .collisions import Rehearsal
 from .rearranging import NEARER_SPOTS_TRIED, moved_to, spots_to_move_to, write_move
 from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
+from .torso import TORSO_TOLERANCE_M, torso_at, torso_height, torso_top
 from .motion import (PATH_TOLERANCE_M, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, first_that_plans, frame_pose, gripper_reach,
                      held_pose, looked_at, reach_each, scene_object)
 
@@ -357,11 +358,13 @@ class ResolvePour(ResolverLeaf):
                                      "to pour (stand)"),
         Param("allow_short", "bool", True, "whether, when no pour found can tip the source "
               f"{EMPTYING_EXTRA_DEG:.0f} deg past its angle (to empty it), one that cannot may be chosen"),
+        Param("raise_torso", "bool", False, "whether, when no pour found at the torso's height can tip the source "
+              f"{EMPTYING_EXTRA_DEG:.0f} deg past its angle, the torso may be raised to its top for one that can (torso)"),
         Param("move_target", "bool", False, "instead of a pour from here: where to put the target down nearer an "
               "edge of its worktop so that a pour into it is found there (target_at), and the arm and the place to "
               "stand at to move it (target_arm, target_stand)"),
     )
-    OUTPUTS = ("pour_arm", "pour", "held", "stand", "source_stand", "target_arm", "target_stand", "target_at")
+    OUTPUTS = ("pour_arm", "pour", "held", "stand", "source_stand", "target_arm", "target_stand", "target_at", "torso")
 
     def resolve(self) -> None:
         world = self.context.world
@@ -401,15 +404,30 @@ class ResolvePour(ResolverLeaf):
 
     def _search_any(self, ask: PourAsk, candidates: list[np.ndarray], points: list[np.ndarray], moving: bool,
                     taken_at: np.ndarray | None) -> tuple[list[str] | None, tuple | None]:
-        """:meth:`_search` for a pour that can empty the source; for one that cannot, when there
-        is no other and ``allow_short`` lets it."""
+        """:meth:`_search` for a pour that can empty the source; with ``raise_torso``, for one with
+        the torso at its top; for one that cannot, when there is no other and ``allow_short``
+        lets it. The torso's height for the pour is written (``torso``)."""
+        now = torso_height(self)
         self._must_empty, self._tips_short = True, False
         here_reasons, nearest = self._search(ask, candidates, points, moving, taken_at)
-        if here_reasons is not None and self._tips_short and self.value("allow_short"):
+        short = self._tips_short
+        top = torso_top(self)
+        if here_reasons is not None and short and self.value("raise_torso") and now < top - TORSO_TOLERANCE_M:
+            # the arm reaches the tilt, not the tip past it that empties the source: its wrist
+            # at the end of its flex, the arm raised high; the shoulder higher lets it
+            with torso_at(self, top):
+                raised, _ = self._search(ask, candidates, points, moving, taken_at)
+            if raised is None:
+                self.write("torso", round(top, 4))
+                self.feedback_message += f", the torso raised to {top:.2f} m"
+                return None, None
+        if here_reasons is not None and short and self.value("allow_short"):
             # only pours that cannot tip the source far enough to empty it: better one of them
             # than none (what is left in the source is measured after)
             self._must_empty = False
             here_reasons, nearest = self._search(ask, candidates, points, moving, taken_at)
+        if here_reasons is None:
+            self.write("torso", round(now, 4))
         return here_reasons, nearest
 
     def _move_target(self, ask: PourAsk, where: np.ndarray) -> None:

@@ -255,3 +255,29 @@ def test_a_target_too_far_in_is_put_nearer_the_edge_before_the_pour(name: str) -
     assert tilt_deg < 3.0, tilt_deg  # put down upright
     (pour,) = report.outcome["pours"]
     assert pour["in_target"] >= 0.9
+
+
+@pytest.mark.parametrize("name", by_scenario("pour_torso_raised"))
+def test_a_pour_that_empties_only_with_the_torso_up_raises_it_first(name: str) -> None:
+    """In pour_torso_raised no pour at the torso's 0.2 m can tip cup1 far enough to empty it
+    (every arm and place tried reaches the tilt, not the tip past it): the resolver plans the
+    pour with the torso at its top, the tree raises it before taking the cup, no faster than
+    its speed limit, and the whole cup is poured."""
+    from cutpour.kinematics import PR2_TORSO, RobotModel
+
+    report, trace, _, out = scenario_run(name)
+    assert report.expect["passed"], (report.expect, report.failures)
+    resolved = next(e for e in trace if e["node"].endswith("any_arm_or_side") and e["status"] == "SUCCESS")
+    assert "the torso raised to 0.31 m" in resolved["message"]
+    states = np.load(out / "states.npz")
+    torso = states["q"][:, list(states["joint_names"]).index(PR2_TORSO)]
+    assert torso[0] == pytest.approx(0.2) and torso[-1] == pytest.approx(0.31, abs=1e-4)
+    names = list(states["object_names"])
+    taken = np.flatnonzero((states["held"] == names.index("cup1")).any(axis=1)).min()
+    assert torso[taken] == pytest.approx(0.31, abs=1e-4)  # raised before the cup is taken
+    speed = np.abs(np.diff(torso)) / np.maximum(np.diff(states["t"]), 1e-9)
+    robot = RobotModel.pr2()
+    limit = robot.model.velocityLimit[robot.model.joints[robot.model.getJointId(PR2_TORSO)].idx_v]
+    assert speed.max() <= limit * 1.01
+    (pour,) = report.outcome["pours"]
+    assert pour["in_target"] >= 0.9

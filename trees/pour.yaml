@@ -4,7 +4,8 @@ doc: >
   held, bring its lip over the target from one side, tilt, let it flow, tilt back, check
   what arrived, put the source back. When the arm or side asked for cannot reach, any arm
   and side that can, driving to where the source is in reach and then to where the pour is
-  when they are not in reach from where the robot stands; when the target is too far into its
+  when they are not in reach from where the robot stands, raising the torso when only that
+  lets the arm tip the source far enough to empty it; when the target is too far into its
   worktop for a pour from anywhere, put it nearer an edge first; when the arm that takes the
   source does not move, the other one; when the target is not where the source was brought, or
   the way there does not exist any more, look again, plan again and bring it again.
@@ -23,9 +24,10 @@ root:
             - resolve_pour: {source: $source, target: $target, arm: $arm, side: $side, angle_deg: $angle_deg,
                              allow_short: false}
             # the arm or side asked for does not reach from here: any that does, from here or
-            # from where the robot can drive to (one that cannot empty it when there is no other)
+            # from where the robot can drive to, with the torso raised if only that lets the
+            # arm tip the source far enough to empty it (one that cannot when there is no other)
             - resolve_pour: {name: any_arm_or_side, source: $source, target: $target, angle_deg: $angle_deg,
-                             move: true}
+                             move: true, raise_torso: true}
             # no pour reaches the target from anywhere (too far in): put it nearer an edge first
             - sequence:
                 name: target_nearer
@@ -37,6 +39,8 @@ root:
                   - subtree: {tree: place, with: {arm: "{target_arm}", at: "{target_at}"}}
                   - resolve_pour: {name: with_the_target_nearer, source: $source, target: $target,
                                    angle_deg: $angle_deg, move: true}
+      # the torso where the pour was planned (raised, or as it is)
+      - move_torso: {name: torso_for_the_pour, height: "{torso}"}
       # where the source is in reach (where it stands, if there), then where the pour is (the
       # same place when one has both in reach)
       - move_base: {name: to_the_source, pose: "{source_stand}"}

@@ -1,0 +1,95 @@
+"""The torso's height: ``move_torso`` raises or lowers it, and :func:`torso_at` lets a resolver
+see the robot with it at another height (a what-if, like ``standing_at`` for the base).
+
+A PR2 pouring into a cup on a worktop tips the cup with its arm raised high and its wrist at
+the end of its flex: the last 30 degrees that empty the cup are out of its reach at the
+scenarios' torso of 0.2 m, and within it with the torso at its top, the shoulder 11 cm
+higher. The torso moves at its own speed (the URDF's 13 mm/s), slowly: a tree raises it only
+when a resolver says a task needs it.
+"""
+
+from __future__ import annotations
+
+from contextlib import contextmanager
+from typing import Any
+
+import numpy as np
+
+from cutpour.kinematics import PR2_TORSO, joint_motion
+from cutpour.registry import Param
+
+from .motion import SPEED, MotionLeaf, NodeFailure, Segment
+from .standing import seeing
+
+__all__ = ["MoveTorso", "torso_at", "torso_height", "torso_top", "TORSO_LEAVES", "TORSO_TOLERANCE_M"]
+
+#: How near its goal the torso counts as there (m): the world follows its trajectory exactly.
+TORSO_TOLERANCE_M = 1e-4
+
+
+def torso_height(leaf: Any) -> float:
+    """The torso's height now, as the robot reads it back (m)."""
+    return float(leaf.world.joint_positions()[leaf.robot.joint_index(PR2_TORSO)])
+
+
+def torso_top(leaf: Any) -> float:
+    """The highest the torso goes (m, the robot model's limit)."""
+    return float(leaf.robot.upper[leaf.robot.joint_index(PR2_TORSO)])
+
+
+class _TorsoAt:
+    """The robot's senses as they would be with its torso at ``height`` (everything else as it
+    is): the joint states read back say so, and what is planned from them follows."""
+
+    def __init__(self, world: Any, index: int, height: float):
+        self._senses, self._index, self._height = world, index, height
+
+    def joint_positions(self) -> np.ndarray:
+        positions = self._senses.joint_positions()
+        positions[self._index] = self._height
+        return positions
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._senses, name)
+
+
+@contextmanager
+def torso_at(leaf: Any, height: float):
+    """Within it, ``leaf`` (and the helpers it calls) see the robot with its torso at ``height``."""
+    with seeing(leaf, _TorsoAt(leaf.context.world, leaf.robot.joint_index(PR2_TORSO), height)):
+        yield
+
+
+class MoveTorso(MotionLeaf):
+    """Raise or lower the torso to ``height``, the arms as they are (what they hold goes with
+    them), at the torso's speed limit; the motion checked for collisions like any other."""
+
+    NODE_TYPE = "move_torso"
+    PARAMS = (Param("height", "any", doc="the torso's height (0 to the PR2's 0.31), usually \"{torso}\"",
+                    unit="m"),)
+
+    def segments(self) -> list[Segment]:
+        value = self.value("height")
+        try:
+            height = float(value)
+        except (TypeError, ValueError):
+            raise NodeFailure(f"a torso height is a number of metres, not {value!r}") from None
+        low, top = float(self.robot.lower[self.robot.joint_index(PR2_TORSO)]), torso_top(self)
+        if not low - TORSO_TOLERANCE_M <= height <= top + TORSO_TOLERANCE_M:
+            raise NodeFailure(f"the torso goes from {low:.2f} m to {top:.2f} m, not to {height:.3f} m")
+        now = torso_height(self)
+        if abs(height - now) <= TORSO_TOLERANCE_M:
+            self.done = f"the torso at {now:.2f} m already"
+            return []
+        index = self.robot.joint_index(PR2_TORSO)
+
+        def plan(positions: np.ndarray) -> Any:
+            goal = positions.copy()
+            goal[index] = height
+            return joint_motion(self.robot, positions, goal, velocity_scale=SPEED["velocity_scale"])
+
+        self.done = f"the torso at {height:.2f} m"
+        return [Segment(f"{'raise' if height > now else 'lower'} the torso to {height:.2f} m", plan)]
+
+
+TORSO_LEAVES = (MoveTorso,)
