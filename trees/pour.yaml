@@ -38,7 +38,7 @@ root:
                   - subtree: {tree: pick_up, with: {object: $target, arm: "{target_arm}"}}
                   - subtree: {tree: place, with: {arm: "{target_arm}", at: "{target_at}"}}
                   - resolve_pour: {name: with_the_target_nearer, source: $source, target: $target,
-                                   angle_deg: $angle_deg, move: true}
+                                   angle_deg: $angle_deg, move: true, raise_torso: true}
       # the torso where the pour was planned (raised, or as it is)
       - move_torso: {name: torso_for_the_pour, height: "{torso}"}
       # where the source is in reach (where it stands, if there), then where the pour is (the
