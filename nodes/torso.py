@@ -4,8 +4,8 @@ see the robot with it at another height (a what-if, like ``standing_at`` for the
 A PR2 pouring into a cup on a worktop tips the cup with its arm raised high and its wrist at
 the end of its flex: the last 30 degrees that empty the cup are out of its reach at the
 scenarios' torso of 0.2 m, and within it with the torso at its top, the shoulder 11 cm
-higher. The torso moves at its own speed (the URDF's 13 mm/s), slowly: a tree raises it only
-when a resolver says a task needs it.
+higher. The torso is slow (the URDF's 13 mm/s; 11 cm take 10.6 s at SPEED's 0.8 of it): a
+tree raises it only when a resolver says a task needs it.
 """
 
 from __future__ import annotations
@@ -62,7 +62,8 @@ def torso_at(leaf: Any, height: float):
 
 class MoveTorso(MotionLeaf):
     """Raise or lower the torso to ``height``, the arms as they are (what they hold goes with
-    them), at the torso's speed limit; the motion checked for collisions like any other."""
+    them), at SPEED's fraction of the torso's speed limit (10 mm/s); the motion checked for
+    collisions like any other."""
 
     NODE_TYPE = "move_torso"
     PARAMS = (Param("height", "any", doc="the torso's height (0 to the PR2's 0.31), usually \"{torso}\"",
