@@ -14,6 +14,7 @@ from __future__ import annotations
 import heapq
 import math
 from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -154,7 +155,7 @@ class _FreeSpace:
         blocked = []
         for yaw in yaws:
             shapes, bounds = self._at(yaw)
-            if bounds is not None and not (bounds[0] <= x <= bounds[1] and bounds[2] <= y <= bounds[3]):
+            if not _on_floor(bounds, x, y):
                 return False
             if shapes is not None:
                 blocked.append(shapes)
@@ -163,17 +164,21 @@ class _FreeSpace:
     def free_along(self, points: np.ndarray, yaw: float) -> bool:
         """Whether the base may stand at each of ``points`` (x, y) at ``yaw``."""
         blocked, bounds = self._at(yaw)
-        if bounds is not None and not ((bounds[0] <= points[:, 0]) & (points[:, 0] <= bounds[1])
-                                       & (bounds[2] <= points[:, 1]) & (points[:, 1] <= bounds[3])).all():
-            return False
-        return blocked is None or not shapely.contains_xy(blocked, points[:, 0], points[:, 1]).any()
+        x, y = points[:, 0], points[:, 1]
+        return bool(np.all(_on_floor(bounds, x, y))) and (blocked is None or not shapely.contains_xy(blocked, x, y).any())
 
     def free(self, pose: Sequence[float]) -> bool:
         blocked, bounds = self._at(float(pose[2]))
         x, y = float(pose[0]), float(pose[1])
-        if bounds is not None and not (bounds[0] <= x <= bounds[1] and bounds[2] <= y <= bounds[3]):
-            return False
-        return blocked is None or not shapely.contains_xy(blocked, x, y)
+        return _on_floor(bounds, x, y) and (blocked is None or not shapely.contains_xy(blocked, x, y))
+
+
+def _on_floor(bounds: tuple[float, float, float, float] | None, x: Any, y: Any) -> Any:
+    """Whether the base's origin at (x, y) (numbers or arrays of them) keeps the base on the
+    floor: within ``bounds`` (x low, x high, y low, y high; None: no floor)."""
+    if bounds is None:
+        return True
+    return (bounds[0] <= x) & (x <= bounds[1]) & (bounds[2] <= y) & (y <= bounds[3])
 
 
 def free_space(scene: CollisionScene, positions: np.ndarray, floor: tuple[float, float, float, float] | None,
