@@ -1133,9 +1133,25 @@ class Place(MotionLeaf):
                           contacts=down)
             # over it in an arm configuration the way to which is clear (a held knife swung
             # through its own forearm on the straight joint move) and from which the way down
-            # is straight
-            over = first_that_plans([self.move_above(arm, gripper, pose, put, what) for pose in reached])
-            return _PlaceWays(over, put, self.line_or_move(arm, gripper, reached[0], "retract", closing_on(arm, name)))
+            # is straight; the way back up is to the height it came down from
+            came_from: list[pin.SE3] = []
+
+            def over(positions: np.ndarray) -> JointTrajectory:
+                first = None
+                for pose in reached:
+                    try:
+                        trajectory = self.move_above(arm, gripper, pose, put, what).plan(positions)
+                    except NodeFailure as problem:
+                        first = first or problem
+                        continue
+                    came_from.append(pose)
+                    return trajectory
+                raise first
+
+            def back_up(positions: np.ndarray) -> JointTrajectory:
+                return self.line_or_move(arm, gripper, came_from[-1], "retract", closing_on(arm, name)).plan(positions)
+
+            return _PlaceWays(over, put, Segment("retract", back_up, contacts=closing_on(arm, name)))
 
         def spots() -> Any:
             # where it was taken, else a few centimetres beside it (the food it cut lies too near)

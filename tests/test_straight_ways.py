@@ -3,7 +3,7 @@ ends: the way in to a source's side grasp, and the cut down from over the first 
 slice; and a motion that can go neither straight nor over the top comes in level from beside
 its goal, or swings to near it first, or follows a path a sampling planner found. Near the
 end of the reach every key pose has an IK solution while no arm motion goes straight from one
-to the next (the placements are sweep cases of seed 7, pour_sink 25, cut_sink 5, 22, 41 and 132
+to the next (the placements are sweep cases of seed 7, pour_sink 2 and 25, cut_sink 5, 22, 41 and 132
 and cut_island 110, where the robot had stopped)."""
 
 from __future__ import annotations
@@ -150,3 +150,24 @@ def test_a_knife_whose_place_the_cut_food_lies_too_near_is_put_down_beside_it(tm
     trace = [json.loads(line) for line in (tmp_path / "out" / "trace.jsonl").read_text().splitlines()]
     placed = [e["message"] for e in trace if e["node"] == "cut/place/place" and e["status"] == "SUCCESS"]
     assert placed == ["the knife put down 5 cm beside where it was taken"], placed
+
+
+def test_a_source_put_back_from_lower_is_lifted_off_to_where_it_came_down_from(tmp_path: Path) -> None:
+    """cup2 at the sink area's far edge is moved nearer, poured into, and cup1 put back where
+    it was taken: from 15 cm over that place no configuration of the right arm goes straight
+    down, so `place` brings it from lower, and the way back up was to the 15 cm the arm never
+    came from ("retract: unreachable with the right arm (the only joint positions found put
+    the right upper arm 84 mm into the sink_area)"). It now goes back up the way it came
+    down (pour_sink case 2 of seed 7)."""
+    report = _run(tmp_path, """
+name: source_put_back_from_lower
+kitchen: kitchen
+robot: {base: {xy: [0.73, 0.6], yaw_deg: 0}, torso: 0.2}
+objects:
+  cup1: {type: cup, on: sink_area, at: [1.297832, 0.258954]}
+  cup2: {type: cup, on: sink_area, at: [1.481447, 0.653516], contents: {particles: 0, radius: 0.003}}
+task: {tree: pour, with: {source: cup1, target: cup2}}
+expect: {status: success, poured: {min: 0.9}, spilled: {max: 0.05}}
+""")
+    assert report.expect["passed"], (report.expect, report.failures)
+    assert not [f for f in report.failures if f["node"] == "place"], report.failures
