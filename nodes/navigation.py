@@ -21,6 +21,7 @@ from .base import Leaf, MissingInput
 from .collisions import allowance, planning_scene, surface_under
 from .motion import MotionLeaf, NodeFailure, Segment, first_that_plans, held_pose, scene_object
 from .standing import here_pose
+from .torso import torso_motion
 
 __all__ = ["MoveBase", "Carry", "NAVIGATION_LEAVES", "ARRIVED_M", "ARRIVED_RAD", "CARRY_CLEARANCE_M"]
 
@@ -108,7 +109,7 @@ def height_range(seen: Any, pose: pin.SE3) -> tuple[float, float]:
 
 class Carry(MotionLeaf):
     """Lift what ``arm`` holds, turned as it is (straight up, else drawn back towards the
-    robot), until its lowest point is CARRY_CLEARANCE_M over the tallest object on the worktop
+    robot, else with the torso), until its lowest point is CARRY_CLEARANCE_M over the tallest object on the worktop
     under it: the base drives with it
     there, and where it stops the held thing is over the others, not among them (a cup carried
     at the height it was lifted to would come down beside the cup it is to pour into). Nothing
@@ -150,7 +151,24 @@ class Carry(MotionLeaf):
         self.feedback_message = what
         routes = [self.line_to(arm, gripper, goal, what, **CARRY_SPEED) for goal in goals]
         routes += [self.move_to(arm, gripper, goal, what, velocity_scale=CARRY_SPEED["velocity_scale"]) for goal in goals]
+        # an arm raised as high as it goes to take a thing at the end of its reach lifts it no
+        # further: the torso does, the arm as it is
+        routes.append(Segment(what, self._with_the_torso(rise, what)))
         return [Segment(what, first_that_plans(routes))]
+
+    def _with_the_torso(self, rise: float, what: str) -> Any:
+        """A plan raising the torso by ``rise`` (m)."""
+        motion = torso_motion(self, lambda now: now + rise)
+
+        def plan(positions: np.ndarray) -> Any:
+            try:
+                trajectory = motion(positions)
+            except NodeFailure as problem:
+                raise NodeFailure(f"{what} with the torso: {problem}") from None
+            self.done = f"lifted the {self.memory.grasps.get(self.value('arm')).name} {rise * 100:.0f} cm with the torso"
+            return trajectory
+
+        return plan
 
 
 NAVIGATION_LEAVES = (MoveBase, Carry)

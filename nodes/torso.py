@@ -11,7 +11,7 @@ tree raises it only when a resolver says a task needs it.
 from __future__ import annotations
 
 from contextlib import contextmanager
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -21,7 +21,7 @@ from cutpour.registry import Param
 from .motion import SPEED, MotionLeaf, NodeFailure, Segment
 from .standing import seeing
 
-__all__ = ["MoveTorso", "torso_at", "torso_height", "torso_top", "TORSO_LEAVES", "TORSO_TOLERANCE_M"]
+__all__ = ["MoveTorso", "torso_at", "torso_motion", "torso_height", "torso_top", "TORSO_LEAVES", "TORSO_TOLERANCE_M"]
 
 #: How near its goal the torso counts as there (m): the world follows its trajectory exactly.
 TORSO_TOLERANCE_M = 1e-4
@@ -82,15 +82,28 @@ class MoveTorso(MotionLeaf):
         if abs(height - now) <= TORSO_TOLERANCE_M:
             self.done = f"the torso at {now:.2f} m already"
             return []
-        index = self.robot.joint_index(PR2_TORSO)
-
-        def plan(positions: np.ndarray) -> Any:
-            goal = positions.copy()
-            goal[index] = height
-            return joint_motion(self.robot, positions, goal, velocity_scale=SPEED["velocity_scale"])
-
         self.done = f"the torso at {height:.2f} m"
-        return [Segment(f"{'raise' if height > now else 'lower'} the torso to {height:.2f} m", plan)]
+        return [Segment(f"{'raise' if height > now else 'lower'} the torso to {height:.2f} m",
+                        torso_motion(self, lambda now: height))]
+
+
+def torso_motion(leaf: Any, height: Callable[[float], float]) -> Callable[[np.ndarray], Any]:
+    """A plan moving only the torso, from its height in the positions planned from to
+    ``height(that height)`` (m), at SPEED's fraction of its speed limit; a NodeFailure when
+    that is beyond its limits."""
+    index = leaf.robot.joint_index(PR2_TORSO)
+    low, top = float(leaf.robot.lower[index]), torso_top(leaf)
+
+    def plan(positions: np.ndarray) -> Any:
+        now = float(positions[index])
+        goal = positions.copy()
+        goal[index] = height(now)
+        if not low - TORSO_TOLERANCE_M <= goal[index] <= top + TORSO_TOLERANCE_M:
+            raise NodeFailure(f"the torso goes from {low:.2f} m to {top:.2f} m, not from {now:.3f} m to "
+                              f"{goal[index]:.3f} m")
+        return joint_motion(leaf.robot, positions, goal, velocity_scale=SPEED["velocity_scale"])
+
+    return plan
 
 
 TORSO_LEAVES = (MoveTorso,)

@@ -4,6 +4,7 @@ further while beads are left."""
 
 from __future__ import annotations
 
+import json
 import math
 import re
 import subprocess
@@ -281,3 +282,60 @@ def test_a_pour_that_empties_only_with_the_torso_up_raises_it_first(name: str) -
     assert speed.max() <= limit * 1.01
     (pour,) = report.outcome["pours"]
     assert pour["in_target"] >= 0.9
+
+
+def test_a_cup_no_arm_motion_lifts_is_lifted_with_the_torso(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """An arm that took a cup at the end of its reach may be raised as high as it goes (the
+    shoulder lift at its limit: pour_island case 134 of seed 7, "lift the cup1 4 cm to carry
+    it: ... out of reach" on every line and joint move): `carry` then raises the torso by
+    what the lift needs, the arm as it is. Here every arm motion of the carry is refused, as
+    there."""
+    from cutpour.kinematics import PR2_TORSO
+    from cutpour.nodes.motion import NodeFailure, Segment
+    from cutpour.nodes.navigation import CARRY_CLEARANCE_M, Carry
+
+    def refused(self, arm, frame, goal, what, *args, **options):  # noqa: ANN001, ANN202
+        def plan(positions: np.ndarray) -> None:
+            raise NodeFailure(f"{what}: waypoint 1/4 of the motion is out of reach")
+
+        return Segment(what, plan)
+
+    monkeypatch.setattr(Carry, "line_to", refused)
+    monkeypatch.setattr(Carry, "move_to", refused)
+    (tmp_path / "take_and_carry.yaml").write_text("""
+name: take_and_carry
+params:
+  object: {required: true, type: object}
+root:
+  sequence:
+    children:
+      - subtree: {tree: pick_up, with: {object: $object, arm: right}}
+      - carry: {arm: right}
+""")
+    scenario = tmp_path / "case.yaml"
+    scenario.write_text("""
+name: carried_with_the_torso
+kitchen: kitchen
+robot: {base: {xy: [-1.937, 1.0584], yaw_deg: 0}, torso: 0.2}
+objects:
+  cup1: {type: cup, on: island, at: [-1.45, 0.85]}
+  cup2: {type: cup, on: island, at: [-1.42, 1.15], contents: {particles: 0, radius: 0.003}}
+task: {tree: take_and_carry.yaml, with: {object: cup1}}
+expect: {status: success}
+""")
+    report, _, _ = run_scenario(str(scenario), RunOptions(out=tmp_path / "out"))
+    assert report.expect["passed"], (report.expect, report.failures)
+    trace = [json.loads(line) for line in (tmp_path / "out" / "trace.jsonl").read_text().splitlines()]
+    (carried,) = [e["message"] for e in trace if e["node"] == "take_and_carry/carry" and e["status"] == "SUCCESS"]
+    assert re.fullmatch(r"lifted the cup1 \d+ cm with the torso", carried), carried
+    states = np.load(tmp_path / "out" / "states.npz")
+    torso = states["q"][:, list(states["joint_names"]).index(PR2_TORSO)]
+    bottom = states["cup1.pose"][:, 2] - states["cup1.extents"][:, 2] / 2
+    top = states["cup2.pose"][:, 2] + states["cup2.extents"][:, 2] / 2
+    rise = torso[-1] - torso[0]
+    assert rise > 0.01, rise
+    # the cup rose with the torso (from where the pick-up left it), to its clearance over the
+    # other cup
+    start = np.flatnonzero(torso > torso[0] + 1e-6).min() - 1
+    assert bottom[-1] - bottom[start] == pytest.approx(rise, abs=2e-3)
+    assert bottom[-1] - top[-1] == pytest.approx(CARRY_CLEARANCE_M, abs=2e-3)
