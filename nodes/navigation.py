@@ -153,11 +153,11 @@ class Carry(MotionLeaf):
         routes += [self.move_to(arm, gripper, goal, what, velocity_scale=CARRY_SPEED["velocity_scale"]) for goal in goals]
         # an arm raised as high as it goes to take a thing at the end of its reach lifts it no
         # further: the torso does, the arm as it is
-        routes.append(Segment(what, self._with_the_torso(rise, what)))
+        routes.append(Segment(what, self._with_the_torso(held.name, rise, what)))
         return [Segment(what, first_that_plans(routes))]
 
-    def _with_the_torso(self, rise: float, what: str) -> Any:
-        """A plan raising the torso by ``rise`` (m)."""
+    def _with_the_torso(self, name: str, rise: float, what: str) -> Any:
+        """A plan raising the torso by ``rise`` (m), the arm holding ``name`` as it is."""
         motion = torso_motion(self, lambda now: now + rise)
 
         def plan(positions: np.ndarray) -> Any:
@@ -165,7 +165,7 @@ class Carry(MotionLeaf):
                 trajectory = motion(positions)
             except NodeFailure as problem:
                 raise NodeFailure(f"{what} with the torso: {problem}") from None
-            self.done = f"lifted the {self.memory.grasps.get(self.value('arm')).name} {rise * 100:.0f} cm with the torso"
+            self.done = f"lifted the {name} {rise * 100:.0f} cm with the torso"
             return trajectory
 
         return plan
