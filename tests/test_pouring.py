@@ -339,3 +339,29 @@ expect: {status: success}
     start = np.flatnonzero(torso > torso[0] + 1e-6).min() - 1
     assert bottom[-1] - bottom[start] == pytest.approx(rise, abs=2e-3)
     assert bottom[-1] - top[-1] == pytest.approx(CARRY_CLEARANCE_M, abs=2e-3)
+
+
+def test_a_pour_planned_again_with_the_source_in_hand_raises_the_torso_if_only_that_empties_it(tmp_path: Path) -> None:
+    """cup2 at the sink area's far edge is moved nearer, and a pour from its left is found to
+    empty cup1 with the grasp planned; with cup1 in the hand as it was really taken, no side
+    can tip it far enough at the torso's 0.2 m (the tip to empty it 4 mm out of reach): the
+    pour planned over cup2 raises the torso and empties it, where it had poured 55% (pour_sink
+    case 142 of seed 7)."""
+    scenario = tmp_path / "case.yaml"
+    scenario.write_text("""
+name: replanned_with_the_torso_raised
+kitchen: kitchen
+robot: {base: {xy: [0.73, 0.6], yaw_deg: 0}, torso: 0.2}
+objects:
+  cup1: {type: cup, on: sink_area, at: [1.477252, 0.229813]}
+  cup2: {type: cup, on: sink_area, at: [1.492421, -0.087768], contents: {particles: 0, radius: 0.003}}
+task: {tree: pour, with: {source: cup1, target: cup2}}
+expect: {status: success, poured: {min: 0.9}, spilled: {max: 0.05}}
+""")
+    report, _, _ = run_scenario(str(scenario), RunOptions(out=tmp_path / "out"))
+    assert report.expect["passed"], (report.expect, report.failures)
+    trace = [json.loads(line) for line in (tmp_path / "out" / "trace.jsonl").read_text().splitlines()]
+    done = {e["node"].rsplit("/", 1)[-1]: e["message"] for e in trace if e["status"] == "SUCCESS"}
+    assert done["torso_for_the_pour"] == "the torso at 0.20 m already"  # planned before the take: no need
+    assert done["replan"].endswith("the torso raised to 0.31 m"), done["replan"]
+    assert done["torso_as_replanned"] == "the torso at 0.31 m"

@@ -73,13 +73,15 @@ root:
                 sequence:
                   children:
                     - detect: {object: $target}
-                    # plan again from where source and target are now: the side may change
+                    # plan again from where source and target are now, the source as it is held:
+                    # the side may change, and the torso may have to rise to empty it
                     - fallback:
                         children:
                           - resolve_pour: {name: replan, source: $source, target: $target, arm: $arm, side: $side,
-                                           angle_deg: $angle_deg}
+                                           angle_deg: $angle_deg, raise_torso: true}
                           - resolve_pour: {name: replan_any_side, source: $source, target: $target,
-                                           angle_deg: $angle_deg}
+                                           angle_deg: $angle_deg, raise_torso: true}
+                    - move_torso: {name: torso_as_replanned, height: "{torso}"}
                     - fallback:
                         children:
                           - approach: {arm: "{pour_arm}", object: $target, pose: tilt_approach, pour: "{pour}"}
@@ -88,7 +90,8 @@ root:
                               name: another_side
                               children:
                                 - resolve_pour: {source: $source, target: $target, angle_deg: $angle_deg,
-                                                 other_than: "{pour}"}
+                                                 other_than: "{pour}", raise_torso: true}
+                                - move_torso: {name: torso_for_that_side, height: "{torso}"}
                                 - approach: {arm: "{pour_arm}", object: $target, pose: tilt_approach, pour: "{pour}"}
                     - tilt: {arm: "{pour_arm}", pour: "{pour}"}
       - tilt_back: {arm: "{pour_arm}", pour: "{pour}"}
