@@ -1038,8 +1038,8 @@ class ParkArms(MotionLeaf):
         an arm at a joint limit can still move so) up by PARK_RISE_M, up and back towards the
         base, back, or to over where the hand parks; then in joint space, all joints at once or
         in stages (the shoulder's lift last or first: a straight joint move can swing the hand
-        down through a worktop it starts above). The first clear way; NodeFailure naming what
-        the direct way meets."""
+        down through a worktop it starts above); else a path a sampling planner found. The first
+        clear way; NodeFailure naming what the direct way meets."""
         kin, mask, gripper = self.robot, self.arm_mask(arm), self.gripper(arm)
         guard = self.guard(arm)
         here = frame_pose(self, gripper, start)
@@ -1083,6 +1083,11 @@ class ParkArms(MotionLeaf):
                 if check.collision is None:
                     return away + pieces
                 direct = direct or check.collision
+        # a hand at the end of the reach, low over the worktop beside what it put down: every
+        # staged joint move swings it through one or the other; a sampled path goes round
+        sampled = self._sampled(arm, start, np.where(mask, parked, start), guard, SPEED["velocity_scale"])
+        if sampled is not None:
+            return [sampled]
         raise NodeFailure(f"{what}: {direct.describe()}")
 
 

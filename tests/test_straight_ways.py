@@ -3,8 +3,8 @@ ends: the way in to a source's side grasp, and the cut down from over the first 
 slice; and a motion that can go neither straight nor over the top comes in level from beside
 its goal, or swings to near it first, or follows a path a sampling planner found. Near the
 end of the reach every key pose has an IK solution while no arm motion goes straight from one
-to the next (the placements are sweep cases of seed 7, pour_sink 2 and 25, cut_sink 5, 22, 41 and 132
-and cut_island 110, where the robot had stopped)."""
+to the next (the placements are sweep cases of seed 7, pour_sink 2 and 25, cut_sink 5, 22, 41 and 132,
+cut_island 110, and of seed 1, pour_sink 29, where the robot had stopped)."""
 
 from __future__ import annotations
 
@@ -171,3 +171,23 @@ expect: {status: success, poured: {min: 0.9}, spilled: {max: 0.05}}
 """)
     assert report.expect["passed"], (report.expect, report.failures)
     assert not [f for f in report.failures if f["node"] == "place"], report.failures
+
+
+def test_an_arm_that_put_a_cup_back_at_the_end_of_its_reach_parks_on_a_sampled_path(tmp_path: Path) -> None:
+    """cup1 near the sink area's end, 0.38 m in from its edge, poured into cup2 and put back where
+    it was taken: from the hand low and far out beside it every straight and staged joint move
+    to the park posture swept the fingers within 5 mm of the cup or of the worktop ("park right
+    arm: the right gripper l finger tip would pass 5 mm from the cup1"). `park_arms` then
+    follows a path the sampling planner found (pour_sink case 29 of seed 1)."""
+    report = _run(tmp_path, """
+name: parked_on_a_sampled_path
+kitchen: kitchen
+robot: {base: {xy: [0.73, 0.6], yaw_deg: 0}, torso: 0.2}
+objects:
+  cup1: {type: cup, on: sink_area, at: [1.475473, -0.474241]}
+  cup2: {type: cup, on: sink_area, at: [1.322807, 0.01298], contents: {particles: 0, radius: 0.003}}
+task: {tree: pour, with: {source: cup1, target: cup2}}
+expect: {status: success, poured: {min: 0.9}, spilled: {max: 0.05}}
+""")
+    assert report.expect["passed"], (report.expect, report.failures)
+    assert not [f for f in report.failures if f["node"] == "park_arms"], report.failures
