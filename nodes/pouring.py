@@ -819,6 +819,7 @@ class Tilt(MotionLeaf):
         pause, settle = float(self.value("pause")), float(self.value("settle"))
         self.memory.tipped_deg.pop(arm, None)
         self.memory.tip_stopped.pop(arm, None)
+        self.memory.tilted_from[arm] = world.joint_positions()
 
         def tipped() -> None:
             self.memory.tipped_deg[arm] = angle
@@ -907,7 +908,8 @@ def _still(robot: Any, positions: np.ndarray, seconds: float) -> Any:
 
 
 class TiltBack(MotionLeaf):
-    """Turn the held source back upright about its lip."""
+    """Turn the held source back upright about its lip, to where the arm was when its tilt
+    began."""
 
     NODE_TYPE = "tilt_back"
     TIPS_CONTENTS = True
@@ -925,7 +927,26 @@ class TiltBack(MotionLeaf):
         turns = untilt_waypoints(world, source, target, direction, angle, upright)
         # back about the lip when that motion exists; else any way upright (what is left in the
         # source is little by now, and it is measured either way)
-        return [self.line_or_move(arm, frame, goal, what, **speeds) for what, goal, speeds in turns]
+        segments = [self.line_or_move(arm, frame, goal, what, **speeds) for what, goal, speeds in turns]
+        began = self.memory.tilted_from.get(arm)
+        if began is not None:
+            # upright where the tilt began, as the arm was: at the end of the reach the pose
+            # worked out again from the hand may be a fraction of a millimetre beyond it
+            what, _, speeds = turns[-1]
+            there = frame_pose(self, frame, began)
+            segments[-1] = Segment(what, first_that_plans([self.line_or_move(arm, frame, there, what, **speeds),
+                                                           self._back_to(arm, frame, there, began, what)]))
+        return segments
+
+    def _back_to(self, arm: str, frame: str, there: pin.SE3, began: np.ndarray, what: str) -> Segment:
+        """A move of ``arm`` to its joints in ``began`` (``frame`` at ``there``)."""
+        mask = self.arm_mask(arm)
+
+        def plan(positions: np.ndarray) -> Any:
+            return self.path_to(arm, frame, there, positions, np.where(mask, began, positions), self.guard(arm),
+                                what, SPEED["velocity_scale"])
+
+        return Segment(what, plan)
 
 
 class CheckPour(Leaf):

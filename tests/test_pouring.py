@@ -365,3 +365,25 @@ expect: {status: success, poured: {min: 0.9}, spilled: {max: 0.05}}
     assert done["torso_for_the_pour"] == "the torso at 0.20 m already"  # planned before the take: no need
     assert done["replan"].endswith("the torso raised to 0.31 m"), done["replan"]
     assert done["torso_as_replanned"] == "the torso at 0.31 m"
+
+
+def test_a_source_is_tilted_back_to_where_its_tilt_began(tmp_path: Path) -> None:
+    """cup1 poured into cup2 from the arm's end of reach: the pose upright worked out again
+    from the hand after the tip was 0.2 mm beyond where the tilt had begun, and no arm
+    configuration reached it ("tilt back: unreachable with the right arm (... 0.3 mm and 0.02
+    deg remain after 400 iterations and 28 restarts)"), 98% poured. `tilt_back` now goes back to
+    the arm's joints where the tilt began (pour_sink case 62 of seed 2)."""
+    scenario = tmp_path / "case.yaml"
+    scenario.write_text("""
+name: tilted_back_to_where_it_began
+kitchen: kitchen
+robot: {base: {xy: [0.73, 0.6], yaw_deg: 0}, torso: 0.2}
+objects:
+  cup1: {type: cup, on: sink_area, at: [1.458528, 1.088223]}
+  cup2: {type: cup, on: sink_area, at: [1.246768, 0.713308], contents: {particles: 0, radius: 0.003}}
+task: {tree: pour, with: {source: cup1, target: cup2}}
+expect: {status: success, poured: {min: 0.9}, spilled: {max: 0.05}}
+""")
+    report, _, _ = run_scenario(str(scenario), RunOptions(out=tmp_path / "out"))
+    assert report.expect["passed"], (report.expect, report.failures)
+    assert not [f for f in report.failures if f["node"] == "tilt_back"], report.failures
