@@ -41,7 +41,7 @@ class Memory:
     let_go: dict[str, str] = field(default_factory=dict)
     tipped_deg: dict[str, float] = field(default_factory=dict)  # how far each arm's source is tipped now
     tip_stopped: dict[str, str] = field(default_factory=dict)  # why a tilt could tip its source no further
-    tilted_from: dict[str, Any] = field(default_factory=dict)  # each arm's joints where its last tilt began
+    tilted_from: dict[str, Any] = field(default_factory=dict)  # each arm's joints and the base where its tilt began
 
 
 class MissingInput(Exception):

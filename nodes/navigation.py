@@ -109,11 +109,10 @@ def height_range(seen: Any, pose: pin.SE3) -> tuple[float, float]:
 
 class Carry(MotionLeaf):
     """Lift what ``arm`` holds, turned as it is (straight up, else drawn back towards the
-    robot, else with the torso), until its lowest point is CARRY_CLEARANCE_M over the tallest object on the worktop
-    under it: the base drives with it
-    there, and where it stops the held thing is over the others, not among them (a cup carried
-    at the height it was lifted to would come down beside the cup it is to pour into). Nothing
-    to do when it is that high already."""
+    robot, else with the torso), until its lowest point is CARRY_CLEARANCE_M over the tallest
+    object on the worktop under it: the base drives with it there, and where it stops the held
+    thing is over the others, not among them (a cup carried at the height it was lifted to would
+    come down beside the cup it is to pour into). Nothing to do when it is that high already."""
 
     NODE_TYPE = "carry"
     PARAMS = (Param("arm", "str", doc="the arm that holds what is carried", choices=("left", "right")),

@@ -819,7 +819,7 @@ class Tilt(MotionLeaf):
         pause, settle = float(self.value("pause")), float(self.value("settle"))
         self.memory.tipped_deg.pop(arm, None)
         self.memory.tip_stopped.pop(arm, None)
-        self.memory.tilted_from[arm] = world.joint_positions()
+        self.memory.tilted_from[arm] = (world.joint_positions(), world.base.copy())
 
         def tipped() -> None:
             self.memory.tipped_deg[arm] = angle
@@ -928,10 +928,11 @@ class TiltBack(MotionLeaf):
         # back about the lip when that motion exists; else any way upright (what is left in the
         # source is little by now, and it is measured either way)
         segments = [self.line_or_move(arm, frame, goal, what, **speeds) for what, goal, speeds in turns]
-        began = self.memory.tilted_from.get(arm)
-        if began is not None:
-            # upright where the tilt began, as the arm was: at the end of the reach the pose
-            # worked out again from the hand may be a fraction of a millimetre beyond it
+        began, stood = self.memory.tilted_from.pop(arm, (None, None))
+        if began is not None and np.allclose(stood.homogeneous, world.base.homogeneous, atol=1e-6):
+            # upright where the tilt began, as the arm was (the base where it was then): at the
+            # end of the reach the pose worked out again from the hand may be a fraction of a
+            # millimetre beyond it
             what, _, speeds = turns[-1]
             there = frame_pose(self, frame, began)
             segments[-1] = Segment(what, first_that_plans([self.line_or_move(arm, frame, there, what, **speeds),
