@@ -14,7 +14,7 @@ from cutpour.report import Report
 from cutpour.scenario_run import RunOptions, run_scenario
 from cutpour.scenario import LoadedScenario, builtin_scenarios_dir
 
-__all__ = ["SCENARIOS", "scenario_run", "by_scenario", "MODELS"]
+__all__ = ["SCENARIOS", "scenario_run", "by_scenario", "MODELS", "sink_pour"]
 
 SCENARIOS = sorted(builtin_scenarios_dir().glob("*.yaml")) + sorted((builtin_scenarios_dir() / "faults").glob("*.yaml"))
 _OUT = Path(tempfile.mkdtemp(prefix="cutpour-runs-"))
@@ -51,3 +51,23 @@ def scenario_run(name: str) -> tuple[Report, list[dict], LoadedScenario, Path]:
 def by_scenario(*names: str) -> list:
     """Parameters for ``names``, each grouped with the other tests of its scenario's run."""
     return [pytest.param(name, marks=pytest.mark.xdist_group(name), id=name) for name in names]
+
+
+def sink_pour(tmp_path: Path, name: str, cup1: tuple[float, float], cup2: tuple[float, float]
+              ) -> tuple[Report, list[dict]]:
+    """A run of the pour sweeps' case at the sink area (pour_sink's start, cup1 into an empty
+    cup2, each where given): its report, its expect met, and its trace."""
+    path = tmp_path / "case.yaml"
+    path.write_text(f"""
+name: {name}
+kitchen: kitchen
+robot: {{base: {{xy: [0.73, 0.6], yaw_deg: 0}}, torso: 0.2}}
+objects:
+  cup1: {{type: cup, on: sink_area, at: [{cup1[0]}, {cup1[1]}]}}
+  cup2: {{type: cup, on: sink_area, at: [{cup2[0]}, {cup2[1]}], contents: {{particles: 0, radius: 0.003}}}}
+task: {{tree: pour, with: {{source: cup1, target: cup2}}}}
+expect: {{status: success, poured: {{min: 0.9}}, spilled: {{max: 0.05}}}}
+""")
+    report, trace, _ = run_scenario(str(path), RunOptions(out=tmp_path / "out"))
+    assert report.expect["passed"], (report.expect, report.failures)
+    return report, trace

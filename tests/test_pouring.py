@@ -21,7 +21,7 @@ from cutpour.scenario import builtin_scenarios_dir, load_scenario
 from cutpour.world.containers import container_pieces
 from cutpour.world.scene import World
 from cutpour.nodes.pouring import RIM_MARGIN_M, FlowWatch, _direction, lip_pose, tilt_waypoints
-from shared_runs import by_scenario, scenario_run
+from shared_runs import by_scenario, scenario_run, sink_pour
 
 BOTTLE = Container(radius=0.036, height=0.13, wall=0.003, neck=Neck(radius=0.014, height=0.051, shoulder=0.04))
 
@@ -347,20 +347,7 @@ def test_a_pour_planned_again_with_the_source_in_hand_raises_the_torso_if_only_t
     can tip it far enough at the torso's 0.2 m (the tip to empty it 4 mm out of reach): the
     pour planned over cup2 raises the torso and empties it, where it had poured 55% (pour_sink
     case 142 of seed 7)."""
-    scenario = tmp_path / "case.yaml"
-    scenario.write_text("""
-name: replanned_with_the_torso_raised
-kitchen: kitchen
-robot: {base: {xy: [0.73, 0.6], yaw_deg: 0}, torso: 0.2}
-objects:
-  cup1: {type: cup, on: sink_area, at: [1.477252, 0.229813]}
-  cup2: {type: cup, on: sink_area, at: [1.492421, -0.087768], contents: {particles: 0, radius: 0.003}}
-task: {tree: pour, with: {source: cup1, target: cup2}}
-expect: {status: success, poured: {min: 0.9}, spilled: {max: 0.05}}
-""")
-    report, _, _ = run_scenario(str(scenario), RunOptions(out=tmp_path / "out"))
-    assert report.expect["passed"], (report.expect, report.failures)
-    trace = [json.loads(line) for line in (tmp_path / "out" / "trace.jsonl").read_text().splitlines()]
+    report, trace = sink_pour(tmp_path, "replanned_with_the_torso_raised", (1.477252, 0.229813), (1.492421, -0.087768))
     done = {e["node"].rsplit("/", 1)[-1]: e["message"] for e in trace if e["status"] == "SUCCESS"}
     assert done["torso_for_the_pour"] == "the torso at 0.20 m already"  # planned before the take: no need
     assert done["replan"].endswith("the torso raised to 0.31 m"), done["replan"]
@@ -373,17 +360,5 @@ def test_a_source_is_tilted_back_to_where_its_tilt_began(tmp_path: Path) -> None
     configuration reached it ("tilt back: unreachable with the right arm (... 0.3 mm and 0.02
     deg remain after 400 iterations and 28 restarts)"), 98% poured. `tilt_back` now goes back to
     the arm's joints where the tilt began (pour_sink case 62 of seed 2)."""
-    scenario = tmp_path / "case.yaml"
-    scenario.write_text("""
-name: tilted_back_to_where_it_began
-kitchen: kitchen
-robot: {base: {xy: [0.73, 0.6], yaw_deg: 0}, torso: 0.2}
-objects:
-  cup1: {type: cup, on: sink_area, at: [1.458528, 1.088223]}
-  cup2: {type: cup, on: sink_area, at: [1.246768, 0.713308], contents: {particles: 0, radius: 0.003}}
-task: {tree: pour, with: {source: cup1, target: cup2}}
-expect: {status: success, poured: {min: 0.9}, spilled: {max: 0.05}}
-""")
-    report, _, _ = run_scenario(str(scenario), RunOptions(out=tmp_path / "out"))
-    assert report.expect["passed"], (report.expect, report.failures)
+    report, trace = sink_pour(tmp_path, "tilted_back_to_where_it_began", (1.458528, 1.088223), (1.246768, 0.713308))
     assert not [f for f in report.failures if f["node"] == "tilt_back"], report.failures
