@@ -1141,17 +1141,17 @@ class Place(MotionLeaf):
             # is straight; the way back up is to the height it came down from
             came_from: list[pin.SE3] = []
 
-            def over(positions: np.ndarray) -> JointTrajectory:
-                first = None
-                for pose in reached:
-                    try:
-                        trajectory = self.move_above(arm, gripper, pose, put, what).plan(positions)
-                    except NodeFailure as problem:
-                        first = first or problem
-                        continue
+            def from_above(pose: pin.SE3) -> Segment:
+                move = self.move_above(arm, gripper, pose, put, what)
+
+                def plan(positions: np.ndarray) -> JointTrajectory:
+                    trajectory = move.plan(positions)
                     came_from.append(pose)
                     return trajectory
-                raise first
+
+                return Segment(what, plan)
+
+            over = first_that_plans([from_above(pose) for pose in reached])
 
             def back_up(positions: np.ndarray) -> JointTrajectory:
                 return self.line_or_move(arm, gripper, came_from[-1], "retract", closing_on(arm, name)).plan(positions)

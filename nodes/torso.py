@@ -75,9 +75,7 @@ class MoveTorso(MotionLeaf):
             height = float(value)
         except (TypeError, ValueError):
             raise NodeFailure(f"a torso height is a number of metres, not {value!r}") from None
-        low, top = float(self.robot.lower[self.robot.joint_index(PR2_TORSO)]), torso_top(self)
-        if not low - TORSO_TOLERANCE_M <= height <= top + TORSO_TOLERANCE_M:
-            raise NodeFailure(f"the torso goes from {low:.2f} m to {top:.2f} m, not to {height:.3f} m")
+        _within_limits(self, height)
         now = torso_height(self)
         if abs(height - now) <= TORSO_TOLERANCE_M:
             self.done = f"the torso at {now:.2f} m already"
@@ -92,18 +90,23 @@ def torso_motion(leaf: Any, height: Callable[[float], float]) -> Callable[[np.nd
     ``height(that height)`` (m), at SPEED's fraction of its speed limit; a NodeFailure when
     that is beyond its limits."""
     index = leaf.robot.joint_index(PR2_TORSO)
-    low, top = float(leaf.robot.lower[index]), torso_top(leaf)
 
     def plan(positions: np.ndarray) -> Any:
         now = float(positions[index])
         goal = positions.copy()
         goal[index] = height(now)
-        if not low - TORSO_TOLERANCE_M <= goal[index] <= top + TORSO_TOLERANCE_M:
-            raise NodeFailure(f"the torso goes from {low:.2f} m to {top:.2f} m, not from {now:.3f} m to "
-                              f"{goal[index]:.3f} m")
+        _within_limits(leaf, float(goal[index]), now)
         return joint_motion(leaf.robot, positions, goal, velocity_scale=SPEED["velocity_scale"])
 
     return plan
+
+
+def _within_limits(leaf: Any, height: float, now: float | None = None) -> None:
+    """A NodeFailure when the torso cannot go to ``height`` (m; from ``now``, when given)."""
+    low, top = float(leaf.robot.lower[leaf.robot.joint_index(PR2_TORSO)]), torso_top(leaf)
+    if not low - TORSO_TOLERANCE_M <= height <= top + TORSO_TOLERANCE_M:
+        start = "" if now is None else f"from {now:.3f} m "
+        raise NodeFailure(f"the torso goes from {low:.2f} m to {top:.2f} m, not {start}to {height:.3f} m")
 
 
 TORSO_LEAVES = (MoveTorso,)

@@ -4,7 +4,6 @@ further while beads are left."""
 
 from __future__ import annotations
 
-import json
 import math
 import re
 import subprocess
@@ -323,9 +322,8 @@ objects:
 task: {tree: take_and_carry.yaml, with: {object: cup1}}
 expect: {status: success}
 """)
-    report, _, _ = run_scenario(str(scenario), RunOptions(out=tmp_path / "out"))
+    report, trace, _ = run_scenario(str(scenario), RunOptions(out=tmp_path / "out"))
     assert report.expect["passed"], (report.expect, report.failures)
-    trace = [json.loads(line) for line in (tmp_path / "out" / "trace.jsonl").read_text().splitlines()]
     (carried,) = [e["message"] for e in trace if e["node"] == "take_and_carry/carry" and e["status"] == "SUCCESS"]
     assert re.fullmatch(r"lifted the cup1 \d+ cm with the torso", carried), carried
     states = np.load(tmp_path / "out" / "states.npz")
