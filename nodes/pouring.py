@@ -32,7 +32,7 @@ from cutpour.registry import Param
 from .base import Leaf
 from .collisions import Rehearsal
 from .rearranging import NEARER_SPOTS_TRIED, moved_to, spots_to_move_to, write_move
-from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
+from .standing import from_shoulders, from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
 from .torso import TORSO_TOLERANCE_M, torso_at, torso_height, torso_top
 from .motion import (PATH_TOLERANCE_M, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, first_that_plans, frame_pose, gripper_reach,
                      held_pose, looked_at, reach_each, scene_object)
@@ -355,7 +355,7 @@ class ResolvePour(ResolverLeaf):
         Param("other_than", "any", None, "a pour plan (usually \"{pour}\") whose side not to try again"),
         Param("not_arm", "any", None, "an arm not to pour with (usually \"{pour_arm}\": one found not to move)"),
         Param("move", "bool", False, "whether the robot may stand elsewhere to take the source (source_stand) and "
-                                     "to pour (stand)"),
+                                     "to pour (stand); a source held, elsewhere to pour it"),
         Param("allow_short", "bool", True, "whether, when no pour found can tip the source "
               f"{EMPTYING_EXTRA_DEG:.0f} deg past its angle (to empty it), one that cannot may be chosen"),
         Param("raise_torso", "bool", False, "whether, when no pour found at the torso's height can tip the source "
@@ -385,8 +385,13 @@ class ResolvePour(ResolverLeaf):
         side, avoid = self.value("side"), self.value("other_than")
         avoided = avoid.get("side") if isinstance(avoid, dict) else None
         # where it stands first; with `move`, places along the worktop that have both in reach
-        points = [where, world.detect(target.name).translation]
-        moving = self.value("move") and holder is None
+        # (a source held goes where the base goes: the target alone, the base and the arms
+        # kept clear of the worktop's objects as they hold it)
+        needed = {source.name: where, target.name: world.detect(target.name).translation}
+        if holder:
+            del needed[source.name]
+        points = list(needed.values())
+        moving = bool(self.value("move"))
         candidates = stand_candidates(self, points) if moving else [here_pose(world)]
         # a source held is put back from where the robot stood when it took it
         taken_at = self.memory.picked_at.get(source.name, here_pose(world)) if holder else None
@@ -398,9 +403,9 @@ class ResolvePour(ResolverLeaf):
         if here_reasons is None:
             return
         raise NodeFailure("; ".join(here_reasons) + ("; and from no place to stand along the worktop"
-                                                      + from_the_nearest(self, nearest, candidates, dict(zip((source.name, target.name), points)))
-                                                      + ", nor from one to take the source "
-                                                      "and one to pour" if moving else ""))
+                                                      + from_the_nearest(self, nearest, candidates, needed)
+                                                      + ("" if holder else ", nor from one to take the source "
+                                                         "and one to pour") if moving else ""))
 
     def _search_any(self, ask: PourAsk, candidates: list[np.ndarray], points: list[np.ndarray], moving: bool,
                     taken_at: np.ndarray | None) -> tuple[list[str] | None, tuple | None]:
@@ -522,7 +527,7 @@ class ResolvePour(ResolverLeaf):
             if found:
                 self._write_stands(stand, stand if taken_at is None else taken_at, k > 0)
                 return None, None
-        if moving:
+        if moving and ask.holder is None:
             two = self._two_places(ask, points)
             if two is not None:
                 self._write_stands(*two, True)
@@ -547,7 +552,10 @@ class ResolvePour(ResolverLeaf):
         sides = [ask.side] if ask.side != "auto" else [s for s in SIDES if s != ask.avoided]
         takes = [t for t in stand_candidates(self, [where])
                  if within_reach(self, t, [where]) and self._takes(ask.arms, ask.source, t)]
-        pours = [p for p in stand_candidates(self, [at])[1:] if within_reach(self, p, [at])]
+        # the target nearest a shoulder first: the nearest to the robot along a long edge may
+        # all have it at the end of the arm's reach
+        pours = sorted((p for p in stand_candidates(self, [at])[1:] if within_reach(self, p, [at])),
+                       key=lambda p: from_shoulders(self, p, at))
         for stand in pours[:POUR_PLACES_TRIED]:
             for candidate in sides:
                 with standing_at(self, stand):

@@ -26,7 +26,7 @@ from cutpour.scene_checks import PR2_BASE_HALF_M, surface_outline
 
 from .collisions import planning_scene, surface_under
 
-__all__ = ["from_the_nearest", "stand_candidates", "standing_at", "seeing", "stand_value", "here_pose", "within_reach", "SHOULDER_REACH_M", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M", "TURNED_TO"]
+__all__ = ["from_shoulders", "from_the_nearest", "stand_candidates", "standing_at", "seeing", "stand_value", "here_pose", "within_reach", "SHOULDER_REACH_M", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M", "TURNED_TO"]
 
 #: How far outside a worktop's edge the base's centre stands (m): half the PR2's base and 2 cm
 #: (the base planner keeps 5 mm of the furniture, a drive ends within 1 cm of its goal).
@@ -154,10 +154,10 @@ SHOULDER_REACH_M = 0.85
 def within_reach(leaf: Any, stand: np.ndarray, points: list[np.ndarray], arm: str | None = None) -> bool:
     """Whether every point is within SHOULDER_REACH_M of a shoulder (``arm``'s, when given),
     the base at ``stand``."""
-    return all(_from_shoulders(leaf, stand, p, arm) <= SHOULDER_REACH_M for p in points)
+    return all(from_shoulders(leaf, stand, p, arm) <= SHOULDER_REACH_M for p in points)
 
 
-def _from_shoulders(leaf: Any, stand: np.ndarray, point: np.ndarray, arm: str | None = None) -> float:
+def from_shoulders(leaf: Any, stand: np.ndarray, point: np.ndarray, arm: str | None = None) -> float:
     """How far (horizontally, m) ``point`` is from the nearer shoulder (``arm``'s, when
     given), the base at ``stand``."""
     base = base_placement(stand)
@@ -176,7 +176,7 @@ def from_the_nearest(leaf: Any, nearest: tuple[np.ndarray, list[str]] | None, ca
         return f" (from the nearest, [{x:.2f}, {y:.2f}]: " + "; ".join(reasons) + ")"
     best = None
     for stand in candidates[1:]:
-        far = max(((_from_shoulders(leaf, stand, p), name) for name, p in points.items()), key=lambda d: d[0])
+        far = max(((from_shoulders(leaf, stand, p), name) for name, p in points.items()), key=lambda d: d[0])
         if best is None or far[0] < best[0][0]:
             best = (far, stand)
     if best is None:

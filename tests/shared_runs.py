@@ -14,7 +14,7 @@ from cutpour.report import Report
 from cutpour.scenario_run import RunOptions, run_scenario
 from cutpour.scenario import LoadedScenario, builtin_scenarios_dir
 
-__all__ = ["SCENARIOS", "scenario_run", "by_scenario", "MODELS", "sink_pour"]
+__all__ = ["SCENARIOS", "scenario_run", "by_scenario", "MODELS", "sweep_pour"]
 
 SCENARIOS = sorted(builtin_scenarios_dir().glob("*.yaml")) + sorted((builtin_scenarios_dir() / "faults").glob("*.yaml"))
 _OUT = Path(tempfile.mkdtemp(prefix="cutpour-runs-"))
@@ -53,18 +53,24 @@ def by_scenario(*names: str) -> list:
     return [pytest.param(name, marks=pytest.mark.xdist_group(name), id=name) for name in names]
 
 
-def sink_pour(tmp_path: Path, name: str, cup1: tuple[float, float], cup2: tuple[float, float]
-              ) -> tuple[Report, list[dict]]:
-    """A run of the pour sweeps' case at the sink area (pour_sink's start, cup1 into an empty
-    cup2, each where given): its report, its expect met, and its trace."""
+#: Where the pour sweeps' robot starts at each worktop: (x, y) and yaw (deg).
+POUR_SWEEP_STARTS = {"sink_area": ((0.73, 0.6), 0), "island": ((-0.3, 0.9), 180)}
+
+
+def sweep_pour(tmp_path: Path, name: str, cup1: tuple[float, float], cup2: tuple[float, float],
+              on: str = "sink_area") -> tuple[Report, list[dict]]:
+    """A run of a pour sweeps' case (pour_sink's, or pour_island's with ``on="island"``: its
+    start, cup1 into an empty cup2, each where given on that worktop): its report, its expect
+    met, and its trace."""
+    (x, y), yaw = POUR_SWEEP_STARTS[on]
     path = tmp_path / "case.yaml"
     path.write_text(f"""
 name: {name}
 kitchen: kitchen
-robot: {{base: {{xy: [0.73, 0.6], yaw_deg: 0}}, torso: 0.2}}
+robot: {{base: {{xy: [{x}, {y}], yaw_deg: {yaw}}}, torso: 0.2}}
 objects:
-  cup1: {{type: cup, on: sink_area, at: [{cup1[0]}, {cup1[1]}]}}
-  cup2: {{type: cup, on: sink_area, at: [{cup2[0]}, {cup2[1]}], contents: {{particles: 0, radius: 0.003}}}}
+  cup1: {{type: cup, on: {on}, at: [{cup1[0]}, {cup1[1]}]}}
+  cup2: {{type: cup, on: {on}, at: [{cup2[0]}, {cup2[1]}], contents: {{particles: 0, radius: 0.003}}}}
 task: {{tree: pour, with: {{source: cup1, target: cup2}}}}
 expect: {{status: success, poured: {{min: 0.9}}, spilled: {{max: 0.05}}}}
 """)

@@ -20,7 +20,7 @@ from cutpour.scenario import builtin_scenarios_dir, load_scenario
 from cutpour.world.containers import container_pieces
 from cutpour.world.scene import World
 from cutpour.nodes.pouring import RIM_MARGIN_M, FlowWatch, _direction, lip_pose, tilt_waypoints
-from shared_runs import by_scenario, scenario_run, sink_pour
+from shared_runs import by_scenario, scenario_run, sweep_pour
 
 BOTTLE = Container(radius=0.036, height=0.13, wall=0.003, neck=Neck(radius=0.014, height=0.051, shoulder=0.04))
 
@@ -345,7 +345,7 @@ def test_a_pour_planned_again_with_the_source_in_hand_raises_the_torso_if_only_t
     can tip it far enough at the torso's 0.2 m (the tip to empty it 4 mm out of reach): the
     pour planned over cup2 raises the torso and empties it, where it had poured 55% (pour_sink
     case 142 of seed 7)."""
-    report, trace = sink_pour(tmp_path, "replanned_with_the_torso_raised", (1.477252, 0.229813), (1.492421, -0.087768))
+    report, trace = sweep_pour(tmp_path, "replanned_with_the_torso_raised", (1.477252, 0.229813), (1.492421, -0.087768))
     done = {e["node"].rsplit("/", 1)[-1]: e["message"] for e in trace if e["status"] == "SUCCESS"}
     assert done["torso_for_the_pour"] == "the torso at 0.20 m already"  # planned before the take: no need
     assert done["replan"].endswith("the torso raised to 0.31 m"), done["replan"]
@@ -358,5 +358,30 @@ def test_a_source_is_tilted_back_to_where_its_tilt_began(tmp_path: Path) -> None
     configuration reached it ("tilt back: unreachable with the right arm (... 0.3 mm and 0.02
     deg remain after 400 iterations and 28 restarts)"), 98% poured. `tilt_back` now goes back to
     the arm's joints where the tilt began (pour_sink case 62 of seed 2)."""
-    report, trace = sink_pour(tmp_path, "tilted_back_to_where_it_began", (1.458528, 1.088223), (1.246768, 0.713308))
+    report, trace = sweep_pour(tmp_path, "tilted_back_to_where_it_began", (1.458528, 1.088223), (1.246768, 0.713308))
     assert not [f for f in report.failures if f["node"] == "tilt_back"], report.failures
+
+
+def test_a_pour_from_two_places_tries_those_nearest_the_target_first(tmp_path: Path) -> None:
+    """cup1 0.38 m into the island from the robot's edge, cup2 at its far corner: no one place
+    has both in reach, and the five places to pour from that were tried were the nearest to
+    the robot, all along the far end's edge with cup2 at the end of an arm's reach ("nor from
+    one to take the source and one to pour"). Those nearest cup2 first, it is poured (pour_island
+    case 77 of seed 1)."""
+    report, trace = sweep_pour(tmp_path, "poured_from_nearest_the_target", (-1.057388, 0.856353),
+                               (-1.243619, 1.584678), on="island")
+    planned = next(e["message"] for e in trace if e["status"] == "SUCCESS" and e["node"].endswith("/any_arm_or_side"))
+    assert "(the cup1 taken at" in planned, planned
+
+
+def test_a_source_that_keeps_the_base_from_its_place_is_poured_from_another(tmp_path: Path) -> None:
+    """cup1 taken at the island's far end and carried to pour into cup2, 0.12 m from the edge:
+    held high over it as it is carried, the arm would come within 15 mm of cup2 at the place
+    planned with the arms parked ("the base cannot stand at [-0.32, 1.04]"). Another place is
+    found with the arms as they hold it, and the pour is made from there (pour_island case 54 of
+    seed 1)."""
+    report, trace = sweep_pour(tmp_path, "poured_from_another_place", (-1.354696, 1.853876), (-0.801772, 1.143999),
+                               on="island")
+    failed = {e["node"].rsplit("/", 1)[-1] for e in trace if e["status"] == "FAILURE"}
+    done = {e["node"].rsplit("/", 1)[-1] for e in trace if e["status"] == "SUCCESS"}
+    assert "to_the_pour" in failed and {"where_to_pour_it", "to_pour_there"} <= done, (failed, done)

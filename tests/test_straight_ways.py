@@ -12,7 +12,7 @@ import json
 from pathlib import Path
 
 from cutpour.scenario_run import RunOptions, run_scenario
-from shared_runs import sink_pour
+from shared_runs import sweep_pour
 
 
 def _run(tmp_path: Path, text: str):  # noqa: ANN202
@@ -50,7 +50,7 @@ def test_a_source_is_taken_from_a_configuration_that_goes_straight_in(tmp_path: 
     stopped at its first waypoint 4 mm short (three tries the same, then the right arm, blocked
     by the left). The resolver now follows that line and hands pick_up the configuration it
     found: the cup is taken at the first try and poured."""
-    report, _ = sink_pour(tmp_path, "far_source_at_the_sink", (1.261028, -0.099723), (1.230038, 1.092659))
+    report, _ = sweep_pour(tmp_path, "far_source_at_the_sink", (1.261028, -0.099723), (1.230038, 1.092659))
     assert not [f for f in report.failures if f["node"] == "pick_up"], report.failures
 
 
@@ -150,7 +150,7 @@ def test_a_source_put_back_from_lower_is_lifted_off_to_where_it_came_down_from(t
     came from ("retract: unreachable with the right arm (the only joint positions found put
     the right upper arm 84 mm into the sink_area)"). It now goes back up the way it came
     down (pour_sink case 2 of seed 7)."""
-    report, _ = sink_pour(tmp_path, "source_put_back_from_lower", (1.297832, 0.258954), (1.481447, 0.653516))
+    report, _ = sweep_pour(tmp_path, "source_put_back_from_lower", (1.297832, 0.258954), (1.481447, 0.653516))
     assert not [f for f in report.failures if f["node"] == "place"], report.failures
 
 
@@ -160,5 +160,5 @@ def test_an_arm_that_put_a_cup_back_at_the_end_of_its_reach_parks_on_a_sampled_p
     to the park posture swept the fingers within 5 mm of the cup or of the worktop ("park right
     arm: the right gripper l finger tip would pass 5 mm from the cup1"). `park_arms` then
     follows a path the sampling planner found (pour_sink case 29 of seed 1)."""
-    report, _ = sink_pour(tmp_path, "parked_on_a_sampled_path", (1.475473, -0.474241), (1.322807, 0.01298))
+    report, _ = sweep_pour(tmp_path, "parked_on_a_sampled_path", (1.475473, -0.474241), (1.322807, 0.01298))
     assert not [f for f in report.failures if f["node"] == "park_arms"], report.failures

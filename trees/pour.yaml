@@ -62,7 +62,18 @@ root:
           children:
             - check: {name: pours_where_taken, value: "{stand}", equals: "{source_stand}"}
             - carry: {arm: "{pour_arm}"}
-      - move_base: {name: to_the_pour, pose: "{stand}"}
+      - fallback:
+          name: to_where_it_pours
+          children:
+            - move_base: {name: to_the_pour, pose: "{stand}"}
+            # the base cannot stand there with the source as it is carried (or cannot get
+            # there): another place to pour it from, found with the arms as they hold it
+            - sequence:
+                name: pour_from_elsewhere
+                children:
+                  - resolve_pour: {name: where_to_pour_it, source: $source, target: $target, angle_deg: $angle_deg,
+                                   move: true, raise_torso: true}
+                  - move_base: {name: to_pour_there, pose: "{stand}"}
       # the target is not where the source was brought (it moved): look again, bring it again
       - retry:
           attempts: 3
