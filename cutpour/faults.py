@@ -87,11 +87,14 @@ class Moved(Strict):
 
 class Noise(Strict):
     """Detection answers with Gaussian noise on the position (``sigma_m``) and the yaw
-    (``sigma_deg``), for ``objects`` (default: all), from ``at`` (default: the start)."""
+    (``sigma_deg``), for ``objects`` (default: all), and the wrist force sensors with noise
+    on what they read (``force_n``, about a bead's weight by default), from ``at`` (default:
+    the start)."""
 
     kind: Literal["noise"]
     sigma_m: NonNegative = 0.005
     sigma_deg: NonNegative = 1.0
+    force_n: NonNegative = 0.02
     objects: list[Name] = []
     at: Strike | None = None
 

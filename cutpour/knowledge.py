@@ -169,14 +169,27 @@ class ToolKnowledge(Strict):
 
 
 class Contents(Strict):
-    """What a container holds: so many particles of this radius (m)."""
+    """What a container holds: so many particles of this radius (m), each of this mass (kg):
+    what the wrist feels of them."""
 
     particles: Annotated[int, Field(ge=0, le=2000)]
     radius: Annotated[float, Field(gt=0, le=0.05)]
+    mass: Annotated[float, Field(gt=0, le=1.0)] = 0.002
 
 
 class PourKnowledge(Strict):
-    angle_deg: Annotated[float, Field(gt=0, le=180)] = 100.0
+    """Overrides of what the shape says of a pour (nodes/pour_shape.py): the tilt at which the
+    contents reach the lip (``angle_deg``) and the tilt past which nothing stays inside
+    (``max_angle_deg``), degrees."""
+
+    angle_deg: Annotated[float, Field(gt=0, le=180)] | None = None
+    max_angle_deg: Annotated[float, Field(gt=0, le=180)] | None = None
+
+    @model_validator(mode="after")
+    def _ordered(self) -> "PourKnowledge":
+        if self.angle_deg is not None and self.max_angle_deg is not None and self.max_angle_deg < self.angle_deg:
+            raise ValueError(f"max_angle_deg ({self.max_angle_deg}) is below angle_deg ({self.angle_deg})")
+        return self
 
 
 class ObjectKnowledge(Strict):

@@ -21,7 +21,7 @@ from .errors import CutpourError
 
 __all__ = [
     "Param", "NodeType", "Registry", "REQUIRED", "ENTRY_POINT_GROUP", "BlackboardRef", "Placeholder", "check_value",
-    "KEY_PATTERN", "TYPE_WORDS", "is_key", "same_value", "declaration_problems", "RESERVED_TYPES", "RESERVED_KEYS",
+    "KEY_PATTERN", "TYPE_WORDS", "is_key", "same_value", "amount_problem", "declaration_problems", "RESERVED_TYPES", "RESERVED_KEYS",
 ]
 
 ENTRY_POINT_GROUP = "cutpour.nodes"
@@ -40,7 +40,8 @@ REQUIRED: Any = _Required()
 #: a blackboard key (see :data:`KEY_PATTERN`).
 TYPE_WORDS = {"str": "a string", "int": "an integer", "float": "a number", "bool": "true or false",
               "list": "a list", "dict": "a mapping", "any": "a value", "xy": "a point [x, y] (m)",
-              "object": "the name of an object of the scenario", "key": "a blackboard key"}
+              "object": "the name of an object of the scenario", "key": "a blackboard key",
+              "amount": "a fraction above 0 and at most 1, or {particles: N}"}
 _TYPES = tuple(TYPE_WORDS)
 
 #: A blackboard key: a word of letters, digits and _, not starting with a digit. Keys never
@@ -145,8 +146,11 @@ def check_value(param: Param, value: Any) -> str | None:
         "xy": (value is None and param.default is None) or (
             isinstance(value, list) and len(value) == 2
             and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value)),
+        "amount": amount_problem(value) is None,
     }[kind]
     if not ok:
+        if kind == "amount":
+            return amount_problem(value)
         return "not a blackboard key (letters, digits and _, not starting with a digit)" if kind == "key" \
             else "wrong type"
     if kind in ("int", "float") and not math.isfinite(value):
@@ -158,6 +162,21 @@ def check_value(param: Param, value: Any) -> str | None:
     if any(same_value(value, v) for v in param.excluded):
         return f"{value!r} is not allowed"
     return None
+
+
+def amount_problem(value: Any) -> str | None:
+    """Why ``value`` is not an amount to pour (None when it is): a fraction of what the source
+    holds, above 0 and at most 1, or ``{particles: N}``, N at least 1."""
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return None if math.isfinite(value) and 0 < value <= 1 else "a fraction must be above 0 and at most 1"
+    if isinstance(value, dict):
+        count = value.get("particles")
+        if set(value) != {"particles"}:
+            return "a count of beads is {particles: N}"
+        if isinstance(count, int) and not isinstance(count, bool) and count >= 1:
+            return None
+        return "particles must be a whole number, at least 1"
+    return "wrong type"
 
 
 def same_value(a: Any, b: Any) -> bool:

@@ -11,7 +11,7 @@ from typing import Any
 
 from .scenario import Expect
 
-__all__ = ["Report", "TreeShape", "check_expect", "clearance_report", "count_retries", "failures_from_trace", "summary_table", "RECOVERERS",
+__all__ = ["Report", "TreeShape", "check_expect", "clearance_report", "count_retries", "failures_from_trace", "summary_table", "with_asked", "RECOVERERS",
            "ABSORBERS"]
 
 #: What takes a failure up and goes on (another try, another branch), and what turns it into
@@ -151,6 +151,38 @@ def _range_checks(name: str, spec: Any, lowest: float | None, highest: float | N
     return checks
 
 
+def with_asked(pours: list[dict], trace: list[dict]) -> list[dict]:
+    """The world's pours, each with what its tree asked (``asked``: a fraction of the source's
+    beads, as the last tilt of that source recorded it in the trace; 1 when none did) and how
+    far off it came (``error``: what reached the target less what was asked, as a fraction)."""
+    asked: dict[str, Any] = {}
+    for event in trace:
+        data = event.get("data") or {}
+        if "asked" in data and "source" in data:
+            asked[data["source"]] = data["asked"]
+    out = []
+    for pour in pours:
+        amount = asked.get(pour["source"], 1.0)
+        fraction = min(1.0, amount["particles"] / pour["particles"]) if isinstance(amount, dict) else float(amount)
+        out.append({**pour, "asked": round(fraction, 4), "error": round(pour["in_target"] - fraction, 4)})
+    return out
+
+
+def _amount_check(spec: Any, pours: list[dict]) -> dict:
+    """``amount.within``: every pour's error (what arrived less what was asked) within the
+    tolerance, as a fraction of its source's beads or in beads, whichever is more."""
+    worst = None
+    passed = bool(pours)
+    for pour in pours:
+        allowed = max(spec.within, spec.or_beads / pour["particles"])
+        if abs(pour["error"]) > allowed + 1e-9:
+            passed = False
+        if worst is None or abs(pour["error"]) > abs(worst):
+            worst = pour["error"]
+    return {"check": "amount.within", "expected": f"{spec.within} or {spec.or_beads} beads",
+            "actual": None if worst is None else round(worst, 4), "passed": passed}
+
+
 def check_expect(expect: Expect | None, status: str, outcome: dict, retries: int, sim_time_s: float) -> dict:
     """The expect block's checks against what happened."""
     if expect is None:
@@ -165,8 +197,11 @@ def check_expect(expect: Expect | None, status: str, outcome: dict, retries: int
     thick = [s["thickness_m"] * 1000 for s in slices]  # every slice: the thinnest and the thickest
     checks += _range_checks("thickness_mm", expect.thickness_mm, min(thick, default=None), max(thick, default=None))
     pours = outcome.get("pours", [])
-    checks += _range_checks("poured", expect.poured, min((p["in_target"] for p in pours), default=None))
+    checks += _range_checks("poured", expect.poured, min((p["in_target"] for p in pours), default=None),
+                            max((p["in_target"] for p in pours), default=None))
     checks += _range_checks("spilled", expect.spilled, max((p["spilled"] for p in pours), default=None))
+    if expect.amount is not None:
+        checks.append(_amount_check(expect.amount, pours))
     checks += _range_checks("retries", expect.retries, float(retries))
     checks += _range_checks("sim_time_s", expect.sim_time_s, sim_time_s)
     return {"passed": all(c["passed"] for c in checks), "checks": checks}

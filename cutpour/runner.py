@@ -46,10 +46,14 @@ class TraceRecorder(py_trees.visitors.VisitorBase):
 
     def _record(self, behaviour: py_trees.behaviour.Behaviour) -> None:
         self.last[behaviour.name] = behaviour.status
-        self.trace.append({
+        event = {
             "seq": len(self.trace) + 1, "tick": self.tick, "sim_time_s": round(self.clock(), 6),
             "node": behaviour.name, "status": behaviour.status.name, "message": behaviour.feedback_message,
-        })
+        }
+        data = getattr(behaviour, "trace_data", None)
+        if data and behaviour.status in (Status.SUCCESS, Status.FAILURE):
+            event["data"] = data  # what a leaf found or was asked, for the report (a pour's asked amount)
+        self.trace.append(event)
 
 
 @dataclass

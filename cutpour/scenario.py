@@ -148,8 +148,19 @@ class Range(Strict):
         return self
 
 
-class AtLeast(Strict):
-    min: Annotated[float, Field(ge=0, le=1)]
+class Fraction(Range):
+    """A range of fractions (0 to 1): what a pour brought over."""
+
+    min: Annotated[float, Field(ge=0, le=1)] | None = None
+    max: Annotated[float, Field(ge=0, le=1)] | None = None
+
+
+class AmountWithin(Strict):
+    """What reached each pour's target is what its tree asked: within ``within`` (a fraction of
+    the source's beads) or ``or_beads`` beads, whichever is more."""
+
+    within: Annotated[float, Field(ge=0, le=1)] = 0.05
+    or_beads: Annotated[int, Field(ge=0)] = 2
 
 
 class AtMost(Strict):
@@ -162,7 +173,8 @@ class Expect(Strict):
     status: Literal["success", "failure", "timeout"] | None = None  # timeout: --max-seconds ran out
     slices: Range | None = None
     thickness_mm: Range | None = None
-    poured: AtLeast | None = None
+    poured: Fraction | None = None
+    amount: AmountWithin | None = None
     spilled: AtMost | None = None
     retries: Range | None = None
     sim_time_s: AtMost | None = None

@@ -16,7 +16,7 @@ import numpy as np
 
 from .context import RunContext
 from .errors import CutpourError
-from .report import Report, TreeShape, check_expect, clearance_report, count_retries, failures_from_trace
+from .report import Report, TreeShape, check_expect, clearance_report, count_retries, failures_from_trace, with_asked
 from .runner import tick_tree
 from .scenario import LoadedScenario, load_scenario
 
@@ -138,7 +138,7 @@ class _Session:
 
         result = tick_tree(tree, context, tick_seconds=TICK_SECONDS, max_seconds=options.max_seconds,
                            on_tick=on_tick, trace=self.runner_trace, step=world.step)
-        pours = world.pour_outcomes()
+        pours = with_asked(world.pour_outcomes(), result.trace)
         status = {"SUCCESS": "success", "FAILURE": "failure"}.get(result.status.name, "timeout")
         outcome = {
             "slices": [{"object": c.object, "slice": c.slice, "thickness_m": round(c.thickness_m, 5),

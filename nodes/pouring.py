@@ -10,6 +10,7 @@ so the lip stays where it pours while the source tips towards the target.
 from __future__ import annotations
 
 import contextlib
+import os
 import dataclasses
 import math
 from typing import Any
@@ -29,7 +30,11 @@ from cutpour.kinematics.base_motion import base_placement
 from cutpour.kinematics.collision import TOUCH
 from cutpour.registry import Param
 
+from cutpour.knowledge import Contents
+
 from .base import Leaf
+from .pour_feel import EMPTY_BEADS, PourFeel, WristScale
+from .pour_shape import emptying_angle_deg, flow_angle_deg
 from .collisions import Rehearsal
 from .rearranging import NEARER_SPOTS_TRIED, moved_to, spots_to_move_to, write_move
 from .standing import from_shoulders, from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
@@ -51,12 +56,26 @@ CARRY = {"linear_speed": 0.2, "velocity_scale": 0.5}
 TURNING = {"angular_speed": math.radians(90.0), "linear_speed": 0.15, "max_angular_step_rad": math.radians(4.0)}
 LIFT_M = 0.08
 RIM_MARGIN_M = 0.010  # the lip this far outside the target's opening before the tilt (m): the bodies side by side keep the safety margin
-TIP_STEP_DEG = 15.0  # how much further a tilt tips at a time while contents are left (deg)
-#: How far past the pour's angle a resolver wants the arm able to tip the source, a line about
-#: its lip from the tilt pose (deg): at 100 degrees a cup's last beads can lie on its lower wall,
-#: and `tilt` tips further while the wrist feels them (an arm stretched to its wrist's limit
-#: at the tilt pose cannot, and the pour stops short).
-EMPTYING_EXTRA_DEG = 30.0
+#: How far short of where the shape says the flow begins a tilt goes at its speed (deg); from
+#: there on it tips slowly, at FEELING's speed, until the wrist feels beads go.
+FEEL_LEAD_DEG = 15.0
+FEELING = {"angular_speed": math.radians(12.0), "linear_speed": 0.05, "max_angular_step_rad": math.radians(2.0)}
+FEELING_NEAR = {**FEELING, "angular_speed": math.radians(float(os.environ.get("CP_CREEP_NEAR", 5)))}
+#: How long beads still leave at the rate they flowed once a tilt ends (s): those rolling on
+#: the wall near the lip while `tilt_back` turns it back up (a tenth of a second at its speed).
+STOP_TAIL_S = float(os.environ.get("CP_TAIL", 0.08))
+#: Fewer than this many beads still to go of an amount, the tilt creeps on at FEELING_NEAR's
+#: speed and backs off EASE_BACK_NEAR_DEG when they flow: what rolls out at once is less.
+NEAR_BEADS = float(os.environ.get("CP_NEAR", 10))
+EASE_BACK_NEAR_DEG = float(os.environ.get("CP_EASE_NEAR", 12))
+#: How far a tilt backs off when it feels the flow begin (deg).
+EASE_BACK_DEG = 8.0
+#: When the arm cannot tip the source as far as its shape allows, how much less is tried at a time (deg).
+FEEL_STEP_BACK_DEG = 5.0
+#: How long the source is held still to weigh it before it tips (s): ten readings.
+WEIGH_S = 0.3
+#: The beads' radius when the source's knowledge says nothing of its contents (m).
+BEAD_RADIUS_M = 0.003
 #: How many other arm configurations over the tilt-approach a resolver follows the emptying
 #: tip from when the one it rehearsed cannot (seeded IK restarts: reproducible).
 EMPTYING_RESTARTS = 3
@@ -351,15 +370,16 @@ class ResolvePour(ResolverLeaf):
         Param("arm", "str", "auto", "left, right or auto", choices=("auto", "left", "right")),
         Param("side", "str", "auto", "the side of the target: front, back, left, right or auto",
               choices=("auto", *SIDES)),
-        Param("angle_deg", "any", "auto", "tilt angle in degrees, or auto: the source's knowledge"),
+        Param("angle_deg", "any", "auto", "the tilt at which the contents begin to flow, in degrees, or auto: "
+              "from the source's shape and what it holds (its knowledge's pour.angle_deg when given)"),
         Param("other_than", "any", None, "a pour plan (usually \"{pour}\") whose side not to try again"),
         Param("not_arm", "any", None, "an arm not to pour with (usually \"{pour_arm}\": one found not to move)"),
         Param("move", "bool", False, "whether the robot may stand elsewhere to take the source (source_stand) and "
                                      "to pour (stand); a source held, elsewhere to pour it"),
-        Param("allow_short", "bool", True, "whether, when no pour found can tip the source "
-              f"{EMPTYING_EXTRA_DEG:.0f} deg past its angle (to empty it), one that cannot may be chosen"),
+        Param("allow_short", "bool", True, "whether, when no pour found can tip the source as far as its shape "
+              "needs to empty it, one that cannot may be chosen"),
         Param("raise_torso", "bool", False, "whether, when no pour found at the torso's height can tip the source "
-              f"{EMPTYING_EXTRA_DEG:.0f} deg past its angle, the torso may be raised to its top for one that can (torso)"),
+              "as far as its shape needs to empty it, the torso may be raised to its top for one that can (torso)"),
         Param("move_target", "bool", False, "instead of a pour from here: where to put the target down nearer an "
               "edge of its worktop so that a pour into it is found there (target_at), and the arm and the place to "
               "stand at to move it (target_arm, target_stand)"),
@@ -381,7 +401,12 @@ class ResolvePour(ResolverLeaf):
         if not arms:
             raise NodeFailure("no free arm to pour with" + (f" but the {shunned} one" if shunned else ""))
         angle = self.value("angle_deg")
-        angle = (source.knowledge.pour.angle_deg if source.knowledge.pour else 100.0) if angle == "auto" else angle
+        radius = source.knowledge.contents.radius if source.knowledge.contents else BEAD_RADIUS_M
+        if angle == "auto":
+            angle = flow_angle_deg(source.knowledge, world.beads_seen(source.name), radius)
+        # how much further it may have to tip to empty it: as far as its shape lets anything stay
+        most = max(emptying_angle_deg(source.knowledge, radius), float(angle) + FEEL_LEAD_DEG)
+        self._extra_deg = most - float(angle)
         side, avoid = self.value("side"), self.value("other_than")
         avoided = avoid.get("side") if isinstance(avoid, dict) else None
         # where it stands first; with `move`, places along the worktop that have both in reach
@@ -608,7 +633,8 @@ class ResolvePour(ResolverLeaf):
                                         # where the grasp points, as the source is taken (before
                                         # the base turns on the way to the pour)
                                         "take_direction": self._take_direction.round(6).tolist(),
-                                        "angle_deg": angle, "source": source.name, "target": target.name,
+                                        "angle_deg": angle, "max_angle_deg": round(angle + self._extra_deg, 3),
+                                        "source": source.name, "target": target.name,
                                         # the arm's joints over the tilt-approach as rehearsed:
                                         # from there the lowering, the tilt (and the tip to
                                         # empty it) were found to exist
@@ -701,7 +727,7 @@ class ResolvePour(ResolverLeaf):
 
     def _cannot_empty(self, arm: str, source: Any, in_gripper: pin.SE3 | None, lip_in_gripper: pin.SE3,
                       start: pin.SE3, turns: list[tuple], direction: np.ndarray, above_at: np.ndarray) -> str | None:
-        """Why the arm could not tip the source EMPTYING_EXTRA_DEG past the pour's angle about
+        """Why the arm could not tip the source as far as its shape needs to empty it about
         its lip (None: it can), going the way `approach` and `tilt` go: from the arm's joints over
         the tilt-approach as rehearsed (``above_at``), the lip straight down to ``start``, along
         the tilt's ``turns`` and on about the lip, each line kept off obstacles. Reached one IK
@@ -711,7 +737,7 @@ class ResolvePour(ResolverLeaf):
         robot.add_tool_frame(frame, PR2_GRIPPER_FRAMES[arm], lip_in_gripper)
         base = self.context.world.base
         mask = robot.joint_mask(PR2_ARM_JOINTS[arm])
-        emptied = tilted(turns[-1][1], direction, math.radians(EMPTYING_EXTRA_DEG))
+        emptied = tilted(turns[-1][1], direction, math.radians(self._extra_deg))
         lines = pour_lines(start, [(pose, speeds) for _, pose, speeds in turns], emptied)
         over = pin.SE3(start.rotation, start.translation + np.array([0.0, 0.0, ABOVE_TILT_APPROACH_M])) \
             * lip_in_gripper.inverse()
@@ -723,7 +749,7 @@ class ResolvePour(ResolverLeaf):
         if positions is not None:
             self._above_joints = positions[mask]
             return None
-        return (f"cannot tip the {source.name} {EMPTYING_EXTRA_DEG:.0f} deg past the pour's angle to empty "
+        return (f"cannot tip the {source.name} {self._extra_deg:.0f} deg past the pour's angle to empty "
                 f"it ({first.reason})")
 
     def _cannot_take(self, arm: str, source: Any, taking: list[tuple[str, pin.SE3]]) -> str | None:
@@ -792,25 +818,28 @@ class ResolvePour(ResolverLeaf):
 
 
 class Tilt(MotionLeaf):
-    """Tip the held source about its lip by the pour's angle, then hold it there while the
-    contents flow: until what the source holds (its weight, as a wrist force sensor feels
-    it) has not changed for ``settle`` seconds, at least ``settle`` and at most ``pause``.
-    While the wrist still feels contents, tip it further, TIP_STEP_DEG at a time up to
-    ``further_deg``, and let it flow again."""
+    """Pour by feel (nodes/pour_feel.py): weigh the held source, tip it about its lip to a little
+    short of where the shape says its contents reach the lip, then slowly on until the wrist
+    feels them flow; hold it there while they flow. When the flow stops with beads left, tip
+    further, slowly, until it flows again, up to the most the shape allows (the plan's
+    ``max_angle_deg``). With an ``amount`` asked, end (for `tilt_back`) once what has been
+    poured and what will still come out while it tilts back make it."""
 
     NODE_TYPE = "tilt"
     TIPS_CONTENTS = True
     PARAMS = (ARM, POUR,
-              Param("pause", "float", 3.0, "the longest the tilt is held", unit="s", minimum=0.0),
-              Param("settle", "float", 1.0, "how long nothing must have flowed to stop holding", unit="s",
-                    minimum=0.0),
-              Param("further_deg", "float", 140.0, "how far the source may be tipped, a step at a time, while the "
-                    "flow has stopped and the wrist still feels contents", unit="deg", minimum=0.0))
+              Param("amount", "amount", 1.0, "what to pour: a fraction of what the source holds (1: all that "
+                    "will come out), or {particles: N}"),
+              Param("settle", "float", 1.0, "how long nothing must have flowed for the flow to have stopped",
+                    unit="s", minimum=0.0),
+              Param("hold", "float", 6.0, "the longest the source is held still at one tilt while beads flow",
+                    unit="s", minimum=0.0))
 
     def segments(self) -> list[Segment]:
         world, arm = self.world, self.value("arm")
         plan = self.value("pour")
         frame = lip_frame(arm)
+        self._feel, self.trace_data = None, None
         if not self.robot.has_frame(frame) or world.holding(arm) != plan["source"]:
             raise NodeFailure(f"the {arm} gripper does not hold the {plan['source']} at a tilt-approach")
         source, target = scene_object(self, plan["source"]), scene_object(self, plan["target"])
@@ -821,91 +850,168 @@ class Tilt(MotionLeaf):
         off = float(np.linalg.norm(wanted - self.frame_pose(frame).translation))
         if off > TARGET_TOLERANCE_M:
             raise NodeFailure(f"the {target.name} is not where the {source.name} was brought: {off * 1000:.0f} mm off")
-        angle = float(plan["angle_deg"])
-        turns = tilt_waypoints(world, source, target, direction, math.radians(angle),
-                               self.frame_pose(frame), upright)
-        pause, settle = float(self.value("pause")), float(self.value("settle"))
+        flow_deg = float(plan["angle_deg"])
+        self._most_deg = max(flow_deg, float(plan["max_angle_deg"]))
+        self._arm, self._frame, self._direction, self._source = arm, frame, direction, source
+        self._upright_z = self.frame_pose(frame).rotation[:, 2].copy()
+        contents = source.knowledge.contents
+        self._scale = WristScale(lambda: world.wrist_force(arm), lambda: world.time, source.knowledge.mass,
+                                 contents.mass if contents else Contents.model_fields["mass"].default)
+        self._scale.sample()
+        self._began_at = world.time
+        self._flowed_at_deg: float | None = None
         self.memory.tipped_deg.pop(arm, None)
         self.memory.tip_stopped.pop(arm, None)
         self.memory.tilted_from[arm] = (world.joint_positions(), world.base.copy())
-
-        def tipped() -> None:
-            self.memory.tipped_deg[arm] = angle
-
-        segments = [self.line_to(arm, frame, goal, what, **speeds) for what, goal, speeds in turns]
-        segments[-1] = dataclasses.replace(segments[-1], then=tipped)
-        segments.append(self._flow(arm, source, pause, settle))
-        # the flow stopped with beads left: tip further, a step at a time, and let it flow again
-        further = float(self.value("further_deg"))
-        for k in range(math.ceil(max(0.0, further - angle) / TIP_STEP_DEG - 1e-9)):
-            step = min(TIP_STEP_DEG, further - angle - k * TIP_STEP_DEG)
-            tip, tipping = self._tip(arm, frame, source, direction, step)
-            segments += [tip, self._flow(arm, source, pause, settle, after=tipping)]
+        # fast to a little short of where the flow begins (a bottle turned level and lowered
+        # on the way, as the plan was rehearsed), then by feel
+        turns = tilt_waypoints(world, source, target, direction, math.radians(flow_deg),
+                               self.frame_pose(frame), upright)
+        short_deg = max(0.0, flow_deg - FEEL_LEAD_DEG)
+        if len(turns) > 1:
+            short_deg = max(short_deg, 91.0)
+        turns = tilt_waypoints(world, source, target, direction, math.radians(short_deg),
+                               self.frame_pose(frame), upright)
+        segments = [Segment("weigh it", lambda q: _still(self.robot, q, WEIGH_S))]
+        segments += [self.line_to(arm, frame, goal, what, **speeds) for what, goal, speeds in turns]
+        segments[-1] = dataclasses.replace(segments[-1], then=self._weighed)
         return segments
 
-    def _flow(self, arm: str, source: Any, pause: float, settle: float, after: list | None = None) -> Segment:
-        """Hold still while the contents flow (nothing to hold once the source is empty, or
-        when the tip ``after`` which it comes did not move)."""
-        flow = FlowWatch(self.world, arm, source.knowledge.mass, settle)
+    def update(self) -> Status:
+        if getattr(self, "_scale", None) is not None:
+            self._scale.sample()
+        return super().update()
+
+    # -- what the wrist feels decides what comes next ----------------------------------------
+
+    def tipped_deg(self) -> float:
+        """How far the source is tipped from upright now (deg)."""
+        z = self.frame_pose(self._frame).rotation[:, 2]
+        return math.degrees(math.acos(float(np.clip(z @ self._upright_z, -1.0, 1.0))))
+
+    def _weighed(self) -> None:
+        """Tipped short of the flow: weigh what it holds (what was read since the tilt began),
+        then tip on slowly until it flows."""
+        amount = self.value("amount")
+        self._feel = PourFeel(self._scale, None, float(self.value("settle")))
+        held = self._feel.weigh(self._began_at)
+        asked = None
+        if isinstance(amount, dict):
+            asked = float(amount["particles"]) if amount["particles"] < held - EMPTY_BEADS else None
+        elif amount < 1.0:
+            asked = float(amount) * max(held, 0.0)
+        self._feel.asked = asked
+        self.memory.tipped_deg[self._arm] = self.tipped_deg()
+        self.trace_data = {"source": self._source.name, "asked": amount, "felt_beads": round(held, 1),
+                           "asked_beads": None if asked is None else round(asked, 1)}
+        self._then(self._tip_until_it_flows("tip until it flows"))
+
+    def _then(self, segment: Segment | None) -> None:
+        if segment is not None:
+            self.queue.insert(0, segment)
+
+    def _tip_until_it_flows(self, what: str) -> Segment | None:
+        """Slowly on about the lip towards the most the shape allows, until the wrist feels beads
+        go; None when it is there already, or when it feels empty."""
+        feel = self._feel
+        if feel.empty() or self.tipped_deg() >= self._most_deg - 0.5:
+            self._stop_tipping("as far as its shape lets it" if not feel.empty() else "")
+            return None
+        feel.mark()
+        arm, frame, direction = self._arm, self._frame, self._direction
 
         def plan(positions: np.ndarray) -> Any:
-            if (after is not None and not after) or (flow.stopped() and flow.empty()):
-                return None
-            return _still(self.robot, positions, pause)
-
-        return Segment("let it flow", plan, until=flow.stopped)
-
-    def _tip(self, arm: str, frame: str, source: Any, direction: np.ndarray, step_deg: float
-             ) -> tuple[Segment, list]:
-        """``step_deg`` further about the lip, if what the wrist feels says beads are left and
-        the arm can (else nothing)."""
-        line: list[Segment] = []
-
-        def plan(positions: np.ndarray) -> Any:
-            if feels_empty(self.world.held_weight(arm), source.knowledge.mass):
-                return None
             here = frame_pose(self, frame, positions)
-            line[:] = [self.line_to(arm, frame, tilted(here, direction, math.radians(step_deg)),
-                                    f"tip {step_deg:.0f} deg further", **POURING)]
+            now = self.tipped_deg()
+            reason = ""
+            # as far as the arm tips it: the most first, then a little less at a time
+            for most in np.arange(self._most_deg, now + 0.5, -FEEL_STEP_BACK_DEG):
+                line = self.line_to(arm, frame, tilted(here, direction, math.radians(most - now)), what,
+                                    **(FEELING_NEAR if self._near() else FEELING))
+                try:
+                    return line.plan(positions)
+                except NodeFailure as failure:
+                    reason = str(failure)
+            self._stop_tipping(f"no further: {reason}" if reason else "")
+            return None
+
+        return Segment(what, plan, then=self._tipped, until=lambda: feel.flowing() or feel.enough(self._tail_s()))
+
+    def _tipped(self) -> None:
+        """The slow tip ended: beads flow (hold it there), or it went as far as it could."""
+        self.memory.tipped_deg[self._arm] = self.tipped_deg()
+        if self._feel.enough(self._tail_s()):
+            return
+        if self._feel.flowing():
+            if self._flowed_at_deg is None:
+                self._flowed_at_deg = self.tipped_deg()
+            # beads on a wall that slopes past their repose roll out all at once: for a part of
+            # them, back a little so that they come as a trickle, then hold while they do
+            self._then(self._ease_back() if self._feel.asked is not None else self._hold())
+        elif self.tipped_deg() >= self._most_deg - 0.5:
+            self._stop_tipping("as far as its shape lets it")
+
+    def _ease_back(self) -> Segment:
+        """Back EASE_BACK_DEG about the lip, fast, then hold."""
+        arm, frame, direction = self._arm, self._frame, self._direction
+        back = EASE_BACK_NEAR_DEG if self._near() else EASE_BACK_DEG
+        line = self.line_to(arm, frame, tilted(self.frame_pose(frame), direction, -math.radians(back)),
+                            "ease back", **TURNING)
+
+        def plan(positions: np.ndarray) -> Any:
             try:
-                return line[0].plan(positions)
-            except NodeFailure as failure:  # as far as the arm tips it: what is left is measured after
-                line.clear()
-                tipped = self.memory.tipped_deg.get(arm, 0.0)
-                self.memory.tip_stopped.setdefault(arm, f"tipped {tipped:.0f} deg, no further: {failure}")
-                return None
+                return line.plan(positions)
+            except NodeFailure:
+                return None  # held where it is
 
-        def then() -> None:
-            if line:
-                self.memory.tipped_deg[arm] = self.memory.tipped_deg.get(arm, 0.0) + step_deg
+        def eased() -> None:
+            self.memory.tipped_deg[self._arm] = self.tipped_deg()
+            self._then(self._hold())
 
-        return Segment("tip further", plan, then=then), line
+        return Segment("ease back", plan, then=eased, until=lambda: self._feel.enough(self._tail_s()))
 
+    def _hold(self) -> Segment:
+        """Hold still while beads flow: until the flow stops, the source feels empty, or the asked
+        amount is (as good as) poured."""
+        feel = self._feel
+        feel.hold()
 
-class FlowWatch:
-    """Whether the flow out of a held source has stopped, as the wrist feels it: the weight it
-    holds unchanged for ``settle`` seconds of simulated time, or down to the empty source's
-    own mass (``empty_kg``, from its knowledge)."""
+        def plan(positions: np.ndarray) -> Any:
+            return _still(self.robot, positions, float(self.value("hold")))
 
-    def __init__(self, world: Any, arm: str, empty_kg: float, settle: float) -> None:
-        self.world, self.arm, self.empty_kg, self.settle = world, arm, empty_kg, settle
-        self.weight: float | None = None
-        self.since = 0.0
+        def until() -> bool:
+            return feel.empty() or feel.stopped() or feel.enough(self._tail_s())
 
-    def stopped(self) -> bool:
-        weight = round(self.world.held_weight(self.arm), 6)
-        if weight != self.weight:
-            self.weight, self.since = weight, self.world.time
-        return self.empty() or self.world.time - self.since >= self.settle
+        return Segment("let it flow", plan, then=self._after_hold, until=until)
 
-    def empty(self) -> bool:
-        """Whether the wrist feels no more than the empty source (as last read)."""
-        return self.weight is not None and feels_empty(self.weight, self.empty_kg)
+    def _after_hold(self) -> None:
+        feel = self._feel
+        if feel.enough(self._tail_s()) or feel.empty():
+            return
+        # the flow stopped with beads left (or kept on past the longest hold): tip further
+        self._then(self._tip_until_it_flows("tip further"))
 
+    def _near(self) -> bool:
+        """Whether fewer than NEAR_BEADS are still to go of an amount asked."""
+        feel = self._feel
+        return feel is not None and feel.asked is not None and feel.asked - feel.poured() < NEAR_BEADS
 
-def feels_empty(weight_kg: float, empty_kg: float) -> bool:
-    """Whether a weight the wrist feels is no more than the empty source's own mass."""
-    return round(weight_kg, 6) <= empty_kg + 1e-6
+    def _tail_s(self) -> float:
+        """How long beads still come out at the rate they flow once the tilt is to end: the next
+        tick, and STOP_TAIL_S while `tilt_back` brings the wall they roll on back up."""
+        return self._scale.period() + STOP_TAIL_S
+
+    def _stop_tipping(self, why: str) -> None:
+        if why:
+            self.memory.tip_stopped.setdefault(self._arm, f"tipped {self.tipped_deg():.0f} deg, {why}")
+
+    def terminate(self, new_status: Status) -> None:
+        if new_status == Status.SUCCESS and getattr(self, "_feel", None) is not None:
+            feel = self._feel
+            self.feedback_message = (f"{feel.poured():.0f} of {feel.baseline:.0f} beads out by feel"
+                                     + (f" (asked {feel.asked:.0f})" if feel.asked is not None else "")
+                                     + f", tipped to {self.tipped_deg():.0f} deg")
+        super().terminate(new_status)
 
 
 def _still(robot: Any, positions: np.ndarray, seconds: float) -> Any:
@@ -959,17 +1065,25 @@ class TiltBack(MotionLeaf):
 
 
 class CheckPour(Leaf):
-    """Succeed when at least ``min`` of the source's contents have arrived in the target, as a
-    camera looking into both sees it: the beads seen in the target beyond those it held before
-    the pour, against those the source held (the pour plan's counts, made before the tilt; with
-    no plan, the source's contents by its knowledge, the target taken as empty). Fails saying
-    how much arrived and how much is left otherwise."""
+    """Succeed when what arrived in the target is the ``amount`` asked (all the source held, by
+    default), within ``tolerance`` of what the source held or ``tolerance_beads``, whichever is
+    more, as a camera looking into both sees it: the beads seen in the target beyond those it
+    held before the pour, against those the source held (the pour plan's counts, made before
+    the tilt; with no plan, the source's contents by its knowledge, the target taken as empty).
+    Fails with the numbers otherwise: what arrived, what was asked, what is left and where the
+    rest went."""
 
     NODE_TYPE = "check_pour"
     PARAMS = (
         Param("source", "object", doc="the container poured from"),
         Param("target", "object", doc="the container poured into"),
-        Param("min", "float", 0.9, "the fraction that must have arrived", minimum=0.0),
+        Param("amount", "amount", 1.0, "what was asked: a fraction of what the source held, or {particles: N}"),
+        Param("tolerance", "float", 0.05, "how far from the amount what arrived may be, as a fraction of what the "
+              "source held", minimum=0.0),
+        Param("tolerance_beads", "int", 2, "how far from the amount what arrived may be, in beads, when that is "
+              "more", minimum=0),
+        Param("min", "any", None, "instead of the amount less the tolerance: the least fraction that must have "
+              "arrived (a number from 0 to 1)"),
         Param("pour", "any", None, "the pour plan, usually \"{pour}\" (what both held before the tilt)"),
     )
 
@@ -981,18 +1095,27 @@ class CheckPour(Leaf):
         if counts is None:
             contents = source.knowledge.contents
             counts = {"source": contents.particles if contents else 0, "target": 0}
-        if counts["source"] == 0:
+        held = counts["source"]
+        if held == 0:
             self.feedback_message = f"the {source.name} held nothing to pour"
             return Status.FAILURE
-        arrived = (world.beads_seen(target.name) - counts["target"]) / counts["source"]
-        left = world.beads_seen(source.name) / counts["source"]
-        self.feedback_message = (f"{arrived * 100:.0f}% in the {target.name}, {left * 100:.0f}% left in the "
-                                 f"{source.name}, {max(0.0, 1 - arrived - left) * 100:.0f}% elsewhere")
+        arrived = world.beads_seen(target.name) - counts["target"]
+        left = world.beads_seen(source.name)
+        amount = self.value("amount")
+        asked = min(held, amount["particles"]) if isinstance(amount, dict) else float(amount) * held
+        slack = max(float(self.value("tolerance")) * held, float(self.value("tolerance_beads")))
+        least = self.value("min")
+        low = float(least) * held if isinstance(least, (int, float)) and not isinstance(least, bool) else asked - slack
+        high = asked + slack
+        elsewhere = max(0, held - arrived - left)
+        self.feedback_message = (f"{arrived} of {held} beads in the {target.name} ({arrived / held * 100:.0f}%), "
+                                 f"asked {asked:.0f} ({asked / held * 100:.0f}%, {low:.0f} to {high:.0f} will do); "
+                                 f"{left} left in the {source.name}, {elsewhere} elsewhere")
         arm = next((a for a in ("left", "right") if world.holding(a) == source.name), None)
         stopped = self.memory.tip_stopped.get(arm) if arm else None
-        if left > 0 and stopped:
+        if left > 0 and stopped and arrived < low:
             self.feedback_message += f" (the tilt {stopped})"
-        return Status.SUCCESS if arrived >= float(self.value("min")) else Status.FAILURE
+        return Status.SUCCESS if low - 1e-9 <= arrived <= high + 1e-9 else Status.FAILURE
 
 
 POURING_LEAVES = (ResolvePour, Tilt, TiltBack, CheckPour)
@@ -1029,11 +1152,11 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
 
     rehearsed = [plan["above_joints"]] if plan.get("above_joints") is not None else []
     # as far as `tilt` tips the source while beads are left in it, the line about its lip
-    emptied = tilted(turns[-1][0], direction, math.radians(EMPTYING_EXTRA_DEG))
+    emptied = tilted(turns[-1][0], direction, math.radians(float(plan["max_angle_deg"]) - float(plan["angle_deg"])))
 
     def pours_from(positions: np.ndarray, empties: bool) -> bool:
         """Whether, from ``positions`` above the target, the lowering and the tilt exist (and,
-        ``empties``, the tip EMPTYING_EXTRA_DEG further), kept off obstacles as their motions
+        ``empties``, the tip on to the plan's most), kept off obstacles as their motions
         will be."""
         try:
             follow(kin, positions, frame, world.base, pour_lines(goal, turns, emptied if empties else None), mask,

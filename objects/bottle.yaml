@@ -5,4 +5,3 @@ mass: 0.25
 color: [0.3, 0.6, 0.35, 1.0]
 affordances: [pick_up, pour_from]
 contents: {particles: 40, radius: 0.003}
-pour: {angle_deg: 160}

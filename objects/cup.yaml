@@ -5,4 +5,3 @@ mass: 0.12
 color: [0.85, 0.9, 0.95, 1.0]
 affordances: [pick_up, pour_from, pour_into]
 contents: {particles: 60, radius: 0.003}
-pour: {angle_deg: 100}

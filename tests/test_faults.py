@@ -185,7 +185,7 @@ def test_the_nodes_see_the_world_only_through_its_interface() -> None:
     from cutpour.world.interface import RobotInterface
 
     public = {n for n in dir(RobotInterface) if not n.startswith("_")}
-    assert public == {"time", "base", "joint_positions", "visible", "perceive", "detect", "holding", "gripper_opening", "held_weight",
+    assert public == {"time", "base", "joint_positions", "visible", "perceive", "detect", "holding", "gripper_opening", "wrist_force",
                       "beads_seen", "execute", "drive", "stop", "moving", "grasp", "release"}
     for path in (ROOT / "nodes").glob("*.py"):
         text = path.read_text()

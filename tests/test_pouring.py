@@ -19,7 +19,9 @@ from cutpour.scenario_run import RunOptions, run_scenario
 from cutpour.scenario import builtin_scenarios_dir, load_scenario
 from cutpour.world.containers import container_pieces
 from cutpour.world.scene import World
-from cutpour.nodes.pouring import RIM_MARGIN_M, FlowWatch, _direction, lip_pose, tilt_waypoints
+from cutpour.nodes.pour_feel import GRAVITY_M_S2, PourFeel, WristScale
+from cutpour.nodes.pour_shape import emptying_angle_deg, flow_angle_deg
+from cutpour.nodes.pouring import RIM_MARGIN_M, _direction, lip_pose, tilt_waypoints
 from shared_runs import by_scenario, scenario_run, sweep_pour
 
 BOTTLE = Container(radius=0.036, height=0.13, wall=0.003, neck=Neck(radius=0.014, height=0.051, shoulder=0.04))
@@ -52,10 +54,11 @@ def test_a_bottle_over_the_cup_turns_level_comes_down_then_pours_and_a_cup_just_
     try:
         target = world.objects["cup2"]
         rim = world.object_pose("cup2").translation[2] + target.half[2]
-        for source, expected in (("bottle", ["tilt 90 deg", "lower to pour", "tilt 160 deg"]),
-                                 ("cup1", ["tilt 100 deg"])):
+        for source, expected in (("bottle", ["tilt 90 deg", "lower to pour", "tilt 119 deg"]),
+                                 ("cup1", ["tilt 102 deg"])):
             thing = world.objects[source]
-            angle = math.radians(thing.knowledge.pour.angle_deg)
+            contents = thing.knowledge.contents
+            angle = math.radians(flow_angle_deg(thing.knowledge, contents.particles, contents.radius))
             direction = _direction(world, "right", world.object_pose("cup2"))
             upright = lip_pose(world, thing, target, direction, world.object_pose(source).rotation)
             turns = tilt_waypoints(world, thing, target, direction, angle, upright, world.object_pose(source).rotation)
@@ -111,29 +114,114 @@ def test_a_tilt_approach_pose_with_a_rotation_is_refused(tmp_path: Path) -> None
     assert "the tilt_approach pose is a position" in run.stderr and f"{path}:" in run.stderr
 
 
-class _Wrist:
-    """A stand-in world: the weight the wrist feels (kg), step by step."""
-
-    def __init__(self, weight: list[float]) -> None:
-        self.weight, self.time = weight, 0.0
-
-    def held_weight(self, _: str) -> float:
-        return self.weight[min(int(round(self.time * 10)), len(self.weight) - 1)]
+BEAD_N = 0.002 * GRAVITY_M_S2  # a 2 g bead's weight
+CUP_KG = 0.12
 
 
-def test_the_tilt_holds_until_nothing_has_flowed_for_the_settle_time() -> None:
-    world = _Wrist([0.3, 0.28, 0.25, 0.25, 0.23, 0.21, 0.21, 0.21, 0.21, 0.21, 0.21, 0.21, 0.21])
-    watch = FlowWatch(world, "left", empty_kg=0.2, settle=0.3)
-    stopped_at = None
-    for tick in range(13):
-        world.time = tick / 10
-        if watch.stopped():
-            stopped_at = world.time
+class _Flow:
+    """A scripted wrist: the beads a source holds over time (a function of seconds), read as the
+    sensor reads them (N), with Gaussian noise of ``noise_n`` and a clock the test advances a
+    tick at a time."""
+
+    def __init__(self, beads, noise_n: float = 0.0, seed: int = 0) -> None:
+        self.beads, self.noise_n, self.now = beads, noise_n, 0.0
+        self.rng = np.random.default_rng(seed)
+
+    def read(self) -> float:
+        return (CUP_KG + 0.002 * self.beads(self.now)) * GRAVITY_M_S2 + self.rng.normal(0.0, self.noise_n)
+
+    def scale(self) -> WristScale:
+        return WristScale(self.read, lambda: self.now, CUP_KG, 0.002)
+
+
+def _weighed(flow: _Flow, scale: WristScale, seconds: float = 0.3) -> None:
+    for tick in range(round(seconds * 30) + 1):
+        flow.now = tick / 30
+        scale.sample()
+
+
+def test_the_wrist_counts_the_beads_a_source_holds_and_feels_them_flow() -> None:
+    flow = _Flow(lambda t: 60.0 if t < 1.0 else max(0.0, 60.0 - 20.0 * (t - 1.0)))
+    scale = flow.scale()
+    _weighed(flow, scale)
+    feel = PourFeel(scale, None, settle_s=1.0)
+    assert feel.weigh(0.0) == pytest.approx(60.0, abs=0.01)
+    felt_at = None
+    for tick in range(10, 60):
+        flow.now = tick / 30
+        scale.sample()
+        if feel.flowing():
+            felt_at = flow.now
             break
-    assert stopped_at == 0.8  # 0.1 left since 0.5 s: three quiet tenths later
-    empty = FlowWatch(_Wrist([0.2]), "left", empty_kg=0.2, settle=5.0)
-    assert empty.stopped()  # nothing left: no need to wait
+    # one bead gone, read at once (a sensor that reads to a sixth of a bead needs no averaging)
+    assert felt_at == pytest.approx(1.0 + 1.0 / 20.0, abs=1.5 / 30)
+    assert feel.poured() == pytest.approx(20.0 * (felt_at - 1.0), abs=0.3)
 
+
+def test_a_flow_that_stops_early_is_called_stopped_after_the_settle_time_with_beads_left() -> None:
+    """Beads flow for a second, then none do with 40 left: the hold is called stopped once a
+    settle time has passed without a change, and the source does not feel empty (the tilt then
+    tips further)."""
+    flow = _Flow(lambda t: 60.0 - 20.0 * min(max(t - 0.3, 0.0), 1.0))
+    scale = flow.scale()
+    _weighed(flow, scale)
+    feel = PourFeel(scale, None, settle_s=0.5)
+    feel.weigh(0.0)
+    feel.hold()
+    stopped_at = None
+    for tick in range(10, 120):
+        flow.now = tick / 30
+        scale.sample()
+        if feel.stopped():
+            stopped_at = flow.now
+            break
+    assert 1.3 + 0.2 < stopped_at < 1.3 + 0.5 + 0.1, stopped_at  # within a settle time of the last bead
+    assert not feel.empty() and feel.poured() == pytest.approx(20.0, abs=0.3)
+
+
+def test_a_pour_of_an_amount_ends_before_it_with_what_is_still_coming() -> None:
+    """30 asked of 60, flowing at 30 beads a second: enough is called when what has gone and
+    what the flow brings in the tail time make 30, not after."""
+    flow = _Flow(lambda t: 60.0 - 30.0 * max(t - 0.3, 0.0))
+    scale = flow.scale()
+    _weighed(flow, scale)
+    feel = PourFeel(scale, 30.0, settle_s=1.0)
+    feel.weigh(0.0)
+    called = None
+    for tick in range(10, 120):
+        flow.now = tick / 30
+        scale.sample()
+        if feel.enough(0.1):
+            called = flow.now
+            break
+    gone = 30.0 * (called - 0.3)
+    assert 30.0 - 3.0 - 1.0 <= gone < 30.0, gone  # three beads still to come at 30/s in 0.1 s
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_noisy_readings_neither_start_a_flow_nor_end_a_pour_too_soon(seed: int) -> None:
+    """A sensor noisy by a bead's weight (the noise fault's 0.02 N) on a source that holds still:
+    no reading over three seconds is taken for a flow; then, flowing at 20 beads a second with
+    15 asked, enough is not called so soon that, with what the tail time brings, fewer than 12
+    will have gone (the tolerance's three beads short)."""
+    flow = _Flow(lambda t: 60.0, noise_n=0.02, seed=seed)
+    scale = flow.scale()
+    _weighed(flow, scale, seconds=1.0)  # still, and tipped short of the flow
+    feel = PourFeel(scale, 15.0, settle_s=1.0)
+    assert feel.weigh(0.0) == pytest.approx(60.0, abs=1.0)
+    assert scale.window > 1  # averaged: the noise was measured while it was weighed
+    for tick in range(31, 120):
+        flow.now = tick / 30
+        scale.sample()
+        assert not feel.flowing() and not feel.enough(0.1)
+    flow.beads = lambda t: 60.0 - 20.0 * max(t - 4.0, 0.0)
+    for tick in range(120, 300):
+        flow.now = tick / 30
+        scale.sample()
+        if feel.enough(0.1):
+            break
+    # what will have gone once the two beads of the tail time come: within the tolerance's 3
+    assert 20.0 * (flow.now - 4.0) + 20.0 * 0.1 >= 15.0 - 3.0
 
 
 @pytest.mark.parametrize("name", by_scenario("pour_sink_apart"))
@@ -385,3 +473,31 @@ def test_a_source_that_keeps_the_base_from_its_place_is_poured_from_another(tmp_
     failed = {e["node"].rsplit("/", 1)[-1] for e in trace if e["status"] == "FAILURE"}
     done = {e["node"].rsplit("/", 1)[-1] for e in trace if e["status"] == "SUCCESS"}
     assert "to_the_pour" in failed and {"where_to_pour_it", "to_pour_there"} <= done, (failed, done)
+
+
+def test_where_a_container_begins_to_pour_and_how_far_it_tips_come_from_its_shape() -> None:
+    """No angle written: a cup's 60 beads reach its lip at 82 deg, as a liquid as much as they
+    take up would, and flow 20 deg later (REPOSE_DEG); fuller, sooner; a wide low bowl sooner
+    than the cup; nothing stays below the lip of a cup past 90 deg, and a bottle, whose neck is
+    under six beads across, is tipped as far as upside down. Knowledge overrides both."""
+    from cutpour.knowledge import Container, ObjectKnowledge, PourKnowledge, Shape
+    from cutpour.nodes.pour_shape import REPOSE_DEG, held_below_lip
+
+    def knowledge(container: Container, pour: PourKnowledge | None = None) -> ObjectKnowledge:
+        return ObjectKnowledge(type="x", shape=Shape(container=container), mass=0.1, affordances=["pour_from"],
+                               pour=pour)
+
+    cup = Container(radius=0.041, height=0.089, wall=0.004)
+    assert held_below_lip(cup, 0.0) > held_below_lip(cup, 45.0) > held_below_lip(cup, 85.0) > 0.0
+    assert held_below_lip(cup, 91.0) == 0.0
+    flow = flow_angle_deg(knowledge(cup), 60, 0.003)
+    assert flow == pytest.approx(82.0 + REPOSE_DEG, abs=1.0)
+    assert flow_angle_deg(knowledge(cup), 600, 0.003) < flow - 20.0  # ten times as many: much sooner
+    bowl = Container(radius=0.043, height=0.055, wall=0.004)
+    assert flow_angle_deg(knowledge(bowl), 60, 0.003) < flow
+    assert 100.0 < emptying_angle_deg(knowledge(cup), 0.003) < 140.0
+    bottle = Container(radius=0.036, height=0.13, wall=0.003, neck={"radius": 0.014, "height": 0.051, "shoulder": 0.04})
+    assert emptying_angle_deg(knowledge(bottle), 0.003) == 180.0
+    assert emptying_angle_deg(knowledge(bottle), 0.001) < 180.0  # fine sand runs out of the same neck
+    given = knowledge(cup, PourKnowledge(angle_deg=95.0, max_angle_deg=150.0))
+    assert flow_angle_deg(given, 60, 0.003) == 95.0 and emptying_angle_deg(given, 0.003) == 150.0

@@ -14,7 +14,8 @@ params:
   target: {required: true, type: object, doc: the container to pour into}
   arm: {default: auto, doc: "left, right, or auto: the arm holding the source, or a free one"}
   side: {default: auto, doc: "front, back, left, right, or auto: one that reaches"}
-  angle_deg: {default: auto, doc: "the tilt, or auto: the source's knowledge (100 degrees)"}
+  angle_deg: {default: auto, doc: "the tilt at which the contents begin to flow, or auto: from the source's shape"}
+  amount: {default: 1.0, type: amount, doc: "what to pour: a fraction of what the source holds (1: all that will come out), or {particles: N}"}
 root:
   sequence:
     children:
@@ -104,9 +105,9 @@ root:
                                                  other_than: "{pour}", raise_torso: true}
                                 - move_torso: {name: torso_for_that_side, height: "{torso}"}
                                 - approach: {arm: "{pour_arm}", object: $target, pose: tilt_approach, pour: "{pour}"}
-                    - tilt: {arm: "{pour_arm}", pour: "{pour}"}
+                    - tilt: {arm: "{pour_arm}", pour: "{pour}", amount: $amount}
       - tilt_back: {arm: "{pour_arm}", pour: "{pour}"}
-      - check_pour: {source: $source, target: $target, min: 0.9, pour: "{pour}"}
+      - check_pour: {source: $source, target: $target, amount: $amount, pour: "{pour}"}
       # the source back where it was taken (driving back there if that is not here), lifted
       # off the target first
       - retract: {name: lift_off_the_target, arm: "{pour_arm}"}

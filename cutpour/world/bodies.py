@@ -109,9 +109,10 @@ def _container(client: int, knowledge: ObjectKnowledge, position: Sequence[float
 
 
 def particles(client: int, center: np.ndarray, inner_radius: float, bottom_z: float, count: int,
-              radius: float, color: Sequence[float] = (0.35, 0.55, 0.95, 1.0)) -> list[int]:
-    """``count`` beads of ``radius`` m, stacked in layers inside a container whose inner
-    radius and inner bottom height (world) are given."""
+              radius: float, mass: float = BEAD_MASS_KG, color: Sequence[float] = (0.35, 0.55, 0.95, 1.0)
+              ) -> list[int]:
+    """``count`` beads of ``radius`` m and ``mass`` kg, stacked in layers inside a container
+    whose inner radius and inner bottom height (world) are given."""
     shape = pybullet.createCollisionShape(pybullet.GEOM_SPHERE, radius=radius, physicsClientId=client)
     visual = pybullet.createVisualShape(pybullet.GEOM_SPHERE, radius=radius, rgbaColor=list(color),
                                         physicsClientId=client)
@@ -126,7 +127,7 @@ def particles(client: int, center: np.ndarray, inner_radius: float, bottom_z: fl
             if len(bodies) == count:
                 break
             z = bottom_z + radius * 1.2 + layer * spacing
-            body = pybullet.createMultiBody(BEAD_MASS_KG, shape, visual, [center[0] + x, center[1] + y, z],
+            body = pybullet.createMultiBody(mass, shape, visual, [center[0] + x, center[1] + y, z],
                                             useMaximalCoordinates=True, physicsClientId=client)
             # continuous collision detection: a falling bead moves more than a wall's thickness per step
             # spinning friction too, else a bead spins on forever and its container never sleeps

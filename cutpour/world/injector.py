@@ -44,6 +44,7 @@ class FaultInjector:
 
     def __post_init__(self) -> None:
         self.world.noise_rng = np.random.default_rng(self.seed)
+        self.world.force_rng = np.random.default_rng([self.seed, 1])  # its own: detection draws as without it
         for fault in self.faults:
             if isinstance(fault, Missing):
                 self._record(fault, "not in the scene")
@@ -105,7 +106,9 @@ class FaultInjector:
             self._record(fault, f"moved by {np.round(np.array(fault.offset) * 1000).astype(int).tolist()} mm")
         elif isinstance(fault, Noise):
             world.detection_noise = (fault.sigma_m, np.radians(fault.sigma_deg), set(fault.objects))
-            self._record(fault, f"detection noise {fault.sigma_m * 1000:.1f} mm, {fault.sigma_deg:.1f} deg")
+            world.force_noise_n = fault.force_n
+            self._record(fault, f"detection noise {fault.sigma_m * 1000:.1f} mm, {fault.sigma_deg:.1f} deg; "
+                                f"wrist force noise {fault.force_n:.3f} N")
         return True
 
     def _record(self, fault: Any, what: str) -> None:

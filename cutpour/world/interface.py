@@ -85,9 +85,10 @@ class RobotInterface:
         """How far the ``arm``'s gripper is open (m): its finger joints, read back."""
         return self._world.openings[arm]
 
-    def held_weight(self, arm: str) -> float:
-        """The mass the ``arm``'s wrist force sensor feels (kg): what it holds, contents included."""
-        return self._world.held_mass(arm)
+    def wrist_force(self, arm: str) -> float:
+        """What the ``arm``'s wrist force sensor reads (N): the weight of what it holds, contents
+        included (noisy when a fault says so)."""
+        return self._world.wrist_force(arm)
 
     def beads_seen(self, container: str) -> int:
         """How many beads a camera looking into ``container`` sees inside it."""

@@ -24,7 +24,7 @@ from cutpour.kinematics.base_motion import base_placement
 from cutpour.kinematics.robot import PR2_GRIPPER_OPENING_M as GRIPPER_OPENING_M
 from cutpour.scenario import Kitchen, Scenario
 
-from .bodies import BEAD_MASS_KG, dynamic_box, half_extents, object_body, particles
+from .bodies import dynamic_box, half_extents, object_body, particles
 from .containers import floor_thickness_for
 from .kitchen import build_kitchen
 from .pr2 import PR2Body, connect, load_pr2
@@ -36,6 +36,10 @@ PHYSICS_HZ = 240
 CONTACT_M = 0.004
 SOLVER_ITERATIONS = 5  # measured: as good a pour as 10, a third less time per step
 GRAVITY = np.array([0.0, 0.0, -9.81])
+GRAVITY_M_S2 = 9.81
+#: The wrist force sensor's resolution (N): a small six-axis sensor's (ATI Nano17: 1/320 N),
+#: about a sixth of a 2 g bead's weight.
+FORCE_RESOLUTION_N = 1.0 / 320.0
 SAWING_M = 0.06  # the blade's travel along its edge, inside a food, that saws through a tough one
 SETTLE_MAX_S = 2.0  # the longest a new scene is stepped for its objects to come to rest (s)
 RESTING_M_S = 0.005  # an object slower than this is at rest (m/s)
@@ -123,6 +127,9 @@ class World:
     transfers: list[BeadTransfer] = field(default_factory=list)  # the world's record of beads moving
     detection_noise: tuple[float, float, set] | None = None  # sigma m, sigma rad, objects (empty: all)
     noise_rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))
+    force_noise_n: float = 0.0  # the wrist force sensor's noise (N, standard deviation), from a fault
+    force_rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(1))
+    bead_mass: dict[int, float] = field(default_factory=dict)  # bead -> its mass (kg), from its contents' knowledge
     _tough: dict[str, dict] = field(default_factory=dict)  # food -> how it resists the blade
     _sawn: dict[tuple[str, str], float] = field(default_factory=dict)  # (arm, food) -> blade travel along its edge
     _locked: set[str] = field(default_factory=set)  # arms whose joints do not follow their commands
@@ -225,7 +232,8 @@ class World:
             self.contents[name] = particles(self.client, pose.translation, container.radius - container.wall,
                                             pose.translation[2] - half[2] + floor_thickness_for(container),
                                             contents.particles,
-                                            contents.radius)
+                                            contents.radius, contents.mass)
+            self.bead_mass.update({b: contents.mass for b in self.contents[name]})
 
     # -- reading --------------------------------------------------------------------------
 
@@ -355,8 +363,18 @@ class World:
         beads = self._beads()
         if beads:
             inside = self._inside(name, self._positions(beads))
-            mass += BEAD_MASS_KG * int(np.count_nonzero(inside))
+            mass += sum(self.bead_mass[b] for b, held in zip(beads, inside) if held)
         return float(mass)
+
+    def wrist_force(self, arm: str) -> float:
+        """What ``arm``'s wrist force sensor reads (N): the weight of what the gripper holds, beads
+        inside included, with the sensor's noise (a fault's), to its resolution. The hand's
+        own weight is tared off; what moving the arm adds (it moves slowly while pouring) is
+        left out."""
+        load = GRAVITY_M_S2 * self.held_mass(arm)
+        if self.force_noise_n > 0:
+            load += float(self.force_rng.normal(0.0, self.force_noise_n))
+        return round(load / FORCE_RESOLUTION_N) * FORCE_RESOLUTION_N
 
     def beads_inside(self, container: str) -> int:
         """How many beads (of any container) are inside ``container`` now."""

@@ -1,0 +1,167 @@
+"""Pouring by feel: what the wrist's force sensor says of the beads a held source still holds,
+and the decisions a tilt takes from it (is it flowing, has the flow stopped, is it enough).
+
+The tilt reads the sensor once a tick. A reading (N) less the empty source's weight, over one
+bead's weight, is a count of beads; noise is averaged out over a short window, and the lag
+of that average (half the window, while beads flow) is taken off with the flow's rate. The
+source is weighed before it tips (``baseline``): what it has lost since is what was poured.
+Nothing here moves the arm; :class:`cutpour.nodes.pouring.Tilt` does, and asks.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+__all__ = ["GRAVITY_M_S2", "WristScale", "PourFeel", "LEVEL_NOISE_BEADS", "LEVEL_MAX_READINGS", "FLOW_FELT_BEADS",
+           "FLOW_FELT_NOISE", "STILL_BEADS", "EMPTY_BEADS", "STOP_MARGIN_BEADS"]
+
+GRAVITY_M_S2 = 9.81
+#: How much noise a level may keep (beads): a level is the mean of as many of the last readings
+#: as bring the noise measured while the source was weighed down to this (one reading, for a
+#: sensor that reads to a fraction of a bead).
+LEVEL_NOISE_BEADS = 0.25
+#: The most readings a level is the mean of (a third of a second at the tick rate).
+LEVEL_MAX_READINGS = 10
+#: How many beads the source must have lost since the last mark to feel that it flows (beads),
+#: at least, and in the noise of a difference of two levels (five times it: no noisy reading
+#: over a pour starts a flow).
+FLOW_FELT_BEADS = 1.0
+FLOW_FELT_NOISE = 5.0
+#: How little the level may change over the settle time for the flow to have stopped (beads).
+STILL_BEADS = 0.75
+#: A source that feels no heavier than this many beads over its own weight is empty (beads).
+EMPTY_BEADS = 0.5
+#: How near the asked amount (poured and still to come) is near enough to tilt back (beads).
+STOP_MARGIN_BEADS = 0.3
+
+
+class WristScale:
+    """The beads a held source holds, as its wrist feels them: ``read`` (N) once a tick, less
+    the empty source's weight (``empty_kg``), over a bead's (``bead_kg``)."""
+
+    def __init__(self, read: Callable[[], float], clock: Callable[[], float], empty_kg: float, bead_kg: float):
+        self.read, self.clock = read, clock
+        self.empty_n, self.bead_n = empty_kg * GRAVITY_M_S2, bead_kg * GRAVITY_M_S2
+        self.times: list[float] = []
+        self.beads: list[float] = []
+        self.noise = 0.0  # beads: the readings' spread while nothing flowed
+        self.window = 1  # readings a level is the mean of
+
+    def sample(self) -> None:
+        """One reading, now (a second one in the same instant replaces the first)."""
+        now, beads = self.clock(), (self.read() - self.empty_n) / self.bead_n
+        if self.times and abs(self.times[-1] - now) < 1e-9:
+            self.beads[-1] = beads
+            return
+        self.times.append(now)
+        self.beads.append(beads)
+
+    def calibrate(self, since: float) -> float:
+        """The beads held, from the readings since ``since`` (simulated s), while nothing flowed:
+        their mean; their spread sets how many readings a level takes."""
+        t, b = np.array(self.times), np.array(self.beads)
+        still = b[t >= since - 1e-9]
+        if not len(still):
+            still = b[-1:]
+        self.noise = float(still.std(ddof=1)) if len(still) > 2 else 0.0
+        self.window = int(min(LEVEL_MAX_READINGS, max(1, math.ceil((self.noise / LEVEL_NOISE_BEADS) ** 2))))
+        return float(still.mean())
+
+    @property
+    def level_noise(self) -> float:
+        """The noise left in a level (beads)."""
+        return self.noise / math.sqrt(self.window)
+
+    def period(self) -> float:
+        """The time between the last two readings (s): a tick."""
+        return self.times[-1] - self.times[-2] if len(self.times) > 1 else 0.0
+
+    def rate(self) -> float:
+        """How fast the beads held change (beads/s, negative while they flow out): the slope of
+        the last two levels' worth of readings (at least four)."""
+        n = max(4, 2 * self.window)
+        t, b = np.array(self.times[-n:]), np.array(self.beads[-n:])
+        if len(t) < 3 or np.ptp(t) <= 0:
+            return 0.0
+        return float(np.polyfit(t - t[-1], b, 1)[0])
+
+    def level(self) -> float:
+        """The beads held now: the mean of the last ``window`` readings, brought forward from
+        their middle to now by the flow's rate."""
+        t, b = np.array(self.times[-self.window:]), np.array(self.beads[-self.window:])
+        if not len(t):
+            return float("nan")
+        if len(t) == 1:
+            return float(b[0])
+        return float(b.mean() + self.rate() * (t[-1] - t.mean()))
+
+    def still_change(self, seconds: float) -> float | None:
+        """How much the beads held fell over the last ``seconds`` (the means of its first and
+        second halves), None before there are readings over that long."""
+        t, b = np.array(self.times), np.array(self.beads)
+        if not len(t) or t[-1] - t[0] < seconds - 1e-9:
+            return None
+        keep = t > t[-1] - seconds - 1e-9
+        t, b = t[keep], b[keep]
+        first = t < t[-1] - seconds / 2
+        if not np.any(first) or np.all(first):
+            return None
+        return float(b[first].mean() - b[~first].mean())
+
+
+class PourFeel:
+    """The decisions of a pour by feel, from a :class:`WristScale`: the source weighed before it
+    tips (:meth:`weigh`), whether it flows (the beads held down FLOW_FELT_BEADS from the last
+    :meth:`mark`), whether the flow has stopped (less than STILL_BEADS over ``settle_s``),
+    whether it is empty, and whether what was poured, with what will still come out while it
+    tilts back (the rate times ``tail_s``), is the ``asked`` count (None: all of it)."""
+
+    def __init__(self, scale: WristScale, asked: float | None, settle_s: float):
+        self.scale, self.asked, self.settle_s = scale, asked, settle_s
+        self.baseline: float | None = None
+        self.marked: float | None = None
+        self.holding_since: float | None = None
+
+    def weigh(self, since: float) -> float:
+        """The beads the source held before it tipped: from the readings since ``since``."""
+        self.baseline = self.scale.calibrate(since)
+        self.marked = self.baseline
+        return self.baseline
+
+    def mark(self) -> None:
+        """From here, a flow is felt when FLOW_FELT_BEADS more have gone."""
+        self.marked = self.scale.level()
+
+    def poured(self) -> float:
+        """The beads the source has lost since it was weighed."""
+        return 0.0 if self.baseline is None else self.baseline - self.scale.level()
+
+    def flowing(self) -> bool:
+        felt = max(FLOW_FELT_BEADS, FLOW_FELT_NOISE * math.sqrt(2.0) * self.scale.level_noise)
+        return self.marked is not None and self.marked - self.scale.level() >= felt
+
+    def empty(self) -> bool:
+        return self.scale.level() <= EMPTY_BEADS
+
+    def hold(self) -> None:
+        """A hold begins now: the flow may be called stopped after ``settle_s``."""
+        self.holding_since = self.scale.clock()
+
+    def stopped(self) -> bool:
+        """No more than STILL_BEADS lost over the last ``settle_s`` of a hold."""
+        now = self.scale.clock()
+        if self.holding_since is None or now - self.holding_since < self.settle_s - 1e-9:
+            return False
+        fell = self.scale.still_change(self.settle_s)
+        return fell is not None and fell < STILL_BEADS / 2
+
+    def enough(self, tail_s: float) -> bool:
+        """Whether the beads poured, and those the flow's rate will still bring out in
+        ``tail_s``, make the asked count (never, when all is asked)."""
+        if self.asked is None:
+            return False
+        coming = max(0.0, -self.scale.rate()) * tail_s
+        return self.poured() + coming >= self.asked - STOP_MARGIN_BEADS
