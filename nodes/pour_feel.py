@@ -81,8 +81,8 @@ class WristScale:
 
     def rate(self) -> float:
         """How fast the beads held change (beads/s, negative while they flow out): the slope of
-        the last two levels' worth of readings (at least four)."""
-        n = max(4, 2 * self.window)
+        the last two levels' worth of readings (at least three)."""
+        n = max(3, 2 * self.window)
         t, b = np.array(self.times[-n:]), np.array(self.beads[-n:])
         if len(t) < 3 or np.ptp(t) <= 0:
             return 0.0

@@ -10,7 +10,6 @@ so the lip stays where it pours while the source tips towards the target.
 from __future__ import annotations
 
 import contextlib
-import os
 import dataclasses
 import math
 from typing import Any
@@ -60,14 +59,19 @@ RIM_MARGIN_M = 0.010  # the lip this far outside the target's opening before the
 #: there on it tips slowly, at FEELING's speed, until the wrist feels beads go.
 FEEL_LEAD_DEG = 15.0
 FEELING = {"angular_speed": math.radians(12.0), "linear_speed": 0.05, "max_angular_step_rad": math.radians(2.0)}
-FEELING_NEAR = {**FEELING, "angular_speed": math.radians(float(os.environ.get("CP_CREEP_NEAR", 5)))}
-#: How long beads still leave at the rate they flowed once a tilt ends (s): those rolling on
-#: the wall near the lip while `tilt_back` turns it back up (a tenth of a second at its speed).
-STOP_TAIL_S = float(os.environ.get("CP_TAIL", 0.08))
+FEELING_NEAR = {**FEELING, "angular_speed": math.radians(5.0)}
+#: How far short of where beads last flowed a tilt that tips further returns to at its speed,
+#: before it creeps on (deg).
+RETURN_SHORT_DEG = 3.0
+#: How long beads still leave at the rate they flowed once a tilt ends, besides the next tick
+#: (s): those rolling on the wall near the lip while `tilt_back` turns it back up (measured over
+#: 23 part pours at the sink area, seed 12 of a sweep of its own: 80 ms left them 0.8 beads
+#: short on average).
+STOP_TAIL_S = 0.05
 #: Fewer than this many beads still to go of an amount, the tilt creeps on at FEELING_NEAR's
 #: speed and backs off EASE_BACK_NEAR_DEG when they flow: what rolls out at once is less.
-NEAR_BEADS = float(os.environ.get("CP_NEAR", 10))
-EASE_BACK_NEAR_DEG = float(os.environ.get("CP_EASE_NEAR", 12))
+NEAR_BEADS = 20.0
+EASE_BACK_NEAR_DEG = 12.0
 #: How far a tilt backs off when it feels the flow begin (deg).
 EASE_BACK_DEG = 8.0
 #: When the arm cannot tip the source as far as its shape allows, how much less is tried at a time (deg).
@@ -859,7 +863,8 @@ class Tilt(MotionLeaf):
                                  contents.mass if contents else Contents.model_fields["mass"].default)
         self._scale.sample()
         self._began_at = world.time
-        self._flowed_at_deg: float | None = None
+        self._flowed_at_deg: float | None = None  # where the wrist first felt beads go
+        self._last_flowed_deg: float | None = None  # and where it last did
         self.memory.tipped_deg.pop(arm, None)
         self.memory.tip_stopped.pop(arm, None)
         self.memory.tilted_from[arm] = (world.joint_positions(), world.base.copy())
@@ -945,6 +950,7 @@ class Tilt(MotionLeaf):
         if self._feel.flowing():
             if self._flowed_at_deg is None:
                 self._flowed_at_deg = self.tipped_deg()
+            self._last_flowed_deg = self.tipped_deg()
             # beads on a wall that slopes past their repose roll out all at once: for a part of
             # them, back a little so that they come as a trickle, then hold while they do
             self._then(self._ease_back() if self._feel.asked is not None else self._hold())
@@ -988,8 +994,23 @@ class Tilt(MotionLeaf):
         feel = self._feel
         if feel.enough(self._tail_s()) or feel.empty():
             return
-        # the flow stopped with beads left (or kept on past the longest hold): tip further
+        # the flow stopped with beads left (or kept on past the longest hold): tip further,
+        # back at its speed to a little short of where they last flowed, then creeping
         self._then(self._tip_until_it_flows("tip further"))
+        last = self._last_flowed_deg
+        if last is not None and self.tipped_deg() < last - 2 * RETURN_SHORT_DEG:
+            arm, frame, direction = self._arm, self._frame, self._direction
+            back = self.line_to(arm, frame, tilted(self.frame_pose(frame), direction,
+                                                   math.radians(last - RETURN_SHORT_DEG - self.tipped_deg())),
+                                "back to where it flowed", **POURING)
+
+            def plan(positions: np.ndarray) -> Any:
+                try:
+                    return back.plan(positions)
+                except NodeFailure:
+                    return None  # creep from here
+
+            self._then(Segment(back.what, plan, until=lambda: self._feel.flowing()))
 
     def _near(self) -> bool:
         """Whether fewer than NEAR_BEADS are still to go of an amount asked."""

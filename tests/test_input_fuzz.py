@@ -125,7 +125,7 @@ def test_mutated_objects_are_valid_or_refused(mutant: tuple[str, str]) -> None:
         _check(name, text, objects)
         kind = Path(name).stem
         uses = {"bread": "bread_island", "big_knife": "bread_island", "weisswurst": "weisswurst_island",
-                "knife": "weisswurst_island", "cup": "pour_front", "bottle": "pour_island"}[kind]
+                "knife": "weisswurst_island", "cup": "pour_front", "bottle": "pour_island", "bowl": "pour_bowl"}[kind]
         scenario = (builtin_scenarios_dir() / f"{uses}.yaml").read_text() + f"object_dirs: [{objects}]\n"
         _check("scenario.yaml", scenario, Path(folder))
 

@@ -112,7 +112,7 @@ CASES: dict[str, tuple[Callable[[Path], str], list[str]]] = {
         "the task's 'object' names the knife, a big_knife, which does not afford cut", "did you mean 'bread'?"]),
     "unknown_cut_tool": (_chainsaw, [
         "objects/bread.yaml:7:13: the bread is cut with 'chainsaw', which is no known object type",
-        "expected one of big_knife, bottle, bread, cup, knife, weisswurst"]),
+        "expected one of big_knife, bottle, bowl, bread, cup, knife, weisswurst"]),
     "broken_object_file": (_broken_object_file, ["objects/bread.yaml:2:14: shape.box[2]: Field required"]),
     "mesh_shape": (_mesh, ["objects/bread.yaml:2:8: shape: mesh shapes are not supported yet"]),
     "read_of_an_unwritten_key": (_unwritten_key, [
