@@ -2,9 +2,9 @@
 and the decisions a tilt takes from it (is it flowing, has the flow stopped, is it enough).
 
 The tilt reads the sensor once a tick. A reading (N) less the empty source's weight, over one
-bead's weight, is a count of beads; noise is averaged out over a short window, and the lag
-of that average (half the window, while beads flow) is taken off with the flow's rate. The
-source is weighed before it tips (``baseline``): what it has lost since is what was poured.
+bead's weight, is a count of beads; a Kalman filter of that count and its rate keeps what the
+noise hides and follows what the flow does. The source is weighed before it tips
+(``baseline``): what it has lost since is what was poured.
 Nothing here moves the arm; :class:`cutpour.nodes.pouring.Tilt` does, and asks.
 """
 
@@ -15,19 +15,20 @@ from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["GRAVITY_M_S2", "WristScale", "PourFeel", "LEVEL_NOISE_BEADS", "LEVEL_MAX_READINGS", "FLOW_FELT_BEADS",
+__all__ = ["GRAVITY_M_S2", "WristScale", "PourFeel", "FLOW_CHANGE_BEADS_S2", "LEAST_NOISE_BEADS", "FLOW_FELT_BEADS",
            "FLOW_FELT_NOISE", "STILL_BEADS", "EMPTY_BEADS", "STOP_MARGIN_BEADS"]
 
 GRAVITY_M_S2 = 9.81
-#: How much noise a level may keep (beads): a level is the mean of as many of the last readings
-#: as bring the noise measured while the source was weighed down to this (one reading, for a
-#: sensor that reads to a fraction of a bead).
-LEVEL_NOISE_BEADS = 0.25
-#: The most readings a level is the mean of (a third of a second at the tick rate).
-LEVEL_MAX_READINGS = 10
+#: How fast a flow may change (beads/s^2, the filter's process noise): from nothing to 30
+#: beads a second in a fifth of a second. Larger follows a flow's start sooner and keeps more
+#: of a noisy sensor's noise.
+FLOW_CHANGE_BEADS_S2 = 150.0
+#: The least noise a reading is taken to have (beads): the sensor's resolution, 1/320 N, over a
+#: 2 g bead's weight, as a uniform error.
+LEAST_NOISE_BEADS = 0.16 / math.sqrt(12.0)
 #: How many beads the source must have lost since the last mark to feel that it flows (beads),
-#: at least, and in the noise of a difference of two levels (five times it: no noisy reading
-#: over a pour starts a flow).
+#: at least, and in the level's own uncertainty (five times that of a difference of two: no
+#: noisy reading over a pour starts a flow).
 FLOW_FELT_BEADS = 1.0
 FLOW_FELT_NOISE = 5.0
 #: How little the level may change over the settle time for the flow to have stopped (beads).
@@ -40,15 +41,19 @@ STOP_MARGIN_BEADS = 0.3
 
 class WristScale:
     """The beads a held source holds, as its wrist feels them: ``read`` (N) once a tick, less
-    the empty source's weight (``empty_kg``), over a bead's (``bead_kg``)."""
+    the empty source's weight (``empty_kg``), over a bead's (``bead_kg``). Once calibrated (the
+    source weighed still), a Kalman filter of the beads held and their rate of change follows
+    the readings: with a precise sensor it follows each one; with a noisy one it averages as
+    much as the noise asks and the flow's changes allow."""
 
     def __init__(self, read: Callable[[], float], clock: Callable[[], float], empty_kg: float, bead_kg: float):
         self.read, self.clock = read, clock
         self.empty_n, self.bead_n = empty_kg * GRAVITY_M_S2, bead_kg * GRAVITY_M_S2
         self.times: list[float] = []
         self.beads: list[float] = []
-        self.noise = 0.0  # beads: the readings' spread while nothing flowed
-        self.window = 1  # readings a level is the mean of
+        self.noise = LEAST_NOISE_BEADS  # beads: the readings' spread while nothing flowed
+        self._x: np.ndarray | None = None  # the filter's beads held and rate (beads, beads/s)
+        self._p = np.eye(2)
 
     def sample(self) -> None:
         """One reading, now (a second one in the same instant replaces the first)."""
@@ -56,47 +61,54 @@ class WristScale:
         if self.times and abs(self.times[-1] - now) < 1e-9:
             self.beads[-1] = beads
             return
+        dt = now - self.times[-1] if self.times else 0.0
         self.times.append(now)
         self.beads.append(beads)
+        if self._x is not None:
+            self._filter(beads, dt)
+
+    def _filter(self, z: float, dt: float) -> None:
+        f = np.array([[1.0, dt], [0.0, 1.0]])
+        g = np.array([[dt * dt / 2.0], [dt]])
+        x = f @ self._x
+        p = f @ self._p @ f.T + FLOW_CHANGE_BEADS_S2 ** 2 * (g @ g.T)
+        s = p[0, 0] + self.noise ** 2
+        k = p[:, 0] / s
+        self._x = x + k * (z - x[0])
+        self._p = p - np.outer(k, p[0, :])
 
     def calibrate(self, since: float) -> float:
         """The beads held, from the readings since ``since`` (simulated s), while nothing flowed:
-        their mean; their spread sets how many readings a level takes."""
+        their mean; their spread is the sensor's noise, and the filter starts from them."""
         t, b = np.array(self.times), np.array(self.beads)
         still = b[t >= since - 1e-9]
         if not len(still):
             still = b[-1:]
-        self.noise = float(still.std(ddof=1)) if len(still) > 2 else 0.0
-        self.window = int(min(LEVEL_MAX_READINGS, max(1, math.ceil((self.noise / LEVEL_NOISE_BEADS) ** 2))))
-        return float(still.mean())
+        spread = float(still.std(ddof=1)) if len(still) > 2 else 0.0
+        self.noise = max(LEAST_NOISE_BEADS, spread)
+        held = float(still.mean())
+        self._x = np.array([held, 0.0])
+        self._p = np.diag([self.noise ** 2 / len(still), 1.0])
+        return held
 
     @property
     def level_noise(self) -> float:
-        """The noise left in a level (beads)."""
-        return self.noise / math.sqrt(self.window)
+        """The uncertainty of the level (beads, one standard deviation)."""
+        return math.sqrt(max(self._p[0, 0], 0.0)) if self._x is not None else self.noise
 
     def period(self) -> float:
         """The time between the last two readings (s): a tick."""
         return self.times[-1] - self.times[-2] if len(self.times) > 1 else 0.0
 
     def rate(self) -> float:
-        """How fast the beads held change (beads/s, negative while they flow out): the slope of
-        the last two levels' worth of readings (at least three)."""
-        n = max(3, 2 * self.window)
-        t, b = np.array(self.times[-n:]), np.array(self.beads[-n:])
-        if len(t) < 3 or np.ptp(t) <= 0:
-            return 0.0
-        return float(np.polyfit(t - t[-1], b, 1)[0])
+        """How fast the beads held change (beads/s, negative while they flow out)."""
+        return float(self._x[1]) if self._x is not None else 0.0
 
     def level(self) -> float:
-        """The beads held now: the mean of the last ``window`` readings, brought forward from
-        their middle to now by the flow's rate."""
-        t, b = np.array(self.times[-self.window:]), np.array(self.beads[-self.window:])
-        if not len(t):
-            return float("nan")
-        if len(t) == 1:
-            return float(b[0])
-        return float(b.mean() + self.rate() * (t[-1] - t.mean()))
+        """The beads held now (the last reading, before the filter starts)."""
+        if self._x is not None:
+            return float(self._x[0])
+        return float(self.beads[-1]) if self.beads else float("nan")
 
     def still_change(self, seconds: float) -> float | None:
         """How much the beads held fell over the last ``seconds`` (the means of its first and

@@ -1029,7 +1029,8 @@ class Tilt(MotionLeaf):
     def terminate(self, new_status: Status) -> None:
         if new_status == Status.SUCCESS and getattr(self, "_feel", None) is not None:
             feel = self._feel
-            self.feedback_message = (f"{feel.poured():.0f} of {feel.baseline:.0f} beads out by feel"
+            out = min(max(feel.poured(), 0.0), feel.baseline)
+            self.feedback_message = (f"{out:.0f} of {feel.baseline:.0f} beads out by feel"
                                      + (f" (asked {feel.asked:.0f})" if feel.asked is not None else "")
                                      + f", tipped to {self.tipped_deg():.0f} deg")
         super().terminate(new_status)

@@ -209,7 +209,7 @@ def test_noisy_readings_neither_start_a_flow_nor_end_a_pour_too_soon(seed: int) 
     _weighed(flow, scale, seconds=1.0)  # still, and tipped short of the flow
     feel = PourFeel(scale, 15.0, settle_s=1.0)
     assert feel.weigh(0.0) == pytest.approx(60.0, abs=1.0)
-    assert scale.window > 1  # averaged: the noise was measured while it was weighed
+    assert scale.noise > 0.5  # measured while it was weighed: the filter averages
     for tick in range(31, 120):
         flow.now = tick / 30
         scale.sample()
