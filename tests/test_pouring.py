@@ -100,7 +100,8 @@ def test_a_pour_that_misses_fails_with_what_it_got(tmp_path: Path) -> None:
     (pour,) = report.outcome["pours"]
     assert pour["in_target"] == 0.0 and pour["spilled"] > 0.5
     failure = next(f for f in report.failures if f["node"] == "check_pour")
-    assert re.fullmatch(r"0% in the cup2, \d+% left in the cup1, \d+% elsewhere", failure["reason"]), failure
+    assert re.fullmatch(r"0 of 60 beads in the cup2 \(0%\), asked 60 \(100%, 57 to 63 will do\); \d+ left in the "
+                        r"cup1, \d+ elsewhere", failure["reason"]), failure
     assert failure["recovered_by"] is None
 
 
@@ -225,21 +226,42 @@ def test_noisy_readings_neither_start_a_flow_nor_end_a_pour_too_soon(seed: int) 
 
 
 @pytest.mark.parametrize("name", by_scenario("pour_sink_apart"))
-def test_a_flow_that_stops_with_beads_left_is_tipped_further(name: str) -> None:
-    """From where the robot pours cup1 in pour_sink_apart, half the beads are still in it when
-    the flow at the cup's 100 degrees stops (42% had reached cup2 when the tilt held there
-    alone); the tilt feels them at the wrist and tips further, 15 degrees at a time, until they
-    have come out, and tilt_back turns the cup upright from there."""
-    report, _, _, out = scenario_run(name)
+def test_a_pour_by_feel_creeps_to_where_the_beads_flow_and_empties_the_cup(name: str) -> None:
+    """pour_sink_apart's cup1, no angle written: the tilt turns fast to 15 degrees short of where
+    the shape says its beads flow (102), creeps on until the wrist feels them go, holds while
+    they do and ends when the cup feels empty; tilt_back turns it upright from there."""
+    report, trace, _, out = scenario_run(name)
     assert report.expect["passed"], (report.expect, report.failures)
     states = np.load(out / "states.npz")
     xyzw = states["cup1.pose"][:, 3:7]
     # the cup's axis from the vertical over the run (its pose's quaternion x, y, z, w)
     tilt = np.degrees(np.arccos(np.clip(1 - 2 * (xyzw[:, 0] ** 2 + xyzw[:, 1] ** 2), -1, 1)))
-    assert tilt.max() > 110.0, tilt.max()  # tipped past the 100 planned
+    beads = states["cup1.beads"]
+    first_out = int(np.flatnonzero(beads < beads[0])[0])
+    assert 95.0 < tilt[first_out] < 110.0, tilt[first_out]  # where it felt them, near the shape's 102
+    assert tilt.max() < 130.0 + 1.0  # never past the most its shape allows
     assert tilt[-1] < 5.0  # upright again, put down
     (pour,) = report.outcome["pours"]
-    assert pour["in_target"] >= 0.9
+    assert pour["in_target"] >= 0.95 and pour["asked"] == 1.0
+    tilted = next(e for e in trace if e["node"].endswith("/tilt") and e["status"] == "SUCCESS")
+    assert re.fullmatch(r"60 of 60 beads out by feel, tipped to \d+ deg", tilted["message"]), tilted["message"]
+
+
+@pytest.mark.parametrize("name", by_scenario("pour_island"))
+def test_a_flow_that_stops_with_beads_left_is_tipped_further(name: str) -> None:
+    """pour_island's bottle: its beads jam in the neck (under six beads across) when the flow has
+    begun; the tilt feels the flow stop with beads left, tips further while they are, up to
+    upside down, and all of them reach cup2."""
+    report, _, _, out = scenario_run(name)
+    assert report.expect["passed"], (report.expect, report.failures)
+    states = np.load(out / "states.npz")
+    xyzw = states["bottle.pose"][:, 3:7]
+    tilt = np.degrees(np.arccos(np.clip(1 - 2 * (xyzw[:, 0] ** 2 + xyzw[:, 1] ** 2), -1, 1)))
+    beads = states["bottle.beads"]
+    first_out = int(np.flatnonzero(beads < beads[0])[0])
+    assert tilt.max() > tilt[first_out] + 15.0, (tilt.max(), tilt[first_out])  # tipped on after the flow began
+    bottle = next(p for p in report.outcome["pours"] if p["source"] == "bottle")
+    assert bottle["in_target"] >= 0.95
 
 
 @pytest.mark.parametrize("name", by_scenario("pour_sink_apart"))
