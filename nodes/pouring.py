@@ -383,7 +383,8 @@ class ResolvePour(ResolverLeaf):
         Param("allow_short", "bool", True, "whether, when no pour found can tip the source as far as its shape "
               "needs to empty it, one that cannot may be chosen"),
         Param("raise_torso", "bool", False, "whether, when no pour found at the torso's height can tip the source "
-              "as far as its shape needs to empty it, the torso may be raised to its top for one that can (torso)"),
+              "as far as its shape needs to empty it (or, from where the robot stands only, none reaches the "
+              "tilt), the torso may be raised to its top for one that can (torso)"),
         Param("move_target", "bool", False, "instead of a pour from here: where to put the target down nearer an "
               "edge of its worktop so that a pour into it is found there (target_at), and the arm and the place to "
               "stand at to move it (target_arm, target_stand)"),
@@ -440,29 +441,45 @@ class ResolvePour(ResolverLeaf):
                     taken_at: np.ndarray | None) -> tuple[list[str] | None, tuple | None]:
         """:meth:`_search` for a pour that can empty the source; with ``raise_torso``, for one with
         the torso at its top; for one that cannot, when there is no other and ``allow_short``
-        lets it. The torso's height for the pour is written (``torso``)."""
+        lets it (at the torso's height, else at its top). The torso's height for the pour is
+        written (``torso``)."""
         now = torso_height(self)
         self._must_empty, self._tips_short = True, False
         here_reasons, nearest = self._search(ask, candidates, points, moving, taken_at)
-        short = self._tips_short
+        short, short_top = self._tips_short, False
         top = torso_top(self)
-        if here_reasons is not None and short and self.value("raise_torso") and now < top - TORSO_TOLERANCE_M:
-            # the arm reaches the tilt, not the tip past it that empties the source: its wrist
-            # at the end of its flex, the arm raised high; the shoulder higher lets it
+        # the arm reaches the tilt, not the tip past it that empties the source (its wrist at
+        # the end of its flex, the arm raised high), or, where the robot is to stay, not even
+        # the tilt: the shoulder higher may let it
+        if (here_reasons is not None and self.value("raise_torso") and now < top - TORSO_TOLERANCE_M
+                and (short or len(candidates) == 1)):
+            self._tips_short = False
             with torso_at(self, top):
                 raised, _ = self._search(ask, candidates, points, moving, taken_at)
+            short_top = self._tips_short
             if raised is None:
-                self.write("torso", round(top, 4))
-                self.feedback_message += f", the torso raised to {top:.2f} m"
-                return None, None
-        if here_reasons is not None and short and self.value("allow_short"):
+                return self._at_height(top, raised=True)
+        if here_reasons is not None and (short or short_top) and self.value("allow_short"):
             # only pours that cannot tip the source far enough to empty it: better one of them
             # than none (what is left in the source is measured after)
             self._must_empty = False
-            here_reasons, nearest = self._search(ask, candidates, points, moving, taken_at)
+            if short:
+                here_reasons, nearest = self._search(ask, candidates, points, moving, taken_at)
+            else:
+                with torso_at(self, top):
+                    raised, _ = self._search(ask, candidates, points, moving, taken_at)
+                if raised is None:
+                    return self._at_height(top, raised=True)
         if here_reasons is None:
             self.write("torso", round(now, 4))
         return here_reasons, nearest
+
+    def _at_height(self, height: float, raised: bool) -> tuple[None, None]:
+        """The pour found with the torso at ``height``: written, and said."""
+        self.write("torso", round(height, 4))
+        if raised:
+            self.feedback_message += f", the torso raised to {height:.2f} m"
+        return None, None
 
     def _move_target(self, ask: PourAsk, where: np.ndarray) -> None:
         """Write where to put the target nearer an edge (the nearest spot first, NEARER_SPOTS_TRIED
