@@ -141,19 +141,24 @@ def _weighed(flow: _Flow, scale: WristScale, seconds: float = 0.3) -> None:
         scale.sample()
 
 
+def _first_tick(flow: _Flow, scale: WristScale, ticks: range, holds) -> float | None:
+    """The first time (s), a tick at a time over ``ticks``, that ``holds()`` says yes after the
+    reading of that tick; None if it never does."""
+    for tick in ticks:
+        flow.now = tick / 30
+        scale.sample()
+        if holds():
+            return flow.now
+    return None
+
+
 def test_the_wrist_counts_the_beads_a_source_holds_and_feels_them_flow() -> None:
     flow = _Flow(lambda t: 60.0 if t < 1.0 else max(0.0, 60.0 - 20.0 * (t - 1.0)))
     scale = flow.scale()
     _weighed(flow, scale)
     feel = PourFeel(scale, None, settle_s=1.0)
     assert feel.weigh(0.0) == pytest.approx(60.0, abs=0.01)
-    felt_at = None
-    for tick in range(10, 60):
-        flow.now = tick / 30
-        scale.sample()
-        if feel.flowing():
-            felt_at = flow.now
-            break
+    felt_at = _first_tick(flow, scale, range(10, 60), feel.flowing)
     # one bead gone, read at once (a sensor that reads to a sixth of a bead needs no averaging)
     assert felt_at == pytest.approx(1.0 + 1.0 / 20.0, abs=1.5 / 30)
     assert feel.poured() == pytest.approx(20.0 * (felt_at - 1.0), abs=0.3)
@@ -169,13 +174,7 @@ def test_a_flow_that_stops_early_is_called_stopped_after_the_settle_time_with_be
     feel = PourFeel(scale, None, settle_s=0.5)
     feel.weigh(0.0)
     feel.hold()
-    stopped_at = None
-    for tick in range(10, 120):
-        flow.now = tick / 30
-        scale.sample()
-        if feel.stopped():
-            stopped_at = flow.now
-            break
+    stopped_at = _first_tick(flow, scale, range(10, 120), feel.stopped)
     assert 1.3 + 0.2 < stopped_at < 1.3 + 0.5 + 0.1, stopped_at  # within a settle time of the last bead
     assert not feel.empty() and feel.poured() == pytest.approx(20.0, abs=0.3)
 
@@ -188,13 +187,7 @@ def test_a_pour_of_an_amount_ends_before_it_with_what_is_still_coming() -> None:
     _weighed(flow, scale)
     feel = PourFeel(scale, 30.0, settle_s=1.0)
     feel.weigh(0.0)
-    called = None
-    for tick in range(10, 120):
-        flow.now = tick / 30
-        scale.sample()
-        if feel.enough(0.1):
-            called = flow.now
-            break
+    called = _first_tick(flow, scale, range(10, 120), lambda: feel.enough(0.1))
     gone = 30.0 * (called - 0.3)
     assert 30.0 - 3.0 - 1.0 <= gone < 30.0, gone  # three beads still to come at 30/s in 0.1 s
 
@@ -211,18 +204,20 @@ def test_noisy_readings_neither_start_a_flow_nor_end_a_pour_too_soon(seed: int) 
     feel = PourFeel(scale, 15.0, settle_s=1.0)
     assert feel.weigh(0.0) == pytest.approx(60.0, abs=1.0)
     assert scale.noise > 0.5  # measured while it was weighed: the filter averages
-    for tick in range(31, 120):
-        flow.now = tick / 30
-        scale.sample()
-        assert not feel.flowing() and not feel.enough(0.1)
+    assert _first_tick(flow, scale, range(31, 120), lambda: feel.flowing() or feel.enough(0.1)) is None
     flow.beads = lambda t: 60.0 - 20.0 * max(t - 4.0, 0.0)
-    for tick in range(120, 300):
-        flow.now = tick / 30
-        scale.sample()
-        if feel.enough(0.1):
-            break
+    called = _first_tick(flow, scale, range(120, 300), lambda: feel.enough(0.1))
     # what will have gone once the two beads of the tail time come: within the tolerance's 3
-    assert 20.0 * (flow.now - 4.0) + 20.0 * 0.1 >= 15.0 - 3.0
+    assert 20.0 * (called - 4.0) + 20.0 * 0.1 >= 15.0 - 3.0
+
+
+def _tilt_and_first_out(states: dict, source: str) -> tuple[np.ndarray, int]:
+    """The source's tilt from upright over the run (deg, from its pose's quaternion x, y, z, w)
+    and the tick at which its first bead left it."""
+    xyzw = states[f"{source}.pose"][:, 3:7]
+    tilt = np.degrees(np.arccos(np.clip(1 - 2 * (xyzw[:, 0] ** 2 + xyzw[:, 1] ** 2), -1, 1)))
+    beads = states[f"{source}.beads"]
+    return tilt, int(np.flatnonzero(beads < beads[0])[0])
 
 
 @pytest.mark.parametrize("name", by_scenario("pour_sink_apart"))
@@ -232,12 +227,7 @@ def test_a_pour_by_feel_creeps_to_where_the_beads_flow_and_empties_the_cup(name:
     they do and ends when the cup feels empty; tilt_back turns it upright from there."""
     report, trace, _, out = scenario_run(name)
     assert report.expect["passed"], (report.expect, report.failures)
-    states = np.load(out / "states.npz")
-    xyzw = states["cup1.pose"][:, 3:7]
-    # the cup's axis from the vertical over the run (its pose's quaternion x, y, z, w)
-    tilt = np.degrees(np.arccos(np.clip(1 - 2 * (xyzw[:, 0] ** 2 + xyzw[:, 1] ** 2), -1, 1)))
-    beads = states["cup1.beads"]
-    first_out = int(np.flatnonzero(beads < beads[0])[0])
+    tilt, first_out = _tilt_and_first_out(np.load(out / "states.npz"), "cup1")
     assert 95.0 < tilt[first_out] < 110.0, tilt[first_out]  # where it felt them, near the shape's 102
     assert tilt.max() < 130.0 + 1.0  # never past the most its shape allows
     assert tilt[-1] < 5.0  # upright again, put down
@@ -254,11 +244,7 @@ def test_a_flow_that_stops_with_beads_left_is_tipped_further(name: str) -> None:
     upside down, and all of them reach cup2."""
     report, _, _, out = scenario_run(name)
     assert report.expect["passed"], (report.expect, report.failures)
-    states = np.load(out / "states.npz")
-    xyzw = states["bottle.pose"][:, 3:7]
-    tilt = np.degrees(np.arccos(np.clip(1 - 2 * (xyzw[:, 0] ** 2 + xyzw[:, 1] ** 2), -1, 1)))
-    beads = states["bottle.beads"]
-    first_out = int(np.flatnonzero(beads < beads[0])[0])
+    tilt, first_out = _tilt_and_first_out(np.load(out / "states.npz"), "bottle")
     assert tilt.max() > tilt[first_out] + 15.0, (tilt.max(), tilt[first_out])  # tipped on after the flow began
     bottle = next(p for p in report.outcome["pours"] if p["source"] == "bottle")
     assert bottle["in_target"] >= 0.95
