@@ -895,7 +895,8 @@ class Tilt(MotionLeaf):
         turns = tilt_waypoints(world, source, target, direction, math.radians(short_deg),
                                self.frame_pose(frame), upright)
         segments = [Segment("weigh it", lambda q: _still(self.robot, q, WEIGH_S))]
-        segments += [self.line_to(arm, frame, goal, what, **speeds) for what, goal, speeds in turns]
+        if short_deg >= 1.0:  # a source full to the brim flows at once: by feel from upright
+            segments += [self.line_to(arm, frame, goal, what, **speeds) for what, goal, speeds in turns]
         segments[-1] = dataclasses.replace(segments[-1], then=self._weighed)
         return segments
 
