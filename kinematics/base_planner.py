@@ -100,13 +100,17 @@ def _from_above(body) -> tuple[Polygon, float, float]:
 
 def _obstacles(scene: CollisionScene, margin: float) -> dict[tuple[float, float], list[np.ndarray]]:
     """Every obstacle's outline seen from above (world, grown by ``margin``), grouped by the
-    heights of its bottom and its top (to the cm)."""
-    groups: dict[tuple[float, float], list[np.ndarray]] = {}
+    heights of its bottom and its top (to the cm), each group under the lowest bottom and the
+    highest top of its own (not the rounded ones: a part of the robot the margin over the
+    tallest of them is clear of them all)."""
+    groups: dict[tuple[float, float], tuple[float, float, list[np.ndarray]]] = {}
     for body in scene.obstacles:
         outline, bottom, top = _from_above(body)
         flat = np.asarray(outline.buffer(margin, join_style=2).exterior.coords)[:-1]
-        groups.setdefault((round(bottom, 2), round(top, 2)), []).append(flat)
-    return groups
+        key = (round(bottom, 2), round(top, 2))
+        low, high, flats = groups.get(key, (bottom, top, []))
+        groups[key] = (min(low, bottom), max(high, top), [*flats, flat])
+    return {(low, high): flats for low, high, flats in groups.values()}
 
 
 class _FreeSpace:
@@ -254,7 +258,7 @@ def _in_the_way(scene: CollisionScene, positions: np.ndarray, pose: np.ndarray, 
     names = []
     for body in scene.obstacles:
         outline, bottom, top = _from_above(body)
-        outline = outline.buffer(margin)
+        outline = outline.buffer(margin, join_style=2)  # grown as the free space grows it (mitred)
         for part in footprint_parts(scene, positions, top + margin, bottom - margin):
             placed = shapely.multipoints(part @ turn.T + pose[:2]).convex_hull
             if placed.intersects(outline):

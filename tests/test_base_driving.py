@@ -127,3 +127,51 @@ expect: {status: success, slices: {min: 2}, thickness_mm: {min: 16, max: 24}}
     changes = np.flatnonzero(np.diff(turned.astype(int)))
     assert len(changes) == 3, t[changes]
     assert replay(tmp_path / "out" / "states.npz", loaded.kitchen).frames == 0
+
+
+def _lowest_over(scene: CollisionScene, positions: np.ndarray, beyond_x: float) -> tuple[str, float]:
+    """The robot's body that reaches lowest of those that reach beyond ``beyond_x`` (base at the
+    origin, facing +x): its name and the height of its lowest point (m)."""
+    robot = scene.robot
+    data = robot.model.createData()
+    pin.forwardKinematics(robot.model, data, robot.to_q(positions))
+    best = ("", math.inf)
+    for body in scene.links:
+        if not hasattr(body.geometry, "points"):
+            continue
+        pose = data.oMi[body.joint] * body.placement
+        placed = (pose.rotation @ np.asarray(body.geometry.points()).T).T + pose.translation
+        if placed[:, 0].max() > beyond_x and placed[:, 2].min() < best[1]:
+            best = (body.name, float(placed[:, 2].min()))
+    return best
+
+
+def test_where_the_base_may_not_stand_it_says_what_is_in_the_way(pr2) -> None:
+    """The free space the base planner searches and the reason it gives agree. A slice's top
+    rounded up to the cm had made the free space up to 5 mm taller than the slice, so that a
+    hand held just over the margin above it could not leave where it stood ("... within 15 mm
+    of the floor's edge", naming nothing: cut_island case 23 of seed 1). With the lowest hand
+    2 mm over the slice and its margin, the top rounding up by 4 mm, the base may stand; 4 mm
+    lower, it may not, and the slice is named."""
+    from cutpour.kinematics.base_planner import DRIVE_MARGIN_M, _in_the_way
+
+    torso = list(pr2.joint_names).index("torso_lift_joint")
+    positions = pr2.neutral()  # the arms out in front, the hands over the worktop
+    positions[torso] = 0.27
+    scene = CollisionScene(pr2)
+    desk = 0.70  # a low worktop, the arms 8 cm over it and over a slab on it
+    name, low = _lowest_over(scene, positions, 0.4 - DRIVE_MARGIN_M - 0.01)
+    assert low > desk + 0.05, (name, low)
+    # up a little more, until the slice top under that part's margin is x.xx6 m: rounded, 4 mm up
+    wanted = low - DRIVE_MARGIN_M - 0.002
+    lift = (0.006 - wanted % 0.01) % 0.01
+    positions[torso] += lift
+    for clearance, free in ((0.002, True), (-0.002, False)):
+        top = low + lift - DRIVE_MARGIN_M - clearance
+        worktop = ("worktop", Shape.box([0.3, 0.6, desk / 2]), pin.SE3(np.eye(3), np.array([0.7, 0.0, desk / 2])))
+        slab = ("food_slice_1", Shape.box([0.3, 0.6, (top - desk) / 2]),
+                pin.SE3(np.eye(3), np.array([0.7, 0.0, (top + desk) / 2])))
+        scene.set_obstacles([worktop, slab])
+        here = np.zeros(3)
+        assert standable(scene, positions, None)(here) is free, (name, top, clearance)
+        assert _in_the_way(scene, positions, here, DRIVE_MARGIN_M) == ([] if free else ["the food_slice_1"])
