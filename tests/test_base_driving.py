@@ -175,3 +175,25 @@ def test_where_the_base_may_not_stand_it_says_what_is_in_the_way(pr2) -> None:
         here = np.zeros(3)
         assert standable(scene, positions, None)(here) is free, (name, top, clearance)
         assert _in_the_way(scene, positions, here, DRIVE_MARGIN_M) == ([] if free else ["the food_slice_1"])
+
+
+def test_the_knife_is_carried_over_the_slices_before_the_base_drives_it_back(tmp_path: Path) -> None:
+    """A loaf cut from the island's +x side, its knife taken at the far -x side: retracted after
+    the last slice, the knife and the arm holding it were within the base's 15 mm of slices 7
+    to 9, and the base could not leave ("the base cannot leave [-0.32, 1.06]", cut_island case 19
+    of seed 1). cut.yaml carries the knife over what lies on the worktop first, and drives."""
+    path = tmp_path / "case.yaml"
+    path.write_text("""
+name: knife_carried_back
+kitchen: kitchen
+robot: {base: {xy: [-0.3, 0.9], yaw_deg: 180}, torso: 0.2}
+objects:
+  food: {type: bread, on: island, at: [-0.90724, 1.361122], yaw_deg: 4.230929}
+  knife: {type: big_knife, on: island, at: [-1.339955, 1.644946], yaw_deg: 202.220902}
+task: {tree: cut, with: {object: food}}
+expect: {status: success, slices: {min: 2}, thickness_mm: {min: 16, max: 24}}
+""")
+    report, trace, _ = run_scenario(str(path), RunOptions(out=tmp_path / "out"))
+    assert report.expect["passed"], (report.expect, report.failures)
+    ended = {e["node"].rsplit("/", 1)[-1]: e["status"] for e in trace if e["status"] in ("SUCCESS", "FAILURE")}
+    assert ended["carry_the_knife"] == "SUCCESS" and ended["back_to_the_knife"] == "SUCCESS", ended

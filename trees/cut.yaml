@@ -103,6 +103,13 @@ root:
       # the free hand out of the way of the knife going back, when the way there is clear
       - force_success:
           child: {park_arms: {name: park_the_free_arm, arms: free}}
+      # driving back with it: the knife, turned as it is, over the slices, and the arm with it
+      # (the retract leaves it as low as the slice's top allowed)
+      - fallback:
+          name: carry_the_knife_if_driving
+          children:
+            - check: {name: knife_put_back_here, value: "{knife_stand}", equals: "{stand}"}
+            - carry: {name: carry_the_knife, arm: "{knife_arm}"}
       # the knife back where it was taken (driving back there if that is not here)
       - move_base: {name: back_to_the_knife, pose: "{knife_stand}"}
       - subtree: {tree: place, with: {arm: "{knife_arm}"}}
