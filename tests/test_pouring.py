@@ -175,7 +175,9 @@ def test_a_flow_that_stops_early_is_called_stopped_after_the_settle_time_with_be
     feel.weigh(0.0)
     feel.hold()
     stopped_at = _first_tick(flow, scale, range(10, 120), feel.stopped)
-    assert 1.3 + 0.2 < stopped_at < 1.3 + 0.5 + 0.1, stopped_at  # within a settle time of the last bead
+    last_bead_s, settle_s = 1.3, 0.5
+    # not while beads still go, and within a settle time (and a few ticks) of the last one
+    assert stopped_at is not None and last_bead_s + settle_s / 2 < stopped_at < last_bead_s + settle_s + 0.1, stopped_at
     assert not feel.empty() and feel.poured() == pytest.approx(20.0, abs=0.3)
 
 
