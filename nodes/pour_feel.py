@@ -15,17 +15,15 @@ from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["GRAVITY_M_S2", "WristScale", "PourFeel", "FLOW_CHANGE_BEADS_S2", "LEAST_NOISE_BEADS", "FLOW_FELT_BEADS",
+from cutpour.world.scene import FORCE_RESOLUTION_N, GRAVITY_M_S2
+
+__all__ = ["GRAVITY_M_S2", "WristScale", "PourFeel", "FLOW_CHANGE_BEADS_S2", "FLOW_FELT_BEADS",
            "FLOW_FELT_NOISE", "STILL_BEADS", "EMPTY_BEADS", "STOP_MARGIN_BEADS"]
 
-GRAVITY_M_S2 = 9.81
 #: How fast a flow may change (beads/s^2, the filter's process noise): from nothing to 30
 #: beads a second in a fifth of a second. Larger follows a flow's start sooner and keeps more
 #: of a noisy sensor's noise.
 FLOW_CHANGE_BEADS_S2 = 150.0
-#: The least noise a reading is taken to have (beads): the sensor's resolution, 1/320 N, over a
-#: 2 g bead's weight, as a uniform error.
-LEAST_NOISE_BEADS = 0.16 / math.sqrt(12.0)
 #: How many beads the source must have lost since the last mark to feel that it flows (beads),
 #: at least, and in the level's own uncertainty (five times that of a difference of two: no
 #: noisy reading over a pour starts a flow).
@@ -51,7 +49,9 @@ class WristScale:
         self.empty_n, self.bead_n = empty_kg * GRAVITY_M_S2, bead_kg * GRAVITY_M_S2
         self.times: list[float] = []
         self.beads: list[float] = []
-        self.noise = LEAST_NOISE_BEADS  # beads: the readings' spread while nothing flowed
+        # the least noise a reading has (beads): the sensor's resolution as a uniform error
+        self.least_noise = FORCE_RESOLUTION_N / self.bead_n / math.sqrt(12.0)
+        self.noise = self.least_noise  # beads: the readings' spread while nothing flowed
         self._x: np.ndarray | None = None  # the filter's beads held and rate (beads, beads/s)
         self._p = np.eye(2)
 
@@ -85,7 +85,7 @@ class WristScale:
         if not len(still):
             still = b[-1:]
         spread = float(still.std(ddof=1)) if len(still) > 2 else 0.0
-        self.noise = max(LEAST_NOISE_BEADS, spread)
+        self.noise = max(self.least_noise, spread)
         held = float(still.mean())
         self._x = np.array([held, 0.0])
         self._p = np.diag([self.noise ** 2 / len(still), 1.0])

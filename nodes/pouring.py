@@ -458,7 +458,7 @@ class ResolvePour(ResolverLeaf):
                 raised, _ = self._search(ask, candidates, points, moving, taken_at)
             short_top = self._tips_short
             if raised is None:
-                return self._at_height(top, raised=True)
+                return self._torso_raised(top)
         if here_reasons is not None and (short or short_top) and self.value("allow_short"):
             # only pours that cannot tip the source far enough to empty it: better one of them
             # than none (what is left in the source is measured after)
@@ -469,16 +469,15 @@ class ResolvePour(ResolverLeaf):
                 with torso_at(self, top):
                     raised, _ = self._search(ask, candidates, points, moving, taken_at)
                 if raised is None:
-                    return self._at_height(top, raised=True)
+                    return self._torso_raised(top)
         if here_reasons is None:
             self.write("torso", round(now, 4))
         return here_reasons, nearest
 
-    def _at_height(self, height: float, raised: bool) -> tuple[None, None]:
-        """The pour found with the torso at ``height``: written, and said."""
+    def _torso_raised(self, height: float) -> tuple[None, None]:
+        """The pour found with the torso raised to ``height``: written, and said."""
         self.write("torso", round(height, 4))
-        if raised:
-            self.feedback_message += f", the torso raised to {height:.2f} m"
+        self.feedback_message += f", the torso raised to {height:.2f} m"
         return None, None
 
     def _move_target(self, ask: PourAsk, where: np.ndarray) -> None:
@@ -848,6 +847,10 @@ class Tilt(MotionLeaf):
 
     NODE_TYPE = "tilt"
     TIPS_CONTENTS = True
+    # set as it starts (segments): none of them before it first has
+    _feel: PourFeel | None = None
+    _scale: WristScale | None = None
+    _upright_z: np.ndarray | None = None
     PARAMS = (ARM, POUR,
               Param("amount", "amount", 1.0, "what to pour: a fraction of what the source holds (1: all that "
                     "will come out), or {particles: N}"),
@@ -860,7 +863,7 @@ class Tilt(MotionLeaf):
         world, arm = self.world, self.value("arm")
         plan = self.value("pour")
         frame = lip_frame(arm)
-        self._feel, self.trace_data = None, None
+        self._feel = self._scale = self._upright_z = self.trace_data = None
         if not self.robot.has_frame(frame) or world.holding(arm) != plan["source"]:
             raise NodeFailure(f"the {arm} gripper does not hold the {plan['source']} at a tilt-approach")
         source, target = scene_object(self, plan["source"]), scene_object(self, plan["target"])
@@ -901,7 +904,7 @@ class Tilt(MotionLeaf):
         return segments
 
     def update(self) -> Status:
-        if getattr(self, "_scale", None) is not None:
+        if self._scale is not None:
             self._scale.sample()
         return super().update()
 
@@ -924,10 +927,23 @@ class Tilt(MotionLeaf):
         elif amount < 1.0:
             asked = float(amount) * max(held, 0.0)
         self._feel.asked = asked
-        self.memory.tipped_deg[self._arm] = self.tipped_deg()
         self.trace_data = {"source": self._source.name, "asked": amount, "felt_beads": round(held, 1),
                            "asked_beads": None if asked is None else round(asked, 1)}
         self._then(self._tip_until_it_flows("tip until it flows"))
+
+    def _about_lip(self, deg: float, what: str, speeds: dict, until: Any = None, then: Any = None) -> Segment:
+        """``deg`` further (or back, negative) about the lip from where the source is now, as a
+        straight line at ``speeds``; where no such line exists, nothing to move (held where it is)."""
+        line = self.line_to(self._arm, self._frame, tilted(self.frame_pose(self._frame), self._direction,
+                                                           math.radians(deg)), what, **speeds)
+
+        def plan(positions: np.ndarray) -> Any:
+            try:
+                return line.plan(positions)
+            except NodeFailure:
+                return None
+
+        return Segment(what, plan, then=then, until=until)
 
     def _then(self, segment: Segment | None) -> None:
         if segment is not None:
@@ -962,7 +978,6 @@ class Tilt(MotionLeaf):
 
     def _tipped(self) -> None:
         """The slow tip ended: beads flow (hold it there), or it went as far as it could."""
-        self.memory.tipped_deg[self._arm] = self.tipped_deg()
         if self._feel.enough(self._tail_s()):
             return
         if self._feel.flowing():
@@ -977,22 +992,9 @@ class Tilt(MotionLeaf):
 
     def _ease_back(self) -> Segment:
         """Back EASE_BACK_DEG about the lip, fast, then hold."""
-        arm, frame, direction = self._arm, self._frame, self._direction
         back = EASE_BACK_NEAR_DEG if self._near() else EASE_BACK_DEG
-        line = self.line_to(arm, frame, tilted(self.frame_pose(frame), direction, -math.radians(back)),
-                            "ease back", **TURNING)
-
-        def plan(positions: np.ndarray) -> Any:
-            try:
-                return line.plan(positions)
-            except NodeFailure:
-                return None  # held where it is
-
-        def eased() -> None:
-            self.memory.tipped_deg[self._arm] = self.tipped_deg()
-            self._then(self._hold())
-
-        return Segment("ease back", plan, then=eased, until=lambda: self._feel.enough(self._tail_s()))
+        return self._about_lip(-back, "ease back", TURNING, until=lambda: self._feel.enough(self._tail_s()),
+                               then=lambda: self._then(self._hold()))
 
     def _hold(self) -> Segment:
         """Hold still while beads flow: until the flow stops, the source feels empty, or the asked
@@ -1017,18 +1019,8 @@ class Tilt(MotionLeaf):
         self._then(self._tip_until_it_flows("tip further"))
         last = self._last_flowed_deg
         if last is not None and self.tipped_deg() < last - 2 * RETURN_SHORT_DEG:
-            arm, frame, direction = self._arm, self._frame, self._direction
-            back = self.line_to(arm, frame, tilted(self.frame_pose(frame), direction,
-                                                   math.radians(last - RETURN_SHORT_DEG - self.tipped_deg())),
-                                "back to where it flowed", **POURING)
-
-            def plan(positions: np.ndarray) -> Any:
-                try:
-                    return back.plan(positions)
-                except NodeFailure:
-                    return None  # creep from here
-
-            self._then(Segment(back.what, plan, until=lambda: self._feel.flowing()))
+            self._then(self._about_lip(last - RETURN_SHORT_DEG - self.tipped_deg(), "back to where it flowed",
+                                       POURING, until=self._feel.flowing))
 
     def _near(self) -> bool:
         """Whether fewer than NEAR_BEADS are still to go of an amount asked."""
@@ -1045,7 +1037,9 @@ class Tilt(MotionLeaf):
             self.memory.tip_stopped.setdefault(self._arm, f"tipped {self.tipped_deg():.0f} deg, {why}")
 
     def terminate(self, new_status: Status) -> None:
-        if new_status == Status.SUCCESS and getattr(self, "_feel", None) is not None:
+        if self._upright_z is not None:  # how far it is tipped, for `tilt_back`
+            self.memory.tipped_deg[self._arm] = self.tipped_deg()
+        if new_status == Status.SUCCESS and self._feel is not None:
             feel = self._feel
             out = min(max(feel.poured(), 0.0), feel.baseline)
             self.feedback_message = (f"{out:.0f} of {feel.baseline:.0f} beads out by feel"

@@ -35,8 +35,8 @@ __all__ = ["World", "SceneObject", "Grasp", "CutEvent"]
 PHYSICS_HZ = 240
 CONTACT_M = 0.004
 SOLVER_ITERATIONS = 5  # measured: as good a pour as 10, a third less time per step
-GRAVITY = np.array([0.0, 0.0, -9.81])
 GRAVITY_M_S2 = 9.81
+GRAVITY = np.array([0.0, 0.0, -GRAVITY_M_S2])
 #: The wrist force sensor's resolution (N): a small six-axis sensor's (ATI Nano17: 1/320 N),
 #: about a sixth of a 2 g bead's weight.
 FORCE_RESOLUTION_N = 1.0 / 320.0
