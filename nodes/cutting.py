@@ -971,6 +971,10 @@ class Retract(MotionLeaf):
         routes += [self.move_to(arm, gripper, target, "retract", contacts=leaving) for target in targets]
         # the way out matters, not the gripper's angle
         routes += [self._loosely(arm, gripper, target, leaving) for target in targets]
+        # else only half as high, straight: an arm at the end of its reach after a pour gets
+        # most of the way up
+        routes.append(self.line_to(arm, gripper, pin.SE3(here.rotation, here.translation + up / 2), "retract",
+                                   leaving))
 
         return [Segment("retract", first_that_plans(routes), contacts=leaving)]
 

@@ -68,6 +68,10 @@ PLANNER_SEED = 5
 CARRY_TILT_MAX_DEG = 20.0
 #: How many configurations of a trajectory the upright rule checks at most.
 _UPRIGHT_SAMPLES = 60
+#: The fastest a held container that has contents in it is carried (m/s), as a person carries
+#: a part-full cup: an arm's joint move at its pace swings it at 2 m/s, and a turn about at
+#: that speed throws the beads out over the rim.
+CARRY_SPEED_MAX_M_S = 0.25
 #: How far a joint may be from where its trajectory commands it before the motion has failed
 #: (rad; metres for the torso): an arm that does not follow its commands is found out by it.
 TRACKING_TOLERANCE_RAD = 0.01
@@ -271,16 +275,8 @@ class MotionLeaf(Leaf):
         """Why a trajectory (its configurations, one per row) must not run: it turns a held
         container that has contents in it more than CARRY_TILT_MAX_DEG from upright (or further
         than it starts, if it starts beyond); None when it does not, or when this leaf pours."""
-        if self.TIPS_CONTENTS:
-            return None
         world = self.world
-        for arm in ("left", "right"):
-            held = self.memory.grasps.get(arm)
-            if held is None or world.holding(arm) != held.name:
-                continue
-            seen = world.perceive(held.name)
-            if seen is None or seen.knowledge.shape.container is None or world.beads_seen(held.name) == 0:
-                continue
+        for arm, held in self._carried_with_contents():
             rows = positions[np.unique(np.linspace(0, len(positions) - 1, _UPRIGHT_SAMPLES).round().astype(int))]
             # the base only turns about the vertical: the tilt in its frame is the tilt
             ups = [(self.robot.frame_pose(q, PR2_GRIPPER_FRAMES[arm]).rotation @ held.in_gripper.rotation)[2, 2]
@@ -290,6 +286,38 @@ class MotionLeaf(Leaf):
                 return (f"it would tip the {held.name} {tilts.max():.0f} deg with {world.beads_seen(held.name)} beads "
                         f"in it (at most {CARRY_TILT_MAX_DEG:.0f} deg while carried)")
         return None
+
+    def gently(self, trajectory: JointTrajectory) -> JointTrajectory:
+        """``trajectory`` timed so that no held container with contents in it moves faster than
+        CARRY_SPEED_MAX_M_S (its waypoints kept; only slower where it would be faster); as it is
+        for a pour's tilt, which sets its own pace."""
+        carried = self._carried_with_contents()
+        if not carried or len(trajectory.times) < 2:
+            return trajectory
+        spans = np.diff(trajectory.times)
+        for arm, held in carried:
+            where = np.array([(self.robot.frame_pose(q, PR2_GRIPPER_FRAMES[arm]) * held.in_gripper).translation
+                              for q in trajectory.positions])
+            spans = np.maximum(spans, np.linalg.norm(np.diff(where, axis=0), axis=1) / CARRY_SPEED_MAX_M_S)
+        times = np.concatenate([[0.0], np.cumsum(spans)])
+        if np.allclose(times, trajectory.times):
+            return trajectory
+        return dataclasses.replace(trajectory, times=times)
+
+    def _carried_with_contents(self) -> list[tuple[str, Any]]:
+        """The arms holding a container with contents in it, and their grasps (none for a leaf
+        that pours: its motions are meant to tip and move them)."""
+        if self.TIPS_CONTENTS:
+            return []
+        world, carried = self.world, []
+        for arm in ("left", "right"):
+            held = self.memory.grasps.get(arm)
+            if held is None or world.holding(arm) != held.name:
+                continue
+            seen = world.perceive(held.name)
+            if seen is not None and seen.knowledge.shape.container is not None and world.beads_seen(held.name) > 0:
+                carried.append((arm, held))
+        return carried
 
     def contacts(self) -> Contacts | None:
         """Contacts every segment of this leaf may make (a blade in its food): none by default."""
@@ -651,6 +679,7 @@ class MotionLeaf(Leaf):
                 trajectory = segment.plan(world.joint_positions())
                 if trajectory is not None and trajectory.duration > 0:
                     self._verify(segment, trajectory)
+                    trajectory = self.gently(trajectory)
             except NodeFailure as failure:
                 self.feedback_message = self.failure = str(failure)
                 return Status.FAILURE

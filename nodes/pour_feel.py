@@ -18,7 +18,7 @@ import numpy as np
 from cutpour.world.scene import FORCE_RESOLUTION_N, GRAVITY_M_S2
 
 __all__ = ["GRAVITY_M_S2", "WristScale", "PourFeel", "FLOW_CHANGE_BEADS_S2", "FLOW_FELT_BEADS",
-           "FLOW_FELT_NOISE", "STILL_BEADS", "EMPTY_BEADS", "STOP_MARGIN_BEADS"]
+           "FLOW_FELT_NOISE", "STILL_BEADS", "EMPTY_BEADS", "STOP_MARGIN_BEADS", "FLOW_WINDOW_S"]
 
 #: How fast a flow may change (beads/s^2, the filter's process noise): from nothing to 30
 #: beads a second in a fifth of a second. Larger follows a flow's start sooner and keeps more
@@ -35,6 +35,9 @@ STILL_BEADS = 0.75
 EMPTY_BEADS = 0.5
 #: How near the asked amount (poured and still to come) is near enough to tilt back (beads).
 STOP_MARGIN_BEADS = 0.3
+#: Over how long the flow's rate is taken for what will still come out (s): beads leave in
+#: ones and twos, and a tick's step of two (60 beads/s at 30 Hz) is not the flow.
+FLOW_WINDOW_S = 0.3
 
 
 class WristScale:
@@ -53,6 +56,7 @@ class WristScale:
         self.least_noise = FORCE_RESOLUTION_N / self.bead_n / math.sqrt(12.0)
         self.noise = self.least_noise  # beads: the readings' spread while nothing flowed
         self._x: np.ndarray | None = None  # the filter's beads held and rate (beads, beads/s)
+        self._levels: list[tuple[float, float]] = []  # (time, the filter's beads held) since calibrated
         self._p = np.eye(2)
 
     def sample(self) -> None:
@@ -66,6 +70,7 @@ class WristScale:
         self.beads.append(beads)
         if self._x is not None:
             self._filter(beads, dt)
+            self._levels.append((now, float(self._x[0])))
 
     def _filter(self, z: float, dt: float) -> None:
         f = np.array([[1.0, dt], [0.0, 1.0]])
@@ -89,6 +94,7 @@ class WristScale:
         held = float(still.mean())
         self._x = np.array([held, 0.0])
         self._p = np.diag([self.noise ** 2 / len(still), 1.0])
+        self._levels = [(self.times[-1], held)]
         return held
 
     @property
@@ -103,6 +109,15 @@ class WristScale:
     def rate(self) -> float:
         """How fast the beads held change (beads/s, negative while they flow out)."""
         return float(self._x[1]) if self._x is not None else 0.0
+
+    def outflow(self, seconds: float) -> float:
+        """How fast the beads held fell over the last ``seconds`` (beads/s, the filter's levels;
+        over as long as there are, when fewer; 0 before the filter starts)."""
+        if len(self._levels) < 2:
+            return 0.0
+        now, last = self._levels[-1]
+        then, before = next(((t, b) for t, b in self._levels if t >= now - seconds - 1e-9), self._levels[0])
+        return (before - last) / (now - then) if now > then else 0.0
 
     def level(self) -> float:
         """The beads held now (the last reading, before the filter starts)."""
@@ -171,9 +186,9 @@ class PourFeel:
         return fell is not None and fell < STILL_BEADS / 2
 
     def enough(self, tail_s: float) -> bool:
-        """Whether the beads poured, and those the flow's rate will still bring out in
-        ``tail_s``, make the asked count (never, when all is asked)."""
+        """Whether the beads poured, and those the flow (over FLOW_WINDOW_S) will still bring
+        out in ``tail_s``, make the asked count (never, when all is asked)."""
         if self.asked is None:
             return False
-        coming = max(0.0, -self.scale.rate()) * tail_s
+        coming = max(0.0, self.scale.outflow(FLOW_WINDOW_S)) * tail_s
         return self.poured() + coming >= self.asked - STOP_MARGIN_BEADS

@@ -993,8 +993,9 @@ class Tilt(MotionLeaf):
     def _ease_back(self) -> Segment:
         """Back EASE_BACK_DEG about the lip, fast, then hold."""
         back = EASE_BACK_NEAR_DEG if self._near() else EASE_BACK_DEG
-        return self._about_lip(-back, "ease back", TURNING, until=lambda: self._feel.enough(self._tail_s()),
-                               then=lambda: self._then(self._hold()))
+        enough = lambda: self._feel.enough(self._tail_s())  # noqa: E731
+        return self._about_lip(-back, "ease back", TURNING, until=enough,
+                               then=lambda: None if enough() else self._then(self._hold()))
 
     def _hold(self) -> Segment:
         """Hold still while beads flow: until the flow stops, the source feels empty, or the asked
