@@ -106,10 +106,6 @@ class WristScale:
         """The time between the last two readings (s): a tick."""
         return self.times[-1] - self.times[-2] if len(self.times) > 1 else 0.0
 
-    def rate(self) -> float:
-        """How fast the beads held change (beads/s, negative while they flow out)."""
-        return float(self._x[1]) if self._x is not None else 0.0
-
     def outflow(self, seconds: float) -> float:
         """How fast the beads held fell over the last ``seconds`` (beads/s, the filter's levels;
         over as long as there are, when fewer; 0 before the filter starts)."""

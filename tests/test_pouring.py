@@ -194,6 +194,26 @@ def test_a_pour_of_an_amount_ends_before_it_with_what_is_still_coming() -> None:
     assert 30.0 - 3.0 - 1.0 <= gone < 30.0, gone  # three beads still to come at 30/s in 0.1 s
 
 
+def test_beads_that_leave_two_at_a_time_are_not_taken_for_a_fast_flow() -> None:
+    """A trickle of 15 beads a second, as beads leave: two at once every four ticks. Each step
+    is 60 beads a second for a tick, and what that would bring in the tail time is six beads:
+    the flow is what left over FLOW_WINDOW_S, so enough is called within a bead and a half
+    (the tail's) of the 30 asked, not six short."""
+    from cutpour.nodes.pour_feel import FLOW_WINDOW_S, STOP_MARGIN_BEADS
+
+    flow = _Flow(lambda t: 60.0 - 2.0 * math.floor(max(t - 0.3, 0.0) * 30 / 4))
+    scale = flow.scale()
+    _weighed(flow, scale)
+    feel = PourFeel(scale, 30.0, settle_s=1.0)
+    feel.weigh(0.0)
+    tail_s = 0.1
+    called = _first_tick(flow, scale, range(10, 200), lambda: feel.enough(tail_s))
+    assert called is not None
+    gone = 60.0 - flow.beads(called)
+    assert FLOW_WINDOW_S >= 4 / 30  # the window spans more than the steps' spacing
+    assert 30.0 - 15.0 * tail_s - 2.0 - STOP_MARGIN_BEADS <= gone < 30.0, gone
+
+
 @pytest.mark.parametrize("seed", range(20))
 def test_noisy_readings_neither_start_a_flow_nor_end_a_pour_too_soon(seed: int) -> None:
     """A sensor noisy by a bead's weight (the noise fault's 0.02 N) on a source that holds still:
@@ -326,6 +346,53 @@ def test_a_motion_may_not_tip_a_held_cup_with_beads_in_it(beads: int, pours: boo
         assert re.fullmatch(rf"it would tip the cup1 69 deg with 30 beads in it \(at most {CARRY_TILT_MAX_DEG:.0f} "
                             r"deg while carried\)", problem), problem
     assert leaf.tipping(np.linspace(start, start, 5)) is None  # held still, upright
+
+
+@pytest.mark.parametrize("beads, pours, slowed", [(30, False, True), (0, False, False), (30, True, False)])
+def test_a_cup_with_beads_in_it_is_carried_no_faster_than_a_person_carries_one(beads: int, pours: bool,
+                                                                                slowed: bool) -> None:
+    """A joint move at the arm's pace swings the held cup at over a metre a second, and a turn
+    about at that speed throws its beads out (seed 21 of a pour sweep, case 55): with beads in
+    it, the move is timed so that the cup goes no faster than CARRY_SPEED_MAX_M_S, through the
+    same waypoints; an empty cup, or a pour's tilt, keeps its timing."""
+    from types import SimpleNamespace
+
+    import pinocchio as pin
+
+    from cutpour.kinematics import RobotModel
+    from cutpour.kinematics.robot import PR2_GRIPPER_FRAMES
+    from cutpour.kinematics.trajectory import joint_motion
+    from cutpour.nodes.base import HeldThing, Memory
+    from cutpour.nodes.motion import CARRY_SPEED_MAX_M_S, MotionLeaf
+
+    class Leaf(MotionLeaf):
+        NODE_TYPE = "test_motion"
+        TIPS_CONTENTS = pours
+
+    robot = RobotModel.pr2()
+    start = robot.parked(robot.neutral())
+    in_gripper = pin.SE3(np.eye(3), np.array([0.0, 0.0, -0.05]))
+    memory = Memory(grasps={"left": HeldThing("cup1", in_gripper)})
+    leaf = Leaf("move", {})
+    leaf.context = SimpleNamespace(world=_Holding(beads), robot=robot, extras={"memory": memory})
+    end = start.copy()
+    end[robot.joint_index("l_shoulder_pan_joint")] += 0.8
+    end[robot.joint_index("l_elbow_flex_joint")] += 0.5
+    fast = joint_motion(robot, start, end, velocity_scale=0.8)
+
+    def speeds(trajectory) -> np.ndarray:
+        cup = np.array([(robot.frame_pose(q, PR2_GRIPPER_FRAMES["left"]) * in_gripper).translation
+                        for q in trajectory.positions])
+        return np.linalg.norm(np.diff(cup, axis=0), axis=1) / np.diff(trajectory.times)
+
+    assert speeds(fast).max() > 2 * CARRY_SPEED_MAX_M_S  # the move as planned
+    timed = leaf.gently(fast)
+    assert np.array_equal(timed.positions, fast.positions)
+    if slowed:
+        assert speeds(timed).max() <= CARRY_SPEED_MAX_M_S + 1e-9
+        assert timed.duration > fast.duration
+    else:
+        assert timed is fast
 
 
 @pytest.mark.parametrize("name", by_scenario("pour_target_far_in"))
