@@ -32,7 +32,7 @@ from cutpour.registry import Param
 from cutpour.knowledge import Contents
 
 from .base import Leaf
-from .pour_feel import EMPTY_BEADS, PourFeel, WristScale
+from .pour_feel import EMPTY_BEADS, FLOW_WINDOW_S, PourFeel, WristScale
 from .pour_shape import emptying_angle_deg, flow_angle_deg
 from .collisions import Rehearsal
 from .rearranging import NEARER_SPOTS_TRIED, moved_to, spots_to_move_to, write_move
@@ -1043,6 +1043,9 @@ class Tilt(MotionLeaf):
         if new_status == Status.SUCCESS and self._feel is not None:
             feel = self._feel
             out = min(max(feel.poured(), 0.0), feel.baseline)
+            if self.trace_data is not None:  # what it felt as it ended: poured, and flowing
+                self.trace_data.update(out_beads=round(out, 2),
+                                       flow_beads_s=round(self._scale.outflow(FLOW_WINDOW_S), 2))
             self.feedback_message = (f"{out:.0f} of {feel.baseline:.0f} beads out by feel"
                                      + (f" (asked {feel.asked:.0f})" if feel.asked is not None else "")
                                      + f", tipped to {self.tipped_deg():.0f} deg")
