@@ -59,7 +59,8 @@ class MotionError(KinematicsError):
 
     ``waypoint`` is the index of the first waypoint that failed (of ``waypoints``),
     ``position_error_m`` / ``rotation_error_rad`` what remained there, and ``positions`` the
-    joint positions the IK got to (what held it back is to be found there), when known.
+    joint positions the IK got to (what held it back is to be found there), when known;
+    ``jump`` says a joint would have jumped between two waypoints (reached, but too far apart).
     """
 
     def __init__(
@@ -71,8 +72,10 @@ class MotionError(KinematicsError):
         position_error_m: float | None = None,
         rotation_error_rad: float | None = None,
         positions: "object | None" = None,
+        jump: bool = False,
     ):
         self.reason = reason
+        self.jump = jump
         self.positions = positions
         self.waypoint = waypoint
         self.waypoints = waypoints

@@ -167,7 +167,7 @@ def cartesian_motion(
             raise MotionError(
                 f"waypoint {k}/{n}: joint {robot.joint_names[worst]} would jump by "
                 f"{abs(delta[worst]):.3f} (more than {max_joint_step_rad:.3f}) between waypoints",
-                waypoint=k, waypoints=n,
+                waypoint=k, waypoints=n, jump=True,
             )
         segment = max(
             float(np.max(np.abs(delta) / limit)),

@@ -10,6 +10,7 @@ or its check fails. An interrupted motion is stopped in ``terminate``.
 from __future__ import annotations
 
 import dataclasses
+import inspect
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -72,6 +73,12 @@ _UPRIGHT_SAMPLES = 60
 #: a part-full cup: an arm's joint move at its pace swings it at 2 m/s, and a turn about at
 #: that speed throws the beads out over the rim.
 CARRY_SPEED_MAX_M_S = 0.25
+#: A line on which a joint would jump between two waypoints is tried once more with its
+#: steps this many times finer.
+LINE_REFINE = 4
+#: The steps of a line (m and rad), as cartesian_motion takes them by default.
+LINE_STEPS = {name: inspect.signature(cartesian_motion).parameters[name].default
+              for name in ("max_linear_step_m", "max_angular_step_rad")}
 #: How far a joint may be from where its trajectory commands it before the motion has failed
 #: (rad; metres for the torso): an arm that does not follow its commands is found out by it.
 TRACKING_TOLERANCE_RAD = 0.01
@@ -517,10 +524,20 @@ class MotionLeaf(Leaf):
         def plan(positions: np.ndarray) -> JointTrajectory:
             kin = self.robot
             guard = self.guard(arm, contacts)
+            asked = {**SPEED, "path_tolerance_m": PATH_TOLERANCE_M, **options}
             try:
-                trajectory = cartesian_motion(kin, positions, {frame: self.to_base(goal_world)},
-                                              active=self.arm_mask(arm), avoid=guard.constraints,
-                                              **{**SPEED, "path_tolerance_m": PATH_TOLERANCE_M, **options})
+                try:
+                    trajectory = cartesian_motion(kin, positions, {frame: self.to_base(goal_world)},
+                                                  active=self.arm_mask(arm), avoid=guard.constraints, **asked)
+                except MotionError as error:
+                    if not error.jump:
+                        raise
+                    # near a singularity a joint turns fast for a little of the line: the same
+                    # line in finer steps keeps each of them within the step
+                    finer = {key: asked.get(key, default) / LINE_REFINE for key, default in LINE_STEPS.items()}
+                    trajectory = cartesian_motion(kin, positions, {frame: self.to_base(goal_world)},
+                                                  active=self.arm_mask(arm), avoid=guard.constraints,
+                                                  **{**asked, **finer})
             except MotionError as error:
                 raise NodeFailure(f"{what}: {error.reason}{held_back(guard, error)}") from None
             check = guard.check(trajectory.positions)
