@@ -18,7 +18,8 @@ import numpy as np
 from cutpour.world.scene import FORCE_RESOLUTION_N, GRAVITY_M_S2
 
 __all__ = ["GRAVITY_M_S2", "WristScale", "PourFeel", "FLOW_CHANGE_BEADS_S2", "FLOW_FELT_BEADS",
-           "FLOW_FELT_NOISE", "STILL_BEADS", "EMPTY_BEADS", "STOP_MARGIN_BEADS", "FLOW_WINDOW_S"]
+           "FLOW_FELT_NOISE", "STILL_BEADS", "EMPTY_BEADS", "STOP_MARGIN_BEADS", "FLOW_WINDOW_S",
+           "RECENT_FLOWS"]
 
 #: How fast a flow may change (beads/s^2, the filter's process noise): from nothing to 30
 #: beads a second in a fifth of a second. Larger follows a flow's start sooner and keeps more
@@ -38,6 +39,10 @@ STOP_MARGIN_BEADS = 0.3
 #: Over how long the flow's rate is taken for what will still come out (s): beads leave in
 #: ones and twos, and a tick's step of two (60 beads/s at 30 Hz) is not the flow.
 FLOW_WINDOW_S = 0.3
+#: How many of a pour's last flows, after its first, tell what one more will bring: beads on
+#: a wall tipped past their repose leave in bursts (two or three from a cup, the first one,
+#: the heap's own, bigger), and what is still rolling when the tilt ends comes too.
+RECENT_FLOWS = 3
 
 
 class WristScale:
@@ -147,6 +152,7 @@ class PourFeel:
         self.baseline: float | None = None
         self.marked: float | None = None
         self.holding_since: float | None = None
+        self.flows: list[float] = []  # what each flow brought, from its mark to its end (beads)
 
     def weigh(self, since: float) -> float:
         """The beads the source held before it tipped: from the readings since ``since``."""
@@ -180,6 +186,21 @@ class PourFeel:
             return False
         fell = self.scale.still_change(self.settle_s)
         return fell is not None and fell < STILL_BEADS / 2
+
+    def flow_ended(self) -> None:
+        """A flow has ended (held until it stopped): what it brought since the last mark."""
+        if self.marked is not None:
+            self.flows.append(self.marked - self.scale.level())
+
+    def close_enough(self) -> bool:
+        """Whether stopping now, short by what is left of the asked count, is no further off
+        than one more flow would be, on average over the last RECENT_FLOWS after the first
+        (a flow's burst, once begun, comes whole: the tilt cannot cut it short)."""
+        recent = self.flows[1:][-RECENT_FLOWS:]
+        if self.asked is None or not recent:
+            return False
+        left = self.asked - self.poured()
+        return left <= sum(abs(flow - left) for flow in recent) / len(recent)
 
     def enough(self, tail_s: float) -> bool:
         """Whether the beads poured, and those the flow (over FLOW_WINDOW_S) will still bring

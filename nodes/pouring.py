@@ -1015,6 +1015,9 @@ class Tilt(MotionLeaf):
         feel = self._feel
         if feel.enough(self._tail_s()) or feel.empty():
             return
+        feel.flow_ended()
+        if feel.close_enough():
+            return
         # the flow stopped with beads left (or kept on past the longest hold): tip further,
         # back at its speed to a little short of where they last flowed, then creeping
         self._then(self._tip_until_it_flows("tip further"))

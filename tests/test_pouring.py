@@ -214,6 +214,33 @@ def test_beads_that_leave_two_at_a_time_are_not_taken_for_a_fast_flow() -> None:
     assert 30.0 - 15.0 * tail_s - 2.0 - STOP_MARGIN_BEADS <= gone < 30.0, gone
 
 
+@pytest.mark.parametrize("flows, stops", [
+    ([8.0, 3.0, 1.0, 2.0], True),   # one to go; one more flow would bring two, one over or worse
+    ([6.0, 3.0, 1.0, 2.0], False),  # three to go: further off than one more flow would be
+    ([14.0], False),                # the heap's own first burst says nothing of the next
+])
+def test_a_tilt_stops_short_when_one_more_flow_would_overshoot_by_more(flows: list, stops: bool) -> None:
+    """Beads leave in bursts that the tilt cannot cut short once begun: with 15 asked and what
+    ``flows`` brought gone, it stops rather than tip further when that is no further off than
+    what the pour's last flows (after its first) would bring."""
+    beads = {"now": 60.0}
+    flow = _Flow(lambda t: beads["now"])
+    scale = flow.scale()
+    _weighed(flow, scale)
+    feel = PourFeel(scale, 15.0, settle_s=1.0)
+    feel.weigh(0.0)
+    tick = 10
+    for brought in flows:  # each flow from its mark to its end, as the tilt marks and ends them
+        feel.mark()
+        beads["now"] -= brought
+        for _ in range(10):  # the flow, and the readings until it has ended
+            flow.now, tick = tick / 30, tick + 1
+            scale.sample()
+        feel.flow_ended()
+    assert feel.flows == pytest.approx(flows, abs=0.05)
+    assert feel.close_enough() == stops
+
+
 @pytest.mark.parametrize("seed", range(20))
 def test_noisy_readings_neither_start_a_flow_nor_end_a_pour_too_soon(seed: int) -> None:
     """A sensor noisy by a bead's weight (the noise fault's 0.02 N) on a source that holds still:
