@@ -53,6 +53,10 @@ POURING = {"angular_speed": TILT_SPEED, "linear_speed": 0.08, "max_angular_step_
 CARRY = {"linear_speed": 0.2, "velocity_scale": 0.5}
 # turns and moves while nothing flows (to horizontal, down, and all the way back)
 TURNING = {"angular_speed": math.radians(90.0), "linear_speed": 0.15, "max_angular_step_rad": math.radians(4.0)}
+# the turn back upright at the end of a tilt: as a person snaps a cup up to stop a pour, the
+# lip rises over the beads still rolling towards it (a quarter pour of seed 21 of a sweep of its
+# own ended 4 beads over turning back at TURNING's speed, 3 over at this one)
+UPRIGHTING = {**TURNING, "angular_speed": math.radians(180.0)}
 LIFT_M = 0.08
 RIM_MARGIN_M = 0.010  # the lip this far outside the target's opening before the tilt (m): the bodies side by side keep the safety margin
 #: How far short of where the shape says the flow begins a tilt goes at its speed (deg); from
@@ -309,7 +313,7 @@ def untilt_waypoints(world: Any, source: Any, target: Any, direction: np.ndarray
     upright = lip_pose(world, source, target, direction, rotation)
     poses = [pose for _, pose, _ in tilt_waypoints(world, source, target, direction, angle, upright, rotation)]
     if len(poses) == 1:
-        return [("tilt back", upright, TURNING)]
+        return [("tilt back", upright, UPRIGHTING)]
     return [("tilt back to horizontal", poses[1], TURNING), ("raise", poses[0], TURNING),
             ("tilt back upright", upright, TURNING)]
 
