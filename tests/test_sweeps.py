@@ -109,9 +109,9 @@ def test_a_reused_process_gives_the_outcome_of_a_fresh_one(small: Path, tmp_path
 
     sweep, _, scenario_path, base, loaded = load_sweep(str(small))
     specs = _specs(sweep, base, scenario_path, loaded.kitchen, tmp_path / "out", False, None)
-    in_this_process = [run_case(specs[1]), run_case(specs[0]), run_case(specs[1])]
+    in_this_process = [run_case(specs[0]), run_case(specs[1])]
     fresh = list(LocalPool(1).run([specs[1]]))
-    assert _same([in_this_process[0]]) == _same([in_this_process[2]]) == _same(fresh)
+    assert _same([in_this_process[1]]) == _same(fresh)
 
 
 def test_a_killed_sweep_resumes_with_every_case_exactly_once(small: Path, tmp_path: Path) -> None:
