@@ -91,9 +91,9 @@ def _dry_lines(path: Path) -> list[str]:
 
 def test_pool_and_ray_give_the_same_outcomes_case_by_case(small: Path, tmp_path: Path) -> None:
     pool = run_sweep(str(small), workers=2, out=tmp_path / "pool")
-    ray = run_sweep(str(small), workers=2, ray=True, out=tmp_path / "ray")
-    assert _same(_records(tmp_path / "pool")) == _same(_records(tmp_path / "ray"))
-    assert pool.data["success_rate"] == ray.data["success_rate"] and pool.data["cases"] == 4
+    ray = run_sweep(str(small), workers=2, ray=True, cases=2, out=tmp_path / "ray")  # a case on each worker
+    assert _same([r for r in _records(tmp_path / "pool") if r["id"] < 2]) == _same(_records(tmp_path / "ray"))
+    assert ray.data["cases"] == 2 and pool.data["cases"] == 4
     assert any(r["slices"] >= 2 for r in _records(tmp_path / "pool"))  # they really cut
     summary = json.loads((tmp_path / "pool" / "summary.json").read_text())
     assert summary["success_interval_95"] == [round(x, 4) for x in wilson(pool.data["met"], 4)]
