@@ -188,9 +188,12 @@ class PourFeel:
         return fell is not None and fell < STILL_BEADS / 2
 
     def flow_ended(self) -> None:
-        """A flow has ended (held until it stopped): what it brought since the last mark."""
-        if self.marked is not None:
-            self.flows.append(self.marked - self.scale.level())
+        """A flow has ended (held until it stopped): what it brought since the last mark, when
+        that is a flow's worth (a bead rocking over the rim as the source turns is felt as one
+        for a moment, and brings nothing: less than half a bead)."""
+        brought = self.marked - self.scale.level() if self.marked is not None else 0.0
+        if brought > FLOW_FELT_BEADS / 2:
+            self.flows.append(brought)
 
     def close_enough(self) -> bool:
         """Whether stopping now, short by what is left of the asked count, is no further off

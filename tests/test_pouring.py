@@ -218,11 +218,13 @@ def test_beads_that_leave_two_at_a_time_are_not_taken_for_a_fast_flow() -> None:
     ([8.0, 3.0, 1.0, 2.0], True),   # one to go; one more flow would bring two, one over or worse
     ([6.0, 3.0, 1.0, 2.0], False),  # three to go: further off than one more flow would be
     ([14.0], False),                # the heap's own first burst says nothing of the next
+    ([3.0, 0.0], False),            # a flow felt that brought nothing (a bead rocking over the rim) is none
 ])
 def test_a_tilt_stops_short_when_one_more_flow_would_overshoot_by_more(flows: list, stops: bool) -> None:
     """Beads leave in bursts that the tilt cannot cut short once begun: with 15 asked and what
     ``flows`` brought gone, it stops rather than tip further when that is no further off than
-    what the pour's last flows (after its first) would bring."""
+    what the pour's last flows (after its first) would bring (pour_island case 135 of seed 7 had
+    stopped 12 short, a flow of nothing taken for the next one's worth)."""
     beads = {"now": 60.0}
     flow = _Flow(lambda t: beads["now"])
     scale = flow.scale()
@@ -237,7 +239,7 @@ def test_a_tilt_stops_short_when_one_more_flow_would_overshoot_by_more(flows: li
             flow.now, tick = tick / 30, tick + 1
             scale.sample()
         feel.flow_ended()
-    assert feel.flows == pytest.approx(flows, abs=0.05)
+    assert feel.flows == pytest.approx([f for f in flows if f > 0], abs=0.05)
     assert feel.close_enough() == stops
 
 
