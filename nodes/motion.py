@@ -296,8 +296,8 @@ class MotionLeaf(Leaf):
 
     def gently(self, trajectory: JointTrajectory) -> JointTrajectory:
         """``trajectory`` timed so that no held container with contents in it moves faster than
-        CARRY_SPEED_MAX_M_S (its waypoints kept; only slower where it would be faster); as it is
-        for a pour's tilt, which sets its own pace."""
+        CARRY_SPEED_MAX_M_S (its waypoints kept; only slower where it would be faster); a pour's
+        tilt and tilt-back set their own pace."""
         carried = self._carried_with_contents()
         if not carried or len(trajectory.times) < 2:
             return trajectory
@@ -525,21 +525,17 @@ class MotionLeaf(Leaf):
             kin = self.robot
             guard = self.guard(arm, contacts)
             asked = {**SPEED, "path_tolerance_m": PATH_TOLERANCE_M, **options}
-            try:
+            # near a singularity a joint turns fast for a little of the line: the same line in
+            # finer steps keeps each of them within the step
+            finer = {**asked, **{key: asked.get(key, default) / LINE_REFINE for key, default in LINE_STEPS.items()}}
+            for steps in (asked, finer):
                 try:
                     trajectory = cartesian_motion(kin, positions, {frame: self.to_base(goal_world)},
-                                                  active=self.arm_mask(arm), avoid=guard.constraints, **asked)
+                                                  active=self.arm_mask(arm), avoid=guard.constraints, **steps)
+                    break
                 except MotionError as error:
-                    if not error.jump:
-                        raise
-                    # near a singularity a joint turns fast for a little of the line: the same
-                    # line in finer steps keeps each of them within the step
-                    finer = {key: asked.get(key, default) / LINE_REFINE for key, default in LINE_STEPS.items()}
-                    trajectory = cartesian_motion(kin, positions, {frame: self.to_base(goal_world)},
-                                                  active=self.arm_mask(arm), avoid=guard.constraints,
-                                                  **{**asked, **finer})
-            except MotionError as error:
-                raise NodeFailure(f"{what}: {error.reason}{held_back(guard, error)}") from None
+                    if not error.jump or steps is finer:
+                        raise NodeFailure(f"{what}: {error.reason}{held_back(guard, error)}") from None
             check = guard.check(trajectory.positions)
             if check.collision is not None:
                 raise NodeFailure(f"{what}: {check.collision.describe()}")

@@ -978,11 +978,11 @@ class Tilt(MotionLeaf):
             self._stop_tipping(f"no further: {reason}" if reason else "")
             return None
 
-        return Segment(what, plan, then=self._tipped, until=lambda: feel.flowing() or feel.enough(self._tail_s()))
+        return Segment(what, plan, then=self._tipped, until=lambda: feel.flowing() or self._enough())
 
     def _tipped(self) -> None:
         """The slow tip ended: beads flow (hold it there), or it went as far as it could."""
-        if self._feel.enough(self._tail_s()):
+        if self._enough():
             return
         if self._feel.flowing():
             if self._flowed_at_deg is None:
@@ -997,9 +997,8 @@ class Tilt(MotionLeaf):
     def _ease_back(self) -> Segment:
         """Back EASE_BACK_DEG about the lip, fast, then hold."""
         back = EASE_BACK_NEAR_DEG if self._near() else EASE_BACK_DEG
-        enough = lambda: self._feel.enough(self._tail_s())  # noqa: E731
-        return self._about_lip(-back, "ease back", TURNING, until=enough,
-                               then=lambda: None if enough() else self._then(self._hold()))
+        return self._about_lip(-back, "ease back", TURNING, until=self._enough,
+                               then=lambda: None if self._enough() else self._then(self._hold()))
 
     def _hold(self) -> Segment:
         """Hold still while beads flow: until the flow stops, the source feels empty, or the asked
@@ -1011,13 +1010,13 @@ class Tilt(MotionLeaf):
             return _still(self.robot, positions, float(self.value("hold")))
 
         def until() -> bool:
-            return feel.empty() or feel.stopped() or feel.enough(self._tail_s())
+            return feel.empty() or feel.stopped() or self._enough()
 
         return Segment("let it flow", plan, then=self._after_hold, until=until)
 
     def _after_hold(self) -> None:
         feel = self._feel
-        if feel.enough(self._tail_s()) or feel.empty():
+        if self._enough() or feel.empty():
             return
         feel.flow_ended()
         if feel.close_enough():
@@ -1034,6 +1033,10 @@ class Tilt(MotionLeaf):
         """Whether fewer than NEAR_BEADS are still to go of an amount asked."""
         feel = self._feel
         return feel is not None and feel.asked is not None and feel.asked - feel.poured() < NEAR_BEADS
+
+    def _enough(self) -> bool:
+        """Whether what has been poured, and what will still come out, make the amount asked."""
+        return self._feel.enough(self._tail_s())
 
     def _tail_s(self) -> float:
         """How long beads still come out at the rate they flow once the tilt is to end: the next
