@@ -10,6 +10,7 @@ Nothing here moves the arm; :class:`cutpour.nodes.pouring.Tilt` does, and asks.
 
 from __future__ import annotations
 
+import bisect
 import math
 from collections.abc import Callable
 
@@ -117,7 +118,8 @@ class WristScale:
         if len(self._levels) < 2:
             return 0.0
         now, last = self._levels[-1]
-        then, before = next(((t, b) for t, b in self._levels if t >= now - seconds - 1e-9), self._levels[0])
+        # the first level within the window (called every tick: a search, not a scan)
+        then, before = self._levels[bisect.bisect_left(self._levels, now - seconds - 1e-9, key=lambda level: level[0])]
         return (before - last) / (now - then) if now > then else 0.0
 
     def level(self) -> float:
