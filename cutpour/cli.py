@@ -23,6 +23,9 @@ from .errors import InputError
 
 __all__ = ["main"]
 
+#: ``--record`` without a file name: the run's folder's video.webm.
+RECORD_HERE = Path("video.webm")
+
 
 def _finite(text: str) -> float:
     try:
@@ -74,7 +77,10 @@ def _parser() -> argparse.ArgumentParser:
     )
     run.add_argument("scenario", metavar="SCENARIO", help="a scenario file, or a built-in name (bread_island)")
     run.add_argument("--gui", action="store_true", help="open PyBullet's window")
-    run.add_argument("--record", type=Path, metavar="FILE", help="write a video (.mp4 or .gif)")
+    run.add_argument("--record", type=Path, nargs="?", const=RECORD_HERE, metavar="FILE",
+                     help="record a video: FILE (.webm, .mp4 or .gif), or without FILE video.webm in the run's folder; "
+                     "1280x720, 15 frames per simulated second, the page plays it")
+    run.add_argument("--no-view", action="store_true", help="do not write view.html, the run's page")
     run.add_argument("--seed", type=_seed, help="override the scenario's seed (0 or more)")
     run.add_argument("--out", type=Path, metavar="DIR", help="where report.json and trace.jsonl go "
                      "(default runs/<scenario>/)")
@@ -136,6 +142,15 @@ def _parser() -> argparse.ArgumentParser:
     sweep.add_argument("--dry-run", action="store_true", help="print the cases that would run, run none")
     sweep.add_argument("--keep", action="store_true", help="keep each case's trace as well as its report")
     sweep.add_argument("--out", type=Path, metavar="DIR", help="where the results go (default runs/sweeps/<name>/)")
+    sweep.add_argument("--no-view", action="store_true", help="do not write view.html, the sweep's page")
+
+    view = commands.add_parser(
+        "view", help="write the page of a run or a sweep (view.html) from its folder",
+        description="Write view.html in a run's folder (from report.json, trace.jsonl, tree.json, states.npz and "
+        "the video beside them) or a sweep's (from summary.json, cases.jsonl and the cases' folders), and print "
+        "its path. The page works offline: open it in any browser.")
+    view.add_argument("folder", type=Path, metavar="DIR", help="a run's folder (runs/<scenario>) or a sweep's "
+                      "(runs/sweeps/<name>)")
 
     nodes = commands.add_parser("nodes", help="list every registered node type with its parameters")
     nodes.add_argument("--format", choices=["text", "markdown"], default="text")
@@ -244,14 +259,18 @@ def _run(args: argparse.Namespace) -> int:
 
     _folders("--objects", args.objects)
     live = live_printer()
-    options = RunOptions(seed=args.seed, gui=args.gui, record=args.record, out=args.out,
-                         max_seconds=args.max_seconds, object_dirs=tuple(args.objects), live=live)
+    here = args.record == RECORD_HERE
+    options = RunOptions(seed=args.seed, gui=args.gui, record=None if here else args.record, record_here=here,
+                         out=args.out, view=not args.no_view, max_seconds=args.max_seconds,
+                         object_dirs=tuple(args.objects), live=live)
     report, _, _ = run_scenario(args.scenario, options)
     if live is not None:
         sys.stderr.write("\r\033[K")
     print(summary_table(report))
     out = args.out or Path("runs") / report.scenario
-    print(f"report: {out / 'report.json'}" + (f", video: {args.record}" if args.record else ""))
+    record = out / RECORD_HERE.name if here else args.record
+    print(f"report: {out / 'report.json'}" + (f", video: {record}" if record else "")
+          + ("" if args.no_view else f", page: {out / 'view.html'}"))
     if args.no_expect:
         return 0 if report.status == "success" else 1
     return 0 if report.expect["passed"] else 1
@@ -269,14 +288,32 @@ def _sweep(args: argparse.Namespace) -> int:
             print(f"case {case['id']}: {json.dumps(case['values'])}{extra}")
         return 0
     summary = run_sweep(args.sweep, workers=args.workers, ray=args.ray, resume=args.resume, cases=args.cases,
-                        keep=args.keep, out=args.out, progress=sys.stderr.isatty(), seed=args.seed)
+                        keep=args.keep, out=args.out, progress=sys.stderr.isatty(), seed=args.seed,
+                        view=not args.no_view)
     print(summary.table(), end="")
     folder = args.out or results_folder(summary.data["name"], args.seed)
-    print(f"results: {folder / 'cases.jsonl'}, summary: {folder / 'summary.json'}")
+    print(f"results: {folder / 'cases.jsonl'}, summary: {folder / 'summary.json'}"
+          + ("" if args.no_view else f", page: {folder / 'view.html'}"))
     return 0 if summary.passed else 1
 
 
-_COMMANDS = {"run": _run, "sweep": _sweep, "robot": _robot, "validate": _validate, "render": _render, "nodes": _nodes,
+def _view(args: argparse.Namespace) -> int:
+    from .view import write_run_page, write_sweep_page
+
+    folder = args.folder
+    if (folder / "cases.jsonl").is_file():
+        print(write_sweep_page(folder))
+    elif (folder / "report.json").is_file():
+        if not (folder / "trace.jsonl").is_file():
+            raise InputError(f"{folder}: this run kept only its report (a sweep's case without --keep); "
+                             "its page needs trace.jsonl")
+        print(write_run_page(folder))
+    else:
+        raise InputError(f"{folder}: not a run's folder (no report.json) nor a sweep's (no cases.jsonl)")
+    return 0
+
+
+_COMMANDS = {"run": _run, "view": _view, "sweep": _sweep, "robot": _robot, "validate": _validate, "render": _render, "nodes": _nodes,
              "schema": _schema}
 
 

@@ -16,7 +16,7 @@ import py_trees
 from .compiler import CompiledTree
 from .registry import BlackboardRef, Placeholder
 
-__all__ = ["render", "FORMATS", "format_value"]
+__all__ = ["render", "outline", "FORMATS", "format_value"]
 
 FORMATS = ("unicode", "ascii", "dot", "mermaid")
 
@@ -187,3 +187,20 @@ def render(tree: CompiledTree, fmt: str = "unicode", with_params: bool = True) -
     else:
         raise ValueError(f"unknown format {fmt!r}; one of {', '.join(FORMATS)}")
     return "\n".join(lines) + "\n"
+
+
+def outline(tree: CompiledTree) -> dict:
+    """The tree as nested data (what a run writes to tree.json and its page draws): each node's
+    name in the trace, label, type, kind, parameters as written, source location, and children."""
+
+    def walk(behaviour: py_trees.behaviour.Behaviour, depth: int) -> dict:
+        info = behaviour.cutpour
+        return {
+            "node": behaviour.name, "label": info.label, "type": info.type, "kind": _kind(behaviour),
+            "subtree": info.subtree if depth else "",
+            "params": {k: format_value(v) for k, v in info.params},
+            "location": f"{info.location.file}:{info.location.line}" if info.location else "",
+            "children": [walk(child, depth + 1) for child in _children(behaviour)],
+        }
+
+    return {"name": tree.name, "header": _header(tree), "root": walk(tree.root, 0)}

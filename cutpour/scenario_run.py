@@ -3,12 +3,13 @@ in simulated time, measure the outcome, write the report (and the video)."""
 
 from __future__ import annotations
 
+import json
 import math
 import sys
 import time
 import traceback
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -30,11 +31,13 @@ class RunOptions:
     seed: int | None = None
     gui: bool = False
     record: Path | None = None
+    record_here: bool = False  # record to video.webm in the run's folder
     out: Path | None = None
     max_seconds: float = 600.0
     object_dirs: tuple[str, ...] = ()
     live: Callable[[str], None] | None = None
     trace: bool = True  # write trace.jsonl and states.npz beside report.json (a sweep: only with --keep)
+    view: bool = True  # write view.html, the run's page, beside them (needs the trace)
 
 
 class RunCrashed(CutpourError):
@@ -57,6 +60,8 @@ def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Rep
         check_video_path(options.record)
     loaded = load_scenario(reference, list(options.object_dirs))
     out = options.out or Path("runs") / loaded.scenario.name
+    if options.record_here:
+        options = replace(options, record=out / "video.webm")
     seed = loaded.scenario.seed if options.seed is None else options.seed
     session = _Session(loaded, options, seed)
     try:
@@ -77,6 +82,14 @@ def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Rep
     report.write(out, trace if options.trace else None)
     if session.states is not None:
         session.states.write(out / "states.npz")
+    if options.trace:
+        from .render import outline
+
+        (out / "tree.json").write_text(json.dumps(outline(loaded.tree)) + "\n")
+        if options.view:
+            from .view import write_run_page
+
+            write_run_page(out, video=options.record)
     return report, trace, loaded
 
 
@@ -108,14 +121,19 @@ class _Session:
 
         loaded, options, seed = self.loaded, self.options, self.seed
         scenario, tree = loaded.scenario, loaded.tree
+        renderer = None
+        if options.record is not None:
+            from .world.camera import Recorder, Renderer
+
+            renderer = Renderer()
         world = self.world = World.build(scenario, loaded.kitchen, loaded.knowledge, gui=options.gui,
                                          show_robot=options.gui or options.record is not None,
-                                         leave_out=missing_objects(scenario.faults))
+                                         leave_out=missing_objects(scenario.faults),
+                                         before_bodies=renderer.attach if renderer is not None else None)
         injector = FaultInjector(world, scenario.faults, seed)
-        if options.record is not None:
-            from .world.camera import Recorder
-
-            self.recorder = Recorder(world, options.record)
+        if renderer is not None:
+            self.recorder = Recorder(world, options.record, renderer)
+        progress = _Progress(world)
         # the nodes see the world through the robot's senses and actuators, and plan with a
         # kinematic model of their own, which no fault can touch
         context = RunContext(world=RobotInterface(world), robot=RobotModel.pr2(), knowledge=loaded.knowledge,
@@ -129,6 +147,9 @@ class _Session:
             if self.states is not None:  # the world as this tick's nodes saw it
                 self.states.record()
             if self.recorder is not None:
+                tip = runner.tip()
+                self.recorder.caption.leaf = tip.name.rsplit("/", 1)[-1] if tip is not None else ""
+                self.recorder.caption.outcome = progress.text()
                 self.recorder.tick(context.clock())
             if options.live is not None:
                 tip = runner.tip()
@@ -160,6 +181,22 @@ class _Session:
             self.recorder.close()
         if self.world is not None:
             self.world.close()
+
+
+class _Progress:
+    """The outcome so far, as a video's caption says it: slices cut, and how much of each
+    container that held beads at the start has left it."""
+
+    def __init__(self, world: Any):
+        self.world = world
+        self.start = {name: n for name, n in world.bead_counts.items() if n > 0}
+
+    def text(self) -> str:
+        parts = [f"slices {len(self.world.cuts)}"] if self.world.cuts else []
+        for name, start in self.start.items():
+            left = self.world.bead_counts.get(name, 0)
+            parts.append(f"{name} {100 * (start - left) / start:.0f}% poured")
+        return "   ".join(parts)
 
 
 def _clearance_now(context: RunContext, world: Any) -> float:

@@ -210,7 +210,7 @@ def _loaded(reference: str, seed: int | None) -> tuple:
 
 def run_sweep(reference: str, *, workers: int | None = None, ray: str | bool | None = None, resume: bool = False,
               cases: int | None = None, keep: bool = False, out: Path | None = None,
-              progress: bool = False, seed: int | None = None) -> SweepSummary:
+              progress: bool = False, seed: int | None = None, view: bool = True) -> SweepSummary:
     """Run a sweep (a sweep file's path or a built-in name; its cases drawn with ``seed``
     instead of the file's, when given) and return its summary; the results go to ``out``
     (default :func:`results_folder`) as they come."""
@@ -237,6 +237,10 @@ def run_sweep(reference: str, *, workers: int | None = None, ray: str | bool | N
                         f"{backend.name} of {backend.workers}", time.perf_counter() - started)
     summary.data["seed"] = sweep.seed
     (folder / "summary.json").write_text(json.dumps(summary.data, indent=2) + "\n")
+    if view:
+        from .view import write_sweep_page
+
+        write_sweep_page(folder)
     return summary
 
 

@@ -15,6 +15,8 @@ __all__ = ["static_box", "dynamic_box", "object_body", "half_extents", "particle
 
 #: The mass of one bead of a container's contents (kg).
 BEAD_MASS_KG = 0.002
+#: Beads are orange, to stand out on a cream worktop and a pale cup in a video.
+BEAD_COLOR = (0.98, 0.45, 0.08, 1.0)
 
 
 def static_box(client: int, center: Sequence[float], half: Sequence[float], color: Sequence[float]) -> int:
@@ -109,7 +111,7 @@ def _container(client: int, knowledge: ObjectKnowledge, position: Sequence[float
 
 
 def particles(client: int, center: np.ndarray, inner_radius: float, bottom_z: float, count: int,
-              radius: float, mass: float = BEAD_MASS_KG, color: Sequence[float] = (0.35, 0.55, 0.95, 1.0)
+              radius: float, mass: float = BEAD_MASS_KG, color: Sequence[float] = BEAD_COLOR
               ) -> list[int]:
     """``count`` beads of ``radius`` m and ``mass`` kg, stacked in layers inside a container
     whose inner radius and inner bottom height (world) are given."""

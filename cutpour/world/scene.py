@@ -10,6 +10,7 @@ simulated: objects rest on the worktops, slices fall where they are cut.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 from dataclasses import dataclass, field
 
@@ -144,11 +145,15 @@ class World:
 
     @classmethod
     def build(cls, scenario: Scenario, kitchen: Kitchen, knowledge: dict[str, ObjectKnowledge],
-              gui: bool = False, show_robot: bool | None = None, leave_out: set[str] = frozenset()) -> "World":
+              gui: bool = False, show_robot: bool | None = None, leave_out: set[str] = frozenset(),
+              before_bodies: Callable[[int], None] | None = None) -> "World":
         """The scene of ``scenario``. The PR2 is kinematic and collides with nothing, so its
         PyBullet body only matters to the eye: it is loaded when ``show_robot`` (default: with
-        the GUI), and headless runs step faster without it."""
+        the GUI), and headless runs step faster without it. ``before_bodies`` is given the new
+        client before anything is in it (a camera's renderer plugin must be loaded then)."""
         client = connect(gui)
+        if before_bodies is not None:
+            before_bodies(client)
         pybullet.resetSimulation(physicsClientId=client)
         pybullet.setGravity(*GRAVITY, physicsClientId=client)
         pybullet.setTimeStep(1.0 / PHYSICS_HZ, physicsClientId=client)

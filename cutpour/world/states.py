@@ -10,7 +10,8 @@ bounds (``box``, ``cylinder_x``/``_y``/``_z``, ``container``); ``held`` (T, 2) t
 ``object_names`` held by the right and the left gripper (-1 none); ``clearance`` (T,) the
 least clearance (m) of the robot and what it holds to anything they may not touch, as the
 planner's collision model measures it (capped at its 5 cm range; NaN before the first
-motion); per container ``<name>.beads`` (T,) the beads inside it.
+motion); per container ``<name>.beads`` (T,) the beads inside it; ``grippers`` (T, 2, 3) where
+the right and the left gripper's tool frame is in the world (m).
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ import pybullet
 __all__ = ["StateRecorder", "FINGER_JOINTS", "finger_angle"]
 
 from cutpour.kinematics.robot import PR2_FINGER_JOINTS as FINGER_JOINTS
+from cutpour.kinematics.robot import PR2_GRIPPER_FRAMES
 from cutpour.kinematics.robot import pr2_finger_angle as finger_angle
 
 
@@ -54,6 +56,7 @@ class StateRecorder:
         self.objects: dict[str, dict[int, tuple[np.ndarray, np.ndarray]]] = {}  # name -> tick -> (pose, extents)
         self.shapes: dict[str, str] = {}
         self.beads: dict[str, list[int]] = {}
+        self.grippers: list[list[np.ndarray]] = []
 
     def record(self) -> None:
         world = self.world
@@ -77,6 +80,7 @@ class StateRecorder:
         for name, counts in self.beads.items():  # as the world's own bead record counted them
             counts.append(world.bead_counts.get(name, 0))
         self.clearance.append(float(self.measure_clearance()) if self.measure_clearance else math.nan)
+        self.grippers.append([world.frame_pose(PR2_GRIPPER_FRAMES[arm]).translation.copy() for arm in ("right", "left")])
 
     def write(self, path: Path) -> None:
         ticks = len(self.t)
@@ -86,6 +90,7 @@ class StateRecorder:
             "held": np.array(self.held, dtype=np.int32).reshape(ticks, 2),
             "clearance": np.array(self.clearance, dtype=float),
             "object_shapes": np.array([self.shapes[n] for n in self.objects]),
+            "grippers": np.array(self.grippers, dtype=float).reshape(ticks, 2, 3),
         }
         for name, frames in self.objects.items():
             pose, extents = np.full((ticks, 7), np.nan), np.full((ticks, 3), np.nan)

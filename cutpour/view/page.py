@@ -1,0 +1,54 @@
+"""One HTML page from its data and the bundled assets: everything inlined, so the page opens
+from a file URL with no network."""
+
+from __future__ import annotations
+
+import html
+import json
+import math
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+
+__all__ = ["page_html", "write_page"]
+
+#: The scripts every page carries, in order, before its own.
+LIBRARIES = ("chart.umd.min.js", "common.js")
+
+
+@lru_cache(maxsize=None)
+def asset(name: str) -> str:
+    return resources.files("cutpour.view").joinpath("assets", name).read_text(encoding="utf-8")
+
+
+def _script(text: str) -> str:
+    return "<script>\n" + text.replace("</script", "<\\/script") + "\n</script>"
+
+
+def _clean(value):
+    """JSON that a browser parses: NaN and infinities (which report.json may hold) as null."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in value]
+    return value
+
+
+def page_html(title: str, script: str, data: dict) -> str:
+    """A page titled ``title`` whose script ``script`` (an asset) draws ``data``."""
+    payload = json.dumps(_clean(data), separators=(",", ":"), allow_nan=False).replace("</", "<\\/")
+    return "\n".join([
+        "<!DOCTYPE html>", '<html lang="en">', "<head>", '<meta charset="utf-8">',
+        '<meta name="viewport" content="width=device-width, initial-scale=1">',
+        f"<title>{html.escape(title)}</title>", "<style>", asset("view.css"), "</style>", "</head>",
+        '<body><main id="page"></main>',
+        f'<script type="application/json" id="data">{payload}</script>',
+        *(_script(asset(name)) for name in (*LIBRARIES, script)),
+        "</body>", "</html>", ""])
+
+
+def write_page(path: Path, title: str, script: str, data: dict) -> Path:
+    path.write_text(page_html(title, script, data), encoding="utf-8")
+    return path
