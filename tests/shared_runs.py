@@ -7,6 +7,7 @@ from __future__ import annotations
 import tempfile
 from functools import lru_cache
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -14,7 +15,7 @@ from cutpour.report import Report
 from cutpour.scenario_run import RunOptions, run_scenario
 from cutpour.scenario import LoadedScenario, builtin_scenarios_dir
 
-__all__ = ["SCENARIOS", "scenario_run", "by_scenario", "MODELS", "sweep_pour"]
+__all__ = ["SCENARIOS", "scenario_run", "by_scenario", "MODELS", "sweep_pour", "SMALL", "small_sweep"]
 
 SCENARIOS = sorted(builtin_scenarios_dir().glob("*.yaml")) + sorted((builtin_scenarios_dir() / "faults").glob("*.yaml"))
 _OUT = Path(tempfile.mkdtemp(prefix="cutpour-runs-"))
@@ -77,3 +78,30 @@ expect: {{status: success, poured: {{min: 0.9}}, spilled: {{max: 0.05}}}}
     report, trace, _ = run_scenario(str(path), RunOptions(out=tmp_path / "out"))
     assert report.expect["passed"], (report.expect, report.failures)
     return report, trace
+
+
+#: A sweep of four short cases (a weisswurst cut, a slip now and then): the sweep tests'.
+SMALL = """name: small
+doc: weisswurst_island with the sausage and its knife moved about a little, and a slip now and then.
+scenario: weisswurst_island
+cases: 4
+seed: 11
+vary:
+  objects.weisswurst.at: {uniform: [[-0.94, 0.86], [-0.90, 0.90]]}
+  objects.weisswurst.yaw_deg: {uniform: [-10, 10]}
+  seed: {integers: [0, 1000]}
+  faults: {choice: [[], [{kind: slip, object: knife, at: {node: slice_down, start: 2}}]]}
+expect: {success_rate: {min: 0.5}}
+"""
+
+
+@lru_cache(maxsize=None)
+def small_sweep() -> tuple[Any, Path]:
+    """The one run of SMALL on the process pool, with --keep (each case's trace and page): its
+    summary and folder. Tests that use it are in the ``sweeps`` xdist group."""
+    from cutpour.sweeping import run_sweep
+
+    path = _OUT / "small.yaml"
+    path.write_text(SMALL)
+    summary = run_sweep(str(path), workers=2, keep=True, out=_OUT / "sweeps" / "small")
+    return summary, _OUT / "sweeps" / "small"

@@ -37,7 +37,7 @@ def test_unreachable_pose_exits_1_with_the_reason(capsys: pytest.CaptureFixture[
         (["validate", "weisswurst_island", "--trees", "/no/such/folder"], "--trees /no/such/folder: no such folder"),
         (["weisswurst_island", "--seed", "x"], "expected a whole number, got 'x'"),
         (["weisswurst_island", "--max-seconds", "-5"], "expected a number above 0, got '-5'"),
-        (["weisswurst_island", "--record", "clip.avi"], "--record clip.avi: expected a .mp4 or .gif file name"),
+        (["weisswurst_island", "--record", "clip.avi"], "--record clip.avi: expected a .webm, .mp4 or .gif file name"),
         (["weisswurst_islnd"], "did you mean 'weisswurst_island'?"),
     ],
 )

@@ -22,24 +22,14 @@ from cutpour.scenario import load_scenario
 from cutpour.sweep_runner import LocalPool, run_case
 from cutpour.sweeping import dry_run, run_sweep, wilson
 
+from shared_runs import SMALL, small_sweep
+
 pytestmark = pytest.mark.xdist_group("sweeps")
 
 #: What must be the same whoever ran a case (not the wall time).
 SAME = ("id", "values", "expect_met", "status", "reason", "failures", "slices", "thickness_mm", "poured", "spilled",
         "retries", "sim_time_s", "ticks")
 
-SMALL = """name: small
-doc: weisswurst_island with the sausage and its knife moved about a little, and a slip now and then.
-scenario: weisswurst_island
-cases: 4
-seed: 11
-vary:
-  objects.weisswurst.at: {uniform: [[-0.94, 0.86], [-0.90, 0.90]]}
-  objects.weisswurst.yaw_deg: {uniform: [-10, 10]}
-  seed: {integers: [0, 1000]}
-  faults: {choice: [[], [{kind: slip, object: knife, at: {node: slice_down, start: 2}}]]}
-expect: {success_rate: {min: 0.5}}
-"""
 
 
 @pytest.fixture
@@ -90,15 +80,16 @@ def _dry_lines(path: Path) -> list[str]:
 
 
 def test_pool_and_ray_give_the_same_outcomes_case_by_case(small: Path, tmp_path: Path) -> None:
-    pool = run_sweep(str(small), workers=2, out=tmp_path / "pool")
+    pool, folder = small_sweep()  # the pool's run, with --keep (its pages are tested in test_pages)
     ray = run_sweep(str(small), workers=2, ray=True, cases=2, out=tmp_path / "ray")  # a case on each worker
-    assert _same([r for r in _records(tmp_path / "pool") if r["id"] < 2]) == _same(_records(tmp_path / "ray"))
+    assert _same([r for r in _records(folder) if r["id"] < 2]) == _same(_records(tmp_path / "ray"))
     assert ray.data["cases"] == 2 and pool.data["cases"] == 4
-    assert any(r["slices"] >= 2 for r in _records(tmp_path / "pool"))  # they really cut
-    summary = json.loads((tmp_path / "pool" / "summary.json").read_text())
+    assert any(r["slices"] >= 2 for r in _records(folder))  # they really cut
+    summary = json.loads((folder / "summary.json").read_text())
     assert summary["success_interval_95"] == [round(x, 4) for x in wilson(pool.data["met"], 4)]
-    assert (tmp_path / "pool" / "cases" / "00000" / "report.json").is_file()
-    assert not (tmp_path / "pool" / "cases" / "00000" / "trace.jsonl").exists()  # kept only with --keep
+    assert (folder / "cases" / "00000" / "trace.jsonl").is_file()  # --keep
+    assert not (tmp_path / "ray" / "cases" / "00000" / "trace.jsonl").exists()  # kept only with --keep
+    assert not (tmp_path / "ray" / "cases" / "00000" / "view.html").exists()
 
 
 def test_a_reused_process_gives_the_outcome_of_a_fresh_one(small: Path, tmp_path: Path) -> None:

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import imageio.v2 as imageio
 import numpy as np
+import pybullet
 
 from cutpour.scenario import load_scenario
 from cutpour.world.camera import Recorder
@@ -43,19 +44,31 @@ def test_a_split_makes_a_slice_of_the_measured_thickness() -> None:
         world.close()
 
 
-def test_the_recorder_draws_the_scene(tmp_path: Path) -> None:
-    world = _world(show_robot=True)
+def test_the_recorder_draws_the_scene_shaded_and_captioned(tmp_path: Path) -> None:
+    from cutpour.world.camera import CAPTION_HEIGHT_PX, HEIGHT, WIDTH, Renderer
+
+    loaded = load_scenario("weisswurst_island")
+    renderer = Renderer("tiny")  # the EGL plugin answers no questions about visual shapes
+    world = World.build(loaded.scenario, loaded.kitchen, loaded.knowledge, show_robot=True,
+                        before_bodies=renderer.attach)
     try:
-        recorder = Recorder(world, tmp_path / "clip.mp4")
+        recorder = Recorder(world, tmp_path / "clip.webm", renderer)
+        recorder.caption.leaf, recorder.caption.outcome = "slice_down", "slices 2"
         for tick in range(3):
             recorder.tick(tick / 15)
         recorder.close()
+        shades = {tuple(round(c, 2) for c in shape[7]) for shape in pybullet.getVisualShapeData(
+            world.robot.body, physicsClientId=world.client)}
     finally:
         world.close()
-    reader = imageio.get_reader(tmp_path / "clip.mp4")
+    assert (0.0, 0.0, 0.0, 1.0) not in shades and len(shades) >= 4  # the PR2 in its colours, not black
+    reader = imageio.get_reader(tmp_path / "clip.webm")
     assert reader.count_frames() == 3 and recorder.frames == 3
     image = np.asarray(reader.get_data(0))
-    assert image.shape[:2] == (360, 480) and image.std() > 10  # not a blank frame
+    assert image.shape[:2] == (HEIGHT, WIDTH) == (720, 1280)
+    scene, band = image[:-CAPTION_HEIGHT_PX].astype(float), image[-CAPTION_HEIGHT_PX:].astype(float)
+    assert scene.std() > 10  # not a blank frame
+    assert band.mean() < scene.mean() / 2 and (band.min(axis=2) > 200).sum() > 200  # white words on a dark band
 
 
 def test_the_sink_is_a_basin_that_things_fall_into() -> None:

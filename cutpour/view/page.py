@@ -38,7 +38,7 @@ def _clean(value):
 
 def page_html(title: str, script: str, data: dict) -> str:
     """A page titled ``title`` whose script ``script`` (an asset) draws ``data``."""
-    payload = json.dumps(_clean(data), separators=(",", ":"), allow_nan=False).replace("</", "<\\/")
+    payload = json.dumps(_clean(data), separators=(",", ":"), allow_nan=False).replace("<", "\\u003c")
     return "\n".join([
         "<!DOCTYPE html>", '<html lang="en">', "<head>", '<meta charset="utf-8">',
         '<meta name="viewport" content="width=device-width, initial-scale=1">',

@@ -56,7 +56,7 @@ def leaf_spans(trace: list[dict], leaf: str, end_s: float) -> list[dict]:
 
     def add(start: float, end: float, status: str, message: str) -> None:
         last = spans[-1] if spans else None
-        if last and last["status"] == status and last["message"] == message and start <= last["end"] + 1e-6:
+        if last and last["status"] == status and last["message"] == message and start <= last["end"] + TICK_S / 10:
             last["end"] = round(end, 4)
         else:
             spans.append({"start": round(start, 4), "end": round(end, 4), "status": status, "message": message})

@@ -8,6 +8,7 @@ is no GPU) when it loads, else from TinyRenderer; docs/video.md gives both costs
 
 from __future__ import annotations
 
+import contextlib
 import os
 import pkgutil
 from dataclasses import dataclass
@@ -17,6 +18,8 @@ import numpy as np
 import pybullet
 
 from cutpour.errors import InputError
+
+from .quiet import quiet_c_output
 
 __all__ = ["Recorder", "Renderer", "check_video_path", "VIDEO_SUFFIXES", "WIDTH", "HEIGHT", "FPS"]
 
@@ -71,7 +74,8 @@ class Renderer:
             return
         loader = pkgutil.get_loader("eglRenderer")
         if loader is not None:
-            self.plugin = pybullet.loadPlugin(loader.get_filename(), "_eglRendererPlugin", physicsClientId=client)
+            with quiet_c_output():  # the plugin prints what OpenGL it found
+                self.plugin = pybullet.loadPlugin(loader.get_filename(), "_eglRendererPlugin", physicsClientId=client)
         if self.plugin >= 0:
             self.kind = "egl"
         elif self.wanted == "egl":
@@ -87,8 +91,9 @@ class Renderer:
         projection = pybullet.computeProjectionMatrixFOV(FIELD_OF_VIEW_DEG, WIDTH / HEIGHT, 0.05, 10.0,
                                                          physicsClientId=client)
         # no segmentation mask: reading it back costs a quarter of an EGL frame
-        _, _, rgba, _, _ = pybullet.getCameraImage(WIDTH, HEIGHT, view, projection, renderer=self.flag,
-                                                   flags=pybullet.ER_NO_SEGMENTATION_MASK, physicsClientId=client)
+        with quiet_c_output():  # the EGL plugin says its vendor on the first frames
+            _, _, rgba, _, _ = pybullet.getCameraImage(WIDTH, HEIGHT, view, projection, renderer=self.flag,
+                                                       flags=pybullet.ER_NO_SEGMENTATION_MASK, physicsClientId=client)
         return np.asarray(rgba, dtype=np.uint8).reshape(HEIGHT, WIDTH, 4)[:, :, :3]
 
 
@@ -169,7 +174,5 @@ class Recorder:
     def close(self) -> None:
         self.writer.close()
         if self.renderer.plugin >= 0 and self.world.client is not None:
-            try:
+            with quiet_c_output(), contextlib.suppress(pybullet.error):
                 pybullet.unloadPlugin(self.renderer.plugin, physicsClientId=self.world.client)
-            except pybullet.error:
-                pass
