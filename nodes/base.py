@@ -9,9 +9,11 @@ trees render and validate without a simulator.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
+import numpy as np
 import pinocchio as pin
 import py_trees
 
@@ -26,6 +28,18 @@ class HeldThing:
 
     name: str
     in_gripper: pin.SE3  # the object's pose in the gripper's frame
+    half: np.ndarray | None = None  # its half extents then (m)
+
+    def shortened(self, half: np.ndarray) -> "HeldThing":
+        """The same grasp of the piece left after slices were cut off its far end: a food
+        cut along its x axis keeps the piece the gripper holds, so its centre moves towards
+        the gripper by what it lost (half of each slice)."""
+        if self.half is None or half[0] >= self.half[0] - 1e-9:
+            return self
+        grip_x = self.in_gripper.inverse().translation[0]  # the gripper along the object's x
+        shift = math.copysign(self.half[0] - half[0], grip_x)
+        return HeldThing(self.name, self.in_gripper * pin.SE3(np.eye(3), np.array([shift, 0.0, 0.0])),
+                         np.array(half, dtype=float))
 
 
 @dataclass

@@ -64,7 +64,7 @@ def object_shape(seen: Any) -> tuple[Shape, pin.SE3]:
 def planning_scene(leaf: Any) -> tuple[CollisionScene, dict[str, pin.SE3]]:
     """The run's collision scene, brought up to date with what the robot senses and remembers,
     and where it places each object now (one detection each; a held one by its grasp)."""
-    from .motion import frame_pose
+    from .motion import frame_pose, held_now
 
     context = leaf.context
     scene = context.extras.get("collision_scene")
@@ -77,7 +77,7 @@ def planning_scene(leaf: Any) -> tuple[CollisionScene, dict[str, pin.SE3]]:
                   pin.SE3(np.eye(3), np.array(box.center))) for box in _furniture(context)]
     poses: dict[str, pin.SE3] = {}
     for arm, name in held.items():
-        poses[name] = frame_pose(leaf, PR2_GRIPPER_FRAMES[arm]) * leaf.memory.grasps[arm].in_gripper
+        poses[name] = frame_pose(leaf, PR2_GRIPPER_FRAMES[arm]) * held_now(leaf, arm).in_gripper
     for name in world.visible():
         if name in poses:
             continue

@@ -178,7 +178,17 @@ def held_pose(leaf: Leaf, arm: str) -> pin.SE3:
     held = leaf.memory.grasps.get(arm)
     if held is None or leaf.world.holding(arm) != held.name:
         raise NodeFailure(f"the {arm} gripper holds no {held.name if held else 'object'}")
-    return frame_pose(leaf, PR2_GRIPPER_FRAMES[arm]) * held.in_gripper
+    return frame_pose(leaf, PR2_GRIPPER_FRAMES[arm]) * held_now(leaf, arm).in_gripper
+
+
+def held_now(leaf: Leaf, arm: str) -> HeldThing:
+    """The record of ``arm``'s grasp, brought up to date with the held object's size as seen
+    now: a loaf held while slices are cut off it is shorter, and its centre nearer the hand."""
+    held = leaf.memory.grasps[arm]
+    seen = leaf.world.perceive(held.name)
+    if seen is not None:
+        held = leaf.memory.grasps[arm] = held.shortened(seen.half)
+    return held
 
 
 def close_on(leaf: Leaf, arm: str, name: str) -> None:
@@ -192,7 +202,9 @@ def close_on(leaf: Leaf, arm: str, name: str) -> None:
         raise NodeFailure(f"the {name} is not between the {arm} fingers"
                           + (f" (they closed on the {took})" if took else ""))
     gripper = frame_pose(leaf, PR2_GRIPPER_FRAMES[arm])
-    leaf.memory.grasps[arm] = HeldThing(name, gripper.actInv(looked_at(leaf.world, name)))
+    seen = leaf.world.perceive(name)
+    leaf.memory.grasps[arm] = HeldThing(name, gripper.actInv(looked_at(leaf.world, name)),
+                                        None if seen is None else seen.half.copy())
 
 
 def looked_at(world: Any, name: str, looks: int = LOOKS) -> pin.SE3:

@@ -54,6 +54,25 @@ def test_bread_island_cuts_nine_slices_of_20_mm(name: str) -> None:
     assert len(down) == 9
 
 
+@pytest.mark.parametrize("name", by_scenario("bread_island"))
+def test_the_held_loaf_is_where_the_planner_thinks_as_slices_come_off_it(name: str) -> None:
+    """The planner's model puts the held loaf where the piece that is left is (shorter, its
+    centre nearer the hand), not where the whole loaf was: nothing in it touches its slices."""
+    import numpy as np
+    import pinocchio as pin
+
+    from cutpour.nodes.base import HeldThing
+
+    *_, out = scenario_run(name)
+    with np.load(out / "states.npz") as states:
+        assert np.nanmin(states["clearance"]) > 0.0
+    grip = HeldThing("bread", pin.SE3(np.eye(3), np.array([0.08, 0.0, 0.0])), np.array([0.15, 0.05, 0.04]))
+    # the gripper at x = -0.08 of the loaf: 2 cm cut off the +x end moves the centre 1 cm towards it
+    left = grip.shortened(np.array([0.14, 0.05, 0.04]))
+    assert np.allclose(left.in_gripper.inverse().translation, [-0.07, 0.0, 0.0]) and left.half[0] == 0.14
+    assert grip.shortened(grip.half) is grip
+
+
 def test_a_wrong_scenario_exits_2_and_a_failed_expect_exits_1(tmp_path: Path) -> None:
     bad = tmp_path / "bad.yaml"
     bad.write_text((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text().replace("on: island", "on: iland"))
