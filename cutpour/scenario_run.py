@@ -54,16 +54,19 @@ def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Rep
     """Run one scenario; raises InputErrors when its files are wrong, RunCrashed on a bug."""
     options = options or RunOptions()
     started = time.perf_counter()
-    if options.record is not None:  # the options, like the files, are checked before anything runs
-        from .world.camera import check_video_path
+    renderer = None
+    if options.record is not None or options.record_here:  # options, like files, are checked before anything runs
+        from .world.camera import Renderer, check_video_path
 
-        check_video_path(options.record)
+        if options.record is not None:
+            check_video_path(options.record)
+        renderer = Renderer()
     loaded = load_scenario(reference, list(options.object_dirs))
     out = options.out or Path("runs") / loaded.scenario.name
     if options.record_here:
         options = replace(options, record=out / "video.webm")
     seed = loaded.scenario.seed if options.seed is None else options.seed
-    session = _Session(loaded, options, seed)
+    session = _Session(loaded, options, seed, renderer)
     try:
         report, trace = session.run(started)
     except Exception as error:  # a bug: reported, never a traceback on the terminal
@@ -96,8 +99,8 @@ def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Rep
 class _Session:
     """One run of a loaded scenario: the world, the fault injector, the recorder, the tick loop."""
 
-    def __init__(self, loaded: LoadedScenario, options: RunOptions, seed: int):
-        self.loaded, self.options, self.seed = loaded, options, seed
+    def __init__(self, loaded: LoadedScenario, options: RunOptions, seed: int, renderer: Any = None):
+        self.loaded, self.options, self.seed, self.renderer = loaded, options, seed, renderer
         self.world: Any = None
         self.recorder: Any = None
         self.states: Any = None  # the StateRecorder, when the run keeps its files
@@ -121,17 +124,15 @@ class _Session:
 
         loaded, options, seed = self.loaded, self.options, self.seed
         scenario, tree = loaded.scenario, loaded.tree
-        renderer = None
-        if options.record is not None:
-            from .world.camera import Recorder, Renderer
-
-            renderer = Renderer()
+        renderer = self.renderer
         world = self.world = World.build(scenario, loaded.kitchen, loaded.knowledge, gui=options.gui,
                                          show_robot=options.gui or options.record is not None,
                                          leave_out=missing_objects(scenario.faults),
                                          before_bodies=renderer.attach if renderer is not None else None)
         injector = FaultInjector(world, scenario.faults, seed)
         if renderer is not None:
+            from .world.camera import Recorder
+
             self.recorder = Recorder(world, options.record, renderer)
         progress = _Progress(world)
         # the nodes see the world through the robot's senses and actuators, and plan with a

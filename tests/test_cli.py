@@ -67,3 +67,25 @@ def test_the_node_reference_lists_subtree_and_what_nodes_write(capsys: pytest.Ca
     out = capsys.readouterr().out
     assert "subtree  [subtree]" in out and "tree: a string, required" in out
     assert "writes: tool, knife_arm, hold_arm, slices, hold_x" in out
+
+
+def test_record_without_a_file_puts_the_video_beside_the_page_and_no_view_writes_none(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "run"
+    assert main(["weisswurst_island", "--record", "--max-seconds", "0.5", "--no-expect", "--out", str(out)]) in (0, 1)
+    printed = capsys.readouterr().out
+    assert f"video: {out / 'video.webm'}" in printed and f"page: {out / 'view.html'}" in printed
+    assert (out / "video.webm").stat().st_size > 1000
+    assert '"video":"video.webm"' in (out / "view.html").read_text()  # linked relatively, beside it
+    bare = tmp_path / "bare"
+    assert main(["weisswurst_island", "--no-view", "--max-seconds", "0.5", "--no-expect", "--out", str(bare)]) in (0, 1)
+    assert (bare / "report.json").is_file() and not (bare / "view.html").exists()
+
+
+def test_an_unknown_renderer_is_exit_2_before_anything_runs(tmp_path: Path) -> None:
+    import os
+
+    run = subprocess.run([sys.executable, "-m", "cutpour.cli", "weisswurst_island", "--record", "--out", str(tmp_path)],
+                         capture_output=True, text=True, env=dict(os.environ, CUTPOUR_RENDERER="vulkan"))
+    assert run.returncode == 2 and "CUTPOUR_RENDERER=vulkan: expected egl or tiny" in run.stderr
+    assert not (tmp_path / "report.json").exists()

@@ -60,7 +60,7 @@ def _expected_files() -> set[str]:
     files = set()
     for prefix, folder in PACKAGE_DIRS.items():
         for path in folder.rglob("*"):
-            if path.suffix in (".py", ".yaml", ".typed") and "__pycache__" not in path.parts:
+            if path.suffix in (".py", ".yaml", ".typed", ".js", ".css") and "__pycache__" not in path.parts:
                 files.add(f"{prefix}/{path.relative_to(folder)}")
     return files
 
@@ -90,3 +90,5 @@ def test_a_plain_install_runs_and_validates_a_builtin_scenario(installed: Path, 
     ran = subprocess.run([str(bt_run), "bread_island"], capture_output=True, text=True, cwd=tmp_path, env=_clean_env())
     assert ran.returncode == 0, ran.stdout + ran.stderr
     assert "expect: passed" in ran.stdout and (tmp_path / "runs" / "bread_island" / "report.json").is_file()
+    page = (tmp_path / "runs" / "bread_island" / "view.html").read_text()  # its scripts, from the wheel
+    assert "Chart.js v4" in page and "function timelineCard" in page

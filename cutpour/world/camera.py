@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import os
 import pkgutil
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -79,7 +80,8 @@ class Renderer:
         if self.plugin >= 0:
             self.kind = "egl"
         elif self.wanted == "egl":
-            raise InputError(f"{RENDERER_ENV}=egl: PyBullet's EGL plugin did not load (no libEGL?)")
+            print(f"bt-run: warning: {RENDERER_ENV}=egl, but PyBullet's EGL plugin did not load (no libEGL?): "
+                  "recording with TinyRenderer", file=sys.stderr)
 
     @property
     def flag(self) -> int:
