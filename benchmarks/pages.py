@@ -67,18 +67,23 @@ def main() -> int:
             row[f"video_s_per_sim_s_{renderer}"] = round((wall - row["wall_s_no_view"]) / sim, 3)
         rows[name] = row
         print(name, json.dumps(row), flush=True)
-    renderers = args.renderers
-    print("\n| scenario | sim s | run s | view.html s (share) | " + " | ".join(
-        f"video, {r}: run s (s per sim s)" for r in renderers) + " |")
-    print("|---|---|---|---|" + "---|" * len(renderers))
-    for name, r in rows.items():
-        print(f"| {name} | {r['sim_time_s']:.1f} | {r['wall_s_no_view']:.2f} | {r['page_s']:.2f} ({100 * r['page_share']:.1f}%) | "
-              + " | ".join(f"{r[f'wall_s_{k}']:.1f} ({r[f'video_s_per_sim_s_{k}']:.2f})" for k in renderers) + " |")
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(rows, indent=2) + "\n")
+    print(markdown(rows, args.renderers))
     return 0
 
+
+def markdown(rows: dict, renderers: list[str]) -> str:
+    """The table docs/pages.md shows."""
+    lines = ["| scenario | sim s | run s | view.html s (share) | "
+             + " | ".join(f"video, {r}: run s (s per sim s)" for r in renderers) + " |",
+             "|---|---|---|---|" + "---|" * len(renderers)]
+    for name, r in rows.items():
+        videos = [f"{r[f'wall_s_{k}']:.1f} ({r[f'video_s_per_sim_s_{k}']:.2f})" for k in renderers]
+        lines.append(f"| {name} | {r['sim_time_s']:.1f} | {r['wall_s_no_view']:.2f} | "
+                     f"{r['page_s']:.2f} ({100 * r['page_share']:.1f}%) | " + " | ".join(videos) + " |")
+    return "\n".join(lines)
 
 if __name__ == "__main__":
     raise SystemExit(main())

@@ -66,7 +66,7 @@ def test_the_recorder_draws_the_scene_shaded_and_captioned(tmp_path: Path) -> No
     assert reader.count_frames() == 3 and recorder.frames == 3
     image = np.asarray(reader.get_data(0))
     assert image.shape[:2] == (HEIGHT, WIDTH) == (720, 1280)
-    scene, band = image[:-CAPTION_HEIGHT_PX].astype(float), image[-CAPTION_HEIGHT_PX:].astype(float)
+    scene, band = image[CAPTION_HEIGHT_PX:].astype(float), image[:CAPTION_HEIGHT_PX].astype(float)
     assert scene.std() > 10  # not a blank frame
     assert band.mean() < scene.mean() / 2 and (band.min(axis=2) > 200).sum() > 200  # white words on a dark band
 

@@ -165,12 +165,13 @@ class Recorder:
         self.frames += 1
 
     def _captioned(self, image: np.ndarray, text: str) -> np.ndarray:
-        """The caption on a darkened band at the foot of the frame (only the band is redrawn)."""
+        """The caption on a darkened band at the top of the frame, where a player's controls do
+        not cover it (only the band is redrawn)."""
         from PIL import Image, ImageDraw
 
-        band = Image.fromarray((image[-CAPTION_HEIGHT_PX:] * 0.35).astype(np.uint8))
+        band = Image.fromarray((image[:CAPTION_HEIGHT_PX] * 0.35).astype(np.uint8))
         ImageDraw.Draw(band).text((16, 9), text, font=self.font, fill=(255, 255, 255))
-        image[-CAPTION_HEIGHT_PX:] = np.asarray(band)
+        image[:CAPTION_HEIGHT_PX] = np.asarray(band)
         return image
 
     def close(self) -> None:
