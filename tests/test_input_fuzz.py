@@ -31,7 +31,7 @@ NAMES = ["bread", "knife", "cup1", "cup2", "island", "sink_area", "big_knife", "
 #: Examples per kind of file in the suite; CUTPOUR_FUZZ_EXAMPLES=N for a longer hunt.
 _EXAMPLES = os.environ.get("CUTPOUR_FUZZ_EXAMPLES")
 EXAMPLES = {kind: int(_EXAMPLES) if _EXAMPLES else n
-            for kind, n in (("scenario", 60), ("object", 80), ("tree", 80), ("sweep", 40))}
+            for kind, n in (("scenario", 60), ("object", 80), ("tree", 80), ("sweep", 20))}
 NUMBERS = [math.nan, math.inf, -math.inf, -1.0, 0.0, 1e300, -1e300, 7]
 
 

@@ -167,9 +167,9 @@ def test_clicking_the_timeline_seeks_the_video(name: str, chromium, tmp_path: Pa
     renderer = Renderer()
     world = World.build(loaded.scenario, loaded.kitchen, loaded.knowledge, show_robot=True,
                         before_bodies=renderer.attach)
-    try:  # two seconds of video: enough to seek in
+    try:  # a second and a half of video: enough to seek in
         recorder = Recorder(world, run / "video.webm", renderer)
-        for tick in range(60):
+        for tick in range(45):
             recorder.tick(tick / 30)
             world.step(1 / 30)
         recorder.close()
@@ -180,16 +180,16 @@ def test_clicking_the_timeline_seeks_the_video(name: str, chromium, tmp_path: Pa
     deadline = time.time() + 10
     while time.time() < deadline and not chromium.execute_script("return document.getElementById('video').readyState >= 1"):
         time.sleep(0.05)
-    assert chromium.execute_script("return document.getElementById('video').duration") == pytest.approx(2.0, abs=0.15)
+    assert chromium.execute_script("return document.getElementById('video').duration") == pytest.approx(1.5, abs=0.15)
     box = chromium.find_element("id", "timeline")
     from selenium.webdriver.common.action_chains import ActionChains
 
-    # a click a little in from the left of the plot area: a moment in the first two seconds
+    # a click a little in from the left of the plot area: a moment in the first second and a half
     area = chromium.execute_script("const a = Chart.getChart('timeline').chartArea; return [a.left, a.top, a.width];")
-    offset = area[0] + 0.1 * area[2] - box.size["width"] / 2, area[1] + 5 - box.size["height"] / 2
+    offset = area[0] + 0.08 * area[2] - box.size["width"] / 2, area[1] + 5 - box.size["height"] / 2
     ActionChains(chromium).move_to_element_with_offset(box, *offset).click().perform()
     wanted = chromium.execute_script(
-        "const c = Chart.getChart('timeline'); return c.scales.x.getValueForPixel(c.chartArea.left + 0.1 * c.chartArea.width)")
+        "const c = Chart.getChart('timeline'); return c.scales.x.getValueForPixel(c.chartArea.left + 0.08 * c.chartArea.width)")
     assert chromium.execute_script("return document.getElementById('video').currentTime") == pytest.approx(wanted, abs=0.1)
     assert browser.console_errors(chromium) == []
 

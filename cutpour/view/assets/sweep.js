@@ -106,6 +106,12 @@ function mapCard() {
       data: cases.filter((c) => c.placed.base).map((c) => ({ x: c.placed.base[0], y: c.placed.base[1], c })),
       borderColor: (ctx) => (ctx.raw ? OUTCOME[outcome(ctx.raw.c)] : "#999") });
   }
+  /* a failed case's objects joined by a thin line, so that one can tell which knife went with which loaf */
+  for (const c of cases.filter((k) => !k.expect_met && Object.keys(k.placed.objects).length > 1)) {
+    datasets.push({ label: `case ${c.id}`, type: "line", showLine: true, pointRadius: 0, borderWidth: 1.5, order: -1,
+      borderColor: OUTCOME[outcome(c)], borderDash: [4, 3], fill: false, joins: true,
+      data: Object.values(c.placed.objects).map((p) => ({ x: p[0], y: p[1], c })) });
+  }
   const box = bounds();
   const canvas = el("canvas", { id: "map" });
   setTimeout(() => new Chart(canvas, {
@@ -121,6 +127,7 @@ function mapCard() {
       },
       plugins: {
         kitchen: { kitchen: data.kitchen },
+        legend: { labels: { filter: (item, chart) => !chart.datasets[item.datasetIndex].joins } },
         tooltip: { callbacks: { label: (item) => {
           const c = item.raw.c;
           return `case ${c.id} (${item.dataset.label}): ${outcome(c)}` + (c.reason ? ` \u2014 ${c.reason.slice(0, 120)}` : "");
