@@ -134,7 +134,7 @@ class _Session:
             from .world.camera import Recorder
 
             self.recorder = Recorder(world, options.record, renderer)
-        progress = _Progress(world)
+        progress = _Progress(world, self.runner_trace, TreeShape.of(tree.root))
         # the nodes see the world through the robot's senses and actuators, and plan with a
         # kinematic model of their own, which no fault can touch
         context = RunContext(world=RobotInterface(world), robot=RobotModel.pr2(), knowledge=loaded.knowledge,
@@ -150,7 +150,7 @@ class _Session:
             if self.recorder is not None:
                 tip = runner.tip()
                 self.recorder.caption.leaf = tip.name.rsplit("/", 1)[-1] if tip is not None else ""
-                self.recorder.caption.outcome = progress.text()
+                progress.caption(self.recorder.caption, context.clock())
                 self.recorder.tick(context.clock())
             if options.live is not None:
                 tip = runner.tip()
@@ -185,12 +185,16 @@ class _Session:
 
 
 class _Progress:
-    """The outcome so far, as a video's caption says it: slices cut, and how much of each
-    container that held beads at the start has left it."""
+    """The outcome so far, as a video's caption says it: slices cut, how much of each
+    container that held beads at the start has left it, and for ALERT_S after a leaf failed,
+    what failed and why."""
 
-    def __init__(self, world: Any):
-        self.world = world
+    ALERT_S = 3.0
+
+    def __init__(self, world: Any, trace: list[dict], shape: TreeShape):
+        self.world, self.trace, self.shape = world, trace, shape
         self.start = {name: n for name, n in world.bead_counts.items() if n > 0}
+        self.seen = 0  # trace events already looked at
 
     def text(self) -> str:
         parts = [f"slices {len(self.world.cuts)}"] if self.world.cuts else []
@@ -198,6 +202,17 @@ class _Progress:
             left = self.world.bead_counts.get(name, 0)
             parts.append(f"{name} {100 * (start - left) / start:.0f}% poured")
         return "   ".join(parts)
+
+    def caption(self, caption: Any, now: float) -> None:
+        caption.outcome = self.text()
+        for event in self.trace[self.seen:]:  # a leaf's failure (not a condition's "no")
+            node = event["node"]
+            if event["status"] == "FAILURE" and not self.shape.children.get(node) and node not in self.shape.conditions:
+                caption.alert = f"{self.shape.labels.get(node, node)} failed: {event.get('message', '')}"
+                caption.alert_until = now + self.ALERT_S
+        self.seen = len(self.trace)
+        if now > caption.alert_until:
+            caption.alert = ""
 
 
 def _clearance_now(context: RunContext, world: Any) -> float:

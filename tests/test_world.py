@@ -115,3 +115,32 @@ def test_a_locked_arm_does_not_follow_its_commands() -> None:
         assert np.allclose(world.positions[right], goal[right])
     finally:
         world.close()
+
+
+def test_a_video_caption_says_what_just_failed_for_three_seconds_and_not_a_conditions_no() -> None:
+    from types import SimpleNamespace
+
+    from cutpour.report import TreeShape
+    from cutpour.scenario_run import _Progress
+    from cutpour.world.camera import Caption
+
+    shape = TreeShape(types={"t": "sequence", "t/holding": "holding", "t/slice_down": "slice_down"},
+                      labels={"t": "sequence", "t/holding": "holding", "t/slice_down": "slice_down"},
+                      parent={"t/holding": "t", "t/slice_down": "t"},
+                      children={"t": ("t/holding", "t/slice_down"), "t/holding": (), "t/slice_down": ()},
+                      conditions=frozenset({"t/holding"}))
+    world = SimpleNamespace(bead_counts={"cup1": 60, "cup2": 0}, cuts=[1, 2])
+    trace: list[dict] = []
+    progress, caption = _Progress(world, trace, shape), Caption()
+    trace.append({"node": "t/holding", "status": "FAILURE", "message": "not held"})
+    progress.caption(caption, 1.0)
+    assert caption.alert == "" and caption.outcome == "slices 2   cup1 0% poured"
+    trace += [{"node": "t/slice_down", "status": "FAILURE", "message": "the knife slipped"},
+              {"node": "t", "status": "FAILURE", "message": ""}]
+    world.bead_counts["cup1"] = 15
+    progress.caption(caption, 2.0)
+    assert caption.alert == "slice_down failed: the knife slipped" and "cup1 75% poured" in caption.outcome
+    progress.caption(caption, 4.9)
+    assert caption.alert
+    progress.caption(caption, 5.1)
+    assert caption.alert == ""

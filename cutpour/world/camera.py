@@ -113,6 +113,8 @@ class Caption:
 
     leaf: str = ""
     outcome: str = ""
+    alert: str = ""  # what just failed, shown in red after the rest
+    alert_until: float = -1.0
 
     def text(self, now: float) -> str:
         parts = [f"{now:6.1f} s", self.leaf or "-", self.outcome]
@@ -161,16 +163,23 @@ class Recorder:
             return
         self.next_time += 1.0 / FPS
         image = self.renderer.frame(self.world.client, *self.view())
-        self.writer.append_data(self._captioned(image, self.caption.text(now)))
+        self.writer.append_data(self._captioned(image, self.caption.text(now), self.caption.alert))
         self.frames += 1
 
-    def _captioned(self, image: np.ndarray, text: str) -> np.ndarray:
+    def _captioned(self, image: np.ndarray, text: str, alert: str = "") -> np.ndarray:
         """The caption on a darkened band at the top of the frame, where a player's controls do
-        not cover it (only the band is redrawn)."""
+        not cover it (only the band is redrawn), and what just failed after it, in red, cut
+        to what the frame's width holds."""
         from PIL import Image, ImageDraw
 
         band = Image.fromarray((image[:CAPTION_HEIGHT_PX] * 0.35).astype(np.uint8))
-        ImageDraw.Draw(band).text((16, 9), text, font=self.font, fill=(255, 255, 255))
+        draw = ImageDraw.Draw(band)
+        draw.text((16, 9), text, font=self.font, fill=(255, 255, 255))
+        if alert:
+            left = 16 + self.font.getlength(text + "   ")
+            while len(alert) > 4 and left + self.font.getlength(alert) > WIDTH - 16:
+                alert = alert[:-4] + "\u2026"
+            draw.text((left, 9), alert, font=self.font, fill=(255, 110, 95))
         image[:CAPTION_HEIGHT_PX] = np.asarray(band)
         return image
 
