@@ -197,6 +197,7 @@ def outline(tree: CompiledTree) -> dict:
         info = behaviour.cutpour
         return {
             "node": behaviour.name, "label": info.label, "type": info.type, "kind": _kind(behaviour),
+            "condition": bool(getattr(behaviour, "CONDITION", False)),
             "subtree": info.subtree if depth else "",
             "params": {k: format_value(v) for k, v in info.params},
             "location": f"{info.location.file}:{info.location.line}" if info.location else "",

@@ -100,6 +100,11 @@ def test_every_run_writes_its_page_from_its_own_files(name: str) -> None:
         assert len(data["series"]["t"]) == len(states["t"])  # short runs are not thinned
         assert states["grippers"].shape == (len(states["t"]), 2, 3)
         assert 0.5 < float(np.nanmin(states["grippers"][:, :, 2])) < 1.6  # gripper heights, in the world
+    conditions = {n["node"] for n in _walk(data["tree"]["root"]) if n["condition"]}
+    answers = [s["status"] for r in data["rows"] if r["node"] in conditions for s in r["spans"]]
+    assert "FAILURE" not in answers  # a condition's no chose a branch: it is no failure
+    if name == "pour_island":  # its tree asks whether the source is already held: no
+        assert "NO" in answers
     if name == "cut_slip":  # the slip is on the timeline where the trace says, recovered
         slips = [f for f in report.failures if f["type"] == "slice_down"]
         assert slips and slips[0]["recovered_by"] == "retry"
@@ -137,6 +142,7 @@ def test_a_run_page_shows_the_tree_the_timeline_and_the_plots_in_chromium(name: 
     statuses = chromium.execute_script(
         "return Object.fromEntries([...document.querySelectorAll('#tree .node')].map(n => [n.dataset.node, n.className]))")
     assert "st-SUCCESS" in statuses[tree["root"]["node"]]  # the root ended in success, and says so
+    assert not any("st-FAILURE" in statuses[n["node"]] for n in _walk(tree["root"]) if n["condition"])
     rows = chromium.execute_script("const c = Chart.getChart('timeline'); return c.data.labels.length")
     assert rows == len(run_data(out)["rows"]) > 5
     plots = chromium.execute_script(

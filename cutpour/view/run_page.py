@@ -47,10 +47,11 @@ def _leaves(tree: dict | None, trace: list[dict]) -> list[str]:
     return [n for n in names if not any(other.startswith(n + "/") for other in names)]
 
 
-def leaf_spans(trace: list[dict], leaf: str, end_s: float) -> list[dict]:
+def leaf_spans(trace: list[dict], leaf: str, end_s: float, condition: bool = False) -> list[dict]:
     """When ``leaf`` ran and how each run of it ended: SUCCESS, FAILURE, STOPPED (halted by
-    its parent) or RUNNING (still, when the run ended). Back-to-back ticks that ended alike
-    (a condition asked on every tick) are one span."""
+    its parent) or RUNNING (still, when the run ended); a condition's failure is its answer
+    NO (it chose a branch), not a failure. Back-to-back ticks that ended alike (a condition
+    asked on every tick) are one span."""
     spans: list[dict] = []
     started: float | None = None
 
@@ -68,7 +69,8 @@ def leaf_spans(trace: list[dict], leaf: str, end_s: float) -> list[dict]:
         if status == "RUNNING":
             started = now if started is None else started
         elif status in TERMINAL:
-            add(now if started is None else started, now + TICK_S, status, message)
+            add(now if started is None else started, now + TICK_S,
+                "NO" if condition and status == "FAILURE" else status, message)
             started = None
         elif status == "INVALID" and started is not None:
             add(started, now, "STOPPED", message)
@@ -144,7 +146,8 @@ def run_data(folder: Path, video: Path | None = None) -> dict:
     end = float(report.get("sim_time_s", 0.0))
     shape = tree and {n["node"]: n for n in _walk(tree["root"])}
     rows = [{"node": leaf, "label": (shape[leaf]["label"] if shape else leaf.rsplit("/", 1)[-1]),
-             "spans": leaf_spans(trace, leaf, end)} for leaf in _leaves(tree, trace)]
+             "spans": leaf_spans(trace, leaf, end, bool(shape and shape[leaf].get("condition")))}
+            for leaf in _leaves(tree, trace)]
     series = None
     if (folder / "states.npz").is_file():
         with np.load(folder / "states.npz") as states:

@@ -55,12 +55,13 @@ function treeCard() {
   const draw = (node) => {
     const last = data.nodes[node.node] || { status: "INVALID", message: "", failures: 0 };
     const params = Object.entries(node.params).map(([k, v]) => `${k}=${v}`).join(" ");
-    const box = el("div", { class: `node st-${last.status}`, "data-node": node.node, title: `${node.node}\n${node.location}\nlast: ${last.status}` }, [
+    const status = node.condition && last.status === "FAILURE" ? "NO" : last.status;  /* a condition's no chose a branch */
+    const box = el("div", { class: `node st-${status}`, "data-node": node.node, title: `${node.node}\n${node.location}\nlast: ${last.status}` }, [
       node.subtree ? el("span", { class: "subtree-name", text: "\u25b8 " + node.subtree }) : null,
       el("span", { class: "kind", text: symbols[node.kind] || "" }),
       el("b", { text: node.label }),
       node.label !== node.type ? el("span", { class: "type", text: ` (${node.type})` }) : null,
-      last.failures ? el("span", { class: "count", text: `failed ${last.failures}\u00d7` }) : null,
+      last.failures && !node.condition ? el("span", { class: "count", text: `failed ${last.failures}\u00d7` }) : null,
       params ? el("div", { class: "params", text: params, title: params }) : null,
       last.message ? el("div", { class: "msg", text: last.message }) : null,
     ]);
@@ -70,8 +71,9 @@ function treeCard() {
     const open = last.status !== "INVALID" || last.failures > 0 || last.successes > 0;
     return el("li", {}, el("details", { open }, [el("summary", {}, box), el("ul", {}, node.children.map(draw))]));
   };
-  const legend = el("div", { class: "legend muted" }, ["SUCCESS", "FAILURE", "RUNNING", "INVALID"].map((s) =>
-    el("span", {}, [el("i", { style: `background:${COLOURS[s]}` }), s === "INVALID" ? "never ended" : s.toLowerCase()])));
+  const words = { SUCCESS: "success", FAILURE: "failure", NO: "a condition's no", RUNNING: "running", INVALID: "never ended" };
+  const legend = el("div", { class: "legend muted" }, Object.entries(words).map(([s, word]) =>
+    el("span", {}, [el("i", { style: `background:${COLOURS[s]}` }), word])));
   const note = el("div", { class: "muted", text: "Each node is coloured by how it last ended; click one to see that moment; what never ran is folded." });
   return card("Tree \u2014 " + data.tree.header, [legend, note, el("div", { class: "scroll tree-scroll" },
     el("ul", { class: "tree", id: "tree" }, draw(data.tree.root)))], { id: "tree-card" });
@@ -83,8 +85,9 @@ function timelineCard() {
   const box = el("div", { class: "timeline-box", style: `height:${Math.max(120, 26 * rows.length + 70)}px` }, canvas);
   const section = card("Timeline (simulated s): one row per leaf, coloured by how each run of it ended", [box], { id: "timeline-card" });
   const labels = rows.map((r) => r.label);
-  const datasets = ["SUCCESS", "FAILURE", "STOPPED", "RUNNING"].map((status) => ({
-    type: "bar", label: status.toLowerCase(), backgroundColor: COLOURS[status], grouped: false, barPercentage: 0.75,
+  const names = { SUCCESS: "success", FAILURE: "failure", STOPPED: "stopped", RUNNING: "running", NO: "a condition's no" };
+  const datasets = ["SUCCESS", "FAILURE", "NO", "STOPPED", "RUNNING"].map((status) => ({
+    type: "bar", label: names[status], backgroundColor: COLOURS[status], grouped: false, barPercentage: 0.75,
     categoryPercentage: 1.0, minBarLength: 3,
     data: rows.flatMap((r, i) => r.spans.filter((s) => s.status === status).map((s) => ({ y: labels[i], x: [s.start, s.end], message: s.message }))),
   }));
