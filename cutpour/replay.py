@@ -69,7 +69,8 @@ def replay(states: Path | str, kitchen: object, threshold: float = PENETRATION_M
     from cutpour.world.kitchen import build_kitchen
     from cutpour.world.pr2 import load_pr2
 
-    data = np.load(states)
+    with np.load(states) as archive:  # every array read once: an npz decompresses on each access
+        data = {key: archive[key] for key in archive.files}
     names = [str(n) for n in data["object_names"]]
     shapes = [str(s) for s in data["object_shapes"]] if "object_shapes" in data else ["box"] * len(names)
     times, held = data["t"], data["held"]
@@ -86,7 +87,7 @@ def replay(states: Path | str, kitchen: object, threshold: float = PENETRATION_M
         sizes: dict[str, np.ndarray] = {}
         shape_of = dict(zip(names, shapes))
         # when each arm holds what (to allow its fingers on it around those times)
-        holding = {arm: [(float(times[k]), names[i]) for k, i in enumerate(held[:, column]) if i >= 0]
+        holding = {arm: {names[i]: times[held[:, column] == i] for i in set(held[:, column].tolist()) if i >= 0}
                    for column, arm in enumerate(("right", "left"))}
         result = ReplayResult(of=len(times))
         arm_links = {arm: [i for i, n in link_names.items() if _arm_link(n) == arm] for arm in ("left", "right")}
@@ -110,7 +111,7 @@ def replay(states: Path | str, kitchen: object, threshold: float = PENETRATION_M
                 else:
                     pybullet.resetBasePositionAndOrientation(bodies[name], pose[:3].tolist(), pose[3:].tolist(),
                                                              physicsClientId=client)
-            near = {arm: {n for when, n in holding[arm] if abs(when - t) <= GRASP_WINDOW_S} for arm in holding}
+            near = {arm: {n for n, when in holding[arm].items() if _within(when, t, GRASP_WINDOW_S)} for arm in holding}
             worst = 0.0
 
             def note(depth: float, body: str, other: str) -> None:
@@ -159,6 +160,12 @@ def replay(states: Path | str, kitchen: object, threshold: float = PENETRATION_M
         return result
     finally:
         pybullet.disconnect(client)
+
+
+def _within(times: np.ndarray, t: float, window: float) -> bool:
+    """Whether any of the sorted ``times`` is within ``window`` of ``t``."""
+    at = int(np.searchsorted(times, t))
+    return any(abs(float(times[i]) - t) <= window for i in (at - 1, at) if 0 <= i < len(times))
 
 
 def _object_body(pybullet, client: int, shape: str, extents: np.ndarray) -> int:
