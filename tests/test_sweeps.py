@@ -94,15 +94,18 @@ def test_pool_and_ray_give_the_same_outcomes_case_by_case(small: Path, tmp_path:
 
 def test_a_reused_process_gives_the_outcome_of_a_fresh_one(small: Path, tmp_path: Path) -> None:
     """The physics carries nothing from one case to the next: a case run after another in the
-    same process (as on a Ray worker) equals the same case in a process of its own."""
+    same process (as on a Ray worker) equals the same case in a process of its own (the pool
+    forks one per case)."""
     from cutpour.sweep_file import load_sweep
     from cutpour.sweeping import _specs
 
     sweep, _, scenario_path, base, loaded = load_sweep(str(small))
     specs = _specs(sweep, base, scenario_path, loaded.kitchen, tmp_path / "out", False, None)
     in_this_process = [run_case(specs[0]), run_case(specs[1])]
-    fresh = list(LocalPool(1).run([specs[1]]))
+    _, folder = small_sweep()
+    fresh = [r for r in _records(folder) if r["id"] == specs[1]["id"]]
     assert _same([in_this_process[1]]) == _same(fresh)
+    assert not (tmp_path / "out" / "cases" / "00001" / "trace.jsonl").exists()  # kept only with --keep
 
 
 def test_a_killed_sweep_resumes_with_every_case_exactly_once(small: Path, tmp_path: Path) -> None:
