@@ -134,7 +134,8 @@ class _Session:
             from .world.camera import Recorder
 
             self.recorder = Recorder(world, options.record, renderer)
-        progress = _Progress(world, self.runner_trace, TreeShape.of(tree.root))
+        shape = TreeShape.of(tree.root)
+        progress = _Progress(world, self.runner_trace, shape) if self.recorder is not None else None
         # the nodes see the world through the robot's senses and actuators, and plan with a
         # kinematic model of their own, which no fault can touch
         context = RunContext(world=RobotInterface(world), robot=RobotModel.pr2(), knowledge=loaded.knowledge,
@@ -147,13 +148,12 @@ class _Session:
             injector.tick()
             if self.states is not None:  # the world as this tick's nodes saw it
                 self.states.record()
+            tip = runner.tip() if self.recorder is not None or options.live is not None else None
             if self.recorder is not None:
-                tip = runner.tip()
                 self.recorder.caption.leaf = tip.name.rsplit("/", 1)[-1] if tip is not None else ""
                 progress.caption(self.recorder.caption, context.clock())
                 self.recorder.tick(context.clock())
             if options.live is not None:
-                tip = runner.tip()
                 cuts = len(world.cuts)
                 what = f"{tip.name.rsplit('/', 1)[-1]}: {tip.feedback_message}" if tip is not None else ""
                 options.live(f"{context.clock():6.1f} s  slices {cuts:2d}  {what}"[:100])
@@ -167,7 +167,7 @@ class _Session:
                         "sim_time_s": round(c.sim_time_s, 3)} for c in world.cuts],
             "pours": pours,
         }
-        failures = failures_from_trace(result.trace, TreeShape.of(tree.root))
+        failures = failures_from_trace(result.trace, shape)
         retries = count_retries(tree.root)
         expect = check_expect(scenario.expect, status, outcome, retries, result.sim_time_s)
         from .kinematics.collision import INFLUENCE_M

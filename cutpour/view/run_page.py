@@ -145,8 +145,11 @@ def run_data(folder: Path, video: Path | None = None) -> dict:
     tree = json.loads(tree_file.read_text()) if tree_file.is_file() else None
     end = float(report.get("sim_time_s", 0.0))
     shape = tree and {n["node"]: n for n in _walk(tree["root"])}
+    events: dict[str, list[dict]] = {}  # each node's events, so each leaf's spans read only its own
+    for event in trace:
+        events.setdefault(event["node"], []).append(event)
     rows = [{"node": leaf, "label": (shape[leaf]["label"] if shape else leaf.rsplit("/", 1)[-1]),
-             "spans": leaf_spans(trace, leaf, end, bool(shape and shape[leaf].get("condition")))}
+             "spans": leaf_spans(events.get(leaf, []), leaf, end, bool(shape and shape[leaf].get("condition")))}
             for leaf in _leaves(tree, trace)]
     series = None
     if (folder / "states.npz").is_file():

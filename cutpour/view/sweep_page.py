@@ -35,11 +35,12 @@ def _placed(scenario: dict) -> dict:
     return {"objects": objects, "base": base.get("xy"), "yaw_deg": base.get("yaw_deg", 0.0)}
 
 
-def _kitchen(scenario_file: Path) -> dict | None:
-    """The kitchen a case's scenario names, as data (surfaces, walls, sink, floor)."""
+def _kitchen(scenario: dict, scenario_file: Path) -> dict | None:
+    """The kitchen a case's scenario (read from ``scenario_file``) names, as data (surfaces,
+    walls, sink, floor)."""
     from ..scenario import _kitchen_path
 
-    reference = (yaml.safe_load(scenario_file.read_text()) or {}).get("kitchen")
+    reference = scenario.get("kitchen")
     path = _kitchen_path(str(reference), scenario_file) if reference else None
     return yaml.safe_load(path.read_text()) if path is not None else None
 
@@ -54,9 +55,9 @@ def sweep_data(folder: Path) -> dict:
     for record in sorted((json.loads(line) for line in lines if line), key=lambda r: r["id"]):
         case = _case_folder(folder, record["id"])
         scenario_file = case / "scenario.yaml"
-        scenario = yaml.safe_load(scenario_file.read_text()) if scenario_file.is_file() else {}
-        if kitchen is None and scenario_file.is_file():
-            kitchen = _kitchen(scenario_file)
+        scenario = (yaml.safe_load(scenario_file.read_text()) or {}) if scenario_file.is_file() else {}
+        if kitchen is None and scenario:
+            kitchen = _kitchen(scenario, scenario_file)
         page = case / "view.html"
         drawn = {k: v for k, v in record["values"].items() if "." in k}  # what the sweep varied
         cases.append({**{k: record.get(k) for k in ("id", "expect_met", "status", "reason", "slices", "poured",
