@@ -17,6 +17,8 @@ from shapely.geometry import Point, box
 from shapely.geometry.base import BaseGeometry
 from shapely.ops import unary_union
 
+from cutpour.kinematics.reproducible import norm
+
 from .sweep_file import Distribution, Sweep, plain, set_path
 
 __all__ = ["Case", "NoPlace", "draw_case", "draw_cases", "standing_region", "STAND_CLEARANCE_M", "MAX_RESAMPLES"]
@@ -134,7 +136,7 @@ def _too_close(scenario: dict, min_distance: float) -> str:
     names = sorted(centres)
     for i, a in enumerate(names):
         for b in names[i + 1:]:
-            gap = float(np.linalg.norm(centres[a] - centres[b]))
+            gap = float(norm(centres[a] - centres[b]))
             if gap < min_distance:
                 return f"the {a} and the {b} are {gap:.3f} m apart, closer than {min_distance} m"
     return ""

@@ -19,6 +19,8 @@ from shapely import affinity
 from shapely.geometry import MultiPoint, Point, box
 from shapely.geometry.base import BaseGeometry
 
+from cutpour.kinematics.reproducible import matmul
+
 from .diagnostics import Diagnostic, Location
 from .knowledge import ObjectKnowledge
 
@@ -67,7 +69,7 @@ def footprint_outline(knowledge: ObjectKnowledge, xy: tuple[float, float], rotat
         return Point(xy).buffer(radius, quad_segs=16)
     half = np.array(knowledge.shape.half_extents())
     corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * half
-    seen = corners @ rotation.T + np.array([*xy, 0.0])
+    seen = matmul(corners, rotation.T) + np.array([*xy, 0.0])
     return MultiPoint(seen[:, :2]).convex_hull
 
 
@@ -89,7 +91,7 @@ def _footprints(scenario, kitchen, knowledge: dict[str, ObjectKnowledge]) -> dic
         if placed.pose is not None:
             rotation = _rotation(0.0, placed.pose.rpy_deg)
             outline = footprint_outline(known, tuple(placed.pose.xyz[:2]), rotation)
-            extent = float(np.abs(rotation @ np.diag(known.shape.half_extents())).sum(axis=1)[2])
+            extent = float(np.abs(matmul(rotation, np.diag(known.shape.half_extents()))).sum(axis=1)[2])
             found[name] = _Footprint(name, outline, placed.pose.xyz[2] - extent, placed.pose.xyz[2] + extent)
         elif placed.on in kitchen.surfaces:
             height = kitchen.surfaces[placed.on].height

@@ -24,6 +24,7 @@ from shapely.geometry import Polygon
 from .base_motion import base_placement, wrap_angle
 from .collision import SAFETY_MARGIN_M, Allowance, CollisionScene, _box_corners
 from .exceptions import MotionError
+from .reproducible import matmul, norm
 
 __all__ = ["plan_base_path", "standable", "free_space", "footprint", "GRID_M"]
 
@@ -63,7 +64,7 @@ def footprint_parts(scene: CollisionScene, positions: np.ndarray, below: float =
     for body in [*scene.links, *scene.held.values()]:
         pose = data.oMi[body.joint] * body.placement
         points = np.asarray(body.geometry.points()) if hasattr(body.geometry, "points") else _corners(body)
-        placed = (pose.rotation @ points.T).T + pose.translation
+        placed = matmul(pose.rotation, points.T).T + pose.translation
         if placed[:, 2].max() < above:
             continue
         under = placed[:, 2] < below
@@ -94,7 +95,7 @@ def _corners(body) -> np.ndarray:
 
 def _from_above(body) -> tuple[Polygon, float, float]:
     """An obstacle's outline seen from above (world) and the heights of its bottom and top."""
-    world = (body.placement.rotation @ _corners(body).T).T + body.placement.translation
+    world = matmul(body.placement.rotation, _corners(body).T).T + body.placement.translation
     return shapely.multipoints(world[:, :2]).convex_hull, float(world[:, 2].min()), float(world[:, 2].max())
 
 
@@ -135,7 +136,7 @@ class _FreeSpace:
             sums, owners = [], []
             for outlines, boxes in self.layers:
                 for outline in outlines:
-                    turned = outline @ turn.T
+                    turned = matmul(outline, turn.T)
                     for corners in boxes:
                         sums.append((corners[:, None, :] - turned[None, :, :]).reshape(-1, 2))
                         owners.append(np.full(len(sums[-1]), len(owners)))
@@ -147,7 +148,7 @@ class _FreeSpace:
                 shapely.prepare(blocked)
             bounds = None
             if self.floor is not None and len(self.base):
-                turned = self.base @ turn.T
+                turned = matmul(self.base, turn.T)
                 bounds = (self.floor[0] - turned[:, 0].min(), self.floor[1] - turned[:, 0].max(),
                           self.floor[2] - turned[:, 1].min(), self.floor[3] - turned[:, 1].max())
             self._cache[k] = (blocked, bounds)
@@ -260,7 +261,7 @@ def _in_the_way(scene: CollisionScene, positions: np.ndarray, pose: np.ndarray, 
         outline, bottom, top = _from_above(body)
         outline = outline.buffer(margin, join_style=2)  # grown as the free space grows it (mitred)
         for part in footprint_parts(scene, positions, top + margin, bottom - margin):
-            placed = shapely.multipoints(part @ turn.T + pose[:2]).convex_hull
+            placed = shapely.multipoints(matmul(part, turn.T) + pose[:2]).convex_hull
             if placed.intersects(outline):
                 names.append(f"the {body.name}")
                 break
@@ -310,7 +311,7 @@ def _search(space: _FreeSpace, turn_free, start: np.ndarray, goal: np.ndarray) -
         _, here = heapq.heappop(frontier)
         at = pose(here)
         # the last leg: straight to the goal at this heading, then the turn to the goal's there
-        if np.linalg.norm(at[:2] - goal[:2]) < 3 * GRID_M and _line_free(space, at[:2], goal[:2], at[2]) \
+        if norm(at[:2] - goal[:2]) < 3 * GRID_M and _line_free(space, at[:2], goal[:2], at[2]) \
                 and turn_free(goal, at[2], at[2] + wrap_angle(goal[2] - at[2])):
             found = here
             break
@@ -326,7 +327,7 @@ def _search(space: _FreeSpace, turn_free, start: np.ndarray, goal: np.ndarray) -
             if step[2] != here[2] and not turn_free(at, at[2], pose(step)[2]):
                 continue
             cost[step], came[step] = new, here
-            rest = float(np.linalg.norm(pose(step)[:2] - goal[:2]))
+            rest = float(norm(pose(step)[:2] - goal[:2]))
             heapq.heappush(frontier, (new + rest, step))
     if found is None:
         return None
@@ -358,7 +359,7 @@ _MAX_STATES = 60000
 
 def _line_free(space: _FreeSpace, a: np.ndarray, b: np.ndarray, yaw: float) -> bool:
     """Whether the base may stand at each pose along the line from ``a`` to ``b`` at ``yaw``."""
-    steps = max(1, math.ceil(float(np.linalg.norm(b - a)) / _CHECK_M))
+    steps = max(1, math.ceil(float(norm(b - a)) / _CHECK_M))
     share = np.arange(steps + 1)[:, None] / steps
     return space.free_along(a[None, :] + share * (b - a)[None, :], yaw)
 

@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from .reproducible import matmul, norm
 from .robot import (PR2_FINGER_JOINTS, PR2_FINGER_OPEN_RAD, PR2_GRIPPER_FRAMES, PR2_TASK_JOINTS, RobotModel,
                     pr2_urdf_path)
 
@@ -235,7 +236,7 @@ class CollisionScene:
         for body in self.links:
             if body.arm == arm and body.name in placements:
                 in_frame = frame.placement.inverse() * placements[body.name]
-                reach = max(reach, float(np.max(np.asarray(body.geometry.points()) @ in_frame.rotation[0]
+                reach = max(reach, float(np.max(matmul(np.asarray(body.geometry.points()), in_frame.rotation[0])
                                                 + in_frame.translation[0])))
         return reach
 
@@ -249,7 +250,7 @@ class CollisionScene:
     def set_obstacles(self, obstacles: Iterable[tuple[str, Shape, pin.SE3]]) -> None:
         """The obstacles (name, shape, pose in the world), replacing those set before. Several
         may share a name (the pieces of a worktop around its sink)."""
-        self.obstacles = [_Body(name, 0, pose.copy(), shape.geometry(), np.zeros(3), float(np.linalg.norm(shape.half)),
+        self.obstacles = [_Body(name, 0, pose.copy(), shape.geometry(), np.zeros(3), float(norm(shape.half)),
                                 np.asarray(shape.half)) for name, shape, pose in obstacles]
         self._obstacle_arrays = None
 
@@ -262,7 +263,7 @@ class CollisionScene:
         """``arm``'s gripper holds object ``name`` at ``in_gripper`` (its pose in the gripper frame)."""
         frame = self.robot.model.frames[self.robot.frame_id(PR2_GRIPPER_FRAMES[arm])]
         self.held[arm] = _Body(name, frame.parentJoint, frame.placement * in_gripper, shape.geometry(), np.zeros(3),
-                               float(np.linalg.norm(shape.half)), np.asarray(shape.half), arm=arm,
+                               float(norm(shape.half)), np.asarray(shape.half), arm=arm,
                                group=f"{arm} held")
         self._pair_cache.clear()
         self._reach = self._joint_reach()
@@ -332,7 +333,7 @@ class CollisionScene:
         waypoints = np.atleast_2d(np.asarray(waypoints, dtype=float))
         configs = [waypoints[0]]
         for a, b in zip(waypoints[:-1], waypoints[1:]):
-            sweep = float(np.abs(b - a) @ self._reach)
+            sweep = float(matmul(np.abs(b - a), self._reach))
             n = max(1, math.ceil(sweep / CHECK_STEP_M))
             configs.extend(a + (b - a) * (k / n) for k in range(1, n + 1))
         return configs
@@ -353,8 +354,8 @@ class CollisionScene:
                     continue
                 jacobian = pin.getJointJacobian(model, data, joint, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
                 lever = point - data.oMi[joint].translation
-                linear = jacobian[:3] - pin.skew(lever) @ jacobian[3:]
-                row += sign * (near.normal @ linear)
+                linear = jacobian[:3] - matmul(pin.skew(lever), jacobian[3:])
+                row += sign * matmul(near.normal, linear)
             rows.append(-row)
             aim = near.floor_m + (AIM_ABOVE_MARGIN_M if near.floor_m == SAFETY_MARGIN_M else 0.0)
             bounds.append(_DAMPER * (near.distance_m - aim))
@@ -390,8 +391,8 @@ class CollisionScene:
                 if jid not in model.supports[body.joint]:
                     continue
                 chain = [j for j in model.supports[body.joint] if j > jid]
-                length = sum(np.linalg.norm(model.jointPlacements[j].translation) for j in chain)
-                length += np.linalg.norm(body.placement.act(body.center)) + body.radius
+                length = sum(norm(model.jointPlacements[j].translation) for j in chain)
+                length += norm(body.placement.act(body.center)) + body.radius
                 longest = max(longest, length)
             reach[joint.idx_v] = longest
         return reach

@@ -9,6 +9,7 @@ import numpy as np
 import pinocchio as pin
 
 from .exceptions import ShapeError
+from .reproducible import dot, matmul
 from .robot import RobotModel
 
 __all__ = ["FrameTask"]
@@ -78,15 +79,15 @@ class FrameTask:
         frame_to_target = pin.updateFramePlacement(model, data, fid).actInv(self.target)
         error = pin.log6(frame_to_target).vector
         # T -> T exp(v) gives log6(exp(-v) T^-1 T_t) = e - Jlog6(T_t^-1 T) v to first order.
-        jac = pin.Jlog6(frame_to_target.inverse()) @ pin.getFrameJacobian(model, data, fid, pin.LOCAL)
+        jac = matmul(pin.Jlog6(frame_to_target.inverse()), pin.getFrameJacobian(model, data, fid, pin.LOCAL))
         offset = frame_to_target.translation
         if self._unweighted:
             angles = error[3:]
-            return jac, error, math.sqrt(offset @ offset), math.sqrt(angles @ angles)
+            return jac, error, math.sqrt(dot(offset, offset)), math.sqrt(dot(angles, angles))
         angles = error[3:].copy()
         angles[self._free_rotation] = 0.0
-        position_error = math.sqrt(offset @ offset)
-        rotation_error = math.sqrt(angles @ angles)
+        position_error = math.sqrt(dot(offset, offset))
+        rotation_error = math.sqrt(dot(angles, angles))
         rows, weights = self._rows, self._weights
         return jac[rows] * weights[:, None], error[rows] * weights, position_error, rotation_error
 

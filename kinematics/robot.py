@@ -19,6 +19,7 @@ import numpy as np
 import pinocchio as pin
 
 from .exceptions import ShapeError, UnknownNameError
+from .reproducible import arctan2
 
 __all__ = [
     "RobotModel",
@@ -257,7 +258,7 @@ class RobotModel:
         """Joint positions of configuration ``q``; continuous joints unwrapped next to ``near``."""
         p = np.empty(self.model.nv)
         p[self._single_v] = q[self._single_q]
-        angles = np.arctan2(q[self._cont_q + 1], q[self._cont_q])
+        angles = arctan2(q[self._cont_q + 1], q[self._cont_q])
         if near is not None:
             ref = near[self._cont_v]
             angles = angles + 2 * math.pi * np.round((ref - angles) / (2 * math.pi))

@@ -18,6 +18,7 @@ from .frame_task import FrameTask
 from .limits import ConfigurationLimit, VelocityLimit, box_bounds
 from .posture_task import PostureTask
 from .qp import DEFAULT_SOLVER, solve_box_qp
+from .reproducible import dot, matmul
 from .robot import RobotModel
 
 __all__ = ["solve_ik", "build_qp", "StepQP"]
@@ -67,10 +68,10 @@ def build_qp(
         jac = np.vstack(jacobians)
         err = np.concatenate(errors)
     jac_t = jac.T
-    cost = float(err @ err)
-    hessian = jac_t @ jac
+    cost = dot(err, err)
+    hessian = matmul(jac_t, jac)
     hessian += (damping + error_damping * cost) * robot.identity
-    linear = jac_t @ err
+    linear = matmul(jac_t, err)
     linear *= -gain
     return StepQP(hessian, linear, cost, position_error, rotation_error)
 

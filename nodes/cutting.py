@@ -31,6 +31,7 @@ from cutpour.kinematics import (
     pose_from_xyz_rpy,
 )
 from cutpour.registry import Param
+from cutpour.kinematics.reproducible import dot, matmul, norm
 
 from .base import Leaf
 from .pouring import beside_target, side_pickup, tilt_approach_segments
@@ -119,8 +120,8 @@ def _reachable_top_grasp(leaf: Leaf, arm: str, thing: Any, grasp: pin.SE3,
     rise = _pregrasp_height(thing)
     for flip in (0.0, math.pi):
         for tip in (0.0, math.radians(20), -math.radians(20), math.radians(35), -math.radians(35)):
-            turn = pin.rpy.rpyToMatrix(flip, 0.0, 0.0) @ pin.rpy.rpyToMatrix(0.0, tip, 0.0)
-            candidate = adjust(pin.SE3(grasp.rotation @ turn, grasp.translation))
+            turn = matmul(pin.rpy.rpyToMatrix(flip, 0.0, 0.0), pin.rpy.rpyToMatrix(0.0, tip, 0.0))
+            candidate = adjust(pin.SE3(matmul(grasp.rotation, turn), grasp.translation))
             way_in = pin.SE3(candidate.rotation, candidate.translation - rise * candidate.rotation[:, 0])
             lifted = pin.SE3(candidate.rotation, candidate.translation + [0.0, 0.0, LIFT_M])
             results = []
@@ -142,7 +143,7 @@ def top_pickup(leaf: Leaf, arm: str, thing: Any, pose: pin.SE3, reach: bool = Tr
     from where the robot stands."""
     floor_z, into = surface_height(leaf, surface_under(leaf, pose)), GRASP_TIPS_INTO_M
     if thing.knowledge.tool is not None:
-        floor_z, into = pose.translation[2] - float(np.abs(pose.rotation[2]) @ thing.half), 0.0
+        floor_z, into = pose.translation[2] - float(matmul(np.abs(pose.rotation[2]), thing.half)), 0.0
 
     def clear(candidate: pin.SE3) -> pin.SE3:
         return clear_of_surface(leaf, arm, candidate, _width_across(thing, pose, candidate), floor_z, into)
@@ -153,8 +154,8 @@ def top_pickup(leaf: Leaf, arm: str, thing: Any, pose: pin.SE3, reach: bool = Tr
 
 def _width_across(thing: Any, pose: pin.SE3, grasp: pin.SE3) -> float:
     """The object's extent between the fingers of ``grasp`` (along its closing axis, m)."""
-    axes = pose.rotation.T @ grasp.rotation[:, 1]
-    return float(np.abs(axes) @ (2 * np.asarray(thing.half)))
+    axes = matmul(pose.rotation.T, grasp.rotation[:, 1])
+    return float(matmul(np.abs(axes), 2 * np.asarray(thing.half)))
 
 
 def _pregrasp_height(thing: Any) -> float:
@@ -171,7 +172,7 @@ def handle_to_robot(world: Any, food: Any) -> bool:
     """Whether the blade must be turned half a turn from the food's axes for the knife's
     handle (edge frame +y) to point towards the robot: the natural way to hold it."""
     pose = world.detect(food.name)
-    return bool(pose.rotation[:, 1] @ (world.base.translation - pose.translation) < 0)
+    return bool(matmul(pose.rotation[:, 1], world.base.translation - pose.translation) < 0)
 
 
 def blade_target(world: Any, food: Any, at: np.ndarray, height: float, turned: bool) -> pin.SE3:
@@ -179,7 +180,7 @@ def blade_target(world: Any, food: Any, at: np.ndarray, height: float, turned: b
     blade across the food (along its y), turned half a turn about the vertical if ``turned``."""
     pose = world.detect(food.name)
     along = float(pose.actInv(np.asarray(at, dtype=float))[0])  # the cut point on today's body
-    rotation = pose.rotation @ pin.rpy.rpyToMatrix(0.0, 0.0, math.pi) if turned else pose.rotation
+    rotation = matmul(pose.rotation, pin.rpy.rpyToMatrix(0.0, 0.0, math.pi)) if turned else pose.rotation
     return pin.SE3(rotation, pose * np.array([along, 0.0, height]))
 
 
@@ -233,7 +234,7 @@ class ResolveCut(ResolverLeaf):
             if not candidates:
                 raise NodeFailure(f"no {cut.tool} in the scene to cut the {food.name} with")
             here = world.detect(food.name).translation
-            tool = min(candidates, key=lambda n: np.linalg.norm(world.detect(n).translation - here))
+            tool = min(candidates, key=lambda n: norm(world.detect(n).translation - here))
         scene_object(self, tool)
         arm = self.value("arm")
         free = [a for a in ("right", "left") if world.holding(a) in (None, tool)]
@@ -470,7 +471,7 @@ class ResolveCut(ResolverLeaf):
         half = food.half
         left = world.base.rotation[:, 1]
         ends = {sign: pose * np.array([sign * half[0], 0.0, 0.0]) for sign in (1.0, -1.0)}
-        score = {sign: float((p - world.base.translation) @ left) for sign, p in ends.items()}
+        score = {sign: float(matmul(p - world.base.translation, left)) for sign, p in ends.items()}
         hold_sign = max(score, key=score.get) if hold_arm == "left" else min(score, key=score.get)
         if far_end:
             hold_sign = -hold_sign
@@ -753,11 +754,11 @@ def hold_grasp(leaf: Leaf, arm: str, food: Any, pose: pin.SE3, x: float) -> tupl
     point = pose * np.array([x, 0.0, 0.0])
     inward = -math.copysign(1.0, x) * pose.rotation[:, 0]
     inward[2] = 0.0
-    inward /= max(np.linalg.norm(inward), 1e-9)
+    inward /= max(norm(inward), 1e-9)
     for lean in HOLD_LEANS_DEG:
         approach = np.array([0.0, 0.0, -math.cos(math.radians(lean))]) + math.sin(math.radians(lean)) * inward
-        closing = pose.rotation[:, 1] - (pose.rotation[:, 1] @ approach) * approach
-        closing /= np.linalg.norm(closing)
+        closing = pose.rotation[:, 1] - dot(pose.rotation[:, 1], approach) * approach
+        closing /= norm(closing)
         grasp = pin.SE3(np.column_stack([approach, closing, np.cross(approach, closing)]), point)
         grasp = clear_of_surface(leaf, arm, grasp, _width_across(food, pose, grasp),
                                  surface_height(leaf, surface_under(leaf, pose)), GRASP_TIPS_INTO_M)
@@ -879,7 +880,7 @@ class Approach(_BladeLeaf):
         plan = self.reach_for(
             arm, line, move, can_slice_from, f"{what}: no arm configuration over the slice can cut straight down",
             seed=int(self.value("slice")["index"]), velocity_scale=SPEED["velocity_scale"],
-            try_line=lambda: np.linalg.norm(self.frame_pose(frame).translation - up.translation) <= 0.08,
+            try_line=lambda: norm(self.frame_pose(frame).translation - up.translation) <= 0.08,
             starts=[over] if over is not None else [],
         )
         return [Segment(what, plan)]
@@ -1049,7 +1050,7 @@ class ParkArms(MotionLeaf):
         here = frame_pose(self, gripper, start)
         back = self.world.base.translation - here.translation
         back[2] = 0.0
-        back /= max(float(np.linalg.norm(back)), 1e-9)
+        back /= max(float(norm(back)), 1e-9)
         up = np.array([0.0, 0.0, PARK_RISE_M])
         hand_parked = frame_pose(self, gripper, np.where(mask, parked, start))
         points = [here.translation + offset for offset in
@@ -1181,7 +1182,7 @@ class Place(MotionLeaf):
                     continue
                 chosen.append(ways)
                 if k > 0:
-                    moved = float(np.linalg.norm(spot.translation[:2] - start.translation[:2]))
+                    moved = float(norm(spot.translation[:2] - start.translation[:2]))
                     self.done = f"the {name} put down {moved * 100:.0f} cm beside where it was taken"
                 return trajectory
             raise first

@@ -36,6 +36,7 @@ from .base import HeldThing, Leaf, MissingInput
 from .collisions import Contacts, Guard
 from cutpour.kinematics.collision import INFLUENCE_M
 from cutpour.kinematics.joint_planner import plan_joint_path
+from cutpour.kinematics.reproducible import arccos, dot, matmul, norm
 
 __all__ = ["MotionLeaf", "ResolverLeaf", "Segment", "NodeFailure", "down_pose", "scene_object", "gripper_reach",
            "level_unit", "level_axes", "looked_at", "first_that_plans", "reach_each", "frame_pose", "held_pose", "close_on", "SPEED", "REACH_TOLERANCE",
@@ -118,8 +119,8 @@ def down_pose(point: np.ndarray, closing: np.ndarray) -> pin.SE3:
     """A gripper pose pointing straight down at ``point``, fingers closing along ``closing``."""
     x = np.array([0.0, 0.0, -1.0])
     y = np.asarray(closing, dtype=float)
-    y = y - (y @ x) * x
-    y /= np.linalg.norm(y)
+    y = y - dot(y, x) * x
+    y /= norm(y)
     return pin.SE3(np.column_stack([x, y, np.cross(x, y)]), np.asarray(point, dtype=float))
 
 
@@ -133,15 +134,15 @@ PATH_TOLERANCE_M = 1e-3
 def level_unit(vector: np.ndarray) -> np.ndarray | None:
     """``vector`` made level (its z dropped) and of unit length; None when it is (nearly) vertical."""
     level = np.array([vector[0], vector[1], 0.0])
-    norm = float(np.linalg.norm(level))
-    return level / norm if norm > 1e-6 else None
+    length = norm(level)
+    return level / length if length > 1e-6 else None
 
 
 def level_axes(pose: pin.SE3) -> list[np.ndarray]:
     """The axes of ``pose``'s frame that a motion can come in level along (unit, level): not
     those within 30 degrees of vertical."""
     axes = [np.array([axis[0], axis[1], 0.0]) for axis in pose.rotation.T]
-    return [axis / np.linalg.norm(axis) for axis in axes if np.linalg.norm(axis) >= 0.5]
+    return [axis / norm(axis) for axis in axes if norm(axis) >= 0.5]
 
 
 def gripper_reach(leaf: Leaf, arm: str, pose_world: pin.SE3, iterations: int = 300) -> Any:
@@ -215,7 +216,7 @@ def looked_at(world: Any, name: str, looks: int = LOOKS) -> pin.SE3:
     yaw = np.mean(np.unwrap([math.atan2(p.rotation[1, 0], p.rotation[0, 0]) for p in poses]))
     first = poses[0].rotation
     turn = pin.rpy.rpyToMatrix(0.0, 0.0, yaw - math.atan2(first[1, 0], first[0, 0]))
-    return pin.SE3(turn @ first, position)
+    return pin.SE3(matmul(turn, first), position)
 
 
 def first_that_plans(segments: list["Segment"]) -> Callable[[np.ndarray], Any]:
@@ -298,9 +299,9 @@ class MotionLeaf(Leaf):
         for arm, held in self._carried_with_contents():
             rows = positions[np.unique(np.linspace(0, len(positions) - 1, _UPRIGHT_SAMPLES).round().astype(int))]
             # the base only turns about the vertical: the tilt in its frame is the tilt
-            ups = [(self.robot.frame_pose(q, PR2_GRIPPER_FRAMES[arm]).rotation @ held.in_gripper.rotation)[2, 2]
+            ups = [matmul(self.robot.frame_pose(q, PR2_GRIPPER_FRAMES[arm]).rotation, held.in_gripper.rotation)[2, 2]
                    for q in rows]
-            tilts = np.degrees(np.arccos(np.clip(ups, -1.0, 1.0)))
+            tilts = np.degrees(arccos(np.clip(ups, -1.0, 1.0)))
             if tilts.max() > max(CARRY_TILT_MAX_DEG, tilts[0] + 1.0):
                 return (f"it would tip the {held.name} {tilts.max():.0f} deg with {world.beads_seen(held.name)} beads "
                         f"in it (at most {CARRY_TILT_MAX_DEG:.0f} deg while carried)")
@@ -478,7 +479,7 @@ class MotionLeaf(Leaf):
         kin, mask = self.robot, self.arm_mask(arm)
         to_robot = self.world.base.translation - goal_world.translation
         sides = [level for axis in level_axes(goal_world) for level in (axis, -axis)]
-        sides.sort(key=lambda side: -float(side @ to_robot))
+        sides.sort(key=lambda side: -float(matmul(side, to_robot)))
         vias = [goal_world.translation + [0.0, 0.0, h] for h in SWING_OVER_M]
         vias += [goal_world.translation + SIDE_IN_M * side for side in sides]
 

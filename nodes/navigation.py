@@ -16,6 +16,7 @@ from cutpour.kinematics import MotionError
 from cutpour.kinematics.base_motion import base_path, wrap_angle
 from cutpour.kinematics.base_planner import plan_base_path
 from cutpour.registry import Param
+from cutpour.kinematics.reproducible import matmul, norm
 
 from .base import Leaf, MissingInput
 from .collisions import allowance, planning_scene, surface_under
@@ -56,7 +57,7 @@ class MoveBase(Leaf):
             self.goal = _pose_of(self.value("pose"))
             world = self.world
             start = here_pose(world)
-            if np.linalg.norm(self.goal[:2] - start[:2]) < ARRIVED_M and abs(wrap_angle(self.goal[2] - start[2])) < ARRIVED_RAD:
+            if norm(self.goal[:2] - start[:2]) < ARRIVED_M and abs(wrap_angle(self.goal[2] - start[2])) < ARRIVED_RAD:
                 return  # already there
             scene, poses = planning_scene(self)
             kitchen = self.context.kitchen
@@ -78,7 +79,7 @@ class MoveBase(Leaf):
             self.feedback_message = "driving"
             return Status.RUNNING
         here = here_pose(self.world)
-        off = float(np.linalg.norm(here[:2] - self.goal[:2]))
+        off = float(norm(here[:2] - self.goal[:2]))
         turn = abs(wrap_angle(here[2] - self.goal[2]))
         if off > ARRIVED_M or turn > ARRIVED_RAD:
             self.feedback_message = f"the base stopped {off * 1000:.0f} mm and {math.degrees(turn):.0f} deg from its goal"
@@ -103,7 +104,7 @@ CARRY_SPEED = {"linear_speed": 0.15, "velocity_scale": 0.5}
 
 def height_range(seen: Any, pose: pin.SE3) -> tuple[float, float]:
     """The heights of an object's lowest and highest points (its box's corners) at ``pose`` (m)."""
-    reach = float(np.abs(pose.rotation[2, :]) @ np.asarray(seen.half, dtype=float))
+    reach = float(matmul(np.abs(pose.rotation[2, :]), np.asarray(seen.half, dtype=float)))
     return float(pose.translation[2]) - reach, float(pose.translation[2]) + reach
 
 
@@ -143,7 +144,7 @@ class Carry(MotionLeaf):
         # straight up; an arm at the end of its reach may only get up drawn back towards the robot
         back = world.base.translation - here.translation
         back[2] = 0.0
-        back /= max(float(np.linalg.norm(back)), 1e-9)
+        back /= max(float(norm(back)), 1e-9)
         goals = [pin.SE3(here.rotation, here.translation + np.array([0.0, 0.0, rise]) + d * back)
                  for d in CARRY_DRAW_BACK_M]
         what = f"lift the {held.name} {rise * 100:.0f} cm to carry it"

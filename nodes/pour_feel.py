@@ -17,6 +17,7 @@ from collections.abc import Callable
 import numpy as np
 
 from cutpour.world.scene import FORCE_RESOLUTION_N, GRAVITY_M_S2
+from cutpour.kinematics.reproducible import matmul
 
 __all__ = ["GRAVITY_M_S2", "WristScale", "PourFeel", "FLOW_CHANGE_BEADS_S2", "FLOW_FELT_BEADS",
            "FLOW_FELT_NOISE", "STILL_BEADS", "EMPTY_BEADS", "STOP_MARGIN_BEADS", "FLOW_WINDOW_S",
@@ -81,8 +82,8 @@ class WristScale:
     def _filter(self, z: float, dt: float) -> None:
         f = np.array([[1.0, dt], [0.0, 1.0]])
         g = np.array([[dt * dt / 2.0], [dt]])
-        x = f @ self._x
-        p = f @ self._p @ f.T + FLOW_CHANGE_BEADS_S2 ** 2 * (g @ g.T)
+        x = matmul(f, self._x)
+        p = matmul(matmul(f, self._p), f.T) + FLOW_CHANGE_BEADS_S2 ** 2 * matmul(g, g.T)
         s = p[0, 0] + self.noise ** 2
         k = p[:, 0] / s
         self._x = x + k * (z - x[0])

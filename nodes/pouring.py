@@ -30,6 +30,7 @@ from cutpour.kinematics.collision import TOUCH
 from cutpour.registry import Param
 
 from cutpour.knowledge import Contents
+from cutpour.kinematics.reproducible import matmul, norm
 
 from .base import Leaf
 from .pour_feel import EMPTY_BEADS, FLOW_WINDOW_S, PourFeel, WristScale
@@ -150,9 +151,9 @@ def side_grasp(world: Any, thing: Any, pose: pin.SE3, toward: np.ndarray | None 
         toward = pose.translation - world.base.translation
     toward = np.array([toward[0], toward[1], 0.0])
     pitch = math.radians(SIDE_GRASP_PITCH_DEG)
-    x = toward / np.linalg.norm(toward) * math.cos(pitch) + np.array([0.0, 0.0, -math.sin(pitch)])
+    x = toward / norm(toward) * math.cos(pitch) + np.array([0.0, 0.0, -math.sin(pitch)])
     y = np.cross([0.0, 0.0, 1.0], x)
-    y /= np.linalg.norm(y)
+    y /= norm(y)
     point = pose.translation + np.array([0.0, 0.0, -total / 2 + 0.55 * body])
     return pin.SE3(np.column_stack([x, y, np.cross(x, y)]), point)
 
@@ -166,8 +167,8 @@ def side_pickup(world: Any, thing: Any, pose: pin.SE3, pour_direction: np.ndarra
     ways = [None]
     if pour_direction is not None:
         from_robot = pose.translation - world.base.translation
-        cosine = float(pour_direction[:2] @ from_robot[:2]) / (np.linalg.norm(pour_direction[:2]) *
-                                                               np.linalg.norm(from_robot[:2]))
+        cosine = float(matmul(pour_direction[:2], from_robot[:2])) / (norm(pour_direction[:2]) *
+                                                               norm(from_robot[:2]))
         if cosine > math.cos(math.radians(AWAY_GRASP_MAX_TURN_DEG)):
             ways.insert(0, np.asarray(pour_direction, dtype=float))
     for k, toward in enumerate(ways):
@@ -184,7 +185,7 @@ def fingers_clear(grasp: pin.SE3, direction: np.ndarray) -> bool:
     """Whether a side grasp (gripper pose) points within FINGERS_CLEAR_DEG of the pour's
     ``direction``: no finger, nor the palm, between the source and the target."""
     pointing = grasp.rotation[:2, 0]
-    return float(pointing @ direction[:2]) >= math.cos(math.radians(FINGERS_CLEAR_DEG)) * float(np.linalg.norm(pointing))
+    return float(matmul(pointing, direction[:2])) >= math.cos(math.radians(FINGERS_CLEAR_DEG)) * float(norm(pointing))
 
 
 def pour_turn(grasp: pin.SE3, direction: np.ndarray) -> float:
@@ -200,7 +201,7 @@ def _direction(world: Any, side: str, target_pose: pin.SE3) -> np.ndarray:
     the robot sees it: front is between the robot and the target."""
     away = target_pose.translation - world.base.translation
     away[2] = 0.0
-    away /= np.linalg.norm(away)
+    away /= norm(away)
     left = np.cross([0.0, 0.0, 1.0], away)
     return {"front": away, "back": -away, "left": -left, "right": left}[side]
 
@@ -237,8 +238,8 @@ def lip_drop(source: Any, target: Any, direction: np.ndarray, angle: float, upri
     the target's axis (m; 0 when nothing of it is over the target)."""
     lip = lip_in_source(source, direction, upright).translation
     axis = np.cross([0.0, 0.0, 1.0], direction)
-    turn = pin.exp3(axis / np.linalg.norm(axis) * angle)
-    relative = (_outline(source) - lip) @ (turn @ upright).T  # world axes, from the lip
+    turn = pin.exp3(axis / norm(axis) * angle)
+    relative = matmul(_outline(source) - lip, matmul(turn, upright).T)  # world axes, from the lip
     _, _, t_body = container_geometry(target)
     over = np.linalg.norm(relative[:, :2] + lip_xy[:2], axis=1) < t_body + RIM_MARGIN_M / 2
     return float(max(0.0, -relative[over, 2].min())) if over.any() else 0.0
@@ -271,7 +272,7 @@ def lip_pose(world: Any, source: Any, target: Any, direction: np.ndarray, uprigh
     bottom to clear the rim. The source's knowledge may say otherwise (:func:`approach_offset`)."""
     _, t_height, _ = container_geometry(target)
     top = looked_at(world, target.name).translation + np.array([0.0, 0.0, t_height / 2])
-    return pin.SE3(upright, top + _pour_frame(direction) @ approach_offset(source, target, direction, upright))
+    return pin.SE3(upright, top + matmul(_pour_frame(direction), approach_offset(source, target, direction, upright)))
 
 
 def tilt_waypoints(world: Any, source: Any, target: Any, direction: np.ndarray, angle: float, upright: pin.SE3,
@@ -287,7 +288,7 @@ def tilt_waypoints(world: Any, source: Any, target: Any, direction: np.ndarray, 
     # while it turns, the lip moves in over the opening: what trickles out last drops straight
     # down from it (the source's body swings up and away faster than the lip moves in); a
     # tilt-approach pose from the source's knowledge is kept as it is given
-    inward = max(0.0, -float(lip_xy[:2] @ direction[:2]) - (t_open - POUR_INSET_M))
+    inward = max(0.0, -float(matmul(lip_xy[:2], direction[:2])) - (t_open - POUR_INSET_M))
     if "tilt_approach" in source.knowledge.poses:
         inward = 0.0
     tipped = tilted(upright, direction, angle)
@@ -322,13 +323,13 @@ def lip_in_source(source: Any, direction: np.ndarray, upright: np.ndarray) -> pi
     """The lip of the source's opening towards ``direction`` (world), in the source's frame,
     the source upright at orientation ``upright``."""
     opening, height, _ = container_geometry(source)
-    return pin.SE3(np.eye(3), upright.T @ (opening * direction) + np.array([0.0, 0.0, height / 2]))
+    return pin.SE3(np.eye(3), matmul(upright.T, opening * direction) + np.array([0.0, 0.0, height / 2]))
 
 
 def tilted(pose: pin.SE3, direction: np.ndarray, angle: float) -> pin.SE3:
     """``pose`` turned by ``angle`` about the horizontal axis that tips its top towards ``direction``."""
     axis = np.cross([0.0, 0.0, 1.0], direction)
-    return pin.SE3(pin.exp3(axis / np.linalg.norm(axis) * angle) @ pose.rotation, pose.translation)
+    return pin.SE3(matmul(pin.exp3(axis / norm(axis) * angle), pose.rotation), pose.translation)
 
 
 def pour_lines(start: pin.SE3, turns: list[tuple[pin.SE3, dict]], emptied: pin.SE3 | None) -> list[tuple[pin.SE3, dict]]:
@@ -405,7 +406,7 @@ class ResolvePour(ResolverLeaf):
         arm, shunned = self.value("arm"), self.value("not_arm")
         where = world.detect(source.name).translation
         free = sorted((a for a in ("right", "left") if world.holding(a) is None and a != shunned),  # nearer first
-                      key=lambda a: np.linalg.norm(frame_pose(self, PR2_GRIPPER_FRAMES[a]).translation - where))
+                      key=lambda a: norm(frame_pose(self, PR2_GRIPPER_FRAMES[a]).translation - where))
         arms = [holder] if holder else (free if arm == "auto" or arm == shunned else [arm])
         if not arms:
             raise NodeFailure("no free arm to pour with" + (f" but the {shunned} one" if shunned else ""))
@@ -616,8 +617,8 @@ class ResolvePour(ResolverLeaf):
                     base on the way from ``take`` to ``stand``."""
                     toward = where[:2] - take[:2]
                     carried = base_placement(stand) * base_placement(take).inverse()
-                    pointing = (carried.rotation.T @ direction)[:2]
-                    cosine = float(toward @ pointing) / max(float(np.linalg.norm(toward) * np.linalg.norm(pointing)), 1e-9)
+                    pointing = matmul(carried.rotation.T, direction)[:2]
+                    cosine = float(matmul(toward, pointing)) / max(float(norm(toward) * norm(pointing)), 1e-9)
                     return cosine > math.cos(math.radians(AWAY_GRASP_MAX_TURN_DEG))
 
                 for take in [t for t in takes if away(t)][:TAKE_PLACES_TRIED]:
@@ -692,7 +693,7 @@ class ResolvePour(ResolverLeaf):
         carried = pin.SE3.Identity()
         if grasp_from is not None:
             carried = world.base * base_placement(grasp_from).inverse()
-        self._take_direction = carried.rotation.T @ direction
+        self._take_direction = matmul(carried.rotation.T, direction)
         self._take_joints = None
         away = self._take_direction if beside_target(source, target, direction) else None
         takes = []
@@ -720,8 +721,8 @@ class ResolvePour(ResolverLeaf):
             # in the hand (turning the gripper where it is would move the source in it by up
             # to twice its radius, and every pose planned from it with it)
             axis = source_pose.translation
-            grasp = pin.SE3(turn @ grasp.rotation, axis + turn @ (grasp.translation - axis))
-            source_pose = pin.SE3(turn @ source_pose.rotation, axis)
+            grasp = pin.SE3(matmul(turn, grasp.rotation), axis + matmul(turn, grasp.translation - axis))
+            source_pose = pin.SE3(matmul(turn, source_pose.rotation), axis)
             self._turn_deg = math.degrees(yaw)
         lip = lip_in_source(source, direction, source_pose.rotation)
         lip_in_gripper = grasp.actInv(source_pose * lip)
@@ -875,7 +876,7 @@ class Tilt(MotionLeaf):
         # look before tipping: the lip must be where the target, as seen now, wants it
         upright = held_pose(self, arm).rotation
         wanted = lip_pose(world, source, target, direction, upright).translation
-        off = float(np.linalg.norm(wanted - self.frame_pose(frame).translation))
+        off = float(norm(wanted - self.frame_pose(frame).translation))
         if off > TARGET_TOLERANCE_M:
             raise NodeFailure(f"the {target.name} is not where the {source.name} was brought: {off * 1000:.0f} mm off")
         flow_deg = float(plan["angle_deg"])
@@ -917,7 +918,7 @@ class Tilt(MotionLeaf):
     def tipped_deg(self) -> float:
         """How far the source is tipped from upright now (deg)."""
         z = self.frame_pose(self._frame).rotation[:, 2]
-        return math.degrees(math.acos(float(np.clip(z @ self._upright_z, -1.0, 1.0))))
+        return math.degrees(math.acos(float(np.clip(matmul(z, self._upright_z), -1.0, 1.0))))
 
     def _weighed(self) -> None:
         """Tipped short of the flow: weigh what it holds (what was read since the tilt began),
@@ -1185,7 +1186,7 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
     upright = held_pose(leaf, arm).rotation
     if plan.get("turn_deg"):
         # turned in the hand on the way so that the gripper points where it pours
-        upright = pin.rpy.rpyToMatrix(0.0, 0.0, pour_turn(leaf.frame_pose(leaf.gripper(arm)), direction)) @ upright
+        upright = matmul(pin.rpy.rpyToMatrix(0.0, 0.0, pour_turn(leaf.frame_pose(leaf.gripper(arm)), direction)), upright)
     frame = lip_frame(arm)
     leaf.robot.add_tool_frame(frame, leaf.gripper(arm),
                               leaf.memory.grasps[arm].in_gripper * lip_in_source(source, direction, upright))
@@ -1229,7 +1230,7 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
 
     down = leaf.line_to(arm, frame, goal, f"lower the {source.name}", linear_speed=0.15, velocity_scale=slow)
     here = leaf.frame_pose(frame)
-    if np.linalg.norm(here.translation[:2] - above.translation[:2]) < 0.02:
+    if norm(here.translation[:2] - above.translation[:2]) < 0.02:
         return [Segment(what, plan_above), down]
     # first straight up to the travel height (a straight carry keeps the source upright)
     travel = max(above.translation[2], here.translation[2]) + 0.05

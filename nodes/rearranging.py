@@ -17,6 +17,7 @@ import numpy as np
 import pinocchio as pin
 
 from cutpour.scene_checks import basin_outline, footprint_outline, surface_outline
+from cutpour.kinematics.reproducible import norm
 
 from .collisions import surface_under
 from .motion import NodeFailure, level_axes
@@ -126,7 +127,7 @@ def nearer_spots(leaf: Any, name: str, stands: list[np.ndarray]) -> list[np.ndar
             if any(outline.distance(o) < NEARER_CLEAR_M for o in others):
                 continue
             spots.append(np.array([xy[0], xy[1], pose.translation[2]]))
-    spots.sort(key=lambda s: float(np.linalg.norm(s[:2] - pose.translation[:2])))
+    spots.sort(key=lambda s: float(norm(s[:2] - pose.translation[:2])))
     return spots
 
 

@@ -23,6 +23,7 @@ from shapely.geometry import box
 from cutpour.kinematics.base_motion import base_placement
 from cutpour.kinematics.base_planner import standable
 from cutpour.scene_checks import PR2_BASE_HALF_M, surface_outline
+from cutpour.kinematics.reproducible import norm
 
 from .collisions import planning_scene, surface_under
 
@@ -109,7 +110,7 @@ def stand_candidates(leaf: Any, points: list[np.ndarray], side_to: tuple[str, ..
                     found.append((turn != 0.0, np.array([x, y, yaw])))
                     break
     # facing the worktop first: a side to it only where no facing place will do
-    found.sort(key=lambda p: (p[0], float(np.linalg.norm(p[1][:2] - here[:2]))))
+    found.sort(key=lambda p: (p[0], float(norm(p[1][:2] - here[:2]))))
     return [here] + [pose for _, pose in found]
 
 
@@ -163,7 +164,7 @@ def from_shoulders(leaf: Any, stand: np.ndarray, point: np.ndarray, arm: str | N
     base = base_placement(stand)
     shoulders = [(base * leaf.robot.frame_pose(leaf.world.joint_positions(), f"{side[0]}_shoulder_pan_link")).translation
                  for side in ((arm,) if arm else ("right", "left"))]
-    return min(float(np.linalg.norm((point - s)[:2])) for s in shoulders)
+    return min(float(norm((point - s)[:2])) for s in shoulders)
 
 
 def from_the_nearest(leaf: Any, nearest: tuple[np.ndarray, list[str]] | None, candidates: list[np.ndarray],

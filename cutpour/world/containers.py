@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from cutpour.knowledge import Container
+from cutpour.kinematics.reproducible import matmul, norm
 
 __all__ = ["container_mesh", "container_pieces", "floor_thickness_for"]
 
@@ -96,11 +97,11 @@ def _obj_text(pieces) -> str:
         for face in faces:
             points = corners[list(face)]
             normal = np.cross(points[1] - points[0], points[2] - points[0])
-            if np.linalg.norm(normal) < 1e-12:  # a degenerate first triangle: use the face's spread
+            if norm(normal) < 1e-12:  # a degenerate first triangle: use the face's spread
                 normal = np.cross(points[2] - points[0], points[-1] - points[0])
-            if np.dot(normal, points.mean(axis=0) - centroid) < 0:
+            if matmul(normal, points.mean(axis=0) - centroid) < 0:
                 face, normal = face[::-1], -normal
-            normal = normal / (np.linalg.norm(normal) or 1.0)
+            normal = normal / (norm(normal) or 1.0)
             normals += 1
             lines.append(f"vn {normal[0]:.6f} {normal[1]:.6f} {normal[2]:.6f}")
             lines.append("f " + " ".join(f"{count + i + 1}//{normals}" for i in face))

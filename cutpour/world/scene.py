@@ -24,6 +24,7 @@ from cutpour.kinematics import (PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, PR2_TORSO, J
 from cutpour.kinematics.base_motion import base_placement
 from cutpour.kinematics.robot import PR2_GRIPPER_OPENING_M as GRIPPER_OPENING_M
 from cutpour.scenario import Kitchen, Scenario
+from cutpour.kinematics.reproducible import matmul, norm
 
 from .bodies import dynamic_box, half_extents, object_body, particles
 from .containers import floor_thickness_for
@@ -205,7 +206,7 @@ class World:
         for step in range(int(SETTLE_MAX_S * PHYSICS_HZ)):
             pybullet.stepSimulation(physicsClientId=self.client)
             if step >= PHYSICS_HZ // 4 and step % 10 == 0 and all(
-                    np.linalg.norm(pybullet.getBaseVelocity(b, physicsClientId=self.client)[0]) < RESTING_M_S
+                    norm(pybullet.getBaseVelocity(b, physicsClientId=self.client)[0]) < RESTING_M_S
                     for b in bodies):
                 break
 
@@ -274,7 +275,7 @@ class World:
             return pose
         shift = self.noise_rng.normal(0.0, sigma_m, 3) * np.array([1.0, 1.0, 0.2])
         turn = pin.rpy.rpyToMatrix(0.0, 0.0, float(self.noise_rng.normal(0.0, sigma_rad)))
-        return pin.SE3(turn @ pose.rotation, pose.translation + shift)
+        return pin.SE3(matmul(turn, pose.rotation), pose.translation + shift)
 
     # -- what faults do (cutpour.world.injector) -----------------------------------------------
 
@@ -329,7 +330,7 @@ class World:
             # carries feels it move and stays on its bottom and walls
             self._driven.add(name)
         local = self.grasps[arm].offset.rotation  # the object's axes in the gripper's frame
-        across = float(np.abs(local @ (2 * self.objects[name].half))[1])  # its width between the fingers
+        across = float(np.abs(matmul(local, 2 * self.objects[name].half))[1])  # its width between the fingers
         self.set_gripper(arm, min(across, GRIPPER_OPENING_M))
 
     def grasp(self, arm: str) -> str | None:
@@ -347,10 +348,10 @@ class World:
                 continue
             container = thing.knowledge.shape.container
             if container is not None:  # round: the fingers must close across its axis, or it slips away
-                across = abs(float((where.translation - gripper.translation) @ gripper.rotation[:, 1]))
+                across = abs(float(matmul(where.translation - gripper.translation, gripper.rotation[:, 1])))
                 if across > 0.4 * container.radius:
                     continue
-            distance = float(np.linalg.norm(local / (thing.half + GRASP_MARGIN_M)))
+            distance = float(norm(local / (thing.half + GRASP_MARGIN_M)))
             if distance < best_distance:
                 best, best_distance = name, distance
         if best is None:
@@ -404,7 +405,7 @@ class World:
         self._wake(body)
         here = _pose_from_bullet(*pybullet.getBasePositionAndOrientation(body, physicsClientId=self.client))
         linear = (pose.translation - here.translation) * PHYSICS_HZ - GRAVITY / PHYSICS_HZ
-        angular = pin.log3(pose.rotation @ here.rotation.T) * PHYSICS_HZ
+        angular = pin.log3(matmul(pose.rotation, here.rotation.T)) * PHYSICS_HZ
         pybullet.resetBaseVelocity(body, linear.tolist(), angular.tolist(), physicsClientId=self.client)
 
     def set_gripper(self, arm: str, opening: float) -> None:
@@ -426,7 +427,7 @@ class World:
         opening up): the container's pose is read once for all of them."""
         thing = self.objects[container]
         pose = self.object_pose(container)
-        local = (points - pose.translation) @ pose.rotation
+        local = matmul(points - pose.translation, pose.rotation)
         radius = thing.knowledge.shape.container.radius
         return (np.hypot(local[:, 0], local[:, 1]) < radius) & (np.abs(local[:, 2]) <= thing.half[2])
 
@@ -561,11 +562,11 @@ class World:
             previous = self._last_edge.get(arm, edge.translation)
             self._last_edge[arm] = edge.translation.copy()
             motion = edge.translation - previous
-            along = abs(float(motion @ edge.rotation[:, 1]))  # along the blade (the edge frame's y): sawing
+            along = abs(float(matmul(motion, edge.rotation[:, 1])))  # along the blade (the edge frame's y): sawing
             # a blade cuts when it chops down, or saws its way down; a sideways sweep does not
             # (the geometric model's rule)
             descending = motion[2] < -1e-7
-            chopping = descending and np.linalg.norm(motion[:2]) <= 0.5 * abs(motion[2])
+            chopping = descending and norm(motion[:2]) <= 0.5 * abs(motion[2])
             for food in [o for o in self.objects.values() if "cut" in o.knowledge.affordances]:
                 if food.name == self.holding(arm):
                     continue
