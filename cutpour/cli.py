@@ -12,14 +12,17 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
+import signal
 import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from . import __version__
+from . import __version__, arguments
 from .diagnostics import InputErrors
 from .errors import InputError
+from .interrupts import Interrupted, exit_code, terminate_as_interrupt
 
 __all__ = ["main"]
 
@@ -37,21 +40,48 @@ def _finite(text: str) -> float:
     return value
 
 
-def _seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"expected a seed of 0 or more, got {value}")
+#: How far from the base (m, along any axis) a gripper target of ``bt-run robot`` may be: the
+#: PR2 reaches about 1 m, so 10 m is no target but a typing mistake (1e308 would overflow the
+#: solver's squares).
+ROBOT_TARGET_MAX_M = 10.0
+#: The largest angle ``--rpy-deg`` takes (deg): a few turns either way.
+ROBOT_ANGLE_MAX_DEG = 1080.0
+
+
+def _target_m(text: str) -> float:
+    value = _finite(text)
+    if abs(value) > ROBOT_TARGET_MAX_M:
+        raise argparse.ArgumentTypeError(f"expected a position within {ROBOT_TARGET_MAX_M:g} m of the base, got {text!r}")
     return value
 
 
-def _count(text: str) -> int:
-    value = _seed(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected 1 or more, got {value}")
+def _angle_deg(text: str) -> float:
+    value = _finite(text)
+    if abs(value) > ROBOT_ANGLE_MAX_DEG:
+        raise argparse.ArgumentTypeError(f"expected an angle within {ROBOT_ANGLE_MAX_DEG:g} deg, got {text!r}")
     return value
+
+
+def _checked(check):
+    """An argparse type from one of cutpour.arguments' checks, which the Python API shares."""
+
+    def parse(text: str):
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+        try:
+            return check(value)
+        except InputError as error:
+            raise argparse.ArgumentTypeError(str(error).split(": ", 1)[1]) from None
+
+    parse.__name__ = check.__name__
+    return parse
+
+
+_seed = _checked(arguments.seed)
+_cases = _checked(arguments.case_count)
+_workers = _checked(arguments.worker_count)
 
 
 def _positive(text: str) -> float:
@@ -96,11 +126,11 @@ def _parser() -> argparse.ArgumentParser:
     )
     robot.add_argument("--arm", choices=["left", "right"], default="right")
     robot.add_argument(
-        "--xyz", nargs=3, type=_finite, metavar=("X", "Y", "Z"), required=True,
+        "--xyz", nargs=3, type=_target_m, metavar=("X", "Y", "Z"), required=True,
         help="gripper position in the robot's base frame (m): x forward, y left, z up from the floor",
     )
     robot.add_argument(
-        "--rpy-deg", nargs=3, type=_finite, metavar=("ROLL", "PITCH", "YAW"), default=(0.0, 0.0, 0.0),
+        "--rpy-deg", nargs=3, type=_angle_deg, metavar=("ROLL", "PITCH", "YAW"), default=(0.0, 0.0, 0.0),
         help="gripper orientation (degrees, fixed axes x-y-z); 0 0 0 points the fingers forward",
     )
     robot.add_argument("--torso", type=_finite, default=None, help="lock the torso at this height (m)")
@@ -132,11 +162,11 @@ def _parser() -> argparse.ArgumentParser:
         "its 95%% interval, failures grouped by reason, outcomes, the rate per varied value. Exit 0 when the "
         "sweep's expect holds, 1 when not, 2 for invalid input.")
     sweep.add_argument("sweep", metavar="SWEEP", help="a sweep file, or a built-in sweep's name")
-    sweep.add_argument("--workers", type=_count, help="cases at once (default: the number of cores)")
+    sweep.add_argument("--workers", type=_workers, help="cases at once (default: the number of cores)")
     sweep.add_argument("--ray", nargs="?", const=True, default=None, metavar="ADDRESS",
                        help="run on Ray: a local cluster, or the cluster at ADDRESS")
     sweep.add_argument("--resume", action="store_true", help="skip the cases already in cases.jsonl")
-    sweep.add_argument("--cases", type=_count, help="run this many cases instead of the file's")
+    sweep.add_argument("--cases", type=_cases, help="run this many cases instead of the file's")
     sweep.add_argument("--seed", type=_seed, help="draw the cases with this seed instead of the file's (results in "
                        "runs/sweeps/<name>_seed<N>/ unless --out says where)")
     sweep.add_argument("--dry-run", action="store_true", help="print the cases that would run, run none")
@@ -255,7 +285,7 @@ def _schema(args: argparse.Namespace) -> int:
 
 def _run(args: argparse.Namespace) -> int:
     from .report import summary_table
-    from .scenario_run import RunOptions, live_printer, run_scenario
+    from .scenario_run import RunInterrupted, RunOptions, live_printer, run_scenario
 
     _folders("--objects", args.objects)
     live = live_printer()
@@ -263,7 +293,17 @@ def _run(args: argparse.Namespace) -> int:
     options = RunOptions(seed=args.seed, gui=args.gui, record=None if here else args.record, record_here=here,
                          out=args.out, view=not args.no_view, max_seconds=args.max_seconds,
                          object_dirs=tuple(args.objects), live=live)
-    report, _, _ = run_scenario(args.scenario, options)
+    try:
+        report, _, _ = run_scenario(args.scenario, options)
+    except RunInterrupted as stopped:  # what it did so far is written: say so, and exit as the signal asks
+        if live is not None:
+            sys.stderr.write("\r\033[K")
+        report = stopped.report
+        print(summary_table(report))
+        out = args.out or Path("runs") / report.scenario
+        print(f"bt-run: interrupted by {stopped.signal_name} at {report.sim_time_s:.1f} s simulated; "
+              f"what it did so far: {out / 'report.json'}", file=sys.stderr)
+        return stopped.exit_code
     if live is not None:
         sys.stderr.write("\r\033[K")
     print(summary_table(report))
@@ -326,6 +366,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command is None:
         parser.print_help()
         return 0
+    terminate_as_interrupt()
     try:
         if args.command != "robot":  # a broken plug-in: said once, and everything else goes on
             from .nodes_registry import default_registry
@@ -340,9 +381,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except InputError as error:
         print(f"bt-run: error: {error}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:  # what finished is kept (a sweep's cases.jsonl: --resume goes on)
+    except BrokenPipeError:  # the reader went away (bt-run nodes | head): nothing more to say to it
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # so that Python's last flush at exit finds no pipe either
+        return exit_code(signal.SIGPIPE)
+    except KeyboardInterrupt as stopped:  # what finished is kept (a sweep's cases.jsonl: --resume goes on)
         print("bt-run: interrupted", file=sys.stderr)
-        return 130
+        return stopped.exit_code if isinstance(stopped, Interrupted) else exit_code(signal.SIGINT)
     except Exception as error:  # a bug in cutpour: one line here, the traceback in a file
         from .scenario_run import RunCrashed
 

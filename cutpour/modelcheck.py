@@ -20,9 +20,12 @@ __all__ = ["Strict", "Name", "check_model", "check_file"]
 
 M = TypeVar("M", bound=BaseModel)
 
+#: The longest name (characters): names become folder and file names (runs/<scenario>/, a
+#: slice's body), which a file system cuts at 255 bytes.
+NAME_MAX_CHARS = 100
 #: A name in a file (a node type, an object, a surface): letters, digits and _, not starting
 #: with a digit, the same word the blackboard's keys are.
-Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
+Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$", max_length=NAME_MAX_CHARS)]
 
 
 class Strict(BaseModel):

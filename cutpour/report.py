@@ -11,7 +11,7 @@ from typing import Any
 
 from .scenario import Expect
 
-__all__ = ["Report", "TreeShape", "check_expect", "clearance_report", "count_retries", "failures_from_trace", "summary_table", "with_asked", "RECOVERERS",
+__all__ = ["Report", "TraceFile", "TreeShape", "check_expect", "clearance_report", "count_retries", "failures_from_trace", "summary_table", "with_asked", "RECOVERERS",
            "ABSORBERS"]
 
 #: What takes a failure up and goes on (another try, another branch), and what turns it into
@@ -35,6 +35,7 @@ class Report:
     faults: list[dict] = field(default_factory=list)  # what the scenario's faults did, and when
     error: dict | None = None  # status error: the node (or None: the world), the exception and its message
     clearance: dict | None = None  # the least clearance of the run and of each motion leaf (clearance_report)
+    stopped_by: str | None = None  # status interrupted: the signal that stopped the run (SIGINT, SIGTERM)
 
     def to_json(self) -> dict:
         return {
@@ -44,6 +45,7 @@ class Report:
             "failures": self.failures, "faults": self.faults,
             **({"clearance": self.clearance} if self.clearance is not None else {}),
             **({"error": self.error} if self.error is not None else {}),
+            **({"stopped_by": self.stopped_by} if self.stopped_by is not None else {}),
         }
 
     def write(self, folder: Path, trace: list[dict] | None) -> None:
@@ -55,6 +57,28 @@ class Report:
         with (folder / "trace.jsonl").open("w") as out:
             for event in trace:
                 out.write(json.dumps(event) + "\n")
+
+
+class TraceFile:
+    """trace.jsonl written as the run goes: each tick's events are on disk when the tick ends
+    (``flush``), so that a run stopped outright, even by SIGKILL, leaves what it did. The
+    events are those of ``trace``, the list the tick loop appends to."""
+
+    def __init__(self, path: Path, trace: list[dict]):
+        self.path, self.trace, self.written = path, trace, 0
+        self._out = path.open("w")
+
+    def flush(self) -> None:
+        if self._out.closed:
+            return
+        new = self.trace[self.written:]
+        self._out.write("".join(json.dumps(event) + "\n" for event in new))
+        self.written += len(new)
+        self._out.flush()
+
+    def close(self) -> None:
+        self.flush()
+        self._out.close()
 
 
 def _type_of(path: str) -> str:

@@ -52,7 +52,7 @@ class TraceRecorder(py_trees.visitors.VisitorBase):
         }
         data = getattr(behaviour, "trace_data", None)
         if data and behaviour.status in (Status.SUCCESS, Status.FAILURE):
-            event["data"] = data  # what a leaf found or was asked, for the report (a pour's asked amount)
+            event["data"] = dict(data)  # what a leaf found or was asked, for the report (a pour's asked amount)
         self.trace.append(event)
 
 
@@ -64,6 +64,7 @@ class TickResult:
     ticks: int
     sim_time_s: float
     trace: list[dict] = field(default_factory=list)
+    stopped: bool = False  # ``stop`` asked the loop to end (Ctrl-C), the root still running
 
 
 def tick_tree(
@@ -75,12 +76,14 @@ def tick_tree(
     on_tick: Callable[[py_trees.trees.BehaviourTree], None] | None = None,
     trace: list[dict] | None = None,
     step: Callable[[float], None] | None = None,
+    stop: Callable[[], bool] | None = None,
 ) -> TickResult:
     """Tick ``tree`` until its root leaves RUNNING or ``max_seconds`` of simulated time pass.
 
     The blackboard is cleared first, so runs never leak into one another. ``trace``, when
     given, is the list the status changes are appended to (what a crashed run still reports);
-    ``step`` advances the simulation by a tick's seconds (the world's physics).
+    ``step`` advances the simulation by a tick's seconds (the world's physics); ``stop`` is
+    asked after every tick whether to end the run there (a Ctrl-C, cutpour.interrupts).
     """
     context = context or RunContext()
     py_trees.blackboard.Blackboard.clear()
@@ -91,6 +94,7 @@ def tick_tree(
     runner.visitors.append(recorder)
     ticks = 0
     status = Status.INVALID
+    stopped = False
     while True:
         recorder.tick = ticks + 1
         runner.tick()
@@ -101,10 +105,13 @@ def tick_tree(
         status = tree.root.status
         if status != Status.RUNNING:
             break
+        if stop is not None and stop():
+            stopped = True
+            break
         if context.clock() + tick_seconds > max_seconds + 1e-9:
             break
         context.clock.advance(tick_seconds)
         if step is not None:
             step(tick_seconds)
     runner.shutdown()
-    return TickResult(status, ticks, context.clock(), trace)
+    return TickResult(status, ticks, context.clock(), trace, stopped)

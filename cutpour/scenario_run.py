@@ -3,8 +3,10 @@ in simulated time, measure the outcome, write the report (and the video)."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
+import signal
 import sys
 import time
 import traceback
@@ -15,13 +17,15 @@ from typing import Any
 
 import numpy as np
 
+from . import arguments
 from .context import RunContext
-from .errors import CutpourError
-from .report import Report, TreeShape, check_expect, clearance_report, count_retries, failures_from_trace, with_asked
+from .errors import CutpourError, InputError
+from .interrupts import Interrupted, StopRequests
+from .report import Report, TraceFile, TreeShape, check_expect, clearance_report, count_retries, failures_from_trace, with_asked
 from .runner import tick_tree
 from .scenario import LoadedScenario, load_scenario
 
-__all__ = ["RunOptions", "RunCrashed", "run_scenario", "TICK_SECONDS"]
+__all__ = ["RunOptions", "RunCrashed", "RunInterrupted", "run_scenario", "run_folder", "RUN_FILES", "TICK_SECONDS"]
 
 TICK_SECONDS = 1.0 / 30.0
 
@@ -39,6 +43,11 @@ class RunOptions:
     trace: bool = True  # write trace.jsonl and states.npz beside report.json (a sweep: only with --keep)
     view: bool = True  # write view.html, the run's page, beside them (needs the trace)
 
+    def __post_init__(self) -> None:  # the Python API refuses what the command line refuses
+        if self.seed is not None:
+            arguments.seed(self.seed)
+        self.max_seconds = arguments.seconds(self.max_seconds)
+
 
 class RunCrashed(CutpourError):
     """An unexpected exception inside a node or the world: a bug, not the user's input and
@@ -50,8 +59,36 @@ class RunCrashed(CutpourError):
         self.report, self.error_file, self.where, self.culprit = report, error_file, where, culprit
 
 
+#: The files a run writes in its folder: a new run removes these (and nothing else) first, so
+#: that the folder holds only its last run's files, whatever that run got to write.
+RUN_FILES = ("report.json", "trace.jsonl", "states.npz", "tree.json", "view.html", "error.txt", "video.webm")
+
+
+class RunInterrupted(Interrupted):
+    """A run stopped by SIGINT or SIGTERM: ``report`` says status ``interrupted`` with what it
+    did so far, and its folder holds the report, the trace and the states so far."""
+
+
+def run_folder(out: Path) -> Path:
+    """``out`` made ready for a run: created, and emptied of an earlier run's files (only
+    those). An InputError, before anything runs, when it cannot be a folder."""
+    try:
+        if out.exists() and not out.is_dir():
+            raise InputError(f"--out {out}: a file of that name is in the way (a run writes a folder)")
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise InputError(f"--out {out}: cannot make this folder: {error.strerror}") from None
+    for name in RUN_FILES:
+        try:
+            (out / name).unlink(missing_ok=True)
+        except (IsADirectoryError, PermissionError) as error:
+            raise InputError(f"{out / name}: cannot remove the earlier run's file: {error.strerror}") from None
+    return out
+
+
 def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Report, list[dict], LoadedScenario]:
-    """Run one scenario; raises InputErrors when its files are wrong, RunCrashed on a bug."""
+    """Run one scenario; raises InputErrors when its files are wrong, RunCrashed on a bug,
+    RunInterrupted when SIGINT or SIGTERM stopped it (cutpour.interrupts)."""
     options = options or RunOptions()
     started = time.perf_counter()
     renderer = None
@@ -62,60 +99,82 @@ def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Rep
             check_video_path(options.record)
         renderer = Renderer()
     loaded = load_scenario(reference, list(options.object_dirs))
-    out = options.out or Path("runs") / loaded.scenario.name
+    out = run_folder(options.out or Path("runs") / loaded.scenario.name)
     if options.record_here:
         options = replace(options, record=out / "video.webm")
     seed = loaded.scenario.seed if options.seed is None else options.seed
-    session = _Session(loaded, options, seed, renderer)
+    session = _Session(loaded, options, seed, renderer, out)
     try:
-        report, trace = session.run(started)
+        with StopRequests() as stop:
+            report, trace = session.run(started, stop)
+    except Interrupted as interrupt:  # a second Ctrl-C: at once, with what there is
+        report, trace = session.interrupted(started, interrupt.signum), session.trace()
     except Exception as error:  # a bug: reported, never a traceback on the terminal
         where = getattr(error, "cutpour_node", None)
         report = Report(loaded.scenario.name, "error", seed, session.sim_time(), time.perf_counter() - started,
                         session.ticks(), 0, {"passed": False, "checks": []}, {"slices": [], "pours": []},
                         error={"node": where, "exception": type(error).__name__, "message": str(error)})
-        report.write(out, session.trace())
+        session.close_trace()
+        report.write(out, None if session.trace_file is not None else session.trace())
         error_file = out / "error.txt"
         error_file.write_text("".join(traceback.format_exception(error)))
+        session.close()
+        if options.trace:
+            with contextlib.suppress(Exception):  # the page of a crashed run is a help; the crash is what is reported
+                _write_tree_and_page(loaded, out, options, video=False)
         origins = {b.name: b.cutpour.origin for b in loaded.tree.root.iterate()}
         raise RunCrashed(report, error_file, f"node {where}" if where else "the world", str(error),
                          origins.get(where, "cutpour")) from None
     finally:
         session.close()
-    report.write(out, trace if options.trace else None)
+    session.close_trace()
+    report.write(out, trace if options.trace and session.trace_file is None else None)
     if session.states is not None:
         session.states.write(out / "states.npz")
     if options.trace:
-        from .render import outline
-
-        (out / "tree.json").write_text(json.dumps(outline(loaded.tree)) + "\n")
-        if options.view:
-            from .view import write_run_page
-
-            write_run_page(out, video=options.record)
+        _write_tree_and_page(loaded, out, options, video=options.record is not None)
+    if session.stopped_by is not None:
+        raise RunInterrupted(session.stopped_by, report)
     return report, trace, loaded
+
+
+def _write_tree_and_page(loaded: LoadedScenario, out: Path, options: RunOptions, video: bool) -> None:
+    from .render import outline
+
+    (out / "tree.json").write_text(json.dumps(outline(loaded.tree)) + "\n")
+    if options.view:
+        from .view import write_run_page
+
+        write_run_page(out, video=options.record if video else None)
 
 
 class _Session:
     """One run of a loaded scenario: the world, the fault injector, the recorder, the tick loop."""
 
-    def __init__(self, loaded: LoadedScenario, options: RunOptions, seed: int, renderer: Any = None):
-        self.loaded, self.options, self.seed, self.renderer = loaded, options, seed, renderer
+    def __init__(self, loaded: LoadedScenario, options: RunOptions, seed: int, renderer: Any, out: Path):
+        self.loaded, self.options, self.seed, self.renderer, self.out = loaded, options, seed, renderer, out
         self.world: Any = None
         self.recorder: Any = None
+        self.injector: Any = None
+        self.context: RunContext | None = None
+        self.shape: TreeShape | None = None
         self.states: Any = None  # the StateRecorder, when the run keeps its files
+        self.trace_file: TraceFile | None = None  # trace.jsonl as the run goes, when it keeps its files
         self.runner_trace: list[dict] = []
+        self.stopped_by: int | None = None  # the signal that stopped the run
+        self.ticks_done = 0
 
     def sim_time(self) -> float:
         return float(self.world.time) if self.world is not None else 0.0
 
     def ticks(self) -> int:
-        return self.runner_trace[-1]["tick"] if self.runner_trace else 0
+        """The ticks that ran to their end."""
+        return self.ticks_done
 
     def trace(self) -> list[dict]:
         return list(self.runner_trace)
 
-    def run(self, started: float) -> tuple[Report, list[dict]]:
+    def run(self, started: float, stop: Callable[[], bool]) -> tuple[Report, list[dict]]:
         from .kinematics import RobotModel
         from .world.injector import FaultInjector, missing_objects
         from .world.interface import RobotInterface
@@ -125,29 +184,34 @@ class _Session:
         loaded, options, seed = self.loaded, self.options, self.seed
         scenario, tree = loaded.scenario, loaded.tree
         renderer = self.renderer
+        if options.trace:
+            self.trace_file = TraceFile(self.out / "trace.jsonl", self.runner_trace)
         world = self.world = World.build(scenario, loaded.kitchen, loaded.knowledge, gui=options.gui,
                                          show_robot=options.gui or options.record is not None,
                                          leave_out=missing_objects(scenario.faults),
                                          before_bodies=renderer.attach if renderer is not None else None)
-        injector = FaultInjector(world, scenario.faults, seed)
+        injector = self.injector = FaultInjector(world, scenario.faults, seed)
         if renderer is not None:
             from .world.camera import Recorder
 
             self.recorder = Recorder(world, options.record, renderer)
-        shape = TreeShape.of(tree.root)
+        shape = self.shape = TreeShape.of(tree.root)
         progress = _Progress(world, self.runner_trace, shape) if self.recorder is not None else None
         # the nodes see the world through the robot's senses and actuators, and plan with a
         # kinematic model of their own, which no fault can touch
-        context = RunContext(world=RobotInterface(world), robot=RobotModel.pr2(), knowledge=loaded.knowledge,
-                             kitchen=loaded.kitchen)
+        context = self.context = RunContext(world=RobotInterface(world), robot=RobotModel.pr2(),
+                                            knowledge=loaded.knowledge, kitchen=loaded.kitchen)
         self.states = StateRecorder(world, lambda: _clearance_now(context, world)) if options.trace else None
         context.extras["seed"] = seed
         context.on_start.append(injector.node_started)
 
         def on_tick(runner) -> None:
+            self.ticks_done += 1
             injector.tick()
             if self.states is not None:  # the world as this tick's nodes saw it
                 self.states.record()
+            if self.trace_file is not None:
+                self.trace_file.flush()
             tip = runner.tip() if self.recorder is not None or options.live is not None else None
             if self.recorder is not None:
                 self.recorder.caption.leaf = tip.name.rsplit("/", 1)[-1] if tip is not None else ""
@@ -159,29 +223,55 @@ class _Session:
                 options.live(f"{context.clock():6.1f} s  slices {cuts:2d}  {what}"[:100])
 
         result = tick_tree(tree, context, tick_seconds=TICK_SECONDS, max_seconds=options.max_seconds,
-                           on_tick=on_tick, trace=self.runner_trace, step=world.step)
-        pours = with_asked(world.pour_outcomes(), result.trace)
+                           on_tick=on_tick, trace=self.runner_trace, step=world.step, stop=stop)
+        if result.stopped:
+            return self.interrupted(started, stop.requested), result.trace
         status = {"SUCCESS": "success", "FAILURE": "failure"}.get(result.status.name, "timeout")
+        return self._report(status, started, result.ticks, result.sim_time_s), result.trace
+
+    def _report(self, status: str, started: float, ticks: int, sim_time_s: float) -> Report:
+        """The report of the run as it stands: its outcome measured in the world now, every
+        failure so far and what became of it, the checks of its expect block."""
+        from .kinematics.collision import INFLUENCE_M
+
+        world, trace, scenario = self.world, self.runner_trace, self.loaded.scenario
+        pours = with_asked(world.pour_outcomes(), trace)
         outcome = {
             "slices": [{"object": c.object, "slice": c.slice, "thickness_m": round(c.thickness_m, 5),
                         "sim_time_s": round(c.sim_time_s, 3)} for c in world.cuts],
             "pours": pours,
         }
-        failures = failures_from_trace(result.trace, shape)
-        retries = count_retries(tree.root)
-        expect = check_expect(scenario.expect, status, outcome, retries, result.sim_time_s)
-        from .kinematics.collision import INFLUENCE_M
+        failures = failures_from_trace(trace, self.shape)
+        retries = count_retries(self.loaded.tree.root)
+        expect = check_expect(scenario.expect, status, outcome, retries, sim_time_s)
+        return Report(scenario.name, status, self.seed, sim_time_s, time.perf_counter() - started, ticks,
+                      retries, expect, outcome, failures, self.injector.struck + self.injector.not_struck(),
+                      clearance=clearance_report(self.context.extras.get("clearances", {}), INFLUENCE_M))
 
-        report = Report(scenario.name, status, seed, result.sim_time_s, time.perf_counter() - started, result.ticks,
-                        retries, expect, outcome, failures, injector.struck + injector.not_struck(),
-                        clearance=clearance_report(context.extras.get("clearances", {}), INFLUENCE_M))
-        return report, result.trace
+    def interrupted(self, started: float, signum: int) -> Report:
+        """The report of a run that ``signum`` stopped: status ``interrupted``, with the outcome
+        and the failures so far (or, stopped before its world was built, none)."""
+        self.stopped_by = signum
+        name = signal.Signals(signum).name
+        if self.context is None or self.shape is None or self.injector is None:
+            return Report(self.loaded.scenario.name, "interrupted", self.seed, self.sim_time(),
+                          time.perf_counter() - started, self.ticks(), 0, {"passed": False, "checks": []},
+                          {"slices": [], "pours": []}, stopped_by=name)
+        report = self._report("interrupted", started, self.ticks(), self.sim_time())
+        report.stopped_by = name
+        return report
+
+    def close_trace(self) -> None:
+        if self.trace_file is not None:
+            self.trace_file.close()
 
     def close(self) -> None:
         if self.recorder is not None:
             self.recorder.close()
+            self.recorder = None
         if self.world is not None:
             self.world.close()
+            self.world = None
 
 
 class _Progress:

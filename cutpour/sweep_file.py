@@ -14,6 +14,7 @@ from typing import Annotated, Any
 
 from pydantic import Field, model_validator
 
+from .arguments import MAX_CASES
 from .diagnostics import Diagnostic, InputErrors, Location, did_you_mean
 from .modelcheck import Name, Strict, check_file
 from .yamlsource import YMap, load_yaml, location_at, location_of
@@ -117,7 +118,7 @@ class Sweep(Strict):
     name: Name
     doc: str = ""
     scenario: str
-    cases: Annotated[int, Field(ge=1, le=100_000)]
+    cases: Annotated[int, Field(ge=1, le=MAX_CASES)]
     seed: Annotated[int, Field(ge=0)] = 0
     vary: dict[str, Distribution] = {}
     constraints: Constraints | None = None

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from . import arguments
 from .sampling import draw_cases
 from .sweep_file import load_sweep
 from .sweep_runner import Results, pick_backend, sweep_fingerprint
@@ -215,6 +216,9 @@ def run_sweep(reference: str, *, workers: int | None = None, ray: str | bool | N
     instead of the file's, when given) and return its summary; the results go to ``out``
     (default :func:`results_folder`) as they come."""
     started = time.perf_counter()
+    cases = None if cases is None else arguments.case_count(cases)  # the API refuses what the CLI does
+    seed = None if seed is None else arguments.seed(seed)
+    workers = None if workers is None else arguments.worker_count(workers)
     sweep, path, scenario_path, base, loaded = _loaded(reference, seed)
     folder = out or results_folder(sweep.name, seed)
     count = cases or sweep.cases

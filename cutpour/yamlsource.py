@@ -237,7 +237,13 @@ def load_yaml_text(text: str, file: str = "<string>") -> Any:
         where = Location(file, mark.line + 1, mark.column + 1) if mark else Location(file)
         problem = error.problem or error.context or "not valid YAML"
         raise InputErrors([Diagnostic(where, f"not valid YAML: {problem}")]) from None
-    except yaml.YAMLError as error:  # e.g. a reader error
+    except yaml.reader.ReaderError as error:  # a character YAML does not allow (a NUL, a control character)
+        before = text[:error.position]
+        where = Location(file, before.count("\n") + 1, error.position - (before.rfind("\n") + 1) + 1)
+        code = error.character if isinstance(error.character, int) else ord(error.character)
+        raise InputErrors([Diagnostic(where, f"not valid YAML: character U+{code:04X} is not allowed "
+                                             "(a control character)")]) from None
+    except yaml.YAMLError as error:
         raise InputErrors([Diagnostic(Location(file), f"not valid YAML: {error}")]) from None
 
 

@@ -69,8 +69,8 @@ class StateRecorder:
                           math.atan2(base.rotation[1, 0], base.rotation[0, 0])))
         for name, thing in world.objects.items():
             position, orientation = pybullet.getBasePositionAndOrientation(thing.body, physicsClientId=world.client)
-            self.objects.setdefault(name, {})[tick] = (np.array([*position, *orientation]), 2 * thing.half)
             self.shapes.setdefault(name, shape_name(thing.knowledge))
+            self.objects.setdefault(name, {})[tick] = (np.array([*position, *orientation]), 2 * thing.half)
         names = list(self.objects)
         self.held.append(tuple(names.index(world.holding(arm)) if world.holding(arm) in names else -1
                                for arm in ("right", "left")))
@@ -83,21 +83,25 @@ class StateRecorder:
         self.grippers.append([world.frame_pose(PR2_GRIPPER_FRAMES[arm]).translation.copy() for arm in ("right", "left")])
 
     def write(self, path: Path) -> None:
-        ticks = len(self.t)
+        """states.npz, of every tick recorded whole (a run stopped at once by a second Ctrl-C
+        may have been part way through recording one: that one is left out)."""
+        ticks = min(len(self.t), len(self.q), len(self.base), len(self.held), len(self.clearance), len(self.grippers))
         arrays: dict[str, np.ndarray] = {
-            "t": np.array(self.t), "joint_names": np.array(self.joint_names), "q": np.array(self.q).reshape(ticks, -1),
-            "base": np.array(self.base).reshape(ticks, 3), "object_names": np.array(list(self.objects)),
-            "held": np.array(self.held, dtype=np.int32).reshape(ticks, 2),
-            "clearance": np.array(self.clearance, dtype=float),
+            "t": np.array(self.t[:ticks]), "joint_names": np.array(self.joint_names),
+            "q": np.array(self.q[:ticks]).reshape(ticks, -1),
+            "base": np.array(self.base[:ticks]).reshape(ticks, 3), "object_names": np.array(list(self.objects)),
+            "held": np.array(self.held[:ticks], dtype=np.int32).reshape(ticks, 2),
+            "clearance": np.array(self.clearance[:ticks], dtype=float),
             "object_shapes": np.array([self.shapes[n] for n in self.objects]),
-            "grippers": np.array(self.grippers, dtype=float).reshape(ticks, 2, 3),
+            "grippers": np.array(self.grippers[:ticks], dtype=float).reshape(ticks, 2, 3),
         }
         for name, frames in self.objects.items():
             pose, extents = np.full((ticks, 7), np.nan), np.full((ticks, 3), np.nan)
             for tick, (p, e) in frames.items():
-                pose[tick], extents[tick] = p, e
+                if tick < ticks:
+                    pose[tick], extents[tick] = p, e
             arrays[f"{name}.pose"], arrays[f"{name}.extents"] = pose, extents
         for name, counts in self.beads.items():
-            arrays[f"{name}.beads"] = np.array(counts + [0] * (ticks - len(counts)), dtype=np.int32)
+            arrays[f"{name}.beads"] = np.array((counts + [0] * (ticks - len(counts)))[:ticks], dtype=np.int32)
         np.savez_compressed(path, **arrays)
 
