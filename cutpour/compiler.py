@@ -414,6 +414,12 @@ class Compiler:
         except (ValueError, TypeError, KeyError) as error:
             self.diagnostics.add(type_at, f"cannot build {node_type.name}: {error}", path=yaml_path)
             return None
+        except Exception as error:  # noqa: BLE001 - a plug-in's constructor with a bug: said where, and whose
+            if node_type.origin == "cutpour":
+                raise
+            self.diagnostics.add(type_at, f"cannot build {node_type.name}: {node_type.origin} raised "
+                                          f"{type(error).__name__}: {error} (a bug in that plug-in)", path=yaml_path)
+            return None
         shown = tuple((k, v) for k, v in values.items())
         behaviour.cutpour = NodeInfo(node_type.name, label, own_path, shown, type_at, origin=node_type.origin)
         return behaviour

@@ -104,6 +104,55 @@ def _describe(value: Any) -> str:
     return repr(value)
 
 
+#: pydantic's errors that say only "this is not of that type": a union's branch that failed
+#: with one of these did not fit the value's shape at all.
+_SHAPE_ERRORS = {"list_type", "dict_type", "model_type", "model_attributes_type", "float_type", "int_type",
+                 "tuple_type", "string_type", "float_parsing", "int_parsing", "bool_type", "bool_parsing",
+                 "int_from_float", "none_required", "literal_error", "union_tag_invalid"}
+_TYPE_WORDS = {"int", "float", "str", "bool", "list", "dict", "tuple", "none", "any", "set"}
+
+
+def _is_branch(part: Any) -> bool:
+    """Whether a segment of pydantic's ``loc`` names a union's branch (``list[any]``,
+    ``function-after[_weights_match(), Weighted]``, ``constrained-float``, ``Weighted``), not a
+    key of the file: cutpour's keys are lower-case words."""
+    if not isinstance(part, str) or part == "[key]":
+        return False
+    return bool(re.search(r"[\[\](), -]", part)) or part[:1].isupper() or part in _TYPE_WORDS
+
+
+def _one_branch(items: list[dict]) -> list[dict]:
+    """pydantic's errors with a union's failed branches reduced to the one the value meant: at
+    each union, the branch whose errors are not mere type mismatches and reach deepest into
+    the value; and branch names dropped from every ``loc``. A mistake in a weighted choice is
+    then one line about its weights, not one per form a choice may take."""
+    def split(item: dict) -> tuple[tuple, Any, tuple]:
+        loc = tuple(item["loc"])
+        for i, part in enumerate(loc):
+            if _is_branch(part):
+                return loc[:i], part, loc[i + 1:]
+        return loc, None, ()
+
+    groups: dict[tuple, dict[Any, list[dict]]] = {}
+    for item in items:
+        prefix, branch, _ = split(item)
+        groups.setdefault(prefix, {}).setdefault(branch, []).append(item)
+    kept = []
+    for prefix, branches in groups.items():
+        if None in branches or len(branches) == 1:
+            chosen = [i for b in branches.values() for i in b]
+        else:
+            def fit(branch_items: list[dict]) -> tuple:
+                shape_only = all(i["type"] in _SHAPE_ERRORS for i in branch_items)
+                depth = max(len(split(i)[2]) for i in branch_items)
+                return (not shape_only, depth)
+
+            chosen = max(branches.values(), key=fit)
+        for item in chosen:
+            kept.append({**item, "loc": tuple(part for part in item["loc"] if not _is_branch(part))})
+    return kept
+
+
 def check_model(model: type[M], document: Any, file: str) -> tuple[M | None, list[Diagnostic]]:
     """Validate ``document`` (from :func:`~cutpour.yamlsource.load_yaml`) against ``model``."""
     try:
@@ -111,7 +160,7 @@ def check_model(model: type[M], document: Any, file: str) -> tuple[M | None, lis
     except ValidationError as error:
         diagnostics = []
         seen = set()
-        for item in error.errors():
+        for item in _one_branch(error.errors()):
             path = tuple(item["loc"])
             if item["type"] == "extra_forbidden":
                 where, container, key = _locate(document, path, file)

@@ -7,7 +7,7 @@ together) is drawn again from the same stream; how often is counted.
 from __future__ import annotations
 
 import copy
-from collections.abc import Container
+from collections.abc import Container, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -25,6 +25,8 @@ __all__ = ["Case", "NoPlace", "draw_case", "draw_cases", "standing_region", "STA
 
 #: The free floor the robot needs beyond a surface's edge to stand at it (m): its base's depth.
 STAND_CLEARANCE_M = 0.7
+#: Why a case is impossible when its surface has no place to draw from.
+NO_PLACE = "no place on the surface is far enough from its edges and in reach of one the robot stands at"
 #: How many times an impossible case is drawn again before it is given up as impossible.
 MAX_RESAMPLES = 200
 #: Drawn numbers are rounded to this many decimals (0.1 mm, 0.0001 degree): the YAML a case is
@@ -170,7 +172,7 @@ def _problem(scenario: dict, base_path: Path) -> str:
     if loaded is not None or not errors:
         return ""
     first = errors[0]
-    return first.message + (f" ({first.expected})" if first.expected else "")
+    return (f"{first.path}: " if first.path else "") + first.message + (f" ({first.expected})" if first.expected else "")
 
 
 def draw_case(sweep: Sweep, base: dict, base_path: Path, kitchen: Any, index: int,
@@ -189,7 +191,7 @@ def draw_case(sweep: Sweep, base: dict, base_path: Path, kitchen: Any, index: in
                 values[path] = drawer.draw(distribution, rng)
                 set_path(scenario, path, copy.deepcopy(values[path]))
         except NoPlace:
-            problem = "no place on the surface is far enough from its edges and in reach of one the robot stands at"
+            problem = NO_PLACE
             break
         scenario["name"] = f"{sweep.name}_{index}"
         problem = _too_close(scenario, sweep.constraints.min_distance) \
@@ -202,9 +204,11 @@ def draw_case(sweep: Sweep, base: dict, base_path: Path, kitchen: Any, index: in
 
 
 def draw_cases(sweep: Sweep, base: dict, base_path: Path, kitchen: Any, count: int | None = None,
-               skip: Container[int] = ()) -> list[Case]:
-    """Cases 0 to ``count`` (default: the sweep's), but those in ``skip`` (already run)."""
+               skip: Container[int] = ()) -> Iterator[Case]:
+    """Cases 0 to ``count`` (default: the sweep's), but those in ``skip`` (already run), one at
+    a time as they are drawn: a sweep of many cases starts (and a dry run prints) at once."""
     drawer = _Drawer(kitchen)
-    return [draw_case(sweep, base, base_path, kitchen, i, drawer)
-            for i in range(count or sweep.cases) if i not in skip]
+    for i in range(count or sweep.cases):
+        if i not in skip:
+            yield draw_case(sweep, base, base_path, kitchen, i, drawer)
 

@@ -9,6 +9,7 @@ it). The cases themselves are drawn by :mod:`cutpour.sampling`.
 from __future__ import annotations
 
 import copy
+import math
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -56,6 +57,9 @@ class Weighted(Strict):
                 raise ValueError(f"{len(self.weights)} weights for {len(self.values)} values")
             if sum(self.weights) <= 0:
                 raise ValueError("the weights add up to nothing")
+            if not math.isfinite(sum(self.weights)):
+                raise ValueError("the weights add up to more than a number can hold: they are relative, "
+                                 "so smaller ones say the same")
         return self
 
 
@@ -250,7 +254,47 @@ def check_sweep(path: Path, display: str, data: Any = None) -> tuple[Any, list[D
             docs = grown[:64]  # enough to check the paths below a choice; bounded
     if problems:
         return None, problems
+    from .sampling import MAX_RESAMPLES
+
+    first = _no_case_drawn(sweep, base, scenario_path, loaded.kitchen)
+    if first:
+        count = min(sweep.cases, CASES_DRAWN_TO_VALIDATE)
+        message = f"no case can be drawn: each of the first {count} was impossible in {MAX_RESAMPLES + 1} draws; " \
+                  f"the first: {first}"
+        return None, [Diagnostic(_blamed(data, sweep, first) or where("vary"), message)]
     return (sweep, scenario_path, base, loaded), []
+
+
+def _blamed(data: Any, sweep: Sweep, problem: str) -> Location | None:
+    """Where in the sweep file the first impossible case's problem comes from."""
+    from .sampling import NO_PLACE
+
+    if "closer than" in problem and sweep.constraints is not None:
+        return location_at(data, ("constraints", "min_distance"))
+    if problem.startswith(NO_PLACE):
+        key = next((k for k, d in sweep.vary.items() if d.kind == "on_surface"), None)
+    else:
+        key = max((k for k in sweep.vary if problem.startswith((k + ":", k + "."))), key=len, default=None)
+    return _key_location(data, key) if key else None
+
+
+#: How many of a sweep's first cases validation draws to find one that can run: a sweep whose
+#: values can never make a case that runs is refused before any case does (a case is drawn
+#: again up to sampling.MAX_RESAMPLES times before it counts as impossible).
+CASES_DRAWN_TO_VALIDATE = 3
+
+
+def _no_case_drawn(sweep: Sweep, base: dict, scenario_path: Path, kitchen: Any) -> str:
+    """Why the first case cannot be drawn when none of the first few can, or "" when one can."""
+    from .sampling import draw_case
+
+    problem = ""
+    for index in range(min(sweep.cases, CASES_DRAWN_TO_VALIDATE)):
+        case = draw_case(sweep, base, scenario_path, kitchen, index)
+        if not case.problem:
+            return ""
+        problem = problem or case.problem
+    return problem
 
 
 def _key_location(data: Any, key: str) -> Location | None:

@@ -18,9 +18,10 @@ import logging
 import multiprocessing
 import os
 import signal
+import socket
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from multiprocessing.connection import wait
 from pathlib import Path
@@ -86,13 +87,31 @@ def run_case(spec: dict) -> dict:
 
 
 def sweep_fingerprint(*files: Path, extra: str = "") -> str:
-    """What the results were made from: the sweep file and its base scenario (and ``extra``:
-    what was asked besides them, such as another seed), hashed."""
-    digest = hashlib.sha256()
+    """What the results were made from: every file a case reads (its name and its bytes), the
+    version of cutpour, and ``extra`` (what was asked besides them, such as another seed),
+    hashed."""
+    from . import __version__
+
+    digest = hashlib.sha256(f"cutpour {__version__}\n".encode())
     for file in files:
+        digest.update(f"{file.name}\n".encode())
         digest.update(file.read_bytes())
     digest.update(extra.encode())
     return digest.hexdigest()[:16]
+
+
+def _not_a_record(record: object, cases: int) -> str:
+    """Why a line of cases.jsonl is no record of one of this sweep's ``cases``, or ""."""
+    if not isinstance(record, dict):
+        return f"a case's record is a JSON object, not {type(record).__name__}"
+    case_id = record.get("id")
+    if isinstance(case_id, bool) or not isinstance(case_id, int):
+        return f"a case's id is a whole number, not {case_id!r}"
+    if not 0 <= case_id < cases:
+        return f"case {case_id} is not one of this sweep's {cases} cases (0 to {cases - 1})"
+    if not isinstance(record.get("values"), dict) or "expect_met" not in record:
+        return f"the record of case {case_id} has no values or no expect_met"
+    return ""
 
 
 class Results:
@@ -109,11 +128,18 @@ class Results:
             if written.get("fingerprint") != fingerprint:
                 raise InputError(f"--resume: the sweep file or its scenario changed since {self.file} was written "
                                  "(run it without --resume to start again)")
-            for line in self.file.read_text().splitlines() if self.file.is_file() else []:
+            lines = self.file.read_text().splitlines() if self.file.is_file() else []
+            for number, line in enumerate(lines, 1):
                 try:
                     record = json.loads(line)
                 except json.JSONDecodeError:
-                    continue  # a line cut short by a kill: that case runs again
+                    if number == len(lines):
+                        continue  # the last line cut short by a kill: that case runs again
+                    raise InputError(f"{self.file}:{number}: --resume: not a case's record (not JSON); "
+                                     "run without --resume to start again") from None
+                problem = _not_a_record(record, cases)
+                if problem:
+                    raise InputError(f"{self.file}:{number}: --resume: {problem}; run without --resume to start again")
                 self.done[record["id"]] = record
         folder.mkdir(parents=True, exist_ok=True)
         meta.write_text(json.dumps({"fingerprint": fingerprint, "cases": cases}) + "\n")
@@ -164,13 +190,20 @@ class LocalPool:
         self.workers = max(1, workers)
         self.context = multiprocessing.get_context("fork")
 
-    def run(self, specs: list[dict]) -> Iterator[dict]:
-        waiting = list(specs)
+    def run(self, specs: Iterable[dict]) -> Iterator[dict]:
+        waiting = iter(specs)  # drawn as a worker is free for one
         running: dict[Any, _Running] = {}
+        more = True
         try:
-            while waiting or running:
-                while waiting and len(running) < self.workers:
-                    self._start(waiting.pop(0), 1, running)
+            while more or running:
+                while more and len(running) < self.workers:
+                    spec = next(waiting, None)
+                    if spec is None:
+                        more = False
+                    else:
+                        self._start(spec, 1, running)
+                if not running:
+                    break
                 ready = wait([r.process.sentinel for r in running.values()] + [r.conn for r in running.values()])
                 for key, job in list(running.items()):
                     if job.conn in ready or job.process.sentinel in ready:
@@ -211,7 +244,7 @@ class RayPool:
     def __init__(self, address: str | None, workers: int):
         self.address, self.workers = address, max(1, workers)
 
-    def run(self, specs: list[dict]) -> Iterator[dict]:
+    def run(self, specs: Iterable[dict]) -> Iterator[dict]:
         import ray
 
         started_here = self.address is None
@@ -221,6 +254,7 @@ class RayPool:
                      runtime_env={"env_vars": {"PYTHONPATH": os.pathsep.join(sys.path)}})
             _note_cluster(ray)
         else:
+            _check_answers(self.address)
             ray.init(address=self.address, log_to_driver=False, logging_level=logging.ERROR)
         try:
             task = ray.remote(max_retries=1, num_cpus=1)(run_case)
@@ -236,6 +270,29 @@ class RayPool:
             ray.shutdown()
             if started_here:
                 RAY_NOTE.unlink(missing_ok=True)
+
+
+#: How long to wait for a Ray cluster's address to answer before the sweep says it does not
+#: (s): Ray itself waits minutes for a cluster that is not there, and says nothing meanwhile.
+RAY_CONNECT_TIMEOUT_S = 5.0
+
+
+def _check_answers(address: str) -> None:
+    """An InputError unless something listens at ``address`` (``host:port``, or
+    ``ray://host:port``); ``auto`` is left to Ray, which finds a cluster of this machine."""
+    if address == "auto":
+        return
+    where = address.removeprefix("ray://")
+    host, sep, port = where.rpartition(":")
+    if not sep or not host or not port.isdigit() or not 0 < int(port) < 65536:
+        raise InputError(f"--ray {address}: expected host:port (or ray://host:port, or auto)")
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=RAY_CONNECT_TIMEOUT_S).close()
+    except OSError as error:
+        why = error.strerror or type(error).__name__
+        raise InputError(f"--ray {address}: no Ray cluster answers there ({why.lower()}, waited at most "
+                         f"{RAY_CONNECT_TIMEOUT_S:g} s); start one with `ray start --head`, or leave "
+                         "out the address to start a local one") from None
 
 
 def _note_cluster(ray: Any) -> None:

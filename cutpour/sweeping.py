@@ -16,7 +16,7 @@ import re
 import statistics
 import time
 from collections import defaultdict
-from collections.abc import Container
+from collections.abc import Container, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -180,11 +180,12 @@ def summarize(name: str, records: list[dict], expect: Any, backend: str, wall: f
 
 
 def _specs(sweep: Any, base: dict, scenario_path: Path, kitchen: Any, folder: Path, keep: bool,
-           count: int | None, skip: Container[int] = ()) -> list[dict]:
-    """A spec per case to run (those in ``skip`` ran already: they are not drawn again)."""
-    return [{"id": c.id, "values": c.values, "resampled": c.resampled, "problem": c.problem, "scenario": c.scenario,
-             "out": str(folder / "cases" / f"{c.id:05d}"), "keep": keep}
-            for c in draw_cases(sweep, base, scenario_path, kitchen, count, skip)]
+           count: int | None, skip: Container[int] = ()) -> Iterator[dict]:
+    """A spec per case to run, as each is drawn (those in ``skip`` ran already: they are not
+    drawn again)."""
+    for c in draw_cases(sweep, base, scenario_path, kitchen, count, skip):
+        yield {"id": c.id, "values": c.values, "resampled": c.resampled, "problem": c.problem,
+               "scenario": c.scenario, "out": str(folder / "cases" / f"{c.id:05d}"), "keep": keep}
 
 
 def results_folder(name: str, seed: int | None = None) -> Path:
@@ -193,12 +194,32 @@ def results_folder(name: str, seed: int | None = None) -> Path:
     return Path("runs") / "sweeps" / (name if seed is None else f"{name}_seed{seed}")
 
 
-def dry_run(reference: str, cases: int | None = None, seed: int | None = None) -> list[dict]:
+def dry_run(reference: str, cases: int | None = None, seed: int | None = None) -> Iterator[dict]:
     """The cases a sweep would run (drawn with ``seed`` instead of the file's, when given):
-    their ids, values and how often each was drawn again."""
+    their ids, values and how often each was drawn again, each as soon as it is drawn."""
+    cases = None if cases is None else arguments.case_count(cases)
+    seed = None if seed is None else arguments.seed(seed)
     sweep, _, scenario_path, base, loaded = _loaded(reference, seed)
-    return [{"id": s["id"], "values": s["values"], "resampled": s["resampled"], "problem": s["problem"]}
-            for s in _specs(sweep, base, scenario_path, loaded.kitchen, Path("."), False, cases)]
+    for s in _specs(sweep, base, scenario_path, loaded.kitchen, Path("."), False, cases):
+        yield {"id": s["id"], "values": s["values"], "resampled": s["resampled"], "problem": s["problem"]}
+
+
+def sweep_inputs(path: Path, scenario_path: Path, loaded: Any) -> list[Path]:
+    """Every file a case of the sweep may read: the sweep, its scenario, the kitchens, every
+    object knowledge file and every tree file it could find (a varied value may name any of
+    them), so that ``--resume`` refuses results that another version of any of them made."""
+    from .compiler import builtin_trees_dir
+    from .scenario import builtin_scenarios_dir, object_types
+
+    base = scenario_path.parent
+    kitchens = [base / "kitchens", builtin_scenarios_dir() / "kitchens"]
+    trees = [*loaded.tree_folders, builtin_trees_dir(), loaded.tree_path.parent]
+    files = {path.resolve(), scenario_path.resolve(), loaded.tree_path.resolve()}
+    files |= {p.resolve() for p in object_types([base / d for d in loaded.scenario.object_dirs]).values()}
+    for folder in [*kitchens, *trees]:
+        if folder.is_dir():
+            files |= {p.resolve() for p in folder.glob("*.yaml")}
+    return sorted(files)
 
 
 def _loaded(reference: str, seed: int | None) -> tuple:
@@ -223,11 +244,12 @@ def run_sweep(reference: str, *, workers: int | None = None, ray: str | bool | N
     folder = out or results_folder(sweep.name, seed)
     count = cases or sweep.cases
     # results of another seed are other cases: never resumed into these
-    fingerprint = sweep_fingerprint(path, scenario_path, extra="" if seed is None else f"seed={seed}")
+    fingerprint = sweep_fingerprint(*sweep_inputs(path, scenario_path, loaded),
+                                    extra="" if seed is None else f"seed={seed}")
     results = Results(folder, fingerprint, count, resume)
     todo = _specs(sweep, base, scenario_path, loaded.kitchen, folder, keep, count, skip=results.done)
     backend = pick_backend(workers, ray)
-    bar = _Bar(count, count - len(todo)) if progress else None
+    bar = _Bar(count, len(results.done)) if progress else None
     try:
         for record in backend.run(todo):
             results.add(record)

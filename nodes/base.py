@@ -9,7 +9,9 @@ trees render and validate without a simulator.
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
@@ -19,7 +21,7 @@ import py_trees
 
 from cutpour.registry import BlackboardRef, NodeType, Param, check_value
 
-__all__ = ["Leaf", "MissingInput", "leaf_type", "Memory", "HeldThing"]
+__all__ = ["BadStatus", "Leaf", "MissingInput", "leaf_type", "Memory", "HeldThing"]
 
 
 @dataclass
@@ -63,8 +65,48 @@ class MissingInput(Exception):
     or a value that does not fit the parameter (``"soon"`` for a number): the leaf fails."""
 
 
+class BadStatus(TypeError):
+    """A leaf's ``update()`` returned something that is not a py_trees Status (py_trees would
+    take it as INVALID, and the run would tick on until its time ran out, saying nothing)."""
+
+
+def _guarded(method: Callable[..., Any], name: str) -> Callable[..., Any]:
+    """``method`` of a leaf, with what goes wrong in it pinned on the leaf: an exception names
+    the leaf (the run's error names it, and the plug-in that registered it); a ``sys.exit()``
+    in it is a bug of the leaf, not the end of the program; ``update()`` must answer a Status."""
+
+    @functools.wraps(method)
+    def call(self, *args: Any, **kwargs: Any) -> Any:
+        try:
+            result = method(self, *args, **kwargs)
+        except SystemExit as leaving:
+            error = RuntimeError(f"{name}() called sys.exit({leaving.code!r})")
+            error.cutpour_node = self.name  # type: ignore[attr-defined]
+            raise error from None
+        except Exception as error:
+            if not hasattr(error, "cutpour_node"):
+                error.cutpour_node = self.name  # type: ignore[attr-defined]
+            raise
+        if name == "update" and not isinstance(result, py_trees.common.Status):
+            error = BadStatus(f"update() returned {result!r} ({type(result).__name__}), not a "
+                              "py_trees.common.Status (Status.SUCCESS, FAILURE or RUNNING)")
+            error.cutpour_node = self.name  # type: ignore[attr-defined]
+            raise error
+        return result
+
+    call.cutpour_guarded = True  # type: ignore[attr-defined]
+    return call
+
+
 class Leaf(py_trees.behaviour.Behaviour):
     """Base class of the registered leaves."""
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        for name in ("setup", "initialise", "update", "terminate"):
+            method = cls.__dict__.get(name)
+            if method is not None and not getattr(method, "cutpour_guarded", False):
+                setattr(cls, name, _guarded(method, name))
 
     NODE_TYPE: ClassVar[str] = ""
     PARAMS: ClassVar[tuple[Param, ...]] = ()

@@ -190,12 +190,28 @@ def test_clicking_the_timeline_seeks_the_video(name: str, chromium, tmp_path: Pa
     box = chromium.find_element("id", "timeline")
     from selenium.webdriver.common.action_chains import ActionChains
 
+    # The charts are laid out once the video's size is known, and Chart.js animates its first
+    # layout: a click aimed from a layout read before that settles can land on the axis
+    # labels (time 0). So wait until the chart area stays put, and judge the seek by where the
+    # click really landed, as the page's own handler reads it.
+    area_js = "const a = Chart.getChart('timeline').chartArea; return [a.left, a.top, a.width, a.height];"
+    area, deadline = None, time.time() + 10
+    while time.time() < deadline:
+        now = chromium.execute_script(area_js)
+        if now == area and not chromium.execute_script(
+                "return !!(Chart.animator && Chart.animator.running(Chart.getChart('timeline')))"):
+            break
+        area = now
+        time.sleep(0.2)
+    chromium.execute_script("document.getElementById('timeline').addEventListener('click', (e) => { window.clickedX = e.offsetX; });")
     # a click a little in from the left of the plot area: a moment in the first second and a half
-    area = chromium.execute_script("const a = Chart.getChart('timeline').chartArea; return [a.left, a.top, a.width];")
     offset = area[0] + 0.08 * area[2] - box.size["width"] / 2, area[1] + 5 - box.size["height"] / 2
     ActionChains(chromium).move_to_element_with_offset(box, *offset).click().perform()
-    wanted = chromium.execute_script(
-        "const c = Chart.getChart('timeline'); return c.scales.x.getValueForPixel(c.chartArea.left + 0.08 * c.chartArea.width)")
+    clicked = chromium.execute_script("return window.clickedX")
+    left, width = chromium.execute_script(area_js)[::2]
+    assert left < clicked < left + width  # on the plot area, not its labels
+    wanted = chromium.execute_script(f"return Chart.getChart('timeline').scales.x.getValueForPixel({clicked})")
+    assert wanted > 0.2  # a moment the video has to seek to
     assert chromium.execute_script("return document.getElementById('video').currentTime") == pytest.approx(wanted, abs=0.1)
     assert browser.console_errors(chromium) == []
 

@@ -106,3 +106,69 @@ def test_two_plugins_with_one_name_name_both_distributions(site: Path, tmp_path:
     assert ran.returncode == 0
     assert ("plug-in 'b' of beta-nodes 1.0 failed to load: CutpourError: node type 'beep' of plug-in 'b' of "
             "beta-nodes 1.0 is already registered by plug-in 'a' of alpha-nodes 1.0") in ran.stderr
+
+
+MISBEHAVING = '''
+import sys
+from py_trees.common import Status
+from cutpour.nodes import Leaf, leaf_type
+from cutpour.registry import Param
+
+
+class Odd(Leaf):
+    """A plug-in leaf that misbehaves as it is told."""
+
+    NODE_TYPE = "odd"
+    PARAMS = (Param("how", "str", "fine", "what goes wrong"),)
+
+    def __init__(self, name, params, namespace=""):
+        super().__init__(name, params, namespace)
+        if params["how"] == "init":
+            raise RuntimeError("odd cannot be built")
+
+    def setup(self, **kwargs):
+        super().setup(**kwargs)
+        if self.params["how"] == "setup":
+            raise RuntimeError("odd cannot set up")
+
+    def update(self):
+        how = self.params["how"]
+        if how == "exit":
+            sys.exit(0)
+        return {"text": "SUCCESS", "none": None, "truth": True}.get(how, Status.SUCCESS)
+
+
+def register(registry):
+    registry.register(leaf_type(Odd))
+'''
+
+
+@pytest.mark.parametrize("how, says", [
+    ("text", "update() returned 'SUCCESS' (str), not a py_trees.common.Status"),
+    ("none", "update() returned None (NoneType), not a py_trees.common.Status"),
+    ("truth", "update() returned True (bool), not a py_trees.common.Status"),
+    ("setup", "odd cannot set up"),
+    ("exit", "update() called sys.exit(0)"),
+])
+def test_a_plugin_leaf_that_misbehaves_is_blamed_with_a_report(how: str, says: str, site: Path, tmp_path: Path) -> None:
+    """Exit 3, the plug-in named, report.json with status error, however it misbehaves: a
+    status that is not one, a setup that raises, a sys.exit() (which had ended bt-run with 0)."""
+    _distribution(site, "odd-nodes", "odd_nodes", MISBEHAVING)
+    scenario = _scenario(tmp_path, f"{{sequence: {{children: [{{odd: {{}}}}, {{odd: {{how: {how}}}}}]}}}}")
+    ran = _bt_run(site, str(scenario), "--out", str(tmp_path / "out"), cwd=tmp_path)
+    assert ran.returncode == 3 and "Traceback" not in ran.stderr + ran.stdout, ran.stderr
+    assert ran.stderr.startswith("bt-run: internal error in node beeping/odd#2: ") and says in ran.stderr, ran.stderr
+    assert "(a bug in plug-in 'nodes' of odd-nodes 1.0;" in ran.stderr
+    report = json.loads((tmp_path / "out" / "report.json").read_text())
+    assert report["status"] == "error" and says in report["error"]["message"]
+    assert report["error"]["node"] == "beeping/odd#2"
+
+
+def test_a_plugin_leaf_that_cannot_be_built_is_named_where_it_is_used(site: Path, tmp_path: Path) -> None:
+    _distribution(site, "odd-nodes", "odd_nodes", MISBEHAVING)
+    scenario = _scenario(tmp_path, "{sequence: {children: [{odd: {}}, {odd: {how: init}}]}}")
+    for command in ([str(scenario), "--out", str(tmp_path / "out")], ["validate", str(scenario)]):
+        ran = _bt_run(site, *command, cwd=tmp_path)
+        assert ran.returncode == 2 and "Traceback" not in ran.stderr + ran.stdout, ran.stderr
+        assert ran.stderr.startswith("beeping.yaml:2:") and "cannot build odd: plug-in 'nodes' of odd-nodes " \
+            "1.0 raised RuntimeError: odd cannot be built (a bug in that plug-in)" in ran.stderr, ran.stderr

@@ -48,10 +48,10 @@ def _records(folder: Path) -> list[dict]:
 
 
 def test_the_same_seed_gives_the_same_cases(small: Path) -> None:
-    first, again = dry_run(str(small)), dry_run(str(small))
+    first, again = list(dry_run(str(small))), list(dry_run(str(small)))
     assert first == again and len(first) == 4
     assert len({json.dumps(c["values"], sort_keys=True) for c in first}) == 4
-    more = dry_run(str(small), cases=6)
+    more = list(dry_run(str(small), cases=6))
     assert more[:4] == first  # a case is the same whatever the number of cases around it
 
 
@@ -60,8 +60,8 @@ def test_another_seed_draws_the_cases_of_a_file_with_that_seed(small: Path, tmp_
     the file), and its results are never resumed into those of the file's seed."""
     copy = tmp_path / "small_seed3.yaml"
     copy.write_text(SMALL.replace("seed: 11\n", "seed: 3\n"))
-    assert dry_run(str(small), seed=3) == dry_run(str(copy))
-    assert dry_run(str(small), seed=3) != dry_run(str(small))
+    assert list(dry_run(str(small), seed=3)) == list(dry_run(str(copy)))
+    assert list(dry_run(str(small), seed=3)) != list(dry_run(str(small)))
     assert main(["sweep", str(small), "--seed", "3", "--cases", "2", "--dry-run"]) == 0
     printed = capsys.readouterr().out.splitlines()
     assert printed == [line for line in _dry_lines(copy) if line.startswith(("case 0:", "case 1:"))]
@@ -100,7 +100,7 @@ def test_a_reused_process_gives_the_outcome_of_a_fresh_one(small: Path, tmp_path
     from cutpour.sweeping import _specs
 
     sweep, _, scenario_path, base, loaded = load_sweep(str(small))
-    specs = _specs(sweep, base, scenario_path, loaded.kitchen, tmp_path / "out", False, None)
+    specs = list(_specs(sweep, base, scenario_path, loaded.kitchen, tmp_path / "out", False, None))
     in_this_process = [run_case(specs[0]), run_case(specs[1])]
     _, folder = small_sweep()
     fresh = [r for r in _records(folder) if r["id"] == specs[1]["id"]]

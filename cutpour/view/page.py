@@ -10,7 +10,7 @@ from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
-__all__ = ["page_html", "write_page"]
+__all__ = ["page_html", "write_page", "read_json", "read_json_lines"]
 
 #: The scripts every page carries, in order, before its own.
 LIBRARIES = ("chart.umd.min.js", "common.js")
@@ -19,6 +19,49 @@ LIBRARIES = ("chart.umd.min.js", "common.js")
 @lru_cache(maxsize=None)
 def asset(name: str) -> str:
     return resources.files("cutpour.view").joinpath("assets", name).read_text(encoding="utf-8")
+
+
+def read_json(path: Path, what: str, keys: tuple[str, ...] = ()) -> dict:
+    """A JSON object from ``path`` that has ``keys``; an InputError naming the file, the line
+    and what is wrong when it is not one (a file cut short, a file of something else)."""
+    from ..errors import InputError
+
+    try:
+        value = json.loads(path.read_text())
+    except UnicodeDecodeError:
+        raise InputError(f"{path}: not {what}: not text") from None
+    except json.JSONDecodeError as error:
+        raise InputError(f"{path}:{error.lineno}:{error.colno}: not {what}: {error.msg}") from None
+    missing = [k for k in keys if not isinstance(value, dict) or k not in value]
+    if not isinstance(value, dict) or missing:
+        raise InputError(f"{path}: not {what}: " + ("not a JSON object" if not isinstance(value, dict)
+                                                    else "no " + ", ".join(missing)))
+    return value
+
+
+def read_json_lines(path: Path, what: str, keys: tuple[str, ...]) -> list[dict]:
+    """The JSON objects of ``path``, one a line, each with ``keys``; an InputError naming the
+    first line that is not one."""
+    from ..errors import InputError
+
+    try:
+        lines = path.read_text().splitlines()
+    except UnicodeDecodeError:
+        raise InputError(f"{path}: not {what}: not text") from None
+    records = []
+    for number, line in enumerate(lines, 1):
+        if not line.strip():
+            continue
+        try:
+            record = json.loads(line)
+        except json.JSONDecodeError as error:
+            raise InputError(f"{path}:{number}:{error.colno}: not {what}: {error.msg}") from None
+        missing = [k for k in keys if not isinstance(record, dict) or k not in record]
+        if not isinstance(record, dict) or missing:
+            raise InputError(f"{path}:{number}: not {what}: " + ("not a JSON object" if not isinstance(record, dict)
+                                                                 else "no " + ", ".join(missing)))
+        records.append(record)
+    return records
 
 
 def _script(text: str) -> str:

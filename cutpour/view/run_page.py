@@ -7,15 +7,16 @@ so ``bt-run view RUN_DIR`` draws any kept run again, long after it ran.
 
 from __future__ import annotations
 
-import json
 import math
 import os
+import zipfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .page import write_page
+from ..errors import InputError
+from .page import read_json, read_json_lines, write_page
 
 __all__ = ["run_data", "write_run_page", "leaf_spans", "VIDEO_NAMES"]
 
@@ -138,11 +139,12 @@ def _video(folder: Path, video: Path | None) -> str | None:
 def run_data(folder: Path, video: Path | None = None) -> dict:
     """Everything the run page draws, read from the run's folder."""
     folder = Path(folder)
-    report = json.loads((folder / "report.json").read_text())
+    report = read_json(folder / "report.json", "a run's report", ("scenario", "status", "sim_time_s"))
     trace_file = folder / "trace.jsonl"
-    trace = [json.loads(line) for line in trace_file.read_text().splitlines() if line] if trace_file.is_file() else []
+    trace = read_json_lines(trace_file, "a run's trace", ("seq", "tick", "sim_time_s", "node", "status")) \
+        if trace_file.is_file() else []
     tree_file = folder / "tree.json"
-    tree = json.loads(tree_file.read_text()) if tree_file.is_file() else None
+    tree = read_json(tree_file, "a run's tree", ("root",)) if tree_file.is_file() else None
     end = float(report.get("sim_time_s", 0.0))
     shape = tree and {n["node"]: n for n in _walk(tree["root"])}
     events: dict[str, list[dict]] = {}  # each node's events, so each leaf's spans read only its own
@@ -153,8 +155,11 @@ def run_data(folder: Path, video: Path | None = None) -> dict:
             for leaf in _leaves(tree, trace)]
     series = None
     if (folder / "states.npz").is_file():
-        with np.load(folder / "states.npz") as states:
-            series = _series(states)
+        try:
+            with np.load(folder / "states.npz") as states:
+                series = _series(states)
+        except (OSError, ValueError, KeyError, zipfile.BadZipFile) as error:
+            raise InputError(f"{folder / 'states.npz'}: not a run's states: {error}") from None
     rows = [r for r in rows if r["spans"]]
     for row, label in zip(rows, _unique_labels(rows)):
         row["label"] = label

@@ -8,13 +8,13 @@ its objects and the robot stood) and view.html (kept cases only).
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
 import yaml
 
-from .page import write_page
+from ..errors import InputError
+from .page import read_json, read_json_lines, write_page
 
 __all__ = ["sweep_data", "write_sweep_page"]
 
@@ -48,11 +48,16 @@ def _kitchen(scenario: dict, scenario_file: Path) -> dict | None:
 def sweep_data(folder: Path) -> dict:
     """Everything the sweep page draws, read from the sweep's folder."""
     folder = Path(folder)
-    summary = json.loads((folder / "summary.json").read_text()) if (folder / "summary.json").is_file() else {}
-    lines = (folder / "cases.jsonl").read_text().splitlines() if (folder / "cases.jsonl").is_file() else []
+    summary = read_json(folder / "summary.json", "a sweep's summary") if (folder / "summary.json").is_file() else {}
+    records = read_json_lines(folder / "cases.jsonl", "a sweep's results", ("id", "values")) \
+        if (folder / "cases.jsonl").is_file() else []
     cases: list[dict[str, Any]] = []
     kitchen = None
-    for record in sorted((json.loads(line) for line in lines if line), key=lambda r: r["id"]):
+    for record in records:
+        if isinstance(record["id"], bool) or not isinstance(record["id"], int) or not isinstance(record["values"], dict):
+            raise InputError(f"{folder / 'cases.jsonl'}: not a sweep's results: the record of id {record['id']!r} "
+                             "has no whole-number id or no values")
+    for record in sorted(records, key=lambda r: r["id"]):
         case = _case_folder(folder, record["id"])
         scenario_file = case / "scenario.yaml"
         scenario = (yaml.safe_load(scenario_file.read_text()) or {}) if scenario_file.is_file() else {}
