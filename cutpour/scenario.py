@@ -339,6 +339,7 @@ def _references(scenario: Scenario, data: YMap, path: Path, display: str) -> _Re
             problems += errors.diagnostics
         else:
             problems += _object_arguments(scenario, compiled, registry, knowledge, where)
+            problems += _pour_arguments(scenario, compiled, knowledge, where)
     return _References(problems, kitchen, knowledge, tree_path, tree_folders, compiled)
 
 
@@ -387,6 +388,53 @@ def _object_arguments(scenario: Scenario, compiled: Any, registry: Any, knowledg
                                        expected=("one of " + ", ".join(fitting)) if fitting
                                        else f"an object that affords {lacking}",
                                        suggestion=fitting[0] if len(fitting) == 1 else None))
+    return problems
+
+
+def _pour_arguments(scenario: Scenario, compiled: Any, knowledge: dict[str, ObjectKnowledge],
+                    where: Any) -> list[Diagnostic]:
+    """A pour (a node with a ``source`` and a ``target``, and maybe an ``amount``) goes from one
+    container into another, and asks for what the source holds: at least a bead of it, and no
+    more beads than it holds."""
+    from .registry import BlackboardRef, Placeholder
+
+    def literal(value: Any) -> bool:
+        return not isinstance(value, (BlackboardRef, Placeholder))
+
+    problems: list[Diagnostic] = []
+    said: set[tuple[str, str]] = set()
+    for behaviour in compiled.root.iterate():
+        params = dict(behaviour.cutpour.params)
+        source, target = params.get("source"), params.get("target")
+        if not isinstance(source, str) or not literal(source) or source not in scenario.objects:
+            continue
+
+        def at(key: str) -> Any:
+            return where("task", "with", key) if key in compiled.bindings else behaviour.cutpour.location
+
+        if source == target and ("into", source) not in said:
+            said.add(("into", source))
+            problems.append(Diagnostic(at("target"), f"a pour from the {source} into itself",
+                                       expected="a target other than the source"))
+        amount = params.get("amount")
+        placed = scenario.objects[source]
+        known = knowledge.get(placed.type)
+        contents = placed.contents if placed.contents is not None else (known.contents if known else None)
+        if amount is None or not literal(amount) or contents is None or ("amount", source) in said:
+            continue
+        held = contents.particles
+        problem = None
+        if isinstance(amount, dict) and isinstance(amount.get("particles"), int) and amount["particles"] > held:
+            problem = f"asks for {amount['particles']} beads of the {source}, which holds {held}"
+        elif isinstance(amount, (int, float)) and not isinstance(amount, bool) and 0 < amount * held < 1:
+            problem = (f"asks for {amount:g} of the {source}'s {held} beads: less than one bead "
+                       f"(at least {1 / held:.3g})")
+        elif held == 0:
+            problem = f"asks to pour from the {source}, which holds nothing"
+        if problem:
+            said.add(("amount", source))
+            problems.append(Diagnostic(at("amount"), problem, expected=f"an amount of the {held} beads the "
+                                       f"{source} holds: a fraction, or {{particles: N}} with N at most {held}"))
     return problems
 
 

@@ -141,7 +141,85 @@ def check_scene(scenario, kitchen, knowledge: dict[str, ObjectKnowledge], where:
                                            f"space ({shared * 1e4:.1f} cm2 of their footprints overlap)",
                                            expected=f"places at least their sizes apart: the {first} spans "
                                            f"{_span(a.outline)}, the {second} {_span(b.outline)}"))
+    problems += _check_solids(scenario, kitchen, prints, where)
     problems += _check_base(scenario, kitchen, prints, where)
+    return problems
+
+
+#: How far an object may reach into the kitchen's solids and still be touching them (m):
+#: an object on a surface sits exactly on its top.
+INTO_M = 1e-3
+
+
+def _solids(kitchen) -> list[tuple[str, BaseGeometry, float, float]]:
+    """The kitchen's solid parts, as (what, outline from above, bottom, top) in m: the
+    surfaces down to the floor (a sink's surface hollowed by its basin), the walls."""
+    solids = []
+    basin = basin_outline(kitchen)
+    for name, surface in kitchen.surfaces.items():
+        top = surface_outline(surface.center, surface.size)
+        if basin is not None and kitchen.sink.surface == name:
+            solids.append((f"the {name}", top.difference(basin), 0.0, surface.height))
+            solids.append((f"the {name}", basin, 0.0, surface.height - kitchen.sink.depth))
+        else:
+            solids.append((f"the {name}", top, 0.0, surface.height))
+    solids += [(f"the wall at {list(w.center)}", surface_outline(w.center, w.size), 0.0, w.height)
+               for w in kitchen.walls]
+    return solids
+
+
+def _depth_into(outline: BaseGeometry, solid: BaseGeometry) -> float:
+    """How far (m) the outline reaches into the solid from above: the deepest of its corners
+    inside, or, when the solid lies within it, the solid's own extent."""
+    from shapely.geometry import Point
+
+    corners = [Point(c) for c in outline.exterior.coords] if hasattr(outline, "exterior") else []
+    inside = [solid.boundary.distance(c) for c in corners if solid.contains(c)]
+    if inside:
+        return max(inside)
+    shared = outline.intersection(solid)
+    x0, y0, x1, y1 = shared.bounds if not shared.is_empty else (0, 0, 0, 0)
+    return min(x1 - x0, y1 - y0)
+
+
+def _into_solids(foot: _Footprint, solids) -> tuple[str, float] | None:
+    """The kitchen solid the footprint takes room in, and how far (m), or None."""
+    if foot.bottom < -INTO_M:
+        return "the floor", -foot.bottom
+    for what, outline, bottom, top in solids:
+        height = min(foot.top, top) - max(foot.bottom, bottom)
+        if height <= INTO_M or foot.outline.intersection(outline).area <= OVERLAP_M2:
+            continue
+        depth = min(height, _depth_into(foot.outline, outline))
+        if depth > INTO_M:
+            return what, depth
+    return None
+
+
+def _check_solids(scenario, kitchen, prints: dict[str, _Footprint], where: Where) -> list[Diagnostic]:
+    """No object starts inside a surface, a wall or the floor, nor does a ``moved`` fault put one
+    there from where it starts: physics would push it out somewhere (or let it fall away)."""
+    solids = _solids(kitchen)
+    problems = []
+    for name, foot in prints.items():
+        placed = scenario.objects[name]
+        found = _into_solids(foot, solids)
+        if found is not None:
+            key = "pose" if placed.pose is not None else "at"
+            problems.append(Diagnostic(where("objects", name, key), f"the {name} reaches {found[1] * 1000:.0f} mm "
+                                       f"into {found[0]}", expected="a place where it takes no room of the kitchen's "
+                                       "surfaces, walls and floor"))
+    for i, fault in enumerate(scenario.faults):
+        if getattr(fault, "kind", None) != "moved" or fault.object not in prints:
+            continue
+        foot = prints[fault.object]
+        dx, dy, dz = fault.offset
+        moved = _Footprint(foot.name, affinity.translate(foot.outline, dx, dy), foot.bottom + dz, foot.top + dz)
+        found = _into_solids(moved, solids)
+        if found is not None:
+            problems.append(Diagnostic(where("faults", i, "offset"), f"the moved fault would put the {fault.object} "
+                                       f"{found[1] * 1000:.0f} mm into {found[0]} (from where it starts)",
+                                       expected="an offset that leaves it free of the kitchen's surfaces, walls and floor"))
     return problems
 
 

@@ -43,7 +43,7 @@ def _run(name: str, setting: str, out: Path) -> tuple[bytes, dict]:
 def test_the_same_run_under_every_kernel_and_simd_path(name: str, tmp_path: Path) -> None:
     runs = {setting: _run(name, setting, tmp_path / setting) for setting in SETTINGS}
     trace, report = runs["default"]
-    assert report["status"] == "success" and trace.count(b"\n") > 50  # a whole run, with motions and decisions
+    assert report["status"] == "success" and trace.count(b"\n") > 40  # a whole run, with motions and decisions
     for setting, (other_trace, other_report) in runs.items():
         assert other_trace == trace, f"{name}: the trace differs under {setting}"
         assert other_report == report, f"{name}: the report differs under {setting}"

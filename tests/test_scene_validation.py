@@ -96,7 +96,49 @@ def _over_the_sink(folder: Path) -> str:
     return _replace(SINK, "at: [1.38, 0.65]", "at: [1.42, 1.55]")
 
 
+def _knife_in_the_wall(folder: Path) -> str:
+    return _replace(SINK, "knife: {type: big_knife, on: sink_area, at: [1.28, 0.25], yaw_deg: 90}",
+                    "knife: {type: big_knife, on: sink_area, at: [1.72, 0.3], yaw_deg: 90}")
+
+
+def _bread_in_the_island(folder: Path) -> str:
+    return _replace(BREAD, "bread: {type: bread, on: island, at: [-0.95, 0.85], yaw_deg: 90}",
+                    "bread: {type: bread, pose: {xyz: [-1.1, 1.2, 0.85]}}")
+
+
+def _bread_under_the_floor(folder: Path) -> str:
+    return _replace(BREAD, "bread: {type: bread, on: island, at: [-0.95, 0.85], yaw_deg: 90}",
+                    "bread: {type: bread, pose: {xyz: [0.5, -0.5, -0.4]}}")
+
+
+def _moved_into_the_island(folder: Path) -> str:
+    return BREAD + "faults:\n  - {kind: moved, object: bread, offset: [0.0, 0.0, -0.1], at: {node: hold, start: 1}}\n"
+
+
+POUR = (builtin_scenarios_dir() / "pour_quarter.yaml").read_text()
+
+
+def _too_many_beads(folder: Path) -> str:
+    return _replace(POUR, "amount: 0.25", "amount: {particles: 1000}")
+
+
+def _less_than_a_bead(folder: Path) -> str:
+    return _replace(POUR, "amount: 0.25", "amount: 0.0001")
+
+
+def _into_itself(folder: Path) -> str:
+    return _replace(POUR, "target: cup2", "target: cup1")
+
+
 CASES: dict[str, tuple[Callable[[Path], str], list[str]]] = {
+    "knife_in_the_wall": (_knife_in_the_wall, ["s.yaml:7:", "the knife reaches", "mm into the wall at [1.85, 0.7]"]),
+    "bread_in_the_island": (_bread_in_the_island, ["s.yaml:6:", "the bread reaches 65 mm into the island"]),
+    "bread_under_the_floor": (_bread_under_the_floor, ["the bread reaches 432 mm into the floor"]),
+    "moved_into_the_island": (_moved_into_the_island, [
+        "s.yaml:15:", "the moved fault would put the bread 65 mm into the island (from where it starts)"]),
+    "too_many_beads": (_too_many_beads, ["s.yaml:10:", "asks for 1000 beads of the cup1, which holds 60"]),
+    "less_than_a_bead": (_less_than_a_bead, ["asks for 0.0001 of the cup1's 60 beads: less than one bead"]),
+    "into_itself": (_into_itself, ["s.yaml:10:", "a pour from the cup1 into itself"]),
     "outside_the_surface": (_far, [
         "s.yaml:6:40: the bread at [4.0, -3.0] is not on the island",
         "expected a place inside the island, which spans x -1.58 to -0.68 m, y -0.20 to 2.00 m"]),
