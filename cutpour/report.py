@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import re
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -18,6 +19,27 @@ __all__ = ["Report", "TraceFile", "TreeShape", "check_expect", "clearance_report
 #: a success: the failure's ``recovered_by`` and ``absorbed_by``.
 RECOVERERS = ("retry", "recover", "fallback")
 ABSORBERS = ("inverter", "force_success")
+
+
+#: The distributions whose versions decide a run's numbers (docs/determinism.md): a run is
+#: the same on another machine with the same versions of these.
+RUN_DEPENDENCIES = ("cutpour", "numpy", "pin", "coal", "pybullet", "daqp", "osqp", "qpsolvers", "py_trees", "ompl",
+                    "shapely", "pydantic", "PyYAML")
+
+
+@lru_cache(maxsize=1)
+def dependency_versions() -> dict[str, str]:
+    """Python's version and each of RUN_DEPENDENCIES' installed versions (report.json's ``versions``)."""
+    import platform
+    from importlib import metadata
+
+    found = {"python": platform.python_version()}
+    for name in RUN_DEPENDENCIES:
+        try:
+            found[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            found[name] = "not installed"
+    return found
 
 
 @dataclass
@@ -46,6 +68,7 @@ class Report:
             **({"clearance": self.clearance} if self.clearance is not None else {}),
             **({"error": self.error} if self.error is not None else {}),
             **({"stopped_by": self.stopped_by} if self.stopped_by is not None else {}),
+            "versions": dependency_versions(),
         }
 
     def write(self, folder: Path, trace: list[dict] | None) -> None:

@@ -25,14 +25,29 @@ class TraceRecorder(py_trees.visitors.VisitorBase):
     other change of status; each event numbered (``seq``).
 
     As a py_trees visitor it sees each behaviour when it has just been ticked (children before
-    their parent, in the order they ran); what a parent stopped without ticking it (a child
-    made INVALID) is found after the tick."""
+    their parent, in the order they ran). What a parent stops without ticking it (a fallback's
+    running child made INVALID when an earlier one succeeds) is recorded as it is stopped, so
+    before the parent's own end, and says who stopped it; anything else that changed is found
+    after the tick."""
 
     def __init__(self, root: py_trees.behaviour.Behaviour, trace: list[dict], clock: Callable[[], float]):
         super().__init__(full=False)
         self.root, self.trace, self.clock = root, trace, clock
         self.last: dict[str, Status] = {b.name: b.status for b in root.iterate()}
         self.tick = 0
+        for behaviour in root.iterate():
+            behaviour.stop = self._stopping(behaviour, behaviour.stop)
+
+    def _stopping(self, behaviour: py_trees.behaviour.Behaviour, stop: Callable[[Status], None]):
+        def recorded_stop(new_status: Status = Status.INVALID) -> None:
+            was_running = behaviour.status == Status.RUNNING
+            doing = behaviour.feedback_message
+            stop(new_status)
+            if new_status == Status.INVALID and was_running and self.last.get(behaviour.name) != Status.INVALID:
+                parent = behaviour.parent.name.rsplit("/", 1)[-1] if behaviour.parent is not None else "the tree"
+                self._record(behaviour, f"stopped by {parent}" + (f" during: {doing}" if doing else ""))
+
+        return recorded_stop
 
     def run(self, behaviour: py_trees.behaviour.Behaviour) -> None:
         status = behaviour.status
@@ -44,11 +59,12 @@ class TraceRecorder(py_trees.visitors.VisitorBase):
             if self.last.get(behaviour.name) != behaviour.status:
                 self._record(behaviour)
 
-    def _record(self, behaviour: py_trees.behaviour.Behaviour) -> None:
+    def _record(self, behaviour: py_trees.behaviour.Behaviour, message: str | None = None) -> None:
         self.last[behaviour.name] = behaviour.status
         event = {
             "seq": len(self.trace) + 1, "tick": self.tick, "sim_time_s": round(self.clock(), 6),
-            "node": behaviour.name, "status": behaviour.status.name, "message": behaviour.feedback_message,
+            "node": behaviour.name, "status": behaviour.status.name,
+            "message": behaviour.feedback_message if message is None else message,
         }
         data = getattr(behaviour, "trace_data", None)
         if data and behaviour.status in (Status.SUCCESS, Status.FAILURE):

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import contextlib
 import json
-import math
 import signal
 import sys
 import time
@@ -15,9 +14,9 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 
 from . import arguments
+from .clearance import ClearanceMonitor
 from .context import RunContext
 from .errors import CutpourError, InputError
 from .interrupts import Interrupted, StopRequests
@@ -159,6 +158,7 @@ class _Session:
         self.context: RunContext | None = None
         self.shape: TreeShape | None = None
         self.states: Any = None  # the StateRecorder, when the run keeps its files
+        self.clearance: ClearanceMonitor | None = None
         self.trace_file: TraceFile | None = None  # trace.jsonl as the run goes, when it keeps its files
         self.runner_trace: list[dict] = []
         self.stopped_by: int | None = None  # the signal that stopped the run
@@ -201,13 +201,17 @@ class _Session:
         # kinematic model of their own, which no fault can touch
         context = self.context = RunContext(world=RobotInterface(world), robot=RobotModel.pr2(),
                                             knowledge=loaded.knowledge, kitchen=loaded.kitchen)
-        self.states = StateRecorder(world, lambda: _clearance_now(context, world)) if options.trace else None
+        from .kinematics.collision import INFLUENCE_M
+
+        monitor = self.clearance = ClearanceMonitor(context, world, INFLUENCE_M)
+        self.states = StateRecorder(world, lambda: monitor.now) if options.trace else None
         context.extras["seed"] = seed
         context.on_start.append(injector.node_started)
 
         def on_tick(runner) -> None:
             self.ticks_done += 1
             injector.tick()
+            monitor.measure()
             if self.states is not None:  # the world as this tick's nodes saw it
                 self.states.record()
             if self.trace_file is not None:
@@ -232,8 +236,6 @@ class _Session:
     def _report(self, status: str, started: float, ticks: int, sim_time_s: float) -> Report:
         """The report of the run as it stands: its outcome measured in the world now, every
         failure so far and what became of it, the checks of its expect block."""
-        from .kinematics.collision import INFLUENCE_M
-
         world, trace, scenario = self.world, self.runner_trace, self.loaded.scenario
         pours = with_asked(world.pour_outcomes(), trace)
         outcome = {
@@ -246,7 +248,7 @@ class _Session:
         expect = check_expect(scenario.expect, status, outcome, retries, sim_time_s)
         return Report(scenario.name, status, self.seed, sim_time_s, time.perf_counter() - started, ticks,
                       retries, expect, outcome, failures, self.injector.struck + self.injector.not_struck(),
-                      clearance=clearance_report(self.context.extras.get("clearances", {}), INFLUENCE_M))
+                      clearance=clearance_report(self.clearance.least, self.clearance.range_m))
 
     def interrupted(self, started: float, signum: int) -> Report:
         """The report of a run that ``signum`` stopped: status ``interrupted``, with the outcome
@@ -303,16 +305,6 @@ class _Progress:
         self.seen = len(self.trace)
         if now > caption.alert_until:
             caption.alert = ""
-
-
-def _clearance_now(context: RunContext, world: Any) -> float:
-    """The least clearance of the robot now to anything the last motion may not touch, by the
-    planner's collision model (NaN before the first motion)."""
-    guard = context.extras.get("motion_guard")
-    if guard is None:
-        return math.nan
-    moving = np.ones(context.robot.nv, dtype=bool)
-    return guard.scene.clearance(world.positions, guard.allowed, moving).distance_m
 
 
 def live_printer() -> Callable[[str], None] | None:

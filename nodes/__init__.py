@@ -9,14 +9,14 @@ lifecycle of :mod:`.motion`. They sense and act on the world only through
 
 from cutpour.registry import Registry
 
-from .base import Leaf, MissingInput, leaf_type
+from .base import BadStatus, Leaf, MissingInput, leaf_type
 from .cutting import CUTTING_LEAVES
 from .generic import Check, Fail, SetValue, Succeed, Wait
 from .navigation import NAVIGATION_LEAVES
 from .pouring import POURING_LEAVES
 from .torso import TORSO_LEAVES
 
-__all__ = ["Leaf", "MissingInput", "leaf_type", "register_nodes", "Wait", "SetValue", "Check", "Succeed", "Fail"]
+__all__ = ["BadStatus", "Leaf", "MissingInput", "leaf_type", "register_nodes", "Wait", "SetValue", "Check", "Succeed", "Fail"]
 
 BUILTIN_LEAVES = (Wait, SetValue, Check, Succeed, Fail, *CUTTING_LEAVES, *POURING_LEAVES, *NAVIGATION_LEAVES, *TORSO_LEAVES)
 

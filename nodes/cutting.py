@@ -38,7 +38,8 @@ from .pouring import beside_target, side_pickup, tilt_approach_segments
 from .collisions import (BLADE_ABOVE_SURFACE_M, GRASP_TIPS_INTO_M, SURFACE_TOUCH_M, Contacts, clear_of_surface,
                          closing_on, cutting, Rehearsal, putting_down, surface_height, surface_under)
 from .rearranging import NEARER_SPOTS_TRIED, moved_to, spots_beside, spots_to_move_to, write_move
-from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
+from .standing import (SHOULDER_REACH_M, from_shoulders, from_the_nearest, here_pose, stand_candidates, stand_value,
+                       standing_at, within_reach)
 from .motion import (PATH_TOLERANCE_M, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, frame_pose,
                      first_that_plans, gripper_reach, held_pose, level_unit, looked_at, reach_each, scene_object)
 
@@ -310,6 +311,13 @@ class ResolveCut(ResolverLeaf):
         that a cut is found with it there (as ``move`` would find it, written again once it is
         there); else NodeFailure with why not at each spot."""
         world = self.context.world
+        knife_at = world.detect(tool).translation
+        stands = stand_candidates(self, [knife_at], side_to=tuple(choices))
+        if not any(within_reach(self, stand, [knife_at]) for stand in stands):
+            closest = min((from_shoulders(self, stand, knife_at) for stand in stands), default=math.inf)
+            raise NodeFailure(f"the {tool} is out of reach from every place to stand at its worktop (at best "
+                              f"{closest:.2f} m from a shoulder; an arm reaches {SHOULDER_REACH_M:.2f} m): "
+                              f"moving the {food.name} nearer an edge would not help")
         at, spots = spots_to_move_to(self, food)
         arms = [a for a in ("right", "left") if world.holding(a) is None]
         reasons = []

@@ -34,7 +34,6 @@ from cutpour.kinematics import (
 
 from .base import HeldThing, Leaf, MissingInput
 from .collisions import Contacts, Guard
-from cutpour.kinematics.collision import INFLUENCE_M
 from cutpour.kinematics.joint_planner import plan_joint_path
 from cutpour.kinematics.reproducible import arccos, dot, matmul, norm
 
@@ -736,13 +735,9 @@ class MotionLeaf(Leaf):
             check = guard.check(trajectory.positions)
             if check.collision is not None:
                 raise NodeFailure(f"{segment.what}: {check.collision.describe()}")
-        least = check.least
-        # the run's record, over every time this leaf ran (report.json's clearance)
-        record = self.context.extras.setdefault("clearances", {})
-        before = record.get(self.name)
-        if before is None or (least.body and (not before[1] or least.distance_m < before[0])):
-            record[self.name] = (least.distance_m, least.body, least.obstacle) if least.body else (INFLUENCE_M, "", "")
-        self.context.extras["motion_guard"] = guard  # what the clearance of each tick is measured by
+        # the motion under way, by whose rules each tick's clearance is measured (cutpour.clearance)
+        self.context.extras["motion_guard"] = guard
+        self.context.extras["motion_node"] = self.name
 
     def _not_following(self) -> str:
         """Why the arm is not where its running trajectory commands it (the joint states read

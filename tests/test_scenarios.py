@@ -257,7 +257,8 @@ def test_the_replay_check_finds_a_robot_inside_the_furniture(tmp_path: Path) -> 
 def test_no_motion_passes_through_anything(name: str) -> None:
     """Every shipped scenario's states.npz replayed in PyBullet (cutpour.replay, its own contact
     rules): no robot link and no held object goes more than 5 mm into anything not allowed.
-    report.json gives the least clearance the planner kept, per motion and for the run."""
+    report.json gives the least clearance per motion and for the run, measured as states.npz's
+    per tick (cutpour.clearance), and no tick comes under the safety margin."""
     import numpy as np
 
     from cutpour.kinematics.collision import SAFETY_MARGIN_M
@@ -277,3 +278,14 @@ def test_no_motion_passes_through_anything(name: str) -> None:
     if clearance["least_m"] is not None:
         assert clearance["least_m"] >= SAFETY_MARGIN_M - 0.0005  # what the plan kept
         assert clearance["node"] in clearance["motions"]
+    # one clearance: the report's least is the least of the states' ticks, between the same pair
+    measured = states["clearance"]
+    named = np.array([bool(a) for a, _ in states["clearance_between"]])
+    if named.any():
+        tick = int(np.nanargmin(np.where(named, measured, np.inf)))
+        assert clearance["least_m"] == pytest.approx(measured[tick], abs=1e-4)
+        assert clearance["between"] == list(states["clearance_between"][tick])
+        # no tick under the safety margin, whatever moved or stood still
+        assert measured[tick] >= SAFETY_MARGIN_M - 0.0005, (states["t"][tick], list(states["clearance_between"][tick]))
+    else:
+        assert clearance["least_m"] is None

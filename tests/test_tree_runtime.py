@@ -127,6 +127,30 @@ sequence:
     assert order == ["set", "check", "t"]  # the write, then the read it made succeed, then the root
 
 
+def test_a_child_stopped_by_its_fallback_is_recorded_before_the_fallback_ends(tmp_path: Path) -> None:
+    """A reactive fallback whose first child succeeds on its second tick stops its running
+    second child inside that tick: the stop comes before the fallback's and the root's SUCCESS,
+    and says who stopped it, not what the child last said it was doing."""
+    tree = compile_inline(tmp_path, _root("""
+sequence:
+  children:
+    - fallback:
+        memory: false
+        children:
+          - scripted: {outcomes: [failure, success], label: first}
+          - scripted: {outcomes: [success], ticks: 5, label: slow}
+"""))
+    result, _ = run(tree)
+    assert result.status == Status.SUCCESS
+    events = [(e["node"].rsplit("/", 1)[-1], e["status"]) for e in result.trace if e["tick"] == 2]
+    stopped = next(i for i, (node, status) in enumerate(events) if node == "scripted#2" and status == "INVALID")
+    ended = events.index(("fallback", "SUCCESS"))
+    assert stopped < ended < events.index(("t", "SUCCESS")), events
+    message = next(e["message"] for e in result.trace if e["tick"] == 2 and e["status"] == "INVALID"
+                   and e["node"].endswith("scripted#2"))
+    assert message.startswith("stopped by fallback"), message
+
+
 # 5. equality with validation's type rules -----------------------------------------------------
 
 @pytest.mark.parametrize("value, equals, status", [

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import os
 import zipfile
+import zlib
 from pathlib import Path
 from typing import Any
 
@@ -137,8 +138,16 @@ def _video(folder: Path, video: Path | None) -> str | None:
 
 
 def run_data(folder: Path, video: Path | None = None) -> dict:
-    """Everything the run page draws, read from the run's folder."""
-    folder = Path(folder)
+    """Everything the run page draws, read from the run's folder; an InputError saying what is
+    wrong when its files are damaged (cut short, of something else, of the wrong types)."""
+    try:
+        return _run_data(Path(folder), video)
+    except (KeyError, TypeError, ValueError, AttributeError, IndexError) as error:
+        raise InputError(f"{folder}: not a run's files as cutpour writes them ({type(error).__name__}: "
+                         f"{error}); run the scenario again to write them") from None
+
+
+def _run_data(folder: Path, video: Path | None) -> dict:
     report = read_json(folder / "report.json", "a run's report", ("scenario", "status", "sim_time_s"))
     trace_file = folder / "trace.jsonl"
     trace = read_json_lines(trace_file, "a run's trace", ("seq", "tick", "sim_time_s", "node", "status")) \
@@ -158,7 +167,7 @@ def run_data(folder: Path, video: Path | None = None) -> dict:
         try:
             with np.load(folder / "states.npz") as states:
                 series = _series(states)
-        except (OSError, ValueError, KeyError, zipfile.BadZipFile) as error:
+        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile, zlib.error) as error:
             raise InputError(f"{folder / 'states.npz'}: not a run's states: {error}") from None
     rows = [r for r in rows if r["spans"]]
     for row, label in zip(rows, _unique_labels(rows)):

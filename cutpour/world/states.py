@@ -11,7 +11,9 @@ bounds (``box``, ``cylinder_x``/``_y``/``_z``, ``container``); ``held`` (T, 2) t
 least clearance (m) of the robot and what it holds to anything they may not touch, as the
 planner's collision model measures it (capped at its 5 cm range; NaN before the first
 motion); per container ``<name>.beads`` (T,) the beads inside it; ``grippers`` (T, 2, 3) where
-the right and the left gripper's tool frame is in the world (m).
+the right and the left gripper's tool frame is in the world (m); ``clearance_between`` (T, 2)
+the two bodies of that clearance ("" when nothing was within range), as cutpour.clearance
+measures it.
 """
 
 from __future__ import annotations
@@ -46,8 +48,9 @@ class StateRecorder:
 
     def __init__(self, world: Any, clearance: Any = None):
         self.world = world
-        self.measure_clearance = clearance  # () -> m, the least clearance to anything not allowed now
+        self.measure_clearance = clearance  # () -> this tick's cutpour.clearance.Measured
         self.clearance: list[float] = []
+        self.clearance_between: list[tuple[str, str]] = []
         self.joint_names = [*world.kinematics.joint_names, *FINGER_JOINTS["right"], *FINGER_JOINTS["left"]]
         self.t: list[float] = []
         self.q: list[np.ndarray] = []
@@ -79,19 +82,23 @@ class StateRecorder:
                 self.beads.setdefault(name, [0] * tick)
         for name, counts in self.beads.items():  # as the world's own bead record counted them
             counts.append(world.bead_counts.get(name, 0))
-        self.clearance.append(float(self.measure_clearance()) if self.measure_clearance else math.nan)
+        measured = self.measure_clearance() if self.measure_clearance else None
+        self.clearance.append(float(measured.distance_m) if measured is not None else math.nan)
+        self.clearance_between.append((measured.body, measured.obstacle) if measured is not None else ("", ""))
         self.grippers.append([world.frame_pose(PR2_GRIPPER_FRAMES[arm]).translation.copy() for arm in ("right", "left")])
 
     def write(self, path: Path) -> None:
         """states.npz, of every tick recorded whole (a run stopped at once by a second Ctrl-C
         may have been part way through recording one: that one is left out)."""
-        ticks = min(len(self.t), len(self.q), len(self.base), len(self.held), len(self.clearance), len(self.grippers))
+        ticks = min(len(self.t), len(self.q), len(self.base), len(self.held), len(self.clearance),
+                    len(self.clearance_between), len(self.grippers))
         arrays: dict[str, np.ndarray] = {
             "t": np.array(self.t[:ticks]), "joint_names": np.array(self.joint_names),
             "q": np.array(self.q[:ticks]).reshape(ticks, -1),
             "base": np.array(self.base[:ticks]).reshape(ticks, 3), "object_names": np.array(list(self.objects)),
             "held": np.array(self.held[:ticks], dtype=np.int32).reshape(ticks, 2),
             "clearance": np.array(self.clearance[:ticks], dtype=float),
+            "clearance_between": np.array(self.clearance_between[:ticks], dtype=str).reshape(ticks, 2),
             "object_shapes": np.array([self.shapes[n] for n in self.objects]),
             "grippers": np.array(self.grippers[:ticks], dtype=float).reshape(ticks, 2, 3),
         }
