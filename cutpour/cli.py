@@ -382,8 +382,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"bt-run: error: {error}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # the reader went away (bt-run nodes | head): nothing more to say to it
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())  # so that Python's last flush at exit finds no pipe either
+        try:  # so that Python's last flush at exit finds no pipe either
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError):  # no file behind stdout (a test's capture): nothing to flush into
+            pass
         return exit_code(signal.SIGPIPE)
     except KeyboardInterrupt as stopped:  # what finished is kept (a sweep's cases.jsonl: --resume goes on)
         print("bt-run: interrupted", file=sys.stderr)

@@ -39,6 +39,12 @@ def test_unreachable_pose_exits_1_with_the_reason(capsys: pytest.CaptureFixture[
         (["weisswurst_island", "--max-seconds", "-5"], "expected a number above 0, got '-5'"),
         (["weisswurst_island", "--record", "clip.avi"], "--record clip.avi: expected a .webm, .mp4 or .gif file name"),
         (["weisswurst_islnd"], "did you mean 'weisswurst_island'?"),
+        (["robot", "--xyz", "1e308", "0", "0"], "expected a position within 10 m of the base, got '1e308'"),
+        (["robot", "--xyz", "0.5", "0", "0.8", "--rpy-deg", "0", "1e300", "0"], "expected an angle within 1080 deg"),
+        (["sweep", "cut_island", "--cases", "1000000000"], "expected 1 to 100,000 cases, got 1,000,000,000"),
+        (["sweep", "cut_island", "--dry-run", "--cases", "100001"], "expected 1 to 100,000 cases, got 100,001"),
+        (["sweep", "cut_island", "--ray", "127.0.0.1:1", "--cases", "2"], "--ray 127.0.0.1:1: no Ray cluster answers there"),
+        (["sweep", "cut_island", "--ray", "nowhere", "--cases", "2"], "expected host:port"),
     ],
 )
 def test_bad_input_exits_2_without_traceback(argv: list[str], message: str) -> None:
@@ -89,3 +95,39 @@ def test_an_unknown_renderer_is_exit_2_before_anything_runs(tmp_path: Path) -> N
                          capture_output=True, text=True, env=dict(os.environ, CUTPOUR_RENDERER="vulkan"))
     assert run.returncode == 2 and "CUTPOUR_RENDERER=vulkan: expected egl or tiny" in run.stderr
     assert not (tmp_path / "report.json").exists()
+
+
+@pytest.mark.parametrize("argv", [["nodes"], ["schema"], ["validate", "scenarios"], ["render", "trees/cut.yaml", "--set",
+                                                                                     "object=bread"]])
+def test_output_into_a_closed_pipe_ends_quietly(argv: list[str]) -> None:
+    """`bt-run nodes | head -1`: the reader went away; no "internal error", no traceback file,
+    the exit status a shell gives a process its pipe closed on (141, 128 + SIGPIPE)."""
+    root = Path(__file__).resolve().parents[1]
+    reader = subprocess.Popen(["head", "-c", "1"], stdin=subprocess.PIPE, stdout=subprocess.DEVNULL)
+    writer = subprocess.run([sys.executable, "-m", "cutpour.cli", *argv, *(["--format", "markdown"] if argv == ["nodes"]
+                                                                           else [])],
+                            stdout=reader.stdin, stderr=subprocess.PIPE, text=True, cwd=root, timeout=120)
+    reader.stdin.close()
+    reader.wait()
+    assert writer.returncode in (0, 141), writer.stderr  # 0: it had written all before the reader left
+    assert writer.stderr == "" or "warning" in writer.stderr
+
+
+def test_a_closed_pipe_is_exit_141_without_a_traceback(monkeypatch: pytest.MonkeyPatch,
+                                                       capsys: pytest.CaptureFixture[str]) -> None:
+    def closed(*args: object, **kwargs: object) -> int:
+        raise BrokenPipeError(32, "Broken pipe")
+
+    monkeypatch.setattr("cutpour.cli._nodes", closed)
+    monkeypatch.setitem(__import__("cutpour.cli", fromlist=["_COMMANDS"])._COMMANDS, "nodes", closed)
+    assert main(["nodes"]) == 141
+    assert capsys.readouterr().err == ""
+
+
+def test_a_control_character_in_a_file_is_named_with_its_line_and_column(tmp_path: Path,
+                                                                         capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "s.yaml"
+    path.write_bytes(b"name: x\nkitchen: kit\x00chen\n")
+    assert main(["validate", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert f"{path}:2:13: not valid YAML: character U+0000 is not allowed" in err and "Traceback" not in err

@@ -289,3 +289,22 @@ def test_no_motion_passes_through_anything(name: str) -> None:
         assert measured[tick] >= SAFETY_MARGIN_M - 0.0005, (states["t"][tick], list(states["clearance_between"][tick]))
     else:
         assert clearance["least_m"] is None
+
+
+def test_a_knife_out_of_reach_from_everywhere_is_what_the_run_blames(tmp_path: Path) -> None:
+    """A table too deep to reach across, the loaf at its edge, the knife in its middle: putting
+    the loaf nearer an edge would not help, and the last failure says the knife is the trouble
+    (it had said there was no free spot for the bread)."""
+    (tmp_path / "wide.yaml").write_text("name: wide\nfloor: {x: [-4.0, 1.8], y: [-1.5, 3.3]}\n"
+                                        "surfaces:\n  table: {center: [-1.6, 0.9], size: [2.6, 2.2], height: 0.90}\n")
+    path = tmp_path / "knife_far.yaml"
+    path.write_text("name: knife_far\nkitchen: wide.yaml\nrobot: {base: {xy: [0.35, 0.9], yaw_deg: 180}, torso: 0.2}\n"
+                    "objects:\n  bread: {type: bread, on: table, at: [-0.55, 0.9], yaw_deg: 90}\n"
+                    "  knife: {type: big_knife, on: table, at: [-1.6, 0.9], yaw_deg: 0}\n"
+                    "task: {tree: cut, with: {object: bread}}\n")
+    report, _, _ = run_scenario(str(path), RunOptions(out=tmp_path / "out"))
+    assert report.status == "failure" and report.sim_time_s < 1.0  # found before the robot moved
+    last = report.failures[-1]
+    assert last["node"] == "where_to_put_the_food" and not last["recovered_by"]
+    assert last["reason"].startswith("the knife is out of reach from every place to stand at its worktop")
+    assert "moving the bread nearer an edge would not help" in last["reason"]

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -17,6 +18,7 @@ import pytest
 from shapely.geometry import Point, box
 
 from cutpour.cli import main
+from cutpour.errors import InputError
 from cutpour.sampling import standing_region
 from cutpour.scenario import load_scenario
 from cutpour.sweep_runner import LocalPool, run_case
@@ -218,3 +220,105 @@ def test_a_ray_cluster_left_by_a_killed_sweep_is_stopped_and_no_other(tmp_path: 
         for process in (left, other):
             process.kill()
             process.wait()
+
+
+def _local_sweep(folder: Path, tree_doc: str = "Wait, then succeed.") -> Path:
+    """A sweep of a scenario of its own, whose task is a tree of its own: every file a case
+    reads is in ``folder``."""
+    (folder / "trees").mkdir(exist_ok=True)
+    (folder / "trees" / "pause.yaml").write_text(
+        f"name: pause\ndoc: {tree_doc}\nroot: {{sequence: {{children: [{{wait: {{seconds: 0.2}}}}, {{succeed: {{}}}}]}}}}\n")
+    scenario = (Path(__file__).parent / "scenarios" / "bread_check.yaml").read_text()
+    (folder / "s.yaml").write_text(scenario.replace("tree_dirs: [../trees]", "tree_dirs: [trees]")
+                                   .replace("task: {tree: pause_then_succeed, with: {seconds: 1.0}}", "task: {tree: pause}")
+                                   .replace("  slices: {min: 6}\n", ""))
+    (folder / "sweep.yaml").write_text("name: local\nscenario: s.yaml\ncases: 3\nseed: 1\n"
+                                       "vary:\n  objects.bread.yaw_deg: {uniform: [0, 30]}\n")
+    return folder / "sweep.yaml"
+
+
+def test_resume_refuses_results_that_another_version_of_any_file_made(tmp_path: Path) -> None:
+    from cutpour.sweep_file import load_sweep
+    from cutpour.sweeping import sweep_inputs
+
+    path = _local_sweep(tmp_path)
+    sweep, file, scenario_path, _, loaded = load_sweep(str(path))
+    read = sweep_inputs(file, scenario_path, loaded)
+    assert {tmp_path / "sweep.yaml", tmp_path / "s.yaml", tmp_path / "trees" / "pause.yaml"} <= set(read)
+    assert any(p.name == "kitchen.yaml" for p in read) and any(p.name == "bread.yaml" for p in read)
+    out = tmp_path / "out"
+    first = run_sweep(str(path), workers=1, out=out, view=False)
+    assert first.data["cases"] == 3
+    _local_sweep(tmp_path, tree_doc="Wait, then succeed, said otherwise.")  # the tree changed, not the sweep
+    with pytest.raises(InputError, match="--resume: the sweep file or its scenario changed"):
+        run_sweep(str(path), workers=1, out=out, resume=True, view=False)
+
+
+@pytest.mark.parametrize("line, says", [
+    ("[1, 2]", "a case's record is a JSON object, not list"),
+    ('{"id": 1, "expect_met": true}', "the record of case 1 has no values or no expect_met"),
+    ('{"id": "1", "values": {}, "expect_met": true}', "a case's id is a whole number, not '1'"),
+    ('{"id": 7, "values": {}, "expect_met": true}', "case 7 is not one of this sweep's 3 cases"),
+    ("not json", "not a case's record (not JSON)"),
+])
+def test_resume_refuses_a_results_file_with_what_no_case_wrote(line: str, says: str, tmp_path: Path) -> None:
+    from cutpour.sweep_runner import Results
+
+    folder = tmp_path / "out"
+    Results(folder, "abc", 3, False).close()
+    good = json.dumps({"id": 0, "values": {}, "expect_met": True})
+    (folder / "cases.jsonl").write_text(f"{good}\n{line}\n{good}\n")
+    with pytest.raises(InputError) as refused:
+        Results(folder, "abc", 3, True)
+    assert str(refused.value).startswith(f"{folder / 'cases.jsonl'}:2: --resume: {says}")
+    (folder / "cases.jsonl").write_text(f"{good}\n" + '{"id": 1, "val')  # a last line cut short by a kill
+    kept = Results(folder, "abc", 3, True)
+    kept.close()
+    assert list(kept.done) == [0]
+
+
+SWEEP_MISTAKES = {
+    "a scalar for a position": ("  objects.weisswurst.at: {uniform: [[-0.94, 0.86], [-0.90, 0.90]]}",
+                                "  objects.weisswurst.at: {uniform: [0, 1]}",
+                                ":7:3: no case can be drawn: each of the first 3 was impossible in 201 draws; the first: "
+                                "objects.weisswurst.at: Input should be a valid tuple"),
+    "a seed drawn from floats": ("  seed: {integers: [0, 1000]}", "  seed: {uniform: [0, 1000]}",
+                                 ":9:3: no case can be drawn: each of the first 3 was impossible in 201 draws; the first: "
+                                 "seed: Input should be a valid integer"),
+    "objects 50 m apart": ("expect: {success_rate", "constraints: {min_distance: 50}\nexpect: {success_rate",
+                           ":11:29: no case can be drawn: each of the first 3 was impossible in 201 draws; the first: "
+                           "the knife and the weisswurst are 0.325 m apart, closer than 50.0 m"),
+    "a margin wider than the surface": ("  objects.weisswurst.yaw_deg: {uniform: [-10, 10]}",
+                                        "  objects.weisswurst.yaw_deg: {uniform: [-10, 10]}\n"
+                                        "  objects.knife.at: {on_surface: {surface: island, margin: 5}}",
+                                        ":9:3: no case can be drawn: each of the first 3 was impossible in 201 draws; "
+                                        "the first: no place on the surface"),
+    "weights past what a number holds": ("  faults: {choice: [[], [{kind: slip, object: knife, at: {node: slice_down, "
+                                         "start: 2}}]]}",
+                                         "  faults: {choice: {values: [[], []], weights: [1e308, 1e308]}}",
+                                         ":10:20: vary.faults.choice: the weights add up to more than a number can hold"),
+    "a negative weight": ("  faults: {choice: [[], [{kind: slip, object: knife, at: {node: slice_down, start: 2}}]]}",
+                          "  faults: {choice: {values: [[], []], weights: [1, -1]}}",
+                          ":10:52: vary.faults.choice.weights[1]: Input should be greater than or equal to 0"),
+}
+
+
+@pytest.mark.parametrize("mistake", sorted(SWEEP_MISTAKES))
+def test_a_sweep_that_cannot_run_a_case_is_refused_in_one_line(mistake: str, tmp_path: Path,
+                                                               capsys: pytest.CaptureFixture[str]) -> None:
+    old, new, says = SWEEP_MISTAKES[mistake]
+    assert old in SMALL
+    path = tmp_path / "small.yaml"
+    path.write_text(SMALL.replace(old, new))
+    assert main(["validate", str(path)]) == 2
+    err = capsys.readouterr().err
+    problems = [line for line in err.splitlines() if line.startswith(str(path))]
+    assert len(problems) == 1, err
+    assert problems[0].startswith(f"{path}{says}"), problems[0]
+    assert not re.search(r"function-after|constrained-|list\[|\bWeighted\b", err)
+
+
+def test_a_dry_run_prints_each_case_as_it_is_drawn(small: Path) -> None:
+    cases = dry_run(str(small), cases=100_000)
+    first = next(cases)
+    assert first["id"] == 0 and next(cases)["id"] == 1  # without drawing the other 99,998 first
