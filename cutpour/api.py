@@ -26,7 +26,11 @@ def run(scenario: str | Path | Mapping[str, Any], **overrides: Any) -> Any:
     scenario as a mapping (relative paths in it are taken from the working folder);
     ``overrides`` are :class:`~cutpour.scenario_run.RunOptions` fields: ``seed``, ``out``,
     ``max_seconds``, ``record``, ``gui``, ``object_dirs``, ``trace``. Raises
-    :class:`~cutpour.diagnostics.InputErrors` when a file is wrong."""
+    :class:`~cutpour.diagnostics.InputErrors` when a file is wrong, an
+    :class:`~cutpour.errors.InputError` for an argument the command line would refuse too (a
+    negative seed, a budget that is no finite number above 0), and, when Ctrl-C or SIGTERM
+    stops the run, :class:`~cutpour.scenario_run.RunInterrupted` (a KeyboardInterrupt) whose
+    ``report`` is the run's so far (status ``interrupted``), its files written."""
     from .scenario_run import RunOptions, run_scenario
 
     for key in ("out", "record"):  # paths given as text, as a notebook would
