@@ -21,47 +21,45 @@ def asset(name: str) -> str:
     return resources.files("cutpour.view").joinpath("assets", name).read_text(encoding="utf-8")
 
 
-def read_json(path: Path, what: str, keys: tuple[str, ...] = ()) -> dict:
-    """A JSON object from ``path`` that has ``keys``; an InputError naming the file, the line
-    and what is wrong when it is not one (a file cut short, a file of something else)."""
+def _text(path: Path, what: str) -> str:
     from ..errors import InputError
 
     try:
-        value = json.loads(path.read_text())
+        return path.read_text()
     except UnicodeDecodeError:
         raise InputError(f"{path}: not {what}: not text") from None
+
+
+def _object(text: str, path: Path, line: int | None, what: str, keys: tuple[str, ...]) -> dict:
+    """The JSON object ``text`` (the whole file, or its ``line``) holds, with ``keys``; an
+    InputError naming the file and the line when it is not one."""
+    from ..errors import InputError
+
+    where = str(path) if line is None else f"{path}:{line}"
+    try:
+        value = json.loads(text)
     except json.JSONDecodeError as error:
-        raise InputError(f"{path}:{error.lineno}:{error.colno}: not {what}: {error.msg}") from None
-    missing = [k for k in keys if not isinstance(value, dict) or k not in value]
-    if not isinstance(value, dict) or missing:
-        raise InputError(f"{path}: not {what}: " + ("not a JSON object" if not isinstance(value, dict)
-                                                    else "no " + ", ".join(missing)))
+        at = f":{error.lineno}:{error.colno}" if line is None else f":{error.colno}"
+        raise InputError(f"{where}{at}: not {what}: {error.msg}") from None
+    if not isinstance(value, dict):
+        raise InputError(f"{where}: not {what}: not a JSON object")
+    missing = [k for k in keys if k not in value]
+    if missing:
+        raise InputError(f"{where}: not {what}: no " + ", ".join(missing))
     return value
+
+
+def read_json(path: Path, what: str, keys: tuple[str, ...] = ()) -> dict:
+    """A JSON object from ``path`` that has ``keys``; an InputError naming the file, the line
+    and what is wrong when it is not one (a file cut short, a file of something else)."""
+    return _object(_text(path, what), path, None, what, keys)
 
 
 def read_json_lines(path: Path, what: str, keys: tuple[str, ...]) -> list[dict]:
     """The JSON objects of ``path``, one a line, each with ``keys``; an InputError naming the
     first line that is not one."""
-    from ..errors import InputError
-
-    try:
-        lines = path.read_text().splitlines()
-    except UnicodeDecodeError:
-        raise InputError(f"{path}: not {what}: not text") from None
-    records = []
-    for number, line in enumerate(lines, 1):
-        if not line.strip():
-            continue
-        try:
-            record = json.loads(line)
-        except json.JSONDecodeError as error:
-            raise InputError(f"{path}:{number}:{error.colno}: not {what}: {error.msg}") from None
-        missing = [k for k in keys if not isinstance(record, dict) or k not in record]
-        if not isinstance(record, dict) or missing:
-            raise InputError(f"{path}:{number}: not {what}: " + ("not a JSON object" if not isinstance(record, dict)
-                                                                 else "no " + ", ".join(missing)))
-        records.append(record)
-    return records
+    return [_object(line, path, number, what, keys)
+            for number, line in enumerate(_text(path, what).splitlines(), 1) if line.strip()]
 
 
 def _script(text: str) -> str:
