@@ -20,6 +20,8 @@ import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+from cutpour.report import without_wall_times
+
 ROOT = Path(__file__).resolve().parents[1]
 
 #: The settings a run must not notice. ``default`` leaves numpy to pick (SkylakeX kernels and
@@ -41,15 +43,6 @@ def environment(setting: str) -> dict[str, str]:
     return {**clean, **SETTINGS[setting]}
 
 
-def without_wall(value):
-    """A report or a case record with every ``wall_*`` key dropped, at any depth."""
-    if isinstance(value, dict):
-        return {k: without_wall(v) for k, v in value.items() if not k.startswith("wall_")}
-    if isinstance(value, list):
-        return [without_wall(v) for v in value]
-    return value
-
-
 def run_files(name: str, setting: str, out: Path) -> dict[str, object]:
     """What one run of ``name`` under ``setting`` leaves that must not depend on it."""
     subprocess.run([sys.executable, "-m", "cutpour.cli", "run", name, "--out", str(out), "--no-view"],
@@ -57,7 +50,7 @@ def run_files(name: str, setting: str, out: Path) -> dict[str, object]:
     report = out / "report.json"
     trace = out / "trace.jsonl"
     return {"trace": trace.read_bytes() if trace.exists() else b"",
-            "report": without_wall(json.loads(report.read_text())) if report.exists() else None}
+            "report": without_wall_times(json.loads(report.read_text())) if report.exists() else None}
 
 
 def sweep_files(name: str, cases: int, setting: str, out: Path) -> dict[str, object]:
@@ -65,7 +58,7 @@ def sweep_files(name: str, cases: int, setting: str, out: Path) -> dict[str, obj
                     "--no-view", "--workers", "1"], env=environment(setting), capture_output=True, text=True,
                    cwd=ROOT, timeout=7200)
     lines = (out / "cases.jsonl").read_text().splitlines() if (out / "cases.jsonl").exists() else []
-    records = sorted((without_wall(json.loads(line)) for line in lines), key=lambda r: str(r.get("id")))
+    records = sorted((without_wall_times(json.loads(line)) for line in lines), key=lambda r: str(r.get("id")))
     return {"cases": records}
 
 

@@ -12,7 +12,7 @@ from typing import Any
 
 from .scenario import Expect
 
-__all__ = ["Report", "TraceFile", "TreeShape", "check_expect", "clearance_report", "count_retries", "failures_from_trace", "summary_table", "with_asked", "RECOVERERS",
+__all__ = ["Report", "TraceFile", "TreeShape", "check_expect", "clearance_report", "count_retries", "failures_from_trace", "summary_table", "with_asked", "without_wall_times", "RECOVERERS",
            "ABSORBERS"]
 
 #: What takes a failure up and goes on (another try, another branch), and what turns it into
@@ -80,6 +80,17 @@ class Report:
         with (folder / "trace.jsonl").open("w") as out:
             for event in trace:
                 out.write(json.dumps(event) + "\n")
+
+
+def without_wall_times(value: Any) -> Any:
+    """A report (or a sweep's case record), as JSON data, with every ``wall_*`` key dropped at
+    any depth: what must be the same for two runs of the same files and seed, on any machine
+    (docs/determinism.md)."""
+    if isinstance(value, dict):
+        return {k: without_wall_times(v) for k, v in value.items() if not k.startswith("wall_")}
+    if isinstance(value, list):
+        return [without_wall_times(v) for v in value]
+    return value
 
 
 class TraceFile:

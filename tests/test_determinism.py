@@ -13,6 +13,8 @@ from pathlib import Path
 
 import pytest
 
+from cutpour.report import without_wall_times
+
 #: What another x86-64 machine would pick: numpy's own choice here (SkylakeX kernels and
 #: AVX-512 paths on a processor that has them), Haswell's kernels, and no AVX-512 at all.
 SETTINGS = {
@@ -23,20 +25,12 @@ SETTINGS = {
 CLEARED = ("OPENBLAS_CORETYPE", "NPY_DISABLE_CPU_FEATURES", "PYTHONHASHSEED")
 
 
-def _without_wall(value):
-    if isinstance(value, dict):
-        return {k: _without_wall(v) for k, v in value.items() if not k.startswith("wall_")}
-    if isinstance(value, list):
-        return [_without_wall(v) for v in value]
-    return value
-
-
 def _run(name: str, setting: str, out: Path) -> tuple[bytes, dict]:
     env = {k: v for k, v in os.environ.items() if k not in CLEARED} | SETTINGS[setting]
     done = subprocess.run([sys.executable, "-m", "cutpour.cli", name, "--out", str(out), "--no-view"], env=env,
                           capture_output=True, text=True, timeout=600)
     assert done.returncode in (0, 1), done.stderr
-    return (out / "trace.jsonl").read_bytes(), _without_wall(json.loads((out / "report.json").read_text()))
+    return (out / "trace.jsonl").read_bytes(), without_wall_times(json.loads((out / "report.json").read_text()))
 
 
 @pytest.mark.parametrize("name", ["bread_island", "pour_quarter", "pour_bowl"])
