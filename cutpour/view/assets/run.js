@@ -23,6 +23,7 @@ function header() {
   page.append(el("h1", {}, [report.scenario + " ", statusBadge(report.status, report.expect.passed)]));
   page.append(el("div", { class: "sub" }, [
     `seed ${report.seed} \u00b7 ${fmt(report.sim_time_s, 1)} s simulated in ${fmt(report.wall_time_s, 1)} s \u00b7 `,
+    (report.stopped_by ? `stopped by ${report.stopped_by} \u00b7 ` : "") +
     `${report.ticks} ticks \u00b7 ${report.retries} retries \u00b7 ${slices.length} slices` +
     (pours.length ? " \u00b7 " + pours.join("; ") : "") + ` \u00b7 folder ${data.folder}`]));
 }
