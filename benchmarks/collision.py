@@ -38,7 +38,7 @@ def per_configuration(configs: int) -> dict:
     from cutpour.kinematics import PR2_ARM_JOINTS, RobotModel
     from cutpour.kinematics.collision import Allowance, CollisionScene, Shape
     from cutpour.scenario import load_scenario
-    from cutpour.world.kitchen import furniture_boxes
+    from cutpour.geometry import furniture_boxes
 
     loaded = load_scenario("bread_island")
     robot = RobotModel.pr2()
@@ -99,7 +99,7 @@ def ik_with_and_without(targets: int) -> dict:
 
     from cutpour.kinematics import PR2_ARM_JOINTS, FrameTask, RobotModel, solve_pose
     from cutpour.kinematics.collision import Allowance, CollisionScene, Shape
-    from cutpour.world.kitchen import furniture_boxes
+    from cutpour.geometry import furniture_boxes
     from cutpour.scenario import load_scenario
 
     loaded = load_scenario("bread_island")

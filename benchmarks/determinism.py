@@ -7,6 +7,10 @@ Measured and printed, never asserted (tests/test_determinism.py asserts a few ru
 
     python benchmarks/determinism.py [--settings default,haswell] [--sweep cut_island] [--cases 20]
                                      [--workers 2] [--json benchmarks/results/determinism.json] [NAME ...]
+
+Before and after a change of structure (a refactoring must not change a run): ``--save
+FILE`` keeps what the first setting's runs wrote, and ``--against FILE``, run at the other
+commit, compares its runs with them (one setting is then enough).
 """
 
 from __future__ import annotations
@@ -62,6 +66,11 @@ def sweep_files(name: str, cases: int, setting: str, out: Path) -> dict[str, obj
     return {"cases": records}
 
 
+def _storable(files: dict[str, object]) -> dict[str, object]:
+    """What a run or a sweep wrote, as JSON data (a trace as text)."""
+    return {k: v.decode() if isinstance(v, bytes) else v for k, v in files.items()}
+
+
 def scenario_names() -> list[str]:
     shipped = sorted(p.stem for p in (ROOT / "scenarios").glob("*.yaml"))
     faults = sorted(str(p.relative_to(ROOT)) for p in (ROOT / "scenarios" / "faults").glob("*.yaml"))
@@ -77,11 +86,13 @@ def main() -> int:
     parser.add_argument("--cases", type=int, default=20)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--json", type=Path)
+    parser.add_argument("--save", type=Path, help="keep what the first setting's runs wrote in this file")
+    parser.add_argument("--against", type=Path, help="compare the first setting's runs with those --save kept")
     args = parser.parse_args()
     settings = args.settings.split(",")
     unknown = [s for s in settings if s not in SETTINGS]
-    if unknown or len(settings) < 2:
-        parser.error(f"--settings: two or more of {', '.join(SETTINGS)}")
+    if unknown or len(settings) < (1 if args.against else 2):
+        parser.error(f"--settings: two or more of {', '.join(SETTINGS)} (one with --against)")
     names = args.names or scenario_names()
     with tempfile.TemporaryDirectory(prefix="cutpour-determinism-") as tmp:
         jobs = {(name, s): (run_files, (name, s, Path(tmp) / f"{i}-{s}")) for i, name in enumerate(names) for s in settings}
@@ -91,10 +102,16 @@ def main() -> int:
         with ThreadPoolExecutor(args.workers) as pool:
             futures = {key: pool.submit(fn, *fn_args) for key, (fn, fn_args) in jobs.items()}
             results = {key: f.result() for key, f in futures.items()}
+    if args.save:
+        args.save.write_text(json.dumps({what: _storable(results[(what, settings[0])])
+                                         for what in dict.fromkeys(key[0] for key in jobs)}))
+    kept = json.loads(args.against.read_text()) if args.against else {}
     rows, identical = {}, 0
     for what in dict.fromkeys(key[0] for key in jobs):
         reference = results[(what, settings[0])]
         differing = [s for s in settings[1:] if results[(what, s)] != reference]
+        if args.against and kept.get(what) != _storable(reference):
+            differing.insert(0, f"{settings[0]} against {args.against.name}")
         missing = reference.get("report", True) is None or reference.get("cases", True) == []
         rows[what] = {"identical": not differing and not missing, "differs_under": differing, "missing": missing}
         identical += rows[what]["identical"]

@@ -8,7 +8,10 @@ trees against a scripted clock.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .robot_interface import RobotInterface
 
 __all__ = ["SimClock", "RunContext"]
 
@@ -31,7 +34,7 @@ class RunContext:
     """Everything behaviours may use during a run."""
 
     clock: SimClock = field(default_factory=SimClock)
-    world: Any = None  # cutpour.world.interface.RobotInterface, when a scenario runs
+    world: "RobotInterface | None" = None  # what the robot senses and does, when a scenario runs
     robot: Any = None  # cutpour.kinematics.RobotModel: the planner's own, no fault touches it
     knowledge: Any = None  # object knowledge by type
     kitchen: Any = None  # cutpour.scenario.Kitchen: the robot's map of the kitchen it works in

@@ -177,7 +177,7 @@ class _Session:
     def run(self, started: float, stop: Callable[[], bool]) -> tuple[Report, list[dict]]:
         from .kinematics import RobotModel
         from .world.injector import FaultInjector, missing_objects
-        from .world.interface import RobotInterface
+        from .world.interface import SimulatedRobot
         from .world.scene import World
         from .world.states import StateRecorder
 
@@ -199,7 +199,7 @@ class _Session:
         progress = _Progress(world, self.runner_trace, shape) if self.recorder is not None else None
         # the nodes see the world through the robot's senses and actuators, and plan with a
         # kinematic model of their own, which no fault can touch
-        context = self.context = RunContext(world=RobotInterface(world), robot=RobotModel.pr2(),
+        context = self.context = RunContext(world=SimulatedRobot(world), robot=RobotModel.pr2(),
                                             knowledge=loaded.knowledge, kitchen=loaded.kitchen)
         from .kinematics.collision import INFLUENCE_M
 

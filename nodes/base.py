@@ -152,7 +152,7 @@ class Leaf(py_trees.behaviour.Behaviour):
 
     @property
     def world(self) -> Any:
-        """The world as the robot senses and acts on it (:class:`cutpour.world.interface.RobotInterface`)."""
+        """The world as the robot senses and acts on it (:class:`cutpour.robot_interface.RobotInterface`)."""
         return self.context.world
 
     @property

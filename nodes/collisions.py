@@ -108,7 +108,7 @@ def _held(leaf: Any) -> dict[str, str]:
 
 
 def _furniture(context: Any) -> list:
-    from cutpour.world.kitchen import furniture_boxes
+    from cutpour.geometry import furniture_boxes
 
     boxes = context.extras.get("furniture")
     if boxes is None:

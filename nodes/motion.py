@@ -235,7 +235,7 @@ def first_that_plans(segments: list["Segment"]) -> Callable[[np.ndarray], Any]:
 
 
 def scene_object(leaf: Leaf, name: str) -> Any:
-    """What detection knows of object ``name`` (:class:`~cutpour.world.interface.Seen`), or a
+    """What detection knows of object ``name`` (:class:`~cutpour.robot_interface.Seen`), or a
     NodeFailure saying it is not there."""
     seen = leaf.world.perceive(name)
     if seen is None:

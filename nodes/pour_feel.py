@@ -16,7 +16,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from cutpour.world.scene import FORCE_RESOLUTION_N, GRAVITY_M_S2
+from cutpour.robot_interface import GRAVITY_M_S2, WRIST_FORCE_RESOLUTION_N as FORCE_RESOLUTION_N
 from cutpour.kinematics.reproducible import matmul
 
 __all__ = ["GRAVITY_M_S2", "WristScale", "PourFeel", "FLOW_CHANGE_BEADS_S2", "FLOW_FELT_BEADS",

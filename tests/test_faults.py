@@ -182,9 +182,9 @@ def test_no_fault_touches_the_planners_model(name: str) -> None:
 def test_the_nodes_see_the_world_only_through_its_interface() -> None:
     """What the nodes are handed senses and acts; the world's record of cuts and bead
     transfers, its bodies and its kinematic model are not part of it."""
-    from cutpour.world.interface import RobotInterface
+    from cutpour.world.interface import SimulatedRobot
 
-    public = {n for n in dir(RobotInterface) if not n.startswith("_")}
+    public = {n for n in dir(SimulatedRobot) if not n.startswith("_")}
     assert public == {"time", "base", "joint_positions", "visible", "perceive", "detect", "holding", "gripper_opening", "wrist_force",
                       "beads_seen", "execute", "drive", "stop", "moving", "grasp", "release"}
     for path in (ROOT / "nodes").glob("*.py"):

@@ -13,7 +13,7 @@ from cutpour.context import RunContext
 from cutpour.kinematics import RobotModel
 from cutpour.scenario import load_scenario
 from cutpour.scene_checks import footprint_outline
-from cutpour.world.interface import RobotInterface
+from cutpour.world.interface import SimulatedRobot
 from cutpour.world.scene import World
 from cutpour.nodes.rearranging import NEARER_CLEAR_M, NEARER_IN_M, moved_to, nearer_spots
 
@@ -32,7 +32,7 @@ def _leaf(robot: RobotModel, cup1_at: tuple[float, float]):
     objects["cup1"] = objects["cup1"].model_copy(update={"at": list(cup1_at)})
     scenario = loaded.scenario.model_copy(update={"objects": objects})
     world = World.build(scenario, loaded.kitchen, loaded.knowledge)
-    context = RunContext(world=RobotInterface(world), robot=robot, knowledge=loaded.knowledge, kitchen=loaded.kitchen)
+    context = RunContext(world=SimulatedRobot(world), robot=robot, knowledge=loaded.knowledge, kitchen=loaded.kitchen)
     return SimpleNamespace(context=context), world
 
 

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from cutpour.geometry import floor_thickness_for
 from cutpour.knowledge import Container
 from cutpour.kinematics.reproducible import matmul, norm
 
@@ -29,12 +30,6 @@ __all__ = ["container_mesh", "container_pieces", "floor_thickness_for"]
 
 BODY_SEGMENTS = 16
 NECK_SEGMENTS = 8
-
-
-def floor_thickness_for(container: Container) -> float:
-    """A container's bottom, as simulated: at least 12 mm, so that a falling bead (6 mm a step
-    at 240 Hz after a 12 cm drop) cannot pass through it."""
-    return max(container.wall, 0.012)
 
 
 def _hexahedron(r_in: tuple[float, float], r_out: tuple[float, float], angles: tuple[float, float],

@@ -1,48 +1,25 @@
-"""What the nodes may know of the simulated world and do in it: the robot's senses and its
-actuators, nothing else.
-
-The nodes plan with their own kinematic model and their own memory (where they grasped what);
-through this interface they *sense* (the clock, where the base stands, joint states read back
-from the arm, detection of objects, what each gripper holds, the weight its wrist feels, the
-beads a camera sees in a container) and *act* (execute a joint trajectory, stop it, close and
-open a gripper). The world's own record of what happened (every cut, every bead moved from one
-container to another), from which the report measures the outcome, is not reachable from
-here: a node cannot mark its own work.
-"""
+"""The robot interface (:class:`cutpour.robot_interface.RobotInterface`, what the nodes may
+sense and do) on the simulated world: each sense and each action, from or to the
+:class:`~cutpour.world.scene.World`."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
 
-from cutpour.knowledge import ObjectKnowledge
+from cutpour.robot_interface import RobotInterface, Seen
 
 if TYPE_CHECKING:
     from cutpour.kinematics import JointTrajectory
 
     from .scene import World
 
-__all__ = ["RobotInterface", "Seen"]
+__all__ = ["SimulatedRobot", "RobotInterface", "Seen"]
 
 
-@dataclass(frozen=True)
-class Seen:
-    """An object as perception reports it: its name, its class (and so its knowledge) and the
-    half extents of its bounding box (a slice is smaller than the loaf it was cut from)."""
-
-    name: str
-    knowledge: ObjectKnowledge
-    half: np.ndarray
-
-    @property
-    def type(self) -> str:
-        return self.knowledge.type
-
-
-class RobotInterface:
+class SimulatedRobot(RobotInterface):
     """The robot's view of a :class:`~cutpour.world.scene.World`: what it senses, what it does."""
 
     def __init__(self, world: "World"):
@@ -106,6 +83,7 @@ class RobotInterface:
         self._world.drive(key, path)
 
     def stop(self, key: str) -> None:
+        """Stop motion ``key`` where it is."""
         self._world.stop(key)
 
     def moving(self, key: str | None = None) -> bool:

@@ -3,67 +3,12 @@ its worktop (a hollow that things fall into and rest in, at the basin's depth)."
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
+from cutpour.geometry import BASIN_COLOR, WALL_COLOR, WORKTOP_COLOR, FurnitureBox, furniture_boxes
 from cutpour.scenario import Kitchen
 
 from .bodies import static_box
 
 __all__ = ["build_kitchen", "furniture_boxes", "FurnitureBox", "WORKTOP_COLOR", "WALL_COLOR", "BASIN_COLOR"]
-
-WORKTOP_COLOR = (0.85, 0.82, 0.75, 1.0)
-WALL_COLOR = (0.9, 0.9, 0.9, 1.0)
-BASIN_COLOR = (0.7, 0.72, 0.75, 1.0)  # steel
-
-
-@dataclass(frozen=True)
-class FurnitureBox:
-    """One solid box of furniture: the surface (or ``"walls"``) it belongs to, its low and high
-    corners (m, world) and its colour."""
-
-    part_of: str
-    low: tuple[float, float, float]
-    high: tuple[float, float, float]
-    color: tuple[float, ...] = WORKTOP_COLOR
-
-    @property
-    def center(self) -> tuple[float, float, float]:
-        return tuple((a + b) / 2 for a, b in zip(self.low, self.high))
-
-    @property
-    def half(self) -> tuple[float, float, float]:
-        return tuple((b - a) / 2 for a, b in zip(self.low, self.high))
-
-
-def furniture_boxes(kitchen: Kitchen) -> list[FurnitureBox]:
-    """The kitchen as solid boxes: each surface a counter from the floor up (a surface with the
-    sink in pieces around the basin, over a cabinet up to the basin's floor), and the walls.
-    The world builds these; the robot's map of the kitchen is these."""
-    boxes: list[FurnitureBox] = []
-
-    def add(part_of: str, x, y, z, color=WORKTOP_COLOR) -> None:
-        if x[1] - x[0] > 1e-9 and y[1] - y[0] > 1e-9 and z[1] - z[0] > 1e-9:
-            boxes.append(FurnitureBox(part_of, (x[0], y[0], z[0]), (x[1], y[1], z[1]), color))
-
-    sink = kitchen.sink
-    for name, surface in kitchen.surfaces.items():
-        x = (surface.center[0] - surface.size[0] / 2, surface.center[0] + surface.size[0] / 2)
-        y = (surface.center[1] - surface.size[1] / 2, surface.center[1] + surface.size[1] / 2)
-        if sink is None or sink.surface != name:
-            add(name, x, y, (0.0, surface.height))
-            continue
-        bx = (sink.center[0] - sink.size[0] / 2, sink.center[0] + sink.size[0] / 2)
-        by = (sink.center[1] - sink.size[1] / 2, sink.center[1] + sink.size[1] / 2)
-        floor = surface.height - sink.depth
-        add(name, x, y, (0.0, floor))
-        rim = (floor, surface.height)
-        for px, py in (((x[0], bx[0]), y), ((bx[1], x[1]), y), (bx, (y[0], by[0])), (bx, (by[1], y[1]))):
-            add(name, px, py, rim)
-        add(name, bx, by, (floor - 0.002, floor), BASIN_COLOR)  # the basin's steel floor, seen from above
-    for wall in kitchen.walls:
-        add("walls", (wall.center[0] - wall.size[0] / 2, wall.center[0] + wall.size[0] / 2),
-            (wall.center[1] - wall.size[1] / 2, wall.center[1] + wall.size[1] / 2), (0.0, wall.height), WALL_COLOR)
-    return boxes
 
 
 def build_kitchen(client: int, kitchen: Kitchen) -> dict[str, list[int]]:

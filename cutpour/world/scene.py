@@ -23,6 +23,7 @@ from cutpour.kinematics import (PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, PR2_TORSO, J
                                 pose_from_xyz_rpy)
 from cutpour.kinematics.base_motion import base_placement
 from cutpour.kinematics.robot import PR2_GRIPPER_OPENING_M as GRIPPER_OPENING_M
+from cutpour.robot_interface import GRAVITY_M_S2, WRIST_FORCE_RESOLUTION_N
 from cutpour.scenario import Kitchen, Scenario
 from cutpour.kinematics.reproducible import matmul, norm
 
@@ -37,11 +38,9 @@ __all__ = ["World", "SceneObject", "Grasp", "CutEvent"]
 PHYSICS_HZ = 240
 CONTACT_M = 0.004
 SOLVER_ITERATIONS = 5  # measured: as good a pour as 10, a third less time per step
-GRAVITY_M_S2 = 9.81
 GRAVITY = np.array([0.0, 0.0, -GRAVITY_M_S2])
-#: The wrist force sensor's resolution (N): a small six-axis sensor's (ATI Nano17: 1/320 N),
-#: about a sixth of a 2 g bead's weight.
-FORCE_RESOLUTION_N = 1.0 / 320.0
+#: The wrist force sensor's resolution (N), as the robot interface declares it.
+FORCE_RESOLUTION_N = WRIST_FORCE_RESOLUTION_N
 SAWING_M = 0.06  # the blade's travel along its edge, inside a food, that saws through a tough one
 SETTLE_MAX_S = 2.0  # the longest a new scene is stepped for its objects to come to rest (s)
 RESTING_M_S = 0.005  # an object slower than this is at rest (m/s)
