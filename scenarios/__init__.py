@@ -1,1 +1,1 @@
-"""Package data: the built-in YAML files of this folder (see DESIGN.md)."""
+"""Package data: the built-in YAML files of this folder (docs/architecture.md)."""
