@@ -1,9 +1,10 @@
 """Object knowledge (objects/*.yaml): what an object is, how it is shaped, what it affords.
 
-The format is docs/authoring.md's "object knowledge" (the layers: docs/architecture.md): a type, a shape (box, cylinder, container,
-mesh), mass and colour, affordance words, and per affordance what the tasks need (the cut's
-tool and slice thickness, a tool's grip and working edge, a container's contents). Poses
-are optional overrides; the world derives them from the shape when absent.
+The format (README.md's "Writing an object"; the layers: docs/architecture.md): a type, a
+shape (box, cylinder, container, mesh), mass and colour, affordance words, and per affordance
+what the tasks need (the cut's tool and slice thickness, a tool's grip and working edge, a
+container's contents). Poses are optional overrides; the world derives them from the shape
+when absent.
 """
 
 from __future__ import annotations
