@@ -13,9 +13,9 @@ a motion began, which the world and not the robot made (cut_slip's knife slips f
 fingers onto the loaf the other hand holds), as the planner allows it to be left, never
 deepened.
 
-Nodes name the motion under way in the run context: ``extras["motion_guard"]`` its rules and
-``extras["motion_node"]`` its leaf (nodes/motion.py, when it checks a trajectory before
-running it). Before the first motion there is nothing to measure by (NaN).
+Nodes name the motion under way in the run context (``RunContext.motion``: its rules and its
+leaf, set by nodes/motion.py when it checks a trajectory before running it). Before the first
+motion there is nothing to measure by (NaN).
 """
 
 from __future__ import annotations
@@ -55,11 +55,11 @@ class ClearanceMonitor:
     def measure(self) -> Measured:
         from cutpour.kinematics.collision import TOUCH
 
-        extras = self.context.extras
-        guard, node = extras.get("motion_guard"), extras.get("motion_node")
-        if guard is None:
+        motion = self.context.motion
+        if motion is None:
             self.now = NOTHING_YET
             return self.now
+        guard, node = motion.guard, motion.node
         scene = guard.scene
         pieces = {(held.name, other.name): TOUCH for held in scene.held.values() for other in scene.obstacles
                   if other.name.startswith(f"{held.name}_slice_")}

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from .robot_interface import RobotInterface
 
-__all__ = ["SimClock", "RunContext"]
+__all__ = ["SimClock", "RunContext", "MotionUnderWay"]
 
 
 @dataclass
@@ -30,13 +30,30 @@ class SimClock:
 
 
 @dataclass
+class MotionUnderWay:
+    """The motion the robot is executing, as the leaf that checked it before it ran left it:
+    ``guard`` its collision rules (nodes/collisions.py's Guard), by which each tick's
+    clearance is measured (cutpour/clearance.py), and ``node`` that leaf's path."""
+
+    guard: Any
+    node: str
+
+
+@dataclass
 class RunContext:
-    """Everything behaviours may use during a run."""
+    """Everything behaviours may use during a run, each field typed and named for what it is."""
 
     clock: SimClock = field(default_factory=SimClock)
     world: "RobotInterface | None" = None  # what the robot senses and does, when a scenario runs
     robot: Any = None  # cutpour.kinematics.RobotModel: the planner's own, no fault touches it
     knowledge: Any = None  # object knowledge by type
     kitchen: Any = None  # cutpour.scenario.Kitchen: the robot's map of the kitchen it works in
+    seed: int = 0  # the run's seed
     on_start: list[Any] = field(default_factory=list)  # called with each leaf as it starts
-    extras: dict[str, Any] = field(default_factory=dict)
+    #: what the robot remembers during the run (nodes.base.Memory: its grasps, where it took
+    #: what from), made by the first leaf that asks
+    memory: Any = None
+    motion: MotionUnderWay | None = None
+    #: the planner's collision scene and the kitchen's furniture boxes, built once a run
+    collision_scene: Any = None
+    furniture: list | None = None

@@ -200,12 +200,11 @@ class _Session:
         # the nodes see the world through the robot's senses and actuators, and plan with a
         # kinematic model of their own, which no fault can touch
         context = self.context = RunContext(world=SimulatedRobot(world), robot=RobotModel.pr2(),
-                                            knowledge=loaded.knowledge, kitchen=loaded.kitchen)
+                                            knowledge=loaded.knowledge, kitchen=loaded.kitchen, seed=seed)
         from .kinematics.collision import INFLUENCE_M
 
         monitor = self.clearance = ClearanceMonitor(context, world, INFLUENCE_M)
         self.states = StateRecorder(world, lambda: monitor.now) if options.trace else None
-        context.extras["seed"] = seed
         context.on_start.append(injector.node_started)
 
         def on_tick(runner) -> None:

@@ -163,7 +163,9 @@ class Leaf(py_trees.behaviour.Behaviour):
     @property
     def memory(self) -> "Memory":
         """What the robot remembers during the run: where it grasped what, where it took it from."""
-        return self.context.extras.setdefault("memory", Memory())
+        if self.context.memory is None:
+            self.context.memory = Memory()
+        return self.context.memory
 
     def output_path(self, key: str) -> str:
         return f"{self.namespace}/{key}"

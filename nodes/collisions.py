@@ -67,9 +67,9 @@ def planning_scene(leaf: Any) -> tuple[CollisionScene, dict[str, pin.SE3]]:
     from .motion import frame_pose, held_now
 
     context = leaf.context
-    scene = context.extras.get("collision_scene")
+    scene = context.collision_scene
     if scene is None:
-        scene = context.extras["collision_scene"] = CollisionScene(leaf.robot)
+        scene = context.collision_scene = CollisionScene(leaf.robot)
     world = leaf.world
     scene.set_base(world.base)
     held = _held(leaf)
@@ -110,9 +110,9 @@ def _held(leaf: Any) -> dict[str, str]:
 def _furniture(context: Any) -> list:
     from cutpour.geometry import furniture_boxes
 
-    boxes = context.extras.get("furniture")
+    boxes = context.furniture
     if boxes is None:
-        boxes = context.extras["furniture"] = furniture_boxes(context.kitchen) if context.kitchen else []
+        boxes = context.furniture = furniture_boxes(context.kitchen) if context.kitchen else []
     return boxes
 
 
@@ -142,7 +142,7 @@ def clear_of_surface(leaf: Any, arm: str, grasp: pin.SE3, width: float, floor_z:
     a thin knife is taken higher up its handle."""
     if floor_z is None:
         return grasp
-    scene = leaf.context.extras.get("collision_scene") or planning_scene(leaf)[0]
+    scene = leaf.context.collision_scene or planning_scene(leaf)[0]
     reach = scene.lowest_finger_point(arm, pr2_finger_angle(width))
     lowest = grasp.translation[2] + reach * grasp.rotation[2, 0]  # along the approach axis
     deficit = floor_z - into - lowest

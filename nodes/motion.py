@@ -35,6 +35,7 @@ from cutpour.kinematics import (
 from .base import HeldThing, Leaf, MissingInput
 from .collisions import Contacts, Guard
 from cutpour.kinematics.joint_planner import plan_joint_path
+from cutpour.context import MotionUnderWay
 from cutpour.kinematics.reproducible import arccos, dot, matmul, norm
 
 __all__ = ["MotionLeaf", "ResolverLeaf", "Segment", "NodeFailure", "down_pose", "scene_object", "gripper_reach",
@@ -736,8 +737,7 @@ class MotionLeaf(Leaf):
             if check.collision is not None:
                 raise NodeFailure(f"{segment.what}: {check.collision.describe()}")
         # the motion under way, by whose rules each tick's clearance is measured (cutpour.clearance)
-        self.context.extras["motion_guard"] = guard
-        self.context.extras["motion_node"] = self.name
+        self.context.motion = MotionUnderWay(guard, self.name)
 
     def _not_following(self) -> str:
         """Why the arm is not where its running trajectory commands it (the joint states read

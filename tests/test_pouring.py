@@ -365,7 +365,7 @@ def test_a_motion_may_not_tip_a_held_cup_with_beads_in_it(beads: int, pours: boo
     gripper = robot.frame_pose(start, PR2_GRIPPER_FRAMES["left"])
     memory = Memory(grasps={"left": HeldThing("cup1", pin.SE3(gripper.rotation.T, np.zeros(3)))})  # upright now
     leaf = Leaf("move", {})
-    leaf.context = SimpleNamespace(world=_Holding(beads), robot=robot, extras={"memory": memory})
+    leaf.context = SimpleNamespace(world=_Holding(beads), robot=robot, memory=memory)
     end = start.copy()
     end[robot.joint_index("l_wrist_flex_joint")] += 1.2  # rad: 69 degrees
     path = np.linspace(start, end, 30)
@@ -403,7 +403,7 @@ def test_a_cup_with_beads_in_it_is_carried_no_faster_than_a_person_carries_one(b
     in_gripper = pin.SE3(np.eye(3), np.array([0.0, 0.0, -0.05]))
     memory = Memory(grasps={"left": HeldThing("cup1", in_gripper)})
     leaf = Leaf("move", {})
-    leaf.context = SimpleNamespace(world=_Holding(beads), robot=robot, extras={"memory": memory})
+    leaf.context = SimpleNamespace(world=_Holding(beads), robot=robot, memory=memory)
     end = start.copy()
     end[robot.joint_index("l_shoulder_pan_joint")] += 0.8
     end[robot.joint_index("l_elbow_flex_joint")] += 0.5

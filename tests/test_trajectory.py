@@ -104,7 +104,7 @@ def test_a_line_on_which_a_joint_would_jump_is_tried_again_in_finer_steps(pr2: R
         NODE_TYPE = "test_line"
 
     leaf = Leaf("line", {})
-    leaf.context = SimpleNamespace(world=SimpleNamespace(base=pin.SE3.Identity()), robot=pr2, extras={})
+    leaf.context = SimpleNamespace(world=SimpleNamespace(base=pin.SE3.Identity()), robot=pr2, memory=None)
     clear = SimpleNamespace(constraints=None, check=lambda q: SimpleNamespace(collision=None), allowed=None,
                             moving=None, scene=SimpleNamespace(proximities=lambda *args, **kwargs: []))
     leaf.guard = lambda arm, contacts=None: clear

@@ -24,14 +24,14 @@ retry:
 """))
     result, context = run(tree)
     assert result.status == Status.SUCCESS
-    assert context.extras["log"] == ["s:failure", "s:failure", "s:success"]
+    assert context.log == ["s:failure", "s:failure", "s:success"]
 
 
 def test_retry_gives_up_after_its_attempts(tmp_path: Path) -> None:
     tree = compile_inline(tmp_path, _root("retry: {attempts: 2, child: {scripted: {outcomes: [failure]}}}"))
     result, context = run(tree)
     assert result.status == Status.FAILURE
-    assert context.extras["log"] == ["s:failure", "s:failure"]
+    assert context.log == ["s:failure", "s:failure"]
 
 
 def test_fallback_tries_in_order_and_stops_at_the_first_success(tmp_path: Path) -> None:
@@ -44,7 +44,7 @@ fallback:
 """))
     result, context = run(tree)
     assert result.status == Status.SUCCESS
-    assert context.extras["log"] == ["a:failure", "b:success"]
+    assert context.log == ["a:failure", "b:success"]
 
 
 def test_selector_is_fallback(tmp_path: Path) -> None:
@@ -63,7 +63,7 @@ sequence:
 """))
     result, context = run(tree)
     assert result.status == Status.FAILURE
-    assert context.extras["log"] == ["a:success", "b:failure"]
+    assert context.log == ["a:success", "b:failure"]
 
 
 def test_memory_is_explicit_and_honoured(tmp_path: Path) -> None:
@@ -77,10 +77,10 @@ sequence:
 """
     with_memory = compile_inline(tmp_path, _root(body.format(memory="true")))
     _, context = run(with_memory)
-    assert context.extras["starts"] == {"t/scripted": 1, "t/scripted#2": 1}
+    assert context.starts == {"t/scripted": 1, "t/scripted#2": 1}
     without = compile_inline(tmp_path, _root(body.format(memory="false")), name="u.yaml")
     _, context = run(without)
-    assert context.extras["starts"]["t/scripted"] == 3  # ticked again on every tick
+    assert context.starts["t/scripted"] == 3  # ticked again on every tick
 
 
 @pytest.mark.parametrize("attempts, tries, fixes, status, log", [
@@ -100,7 +100,7 @@ recover:
 """))
     result, context = run(tree)
     assert result.status == status
-    assert context.extras["log"] == log
+    assert context.log == log
 
 
 def test_for_each_visits_every_item_in_order(tmp_path: Path) -> None:
@@ -115,7 +115,7 @@ sequence:
 """))
     result, context = run(tree)
     assert result.status == Status.SUCCESS
-    assert context.extras["log"] == ["s:success:1", "s:success:2", "s:success:3"]
+    assert context.log == ["s:success:1", "s:success:2", "s:success:3"]
 
 
 def test_for_each_stops_at_a_failing_item(tmp_path: Path) -> None:
@@ -127,7 +127,7 @@ for_each:
 """))
     result, context = run(tree)
     assert result.status == Status.FAILURE
-    assert context.extras["log"] == ["s:success:a", "s:failure:b"]
+    assert context.log == ["s:success:a", "s:failure:b"]
     assert "item 2/3 failed" in tree.root.feedback_message
 
 
@@ -197,7 +197,7 @@ def test_inverter_force_and_repeat(tmp_path: Path) -> None:
         tree = compile_inline(tmp_path, _root(body), name=f"c{i}.yaml")
         result, context = run(tree)
         assert result.status == expected, body
-    assert context.extras["log"] == ["s:success", "s:failure"]
+    assert context.log == ["s:success", "s:failure"]
 
 
 def test_two_instances_of_a_subtree_keep_their_keys_apart(tmp_path: Path) -> None:
@@ -220,7 +220,7 @@ sequence:
 """).replace("- scripted: {record: \"{result}\"}", "- set: {key: result, value: done}"))
     result, context = run(tree)
     assert result.status == Status.SUCCESS
-    assert context.extras["log"] == ["s:success:knife", "s:success:bread"]
+    assert context.log == ["s:success:knife", "s:success:bread"]
     board = py_trees.blackboard.Blackboard.storage
     assert board["/t/grab/held"] == "knife" and board["/t/grab_2/held"] == "bread"
     assert [b.name for b in tree.root.children] == ["t/grab", "t/grab#2", "t/set"]
@@ -240,7 +240,7 @@ sequence:
     - subtree: {tree: show, with: {x: "{tool}"}}
 """))
     _, context = run(tree)
-    assert context.extras["log"] == ["s:success:big_knife"]  # read in the parent's namespace
+    assert context.log == ["s:success:big_knife"]  # read in the parent's namespace
 
 
 def test_names_are_stable_paths(tmp_path: Path) -> None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import textwrap
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -31,7 +32,7 @@ class Scripted(Leaf):
     )
 
     def initialise(self) -> None:
-        starts = self.context.extras.setdefault("starts", {})
+        starts = self.context.starts
         count = starts.get(self.name, 0)
         starts[self.name] = count + 1
         outcomes = self.params["outcomes"]
@@ -45,7 +46,7 @@ class Scripted(Leaf):
         entry = f"{self.params['label']}:{self.outcome}"
         if self.params["record"] is not None:
             entry += f":{self.value('record')}"
-        self.context.extras.setdefault("log", []).append(entry)
+        self.context.log.append(entry)
         return _OUTCOMES[self.outcome]
 
 
@@ -66,7 +67,15 @@ def compile_inline(folder: Path, text: str, bindings: dict | None = None, name: 
     return compile_tree(path, bindings or {}, registry=test_registry(), library=TreeLibrary([folder]))
 
 
-def run(tree: CompiledTree, **kwargs: Any) -> tuple[TickResult, RunContext]:
-    context = RunContext()
+@dataclass
+class ScriptedContext(RunContext):
+    """A run context with what the scripted leaves write: each one's starts, and the log."""
+
+    starts: dict[str, int] = field(default_factory=dict)
+    log: list[str] = field(default_factory=list)
+
+
+def run(tree: CompiledTree, **kwargs: Any) -> tuple[TickResult, ScriptedContext]:
+    context = ScriptedContext()
     result = tick_tree(tree, context, **kwargs)
     return result, context
