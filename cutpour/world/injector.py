@@ -11,13 +11,43 @@ from __future__ import annotations
 
 from collections import Counter
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
 from cutpour.faults import Missing, Moved, Noise, Slip, Tough, Unreachable
 
-__all__ = ["FaultInjector", "missing_objects"]
+__all__ = ["FaultInjector", "FaultHooks", "missing_objects"]
+
+
+class FaultHooks(Protocol):
+    """What a fault may do to the world, and all it may do: the world implements these
+    (cutpour.world.scene.World, "what faults do"), the injector calls only these."""
+
+    time: float
+
+    def seed_noise(self, seed: int) -> None:
+        """Where the noise a fault adds starts: the same seed, the same noise."""
+
+    def add_detection_noise(self, sigma_m: float, sigma_rad: float, objects: set[str]) -> None:
+        """Detection sees ``objects`` (empty: all) off by this much (position m, yaw rad)."""
+
+    def add_force_noise(self, sigma_n: float) -> None:
+        """The wrist force sensors read with this much noise (N, standard deviation)."""
+
+    def resist(self, food: str, times: int, short_m: float) -> None: ...
+
+    def lock_arm(self, arm: str) -> None: ...
+
+    def unlock_arm(self, arm: str) -> None: ...
+
+    def displace(self, name: str, offset: np.ndarray) -> None: ...
+
+    def holding(self, arm: str) -> str | None: ...
+
+    def release(self, arm: str) -> str | None: ...
+
+    def has_object(self, name: str) -> bool: ...
 
 
 def missing_objects(faults: list) -> set[str]:
@@ -34,7 +64,7 @@ class _Pending:
 
 @dataclass
 class FaultInjector:
-    world: Any
+    world: FaultHooks
     faults: list
     seed: int = 0
     struck: list[dict] = field(default_factory=list)
@@ -43,8 +73,7 @@ class FaultInjector:
     _locked: list[tuple[Unreachable, Any]] = field(default_factory=list)  # (fault, its node or None: the run)
 
     def __post_init__(self) -> None:
-        self.world.noise_rng = np.random.default_rng(self.seed)
-        self.world.force_rng = np.random.default_rng([self.seed, 1])  # its own: detection draws as without it
+        self.world.seed_noise(self.seed)
         for fault in self.faults:
             if isinstance(fault, Missing):
                 self._record(fault, "not in the scene")
@@ -99,14 +128,14 @@ class FaultInjector:
             what = f"while {node.name} runs" if node is not None else "for the rest of the run"
             self._record(fault, f"the {fault.arm} arm is locked {what}")
         elif isinstance(fault, Moved):
-            if fault.object not in world.objects:
+            if not world.has_object(fault.object):
                 self._record(fault, "nothing to move: it is not in the scene")
                 return True
             world.displace(fault.object, np.array(fault.offset))
             self._record(fault, f"moved by {np.round(np.array(fault.offset) * 1000).astype(int).tolist()} mm")
         elif isinstance(fault, Noise):
-            world.detection_noise = (fault.sigma_m, np.radians(fault.sigma_deg), set(fault.objects))
-            world.force_noise_n = fault.force_n
+            world.add_detection_noise(fault.sigma_m, float(np.radians(fault.sigma_deg)), set(fault.objects))
+            world.add_force_noise(fault.force_n)
             self._record(fault, f"detection noise {fault.sigma_m * 1000:.1f} mm, {fault.sigma_deg:.1f} deg; "
                                 f"wrist force noise {fault.force_n:.3f} N")
         return True

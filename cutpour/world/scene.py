@@ -276,7 +276,20 @@ class World:
         turn = pin.rpy.rpyToMatrix(0.0, 0.0, float(self.noise_rng.normal(0.0, sigma_rad)))
         return pin.SE3(matmul(turn, pose.rotation), pose.translation + shift)
 
-    # -- what faults do (cutpour.world.injector) -----------------------------------------------
+    # -- what faults do (cutpour.world.injector.FaultHooks) ------------------------------------
+
+    def seed_noise(self, seed: int) -> None:
+        self.noise_rng = np.random.default_rng(seed)
+        self.force_rng = np.random.default_rng([seed, 1])  # its own: detection draws as without it
+
+    def add_detection_noise(self, sigma_m: float, sigma_rad: float, objects: set[str]) -> None:
+        self.detection_noise = (sigma_m, sigma_rad, objects)
+
+    def add_force_noise(self, sigma_n: float) -> None:
+        self.force_noise_n = sigma_n
+
+    def has_object(self, name: str) -> bool:
+        return name in self.objects
 
     def resist(self, food: str, times: int, short_m: float) -> None:
         """``food`` stops a plain slice-down ``short_m`` above its bottom, ``times`` times."""
