@@ -91,8 +91,8 @@ def main() -> int:
     args = parser.parse_args()
     settings = args.settings.split(",")
     unknown = [s for s in settings if s not in SETTINGS]
-    if unknown or len(settings) < (1 if args.against else 2):
-        parser.error(f"--settings: two or more of {', '.join(SETTINGS)} (one with --against)")
+    if unknown or len(settings) < (1 if args.against or args.save else 2):
+        parser.error(f"--settings: two or more of {', '.join(SETTINGS)} (one with --save or --against)")
     names = args.names or scenario_names()
     with tempfile.TemporaryDirectory(prefix="cutpour-determinism-") as tmp:
         jobs = {(name, s): (run_files, (name, s, Path(tmp) / f"{i}-{s}")) for i, name in enumerate(names) for s in settings}
