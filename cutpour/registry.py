@@ -41,7 +41,8 @@ REQUIRED: Any = _Required()
 TYPE_WORDS = {"str": "a string", "int": "an integer", "float": "a number", "bool": "true or false",
               "list": "a list", "dict": "a mapping", "any": "a value", "xy": "a point [x, y] (m)",
               "object": "the name of an object of the scenario", "key": "a blackboard key",
-              "amount": "a fraction above 0 and at most 1, or {particles: N}"}
+              "amount": "a fraction above 0 and at most 1, or {particles: N}",
+              "pour_plan": "a pour plan, as resolve_pour writes it (from the blackboard: \"{pour}\")"}
 _TYPES = tuple(TYPE_WORDS)
 
 #: A blackboard key: a word of letters, digits and _, not starting with a digit. Keys never
@@ -90,7 +91,7 @@ class Param:
     """One declared parameter of a node type."""
 
     name: str
-    type: str = "any"  # str, int, float, bool, list, dict, any, object, key, xy
+    type: str = "any"  # one of TYPE_WORDS: str, int, float, bool, list, dict, any, object, key, xy, amount, pour_plan
     default: Any = REQUIRED
     doc: str = ""
     unit: str = ""
@@ -147,6 +148,8 @@ def check_value(param: Param, value: Any) -> str | None:
             isinstance(value, list) and len(value) == 2
             and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value)),
         "amount": amount_problem(value) is None,
+        # a resolver's plan: only ever read from the blackboard; null where the default is null
+        "pour_plan": (value is None and param.default is None) or _is_pour_plan(value),
     }[kind]
     if not ok:
         if kind == "amount":
@@ -162,6 +165,12 @@ def check_value(param: Param, value: Any) -> str | None:
     if any(same_value(value, v) for v in param.excluded):
         return f"{value!r} is not allowed"
     return None
+
+
+def _is_pour_plan(value: Any) -> bool:
+    from .plans import PourPlan
+
+    return isinstance(value, PourPlan)
 
 
 def amount_problem(value: Any) -> str | None:

@@ -27,6 +27,8 @@ def _param_schema(param: Param) -> dict[str, Any]:
     if param.type == "xy":
         schema["type"] = ["array", "null"] if param.default is None else "array"
         schema.update(items={"type": "number"}, minItems=2, maxItems=2)
+    if param.type == "pour_plan":  # only ever read from the blackboard (or left null)
+        schema.update({"type": "null"} if param.default is None else {"not": {}})
     if param.choices:
         schema["enum"] = list(param.choices)
     if param.minimum is not None:

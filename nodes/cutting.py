@@ -30,6 +30,7 @@ from cutpour.kinematics import (
     joint_motion,
     pose_from_xyz_rpy,
 )
+from cutpour.plans import PourPlan
 from cutpour.registry import Param
 from cutpour.kinematics.reproducible import dot, matmul, norm
 
@@ -696,7 +697,7 @@ class PickUp(MotionLeaf):
     """Grasp an object from above (a tool at its grip) and lift it."""
 
     NODE_TYPE = "pick_up"
-    PARAMS = (OBJECT, ARM, Param("pour", "any", None, "for a container: the pour it is taken for, usually "
+    PARAMS = (OBJECT, ARM, Param("pour", "pour_plan", None, "for a container: the pour it is taken for, usually "
                                  "\"{pour}\" (taken from the side away from the target, no finger between them)"))
 
     def segments(self) -> list[Segment]:
@@ -708,10 +709,10 @@ class PickUp(MotionLeaf):
         tool = thing.knowledge.tool
         direction = None
         pour = self.value("pour")
-        if thing.knowledge.shape.container is not None and isinstance(pour, dict) \
-                and world.perceive(pour.get("target", "")) is not None:
-            direction = np.array(pour.get("take_direction", pour["direction"]), dtype=float)
-            if not beside_target(thing, scene_object(self, pour["target"]), direction):
+        if thing.knowledge.shape.container is not None and isinstance(pour, PourPlan) \
+                and world.perceive(pour.target) is not None:
+            direction = np.array(pour.take_direction, dtype=float)
+            if not beside_target(thing, scene_object(self, pour.target), direction):
                 direction = None  # held above the target: no finger comes between them
         above, grasp, lifted = pickup_poses(self, arm, thing, pose, direction)
         gripper = self.gripper(arm)
@@ -731,7 +732,7 @@ class PickUp(MotionLeaf):
                         contacts=taking)
         # from above, in a configuration that can go straight down
         # (a container for a pour: first in the configuration its resolver found goes straight in)
-        rehearsed = [pour["take_joints"]] if isinstance(pour, dict) and pour.get("take_joints") is not None else []
+        rehearsed = [pour.take_joints] if isinstance(pour, PourPlan) and pour.take_joints is not None else []
         to = self.move_above(arm, gripper, above, reach, f"to the {thing.name}", starts=rehearsed)
         return [
             to,
@@ -857,7 +858,7 @@ class Approach(_BladeLeaf):
         ARM, OBJECT,
         Param("pose", "str", "slice_up", "slice_up or tilt_approach", choices=("slice_up", "tilt_approach")),
         Param("slice", "any", None, "with slice_up: one entry of the slice plan, usually \"{slice}\""),
-        Param("pour", "any", None, "with tilt_approach: the pour plan, usually \"{pour}\""),
+        Param("pour", "pour_plan", None, "with tilt_approach: the pour plan, usually \"{pour}\""),
     )
 
     def segments(self) -> list[Segment]:

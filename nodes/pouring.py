@@ -27,6 +27,7 @@ from cutpour.kinematics import (
 )
 from cutpour.kinematics.base_motion import base_placement
 from cutpour.kinematics.collision import TOUCH
+from cutpour.plans import BeadCounts, PourPlan
 from cutpour.registry import Param
 
 from cutpour.knowledge import Contents
@@ -46,7 +47,7 @@ __all__ = ["ResolvePour", "Tilt", "TiltBack", "CheckPour", "POURING_LEAVES", "si
            "SIDES", "container_geometry", "lip_pose"]
 
 SIDES = ("front", "back", "left", "right")
-POUR = Param("pour", "dict", doc="the pour plan written by resolve_pour, usually \"{pour}\"")
+POUR = Param("pour", "pour_plan", doc="the pour plan written by resolve_pour, usually \"{pour}\"")
 ARM = Param("arm", "str", doc="left or right", choices=("left", "right"))
 TILT_SPEED = math.radians(40.0)  # rad/s
 POURING = {"angular_speed": TILT_SPEED, "linear_speed": 0.08, "max_angular_step_rad": math.radians(4.0)}
@@ -418,7 +419,7 @@ class ResolvePour(ResolverLeaf):
         most = max(emptying_angle_deg(source.knowledge, radius), float(angle) + FEEL_LEAD_DEG)
         self._extra_deg = most - float(angle)
         side, avoid = self.value("side"), self.value("other_than")
-        avoided = avoid.get("side") if isinstance(avoid, dict) else None
+        avoided = avoid.side if isinstance(avoid, PourPlan) else None
         # where it stands first; with `move`, places along the worktop that have both in reach
         # (a source held goes where the base goes: the target alone, the base and the arms
         # kept clear of the worktop's objects as they hold it)
@@ -654,26 +655,13 @@ class ResolvePour(ResolverLeaf):
                     direction = _direction(world, candidate, world.detect(target.name))
                     self.write("pour_arm", arm)
                     self.write("held", holder is not None)
-                    self.write("pour", {"side": candidate, "direction": direction.round(6).tolist(),
-                                        # where the grasp points, as the source is taken (before
-                                        # the base turns on the way to the pour)
-                                        "take_direction": self._take_direction.round(6).tolist(),
-                                        "angle_deg": angle, "max_angle_deg": round(angle + self._extra_deg, 3),
-                                        "source": source.name, "target": target.name,
-                                        # the arm's joints over the tilt-approach as rehearsed:
-                                        # from there the lowering, the tilt (and the tip to
-                                        # empty it) were found to exist
-                                        "above_joints": self._above_joints.round(5).tolist(),
-                                        # the source turned about the vertical in the hand, as
-                                        # the resolver found it held, so that the gripper points
-                                        # where it pours (0: as it is)
-                                        "turn_deg": round(self._turn_deg, 3),
-                                        # the arm's joints over the source's way in, from which
-                                        # the straight way in to its grasp was found (None: held)
-                                        "take_joints": None if self._take_joints is None
-                                        else self._take_joints.round(5).tolist(),
-                                        "beads": {"source": world.beads_seen(source.name),
-                                                  "target": world.beads_seen(target.name)}})
+                    self.write("pour", PourPlan(
+                        source=source.name, target=target.name, side=candidate,
+                        direction=direction.round(6).tolist(), take_direction=self._take_direction.round(6).tolist(),
+                        angle_deg=angle, max_angle_deg=round(angle + self._extra_deg, 3),
+                        above_joints=self._above_joints.round(5).tolist(), turn_deg=round(self._turn_deg, 3),
+                        take_joints=None if self._take_joints is None else self._take_joints.round(5).tolist(),
+                        beads=BeadCounts(world.beads_seen(source.name), world.beads_seen(target.name))))
                     self.feedback_message = f"pour from the {candidate} of the {target.name} with the {arm} arm"
                     return True, reasons
                 reasons.append(f"{candidate} side with the {arm} arm: {problem}")
@@ -869,18 +857,18 @@ class Tilt(MotionLeaf):
         plan = self.value("pour")
         frame = lip_frame(arm)
         self._feel = self._scale = self._upright_z = self.trace_data = None
-        if not self.robot.has_frame(frame) or world.holding(arm) != plan["source"]:
-            raise NodeFailure(f"the {arm} gripper does not hold the {plan['source']} at a tilt-approach")
-        source, target = scene_object(self, plan["source"]), scene_object(self, plan["target"])
-        direction = np.array(plan["direction"])
+        if not self.robot.has_frame(frame) or world.holding(arm) != plan.source:
+            raise NodeFailure(f"the {arm} gripper does not hold the {plan.source} at a tilt-approach")
+        source, target = scene_object(self, plan.source), scene_object(self, plan.target)
+        direction = np.array(plan.direction)
         # look before tipping: the lip must be where the target, as seen now, wants it
         upright = held_pose(self, arm).rotation
         wanted = lip_pose(world, source, target, direction, upright).translation
         off = float(norm(wanted - self.frame_pose(frame).translation))
         if off > TARGET_TOLERANCE_M:
             raise NodeFailure(f"the {target.name} is not where the {source.name} was brought: {off * 1000:.0f} mm off")
-        flow_deg = float(plan["angle_deg"])
-        self._most_deg = max(flow_deg, float(plan["max_angle_deg"]))
+        flow_deg = float(plan.angle_deg)
+        self._most_deg = max(flow_deg, float(plan.max_angle_deg))
         self._arm, self._frame, self._direction, self._source = arm, frame, direction, source
         self._upright_z = self.frame_pose(frame).rotation[:, 2].copy()
         contents = source.knowledge.contents
@@ -1082,10 +1070,10 @@ class TiltBack(MotionLeaf):
         world, arm = self.world, self.value("arm")
         plan = self.value("pour")
         frame = lip_frame(arm)
-        source, target = scene_object(self, plan["source"]), scene_object(self, plan["target"])
-        direction, angle = np.array(plan["direction"]), math.radians(plan["angle_deg"])
+        source, target = scene_object(self, plan.source), scene_object(self, plan.target)
+        direction, angle = np.array(plan.direction), math.radians(plan.angle_deg)
         # upright from as far as the tilt tipped it
-        tipped = math.radians(self.memory.tipped_deg.get(arm, plan["angle_deg"]))
+        tipped = math.radians(self.memory.tipped_deg.get(arm, plan.angle_deg))
         upright = tilted(held_pose(self, arm), direction, -tipped).rotation
         turns = untilt_waypoints(world, source, target, direction, angle, upright)
         # back about the lip when that motion exists; else any way upright (what is left in the
@@ -1133,22 +1121,22 @@ class CheckPour(Leaf):
               "more", minimum=0),
         Param("min", "any", None, "instead of the amount less the tolerance: the least fraction that must have "
               "arrived (a number from 0 to 1)"),
-        Param("pour", "any", None, "the pour plan, usually \"{pour}\" (what both held before the tilt)"),
+        Param("pour", "pour_plan", None, "the pour plan, usually \"{pour}\" (what both held before the tilt)"),
     )
 
     def update(self) -> Status:
         world = self.context.world
         source, target = scene_object(self, self.value("source")), scene_object(self, self.value("target"))
         plan = self.value("pour")
-        counts = plan.get("beads") if isinstance(plan, dict) else None
+        counts = plan.beads if isinstance(plan, PourPlan) else None
         if counts is None:
             contents = source.knowledge.contents
-            counts = {"source": contents.particles if contents else 0, "target": 0}
-        held = counts["source"]
+            counts = BeadCounts(contents.particles if contents else 0, 0)
+        held = counts.source
         if held == 0:
             self.feedback_message = f"the {source.name} held nothing to pour"
             return Status.FAILURE
-        arrived = world.beads_seen(target.name) - counts["target"]
+        arrived = world.beads_seen(target.name) - counts.target
         left = world.beads_seen(source.name)
         amount = self.value("amount")
         asked = min(held, amount["particles"]) if isinstance(amount, dict) else float(amount) * held
@@ -1178,13 +1166,13 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
     plan = leaf.value("pour")
     if plan is None:
         raise NodeFailure("approach to tilt_approach needs `pour`")
-    source = scene_object(leaf, plan["source"])
+    source = scene_object(leaf, plan.source)
     target = scene_object(leaf, leaf.value("object"))
     if world.holding(arm) != source.name:
         raise NodeFailure(f"the {arm} gripper does not hold the {source.name}")
-    direction = np.array(plan["direction"])
+    direction = np.array(plan.direction)
     upright = held_pose(leaf, arm).rotation
-    if plan.get("turn_deg"):
+    if plan.turn_deg:
         # turned in the hand on the way so that the gripper points where it pours
         upright = matmul(pin.rpy.rpyToMatrix(0.0, 0.0, pour_turn(leaf.frame_pose(leaf.gripper(arm)), direction)), upright)
     frame = lip_frame(arm)
@@ -1192,16 +1180,16 @@ def tilt_approach_segments(leaf: Any) -> list[Segment]:
                               leaf.memory.grasps[arm].in_gripper * lip_in_source(source, direction, upright))
     goal = lip_pose(world, source, target, direction, upright)
     above = pin.SE3(goal.rotation, goal.translation + np.array([0.0, 0.0, ABOVE_TILT_APPROACH_M]))
-    angle = math.radians(float(plan["angle_deg"]))
+    angle = math.radians(float(plan.angle_deg))
     turns = [(pose, speeds) for _, pose, speeds in
              tilt_waypoints(world, source, target, direction, angle, goal, upright)]
     what = f"the {source.name} over the {target.name}"
     kin, mask = leaf.robot, leaf.arm_mask(arm)
     slow = CARRY["velocity_scale"]
 
-    rehearsed = [plan["above_joints"]] if plan.get("above_joints") is not None else []
+    rehearsed = [plan.above_joints] if plan.above_joints is not None else []
     # as far as `tilt` tips the source while beads are left in it, the line about its lip
-    emptied = tilted(turns[-1][0], direction, math.radians(float(plan["max_angle_deg"]) - float(plan["angle_deg"])))
+    emptied = tilted(turns[-1][0], direction, math.radians(float(plan.max_angle_deg) - float(plan.angle_deg)))
 
     def pours_from(positions: np.ndarray, empties: bool) -> bool:
         """Whether, from ``positions`` above the target, the lowering and the tilt exist (and,

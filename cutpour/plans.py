@@ -1,0 +1,42 @@
+"""The plans the resolvers write on the blackboard for the leaves that carry them out, as
+typed data: a reader names a field, and a field is declared once, with its unit.
+
+A plan is made by one leaf (``resolve_pour`` writes ``pour``) and read by the others of its
+tree (``pick_up``, ``approach``, ``tilt``, ``tilt_back``, ``check_pour``); a parameter of type
+``pour_plan`` takes nothing else, and only from the blackboard.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+__all__ = ["BeadCounts", "PourPlan"]
+
+
+@dataclass(frozen=True)
+class BeadCounts:
+    """How many beads a camera saw in the source and in the target when the pour was planned:
+    what check_pour measures the pour against."""
+
+    source: int
+    target: int
+
+
+@dataclass(frozen=True)
+class PourPlan:
+    """How resolve_pour found a pour can be done: from which side of the target, tipped how
+    far, and the configurations it rehearsed on the way (the leaves start their searches there).
+    Directions are unit vectors in the world; angles are in degrees; joints in the planner's
+    model's order, radians (the torso in metres)."""
+
+    source: str
+    target: str
+    side: str  # the side of the target poured from: front, back, left or right
+    direction: list[float]  # from the source's lip towards the target, level
+    take_direction: list[float]  # where the grasp points as the source is taken (before the base turns)
+    angle_deg: float  # the tilt at which the contents begin to flow
+    max_angle_deg: float  # as far as the source may be tipped to empty it
+    above_joints: list[float]  # the arm over the tilt-approach, as rehearsed: from there the pour exists
+    turn_deg: float  # the source turned about the vertical in the hand to point its grasp (0: as it is)
+    take_joints: list[float] | None  # the arm over the source's way in (None: the source was held)
+    beads: BeadCounts
