@@ -17,7 +17,7 @@ def _boom(*args: object, **kwargs: object) -> None:
 
 
 @pytest.mark.parametrize("target, where", [
-    ("cutpour.nodes.cutting.Detect.update", "node cut/pick_up/sequence/detect"),
+    ("cutpour.nodes.manipulation.Detect.update", "node cut/pick_up/sequence/detect"),
     ("cutpour.world.scene.World.step", "the world"),
 ])
 def test_a_bug_is_exit_3_with_a_report_and_the_traceback_in_a_file(target: str, where: str, tmp_path: Path,
