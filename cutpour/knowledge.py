@@ -179,7 +179,7 @@ class Contents(Strict):
 
 
 class PourKnowledge(Strict):
-    """Overrides of what the shape says of a pour (nodes/pour_shape.py): the tilt at which the
+    """Overrides of what the shape says of a pour (planning/pour_shape.py): the tilt at which the
     contents reach the lip (``angle_deg``) and the tilt past which nothing stays inside
     (``max_angle_deg``), degrees."""
 

@@ -27,6 +27,8 @@ from cutpour.kinematics import (
 )
 from cutpour.kinematics.base_motion import base_placement
 from cutpour.kinematics.collision import TOUCH
+from cutpour.planning.pour_feel import EMPTY_BEADS, FLOW_WINDOW_S, PourFeel, WristScale
+from cutpour.planning.pour_shape import emptying_angle_deg, flow_angle_deg
 from cutpour.plans import BeadCounts, PourPlan
 from cutpour.registry import Param
 
@@ -34,8 +36,6 @@ from cutpour.knowledge import Contents
 from cutpour.kinematics.reproducible import matmul, norm
 
 from .base import Leaf
-from .pour_feel import EMPTY_BEADS, FLOW_WINDOW_S, PourFeel, WristScale
-from .pour_shape import emptying_angle_deg, flow_angle_deg
 from .collisions import Rehearsal
 from .rearranging import NEARER_SPOTS_TRIED, moved_to, spots_to_move_to, write_move
 from .standing import from_shoulders, from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
@@ -831,7 +831,7 @@ class ResolvePour(ResolverLeaf):
 
 
 class Tilt(MotionLeaf):
-    """Pour by feel (nodes/pour_feel.py): weigh the held source, tip it about its lip to a little
+    """Pour by feel (planning/pour_feel.py): weigh the held source, tip it about its lip to a little
     short of where the shape says its contents reach the lip, then slowly on until the wrist
     feels them flow; hold it there while they flow. When the flow stops with beads left, tip
     further, slowly, until it flows again, up to the most the shape allows (the plan's

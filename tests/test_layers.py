@@ -15,6 +15,7 @@ ROOT = Path(__file__).resolve().parents[1]
 #: Folders (or modules) and the packages their code may not import.
 RULES = {
     "nodes": ("cutpour.world", "pybullet"),
+    "planning": ("cutpour.world", "cutpour.nodes", "pybullet"),
     "kinematics": ("cutpour.world", "cutpour.nodes", "pybullet"),
     "cutpour/robot_interface.py": ("cutpour.world", "pybullet"),
     "cutpour/geometry.py": ("cutpour.world", "pybullet"),
@@ -23,7 +24,7 @@ RULES = {
     "cutpour/validate.py": ("cutpour.world", "pybullet"),
 }
 #: The installed package name of each top-level folder, to read its relative imports.
-PACKAGE = {"nodes": "cutpour.nodes", "kinematics": "cutpour.kinematics", "cutpour": "cutpour"}
+PACKAGE = {"nodes": "cutpour.nodes", "planning": "cutpour.planning", "kinematics": "cutpour.kinematics", "cutpour": "cutpour"}
 
 
 def _imports(path: Path) -> list[tuple[int, str]]:

@@ -19,8 +19,8 @@ from cutpour.scenario_run import RunOptions, run_scenario
 from cutpour.scenario import builtin_scenarios_dir, load_scenario
 from cutpour.world.containers import container_pieces
 from cutpour.world.scene import World
-from cutpour.nodes.pour_feel import GRAVITY_M_S2, PourFeel, WristScale
-from cutpour.nodes.pour_shape import emptying_angle_deg, flow_angle_deg
+from cutpour.planning.pour_feel import GRAVITY_M_S2, PourFeel, WristScale
+from cutpour.planning.pour_shape import emptying_angle_deg, flow_angle_deg
 from cutpour.nodes.pouring import RIM_MARGIN_M, _direction, lip_pose, tilt_waypoints
 from shared_runs import by_scenario, scenario_run, sweep_pour
 
@@ -199,7 +199,7 @@ def test_beads_that_leave_two_at_a_time_are_not_taken_for_a_fast_flow() -> None:
     is 60 beads a second for a tick, and what that would bring in the tail time is six beads:
     the flow is what left over FLOW_WINDOW_S, so enough is called within a bead and a half
     (the tail's) of the 30 asked, not six short."""
-    from cutpour.nodes.pour_feel import FLOW_WINDOW_S, STOP_MARGIN_BEADS
+    from cutpour.planning.pour_feel import FLOW_WINDOW_S, STOP_MARGIN_BEADS
 
     flow = _Flow(lambda t: 60.0 - 2.0 * math.floor(max(t - 0.3, 0.0) * 30 / 4))
     scale = flow.scale()
@@ -587,7 +587,7 @@ def test_where_a_container_begins_to_pour_and_how_far_it_tips_come_from_its_shap
     than the cup; nothing stays below the lip of a cup past 90 deg, and a bottle, whose neck is
     under six beads across, is tipped as far as upside down. Knowledge overrides both."""
     from cutpour.knowledge import Container, ObjectKnowledge, PourKnowledge, Shape
-    from cutpour.nodes.pour_shape import REPOSE_DEG, held_below_lip
+    from cutpour.planning.pour_shape import REPOSE_DEG, held_below_lip
 
     def knowledge(container: Container, pour: PourKnowledge | None = None) -> ObjectKnowledge:
         return ObjectKnowledge(type="x", shape=Shape(container=container), mass=0.1, affordances=["pour_from"],

@@ -21,7 +21,7 @@ import pytest
 from cutpour.kinematics.reproducible import arccos, arctan2, dot, exp, log, matmul, norm, solve
 
 ROOT = Path(__file__).resolve().parents[1]
-RUN_TIME_CODE = ("cutpour", "nodes", "kinematics")
+RUN_TIME_CODE = ("cutpour", "nodes", "planning", "kinematics")
 #: numpy functions whose float64 loops are chosen for the processor at load time (SIMD
 #: dispatch), measured to change bits under NPY_DISABLE_CPU_FEATURES; np.sin, np.cos, np.sqrt
 #: and np.hypot go to the C library or are exact, and stay allowed.
