@@ -17,7 +17,8 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGE_DIRS = {"cutpour": ROOT / "cutpour", "cutpour/nodes": ROOT / "nodes", "cutpour/kinematics": ROOT / "kinematics",
+PACKAGE_DIRS = {"cutpour": ROOT / "cutpour", "cutpour/nodes": ROOT / "nodes", "cutpour/planning": ROOT / "planning",
+                "cutpour/kinematics": ROOT / "kinematics",
                 "cutpour/trees": ROOT / "trees", "cutpour/objects": ROOT / "objects",
                 "cutpour/scenarios": ROOT / "scenarios", "cutpour/sweeps": ROOT / "sweeps"}
 
@@ -71,7 +72,7 @@ def test_the_wheel_and_the_sdist_hold_every_module_and_data_file(dist: Path) -> 
     missing = sorted(_expected_files() - names)
     assert not missing, missing
     assert any(n.endswith(".dist-info/licenses/LICENSE") for n in names)
-    assert not any(n.startswith(("nodes/", "kinematics/", "tests/")) for n in names)  # nothing bare at the top
+    assert not any(n.startswith(("nodes/", "planning/", "kinematics/", "tests/")) for n in names)  # nothing bare at the top
     sdist = next(dist.glob("cutpour-*.tar.gz"))
     members = {m.split("/", 1)[1] for m in tarfile.open(sdist).getnames() if "/" in m}
     assert "LICENSE" in members and "scenarios/faults/cut_slip.yaml" in members and "cutpour/world/scene.py" in members
