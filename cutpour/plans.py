@@ -3,14 +3,17 @@ typed data: a reader names a field, and a field is declared once, with its unit.
 
 A plan is made by one leaf (``resolve_pour`` writes ``pour``) and read by the others of its
 tree (``pick_up``, ``approach``, ``tilt``, ``tilt_back``, ``check_pour``); a parameter of type
-``pour_plan`` takes nothing else, and only from the blackboard.
+``pour_plan`` takes nothing else, and only from the blackboard. Where to stand (``Stand``) is
+written by every resolver that drives (``stand``, ``knife_stand``, ``source_stand``, ...) and
+read by ``move_base``, whose ``pose`` also takes one written in a tree as ``{xy, yaw_deg}``.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
-__all__ = ["BeadCounts", "PourPlan"]
+__all__ = ["BeadCounts", "PourPlan", "Stand"]
 
 
 @dataclass(frozen=True)
@@ -40,3 +43,17 @@ class PourPlan:
     turn_deg: float  # the source turned about the vertical in the hand to point its grasp (0: as it is)
     take_joints: list[float] | None  # the arm over the source's way in (None: the source was held)
     beads: BeadCounts
+
+
+@dataclass(frozen=True)
+class Stand:
+    """Where the robot's base is to stand: its centre on the floor (m, world; a list, as a tree
+    writes it) and which way it faces (degrees about the vertical, 0 along the world's x)."""
+
+    xy: list[float]
+    yaw_deg: float
+
+    @classmethod
+    def of(cls, x: float, y: float, yaw_rad: float) -> "Stand":
+        """A base pose in the resolution a plan keeps: 0.1 mm and a thousandth of a degree."""
+        return cls([round(float(x), 4), round(float(y), 4)], round(math.degrees(yaw_rad), 3))

@@ -42,7 +42,8 @@ TYPE_WORDS = {"str": "a string", "int": "an integer", "float": "a number", "bool
               "list": "a list", "dict": "a mapping", "any": "a value", "xy": "a point [x, y] (m)",
               "object": "the name of an object of the scenario", "key": "a blackboard key",
               "amount": "a fraction above 0 and at most 1, or {particles: N}",
-              "pour_plan": "a pour plan, as resolve_pour writes it (from the blackboard: \"{pour}\")"}
+              "pour_plan": "a pour plan, as resolve_pour writes it (from the blackboard: \"{pour}\")",
+              "stand": "a place to stand: {xy: [x, y], yaw_deg: a} (m, deg), or one a resolver wrote"}
 _TYPES = tuple(TYPE_WORDS)
 
 #: A blackboard key: a word of letters, digits and _, not starting with a digit. Keys never
@@ -91,7 +92,7 @@ class Param:
     """One declared parameter of a node type."""
 
     name: str
-    type: str = "any"  # one of TYPE_WORDS: str, int, float, bool, list, dict, any, object, key, xy, amount, pour_plan
+    type: str = "any"  # one of TYPE_WORDS: str, int, float, bool, list, dict, any, object, key, xy, amount, pour_plan, stand
     default: Any = REQUIRED
     doc: str = ""
     unit: str = ""
@@ -150,6 +151,7 @@ def check_value(param: Param, value: Any) -> str | None:
         "amount": amount_problem(value) is None,
         # a resolver's plan: only ever read from the blackboard; null where the default is null
         "pour_plan": (value is None and param.default is None) or _is_pour_plan(value),
+        "stand": _is_stand(value),
     }[kind]
     if not ok:
         if kind == "amount":
@@ -165,6 +167,21 @@ def check_value(param: Param, value: Any) -> str | None:
     if any(same_value(value, v) for v in param.excluded):
         return f"{value!r} is not allowed"
     return None
+
+
+def _finite_number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _is_stand(value: Any) -> bool:
+    """A Stand a resolver wrote, or ``{xy: [x, y], yaw_deg: a}`` (the yaw optional) in a tree."""
+    from .plans import Stand
+
+    if isinstance(value, Stand):
+        return True
+    return (isinstance(value, dict) and "xy" in value and set(value) <= {"xy", "yaw_deg"}
+            and isinstance(value["xy"], list) and len(value["xy"]) == 2 and all(map(_finite_number, value["xy"]))
+            and _finite_number(value.get("yaw_deg", 0.0)))
 
 
 def _is_pour_plan(value: Any) -> bool:

@@ -27,6 +27,10 @@ def _param_schema(param: Param) -> dict[str, Any]:
     if param.type == "xy":
         schema["type"] = ["array", "null"] if param.default is None else "array"
         schema.update(items={"type": "number"}, minItems=2, maxItems=2)
+    if param.type == "stand":
+        schema.update(type="object", required=["xy"], additionalProperties=False,
+                      properties={"xy": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2},
+                                  "yaw_deg": {"type": "number"}})
     if param.type == "pour_plan":  # only ever read from the blackboard (or left null)
         schema.update({"type": "null"} if param.default is None else {"not": {}})
     if param.choices:

@@ -194,7 +194,7 @@ class ResolveCut(ResolverLeaf):
                               for i, p in enumerate(points)])
         self.feedback_message = (f"{len(points)} slices of {thickness * 1000:.0f} mm with the {tool} in the {arm} hand,"
                                  f" the {hold_arm} hand holds" + ("" if stand is candidates[0] else
-                                                                  f", standing at {stand_value(stand)['xy']}"))
+                                                                  f", standing at {stand_value(stand).xy}"))
 
     def _move_food(self, food: Any, cut: Any, thickness: float, choices: list[str], tool: str) -> None:
         """Write where to put the food nearer an edge (the nearest spot first, NEARER_SPOTS_TRIED
@@ -244,7 +244,7 @@ class ResolveCut(ResolverLeaf):
                     problem = self._cannot_move(arm, food, at, moved)
                 if problem is None:
                     return arm, stand
-                why = f"with the {arm} arm from {stand_value(stand)['xy']}: {problem}"
+                why = f"with the {arm} arm from {stand_value(stand).xy}: {problem}"
         return why
 
     def _cannot_move(self, arm: str, food: Any, at: pin.SE3, moved: pin.SE3) -> str | None:

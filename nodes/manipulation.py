@@ -197,7 +197,7 @@ class ResolvePickUp(ResolverLeaf):
             if problem is None:
                 self.write("take_stand", stand_value(stand))
                 self.feedback_message = (f"the {thing.name} in reach of the {arm} arm"
-                                         + (f" standing at {stand_value(stand)['xy']}" if k > 0 else " here"))
+                                         + (f" standing at {stand_value(stand).xy}" if k > 0 else " here"))
                 return
             if k == 0:
                 here_problem = problem

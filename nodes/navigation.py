@@ -15,6 +15,7 @@ from py_trees.common import Status
 from cutpour.kinematics import MotionError
 from cutpour.kinematics.base_motion import base_path, wrap_angle
 from cutpour.kinematics.base_planner import plan_base_path
+from cutpour.plans import Stand
 from cutpour.registry import Param
 from cutpour.kinematics.reproducible import matmul, norm
 
@@ -32,11 +33,16 @@ ARRIVED_M, ARRIVED_RAD = 0.01, 0.02
 
 
 def _pose_of(value: Any) -> np.ndarray:
-    """``{xy: [x, y], yaw_deg: a}`` as (x, y, yaw rad)."""
-    if not isinstance(value, dict) or "xy" not in value:
+    """A :class:`~cutpour.plans.Stand`, or ``{xy: [x, y], yaw_deg: a}`` as a tree writes it, as
+    (x, y, yaw rad)."""
+    if isinstance(value, Stand):
+        xy, yaw_deg = value.xy, value.yaw_deg
+    elif isinstance(value, dict) and "xy" in value:
+        xy, yaw_deg = value["xy"], value.get("yaw_deg", 0.0)
+    else:
         raise MissingInput(f"a base pose is {{xy: [x, y], yaw_deg: a}}, not {value!r}")
-    x, y = (float(v) for v in value["xy"])
-    return np.array([x, y, math.radians(float(value.get("yaw_deg", 0.0)))])
+    x, y = (float(v) for v in xy)
+    return np.array([x, y, math.radians(float(yaw_deg))])
 
 
 class MoveBase(Leaf):
@@ -47,7 +53,7 @@ class MoveBase(Leaf):
     way; stopped where it is when interrupted."""
 
     NODE_TYPE = "move_base"
-    PARAMS = (Param("pose", "any", doc="where to stand: {xy: [x, y], yaw_deg: a} (world), usually \"{stand}\""),)
+    PARAMS = (Param("pose", "stand", doc="where to stand: {xy: [x, y], yaw_deg: a} (world), usually \"{stand}\""),)
 
     def initialise(self) -> None:
         self.failure = ""

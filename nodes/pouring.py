@@ -556,7 +556,7 @@ class ResolvePour(ResolverLeaf):
                         _, problem = reach_each(self, arm, [("over where it goes", over), ("where it goes", put)])
                     if problem is None:
                         return arm, stand
-                    why = f"with the {arm} arm from {stand_value(stand)['xy']}: {problem}"
+                    why = f"with the {arm} arm from {stand_value(stand).xy}: {problem}"
         return why
 
     def _search(self, ask: PourAsk, candidates: list[np.ndarray], points: list[np.ndarray], moving: bool,
@@ -589,9 +589,9 @@ class ResolvePour(ResolverLeaf):
         self.write("stand", stand_value(stand))
         self.write("source_stand", stand_value(source_stand))
         if moved:
-            self.feedback_message += f", standing at {stand_value(stand)['xy']}"
+            self.feedback_message += f", standing at {stand_value(stand).xy}"
             if not np.allclose(stand, source_stand):
-                self.feedback_message += f" (the {self.value('source')} taken at {stand_value(source_stand)['xy']})"
+                self.feedback_message += f" (the {self.value('source')} taken at {stand_value(source_stand).xy})"
 
     def _two_places(self, ask: PourAsk, points: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray] | None:
         """No one place has source and target in reach: a place to pour from (the nearest

@@ -170,5 +170,5 @@ def write_move(leaf: Any, role: str, name: str, arm: str, stand: np.ndarray, spo
     leaf.write(f"{role}_arm", arm)
     leaf.write(f"{role}_stand", stand_value(stand))
     leaf.write(f"{role}_at", xy)
-    leaf.feedback_message = (f"put the {name} at {xy} with the {arm} arm, standing at {stand_value(stand)['xy']}; "
+    leaf.feedback_message = (f"put the {name} at {xy} with the {arm} arm, standing at {stand_value(stand).xy}; "
                              "then " + leaf.feedback_message)

@@ -21,6 +21,7 @@ from shapely import affinity
 from shapely.geometry import box
 
 from cutpour.kinematics.base_motion import base_placement
+from cutpour.plans import Stand
 from cutpour.kinematics.base_planner import standable
 from cutpour.scene_checks import PR2_BASE_HALF_M, surface_outline
 from cutpour.kinematics.reproducible import norm
@@ -51,9 +52,9 @@ def here_pose(world: Any) -> np.ndarray:
     return np.array([base.translation[0], base.translation[1], math.atan2(base.rotation[1, 0], base.rotation[0, 0])])
 
 
-def stand_value(pose: np.ndarray) -> dict:
-    """A base pose as ``move_base`` takes it: ``{xy: [x, y], yaw_deg: a}``."""
-    return {"xy": [round(float(pose[0]), 4), round(float(pose[1]), 4)], "yaw_deg": round(math.degrees(pose[2]), 3)}
+def stand_value(pose: np.ndarray) -> Stand:
+    """A base pose (x, y, yaw rad) as ``move_base`` takes it."""
+    return Stand.of(pose[0], pose[1], pose[2])
 
 
 def stand_candidates(leaf: Any, points: list[np.ndarray], side_to: tuple[str, ...] = ()) -> list[np.ndarray]:
