@@ -17,16 +17,8 @@ import numpy as np
 import pinocchio as pin
 from py_trees.common import Status
 
-from cutpour.kinematics import (
-    PR2_ARM_JOINTS,
-    FrameTask,
-    JointTrajectory,
-    MotionError,
-    cartesian_motion,
-    concatenate,
-    joint_motion,
-    pose_from_xyz_rpy,
-)
+from cutpour.kinematics import (PR2_ARM_JOINTS, FrameTask, JointTrajectory, MotionError, cartesian_motion, concatenate,
+                                joint_motion, pose_from_xyz_rpy)
 from cutpour.plans import PourPlan
 from cutpour.registry import Param
 from cutpour.kinematics.reproducible import matmul, norm
