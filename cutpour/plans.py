@@ -53,6 +53,10 @@ class Stand:
     xy: list[float]
     yaw_deg: float
 
+    def __repr__(self) -> str:
+        # shown as the mapping it stands for, as a tree writes one (a check's message, say)
+        return repr({"xy": self.xy, "yaw_deg": self.yaw_deg})
+
     @classmethod
     def of(cls, x: float, y: float, yaw_rad: float) -> "Stand":
         """A base pose in the resolution a plan keeps: 0.1 mm and a thousandth of a degree."""
