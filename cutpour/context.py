@@ -11,7 +11,10 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
+    from .kinematics import RobotModel
+    from .knowledge import ObjectKnowledge
     from .robot_interface import RobotInterface
+    from .scenario import Kitchen
 
 __all__ = ["SimClock", "RunContext", "MotionUnderWay"]
 
@@ -45,9 +48,9 @@ class RunContext:
 
     clock: SimClock = field(default_factory=SimClock)
     world: "RobotInterface | None" = None  # what the robot senses and does, when a scenario runs
-    robot: Any = None  # cutpour.kinematics.RobotModel: the planner's own, no fault touches it
-    knowledge: Any = None  # object knowledge by type
-    kitchen: Any = None  # cutpour.scenario.Kitchen: the robot's map of the kitchen it works in
+    robot: "RobotModel | None" = None  # the planner's own kinematic model: no fault touches it
+    knowledge: "dict[str, ObjectKnowledge] | None" = None  # object knowledge by type
+    kitchen: "Kitchen | None" = None  # the robot's map of the kitchen it works in
     seed: int = 0  # the run's seed
     on_start: list[Any] = field(default_factory=list)  # called with each leaf as it starts
     #: what the robot remembers during the run (nodes.base.Memory: its grasps, where it took

@@ -13,13 +13,18 @@ import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 import pinocchio as pin
 import py_trees
 
 from cutpour.registry import BlackboardRef, NodeType, Param, check_value
+
+if TYPE_CHECKING:
+    from cutpour.context import RunContext
+    from cutpour.kinematics import RobotModel
+    from cutpour.robot_interface import RobotInterface
 
 __all__ = ["BadStatus", "Leaf", "MissingInput", "leaf_type", "Memory", "HeldThing"]
 
@@ -120,7 +125,7 @@ class Leaf(py_trees.behaviour.Behaviour):
         self.params = params
         self._declared = {p.name: p for p in self.PARAMS}  # what value() checks a read against
         self.namespace = namespace
-        self.context: Any = None
+        self.context: RunContext | None = None  # handed over at setup, never in __init__
         self.blackboard = self.attach_blackboard_client(name=name)
         for value in params.values():
             if isinstance(value, BlackboardRef):
@@ -151,13 +156,13 @@ class Leaf(py_trees.behaviour.Behaviour):
     # -- what a leaf works with (the run context's) ------------------------------------------
 
     @property
-    def world(self) -> Any:
-        """The world as the robot senses and acts on it (:class:`cutpour.robot_interface.RobotInterface`)."""
+    def world(self) -> RobotInterface:
+        """The world as the robot senses and acts on it."""
         return self.context.world
 
     @property
-    def robot(self) -> Any:
-        """The planner's own kinematic model (:class:`cutpour.kinematics.RobotModel`)."""
+    def robot(self) -> RobotModel:
+        """The planner's own kinematic model."""
         return self.context.robot
 
     @property
