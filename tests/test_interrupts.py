@@ -140,3 +140,42 @@ def test_a_name_too_long_for_a_folder_is_refused_by_validation(tmp_path: Path, c
     assert main(["validate", str(path)]) == 2
     err = capsys.readouterr().err
     assert f"{path}:1:" in err and "at most 100 characters" in err
+
+
+def test_the_python_api_raises_run_interrupted_with_the_report_so_far(tmp_path: Path) -> None:
+    """cutpour.run under Ctrl-C (a SIGINT to this process once the run is well under way):
+    RunInterrupted, a KeyboardInterrupt, carrying the report of the run so far, its files
+    written; the handler this process had is back afterwards."""
+    import threading
+
+    import cutpour
+    from cutpour.scenario_run import RunInterrupted
+
+    out = tmp_path / "run"
+    late: list[int] = []
+    before = signal.signal(signal.SIGINT, lambda signum, frame: late.append(signum))  # a signal after the run
+    mine = signal.getsignal(signal.SIGINT)
+
+    def interrupt_when_under_way() -> None:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline:
+            trace = out / "trace.jsonl"
+            if trace.exists() and trace.read_text().count("\n") >= EVENTS_BEFORE_THE_SIGNAL:
+                os.kill(os.getpid(), signal.SIGINT)
+                return
+            time.sleep(0.02)
+
+    watcher = threading.Thread(target=interrupt_when_under_way, daemon=True)
+    watcher.start()
+    try:
+        with pytest.raises(RunInterrupted) as stopped:
+            cutpour.run("bread_island", out=out, view=False)
+        watcher.join(timeout=10)
+        assert signal.getsignal(signal.SIGINT) is mine and not late
+    finally:
+        signal.signal(signal.SIGINT, before)
+    assert isinstance(stopped.value, KeyboardInterrupt) and stopped.value.exit_code == 130
+    report = stopped.value.report
+    assert report.status == "interrupted" and report.stopped_by == "SIGINT" and len(report.outcome["slices"]) < 9
+    assert json.loads((out / "report.json").read_text())["status"] == "interrupted"
+    assert np.load(out / "states.npz")["t"].shape == (report.ticks,)
