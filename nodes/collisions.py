@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
@@ -30,6 +30,10 @@ import pinocchio as pin
 from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, FrameTask, MotionError, solve_pose
 from cutpour.kinematics.robot import pr2_finger_angle
 from cutpour.kinematics.collision import TOUCH, Allowance, CollisionScene, PathCheck, Shape
+
+if TYPE_CHECKING:
+    from .base import Leaf
+    from cutpour.context import RunContext
 
 __all__ = ["Rehearsal", "clear_of_surface", "surface_height", "planning_scene", "allowance", "closing_on", "putting_down", "cutting", "Guard", "object_shape", "Contacts",
            "SURFACE_TOUCH_M", "BLADE_ABOVE_SURFACE_M"]
@@ -61,7 +65,7 @@ def object_shape(seen: Any) -> tuple[Shape, pin.SE3]:
     return Shape.box(seen.half), pin.SE3.Identity()
 
 
-def planning_scene(leaf: Any) -> tuple[CollisionScene, dict[str, pin.SE3]]:
+def planning_scene(leaf: Leaf) -> tuple[CollisionScene, dict[str, pin.SE3]]:
     """The run's collision scene, brought up to date with what the robot senses and remembers,
     and where it places each object now (one detection each; a held one by its grasp)."""
     from .motion import frame_pose, held_now
@@ -97,7 +101,7 @@ def planning_scene(leaf: Any) -> tuple[CollisionScene, dict[str, pin.SE3]]:
     return scene, poses
 
 
-def _held(leaf: Any) -> dict[str, str]:
+def _held(leaf: Leaf) -> dict[str, str]:
     """What each gripper holds by the robot's own record of its grasps, where it still feels it."""
     out = {}
     for arm in _ARMS:
@@ -107,7 +111,7 @@ def _held(leaf: Any) -> dict[str, str]:
     return out
 
 
-def _furniture(context: Any) -> list:
+def _furniture(context: RunContext) -> list:
     from cutpour.geometry import furniture_boxes
 
     boxes = context.furniture
@@ -116,7 +120,7 @@ def _furniture(context: Any) -> list:
     return boxes
 
 
-def surface_under(leaf: Any, pose: pin.SE3 | None) -> str | None:
+def surface_under(leaf: Leaf, pose: pin.SE3 | None) -> str | None:
     """The surface of the map whose footprint holds ``pose`` (its world x, y)."""
     kitchen = leaf.context.kitchen
     if kitchen is None or pose is None:
@@ -128,13 +132,13 @@ def surface_under(leaf: Any, pose: pin.SE3 | None) -> str | None:
     return None
 
 
-def surface_height(leaf: Any, surface: str | None) -> float | None:
+def surface_height(leaf: Leaf, surface: str | None) -> float | None:
     """The height of a surface's top in the map (m), None for no surface."""
     kitchen = leaf.context.kitchen
     return None if surface is None or kitchen is None else float(kitchen.surfaces[surface].height)
 
 
-def clear_of_surface(leaf: Any, arm: str, grasp: pin.SE3, width: float, floor_z: float | None,
+def clear_of_surface(leaf: Leaf, arm: str, grasp: pin.SE3, width: float, floor_z: float | None,
                      into: float = 0.0) -> pin.SE3:
     """``grasp`` (a gripper pose from above) raised as far as it takes for the fingers, closed
     on a ``width`` m wide object, to reach no lower than ``into`` m under the height
@@ -161,7 +165,7 @@ GRASP_TIPS_INTO_M = 0.003
 Contacts = Callable[[Any, dict[str, pin.SE3]], dict[tuple[str, str], float]]
 
 
-def allowance(leaf: Any, poses: dict[str, pin.SE3], extra: Contacts | None = None) -> Allowance:
+def allowance(leaf: Leaf, poses: dict[str, pin.SE3], extra: Contacts | None = None) -> Allowance:
     """The contacts every motion may make now (see the module's rules), and ``extra`` ones."""
     floors: dict[tuple[str, str], float] = {}
     for arm, name in _held(leaf).items():
@@ -178,7 +182,7 @@ def allowance(leaf: Any, poses: dict[str, pin.SE3], extra: Contacts | None = Non
 def closing_on(arm: str, name: str) -> Contacts:
     """The contacts of ``arm``'s fingers closing on object ``name``."""
 
-    def contacts(leaf: Any, poses: dict[str, pin.SE3]) -> dict[tuple[str, str], float]:
+    def contacts(leaf: Leaf, poses: dict[str, pin.SE3]) -> dict[tuple[str, str], float]:
         floors = {(f"{arm} gripper", name): TOUCH}
         surface = surface_under(leaf, poses.get(name))
         if surface is not None:
@@ -191,7 +195,7 @@ def closing_on(arm: str, name: str) -> Contacts:
 def putting_down(arm: str, name: str, surface: str | None) -> Contacts:
     """The contacts of an object put down on ``surface`` (and of the fingers letting it go)."""
 
-    def contacts(leaf: Any, poses: dict[str, pin.SE3]) -> dict[tuple[str, str], float]:
+    def contacts(leaf: Leaf, poses: dict[str, pin.SE3]) -> dict[tuple[str, str], float]:
         if surface is None:
             return {}
         return {(name, surface): SURFACE_TOUCH_M, (f"{arm} gripper", surface): SURFACE_TOUCH_M}
@@ -205,7 +209,7 @@ def cutting(knife: str, food: str) -> Contacts:
     holding the knife as a held object's may be (wherever the knife is when the motion is
     planned: one carried in from beside the worktop comes down to it)."""
 
-    def contacts(leaf: Any, poses: dict[str, pin.SE3]) -> dict[tuple[str, str], float]:
+    def contacts(leaf: Leaf, poses: dict[str, pin.SE3]) -> dict[tuple[str, str], float]:
         floors = {(knife, piece): TOUCH for piece in poses if piece == food or piece.startswith(f"{food}_slice_")}
         surface = surface_under(leaf, poses.get(food))
         if surface is not None:
@@ -226,7 +230,7 @@ class Guard:
         self.scene, self.allowed, self.moving = scene, allowed, moving
 
     @classmethod
-    def for_arms(cls, leaf: Any, arms: Iterable[str], extra: Contacts | None = None) -> "Guard":
+    def for_arms(cls, leaf: Leaf, arms: Iterable[str], extra: Contacts | None = None) -> "Guard":
         mask = np.zeros(leaf.robot.nv, dtype=bool)
         for arm in arms:
             mask |= leaf.robot.joint_mask(PR2_ARM_JOINTS[arm])
@@ -273,7 +277,7 @@ class Rehearsal:
     IK's distance constraints, as a motion would be.
     """
 
-    def __init__(self, leaf: Any, held: dict[str, tuple[str, pin.SE3]], fingers: dict[str, float],
+    def __init__(self, leaf: Leaf, held: dict[str, tuple[str, pin.SE3]], fingers: dict[str, float],
                  floors: dict[tuple[str, str], float]):
         self.leaf, self.held, self.fingers, self.allowed = leaf, held, fingers, Allowance(floors)
 

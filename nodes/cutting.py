@@ -10,7 +10,7 @@ solved with cutpour.kinematics; every failure says what could not be done and wh
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
@@ -36,6 +36,9 @@ from .standing import (SHOULDER_REACH_M, from_shoulders, from_the_nearest, stand
                        standing_at, within_reach)
 from .motion import (PATH_TOLERANCE_M, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose,
                      first_that_plans, gripper_reach, held_pose, looked_at, scene_object)
+
+if TYPE_CHECKING:
+    from cutpour.robot_interface import RobotInterface
 
 __all__ = ["ResolveCut", "Hold", "Approach", "SliceDown", "SliceUp", "CUTTING_LEAVES"]
 SLICE = Param("slice", "dict", doc="one entry of the slice plan ({index, of, at: world xyz}), usually \"{slice}\"")
@@ -79,14 +82,14 @@ def slice_height(food: Any, pose_name: str) -> float:
     return food.half[2] + ABOVE_M if pose_name == "slice_up" else -food.half[2] + BOARD_M
 
 
-def handle_to_robot(world: Any, food: Any) -> bool:
+def handle_to_robot(world: RobotInterface, food: Any) -> bool:
     """Whether the blade must be turned half a turn from the food's axes for the knife's
     handle (edge frame +y) to point towards the robot: the natural way to hold it."""
     pose = world.detect(food.name)
     return bool(matmul(pose.rotation[:, 1], world.base.translation - pose.translation) < 0)
 
 
-def blade_target(world: Any, food: Any, at: np.ndarray, height: float, turned: bool) -> pin.SE3:
+def blade_target(world: RobotInterface, food: Any, at: np.ndarray, height: float, turned: bool) -> pin.SE3:
     """The knife edge over the cut point ``at`` (world), ``height`` over the food's centre,
     blade across the food (along its y), turned half a turn about the vertical if ``turned``."""
     pose = world.detect(food.name)

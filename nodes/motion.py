@@ -14,7 +14,7 @@ import inspect
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
@@ -37,6 +37,9 @@ from .collisions import Contacts, Guard
 from cutpour.kinematics.joint_planner import plan_joint_path
 from cutpour.context import MotionUnderWay
 from cutpour.kinematics.reproducible import arccos, dot, matmul, norm
+
+if TYPE_CHECKING:
+    from cutpour.robot_interface import RobotInterface
 
 __all__ = ["MotionLeaf", "ResolverLeaf", "Segment", "NodeFailure", "down_pose", "scene_object", "gripper_reach",
            "level_unit", "level_axes", "looked_at", "first_that_plans", "reach_each", "frame_pose", "held_pose", "close_on", "SPEED", "REACH_TOLERANCE",
@@ -208,7 +211,7 @@ def close_on(leaf: Leaf, arm: str, name: str) -> None:
                                         None if seen is None else seen.half.copy())
 
 
-def looked_at(world: Any, name: str, looks: int = LOOKS) -> pin.SE3:
+def looked_at(world: RobotInterface, name: str, looks: int = LOOKS) -> pin.SE3:
     """An object's pose from ``looks`` detections, averaged (position and yaw): what a plan
     that lasts, like the slices of a loaf, is made from."""
     poses = [world.detect(name) for _ in range(looks)]
@@ -359,7 +362,7 @@ class MotionLeaf(Leaf):
         allowed contacts."""
         own = self.contacts()
 
-        def both(leaf: Any, poses: dict) -> dict:
+        def both(leaf: Leaf, poses: dict) -> dict:
             return {**own(leaf, poses), **contacts(leaf, poses)}
 
         merged = both if own is not None and contacts is not None else own or contacts

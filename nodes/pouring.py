@@ -12,7 +12,7 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
@@ -42,6 +42,9 @@ from .standing import from_shoulders, from_the_nearest, here_pose, stand_candida
 from .torso import TORSO_TOLERANCE_M, torso_at, torso_height, torso_top
 from .motion import (PATH_TOLERANCE_M, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, first_that_plans, frame_pose, gripper_reach,
                      held_pose, looked_at, reach_each, scene_object)
+
+if TYPE_CHECKING:
+    from cutpour.robot_interface import RobotInterface
 
 __all__ = ["ResolvePour", "Tilt", "TiltBack", "CheckPour", "POURING_LEAVES", "side_grasp", "side_pickup", "lip_frame",
            "SIDES", "container_geometry", "lip_pose"]
@@ -141,7 +144,7 @@ MOVER_PLACES_TRIED = 4
 TAKE_PATH_SAMPLES = 11
 
 
-def side_grasp(world: Any, thing: Any, pose: pin.SE3, toward: np.ndarray | None = None) -> pin.SE3:
+def side_grasp(world: RobotInterface, thing: Any, pose: pin.SE3, toward: np.ndarray | None = None) -> pin.SE3:
     """The gripper pose that takes an upright container from the side, reaching towards its
     axis at 55% of its body's height (horizontally ``toward``, by default from the robot),
     pitched down by :data:`SIDE_GRASP_PITCH_DEG` so that the forearm behind it stays above the
@@ -159,7 +162,7 @@ def side_grasp(world: Any, thing: Any, pose: pin.SE3, toward: np.ndarray | None 
     return pin.SE3(np.column_stack([x, y, np.cross(x, y)]), point)
 
 
-def side_pickup(world: Any, thing: Any, pose: pin.SE3, pour_direction: np.ndarray | None = None,
+def side_pickup(world: RobotInterface, thing: Any, pose: pin.SE3, pour_direction: np.ndarray | None = None,
                 reachable: Any = None) -> tuple[pin.SE3, pin.SE3, pin.SE3]:
     """The gripper poses of picking a container up from the side: before (back and up), at
     the grasp, lifted. For a pour (``pour_direction``, source to target), from the side away
@@ -197,7 +200,7 @@ def pour_turn(grasp: pin.SE3, direction: np.ndarray) -> float:
                                 2 * math.pi))
 
 
-def _direction(world: Any, side: str, target_pose: pin.SE3) -> np.ndarray:
+def _direction(world: RobotInterface, side: str, target_pose: pin.SE3) -> np.ndarray:
     """The horizontal pouring direction (source towards target) for a side of the target, as
     the robot sees it: front is between the robot and the target."""
     away = target_pose.translation - world.base.translation
@@ -265,7 +268,7 @@ def approach_offset(source: Any, target: Any, direction: np.ndarray, upright: np
     return np.array([-reach, 0.0, lip_height(source, target, direction, 0.0, upright, -reach * direction)])
 
 
-def lip_pose(world: Any, source: Any, target: Any, direction: np.ndarray, upright: np.ndarray) -> pin.SE3:
+def lip_pose(world: RobotInterface, source: Any, target: Any, direction: np.ndarray, upright: np.ndarray) -> pin.SE3:
     """Where the source's lip goes before the tilt (the source upright, ``upright`` its
     orientation, by default the present one): as the thesis does it, the source beside the
     target and its lip Z = source height / 5 above the target's rim, the lip just over the
@@ -276,7 +279,7 @@ def lip_pose(world: Any, source: Any, target: Any, direction: np.ndarray, uprigh
     return pin.SE3(upright, top + matmul(_pour_frame(direction), approach_offset(source, target, direction, upright)))
 
 
-def tilt_waypoints(world: Any, source: Any, target: Any, direction: np.ndarray, angle: float, upright: pin.SE3,
+def tilt_waypoints(world: RobotInterface, source: Any, target: Any, direction: np.ndarray, angle: float, upright: pin.SE3,
                    rotation: np.ndarray) -> list[tuple[str, pin.SE3, dict]]:
     """The lip poses of a tilt (each with its motion's speeds) from ``upright`` (the tilt-
     approach pose of the lip; the source upright at ``rotation``) to ``angle``: one turn about
@@ -308,7 +311,7 @@ def tilt_waypoints(world: Any, source: Any, target: Any, direction: np.ndarray, 
             (f"tilt {math.degrees(angle):.0f} deg", tilted(lowered, direction, angle - first), POURING)]
 
 
-def untilt_waypoints(world: Any, source: Any, target: Any, direction: np.ndarray, angle: float,
+def untilt_waypoints(world: RobotInterface, source: Any, target: Any, direction: np.ndarray, angle: float,
                      rotation: np.ndarray) -> list[tuple[str, pin.SE3, dict]]:
     """The way back of :func:`tilt_waypoints` to the tilt-approach pose (the source upright
     at ``rotation``)."""
@@ -1158,7 +1161,7 @@ class CheckPour(Leaf):
 POURING_LEAVES = (ResolvePour, Tilt, TiltBack, CheckPour)
 
 
-def tilt_approach_segments(leaf: Any) -> list[Segment]:
+def tilt_approach_segments(leaf: Leaf) -> list[Segment]:
     """``approach`` with ``pose: tilt_approach``: the held source's lip to over the target's rim
     (:func:`lip_pose`), carried upright (straight up, across, down), in an arm configuration
     from which the lowering and the tilt are straight motions."""

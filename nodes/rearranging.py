@@ -11,7 +11,7 @@ spot for it here and rehearses the pour as it would be with the target there.
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
@@ -22,6 +22,10 @@ from cutpour.kinematics.reproducible import norm
 from .collisions import surface_under
 from .motion import NodeFailure, level_axes
 from .standing import seeing, stand_candidates, stand_value
+
+if TYPE_CHECKING:
+    from cutpour.robot_interface import RobotInterface
+    from .base import Leaf
 
 __all__ = ["NEARER_SPOTS_TRIED", "nearer_spots", "spots_to_move_to", "moved_to", "write_move", "NEARER_IN_M", "NEARER_CLEAR_M",
            "NEARER_SLIDES_M", "spots_beside", "BESIDE_SHIFTS_M", "BESIDE_CLEAR_M"]
@@ -50,7 +54,7 @@ BESIDE_SHIFTS_M = (0.05, 0.10)
 BESIDE_CLEAR_M = 0.02
 
 
-def _worktop_and_others(leaf: Any, name: str, surface: str) -> tuple[Any, Any, list]:
+def _worktop_and_others(leaf: Leaf, name: str, surface: str) -> tuple[Any, Any, list]:
     """The outline of ``surface`` shrunk by EDGE_KEEP_M, its basin's (None: none), and the
     footprints of the objects that no gripper holds (a carried one goes where the hand goes),
     ``name`` left out."""
@@ -67,7 +71,7 @@ def _worktop_and_others(leaf: Any, name: str, surface: str) -> tuple[Any, Any, l
     return inside, basin, others
 
 
-def spots_beside(leaf: Any, name: str, pose: pin.SE3, surface: str | None) -> list[pin.SE3]:
+def spots_beside(leaf: Leaf, name: str, pose: pin.SE3, surface: str | None) -> list[pin.SE3]:
     """Poses for held object ``name`` near ``pose`` (where it was taken, on ``surface``): moved
     by BESIDE_SHIFTS_M along each of its level axes, either way, its footprint inside the
     worktop, off the basin and BESIDE_CLEAR_M clear of every other object; the nearest first."""
@@ -89,7 +93,7 @@ def spots_beside(leaf: Any, name: str, pose: pin.SE3, surface: str | None) -> li
     return spots
 
 
-def nearer_spots(leaf: Any, name: str, stands: list[np.ndarray]) -> list[np.ndarray]:
+def nearer_spots(leaf: Leaf, name: str, stands: list[np.ndarray]) -> list[np.ndarray]:
     """Where object ``name`` could be put nearer an edge of the worktop it stands on: for each
     edge the robot can stand at (one of ``stands``, the places ``stand_candidates`` gives, faces
     it), NEARER_IN_M in from it, straight in from where the object is or slid along, its
@@ -131,7 +135,7 @@ def nearer_spots(leaf: Any, name: str, stands: list[np.ndarray]) -> list[np.ndar
     return spots
 
 
-def spots_to_move_to(leaf: Any, thing: Any) -> tuple[pin.SE3, list[np.ndarray]]:
+def spots_to_move_to(leaf: Leaf, thing: Any) -> tuple[pin.SE3, list[np.ndarray]]:
     """Where ``thing`` is and the spots nearer an edge it could be put at (:func:`nearer_spots`);
     NodeFailure when it cannot be picked up or there is no such spot."""
     if "pick_up" not in thing.knowledge.affordances:
@@ -147,7 +151,7 @@ class _Moved:
     """The robot's senses as they would be with one object elsewhere: what a resolver checks
     a task with before it moves the object there."""
 
-    def __init__(self, world: Any, name: str, pose: pin.SE3):
+    def __init__(self, world: RobotInterface, name: str, pose: pin.SE3):
         self._senses, self._name, self._pose = world, name, pose
 
     def detect(self, name: str) -> pin.SE3:
@@ -157,12 +161,12 @@ class _Moved:
         return getattr(self._senses, attribute)
 
 
-def moved_to(leaf: Any, name: str, pose: pin.SE3):
+def moved_to(leaf: Leaf, name: str, pose: pin.SE3):
     """Within it, ``leaf`` (and the helpers it calls) see object ``name`` at ``pose``."""
     return seeing(leaf, _Moved(leaf.context.world, name, pose))
 
 
-def write_move(leaf: Any, role: str, name: str, arm: str, stand: np.ndarray, spot: np.ndarray) -> None:
+def write_move(leaf: Leaf, role: str, name: str, arm: str, stand: np.ndarray, spot: np.ndarray) -> None:
     """Write where a resolver puts object ``name`` nearer an edge, and how: ``<role>_arm``,
     ``<role>_stand`` and ``<role>_at`` (``target`` for a pour's target, ``food`` for a cut's
     food), and say so before what the resolver found with it there."""

@@ -13,7 +13,7 @@ from __future__ import annotations
 import itertools
 import math
 from contextlib import contextmanager
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
@@ -27,6 +27,10 @@ from cutpour.scene_checks import PR2_BASE_HALF_M, surface_outline
 from cutpour.kinematics.reproducible import norm
 
 from .collisions import planning_scene, surface_under
+
+if TYPE_CHECKING:
+    from cutpour.robot_interface import RobotInterface
+    from .base import Leaf
 
 __all__ = ["from_shoulders", "from_the_nearest", "stand_candidates", "standing_at", "seeing", "stand_value", "here_pose", "within_reach", "SHOULDER_REACH_M", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M", "TURNED_TO"]
 
@@ -46,7 +50,7 @@ TURNED_TO = {"right": math.pi / 2, "left": -math.pi / 2}
 TURNED_BACK_OFF_M = (0.0, 0.03, 0.06, 0.09, 0.12)
 
 
-def here_pose(world: Any) -> np.ndarray:
+def here_pose(world: RobotInterface) -> np.ndarray:
     """Where the base stands: (x, y, yaw)."""
     base = world.base
     return np.array([base.translation[0], base.translation[1], math.atan2(base.rotation[1, 0], base.rotation[0, 0])])
@@ -57,7 +61,7 @@ def stand_value(pose: np.ndarray) -> Stand:
     return Stand.of(pose[0], pose[1], pose[2])
 
 
-def stand_candidates(leaf: Any, points: list[np.ndarray], side_to: tuple[str, ...] = ()) -> list[np.ndarray]:
+def stand_candidates(leaf: Leaf, points: list[np.ndarray], side_to: tuple[str, ...] = ()) -> list[np.ndarray]:
     """Places to stand (x, y, yaw) to work at the worktop under the first of ``points``:
     where the robot stands now first, then along each edge of that worktop the base fits at
     (on the floor, clear of the other furniture), facing it, within STAND_SPAN_M of the
@@ -119,7 +123,7 @@ class _Elsewhere:
     """The robot's senses as they would be with its base at another pose (the arms as they
     are): what a resolver checks a place to stand with."""
 
-    def __init__(self, world: Any, base: pin.SE3):
+    def __init__(self, world: RobotInterface, base: pin.SE3):
         self._senses, self._base = world, base
 
     @property
@@ -131,7 +135,7 @@ class _Elsewhere:
 
 
 @contextmanager
-def seeing(leaf: Any, view: Any):
+def seeing(leaf: Leaf, view: Any):
     """Within it, ``leaf`` (and the helpers it calls) sense the world through ``view``, a
     wrapper of the senses they had (a resolver's what-if)."""
     context = leaf.context
@@ -143,7 +147,7 @@ def seeing(leaf: Any, view: Any):
         context.world = world
 
 
-def standing_at(leaf: Any, pose: np.ndarray):
+def standing_at(leaf: Leaf, pose: np.ndarray):
     """Within it, ``leaf`` (and the helpers it calls) see the world as from base ``pose``."""
     return seeing(leaf, _Elsewhere(leaf.context.world, base_placement(pose)))
 
@@ -153,13 +157,13 @@ def standing_at(leaf: Any, pose: np.ndarray):
 SHOULDER_REACH_M = 0.85
 
 
-def within_reach(leaf: Any, stand: np.ndarray, points: list[np.ndarray], arm: str | None = None) -> bool:
+def within_reach(leaf: Leaf, stand: np.ndarray, points: list[np.ndarray], arm: str | None = None) -> bool:
     """Whether every point is within SHOULDER_REACH_M of a shoulder (``arm``'s, when given),
     the base at ``stand``."""
     return all(from_shoulders(leaf, stand, p, arm) <= SHOULDER_REACH_M for p in points)
 
 
-def from_shoulders(leaf: Any, stand: np.ndarray, point: np.ndarray, arm: str | None = None) -> float:
+def from_shoulders(leaf: Leaf, stand: np.ndarray, point: np.ndarray, arm: str | None = None) -> float:
     """How far (horizontally, m) ``point`` is from the nearer shoulder (``arm``'s, when
     given), the base at ``stand``."""
     base = base_placement(stand)
@@ -168,7 +172,7 @@ def from_shoulders(leaf: Any, stand: np.ndarray, point: np.ndarray, arm: str | N
     return min(float(norm((point - s)[:2])) for s in shoulders)
 
 
-def from_the_nearest(leaf: Any, nearest: tuple[np.ndarray, list[str]] | None, candidates: list[np.ndarray],
+def from_the_nearest(leaf: Leaf, nearest: tuple[np.ndarray, list[str]] | None, candidates: list[np.ndarray],
                      points: dict[str, np.ndarray]) -> str:
     """What a resolver says of the nearest other place it tried (its pose and why not there),
     or, when no place had everything within SHOULDER_REACH_M of a shoulder, how far the

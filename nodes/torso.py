@@ -11,7 +11,7 @@ tree raises it only when a resolver says a task needs it.
 from __future__ import annotations
 
 from contextlib import contextmanager
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 
@@ -21,18 +21,22 @@ from cutpour.registry import Param
 from .motion import SPEED, MotionLeaf, NodeFailure, Segment
 from .standing import seeing
 
+if TYPE_CHECKING:
+    from cutpour.robot_interface import RobotInterface
+    from .base import Leaf
+
 __all__ = ["MoveTorso", "torso_at", "torso_motion", "torso_height", "torso_top", "TORSO_LEAVES", "TORSO_TOLERANCE_M"]
 
 #: How near its goal the torso counts as there (m): the world follows its trajectory exactly.
 TORSO_TOLERANCE_M = 1e-4
 
 
-def torso_height(leaf: Any) -> float:
+def torso_height(leaf: Leaf) -> float:
     """The torso's height now, as the robot reads it back (m)."""
     return float(leaf.world.joint_positions()[leaf.robot.joint_index(PR2_TORSO)])
 
 
-def torso_top(leaf: Any) -> float:
+def torso_top(leaf: Leaf) -> float:
     """The highest the torso goes (m, the robot model's limit)."""
     return float(leaf.robot.upper[leaf.robot.joint_index(PR2_TORSO)])
 
@@ -41,7 +45,7 @@ class _TorsoAt:
     """The robot's senses as they would be with its torso at ``height`` (everything else as it
     is): the joint states read back say so, and what is planned from them follows."""
 
-    def __init__(self, world: Any, index: int, height: float):
+    def __init__(self, world: RobotInterface, index: int, height: float):
         self._senses, self._index, self._height = world, index, height
 
     def joint_positions(self) -> np.ndarray:
@@ -54,7 +58,7 @@ class _TorsoAt:
 
 
 @contextmanager
-def torso_at(leaf: Any, height: float):
+def torso_at(leaf: Leaf, height: float):
     """Within it, ``leaf`` (and the helpers it calls) see the robot with its torso at ``height``."""
     with seeing(leaf, _TorsoAt(leaf.context.world, leaf.robot.joint_index(PR2_TORSO), height)):
         yield
@@ -85,7 +89,7 @@ class MoveTorso(MotionLeaf):
                         torso_motion(self, lambda now: height))]
 
 
-def torso_motion(leaf: Any, height: Callable[[float], float]) -> Callable[[np.ndarray], Any]:
+def torso_motion(leaf: Leaf, height: Callable[[float], float]) -> Callable[[np.ndarray], Any]:
     """A plan moving only the torso, from its height in the positions planned from to
     ``height(that height)`` (m), at SPEED's fraction of its speed limit; a NodeFailure when
     that is beyond its limits."""
@@ -101,7 +105,7 @@ def torso_motion(leaf: Any, height: Callable[[float], float]) -> Callable[[np.nd
     return plan
 
 
-def _within_limits(leaf: Any, height: float, now: float | None = None) -> None:
+def _within_limits(leaf: Leaf, height: float, now: float | None = None) -> None:
     """A NodeFailure when the torso cannot go to ``height`` (m; from ``now``, when given)."""
     low, top = float(leaf.robot.lower[leaf.robot.joint_index(PR2_TORSO)]), torso_top(leaf)
     if not low - TORSO_TOLERANCE_M <= height <= top + TORSO_TOLERANCE_M:
