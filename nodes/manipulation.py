@@ -269,10 +269,17 @@ class PickUp(MotionLeaf):
 
 
 class Retract(MotionLeaf):
-    """Lift the gripper away from the work: straight up when that is free, else up and back
-    towards the robot, else up and away from the other gripper (the arm that holds the food
-    may be in the way), else lower and further back; in straight lines first, then through
-    joint space."""
+    """Lift the gripper away from the work, by the first of these ways that plans:
+
+    - the targets, in this order: straight up; up and back towards the robot; up and away from
+      the other gripper (the arm that holds the food may be in the way); half as high and
+      twice as far back (an arm at the end of its reach);
+    - to each target in a straight line, then through joint space with the gripper as it is
+      turned, then through joint space turned any way (the way out matters, not its angle);
+    - last, straight up only half as high (an arm at the end of its reach after a pour gets
+      most of the way up).
+
+    Thirteen ways at most."""
 
     NODE_TYPE = "retract"
     PARAMS = (ARM, Param("height", "float", 0.12, "how far up", unit="m", minimum=0.0))
