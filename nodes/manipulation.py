@@ -269,7 +269,10 @@ class PickUp(MotionLeaf):
 
 
 class Retract(MotionLeaf):
-    """Lift the gripper away from the work, by the first of these ways that plans:
+    """Lift the gripper away from the work: up, or up and back, or up and away from the other
+    gripper, or lower and further back, by the first way that plans, in a line or a joint move.
+
+    The ways, in the order they are tried:
 
     - the targets, in this order: straight up; up and back towards the robot; up and away from
       the other gripper (the arm that holds the food may be in the way); half as high and
