@@ -26,6 +26,9 @@ from typing import Any
 
 import numpy as np
 
+from .geometry import is_slice_of
+from .kinematics.collision import TOUCH
+
 __all__ = ["ClearanceMonitor", "Measured"]
 
 
@@ -46,6 +49,7 @@ class ClearanceMonitor:
 
     def __init__(self, context: Any, world: Any, range_m: float):
         self.context, self.world, self.range_m = context, world, range_m
+        self._every_body = np.ones(context.robot.nv, dtype=bool)  # not only those the motion moves
         self.now: Measured = NOTHING_YET
         self._motion: Any = None  # the guard of the motion under way, and the contacts it began in
         self._began_in: dict[tuple[str, str], float] = {}
@@ -53,33 +57,25 @@ class ClearanceMonitor:
         self.least: dict[str, tuple[float, str, str]] = {}
 
     def measure(self) -> Measured:
-        from cutpour.kinematics.collision import TOUCH
-
         motion = self.context.motion
         if motion is None:
             self.now = NOTHING_YET
             return self.now
         guard, node = motion.guard, motion.node
-        scene = guard.scene
+        scene, positions = guard.scene, self.world.positions
         pieces = {(held.name, other.name): TOUCH for held in scene.held.values() for other in scene.obstacles
-                  if other.name.startswith(f"{held.name}_slice_")}
+                  if is_slice_of(other.name, held.name)}
         allowed = guard.allowed.merged(pieces) if pieces else guard.allowed
-        every_body = np.ones(self.context.robot.nv, dtype=bool)
-        positions = self.world.positions
         if guard is not self._motion:  # a new motion: the contacts it begins in are the world's doing
-            from cutpour.nodes.collisions import LEAVING_TOLERANCE_M
-
             self._motion = guard
-            self._began_in = {(p.body, p.obstacle): p.distance_m - LEAVING_TOLERANCE_M
-                              for p in scene.proximities(positions, allowed, every_body, within=0.0) if p.colliding}
+            self._began_in = scene.contacts_in(positions, allowed, self._every_body)
         if self._began_in:
             allowed = allowed.merged(self._began_in)
-        found = scene.clearance(positions, allowed, every_body, within=self.range_m)
+        found = scene.clearance(positions, allowed, self._every_body, within=self.range_m)
         self.now = Measured(found.distance_m, found.body, found.obstacle)
-        if node is not None:
-            before = self.least.get(node)
-            if found.body and (before is None or not before[1] or found.distance_m < before[0]):
-                self.least[node] = (found.distance_m, found.body, found.obstacle)
-            elif before is None:
-                self.least[node] = (self.range_m, "", "")
+        before = self.least.get(node)
+        if found.body and (before is None or not before[1] or found.distance_m < before[0]):
+            self.least[node] = (found.distance_m, found.body, found.obstacle)
+        elif before is None:
+            self.least[node] = (self.range_m, "", "")
         return self.now

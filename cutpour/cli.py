@@ -72,8 +72,8 @@ def _checked(check):
             raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
         try:
             return check(value)
-        except InputError as error:
-            raise argparse.ArgumentTypeError(str(error).split(": ", 1)[1]) from None
+        except arguments.BadArgument as error:
+            raise argparse.ArgumentTypeError(error.problem) from None
 
     parse.__name__ = check.__name__
     return parse
@@ -293,21 +293,19 @@ def _run(args: argparse.Namespace) -> int:
     options = RunOptions(seed=args.seed, gui=args.gui, record=None if here else args.record, record_here=here,
                          out=args.out, view=not args.no_view, max_seconds=args.max_seconds,
                          object_dirs=tuple(args.objects), live=live)
+    stopped: RunInterrupted | None = None
     try:
         report, _, _ = run_scenario(args.scenario, options)
-    except RunInterrupted as stopped:  # what it did so far is written: say so, and exit as the signal asks
-        if live is not None:
-            sys.stderr.write("\r\033[K")
-        report = stopped.report
-        print(summary_table(report))
-        out = args.out or Path("runs") / report.scenario
-        print(f"bt-run: interrupted by {stopped.signal_name} at {report.sim_time_s:.1f} s simulated; "
-              f"what it did so far: {out / 'report.json'}", file=sys.stderr)
-        return stopped.exit_code
+    except RunInterrupted as interrupt:  # what it did so far is written: say so, and exit as the signal asks
+        stopped, report = interrupt, interrupt.report
     if live is not None:
         sys.stderr.write("\r\033[K")
     print(summary_table(report))
     out = args.out or Path("runs") / report.scenario
+    if stopped is not None:
+        print(f"bt-run: interrupted by {stopped.signal_name} at {report.sim_time_s:.1f} s simulated; "
+              f"what it did so far: {out / 'report.json'}", file=sys.stderr)
+        return stopped.exit_code
     record = out / RECORD_HERE.name if here else args.record
     print(f"report: {out / 'report.json'}" + (f", video: {record}" if record else "")
           + ("" if args.no_view else f", page: {out / 'view.html'}"))

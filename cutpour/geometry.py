@@ -1,7 +1,8 @@
 """Geometry that the world, the planners and validation share, so that all three see one
 kitchen and one container: the kitchen's furniture as solid boxes (the world builds them, the
 planner's collision model and the robot's map of the kitchen are them, validation refuses what
-starts inside them), and a container's bottom as the world simulates it.
+starts inside them), a container's bottom as the world simulates it, and the names of the
+slices the world cuts off a food (the planner and the checks know them by those names).
 
 It needs no simulator: nodes/ and the planners import it, never cutpour.world.
 """
@@ -15,7 +16,8 @@ if TYPE_CHECKING:
     from .knowledge import Container
     from .scenario import Kitchen
 
-__all__ = ["furniture_boxes", "FurnitureBox", "floor_thickness_for", "WORKTOP_COLOR", "WALL_COLOR", "BASIN_COLOR"]
+__all__ = ["furniture_boxes", "FurnitureBox", "floor_thickness_for", "slice_name", "is_slice_of", "WORKTOP_COLOR",
+           "WALL_COLOR", "BASIN_COLOR"]
 
 WORKTOP_COLOR = (0.85, 0.82, 0.75, 1.0)
 WALL_COLOR = (0.9, 0.9, 0.9, 1.0)
@@ -76,3 +78,13 @@ def floor_thickness_for(container: "Container") -> float:
     """A container's bottom, as simulated: at least 12 mm, so that a falling bead (6 mm a step
     at 240 Hz after a 12 cm drop) cannot pass through it."""
     return max(container.wall, 0.012)
+
+
+def slice_name(food: str, index: int) -> str:
+    """The name of the ``index``-th slice cut off ``food`` (1 first)."""
+    return f"{food}_slice_{index}"
+
+
+def is_slice_of(name: str, food: str) -> bool:
+    """Whether ``name`` is a slice cut off ``food``."""
+    return name.startswith(f"{food}_slice_")

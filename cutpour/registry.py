@@ -145,9 +145,7 @@ def check_value(param: Param, value: Any) -> str | None:
         "dict": isinstance(value, dict),
         "any": True,
         # a point; null where the parameter's default is null (nowhere given)
-        "xy": (value is None and param.default is None) or (
-            isinstance(value, list) and len(value) == 2
-            and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value)),
+        "xy": (value is None and param.default is None) or _is_point(value),
         "amount": amount_problem(value) is None,
         # a resolver's plan: only ever read from the blackboard; null where the default is null
         "pour_plan": (value is None and param.default is None) or _is_pour_plan(value),
@@ -173,6 +171,11 @@ def _finite_number(value: Any) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
+def _is_point(value: Any) -> bool:
+    """``[x, y]``: two finite numbers."""
+    return isinstance(value, list) and len(value) == 2 and all(map(_finite_number, value))
+
+
 def _is_stand(value: Any) -> bool:
     """A Stand a resolver wrote, or ``{xy: [x, y], yaw_deg: a}`` (the yaw optional) in a tree."""
     from .plans import Stand
@@ -180,8 +183,7 @@ def _is_stand(value: Any) -> bool:
     if isinstance(value, Stand):
         return True
     return (isinstance(value, dict) and "xy" in value and set(value) <= {"xy", "yaw_deg"}
-            and isinstance(value["xy"], list) and len(value["xy"]) == 2 and all(map(_finite_number, value["xy"]))
-            and _finite_number(value.get("yaw_deg", 0.0)))
+            and _is_point(value["xy"]) and _finite_number(value.get("yaw_deg", 0.0)))
 
 
 def _is_pour_plan(value: Any) -> bool:

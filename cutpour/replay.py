@@ -24,6 +24,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .geometry import is_slice_of
+
 __all__ = ["replay", "ReplayResult", "PENETRATION_M", "GRASP_WINDOW_S"]
 
 #: Deeper than this into anything not allowed is a collision (m).
@@ -139,7 +141,7 @@ def replay(states: Path | str, kitchen: object, threshold: float = PENETRATION_M
                 other_held = held_now["left" if arm == "right" else "right"]
                 allowed = set()
                 if other_held:
-                    allowed = {other_held} | {n for n in names if n.startswith(f"{other_held}_slice_")}
+                    allowed = {other_held} | {n for n in names if is_slice_of(n, other_held)}
                 for body, other, kind in others:
                     if other == name or other in allowed or (kind == "object" and other in held_names - {name}
                                                              and other in allowed):

@@ -7,6 +7,7 @@ together) is drawn again from the same stream; how often is counted.
 from __future__ import annotations
 
 import copy
+import re
 from collections.abc import Container, Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -44,6 +45,9 @@ class Case:
     scenario: dict
     resampled: int = 0
     problem: str = ""  # why no possible case was found (then ``scenario`` is the last try)
+    #: the key of the sweep file that problem comes from: a ``vary`` path, or
+    #: ``constraints.min_distance`` ("" when none of them)
+    problem_at: str = ""
 
 
 def _round(value: Any) -> Any:
@@ -162,7 +166,7 @@ def _absolute(scenario: dict, folder: Path) -> dict:
     return scenario
 
 
-def _problem(scenario: dict, base_path: Path) -> str:
+def _problem(scenario: dict, base_path: Path) -> tuple[str, str]:
     """Why a case's scenario cannot run (its first problem), or "" when it can: the checks of a
     run, on the data as it is (its paths are absolute; ``base_path`` only names it)."""
     from .scenario import check_scenario
@@ -170,9 +174,20 @@ def _problem(scenario: dict, base_path: Path) -> str:
     loaded, problems = check_scenario(str(base_path), data=scenario)
     errors = [d for d in problems if d.is_error]
     if loaded is not None or not errors:
-        return ""
+        return "", ""
     first = errors[0]
-    return (f"{first.path}: " if first.path else "") + first.message + (f" ({first.expected})" if first.expected else "")
+    return first.path, (f"{first.path}: " if first.path else "") + first.message + \
+        (f" ({first.expected})" if first.expected else "")
+
+
+def _varied_key(sweep: Sweep, path: str) -> str:
+    """The ``vary`` key that the scenario's ``path`` (as a diagnostic writes it, ``faults[0].at``)
+    lies at or below, the longest one; "" when none."""
+    def written(key: str) -> str:  # a vary key's list indices as a diagnostic writes them
+        return re.sub(r"\.(\d+)(?=\.|$)", r"[\1]", key)
+
+    below = [k for k in sweep.vary if path == written(k) or path.startswith((written(k) + ".", written(k) + "["))]
+    return max(below, key=len, default="")
 
 
 def draw_case(sweep: Sweep, base: dict, base_path: Path, kitchen: Any, index: int,
@@ -182,7 +197,7 @@ def draw_case(sweep: Sweep, base: dict, base_path: Path, kitchen: Any, index: in
     rng = np.random.default_rng([sweep.seed, index])
     drawer = drawer or _Drawer(kitchen)
     absolute = _absolute(base, base_path.parent)
-    resampled, problem = 0, ""
+    resampled, problem, problem_at = 0, "", ""
     for attempt in range(MAX_RESAMPLES + 1):
         scenario = copy.deepcopy(absolute)
         values: dict[str, Any] = {}
@@ -191,16 +206,20 @@ def draw_case(sweep: Sweep, base: dict, base_path: Path, kitchen: Any, index: in
                 values[path] = drawer.draw(distribution, rng)
                 set_path(scenario, path, copy.deepcopy(values[path]))
         except NoPlace:
-            problem = NO_PLACE
+            problem, problem_at = NO_PLACE, path
             break
         scenario["name"] = f"{sweep.name}_{index}"
         problem = _too_close(scenario, sweep.constraints.min_distance) \
             if sweep.constraints and sweep.constraints.min_distance else ""
-        problem = problem or _problem(scenario, base_path)
+        if problem:
+            problem_at = "constraints.min_distance"
+        else:
+            where, problem = _problem(scenario, base_path)
+            problem_at = _varied_key(sweep, where)
         if not problem:
             return Case(index, values, scenario, resampled)
         resampled = attempt + 1
-    return Case(index, values, scenario, resampled, problem=problem or "impossible")
+    return Case(index, values, scenario, resampled, problem=problem or "impossible", problem_at=problem_at)
 
 
 def draw_cases(sweep: Sweep, base: dict, base_path: Path, kitchen: Any, count: int | None = None,

@@ -117,7 +117,6 @@ def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Rep
         report.write(out, None if session.trace_file is not None else session.trace())
         error_file = out / "error.txt"
         error_file.write_text("".join(traceback.format_exception(error)))
-        session.close()
         if options.trace:
             with contextlib.suppress(Exception):  # the page of a crashed run is a help; the crash is what is reported
                 _write_tree_and_page(loaded, out, options, video=False)
@@ -126,8 +125,8 @@ def run_scenario(reference: str, options: RunOptions | None = None) -> tuple[Rep
                          origins.get(where, "cutpour")) from None
     finally:
         session.close()
-    session.close_trace()
-    report.write(out, trace if options.trace and session.trace_file is None else None)
+    session.close_trace()  # trace.jsonl, when the run keeps it, was written as it went
+    report.write(out, None)
     if session.states is not None:
         session.states.write(out / "states.npz")
     if options.trace:
@@ -174,7 +173,7 @@ class _Session:
     def trace(self) -> list[dict]:
         return list(self.runner_trace)
 
-    def run(self, started: float, stop: Callable[[], bool]) -> tuple[Report, list[dict]]:
+    def run(self, started: float, stop: StopRequests) -> tuple[Report, list[dict]]:
         from .kinematics import RobotModel
         from .world.injector import FaultInjector, missing_objects
         from .world.interface import SimulatedRobot
@@ -232,7 +231,8 @@ class _Session:
         status = {"SUCCESS": "success", "FAILURE": "failure"}.get(result.status.name, "timeout")
         return self._report(status, started, result.ticks, result.sim_time_s), result.trace
 
-    def _report(self, status: str, started: float, ticks: int, sim_time_s: float) -> Report:
+    def _report(self, status: str, started: float, ticks: int, sim_time_s: float,
+                stopped_by: str | None = None) -> Report:
         """The report of the run as it stands: its outcome measured in the world now, every
         failure so far and what became of it, the checks of its expect block."""
         world, trace, scenario = self.world, self.runner_trace, self.loaded.scenario
@@ -247,7 +247,8 @@ class _Session:
         expect = check_expect(scenario.expect, status, outcome, retries, sim_time_s)
         return Report(scenario.name, status, self.seed, sim_time_s, time.perf_counter() - started, ticks,
                       retries, expect, outcome, failures, self.injector.struck + self.injector.not_struck(),
-                      clearance=clearance_report(self.clearance.least, self.clearance.range_m))
+                      clearance=clearance_report(self.clearance.least, self.clearance.range_m),
+                      stopped_by=stopped_by)
 
     def interrupted(self, started: float, signum: int) -> Report:
         """The report of a run that ``signum`` stopped: status ``interrupted``, with the outcome
@@ -258,9 +259,7 @@ class _Session:
             return Report(self.loaded.scenario.name, "interrupted", self.seed, self.sim_time(),
                           time.perf_counter() - started, self.ticks(), 0, {"passed": False, "checks": []},
                           {"slices": [], "pours": []}, stopped_by=name)
-        report = self._report("interrupted", started, self.ticks(), self.sim_time())
-        report.stopped_by = name
-        return report
+        return self._report("interrupted", started, self.ticks(), self.sim_time(), stopped_by=name)
 
     def close_trace(self) -> None:
         if self.trace_file is not None:

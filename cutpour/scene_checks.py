@@ -22,6 +22,7 @@ from shapely.geometry.base import BaseGeometry
 from cutpour.kinematics.reproducible import matmul
 
 from .diagnostics import Diagnostic, Location
+from .geometry import furniture_boxes
 from .knowledge import ObjectKnowledge
 
 __all__ = ["check_scene", "PR2_BASE_HALF_M", "PR2_BASE_TOP_M", "surface_outline", "basin_outline", "footprint_outline"]
@@ -152,27 +153,23 @@ INTO_M = 1e-3
 
 
 def _solids(kitchen) -> list[tuple[str, BaseGeometry, float, float]]:
-    """The kitchen's solid parts, as (what, outline from above, bottom, top) in m: the
-    surfaces down to the floor (a sink's surface hollowed by its basin), the walls."""
+    """The kitchen's solid parts as the world builds them (its furniture boxes: the surfaces
+    down to the floor, a sink's surface in pieces around its basin, the walls), each as (what,
+    outline from above, bottom, top) in m."""
     solids = []
-    basin = basin_outline(kitchen)
-    for name, surface in kitchen.surfaces.items():
-        top = surface_outline(surface.center, surface.size)
-        if basin is not None and kitchen.sink.surface == name:
-            solids.append((f"the {name}", top.difference(basin), 0.0, surface.height))
-            solids.append((f"the {name}", basin, 0.0, surface.height - kitchen.sink.depth))
+    for part in furniture_boxes(kitchen):
+        if part.part_of == "walls":
+            centre = [round((part.low[0] + part.high[0]) / 2, 6), round((part.low[1] + part.high[1]) / 2, 6)]
+            what = f"the wall at {centre}"
         else:
-            solids.append((f"the {name}", top, 0.0, surface.height))
-    solids += [(f"the wall at {list(w.center)}", surface_outline(w.center, w.size), 0.0, w.height)
-               for w in kitchen.walls]
+            what = f"the {part.part_of}"
+        solids.append((what, box(part.low[0], part.low[1], part.high[0], part.high[1]), part.low[2], part.high[2]))
     return solids
 
 
 def _depth_into(outline: BaseGeometry, solid: BaseGeometry) -> float:
     """How far (m) the outline reaches into the solid from above: the deepest of its corners
     inside, or, when the solid lies within it, the solid's own extent."""
-    from shapely.geometry import Point
-
     corners = [Point(c) for c in outline.exterior.coords] if hasattr(outline, "exterior") else []
     inside = [solid.boundary.distance(c) for c in corners if solid.contains(c)]
     if inside:

@@ -257,24 +257,18 @@ def check_sweep(path: Path, display: str, data: Any = None) -> tuple[Any, list[D
     from .sampling import MAX_RESAMPLES
 
     first = _no_case_drawn(sweep, base, scenario_path, loaded.kitchen)
-    if first:
+    if first is not None:
         count = min(sweep.cases, CASES_DRAWN_TO_VALIDATE)
         message = f"no case can be drawn: each of the first {count} was impossible in {MAX_RESAMPLES + 1} draws; " \
-                  f"the first: {first}"
-        return None, [Diagnostic(_blamed(data, sweep, first) or where("vary"), message)]
+                  f"the first: {first.problem}"
+        return None, [Diagnostic(_blamed(data, first.problem_at) or where("vary"), message)]
     return (sweep, scenario_path, base, loaded), []
 
 
-def _blamed(data: Any, sweep: Sweep, problem: str) -> Location | None:
-    """Where in the sweep file the first impossible case's problem comes from."""
-    from .sampling import NO_PLACE
-
-    if "closer than" in problem and sweep.constraints is not None:
+def _blamed(data: Any, key: str) -> Location | None:
+    """Where in the sweep file ``key`` (a ``vary`` path, or ``constraints.min_distance``) is."""
+    if key == "constraints.min_distance":
         return location_at(data, ("constraints", "min_distance"))
-    if problem.startswith(NO_PLACE):
-        key = next((k for k, d in sweep.vary.items() if d.kind == "on_surface"), None)
-    else:
-        key = max((k for k in sweep.vary if problem.startswith((k + ":", k + "."))), key=len, default=None)
     return _key_location(data, key) if key else None
 
 
@@ -284,17 +278,17 @@ def _blamed(data: Any, sweep: Sweep, problem: str) -> Location | None:
 CASES_DRAWN_TO_VALIDATE = 3
 
 
-def _no_case_drawn(sweep: Sweep, base: dict, scenario_path: Path, kitchen: Any) -> str:
-    """Why the first case cannot be drawn when none of the first few can, or "" when one can."""
+def _no_case_drawn(sweep: Sweep, base: dict, scenario_path: Path, kitchen: Any) -> Any:
+    """The first case, when none of the first few can be drawn (each impossible); else None."""
     from .sampling import draw_case
 
-    problem = ""
+    first = None
     for index in range(min(sweep.cases, CASES_DRAWN_TO_VALIDATE)):
         case = draw_case(sweep, base, scenario_path, kitchen, index)
         if not case.problem:
-            return ""
-        problem = problem or case.problem
-    return problem
+            return None
+        first = first or case
+    return first
 
 
 def _key_location(data: Any, key: str) -> Location | None:

@@ -193,15 +193,10 @@ class LocalPool:
     def run(self, specs: Iterable[dict]) -> Iterator[dict]:
         waiting = iter(specs)  # drawn as a worker is free for one
         running: dict[Any, _Running] = {}
-        more = True
         try:
-            while more or running:
-                while more and len(running) < self.workers:
-                    spec = next(waiting, None)
-                    if spec is None:
-                        more = False
-                    else:
-                        self._start(spec, 1, running)
+            while True:
+                while len(running) < self.workers and (spec := next(waiting, None)) is not None:
+                    self._start(spec, 1, running)
                 if not running:
                     break
                 ready = wait([r.process.sentinel for r in running.values()] + [r.conn for r in running.values()])

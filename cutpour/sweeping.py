@@ -223,7 +223,9 @@ def sweep_inputs(path: Path, scenario_path: Path, loaded: Any) -> list[Path]:
 
 
 def _loaded(reference: str, seed: int | None) -> tuple:
-    """:func:`load_sweep`, the sweep drawn with ``seed`` instead of its file's when given."""
+    """:func:`load_sweep`, the sweep drawn with ``seed`` instead of its file's when given (a
+    seed the command line would refuse is refused here too)."""
+    seed = None if seed is None else arguments.seed(seed)
     sweep, path, scenario_path, base, loaded = load_sweep(reference)
     if seed is not None:
         sweep = sweep.model_copy(update={"seed": seed})

@@ -33,7 +33,7 @@ from .robot import (PR2_FINGER_JOINTS, PR2_FINGER_OPEN_RAD, PR2_GRIPPER_FRAMES, 
                     pr2_urdf_path)
 
 __all__ = ["CollisionScene", "CollisionModel", "Shape", "Allowance", "Proximity", "PathCheck", "pr2_srdf_path",
-           "SAFETY_MARGIN_M", "CHECK_STEP_M", "INFLUENCE_M", "TOUCH"]
+           "SAFETY_MARGIN_M", "CHECK_STEP_M", "INFLUENCE_M", "LEAVING_TOLERANCE_M", "TOUCH"]
 
 #: The least clearance a motion keeps to anything it may not touch (m): a replay with other
 #: convex hulls, and the tracking error of the controller, stay clear of contact.
@@ -42,6 +42,8 @@ SAFETY_MARGIN_M = 0.005
 CHECK_STEP_M = 0.01
 #: Pairs nearer than this become constraints of a collision-avoiding IK step (m).
 INFLUENCE_M = 0.05
+#: How much deeper than it started a contact the robot is already in may get (m): the IK's rounding.
+LEAVING_TOLERANCE_M = 0.001
 #: The floor of a contact allowed at any depth (the fingers on what they grasp).
 TOUCH = -math.inf
 #: The fraction of the way to its floor a pair may close in one IK step (a velocity damper).
@@ -291,6 +293,14 @@ class CollisionScene:
         pin.forwardKinematics(self.robot.model, self._data, q)
         return self._proximities(self._data, allowance, self.moving_bodies(moving), within, with_points=False,
                                  robot_pairs=robot_pairs)
+
+    def contacts_in(self, positions: np.ndarray, allowance: Allowance, moving: np.ndarray | None
+                    ) -> dict[tuple[str, str], float]:
+        """The contacts the bodies ``moving`` carries are in at ``positions`` (nearer than their
+        floor: something was moved into them), as floors that let each be left, never deepened
+        (by more than LEAVING_TOLERANCE_M)."""
+        return {(p.body, p.obstacle): p.distance_m - LEAVING_TOLERANCE_M
+                for p in self.proximities(positions, allowance, moving, within=0.0) if p.colliding}
 
     def clearance(self, positions: np.ndarray, allowance: Allowance | None = None,
                   moving: np.ndarray | None = None, within: float = INFLUENCE_M) -> Proximity:

@@ -27,6 +27,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pinocchio as pin
 
+from cutpour.geometry import is_slice_of
 from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, FrameTask, MotionError, solve_pose
 from cutpour.kinematics.robot import pr2_finger_angle
 from cutpour.kinematics.collision import TOUCH, Allowance, CollisionScene, PathCheck, Shape
@@ -43,9 +44,6 @@ SURFACE_TOUCH_M = -0.005
 #: The least height of a blade over the surface under the food it cuts (m): 2 mm, less half a
 #: millimetre for the map's and detection's rounding (the slice-down pose is 2 mm up).
 BLADE_ABOVE_SURFACE_M = 0.0015
-
-#: How much deeper than it started a contact the robot is already in may get (m): the IK's rounding.
-LEAVING_TOLERANCE_M = 0.001
 
 _ARMS = ("left", "right")
 _TURN_TO = {"z": pin.SE3.Identity(),
@@ -210,7 +208,7 @@ def cutting(knife: str, food: str) -> Contacts:
     planned: one carried in from beside the worktop comes down to it)."""
 
     def contacts(leaf: Leaf, poses: dict[str, pin.SE3]) -> dict[tuple[str, str], float]:
-        floors = {(knife, piece): TOUCH for piece in poses if piece == food or piece.startswith(f"{food}_slice_")}
+        floors = {(knife, piece): TOUCH for piece in poses if piece == food or is_slice_of(piece, food)}
         surface = surface_under(leaf, poses.get(food))
         if surface is not None:
             floors[(knife, surface)] = BLADE_ABOVE_SURFACE_M
@@ -238,8 +236,7 @@ class Guard:
         allowed = allowance(leaf, poses, extra)
         # a contact the robot is in already (something was moved into its fingers) may be left,
         # never deepened
-        stuck = {(p.body, p.obstacle): p.distance_m - LEAVING_TOLERANCE_M
-                 for p in scene.proximities(leaf.world.joint_positions(), allowed, mask, within=0.0) if p.colliding}
+        stuck = scene.contacts_in(leaf.world.joint_positions(), allowed, mask)
         return cls(scene, allowed.merged(stuck) if stuck else allowed, mask)
 
     def constraints(self, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:

@@ -16,7 +16,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from cutpour.robot_interface import GRAVITY_M_S2, WRIST_FORCE_RESOLUTION_N as FORCE_RESOLUTION_N
+from cutpour.robot_interface import GRAVITY_M_S2, WRIST_FORCE_RESOLUTION_N
 from cutpour.kinematics.reproducible import matmul
 
 __all__ = ["GRAVITY_M_S2", "WristScale", "PourFeel", "FLOW_CHANGE_BEADS_S2", "FLOW_FELT_BEADS",
@@ -60,7 +60,7 @@ class WristScale:
         self.times: list[float] = []
         self.beads: list[float] = []
         # the least noise a reading has (beads): the sensor's resolution as a uniform error
-        self.least_noise = FORCE_RESOLUTION_N / self.bead_n / math.sqrt(12.0)
+        self.least_noise = WRIST_FORCE_RESOLUTION_N / self.bead_n / math.sqrt(12.0)
         self.noise = self.least_noise  # beads: the readings' spread while nothing flowed
         self._x: np.ndarray | None = None  # the filter's beads held and rate (beads, beads/s)
         self._levels: list[tuple[float, float]] = []  # (time, the filter's beads held) since calibrated

@@ -27,15 +27,18 @@ def _start(out: Path) -> subprocess.Popen:
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
 
 
+def _events(out: Path) -> int:
+    """How many events the run's trace.jsonl, written as it goes, holds now."""
+    trace = out / "trace.jsonl"
+    return trace.read_text().count("\n") if trace.exists() else 0
+
+
 def _wait_for_events(out: Path, process: subprocess.Popen, count: int) -> int:
-    """Waits until the run's trace.jsonl, written as it goes, holds ``count`` events."""
+    """Waits until the run's trace holds ``count`` events."""
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and process.poll() is None:
-        trace = out / "trace.jsonl"
-        if trace.exists():
-            lines = trace.read_text().count("\n")
-            if lines >= count:
-                return lines
+        if (seen := _events(out)) >= count:
+            return seen
         time.sleep(0.02)
     raise AssertionError(f"the run ended or stalled before its trace held {count} events: {process.communicate()}")
 
@@ -159,8 +162,7 @@ def test_the_python_api_raises_run_interrupted_with_the_report_so_far(tmp_path: 
     def interrupt_when_under_way() -> None:
         deadline = time.monotonic() + 120
         while time.monotonic() < deadline:
-            trace = out / "trace.jsonl"
-            if trace.exists() and trace.read_text().count("\n") >= EVENTS_BEFORE_THE_SIGNAL:
+            if _events(out) >= EVENTS_BEFORE_THE_SIGNAL:
                 os.kill(os.getpid(), signal.SIGINT)
                 return
             time.sleep(0.02)

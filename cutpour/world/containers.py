@@ -26,7 +26,7 @@ from cutpour.geometry import floor_thickness_for
 from cutpour.knowledge import Container
 from cutpour.kinematics.reproducible import matmul, norm
 
-__all__ = ["container_mesh", "container_pieces", "floor_thickness_for"]
+__all__ = ["container_mesh", "container_pieces"]
 
 BODY_SEGMENTS = 16
 NECK_SEGMENTS = 8

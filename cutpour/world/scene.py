@@ -18,6 +18,7 @@ import numpy as np
 import pinocchio as pin
 import pybullet
 
+from cutpour.geometry import floor_thickness_for, slice_name
 from cutpour.knowledge import ObjectKnowledge
 from cutpour.kinematics import (PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, PR2_TORSO, JointTrajectory, RobotModel,
                                 pose_from_xyz_rpy)
@@ -28,7 +29,6 @@ from cutpour.scenario import Kitchen, Scenario
 from cutpour.kinematics.reproducible import matmul, norm
 
 from .bodies import dynamic_box, half_extents, object_body, particles
-from .containers import floor_thickness_for
 from .kitchen import build_kitchen
 from .pr2 import PR2Body, connect, load_pr2
 from .states import FINGER_JOINTS, finger_angle
@@ -39,8 +39,6 @@ PHYSICS_HZ = 240
 CONTACT_M = 0.004
 SOLVER_ITERATIONS = 5  # measured: as good a pour as 10, a third less time per step
 GRAVITY = np.array([0.0, 0.0, -GRAVITY_M_S2])
-#: The wrist force sensor's resolution (N), as the robot interface declares it.
-FORCE_RESOLUTION_N = WRIST_FORCE_RESOLUTION_N
 SAWING_M = 0.06  # the blade's travel along its edge, inside a food, that saws through a tough one
 SETTLE_MAX_S = 2.0  # the longest a new scene is stepped for its objects to come to rest (s)
 RESTING_M_S = 0.005  # an object slower than this is at rest (m/s)
@@ -392,7 +390,7 @@ class World:
         load = GRAVITY_M_S2 * self.held_mass(arm)
         if self.force_noise_n > 0:
             load += float(self.force_rng.normal(0.0, self.force_noise_n))
-        return round(load / FORCE_RESOLUTION_N) * FORCE_RESOLUTION_N
+        return round(load / WRIST_FORCE_RESOLUTION_N) * WRIST_FORCE_RESOLUTION_N
 
     def beads_inside(self, container: str) -> int:
         """How many beads (of any container) are inside ``container`` now."""
@@ -626,7 +624,7 @@ class World:
         index = self._slices.get(food.name, 0) + 1
         self._slices[food.name] = index
         pybullet.removeBody(food.body, physicsClientId=self.client)
-        names = {keep: food.name, 1 - keep: f"{food.name}_slice_{index}"}
+        names = {keep: food.name, 1 - keep: slice_name(food.name, index)}
         for i, (lo, hi) in enumerate(pieces):
             piece_half = np.array([(hi - lo) / 2, half[1], half[2]])
             # the slice falls away from the blade by a few millimetres, as a cut slice does
