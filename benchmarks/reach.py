@@ -31,8 +31,9 @@ from cutpour.kinematics.base_motion import base_placement
 from cutpour.kinematics.base_planner import standable
 from cutpour.kinematics.collision import Allowance, CollisionScene, Shape
 from cutpour.kinematics.robot import PR2_TORSO
-from cutpour.nodes.motion import REACH_TOLERANCE, down_pose
-from cutpour.nodes.standing import STAND_OFF_M, TURNED_BACK_OFF_M, TURNED_TO
+from cutpour.planning.poses import down_pose
+from cutpour.planning.reach import REACH_TOLERANCE
+from cutpour.planning.standing import STAND_OFF_M, TURNED_BACK_OFF_M, TURNED_TO
 
 DEPTHS_M = np.round(np.arange(0.10, 0.62, 0.02), 3)
 LATERAL_M = (-0.3, -0.15, 0.0, 0.15, 0.3)

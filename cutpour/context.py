@@ -15,6 +15,7 @@ if TYPE_CHECKING:
     from .knowledge import ObjectKnowledge
     from .robot_interface import RobotInterface
     from .scenario import Kitchen
+    from cutpour.planning.state import Memory, PlanningCache
 
 __all__ = ["SimClock", "RunContext", "MotionUnderWay"]
 
@@ -53,10 +54,10 @@ class RunContext:
     kitchen: "Kitchen | None" = None  # the robot's map of the kitchen it works in
     seed: int = 0  # the run's seed
     on_start: list[Any] = field(default_factory=list)  # called with each leaf as it starts
-    #: what the robot remembers during the run (nodes.base.Memory: its grasps, where it took
-    #: what from), made by the first leaf that asks
-    memory: Any = None
+    #: what the robot remembers during the run (its grasps, where it took what from), made by
+    #: the first leaf that asks
+    memory: "Memory | None" = None
     motion: MotionUnderWay | None = None
-    #: the planner's collision scene and the kitchen's furniture boxes, built once a run
-    collision_scene: Any = None
-    furniture: list | None = None
+    #: what planning builds once a run and keeps (cutpour.planning.state.PlanningCache: the
+    #: collision scene, the furniture boxes), made by the first leaf that plans
+    planning: "PlanningCache | None" = None

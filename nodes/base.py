@@ -10,13 +10,9 @@ trees render and validate without a simulator.
 from __future__ import annotations
 
 import functools
-import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, ClassVar
 
-import numpy as np
-import pinocchio as pin
 import py_trees
 
 from cutpour.registry import BlackboardRef, NodeType, Param, check_value
@@ -26,43 +22,9 @@ if TYPE_CHECKING:
     from cutpour.kinematics import RobotModel
     from cutpour.robot_interface import RobotInterface
 
+from cutpour.planning.state import HeldThing, Memory, PlanningCache, PlanningState
+
 __all__ = ["BadStatus", "Leaf", "MissingInput", "leaf_type", "Memory", "HeldThing"]
-
-
-@dataclass
-class HeldThing:
-    """An object the robot took, and where it sits in the gripper as the robot saw it then."""
-
-    name: str
-    in_gripper: pin.SE3  # the object's pose in the gripper's frame
-    half: np.ndarray | None = None  # its half extents then (m)
-
-    def shortened(self, half: np.ndarray) -> "HeldThing":
-        """The same grasp of the piece left after slices were cut off its far end: a food
-        cut along its x axis keeps the piece the gripper holds, so its centre moves towards
-        the gripper by what it lost (half of each slice)."""
-        if self.half is None or half[0] >= self.half[0] - 1e-9:
-            return self
-        grip_x = self.in_gripper.inverse().translation[0]  # the gripper along the object's x
-        shift = math.copysign(self.half[0] - half[0], grip_x)
-        return HeldThing(self.name, self.in_gripper * pin.SE3(np.eye(3), np.array([shift, 0.0, 0.0])),
-                         np.array(half, dtype=float))
-
-
-@dataclass
-class Memory:
-    """The robot's own record of its grasps (not the world's): what each arm took, at which
-    offset, where each object was when it was picked up and where the robot stood then (to
-    put it back there), and what each
-    gripper last let go of (its fingers are still around it until they move away)."""
-
-    grasps: dict[str, HeldThing] = field(default_factory=dict)
-    picked_from: dict[str, pin.SE3] = field(default_factory=dict)
-    picked_at: dict[str, Any] = field(default_factory=dict)  # where the base stood (x, y, yaw)
-    let_go: dict[str, str] = field(default_factory=dict)
-    tipped_deg: dict[str, float] = field(default_factory=dict)  # how far each arm's source is tipped now
-    tip_stopped: dict[str, str] = field(default_factory=dict)  # why a tilt could tip its source no further
-    tilted_from: dict[str, Any] = field(default_factory=dict)  # each arm's joints and the base where its tilt began
 
 
 class MissingInput(Exception):
@@ -171,6 +133,14 @@ class Leaf(py_trees.behaviour.Behaviour):
         if self.context.memory is None:
             self.context.memory = Memory()
         return self.context.memory
+
+    @property
+    def state(self) -> PlanningState:
+        """What the robot believes now, as its planners take it: its senses, its memory, its map."""
+        context = self.context
+        if context.planning is None:
+            context.planning = PlanningCache()
+        return PlanningState(context.robot, context.world, self.memory, context.kitchen, context.planning)
 
     def output_path(self, key: str) -> str:
         return f"{self.namespace}/{key}"

@@ -10,7 +10,7 @@ solved with cutpour.kinematics; every failure says what could not be done and wh
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -23,31 +23,30 @@ from cutpour.kinematics import (
     cartesian_motion,
 )
 from cutpour.registry import Param
-from cutpour.kinematics.reproducible import dot, matmul, norm
+from cutpour.kinematics.reproducible import matmul, norm
 
-from .base import Leaf
-from .manipulation import (ARM, LIFT_M, OBJECT, PLACE_HEIGHTS_M, edge_frame, edge_pose, pickup_poses, pregrasp_height,
-                           top_pickup, width_across)
+from cutpour.planning.cut_geometry import blade_edge, blade_target, handle_to_robot, hold_grasp, slice_height
+from cutpour.planning.grasps import LIFT_M, PLACE_HEIGHTS_M, edge_pose, pickup_poses, pregrasp_height, top_pickup, width_across
+from cutpour.planning.poses import down_pose
+from cutpour.planning.reach import gripper_reach, looked_at, scene_object
+from cutpour.planning.scene import (BLADE_ABOVE_SURFACE_M, SURFACE_TOUCH_M, Contacts, Rehearsal, closing_on, cutting,
+                                    surface_under)
+from cutpour.planning.spots import NEARER_SPOTS_TRIED, spots_to_move_to
+from cutpour.planning.standing import (SHOULDER_REACH_M, from_shoulders, from_the_nearest, stand_candidates, stand_value,
+                                       within_reach)
+from cutpour.planning.state import PlanningState
+
+from cutpour.planning.grasps import edge_frame
+
+from .manipulation import ARM, OBJECT
+from .motion import PATH_TOLERANCE_M, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, first_that_plans
 from .pouring import tilt_approach_segments
-from .collisions import (BLADE_ABOVE_SURFACE_M, GRASP_TIPS_INTO_M, SURFACE_TOUCH_M, Contacts, clear_of_surface,
-                         closing_on, cutting, Rehearsal, surface_height, surface_under)
-from .rearranging import NEARER_SPOTS_TRIED, moved_to, spots_to_move_to, write_move
-from .standing import (SHOULDER_REACH_M, from_shoulders, from_the_nearest, stand_candidates, stand_value,
-                       standing_at, within_reach)
-from .motion import (PATH_TOLERANCE_M, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose,
-                     first_that_plans, gripper_reach, held_pose, looked_at, scene_object)
-
-if TYPE_CHECKING:
-    from cutpour.robot_interface import RobotInterface
+from .rearranging import write_move
 
 __all__ = ["ResolveCut", "Hold", "Approach", "SliceDown", "SliceUp", "CUTTING_LEAVES"]
 SLICE = Param("slice", "dict", doc="one entry of the slice plan ({index, of, at: world xyz}), usually \"{slice}\"")
-ABOVE_M = 0.03  # the blade's slice-up height above the food (m)
-BOARD_M = 0.002  # the slice-down pose above the food's bottom (m), thesis: 2 mm
 SAW_STROKES = 6
 SAW_AMPLITUDE_M = 0.025
-#: How far a hold leans in over the food from straight down (deg), the first the arm reaches.
-HOLD_LEANS_DEG = (30.0, 15.0, 0.0)
 #: How far the PR2's finger links reach to either side of the plane they close in (m, their
 #: collision hulls: 55 mm wide).
 FINGER_HALF_WIDTH_M = 0.0275
@@ -61,41 +60,6 @@ BLADE_STOPPED_M = 0.003  # the blade this far above its slice-down pose: the foo
 #: (reproducible).
 CUT_DOWN_RESTARTS = 3
 CUT_DOWN_SEED = 13
-
-
-def blade_edge(leaf: Leaf, arm: str) -> pin.SE3 | None:
-    """Where the edge of the knife ``arm`` holds is (the robot's record of its grasp and the
-    joint states), or None when it holds no tool."""
-    held = leaf.memory.grasps.get(arm)
-    seen = leaf.world.perceive(held.name) if held is not None else None
-    if seen is None or seen.knowledge.tool is None or leaf.world.holding(arm) != held.name:
-        return None
-    return held_pose(leaf, arm) * edge_pose(seen)
-
-
-def slice_height(food: Any, pose_name: str) -> float:
-    """See :meth:`_BladeLeaf.height`. Knowledge poses are written from the food's bottom (the
-    thesis' convention), the world's frame is at the food's centre."""
-    pose = food.knowledge.poses.get(pose_name)
-    if pose is not None:
-        return float(pose.xyz[2]) - food.half[2]
-    return food.half[2] + ABOVE_M if pose_name == "slice_up" else -food.half[2] + BOARD_M
-
-
-def handle_to_robot(world: RobotInterface, food: Any) -> bool:
-    """Whether the blade must be turned half a turn from the food's axes for the knife's
-    handle (edge frame +y) to point towards the robot: the natural way to hold it."""
-    pose = world.detect(food.name)
-    return bool(matmul(pose.rotation[:, 1], world.base.translation - pose.translation) < 0)
-
-
-def blade_target(world: RobotInterface, food: Any, at: np.ndarray, height: float, turned: bool) -> pin.SE3:
-    """The knife edge over the cut point ``at`` (world), ``height`` over the food's centre,
-    blade across the food (along its y), turned half a turn about the vertical if ``turned``."""
-    pose = world.detect(food.name)
-    along = float(pose.actInv(np.asarray(at, dtype=float))[0])  # the cut point on today's body
-    rotation = matmul(pose.rotation, pin.rpy.rpyToMatrix(0.0, 0.0, math.pi)) if turned else pose.rotation
-    return pin.SE3(rotation, pose * np.array([along, 0.0, height]))
 
 
 class ResolveCut(ResolverLeaf):
@@ -118,8 +82,9 @@ class ResolveCut(ResolverLeaf):
                "food_at")
 
     def resolve(self) -> None:
-        world = self.context.world
-        food = scene_object(self, self.value("object"))
+        state = self.state
+        world = state.senses
+        food = scene_object(state, self.value("object"))
         cut = food.knowledge.cut
         if cut is None:
             raise NodeFailure(f"{food.name} cannot be cut (no `cut` in the knowledge of {food.type})")
@@ -130,7 +95,7 @@ class ResolveCut(ResolverLeaf):
                 raise NodeFailure(f"no {cut.tool} in the scene to cut the {food.name} with")
             here = world.detect(food.name).translation
             tool = min(candidates, key=lambda n: norm(world.detect(n).translation - here))
-        scene_object(self, tool)
+        scene_object(state, tool)
         arm = self.value("arm")
         free = [a for a in ("right", "left") if world.holding(a) in (None, tool)]
         choices = free if arm == "auto" else [arm]
@@ -139,31 +104,30 @@ class ResolveCut(ResolverLeaf):
         thickness = self.value("thickness")
         thickness = cut.thickness if thickness == "auto" else float(thickness)
         if self.value("move_food"):
-            self._move_food(food, cut, thickness, choices, tool)
+            self._move_food(state, food, cut, thickness, choices, tool)
         else:
-            self._search(food, cut, thickness, choices, tool, self.value("move"))
+            self._search(state, food, cut, thickness, choices, tool, self.value("move"))
 
-    def _search(self, food: Any, cut: Any, thickness: float, choices: list[str], tool: str, moving: bool) -> None:
+    def _search(self, state: PlanningState, food: Any, cut: Any, thickness: float, choices: list[str], tool: str, moving: bool) -> None:
         """Choose (write) the place or places, the arms and the slice plan: from here first,
         then (``moving``) from one place along the worktop, then from one for the knife and
         one for the cut; else NodeFailure with why not."""
-        world = self.context.world
+        world = state.senses
         self._ways_in: dict[tuple, str | None] = {}  # the knife's way in, by arm, place and grasp, in this world
         knife_at = world.detect(tool).translation
         food_at = world.detect(food.name).translation
         # the slices are planned from a few looks at the food, taken once for every place and
         # arm tried
         self._food_seen = looked_at(world, food.name)
-        candidates = stand_candidates(self, [food_at, knife_at])
+        candidates = stand_candidates(state, [food_at, knife_at])
         if not moving:
             candidates = candidates[:1]
         here_reasons: list[str] = []
         nearest: tuple | None = None  # the nearest other place tried, and why not there
         for k, stand in enumerate(candidates):
-            if k > 0 and not within_reach(self, stand, [food_at, knife_at]):
+            if k > 0 and not within_reach(state, stand, [food_at, knife_at]):
                 continue
-            with standing_at(self, stand):
-                found, reasons = self._assign(food, cut, thickness, choices, tool)
+            found, reasons = self._assign(state.standing_at(stand), food, cut, thickness, choices, tool)
             if k == 0:
                 here_reasons = reasons
             elif nearest is None:
@@ -172,12 +136,12 @@ class ResolveCut(ResolverLeaf):
                 knife_stand = stand  # one place for all
                 break
         else:
-            two = self._two_places(food, cut, thickness, choices, tool, food_at, knife_at) if moving else None
+            two = self._two_places(state, food, cut, thickness, choices, tool, food_at, knife_at) if moving else None
             if two is None and not moving:
                 raise NodeFailure("; ".join(here_reasons))
             if two is None:
                 raise NodeFailure("; ".join(here_reasons) + "; and from no place to stand along the worktop"
-                                  + from_the_nearest(self, nearest, candidates, {food.name: food_at, tool: knife_at})
+                                  + from_the_nearest(state, nearest, candidates, {food.name: food_at, tool: knife_at})
                                   + ", nor "
                                   f"from one for the {tool} and one for the {food.name}")
             stand, knife_stand, found = two
@@ -199,40 +163,39 @@ class ResolveCut(ResolverLeaf):
                                  f" the {hold_arm} hand holds" + ("" if stand is candidates[0] else
                                                                   f", standing at {stand_value(stand).xy}"))
 
-    def _move_food(self, food: Any, cut: Any, thickness: float, choices: list[str], tool: str) -> None:
+    def _move_food(self, state: PlanningState, food: Any, cut: Any, thickness: float, choices: list[str], tool: str) -> None:
         """Write where to put the food nearer an edge (the nearest spot first, NEARER_SPOTS_TRIED
         of them), from which place and with which free arm it can be taken and put there, such
         that a cut is found with it there (as ``move`` would find it, written again once it is
         there); else NodeFailure with why not at each spot."""
-        world = self.context.world
+        world = state.senses
         knife_at = world.detect(tool).translation
-        stands = stand_candidates(self, [knife_at], side_to=tuple(choices))
-        if not any(within_reach(self, stand, [knife_at]) for stand in stands):
-            closest = min((from_shoulders(self, stand, knife_at) for stand in stands), default=math.inf)
+        stands = stand_candidates(state, [knife_at], side_to=tuple(choices))
+        if not any(within_reach(state, stand, [knife_at]) for stand in stands):
+            closest = min((from_shoulders(state, stand, knife_at) for stand in stands), default=math.inf)
             raise NodeFailure(f"the {tool} is out of reach from every place to stand at its worktop (at best "
                               f"{closest:.2f} m from a shoulder; an arm reaches {SHOULDER_REACH_M:.2f} m): "
                               f"moving the {food.name} nearer an edge would not help")
-        at, spots = spots_to_move_to(self, food)
+        at, spots = spots_to_move_to(state, food)
         arms = [a for a in ("right", "left") if world.holding(a) is None]
         reasons = []
         for spot in spots[:NEARER_SPOTS_TRIED]:
             moved = pin.SE3(at.rotation, spot)
             where = f"at [{spot[0]:.2f}, {spot[1]:.2f}]"
-            mover = self._mover(arms, food, at, moved)
+            mover = self._mover(state, arms, food, at, moved)
             if isinstance(mover, str):
                 reasons.append(f"{where}: {mover}")
                 continue
-            with moved_to(self, food.name, moved):
-                try:
-                    self._search(food, cut, thickness, choices, tool, True)
-                except NodeFailure as why:
-                    reasons.append(f"{where}: no cut from anywhere ({why})")
-                    continue
+            try:
+                self._search(state.with_object_moved(food.name, moved), food, cut, thickness, choices, tool, True)
+            except NodeFailure as why:
+                reasons.append(f"{where}: no cut from anywhere ({why})")
+                continue
             write_move(self, "food", food.name, *mover, spot)
             return
         raise NodeFailure(f"no cut with the {food.name} moved nearer an edge: " + "; ".join(reasons))
 
-    def _mover(self, arms: list[str], food: Any, at: pin.SE3, moved: pin.SE3) -> tuple[str, np.ndarray] | str:
+    def _mover(self, state: PlanningState, arms: list[str], food: Any, at: pin.SE3, moved: pin.SE3) -> tuple[str, np.ndarray] | str:
         """The arm and the place to stand at (here first, then the nearest along the worktop,
         facing it or with that arm's side to it) from which the food at ``at`` can be taken from
         above and put down at ``moved`` (:meth:`_cannot_move`); else why not from the nearest
@@ -240,62 +203,61 @@ class ResolveCut(ResolverLeaf):
         ends = [at.translation, moved.translation]
         why = "no place to stand along the worktop has both in reach"
         for arm in arms:
-            stands = [s for k, s in enumerate(stand_candidates(self, ends, side_to=(arm,)))
-                      if k == 0 or within_reach(self, s, ends, arm)]
+            stands = [s for k, s in enumerate(stand_candidates(state, ends, side_to=(arm,)))
+                      if k == 0 or within_reach(state, s, ends, arm)]
             for stand in stands[:FOOD_MOVER_PLACES_TRIED + 1]:
-                with standing_at(self, stand):
-                    problem = self._cannot_move(arm, food, at, moved)
+                problem = self._cannot_move(state.standing_at(stand), arm, food, at, moved)
                 if problem is None:
                     return arm, stand
                 why = f"with the {arm} arm from {stand_value(stand).xy}: {problem}"
         return why
 
-    def _cannot_move(self, arm: str, food: Any, at: pin.SE3, moved: pin.SE3) -> str | None:
+    def _cannot_move(self, state: PlanningState, arm: str, food: Any, at: pin.SE3, moved: pin.SE3) -> str | None:
         """Why ``arm`` cannot take the food from above and put it down at ``moved`` as pick_up
         and place go, from where the robot (as it sees itself) stands: straight down to the
         grasp from over it, and straight down to the spot from over it at one of
         PLACE_HEIGHTS_M, each from a configuration clear of everything (None: it can)."""
-        above, grasp, _ = pickup_poses(self, arm, food, at)
+        above, grasp, _ = pickup_poses(state, arm, food, at)
         put = pin.SE3(grasp.rotation, grasp.translation + (moved.translation - at.translation))
-        surface = surface_under(self, at)
+        surface = surface_under(state, at)
         floors = {(f"{arm} gripper", food.name): TOUCH}
         if surface is not None:
             floors[(f"{arm} gripper", surface)] = floors[(food.name, surface)] = SURFACE_TOUCH_M
 
-        with Rehearsal(self, {}, {}, floors) as rehearsal:
-            problem = self._cannot_go_down(rehearsal, arm, above, grasp, f"the {food.name}")
+        with Rehearsal(state, {}, {}, floors) as rehearsal:
+            problem = self._cannot_go_down(state, rehearsal, arm, above, grasp, f"the {food.name}")
         if problem is not None:
             return problem
         held = {arm: (food.name, grasp.actInv(at))}
-        with Rehearsal(self, held, {arm: width_across(food, at, grasp)}, floors) as rehearsal:
+        with Rehearsal(state, held, {arm: width_across(food, at, grasp)}, floors) as rehearsal:
             for height in PLACE_HEIGHTS_M:
                 over = pin.SE3(put.rotation, put.translation + np.array([0.0, 0.0, height]))
-                problem = self._cannot_go_down(rehearsal, arm, over, put, "where it goes")
+                problem = self._cannot_go_down(state, rehearsal, arm, over, put, "where it goes")
                 if problem is None:
                     return None
         return problem
 
-    def _cannot_go_down(self, rehearsal: Rehearsal, arm: str, start: pin.SE3, goal: pin.SE3, what: str) -> str | None:
+    def _cannot_go_down(self, state: PlanningState, rehearsal: Rehearsal, arm: str, start: pin.SE3, goal: pin.SE3, what: str) -> str | None:
         """Why the gripper cannot go straight from ``start`` down to ``goal`` (a grasp's way in,
         a put-down), as pick_up and place go, from a configuration over it clear of everything
         (:meth:`_down_from`); None: it can."""
-        reached = gripper_reach(self, arm, start)
+        reached = gripper_reach(state, arm, start)
         if not reached.success:
             return f"cannot reach over {what} ({reached.position_error_m * 1000:.0f} mm short)"
         over = rehearsal.clear_pose(arm, start, reached.positions)
         if over is None:
             return f"no arm configuration over {what} is clear"
-        found, why = self._down_from(rehearsal, arm, start, goal, over)
+        found, why = self._down_from(state, rehearsal, arm, start, goal, over)
         return None if found is not None else \
             f"cannot go straight down to {what} ({why or 'no clear arm configuration'})"
 
-    def _down_from(self, rehearsal: Rehearsal, arm: str, start: pin.SE3, goal: pin.SE3, at: np.ndarray,
+    def _down_from(self, state: PlanningState, rehearsal: Rehearsal, arm: str, start: pin.SE3, goal: pin.SE3, at: np.ndarray,
                    **line: Any) -> tuple[np.ndarray | None, str | None]:
         """The configuration the gripper goes straight from ``start`` down to ``goal`` from,
         kept off what it meets (``line``: the motion's options, a slice's speed): ``at`` (as
         rehearsed) or one of a few others over the same pose (:meth:`Rehearsal.going_on`);
         (None, why not, if known) when there is none."""
-        robot, base = self.robot, self.context.world.base
+        robot, base = self.robot, state.senses.base
         mask, frame = robot.joint_mask(PR2_ARM_JOINTS[arm]), PR2_GRIPPER_FRAMES[arm]
 
         def go(positions: np.ndarray, avoid: Any) -> None:
@@ -305,49 +267,48 @@ class ResolveCut(ResolverLeaf):
         found, first = rehearsal.going_on(arm, start, at, go, CUT_DOWN_RESTARTS, CUT_DOWN_SEED)
         return found, (first.reason if first is not None else None)
 
-    def _assign(self, food: Any, cut: Any, thickness: float, choices: list[str], tool: str, knife: bool = True,
+    def _assign(self, state: PlanningState, food: Any, cut: Any, thickness: float, choices: list[str], tool: str, knife: bool = True,
                 cutting: bool = True, knife_grasp: pin.SE3 | None = None) -> tuple[tuple | None, list[str]]:
         """The knife arm, the plan, the blade's way round and the knife's grasp that work from
         where the robot (as it sees itself) stands, for the knife's grasp and/or the cut (with
         the knife taken by ``knife_grasp``, when known); else None and why not, per arm."""
         reasons = []
-        natural = handle_to_robot(self.context.world, food)
+        natural = handle_to_robot(state.senses, food)
         for arm in choices:
             # the end on the holding arm's side first, then the other; the knife's handle
             # towards the robot first, then away
             # (the knife alone is taken the same way whatever the plan)
             for far_end in (False, True) if cutting else (False,):
-                plan = self._plan(food, cut, thickness, arm, tool, far_end)
+                plan = self._plan(state, food, cut, thickness, arm, tool, far_end)
                 for turned in (natural, not natural) if cutting else (natural,):
-                    problem = self._unreachable(food, scene_object(self, tool), arm, plan, turned, knife, cutting,
+                    problem = self._unreachable(state, food, scene_object(state, tool), arm, plan, turned, knife, cutting,
                                                 knife_grasp)
                     if problem is None:
                         return (arm, plan, turned, self._grasp), reasons
             reasons.append(problem)
         return None, reasons
 
-    def _two_places(self, food: Any, cut: Any, thickness: float, choices: list[str], tool: str,
+    def _two_places(self, state: PlanningState, food: Any, cut: Any, thickness: float, choices: list[str], tool: str,
                     food_at: np.ndarray, knife_at: np.ndarray) -> tuple | None:
         """No one place has the knife and the cut in reach: the nearest place for the cut, and
         from there the nearest place the same arm takes the knife at (knife first, then the
         cut). None when there are no two such places."""
         # per arm: facing the worktop, then that arm's side to it (to reach further in)
-        knife_stands = {arm: [s for s in stand_candidates(self, [knife_at], side_to=(arm,))[1:]
-                              if within_reach(self, s, [knife_at], arm)] for arm in choices}
+        knife_stands = {arm: [s for s in stand_candidates(state, [knife_at], side_to=(arm,))[1:]
+                              if within_reach(state, s, [knife_at], arm)] for arm in choices}
         takes: dict[tuple[int, str], tuple | None] = {}  # by knife stand and arm: the same for every cut stand
 
         def taken(k: int, arm: str) -> tuple | None:
             if (k, arm) not in takes:
-                with standing_at(self, knife_stands[arm][k]):
-                    took, _ = self._assign(food, cut, thickness, [arm], tool, cutting=False)
+                took, _ = self._assign(state.standing_at(knife_stands[arm][k]), food, cut, thickness, [arm], tool,
+                                       cutting=False)
                 takes[k, arm] = None if took is None else (took, self._lifted)
             return takes[k, arm]
 
-        for stand in stand_candidates(self, [food_at])[1:]:
-            if not within_reach(self, stand, [food_at]):
+        for stand in stand_candidates(state, [food_at])[1:]:
+            if not within_reach(state, stand, [food_at]):
                 continue
-            with standing_at(self, stand):
-                found, _ = self._assign(food, cut, thickness, choices, tool, knife=False)
+            found, _ = self._assign(state.standing_at(stand), food, cut, thickness, choices, tool, knife=False)
             if found is None:
                 continue
             arm = found[0]
@@ -356,18 +317,18 @@ class ResolveCut(ResolverLeaf):
                 if took is None:
                     continue
                 # the knife sits in the hand as it was taken there: the cut checked with it
-                with standing_at(self, stand):
-                    problem = self._unreachable(food, scene_object(self, tool), arm, found[1], found[2], knife=False,
-                                                knife_grasp=took[0][3], knife_lifted=took[1])
+                there = state.standing_at(stand)
+                problem = self._unreachable(there, food, scene_object(there, tool), arm, found[1], found[2], knife=False,
+                                            knife_grasp=took[0][3], knife_lifted=took[1])
                 if problem is None:
                     return stand, knife_stand, found
         return None
 
-    def _plan(self, food: Any, cut: Any, thickness: float, arm: str, tool: str, far_end: bool = False
+    def _plan(self, state: PlanningState, food: Any, cut: Any, thickness: float, arm: str, tool: str, far_end: bool = False
               ) -> tuple[str, float, list]:
         """Which arm holds where, and the cut points (world), when ``arm`` takes the knife: the
         holding hand at the end on its side (``far_end``: the other one)."""
-        world = self.context.world
+        world = state.senses
         hold_arm = "left" if arm == "right" else "right"
         pose = self._food_seen
         half = food.half
@@ -384,7 +345,7 @@ class ResolveCut(ResolverLeaf):
         xs = [-hold_sign * half[0] + hold_sign * k * thickness for k in range(1, max(n, 0) + 1)]
         # the blade keeps clear of the holding fingers: their half width along the food, the
         # blade's half thickness and the safety margin
-        blade = float(np.min(scene_object(self, tool).half))
+        blade = float(np.min(scene_object(state, tool).half))
         keep_out = FINGER_HALF_WIDTH_M + blade + SAFETY_MARGIN_M
         xs = [x for x in xs if abs(x - hold_x) >= keep_out and abs(x) < half[0] - 0.004]
         if not xs:
@@ -393,7 +354,7 @@ class ResolveCut(ResolverLeaf):
         points = [(pose * np.array([x, 0.0, 0.0])).round(6).tolist() for x in xs]
         return hold_arm, float(hold_x), points
 
-    def _unreachable(self, food: Any, tool: Any, arm: str, plan: tuple, turned: bool, knife: bool = True,
+    def _unreachable(self, state: PlanningState, food: Any, tool: Any, arm: str, plan: tuple, turned: bool, knife: bool = True,
                      cut: bool = True, knife_grasp: pin.SE3 | None = None, knife_lifted: np.ndarray | None = None
                      ) -> str | None:
         """Why this assignment of arms cannot do the cut (None: every key pose is reachable):
@@ -402,20 +363,20 @@ class ResolveCut(ResolverLeaf):
         ``knife_grasp`` (default: taken straight from above) or as it was just checked; then the
         two arms together (:meth:`_clash`), the knife arm as it lifted the knife (``knife_lifted``,
         or as just checked: noted as ``_lifted``)."""
-        world = self.context.world
+        world = state.senses
         hold_arm, hold_x, points = plan
         knife_pose = world.detect(tool.name)
         if knife:
-            grasp = top_pickup(self, arm, tool, knife_pose)
+            grasp = top_pickup(state, arm, tool, knife_pose)
         else:
-            grasp = knife_grasp if knife_grasp is not None else top_pickup(self, arm, tool, knife_pose, reach=False)
+            grasp = knife_grasp if knife_grasp is not None else top_pickup(state, arm, tool, knife_pose, reach=False)
         self._grasp = grasp
         edge_in_gripper = grasp.actInv(knife_pose * edge_pose(tool))
         # the grasps and the ways in to them (from above: the pick-up's and the hold's)
         way_in = pin.SE3(grasp.rotation, grasp.translation - pregrasp_height(tool) * grasp.rotation[:, 0])
         checks = [(arm, grasp, f"the {tool.name}"), (arm, way_in, f"the way to the {tool.name}")] if knife else []
         if cut:
-            hold, hold_above = hold_grasp(self, hold_arm, food, world.detect(food.name), hold_x)
+            hold, hold_above = hold_grasp(state, hold_arm, food, world.detect(food.name), hold_x)
             checks.append((hold_arm, hold, f"the {food.name}'s end"))
             checks.append((hold_arm, hold_above, f"the way to the {food.name}'s end"))
             # every slice down, and over the first and the last
@@ -425,52 +386,52 @@ class ResolveCut(ResolverLeaf):
                     checks.append((arm, blade * edge_in_gripper.inverse(), f"slice {k + 1}"))
         reached = []
         for who, target, what in checks:
-            result = gripper_reach(self, who, target)
+            result = gripper_reach(state, who, target)
             if not result.success:
                 return f"the {who} arm cannot reach {what} ({result.position_error_m * 1000:.0f} mm short)"
             reached.append((who, what, target, result.positions))
         if knife:
             lifted = pin.SE3(grasp.rotation, grasp.translation + [0.0, 0.0, LIFT_M])
-            result = gripper_reach(self, arm, lifted)
+            result = gripper_reach(state, arm, lifted)
             if not result.success:
                 return f"the {arm} arm cannot lift the {tool.name} ({result.position_error_m * 1000:.0f} mm short)"
             self._lifted = result.positions
-            problem = self._cannot_go_in(arm, tool, knife_pose, way_in, grasp)
+            problem = self._cannot_go_in(state, arm, tool, knife_pose, way_in, grasp)
             if problem is not None:
                 return f"the {arm} arm {problem}"
         if not cut:
             return None
-        return self._clash(food, tool, arm, hold_arm, grasp.actInv(knife_pose), reached,
+        return self._clash(state, food, tool, arm, hold_arm, grasp.actInv(knife_pose), reached,
                            self._lifted if knife else knife_lifted)
 
-    def _cannot_go_in(self, arm: str, tool: Any, knife_pose: pin.SE3, way_in: pin.SE3, grasp: pin.SE3) -> str | None:
+    def _cannot_go_in(self, state: PlanningState, arm: str, tool: Any, knife_pose: pin.SE3, way_in: pin.SE3, grasp: pin.SE3) -> str | None:
         """Why the gripper cannot go straight down from ``way_in`` to the knife's ``grasp``, as
         pick_up goes (:meth:`_cannot_go_down`); None: it can. Once per place, arm and grasp:
         the plans tried from one place share the knife's take."""
-        base = self.context.world.base
+        base = state.senses.base
         key = (arm, *np.round(base.translation, 4), *np.round(base.rotation[:2, 0], 4), *np.round(grasp.translation, 4),
                *np.round(grasp.rotation.ravel(), 4))
         if key not in self._ways_in:
             floors = {(f"{arm} gripper", tool.name): TOUCH}
-            surface = surface_under(self, knife_pose)
+            surface = surface_under(state, knife_pose)
             if surface is not None:
                 floors[(f"{arm} gripper", surface)] = SURFACE_TOUCH_M
-            with Rehearsal(self, {}, {}, floors) as rehearsal:
-                self._ways_in[key] = self._cannot_go_down(rehearsal, arm, way_in, grasp, f"the {tool.name}")
+            with Rehearsal(state, {}, {}, floors) as rehearsal:
+                self._ways_in[key] = self._cannot_go_down(state, rehearsal, arm, way_in, grasp, f"the {tool.name}")
         return self._ways_in[key]
 
-    def _clash(self, food: Any, tool: Any, arm: str, hold_arm: str, knife_in_gripper: pin.SE3,
+    def _clash(self, state: PlanningState, food: Any, tool: Any, arm: str, hold_arm: str, knife_in_gripper: pin.SE3,
                reached: list[tuple[str, str, pin.SE3, np.ndarray]], lifted: np.ndarray | None) -> str | None:
         """Why the arms would collide (None: clear) where the plan puts both at once: the food
         held while the other hand has just lifted the knife (``lifted``, when known), and each
         slice with the food held; a configuration that collides is solved again around it."""
-        world = self.context.world
+        world = state.senses
         kin = self.robot
         knife_mask = kin.joint_mask(PR2_ARM_JOINTS[arm])
         start = world.joint_positions().copy()
         if lifted is not None:
             start[knife_mask] = lifted[knife_mask]
-        surface = surface_under(self, world.detect(food.name))
+        surface = surface_under(state, world.detect(food.name))
         floors = {(f"{hold_arm} gripper", food.name): TOUCH, (tool.name, food.name): TOUCH,
                   (f"{arm} gripper", tool.name): TOUCH}
         if surface is not None:
@@ -480,7 +441,7 @@ class ResolveCut(ResolverLeaf):
         food_pose, knife_pose = world.detect(food.name), world.detect(tool.name)
         widths = {arm: width_across(tool, knife_pose, knife_pose * knife_in_gripper.inverse()),
                   hold_arm: width_across(food, food_pose, down_pose(food_pose.translation, food_pose.rotation[:, 1]))}
-        with Rehearsal(self, {arm: (tool.name, knife_in_gripper)}, widths, floors) as rehearsal:
+        with Rehearsal(state, {arm: (tool.name, knife_in_gripper)}, widths, floors) as rehearsal:
             def settled(who: str, target: pin.SE3, found: np.ndarray, seed: np.ndarray, what: str
                         ) -> np.ndarray | str:
                 q, hit = rehearsal.settle(who, target, found, seed)
@@ -509,34 +470,12 @@ class ResolveCut(ResolverLeaf):
             # straight down from there, as approach and slice_down go
             for (what, down, _), (over, up, at) in zip(slices, slices[1:]):
                 if what == over:
-                    cut_from, why = self._down_from(rehearsal, arm, up, down, at, linear_speed=SLICING_SPEED)
+                    cut_from, why = self._down_from(state, rehearsal, arm, up, down, at, linear_speed=SLICING_SPEED)
                     if cut_from is None:
                         return (f"the knife at {what}, the {food.name} held: no straight cut down "
                                 f"({why or 'no clear arm configuration over it'})")
                     self._over_joints[int(what.split()[1])] = cut_from[kin.joint_mask(PR2_ARM_JOINTS[arm])].round(5).tolist()
         return None
-
-
-def hold_grasp(leaf: Leaf, arm: str, food: Any, pose: pin.SE3, x: float) -> tuple[pin.SE3, pin.SE3]:
-    """Where ``hold`` grasps a food at ``x`` along it, and its way in from above (the resolver
-    checks the same): from above, leaning in over the food, so that the wrist and forearm stay
-    outside its end, out of the knife's way; less, or not at all, where the arm does not reach
-    so."""
-    point = pose * np.array([x, 0.0, 0.0])
-    inward = -math.copysign(1.0, x) * pose.rotation[:, 0]
-    inward[2] = 0.0
-    inward /= max(norm(inward), 1e-9)
-    for lean in HOLD_LEANS_DEG:
-        approach = np.array([0.0, 0.0, -math.cos(math.radians(lean))]) + math.sin(math.radians(lean)) * inward
-        closing = pose.rotation[:, 1] - dot(pose.rotation[:, 1], approach) * approach
-        closing /= norm(closing)
-        grasp = pin.SE3(np.column_stack([approach, closing, np.cross(approach, closing)]), point)
-        grasp = clear_of_surface(leaf, arm, grasp, width_across(food, pose, grasp),
-                                 surface_height(leaf, surface_under(leaf, pose)), GRASP_TIPS_INTO_M)
-        above = pin.SE3(grasp.rotation, grasp.translation + [0, 0, LIFT_M])
-        if all(gripper_reach(leaf, arm, target).success for target in (grasp, above)):
-            break
-    return grasp, above
 
 
 #: The lower heights a hold comes down from when it cannot from LIFT_M (m).
@@ -553,10 +492,10 @@ class Hold(MotionLeaf):
 
     def segments(self) -> list[Segment]:
         world, arm = self.world, self.value("arm")
-        food = scene_object(self, self.value("object"))
+        food = scene_object(self.state, self.value("object"))
         if 2 * food.half[1] > PR2_GRIPPER_OPENING_M + 1e-9:
             raise NodeFailure(f"the {food.name} is {2 * food.half[1] * 100:.1f} cm wide: wider than the gripper opens")
-        grasp, above = hold_grasp(self, arm, food, world.detect(food.name), float(self.value("x")))
+        grasp, above = hold_grasp(self.state, arm, food, world.detect(food.name), float(self.value("x")))
         gripper = self.gripper(arm)
         taking = closing_on(arm, food.name)
 
@@ -582,7 +521,7 @@ class _BladeLeaf(MotionLeaf):
 
     def blade_pose(self, height: float) -> pin.SE3:
         """The knife edge over this slice's cut point (see :func:`blade_target`)."""
-        food = scene_object(self, self.value("object"))
+        food = scene_object(self.state, self.value("object"))
         plan = self.value("slice")
         turned = plan.get("turned", handle_to_robot(self.world, food))
         return blade_target(self.world, food, np.array(plan["at"]), height, turned)
@@ -590,24 +529,24 @@ class _BladeLeaf(MotionLeaf):
     def contacts(self) -> Contacts | None:
         """The blade in the food it cuts (an approach to pour holds no blade)."""
         arm = self.value("arm")
-        if blade_edge(self, arm) is None:
+        if blade_edge(self.state, arm) is None:
             return None
         return cutting(self.world.holding(arm), self.value("object"))
 
     def blade(self) -> str:
         arm = self.value("arm")
-        if blade_edge(self, arm) is None:
+        if blade_edge(self.state, arm) is None:
             raise NodeFailure(f"the {arm} gripper holds no knife")
         return edge_frame(arm)
 
     def food_half(self) -> np.ndarray:
-        return scene_object(self, self.value("object")).half
+        return scene_object(self.state, self.value("object")).half
 
     def height(self, pose_name: str) -> float:
         """The blade's height over the food's centre for the slice-up or slice-down pose: the
         knowledge's pose when it has one (the thesis' 0.085 / 0.002 for bread, measured from
         the bottom), else derived from the box (3 cm above the top, 2 mm above the bottom)."""
-        return slice_height(scene_object(self, self.value("object")), pose_name)
+        return slice_height(scene_object(self.state, self.value("object")), pose_name)
 
 
 class Approach(_BladeLeaf):
@@ -678,7 +617,7 @@ class SliceDown(_BladeLeaf):
         def check() -> None:
             """The blade got down to the slice-down pose (the joint states say so), or the food
             stopped it above the board."""
-            edge = blade_edge(self, arm)
+            edge = blade_edge(self.state, arm)
             short = (edge.translation[2] - target.translation[2]) if edge is not None else float("inf")
             if short > BLADE_STOPPED_M:
                 bottom = self.world.detect(food) * np.array([0, 0, -self.food_half()[2]])

@@ -9,7 +9,6 @@ says what could not be done and why.
 from __future__ import annotations
 
 import dataclasses
-import math
 from collections.abc import Callable
 from typing import Any, NamedTuple
 
@@ -18,19 +17,22 @@ import pinocchio as pin
 from py_trees.common import Status
 
 from cutpour.kinematics import (PR2_ARM_JOINTS, FrameTask, JointTrajectory, MotionError, cartesian_motion, concatenate,
-                                joint_motion, pose_from_xyz_rpy)
+                                joint_motion)
 from cutpour.plans import PourPlan
 from cutpour.registry import Param
-from cutpour.kinematics.reproducible import matmul, norm
+from cutpour.kinematics.reproducible import norm
+
+from cutpour.planning.grasps import PLACE_HEIGHTS_M, edge_frame, edge_pose, pickup_poses
+from cutpour.planning.pour_geometry import beside_target
+from cutpour.planning.poses import level_unit
+from cutpour.planning.reach import gripper_reach, scene_object
+from cutpour.planning.scene import Contacts, closing_on, putting_down, surface_under
+from cutpour.planning.spots import spots_beside
+from cutpour.planning.standing import here_pose, stand_value
+from cutpour.planning.take import where_to_take
 
 from .base import Leaf
-from .pouring import beside_target, side_pickup
-from .collisions import (GRASP_TIPS_INTO_M, Contacts, clear_of_surface, closing_on, putting_down, surface_height,
-                         surface_under)
-from .rearranging import spots_beside
-from .standing import from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
-from .motion import (SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, down_pose, first_that_plans,
-                     frame_pose, gripper_reach, level_unit, reach_each, scene_object)
+from .motion import SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, first_that_plans
 
 __all__ = [
     "Detect", "ResolvePickUp", "PickUp", "Retract", "ParkArms", "Place", "Release", "Holding", "MANIPULATION_LEAVES",
@@ -38,84 +40,7 @@ __all__ = [
 
 ARM = Param("arm", "str", doc="left or right", choices=("left", "right"))
 OBJECT = Param("object", "object", doc="the name of an object in the scene")
-LIFT_M = 0.15  # pregrasp and lift height (m)
-PLACE_HEIGHTS_M = (LIFT_M, 0.08, 0.04)  # how high over its place a held object is brought first (m), by reach
 RETRACT_ASIDE_M = 0.10  # how far a retract that cannot go straight up goes aside as well (m)
-
-
-def edge_frame(arm: str) -> str:
-    return f"{arm}_held_tool_edge"
-
-
-def top_grasp(thing: Any, pose: pin.SE3) -> pin.SE3:
-    """The gripper pose that takes ``thing`` (at ``pose``) from above: at a tool's grip (else
-    its centre), fingers closing across its narrower horizontal side."""
-    tool = thing.knowledge.tool
-    point = pose * (np.array(tool.grip.xyz) if tool is not None else np.zeros(3))
-    narrow = 0 if thing.half[0] <= thing.half[1] else 1
-    return down_pose(point, pose.rotation[:, narrow])
-
-
-#: How far short of a top grasp an arm may be for a tipped one to be tried (m): tipping the
-#: gripper 35 degrees moves its wrist about 0.10 m (0.18 m of gripper), so no further.
-TIPPED_GAIN_M = 0.12
-
-
-def _reachable_top_grasp(leaf: Leaf, arm: str, thing: Any, grasp: pin.SE3,
-                         adjust: Any = lambda pose: pose) -> pin.SE3:
-    """``grasp``, or the first of its variants whose grasp, way in and lift the arm reaches: turned
-    half a turn about the vertical (the fingers close across the object either way: a knife
-    that fell may lie the other way round), tipped by 20 or 35 degrees about the closing axis
-    (reaching a little further)."""
-    rise = pregrasp_height(thing)
-    for flip in (0.0, math.pi):
-        for tip in (0.0, math.radians(20), -math.radians(20), math.radians(35), -math.radians(35)):
-            turn = matmul(pin.rpy.rpyToMatrix(flip, 0.0, 0.0), pin.rpy.rpyToMatrix(0.0, tip, 0.0))
-            candidate = adjust(pin.SE3(matmul(grasp.rotation, turn), grasp.translation))
-            way_in = pin.SE3(candidate.rotation, candidate.translation - rise * candidate.rotation[:, 0])
-            lifted = pin.SE3(candidate.rotation, candidate.translation + [0.0, 0.0, LIFT_M])
-            results = []
-            for pose in (candidate, way_in, lifted):
-                results.append(gripper_reach(leaf, arm, pose))
-                if not results[-1].success:
-                    break
-            if all(r.success for r in results):
-                return candidate
-            if flip == 0.0 and tip == 0.0 and results[-1].position_error_m > TIPPED_GAIN_M:
-                return adjust(grasp)  # too far for any variant
-    return adjust(grasp)
-
-
-def top_pickup(leaf: Leaf, arm: str, thing: Any, pose: pin.SE3, reach: bool = True) -> pin.SE3:
-    """The grasp ``pick_up`` takes a thing from above with (the resolver checks the same one):
-    the closed fingers no deeper than allowed into the worktop; a tool's no lower than its own
-    bottom, which goes down to the board when it cuts; ``reach``: a variant the arm reaches
-    from where the robot stands."""
-    floor_z, into = surface_height(leaf, surface_under(leaf, pose)), GRASP_TIPS_INTO_M
-    if thing.knowledge.tool is not None:
-        floor_z, into = pose.translation[2] - float(matmul(np.abs(pose.rotation[2]), thing.half)), 0.0
-
-    def clear(candidate: pin.SE3) -> pin.SE3:
-        return clear_of_surface(leaf, arm, candidate, width_across(thing, pose, candidate), floor_z, into)
-
-    return _reachable_top_grasp(leaf, arm, thing, top_grasp(thing, pose), clear) if reach else \
-        clear(top_grasp(thing, pose))
-
-
-def width_across(thing: Any, pose: pin.SE3, grasp: pin.SE3) -> float:
-    """The object's extent between the fingers of ``grasp`` (along its closing axis, m)."""
-    axes = matmul(pose.rotation.T, grasp.rotation[:, 1])
-    return float(matmul(np.abs(axes), 2 * np.asarray(thing.half)))
-
-
-def pregrasp_height(thing: Any) -> float:
-    return thing.knowledge.tool.pregrasp_height if thing.knowledge.tool else LIFT_M
-
-
-def edge_pose(tool: Any) -> pin.SE3:
-    """The knife's edge in its own frame (its knowledge's ``tool.edge``)."""
-    edge = tool.knowledge.tool.edge
-    return pose_from_xyz_rpy(edge.xyz, edge.rpy_deg)
 
 
 class Detect(Leaf):
@@ -146,21 +71,6 @@ def let_go_of(leaf: Leaf, arm: str, name: str) -> None:
     leaf.memory.picked_at.pop(name, None)
 
 
-def pickup_poses(leaf: Leaf, arm: str, thing: Any, pose: pin.SE3, pour_direction: np.ndarray | None = None
-                 ) -> tuple[pin.SE3, pin.SE3, pin.SE3]:
-    """The gripper poses ``pick_up`` takes ``thing`` (at ``pose``) with: its way in, the grasp,
-    lifted. A container from the side (away from a pour's target, ``pour_direction``), anything
-    else from above (a tool at its grip), each the variant ``arm`` reaches from where the robot
-    stands when there is one."""
-    if thing.knowledge.shape.container is not None:
-        return side_pickup(leaf.world, thing, pose, pour_direction,
-                           lambda target: gripper_reach(leaf, arm, target).success)
-    grasp = top_pickup(leaf, arm, thing, pose)
-    point = grasp.translation
-    above = pin.SE3(grasp.rotation, point - pregrasp_height(thing) * grasp.rotation[:, 0])  # back along x
-    return above, grasp, pin.SE3(grasp.rotation, point + [0, 0, LIFT_M])
-
-
 class ResolvePickUp(ResolverLeaf):
     """Where to stand to pick an object up with ``arm`` (``take_stand``, for ``move_base``):
     here when the arm reaches the grasp, its way in and the lift; else the nearest place along
@@ -174,36 +84,11 @@ class ResolvePickUp(ResolverLeaf):
 
     def resolve(self) -> None:
         arm = self.value("arm")
-        thing = scene_object(self, self.value("object"))
-        if self.world.holding(arm) is not None:
-            raise NodeFailure(f"the {arm} gripper already holds the {self.world.holding(arm)}")
-        at = self.world.detect(thing.name).translation
-        # facing the worktop, then the arm's side to it (to reach further in)
-        candidates = stand_candidates(self, [at], side_to=(arm,))
-        here_problem, nearest = "", None
-        for k, stand in enumerate(candidates):
-            if k > 0 and not within_reach(self, stand, [at], arm):
-                continue
-            with standing_at(self, stand):
-                problem = self._unreachable(arm, thing)
-            if problem is None:
-                self.write("take_stand", stand_value(stand))
-                self.feedback_message = (f"the {thing.name} in reach of the {arm} arm"
-                                         + (f" standing at {stand_value(stand).xy}" if k > 0 else " here"))
-                return
-            if k == 0:
-                here_problem = problem
-            elif nearest is None:
-                nearest = (stand, [problem])
-        raise NodeFailure(f"{here_problem}; and from no place to stand along the worktop"
-                          + from_the_nearest(self, nearest, candidates, {thing.name: at}))
-
-    def _unreachable(self, arm: str, thing: Any) -> str | None:
-        """Why ``arm`` cannot take ``thing`` from where the robot (as it sees itself) stands."""
-        poses = pickup_poses(self, arm, thing, self.world.detect(thing.name))
-        _, problem = reach_each(self, arm, list(zip((f"the way to the {thing.name}", f"the {thing.name}",
-                                                     f"the {thing.name} lifted"), poses)))
-        return None if problem is None else f"the {arm} arm {problem}"
+        thing = scene_object(self.state, self.value("object"))
+        place = where_to_take(self.state, arm, thing)
+        self.write("take_stand", stand_value(place.stand))
+        self.feedback_message = (f"the {thing.name} in reach of the {arm} arm"
+                                 + (" here" if place.here else f" standing at {stand_value(place.stand).xy}"))
 
 
 class PickUp(MotionLeaf):
@@ -215,7 +100,7 @@ class PickUp(MotionLeaf):
 
     def segments(self) -> list[Segment]:
         world, arm = self.world, self.value("arm")
-        thing = scene_object(self, self.value("object"))
+        thing = scene_object(self.state, self.value("object"))
         if world.holding(arm) is not None:
             raise NodeFailure(f"the {arm} gripper already holds the {world.holding(arm)}")
         pose = world.detect(thing.name)
@@ -225,9 +110,9 @@ class PickUp(MotionLeaf):
         if thing.knowledge.shape.container is not None and isinstance(pour, PourPlan) \
                 and world.perceive(pour.target) is not None:
             direction = np.array(pour.take_direction, dtype=float)
-            if not beside_target(thing, scene_object(self, pour.target), direction):
+            if not beside_target(thing, scene_object(self.state, pour.target), direction):
                 direction = None  # held above the target: no finger comes between them
-        above, grasp, lifted = pickup_poses(self, arm, thing, pose, direction)
+        above, grasp, lifted = pickup_poses(self.state, arm, thing, pose, direction)
         gripper = self.gripper(arm)
         taking = closing_on(arm, thing.name)
 
@@ -325,7 +210,7 @@ class Retract(MotionLeaf):
             result = self.clear_solution(arm, task, positions, guard)
             if not result.success:
                 raise NodeFailure(f"retract: unreachable with the {arm} arm ({result.reason})")
-            goal = pin.SE3(frame_pose(self, gripper, result.positions).rotation, target.translation)
+            goal = pin.SE3(self.state.frame_pose(gripper, result.positions).rotation, target.translation)
             return self.path_to(arm, gripper, goal, positions, result.positions, guard, "retract",
                                 SPEED["velocity_scale"])
 
@@ -384,12 +269,12 @@ class ParkArms(MotionLeaf):
         clear way; NodeFailure naming what the direct way meets."""
         kin, mask, gripper = self.robot, self.arm_mask(arm), self.gripper(arm)
         guard = self.guard(arm)
-        here = frame_pose(self, gripper, start)
+        here = self.state.frame_pose(gripper, start)
         back = self.world.base.translation - here.translation
         back[2] = 0.0
         back /= max(float(norm(back)), 1e-9)
         up = np.array([0.0, 0.0, PARK_RISE_M])
-        hand_parked = frame_pose(self, gripper, np.where(mask, parked, start))
+        hand_parked = self.state.frame_pose(gripper, np.where(mask, parked, start))
         points = [here.translation + offset for offset in
                   (up, PARK_RISE_M * back + up / 2, 2 * PARK_RISE_M * back + up, 2 * PARK_RISE_M * back)]
         points.append(hand_parked.translation + up)
@@ -463,7 +348,7 @@ class Place(MotionLeaf):
         if at is not None:
             start = pin.SE3(start.rotation, np.array([float(at[0]), float(at[1]), start.translation[2]]))
         gripper = self.gripper(arm)
-        surface = surface_under(self, start)
+        surface = surface_under(self.state, start)
         down = putting_down(arm, name, surface)
         what = f"to above where the {name} goes"
 
@@ -475,7 +360,7 @@ class Place(MotionLeaf):
             # from as high as the arm reaches over the place, down to it (lower when no arm
             # configuration that high goes straight down)
             aboves = [pin.SE3(grasp.rotation, grasp.translation + [0, 0, height]) for height in PLACE_HEIGHTS_M]
-            reached = [pose for pose in aboves if gripper_reach(self, arm, pose).success] or aboves[:1]
+            reached = [pose for pose in aboves if gripper_reach(self.state, arm, pose).success] or aboves[:1]
             put = Segment(f"put the {name} down", self.line_to(arm, gripper, grasp, "place", down).plan, let_go,
                           contacts=down)
             # over it in an arm configuration the way to which is clear (a held knife swung
@@ -504,7 +389,7 @@ class Place(MotionLeaf):
             # where it was taken, else a few centimetres beside it (the food it cut lies too near)
             yield start
             if at is None:
-                yield from spots_beside(self, name, start, surface)
+                yield from spots_beside(self.state, name, start, surface)
 
         chosen: list[_PlaceWays] = []
 

@@ -20,9 +20,11 @@ from cutpour.registry import Param
 from cutpour.kinematics.reproducible import matmul, norm
 
 from .base import Leaf, MissingInput
-from .collisions import allowance, planning_scene, surface_under
-from .motion import MotionLeaf, NodeFailure, Segment, first_that_plans, held_pose, scene_object
-from .standing import here_pose
+from cutpour.planning.reach import held_pose, scene_object
+from cutpour.planning.scene import allowance, planning_scene, surface_under
+from cutpour.planning.standing import here_pose
+
+from .motion import MotionLeaf, NodeFailure, Segment, first_that_plans
 from .torso import torso_motion
 
 __all__ = ["MoveBase", "Carry", "NAVIGATION_LEAVES", "ARRIVED_M", "ARRIVED_RAD", "CARRY_CLEARANCE_M"]
@@ -65,13 +67,13 @@ class MoveBase(Leaf):
             start = here_pose(world)
             if norm(self.goal[:2] - start[:2]) < ARRIVED_M and abs(wrap_angle(self.goal[2] - start[2])) < ARRIVED_RAD:
                 return  # already there
-            scene, poses = planning_scene(self)
+            scene, poses = planning_scene(self.state)
             kitchen = self.context.kitchen
             floor = None
             if kitchen is not None and kitchen.floor is not None:
                 floor = (*kitchen.floor.x, *kitchen.floor.y)
             waypoints = plan_base_path(scene, world.joint_positions(), start, self.goal, floor,
-                                       allowance(self, poses))
+                                       allowance(self.state, poses))
             world.drive(self.name, base_path(waypoints))
             self.driving = True
         except (MissingInput, MotionError) as problem:
@@ -129,13 +131,13 @@ class Carry(MotionLeaf):
     def segments(self) -> list[Segment]:
         arm = self.value("arm")
         held = self.memory.grasps.get(arm)
-        pose = held_pose(self, arm)
-        thing = scene_object(self, held.name)
+        pose = held_pose(self.state, arm)
+        thing = scene_object(self.state, held.name)
         world = self.world
-        surface = surface_under(self, pose)
+        surface = surface_under(self.state, pose)
         seen = {name: world.detect(name) for name in world.visible() if name != held.name}  # one look each
-        tops = [height_range(scene_object(self, name), at)[1] for name, at in seen.items()
-                if surface_under(self, at) == surface]
+        tops = [height_range(scene_object(self.state, name), at)[1] for name, at in seen.items()
+                if surface_under(self.state, at) == surface]
         if surface is not None:
             tops.append(float(self.context.kitchen.surfaces[surface].height))
         if not tops:

@@ -9,10 +9,9 @@ so the lip stays where it pours while the source tips towards the target.
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import math
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -23,7 +22,6 @@ from cutpour.kinematics import (
     PR2_GRIPPER_FRAMES,
     JointTrajectory,
     MotionError,
-    cartesian_motion,
 )
 from cutpour.kinematics.base_motion import base_placement
 from cutpour.kinematics.collision import TOUCH
@@ -35,16 +33,19 @@ from cutpour.registry import Param
 from cutpour.knowledge import Contents
 from cutpour.kinematics.reproducible import matmul, norm
 
-from .base import Leaf
-from .collisions import Rehearsal
-from .rearranging import NEARER_SPOTS_TRIED, moved_to, spots_to_move_to, write_move
-from .standing import from_shoulders, from_the_nearest, here_pose, stand_candidates, stand_value, standing_at, within_reach
-from .torso import TORSO_TOLERANCE_M, torso_at, torso_height, torso_top
-from .motion import (PATH_TOLERANCE_M, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, first_that_plans, frame_pose, gripper_reach,
-                     held_pose, looked_at, reach_each, scene_object)
+from cutpour.planning.pour_geometry import (POURING, CARRY, TURNING, LIFT_M, EMPTYING_RESTARTS, EMPTYING_SEED, TAKE_RESTARTS, TAKE_SEED, TARGET_TOLERANCE_M, ABOVE_TILT_APPROACH_M, container_geometry, beside_target, lip_frame, AWAY_GRASP_MAX_TURN_DEG, TAKE_PLACES_TRIED, POUR_PLACES_TRIED, MOVER_PLACES_TRIED, TAKE_PATH_SAMPLES, side_grasp, side_pickup, fingers_clear, pour_turn, side_direction, lip_pose, tilt_waypoints, untilt_waypoints, lip_in_source, tilted, pour_lines, follow, PourAsk)
 
-if TYPE_CHECKING:
-    from cutpour.robot_interface import RobotInterface
+from cutpour.planning.reach import gripper_reach, held_pose, reach_each, scene_object
+from cutpour.planning.scene import Rehearsal
+from cutpour.planning.spots import NEARER_SPOTS_TRIED, spots_to_move_to
+from cutpour.planning.standing import from_shoulders, from_the_nearest, here_pose, stand_candidates, stand_value, within_reach
+from cutpour.planning.state import PlanningState
+
+from .base import Leaf
+from .motion import PATH_TOLERANCE_M, SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, first_that_plans
+from .rearranging import write_move
+from .torso import TORSO_TOLERANCE_M, torso_height, torso_top
+
 
 __all__ = ["ResolvePour", "Tilt", "TiltBack", "CheckPour", "POURING_LEAVES", "side_grasp", "side_pickup", "lip_frame",
            "SIDES", "container_geometry", "lip_pose"]
@@ -52,18 +53,6 @@ __all__ = ["ResolvePour", "Tilt", "TiltBack", "CheckPour", "POURING_LEAVES", "si
 SIDES = ("front", "back", "left", "right")
 POUR = Param("pour", "pour_plan", doc="the pour plan written by resolve_pour, usually \"{pour}\"")
 ARM = Param("arm", "str", doc="left or right", choices=("left", "right"))
-TILT_SPEED = math.radians(40.0)  # rad/s
-POURING = {"angular_speed": TILT_SPEED, "linear_speed": 0.08, "max_angular_step_rad": math.radians(4.0)}
-# carrying a full source upright: slow enough that nothing sloshes out
-CARRY = {"linear_speed": 0.2, "velocity_scale": 0.5}
-# turns and moves while nothing flows (to horizontal, down, and all the way back)
-TURNING = {"angular_speed": math.radians(90.0), "linear_speed": 0.15, "max_angular_step_rad": math.radians(4.0)}
-# the turn back upright at the end of a tilt: as a person snaps a cup up to stop a pour, the
-# lip rises over the beads still rolling towards it (a quarter pour of seed 21 of a sweep of its
-# own ended 4 beads over turning back at TURNING's speed, 3 over at this one)
-UPRIGHTING = {**TURNING, "angular_speed": math.radians(180.0)}
-LIFT_M = 0.08
-RIM_MARGIN_M = 0.010  # the lip this far outside the target's opening before the tilt (m): the bodies side by side keep the safety margin
 #: How far short of where the shape says the flow begins a tilt goes at its speed (deg); from
 #: there on it tips slowly, at FEELING's speed, until the wrist feels beads go.
 FEEL_LEAD_DEG = 15.0
@@ -89,287 +78,6 @@ FEEL_STEP_BACK_DEG = 5.0
 WEIGH_S = 0.3
 #: The beads' radius when the source's knowledge says nothing of its contents (m).
 BEAD_RADIUS_M = 0.003
-#: How many other arm configurations over the tilt-approach a resolver follows the emptying
-#: tip from when the one it rehearsed cannot (seeded IK restarts: reproducible).
-EMPTYING_RESTARTS = 3
-EMPTYING_SEED = 5
-#: Arm configurations over a source's way in tried besides the rehearsed one for the straight
-#: way in to its grasp, and the seed they are drawn with (reproducible).
-TAKE_RESTARTS = 3
-TAKE_SEED = 9
-POUR_INSET_M = 0.008  # the lip inside the target's rim at the end of the tilt (m)
-TARGET_TOLERANCE_M = 0.015  # how far the lip may be from where the target wants it before a tilt (m)
-CLEARANCE_M = 0.01  # the source above the target's rim, where it is over it (m)
-ABOVE_TILT_APPROACH_M = 0.10  # the source is carried to this far over its tilt-approach pose, then lowered (m)
-
-
-def container_geometry(thing: Any) -> tuple[float, float, float]:
-    """(opening radius, total height, body radius) of a container (m)."""
-    c = thing.knowledge.shape.container
-    if c is None:
-        raise NodeFailure(f"the {thing.name} is not a container")
-    opening = c.neck.radius if c.neck else c.radius
-    return opening, c.total_height, c.radius
-
-
-def beside_target(source: Any, target: Any, direction: np.ndarray) -> bool:
-    """Whether the source, at its tilt-approach, stands beside the target (its bottom below the
-    target's rim, as a cup's does) rather than above it (a bottle raised over the opening):
-    then the gripper must hold it from the side away from the target."""
-    _, s_height, _ = container_geometry(source)
-    return float(approach_offset(source, target, direction, np.eye(3))[2]) < s_height
-
-
-def lip_frame(arm: str) -> str:
-    return f"{arm}_held_lip"
-
-
-#: How far a side grasp points down from the horizontal (deg): the PR2's forearm, 5 cm
-#: under its axis, would otherwise sweep the worktop a cup stands on.
-SIDE_GRASP_PITCH_DEG = 35.0
-#: The most a side grasp may point away from the pour's direction (deg): further, a finger or
-#: the palm is between the source and the target.
-FINGERS_CLEAR_DEG = 50.0
-#: The furthest a grasp away from the pour's target may turn from a grasp from the robot (deg).
-AWAY_GRASP_MAX_TURN_DEG = 135.0
-#: When no one place has source and target in reach: how many places to pour from (the
-#: nearest to the target) and, for each side, to take the source at are tried together, at most.
-TAKE_PLACES_TRIED = 3
-POUR_PLACES_TRIED = 5
-#: How many places to stand at a target out of reach is tried to be moved nearer from,
-#: besides where the robot stands (at NEARER_SPOTS_TRIED spots).
-MOVER_PLACES_TRIED = 4
-#: How many arm configurations after the start along the straight joint move to a source's way
-#: in a resolver checks (the move from a parked arm sweeps the most room).
-TAKE_PATH_SAMPLES = 11
-
-
-def side_grasp(world: RobotInterface, thing: Any, pose: pin.SE3, toward: np.ndarray | None = None) -> pin.SE3:
-    """The gripper pose that takes an upright container from the side, reaching towards its
-    axis at 55% of its body's height (horizontally ``toward``, by default from the robot),
-    pitched down by :data:`SIDE_GRASP_PITCH_DEG` so that the forearm behind it stays above the
-    worktop."""
-    _, total, _ = container_geometry(thing)
-    body = thing.knowledge.shape.container.height
-    if toward is None:
-        toward = pose.translation - world.base.translation
-    toward = np.array([toward[0], toward[1], 0.0])
-    pitch = math.radians(SIDE_GRASP_PITCH_DEG)
-    x = toward / norm(toward) * math.cos(pitch) + np.array([0.0, 0.0, -math.sin(pitch)])
-    y = np.cross([0.0, 0.0, 1.0], x)
-    y /= norm(y)
-    point = pose.translation + np.array([0.0, 0.0, -total / 2 + 0.55 * body])
-    return pin.SE3(np.column_stack([x, y, np.cross(x, y)]), point)
-
-
-def side_pickup(world: RobotInterface, thing: Any, pose: pin.SE3, pour_direction: np.ndarray | None = None,
-                reachable: Any = None) -> tuple[pin.SE3, pin.SE3, pin.SE3]:
-    """The gripper poses of picking a container up from the side: before (back and up), at
-    the grasp, lifted. For a pour (``pour_direction``, source to target), from the side away
-    from the target when the arm reaches it (``reachable(pose)``), so that no finger comes
-    between the two: else from the robot."""
-    ways = [None]
-    if pour_direction is not None:
-        from_robot = pose.translation - world.base.translation
-        cosine = float(matmul(pour_direction[:2], from_robot[:2])) / (norm(pour_direction[:2]) *
-                                                               norm(from_robot[:2]))
-        if cosine > math.cos(math.radians(AWAY_GRASP_MAX_TURN_DEG)):
-            ways.insert(0, np.asarray(pour_direction, dtype=float))
-    for k, toward in enumerate(ways):
-        grasp = side_grasp(world, thing, pose, toward)
-        point = grasp.translation
-        above = pin.SE3(grasp.rotation, point - 0.08 * grasp.rotation[:, 0] + [0, 0, 0.04])
-        poses = above, grasp, pin.SE3(grasp.rotation, point + [0, 0, 0.08])
-        if k == len(ways) - 1 or reachable is None or all(reachable(p) for p in poses[:2]):
-            return poses
-    raise AssertionError("unreachable")
-
-
-def fingers_clear(grasp: pin.SE3, direction: np.ndarray) -> bool:
-    """Whether a side grasp (gripper pose) points within FINGERS_CLEAR_DEG of the pour's
-    ``direction``: no finger, nor the palm, between the source and the target."""
-    pointing = grasp.rotation[:2, 0]
-    return float(matmul(pointing, direction[:2])) >= math.cos(math.radians(FINGERS_CLEAR_DEG)) * float(norm(pointing))
-
-
-def pour_turn(grasp: pin.SE3, direction: np.ndarray) -> float:
-    """The turn about the vertical (rad) that makes the gripper at ``grasp`` point along the
-    pour's ``direction`` (seen from above)."""
-    pointing = grasp.rotation[:2, 0]
-    return float(math.remainder(math.atan2(direction[1], direction[0]) - math.atan2(pointing[1], pointing[0]),
-                                2 * math.pi))
-
-
-def _direction(world: RobotInterface, side: str, target_pose: pin.SE3) -> np.ndarray:
-    """The horizontal pouring direction (source towards target) for a side of the target, as
-    the robot sees it: front is between the robot and the target."""
-    away = target_pose.translation - world.base.translation
-    away[2] = 0.0
-    away /= norm(away)
-    left = np.cross([0.0, 0.0, 1.0], away)
-    return {"front": away, "back": -away, "left": -left, "right": left}[side]
-
-
-def _reach(source: Any, target: Any) -> float:
-    """The lip's distance from the target's axis: just over the rim for a wide source; over the
-    opening's inside when the source's opening is narrower than its body (a bottle's neck)."""
-    t_open, _, _ = container_geometry(target)
-    s_open, _, s_body = container_geometry(source)
-    return t_open + RIM_MARGIN_M - (s_body - s_open)
-
-
-def _outline(source: Any) -> np.ndarray:
-    """Points on the outside of the source (its frame): rings at the bottom, where the body
-    ends, where a shoulder meets the neck, and the top."""
-    c = source.knowledge.shape.container
-    _, total, _ = container_geometry(source)
-    bottom = -total / 2
-    rings = [(c.radius, bottom), (c.radius, bottom + c.height - c.shoulder_height)]
-    rings += [(c.neck.radius, bottom + c.height), (c.neck.radius, total / 2)] if c.neck else [(c.radius, total / 2)]
-    angles = np.linspace(0.0, 2 * np.pi, 24, endpoint=False)
-    return np.array([(r * np.cos(a), r * np.sin(a), z) for r, z in rings for a in angles])
-
-
-def _pour_frame(direction: np.ndarray) -> np.ndarray:
-    """Axes of a pour: x along the pouring direction (source to target), z up."""
-    return np.column_stack([direction, np.cross([0.0, 0.0, 1.0], direction), [0.0, 0.0, 1.0]])
-
-
-def lip_drop(source: Any, target: Any, direction: np.ndarray, angle: float, upright: np.ndarray,
-             lip_xy: np.ndarray) -> float:
-    """How far below its lip the source reaches over the target's opening when tilted by
-    ``angle`` (rad) about the lip from its ``upright`` orientation, the lip at ``lip_xy`` from
-    the target's axis (m; 0 when nothing of it is over the target)."""
-    lip = lip_in_source(source, direction, upright).translation
-    axis = np.cross([0.0, 0.0, 1.0], direction)
-    turn = pin.exp3(axis / norm(axis) * angle)
-    relative = matmul(_outline(source) - lip, matmul(turn, upright).T)  # world axes, from the lip
-    _, _, t_body = container_geometry(target)
-    over = np.linalg.norm(relative[:, :2] + lip_xy[:2], axis=1) < t_body + RIM_MARGIN_M / 2
-    return float(max(0.0, -relative[over, 2].min())) if over.any() else 0.0
-
-
-def lip_height(source: Any, target: Any, direction: np.ndarray, angle: float, upright: np.ndarray,
-               lip_xy: np.ndarray) -> float:
-    """The lip's height above the target's rim at a tilt of ``angle``: the thesis' Z = source
-    height / 5, or more where the source would otherwise reach down to the rim."""
-    _, s_height, _ = container_geometry(source)
-    return max(s_height / 5, lip_drop(source, target, direction, angle, upright, lip_xy) + CLEARANCE_M)
-
-
-def approach_offset(source: Any, target: Any, direction: np.ndarray, upright: np.ndarray) -> np.ndarray:
-    """Where the lip goes before the tilt, from the centre of the target's rim in the pour's
-    axes (:func:`_pour_frame`): the source's knowledge (``poses: {tilt_approach: {xyz}}``, the
-    same for every side: the sides are its turns), else derived from both shapes."""
-    override = source.knowledge.poses.get("tilt_approach")
-    if override is not None:
-        return np.array(override.xyz, dtype=float)
-    reach = _reach(source, target)
-    return np.array([-reach, 0.0, lip_height(source, target, direction, 0.0, upright, -reach * direction)])
-
-
-def lip_pose(world: RobotInterface, source: Any, target: Any, direction: np.ndarray, upright: np.ndarray) -> pin.SE3:
-    """Where the source's lip goes before the tilt (the source upright, ``upright`` its
-    orientation, by default the present one): as the thesis does it, the source beside the
-    target and its lip Z = source height / 5 above the target's rim, the lip just over the
-    rim (a wide cup); a bottle's lip goes over the opening's inside, high enough for its
-    bottom to clear the rim. The source's knowledge may say otherwise (:func:`approach_offset`)."""
-    _, t_height, _ = container_geometry(target)
-    top = looked_at(world, target.name).translation + np.array([0.0, 0.0, t_height / 2])
-    return pin.SE3(upright, top + matmul(_pour_frame(direction), approach_offset(source, target, direction, upright)))
-
-
-def tilt_waypoints(world: RobotInterface, source: Any, target: Any, direction: np.ndarray, angle: float, upright: pin.SE3,
-                   rotation: np.ndarray) -> list[tuple[str, pin.SE3, dict]]:
-    """The lip poses of a tilt (each with its motion's speeds) from ``upright`` (the tilt-
-    approach pose of the lip; the source upright at ``rotation``) to ``angle``: one turn about
-    the lip; or, when the upright source is over the target (a bottle, raised to clear the
-    rim), a turn to horizontal, down to the pouring height, and the rest of the turn there
-    (nothing flows from a bottle before it is past horizontal)."""
-    t_open, t_height, _ = container_geometry(target)
-    axis = looked_at(world, target.name).translation + np.array([0.0, 0.0, t_height / 2])
-    lip_xy = upright.translation - axis
-    # while it turns, the lip moves in over the opening: what trickles out last drops straight
-    # down from it (the source's body swings up and away faster than the lip moves in); a
-    # tilt-approach pose from the source's knowledge is kept as it is given
-    inward = max(0.0, -float(matmul(lip_xy[:2], direction[:2])) - (t_open - POUR_INSET_M))
-    if "tilt_approach" in source.knowledge.poses:
-        inward = 0.0
-    tipped = tilted(upright, direction, angle)
-    single = [(f"tilt {math.degrees(angle):.0f} deg", pin.SE3(tipped.rotation, tipped.translation + inward * direction),
-               POURING)]
-    first = math.pi / 2
-    if angle <= first or lip_drop(source, target, direction, 0.0, rotation, lip_xy) == 0.0:
-        return single
-    low = max(lip_height(source, target, direction, a, rotation, lip_xy) for a in np.linspace(first, angle, 9))
-    drop = lip_xy[2] - low
-    if drop < 0.005:
-        return single
-    level = tilted(upright, direction, first)
-    lowered = pin.SE3(level.rotation, level.translation - np.array([0.0, 0.0, drop]))
-    return [(f"tilt {math.degrees(first):.0f} deg", level, TURNING), ("lower to pour", lowered, TURNING),
-            (f"tilt {math.degrees(angle):.0f} deg", tilted(lowered, direction, angle - first), POURING)]
-
-
-def untilt_waypoints(world: RobotInterface, source: Any, target: Any, direction: np.ndarray, angle: float,
-                     rotation: np.ndarray) -> list[tuple[str, pin.SE3, dict]]:
-    """The way back of :func:`tilt_waypoints` to the tilt-approach pose (the source upright
-    at ``rotation``)."""
-    upright = lip_pose(world, source, target, direction, rotation)
-    poses = [pose for _, pose, _ in tilt_waypoints(world, source, target, direction, angle, upright, rotation)]
-    if len(poses) == 1:
-        return [("tilt back", upright, UPRIGHTING)]
-    return [("tilt back to horizontal", poses[1], TURNING), ("raise", poses[0], TURNING),
-            ("tilt back upright", upright, TURNING)]
-
-
-def lip_in_source(source: Any, direction: np.ndarray, upright: np.ndarray) -> pin.SE3:
-    """The lip of the source's opening towards ``direction`` (world), in the source's frame,
-    the source upright at orientation ``upright``."""
-    opening, height, _ = container_geometry(source)
-    return pin.SE3(np.eye(3), matmul(upright.T, opening * direction) + np.array([0.0, 0.0, height / 2]))
-
-
-def tilted(pose: pin.SE3, direction: np.ndarray, angle: float) -> pin.SE3:
-    """``pose`` turned by ``angle`` about the horizontal axis that tips its top towards ``direction``."""
-    axis = np.cross([0.0, 0.0, 1.0], direction)
-    return pin.SE3(matmul(pin.exp3(axis / norm(axis) * angle), pose.rotation), pose.translation)
-
-
-def pour_lines(start: pin.SE3, turns: list[tuple[pin.SE3, dict]], emptied: pin.SE3 | None) -> list[tuple[pin.SE3, dict]]:
-    """The straight lines of the lip from over the tilt-approach on, each with its speeds: down
-    to ``start``, along the tilt's ``turns`` (pose, speeds), and on to ``emptied`` (the tip to
-    empty the source) when given; as `approach` and `tilt` move it."""
-    lines = [(start, CARRY)] + [(pose, {**SPEED, **speeds}) for pose, speeds in turns]
-    return lines + ([(emptied, POURING)] if emptied is not None else [])
-
-
-def follow(robot: Any, positions: np.ndarray, frame: str, base: pin.SE3, lines: list[tuple[pin.SE3, dict]],
-           mask: np.ndarray, avoid: Any) -> np.ndarray:
-    """The arm's joints at the end of ``lines`` (world poses of ``frame``, each a straight
-    motion from the one before, kept off obstacles by ``avoid``), from ``positions``:
-    MotionError when one does not exist."""
-    for pose, speeds in lines:
-        positions = cartesian_motion(robot, positions, {frame: base.actInv(pose)}, active=mask, avoid=avoid,
-                                     **speeds).final
-    return positions
-
-
-@dataclasses.dataclass(frozen=True)
-class PourAsk:
-    """What a pour asks its resolver for: the arms it may use, the side of the target (or
-    "auto") and one not to try again, the two containers, the tilt (deg), and the arm that
-    already holds the source (None: it is to be taken)."""
-
-    arms: list[str]
-    side: str
-    avoided: str | None
-    source: Any
-    target: Any
-    angle: float
-    holder: str | None
-
-
 class ResolvePour(ResolverLeaf):
     """Fill in what a pour leaves open: the arm (the one holding the source, else a free arm),
     the side of the target to pour from (the first of front, left, right, back, the holding
@@ -401,8 +109,9 @@ class ResolvePour(ResolverLeaf):
     OUTPUTS = ("pour_arm", "pour", "held", "stand", "source_stand", "target_arm", "target_stand", "target_at", "torso")
 
     def resolve(self) -> None:
-        world = self.context.world
-        source, target = scene_object(self, self.value("source")), scene_object(self, self.value("target"))
+        state = self.state
+        world = state.senses
+        source, target = scene_object(state, self.value("source")), scene_object(state, self.value("target"))
         container_geometry(source), container_geometry(target)
         if "pour_from" not in source.knowledge.affordances:
             raise NodeFailure(f"one cannot pour from the {source.name}")
@@ -410,7 +119,7 @@ class ResolvePour(ResolverLeaf):
         arm, shunned = self.value("arm"), self.value("not_arm")
         where = world.detect(source.name).translation
         free = sorted((a for a in ("right", "left") if world.holding(a) is None and a != shunned),  # nearer first
-                      key=lambda a: norm(frame_pose(self, PR2_GRIPPER_FRAMES[a]).translation - where))
+                      key=lambda a: norm(state.frame_pose(PR2_GRIPPER_FRAMES[a]).translation - where))
         arms = [holder] if holder else (free if arm == "auto" or arm == shunned else [arm])
         if not arms:
             raise NodeFailure("no free arm to pour with" + (f" but the {shunned} one" if shunned else ""))
@@ -431,40 +140,39 @@ class ResolvePour(ResolverLeaf):
             del needed[source.name]
         points = list(needed.values())
         moving = bool(self.value("move"))
-        candidates = stand_candidates(self, points) if moving else [here_pose(world)]
+        candidates = stand_candidates(state, points) if moving else [here_pose(world)]
         # a source held is put back from where the robot stood when it took it
         taken_at = self.memory.picked_at.get(source.name, here_pose(world)) if holder else None
         ask = PourAsk(arms, side, avoided, source, target, float(angle), holder)
         if self.value("move_target"):
-            self._move_target(ask, where)
+            self._move_target(state, ask, where)
             return
-        here_reasons, nearest = self._search_any(ask, candidates, points, moving, taken_at)
+        here_reasons, nearest = self._search_any(state, ask, candidates, points, moving, taken_at)
         if here_reasons is None:
             return
         raise NodeFailure("; ".join(here_reasons) + ("; and from no place to stand along the worktop"
-                                                      + from_the_nearest(self, nearest, candidates, needed)
+                                                      + from_the_nearest(state, nearest, candidates, needed)
                                                       + ("" if holder else ", nor from one to take the source "
                                                          "and one to pour") if moving else ""))
 
-    def _search_any(self, ask: PourAsk, candidates: list[np.ndarray], points: list[np.ndarray], moving: bool,
+    def _search_any(self, state: PlanningState, ask: PourAsk, candidates: list[np.ndarray], points: list[np.ndarray], moving: bool,
                     taken_at: np.ndarray | None) -> tuple[list[str] | None, tuple | None]:
         """:meth:`_search` for a pour that can empty the source; with ``raise_torso``, for one with
         the torso at its top; for one that cannot, when there is no other and ``allow_short``
         lets it (at the torso's height, else at its top). The torso's height for the pour is
         written (``torso``)."""
-        now = torso_height(self)
+        now = torso_height(state)
         self._must_empty, self._tips_short = True, False
-        here_reasons, nearest = self._search(ask, candidates, points, moving, taken_at)
+        here_reasons, nearest = self._search(state, ask, candidates, points, moving, taken_at)
         short, short_top = self._tips_short, False
-        top = torso_top(self)
+        top = torso_top(self.robot)
         # the arm reaches the tilt, not the tip past it that empties the source (its wrist at
         # the end of its flex, the arm raised high), or, where the robot is to stay, not even
         # the tilt: the shoulder higher may let it
         if (here_reasons is not None and self.value("raise_torso") and now < top - TORSO_TOLERANCE_M
                 and (short or len(candidates) == 1)):
             self._tips_short = False
-            with torso_at(self, top):
-                raised, _ = self._search(ask, candidates, points, moving, taken_at)
+            raised, _ = self._search(state.with_torso_at(top), ask, candidates, points, moving, taken_at)
             short_top = self._tips_short
             if raised is None:
                 return self._torso_raised(top)
@@ -473,10 +181,9 @@ class ResolvePour(ResolverLeaf):
             # than none (what is left in the source is measured after)
             self._must_empty = False
             if short:
-                here_reasons, nearest = self._search(ask, candidates, points, moving, taken_at)
+                here_reasons, nearest = self._search(state, ask, candidates, points, moving, taken_at)
             else:
-                with torso_at(self, top):
-                    raised, _ = self._search(ask, candidates, points, moving, taken_at)
+                raised, _ = self._search(state.with_torso_at(top), ask, candidates, points, moving, taken_at)
                 if raised is None:
                     return self._torso_raised(top)
         if here_reasons is None:
@@ -489,14 +196,14 @@ class ResolvePour(ResolverLeaf):
         self.feedback_message += f", the torso raised to {height:.2f} m"
         return None, None
 
-    def _move_target(self, ask: PourAsk, where: np.ndarray) -> None:
+    def _move_target(self, state: PlanningState, ask: PourAsk, where: np.ndarray) -> None:
         """Write where to put the target nearer an edge (the nearest spot first, NEARER_SPOTS_TRIED
         of them), from which place and with which free arm it can be taken and put there, such
         that a pour into it is found with it there (rehearsed in full, as ``move`` would)."""
         target = ask.target
         if ask.holder is not None:
             raise NodeFailure(f"the {ask.source.name} is held already: a target is moved nearer before it is taken")
-        at, spots = spots_to_move_to(self, target)
+        at, spots = spots_to_move_to(state, target)
         reasons: dict[int, str] = {}
         movers: dict[int, tuple[str, np.ndarray]] = {}
         short: list[int] = []  # spots with only pours that cannot empty the source
@@ -506,12 +213,12 @@ class ResolvePour(ResolverLeaf):
         for emptying, ks in ((True, tried), (False, short if self.value("allow_short") else [])):
             for k in list(ks):
                 if k not in movers:
-                    mover = self._mover(ask.arms, target, at, pin.SE3(at.rotation, spots[k]))
+                    mover = self._mover(state, ask.arms, target, at, pin.SE3(at.rotation, spots[k]))
                     if isinstance(mover, str):
                         reasons[k] = mover
                         continue
                     movers[k] = mover
-                why = self._pour_into_moved(ask, where, pin.SE3(at.rotation, spots[k]), emptying)
+                why = self._pour_into_moved(state, ask, where, pin.SE3(at.rotation, spots[k]), emptying)
                 if why is None:
                     found = k
                     break
@@ -526,43 +233,43 @@ class ResolvePour(ResolverLeaf):
         raise NodeFailure(f"no pour into the {target.name} moved nearer an edge: " + "; ".join(
             f"at [{spots[k][0]:.2f}, {spots[k][1]:.2f}]: {why}" for k, why in sorted(reasons.items())))
 
-    def _pour_into_moved(self, ask: PourAsk, where: np.ndarray, moved: pin.SE3, emptying: bool) -> str | None:
+    def _pour_into_moved(self, state: PlanningState, ask: PourAsk, where: np.ndarray, moved: pin.SE3, emptying: bool) -> str | None:
         """Why no pour (one that can empty the source, if ``emptying``) is found from anywhere
         with the target at ``moved``; None when one is (written, as ``move`` writes it, to be
         planned again once the target is there)."""
         self._must_empty, self._tips_short = emptying, False
-        with moved_to(self, ask.target.name, moved):
-            points = [where, moved.translation]
-            why, _ = self._search(ask, stand_candidates(self, points), points, True, None)
+        there = state.with_object_moved(ask.target.name, moved)
+        points = [where, moved.translation]
+        why, _ = self._search(there, ask, stand_candidates(there, points), points, True, None)
         if why is None:
             return None
         return "no pour into it from anywhere" + (f" ({why[0]})" if why else "")
 
-    def _mover(self, arms: list[str], target: Any, at: pin.SE3, moved: pin.SE3) -> tuple[str, np.ndarray] | str:
+    def _mover(self, state: PlanningState, arms: list[str], target: Any, at: pin.SE3, moved: pin.SE3) -> tuple[str, np.ndarray] | str:
         """The arm and the place to stand at (here first, then the nearest along the worktop)
         from which the target at ``at`` can be taken from the side, lifted, and put down at
         ``moved``; else why not from the nearest place tried."""
         ends = [at.translation, moved.translation]
-        stands = [s for k, s in enumerate(stand_candidates(self, ends)) if k == 0 or within_reach(self, s, ends)]
+        stands = [s for k, s in enumerate(stand_candidates(state, ends)) if k == 0 or within_reach(state, s, ends)]
         why = "no place to stand along the worktop has both in reach"
         for stand in stands[:MOVER_PLACES_TRIED + 1]:
-            with standing_at(self, stand):
-                for arm in arms:
-                    before, grasp, lifted = side_pickup(self.context.world, target, at, None,
-                                                        lambda pose: gripper_reach(self, arm, pose).success)
-                    problem = self._cannot_take(arm, target, [(f"the way to the {target.name}", before),
-                                                              (f"the {target.name}", grasp),
-                                                              (f"the {target.name} lifted", lifted)])
-                    if problem is None:
-                        put = pin.SE3(grasp.rotation, grasp.translation + (moved.translation - at.translation))
-                        over = pin.SE3(put.rotation, put.translation + np.array([0.0, 0.0, LIFT_M]))
-                        _, problem = reach_each(self, arm, [("over where it goes", over), ("where it goes", put)])
-                    if problem is None:
-                        return arm, stand
-                    why = f"with the {arm} arm from {stand_value(stand).xy}: {problem}"
+            there = state.standing_at(stand)
+            for arm in arms:
+                before, grasp, lifted = side_pickup(there.senses, target, at, None,
+                                                    lambda pose: gripper_reach(there, arm, pose).success)
+                problem = self._cannot_take(there, arm, target, [(f"the way to the {target.name}", before),
+                                                                 (f"the {target.name}", grasp),
+                                                                 (f"the {target.name} lifted", lifted)])
+                if problem is None:
+                    put = pin.SE3(grasp.rotation, grasp.translation + (moved.translation - at.translation))
+                    over = pin.SE3(put.rotation, put.translation + np.array([0.0, 0.0, LIFT_M]))
+                    _, problem = reach_each(there, arm, [("over where it goes", over), ("where it goes", put)])
+                if problem is None:
+                    return arm, stand
+                why = f"with the {arm} arm from {stand_value(stand).xy}: {problem}"
         return why
 
-    def _search(self, ask: PourAsk, candidates: list[np.ndarray], points: list[np.ndarray], moving: bool,
+    def _search(self, state: PlanningState, ask: PourAsk, candidates: list[np.ndarray], points: list[np.ndarray], moving: bool,
                 taken_at: np.ndarray | None) -> tuple[list[str] | None, tuple | None]:
         """Choose (write) a place, arm and side: here first, then the other ``candidates``, then
         two places. (None, None) when written; else why not from here, and the nearest other
@@ -570,10 +277,9 @@ class ResolvePour(ResolverLeaf):
         here_reasons: list[str] = []
         nearest: tuple | None = None
         for k, stand in enumerate(candidates):
-            if k > 0 and not within_reach(self, stand, points):
+            if k > 0 and not within_reach(state, stand, points):
                 continue
-            with standing_at(self, stand):
-                found, reasons = self._sides(ask)
+            found, reasons = self._sides(state.standing_at(stand), ask)
             if k == 0:
                 here_reasons = reasons
             elif nearest is None:
@@ -582,7 +288,7 @@ class ResolvePour(ResolverLeaf):
                 self._write_stands(stand, stand if taken_at is None else taken_at, k > 0)
                 return None, None
         if moving and ask.holder is None:
-            two = self._two_places(ask, points)
+            two = self._two_places(state, ask, points)
             if two is not None:
                 self._write_stands(*two, True)
                 return None, None
@@ -596,7 +302,7 @@ class ResolvePour(ResolverLeaf):
             if not np.allclose(stand, source_stand):
                 self.feedback_message += f" (the {self.value('source')} taken at {stand_value(source_stand).xy})"
 
-    def _two_places(self, ask: PourAsk, points: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray] | None:
+    def _two_places(self, state: PlanningState, ask: PourAsk, points: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray] | None:
         """No one place has source and target in reach: a place to pour from (the nearest
         first, of those with the target in reach) and, for each side of the target, a place
         to take the source at with the same arm: the nearest from which it can be taken, lifted,
@@ -604,16 +310,16 @@ class ResolvePour(ResolverLeaf):
         None when there are no two such places."""
         where, at = points
         sides = [ask.side] if ask.side != "auto" else [s for s in SIDES if s != ask.avoided]
-        takes = [t for t in stand_candidates(self, [where])
-                 if within_reach(self, t, [where]) and self._takes(ask.arms, ask.source, t)]
+        takes = [t for t in stand_candidates(state, [where])
+                 if within_reach(state, t, [where]) and self._takes(state, ask.arms, ask.source, t)]
         # the target nearest a shoulder first: the nearest to the robot along a long edge may
         # all have it at the end of the arm's reach
-        pours = sorted((p for p in stand_candidates(self, [at])[1:] if within_reach(self, p, [at])),
-                       key=lambda p: from_shoulders(self, p, at))
+        pours = sorted((p for p in stand_candidates(state, [at])[1:] if within_reach(state, p, [at])),
+                       key=lambda p: from_shoulders(state, p, at))
         for stand in pours[:POUR_PLACES_TRIED]:
             for candidate in sides:
-                with standing_at(self, stand):
-                    direction = _direction(self.context.world, candidate, self.context.world.detect(ask.target.name))
+                there = state.standing_at(stand)
+                direction = side_direction(there.senses, candidate, there.senses.detect(ask.target.name))
 
                 def away(take: np.ndarray) -> bool:
                     """Whether a grasp from there may be away from the target (see side_pickup),
@@ -626,26 +332,25 @@ class ResolvePour(ResolverLeaf):
                     return cosine > math.cos(math.radians(AWAY_GRASP_MAX_TURN_DEG))
 
                 for take in [t for t in takes if away(t)][:TAKE_PLACES_TRIED]:
-                    with standing_at(self, stand):
-                        found, _ = self._sides(dataclasses.replace(ask, side=candidate, avoided=None, holder=None),
-                                               grasp_from=take)
+                    found, _ = self._sides(state.standing_at(stand),
+                                           dataclasses.replace(ask, side=candidate, avoided=None, holder=None),
+                                           grasp_from=take)
                     if found:
                         return stand, take
         return None
 
-    def _takes(self, arms: list[str], source: Any, stand: np.ndarray) -> bool:
+    def _takes(self, state: PlanningState, arms: list[str], source: Any, stand: np.ndarray) -> bool:
         """Whether one of ``arms`` takes the source from the side, lifts it and comes back,
         standing at ``stand``."""
-        with standing_at(self, stand):
-            world = self.context.world
-            poses = side_pickup(world, source, world.detect(source.name))
-            return any(all(gripper_reach(self, arm, p).success for p in poses) for arm in arms)
+        there = state.standing_at(stand)
+        poses = side_pickup(there.senses, source, there.senses.detect(source.name))
+        return any(all(gripper_reach(there, arm, p).success for p in poses) for arm in arms)
 
-    def _sides(self, ask: PourAsk, grasp_from: np.ndarray | None = None) -> tuple[bool, list[str]]:
+    def _sides(self, state: PlanningState, ask: PourAsk, grasp_from: np.ndarray | None = None) -> tuple[bool, list[str]]:
         """Choose (write) the first arm and side that work from where the robot (as it sees
         itself) stands (the source taken standing at ``grasp_from``, when given); else False
         and why not."""
-        world = self.context.world
+        world = state.senses
         arms, side, avoided, source, target = ask.arms, ask.side, ask.avoided, ask.source, ask.target
         angle, holder = ask.angle, ask.holder
         reasons = []
@@ -653,9 +358,9 @@ class ResolvePour(ResolverLeaf):
             order = [side] if side != "auto" else [arm, "front", "back", "left" if arm == "right" else "right"]
             order = [c for c in order if c != avoided]
             for candidate in order:
-                problem = self._unreachable(arm, source, target, candidate, math.radians(angle), grasp_from)
+                problem = self._unreachable(state, arm, source, target, candidate, math.radians(angle), grasp_from)
                 if problem is None:
-                    direction = _direction(world, candidate, world.detect(target.name))
+                    direction = side_direction(world, candidate, world.detect(target.name))
                     self.write("pour_arm", arm)
                     self.write("held", holder is not None)
                     self.write("pour", PourPlan(
@@ -670,15 +375,15 @@ class ResolvePour(ResolverLeaf):
                 reasons.append(f"{candidate} side with the {arm} arm: {problem}")
         return False, reasons
 
-    def _unreachable(self, arm: str, source: Any, target: Any, side: str, angle: float,
+    def _unreachable(self, state: PlanningState, arm: str, source: Any, target: Any, side: str, angle: float,
                      grasp_from: np.ndarray | None = None) -> str | None:
         """Why ``arm`` cannot pour from ``side`` (None: every key pose is reachable): the
         source's grasp, the way to it and its lift (from ``grasp_from``, when given), the tilt-approach
         and the tilt's poses, the source held as it was taken."""
-        world = self.context.world
-        direction = _direction(world, side, world.detect(target.name))
+        world = state.senses
+        direction = side_direction(world, side, world.detect(target.name))
         held = world.holding(arm) == source.name
-        source_pose = held_pose(self, arm) if held else world.detect(source.name)
+        source_pose = held_pose(state, arm) if held else world.detect(source.name)
         # taken elsewhere, the source comes here in the hand as the base carries it: the grasp
         # there is turned as the base turns on the way (so is the way it must point to pour)
         carried = pin.SE3.Identity()
@@ -689,19 +394,19 @@ class ResolvePour(ResolverLeaf):
         away = self._take_direction if beside_target(source, target, direction) else None
         takes = []
         if not held:
-            with standing_at(self, grasp_from) if grasp_from is not None else contextlib.nullcontext():
-                before, grasp, lifted = side_pickup(self.context.world, source, source_pose, away,
-                                                    lambda pose: gripper_reach(self, arm, pose).success)
-                taking = [("the way to the source", before), ("the source", grasp), ("the source lifted", lifted)]
-                if grasp_from is not None:  # checked from there, now
-                    problem = self._cannot_take(arm, source, taking)
-                    if problem is not None:
-                        return problem
-                else:  # checked from here, once the grasp is known to keep the fingers clear
-                    takes = taking
+            taker = state.standing_at(grasp_from) if grasp_from is not None else state
+            before, grasp, lifted = side_pickup(taker.senses, source, source_pose, away,
+                                                lambda pose: gripper_reach(taker, arm, pose).success)
+            taking = [("the way to the source", before), ("the source", grasp), ("the source lifted", lifted)]
+            if grasp_from is not None:  # checked from there, now
+                problem = self._cannot_take(taker, arm, source, taking)
+                if problem is not None:
+                    return problem
+            else:  # checked from here, once the grasp is known to keep the fingers clear
+                takes = taking
             grasp, source_pose = carried * grasp, carried * source_pose
         if held:
-            grasp = frame_pose(self, PR2_GRIPPER_FRAMES[arm])
+            grasp = state.frame_pose(PR2_GRIPPER_FRAMES[arm])
         self._turn_deg = 0.0
         if beside_target(source, target, direction) and not fingers_clear(grasp, direction):
             # a finger or the palm would come between the cups: the hand turns the source about
@@ -724,24 +429,24 @@ class ResolvePour(ResolverLeaf):
                   ("the tilt-approach pose", start * lip_in_gripper.inverse())]
         checks += [(f"the pose of '{what}'", pose * lip_in_gripper.inverse()) for what, pose, _ in turns]
         if takes:
-            problem = self._cannot_take(arm, source, takes)
+            problem = self._cannot_take(state, arm, source, takes)
             if problem is not None:
                 return problem
-        reached, problem = reach_each(self, arm, checks)
+        reached, problem = reach_each(state, arm, checks)
         if problem is not None:
             return problem
         in_gripper = None if held else grasp.actInv(source_pose)
-        clash, above_at = self._clash(arm, source, in_gripper, reached)
+        clash, above_at = self._clash(state, arm, source, in_gripper, reached)
         if clash is not None:
             return clash
         self._above_joints = above_at[self.robot.joint_mask(PR2_ARM_JOINTS[arm])]
         if not self._must_empty:
             return None
-        short = self._cannot_empty(arm, source, in_gripper, lip_in_gripper, start, turns, direction, above_at)
+        short = self._cannot_empty(state, arm, source, in_gripper, lip_in_gripper, start, turns, direction, above_at)
         self._tips_short = self._tips_short or short is not None
         return short
 
-    def _cannot_empty(self, arm: str, source: Any, in_gripper: pin.SE3 | None, lip_in_gripper: pin.SE3,
+    def _cannot_empty(self, state: PlanningState, arm: str, source: Any, in_gripper: pin.SE3 | None, lip_in_gripper: pin.SE3,
                       start: pin.SE3, turns: list[tuple], direction: np.ndarray, above_at: np.ndarray) -> str | None:
         """Why the arm could not tip the source as far as its shape needs to empty it about
         its lip (None: it can), going the way `approach` and `tilt` go: from the arm's joints over
@@ -751,13 +456,13 @@ class ResolvePour(ResolverLeaf):
         can end at a joint limit where another configuration of the same pose would not."""
         robot, frame = self.robot, f"{arm}_planned_lip"
         robot.add_tool_frame(frame, PR2_GRIPPER_FRAMES[arm], lip_in_gripper)
-        base = self.context.world.base
+        base = state.senses.base
         mask = robot.joint_mask(PR2_ARM_JOINTS[arm])
         emptied = tilted(turns[-1][1], direction, math.radians(self._extra_deg))
         lines = pour_lines(start, [(pose, speeds) for _, pose, speeds in turns], emptied)
         over = pin.SE3(start.rotation, start.translation + np.array([0.0, 0.0, ABOVE_TILT_APPROACH_M])) \
             * lip_in_gripper.inverse()
-        with self._rehearsal(arm, source, in_gripper) as rehearsal:
+        with self._rehearsal(state, arm, source, in_gripper) as rehearsal:
             # from the configuration rehearsed, else from a few others over the same pose
             positions, first = rehearsal.going_on(
                 arm, over, above_at, lambda q, avoid: follow(robot, q, frame, base, lines, mask, avoid),
@@ -768,15 +473,15 @@ class ResolvePour(ResolverLeaf):
         return (f"cannot tip the {source.name} {self._extra_deg:.0f} deg past the pour's angle to empty "
                 f"it ({first.reason})")
 
-    def _cannot_take(self, arm: str, source: Any, taking: list[tuple[str, pin.SE3]]) -> str | None:
+    def _cannot_take(self, state: PlanningState, arm: str, source: Any, taking: list[tuple[str, pin.SE3]]) -> str | None:
         """Why ``arm`` cannot take the source from where the robot (as it sees itself) stands:
         the way to it, the grasp and the lift, each reached, and each clear of everything from
         the one before (the fingers may touch the source); None: it can."""
-        reached, problem = reach_each(self, arm, taking)
+        reached, problem = reach_each(state, arm, taking)
         if problem is not None:
             return problem
-        with Rehearsal(self, {}, {}, {(f"{arm} gripper", source.name): TOUCH}) as rehearsal:
-            start = previous = self.context.world.joint_positions()
+        with Rehearsal(state, {}, {}, {(f"{arm} gripper", source.name): TOUCH}) as rehearsal:
+            start = previous = state.senses.joint_positions()
             way_in = None
             for k, (what, pose, found) in enumerate(reached):
                 previous, hit = rehearsal.settle(arm, pose, found, previous)
@@ -788,15 +493,15 @@ class ResolvePour(ResolverLeaf):
                 if hit is not None:
                     return f"on the way to the source: {hit.describe('would be')}"
                 way_in = previous if k == 0 else way_in
-            return self._cannot_go_in(arm, rehearsal, way_in, taking[0][1], taking[1][1])
+            return self._cannot_go_in(state, arm, rehearsal, way_in, taking[0][1], taking[1][1])
 
-    def _cannot_go_in(self, arm: str, rehearsal: Rehearsal, way_in: np.ndarray, before: pin.SE3,
+    def _cannot_go_in(self, state: PlanningState, arm: str, rehearsal: Rehearsal, way_in: np.ndarray, before: pin.SE3,
                       grasp: pin.SE3) -> str | None:
         """Why the gripper cannot go straight from ``before`` in to the ``grasp``, as pick_up
         goes (None: it can, and ``_take_joints`` is the arm's configuration at ``before`` it
         goes from): from ``way_in`` (as rehearsed), else from a few other configurations over
         the same pose (:meth:`Rehearsal.going_on`)."""
-        robot, base = self.robot, self.context.world.base
+        robot, base = self.robot, state.senses.base
         mask = robot.joint_mask(PR2_ARM_JOINTS[arm])
         line = [(grasp, {**SPEED, "path_tolerance_m": PATH_TOLERANCE_M})]
 
@@ -809,13 +514,13 @@ class ResolvePour(ResolverLeaf):
             return None
         return f"cannot go straight in to the source's grasp ({first.reason if first else 'no clear arm configuration'})"
 
-    def _clash(self, arm: str, source: Any, in_gripper: pin.SE3 | None, reached: list[tuple]
+    def _clash(self, state: PlanningState, arm: str, source: Any, in_gripper: pin.SE3 | None, reached: list[tuple]
                ) -> tuple[str | None, np.ndarray | None]:
         """Why the arm would collide bringing the source (held at ``in_gripper`` once taken;
         None: held already) over the target and tilting it, each pose from the one before
         (None: clear), and the arm's joints at the first pose (over the tilt-approach)."""
-        world = self.context.world
-        with self._rehearsal(arm, source, in_gripper) as rehearsal:
+        world = state.senses
+        with self._rehearsal(state, arm, source, in_gripper) as rehearsal:
             previous = world.joint_positions()
             settled = []
             for what, target_pose, found in reached:
@@ -825,12 +530,12 @@ class ResolvePour(ResolverLeaf):
                 settled.append(previous)
         return None, settled[0]
 
-    def _rehearsal(self, arm: str, source: Any, in_gripper: pin.SE3 | None) -> Rehearsal:
+    def _rehearsal(self, state: PlanningState, arm: str, source: Any, in_gripper: pin.SE3 | None) -> Rehearsal:
         """The scene as the pour makes it: ``arm`` holding the source at ``in_gripper`` (None:
         it holds it already), its fingers on it."""
         held = {} if in_gripper is None else {arm: (source.name, in_gripper)}
         fingers = {} if in_gripper is None else {arm: 2 * float(source.half[0])}
-        return Rehearsal(self, held, fingers, {(f"{arm} gripper", source.name): TOUCH})
+        return Rehearsal(state, held, fingers, {(f"{arm} gripper", source.name): TOUCH})
 
 
 class Tilt(MotionLeaf):
@@ -862,17 +567,17 @@ class Tilt(MotionLeaf):
         self._feel = self._scale = self._upright_z = self.trace_data = None
         if not self.robot.has_frame(frame) or world.holding(arm) != plan.source:
             raise NodeFailure(f"the {arm} gripper does not hold the {plan.source} at a tilt-approach")
-        source, target = scene_object(self, plan.source), scene_object(self, plan.target)
+        source, target = scene_object(self.state, plan.source), scene_object(self.state, plan.target)
         direction = np.array(plan.direction)
         # look before tipping: the lip must be where the target, as seen now, wants it
-        upright = held_pose(self, arm).rotation
+        upright = held_pose(self.state, arm).rotation
         wanted = lip_pose(world, source, target, direction, upright).translation
         off = float(norm(wanted - self.frame_pose(frame).translation))
         if off > TARGET_TOLERANCE_M:
             raise NodeFailure(f"the {target.name} is not where the {source.name} was brought: {off * 1000:.0f} mm off")
         flow_deg = float(plan.angle_deg)
         self._most_deg = max(flow_deg, float(plan.max_angle_deg))
-        self._arm, self._frame, self._direction, self._source = arm, frame, direction, source
+        self._arm, self._frame, self.side_direction, self._source = arm, frame, direction, source
         self._upright_z = self.frame_pose(frame).rotation[:, 2].copy()
         contents = source.knowledge.contents
         self._scale = WristScale(lambda: world.wrist_force(arm), lambda: world.time, source.knowledge.mass,
@@ -930,7 +635,7 @@ class Tilt(MotionLeaf):
     def _about_lip(self, deg: float, what: str, speeds: dict, until: Any = None, then: Any = None) -> Segment:
         """``deg`` further (or back, negative) about the lip from where the source is now, as a
         straight line at ``speeds``; where no such line exists, nothing to move (held where it is)."""
-        line = self.line_to(self._arm, self._frame, tilted(self.frame_pose(self._frame), self._direction,
+        line = self.line_to(self._arm, self._frame, tilted(self.frame_pose(self._frame), self.side_direction,
                                                            math.radians(deg)), what, **speeds)
 
         def plan(positions: np.ndarray) -> Any:
@@ -953,10 +658,10 @@ class Tilt(MotionLeaf):
             self._stop_tipping("as far as its shape lets it" if not feel.empty() else "")
             return None
         feel.mark()
-        arm, frame, direction = self._arm, self._frame, self._direction
+        arm, frame, direction = self._arm, self._frame, self.side_direction
 
         def plan(positions: np.ndarray) -> Any:
-            here = frame_pose(self, frame, positions)
+            here = self.state.frame_pose(frame, positions)
             now = self.tipped_deg()
             reason = ""
             # as far as the arm tips it: the most first, then a little less at a time
@@ -1073,11 +778,11 @@ class TiltBack(MotionLeaf):
         world, arm = self.world, self.value("arm")
         plan = self.value("pour")
         frame = lip_frame(arm)
-        source, target = scene_object(self, plan.source), scene_object(self, plan.target)
+        source, target = scene_object(self.state, plan.source), scene_object(self.state, plan.target)
         direction, angle = np.array(plan.direction), math.radians(plan.angle_deg)
         # upright from as far as the tilt tipped it
         tipped = math.radians(self.memory.tipped_deg.get(arm, plan.angle_deg))
-        upright = tilted(held_pose(self, arm), direction, -tipped).rotation
+        upright = tilted(held_pose(self.state, arm), direction, -tipped).rotation
         turns = untilt_waypoints(world, source, target, direction, angle, upright)
         # back about the lip when that motion exists; else any way upright (what is left in the
         # source is little by now, and it is measured either way)
@@ -1088,7 +793,7 @@ class TiltBack(MotionLeaf):
             # end of the reach the pose worked out again from the hand may be a fraction of a
             # millimetre beyond it
             what, _, speeds = turns[-1]
-            there = frame_pose(self, frame, began)
+            there = self.state.frame_pose(frame, began)
             segments[-1] = Segment(what, first_that_plans([self.line_or_move(arm, frame, there, what, **speeds),
                                                            self._back_to(arm, frame, there, began, what)]))
         return segments
@@ -1129,7 +834,7 @@ class CheckPour(Leaf):
 
     def update(self) -> Status:
         world = self.context.world
-        source, target = scene_object(self, self.value("source")), scene_object(self, self.value("target"))
+        source, target = scene_object(self.state, self.value("source")), scene_object(self.state, self.value("target"))
         plan = self.value("pour")
         counts = plan.beads if isinstance(plan, PourPlan) else None
         if counts is None:
@@ -1169,12 +874,12 @@ def tilt_approach_segments(leaf: Leaf) -> list[Segment]:
     plan = leaf.value("pour")
     if plan is None:
         raise NodeFailure("approach to tilt_approach needs `pour`")
-    source = scene_object(leaf, plan.source)
-    target = scene_object(leaf, leaf.value("object"))
+    source = scene_object(leaf.state, plan.source)
+    target = scene_object(leaf.state, leaf.value("object"))
     if world.holding(arm) != source.name:
         raise NodeFailure(f"the {arm} gripper does not hold the {source.name}")
     direction = np.array(plan.direction)
-    upright = held_pose(leaf, arm).rotation
+    upright = held_pose(leaf.state, arm).rotation
     if plan.turn_deg:
         # turned in the hand on the way so that the gripper points where it pours
         upright = matmul(pin.rpy.rpyToMatrix(0.0, 0.0, pour_turn(leaf.frame_pose(leaf.gripper(arm)), direction)), upright)

@@ -1,5 +1,5 @@
-"""The torso's height: ``move_torso`` raises or lowers it, and :func:`torso_at` lets a resolver
-see the robot with it at another height (a what-if, like ``standing_at`` for the base).
+"""The torso's height: ``move_torso`` raises or lowers it (a resolver sees the robot with it at
+another height through ``PlanningState.with_torso_at``, a what-if like ``standing_at``).
 
 A PR2 pouring into a cup on a worktop tips the cup with its arm raised high and its wrist at
 the end of its flex: the last 30 degrees that empty the cup are out of its reach at the
@@ -10,7 +10,6 @@ tree raises it only when a resolver says a task needs it.
 
 from __future__ import annotations
 
-from contextlib import contextmanager
 from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
@@ -19,49 +18,27 @@ from cutpour.kinematics import PR2_TORSO, joint_motion
 from cutpour.registry import Param
 
 from .motion import SPEED, MotionLeaf, NodeFailure, Segment
-from .standing import seeing
 
 if TYPE_CHECKING:
-    from cutpour.robot_interface import RobotInterface
+    from cutpour.kinematics import RobotModel
+    from cutpour.planning.state import PlanningState
+
     from .base import Leaf
 
-__all__ = ["MoveTorso", "torso_at", "torso_motion", "torso_height", "torso_top", "TORSO_LEAVES", "TORSO_TOLERANCE_M"]
+__all__ = ["MoveTorso", "torso_motion", "torso_height", "torso_top", "TORSO_LEAVES", "TORSO_TOLERANCE_M"]
 
 #: How near its goal the torso counts as there (m): the world follows its trajectory exactly.
 TORSO_TOLERANCE_M = 1e-4
 
 
-def torso_height(leaf: Leaf) -> float:
-    """The torso's height now, as the robot reads it back (m)."""
-    return float(leaf.world.joint_positions()[leaf.robot.joint_index(PR2_TORSO)])
+def torso_height(state: PlanningState) -> float:
+    """The torso's height, as the robot reads it back (m)."""
+    return float(state.joint_positions()[state.robot.joint_index(PR2_TORSO)])
 
 
-def torso_top(leaf: Leaf) -> float:
+def torso_top(robot: RobotModel) -> float:
     """The highest the torso goes (m, the robot model's limit)."""
-    return float(leaf.robot.upper[leaf.robot.joint_index(PR2_TORSO)])
-
-
-class _TorsoAt:
-    """The robot's senses as they would be with its torso at ``height`` (everything else as it
-    is): the joint states read back say so, and what is planned from them follows."""
-
-    def __init__(self, world: RobotInterface, index: int, height: float):
-        self._senses, self._index, self._height = world, index, height
-
-    def joint_positions(self) -> np.ndarray:
-        positions = self._senses.joint_positions()
-        positions[self._index] = self._height
-        return positions
-
-    def __getattr__(self, name: str) -> Any:
-        return getattr(self._senses, name)
-
-
-@contextmanager
-def torso_at(leaf: Leaf, height: float):
-    """Within it, ``leaf`` (and the helpers it calls) see the robot with its torso at ``height``."""
-    with seeing(leaf, _TorsoAt(leaf.context.world, leaf.robot.joint_index(PR2_TORSO), height)):
-        yield
+    return float(robot.upper[robot.joint_index(PR2_TORSO)])
 
 
 class MoveTorso(MotionLeaf):
@@ -80,7 +57,7 @@ class MoveTorso(MotionLeaf):
         except (TypeError, ValueError):
             raise NodeFailure(f"a torso height is a number of metres, not {value!r}") from None
         _within_limits(self, height)
-        now = torso_height(self)
+        now = torso_height(self.state)
         if abs(height - now) <= TORSO_TOLERANCE_M:
             self.done = f"the torso at {now:.2f} m already"
             return []
@@ -107,7 +84,7 @@ def torso_motion(leaf: Leaf, height: Callable[[float], float]) -> Callable[[np.n
 
 def _within_limits(leaf: Leaf, height: float, now: float | None = None) -> None:
     """A NodeFailure when the torso cannot go to ``height`` (m; from ``now``, when given)."""
-    low, top = float(leaf.robot.lower[leaf.robot.joint_index(PR2_TORSO)]), torso_top(leaf)
+    low, top = float(leaf.robot.lower[leaf.robot.joint_index(PR2_TORSO)]), torso_top(leaf.robot)
     if not low - TORSO_TOLERANCE_M <= height <= top + TORSO_TOLERANCE_M:
         start = "" if now is None else f"from {now:.3f} m "
         raise NodeFailure(f"the torso goes from {low:.2f} m to {top:.2f} m, not {start}to {height:.3f} m")

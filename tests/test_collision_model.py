@@ -199,8 +199,8 @@ def test_proximity_words() -> None:
 def test_a_line_the_counter_holds_back_says_what_held_it(pr2) -> None:
     """The IK of a straight line into the counter stops at the margin: the failure names the
     pair that held it there, not only the millimetres left; one that nothing held names none."""
-    from cutpour.nodes.collisions import Guard
-    from cutpour.nodes.motion import held_back
+    from cutpour.planning.arm import held_back
+    from cutpour.planning.scene import Guard
 
     scene, mask, start, frame, reach = _line_into_the_counter(pr2)
     guard = Guard(scene, Allowance(), mask)

@@ -21,7 +21,7 @@ from cutpour.world.containers import container_pieces
 from cutpour.world.scene import World
 from cutpour.planning.pour_feel import GRAVITY_M_S2, PourFeel, WristScale
 from cutpour.planning.pour_shape import emptying_angle_deg, flow_angle_deg
-from cutpour.nodes.pouring import RIM_MARGIN_M, _direction, lip_pose, tilt_waypoints
+from cutpour.planning.pour_geometry import RIM_MARGIN_M, lip_pose, side_direction, tilt_waypoints
 from shared_runs import by_scenario, scenario_run, sweep_pour
 
 BOTTLE = Container(radius=0.036, height=0.13, wall=0.003, neck=Neck(radius=0.014, height=0.051, shoulder=0.04))
@@ -59,7 +59,7 @@ def test_a_bottle_over_the_cup_turns_level_comes_down_then_pours_and_a_cup_just_
             thing = world.objects[source]
             contents = thing.knowledge.contents
             angle = math.radians(flow_angle_deg(thing.knowledge, contents.particles, contents.radius))
-            direction = _direction(world, "right", world.object_pose("cup2"))
+            direction = side_direction(world, "right", world.object_pose("cup2"))
             upright = lip_pose(world, thing, target, direction, world.object_pose(source).rotation)
             turns = tilt_waypoints(world, thing, target, direction, angle, upright, world.object_pose(source).rotation)
             assert [what for what, _, _ in turns] == expected
@@ -347,34 +347,27 @@ def test_a_motion_may_not_tip_a_held_cup_with_beads_in_it(beads: int, pours: boo
     """A joint move between two upright poses can swing the gripper through anything: one that
     turns a cup with beads in it 69 degrees is refused, saying so (a path_to then looks for a
     straight way instead); an empty cup may be turned, and a pour's tilt tips it on purpose."""
-    from types import SimpleNamespace
-
     import pinocchio as pin
 
     from cutpour.kinematics import RobotModel
     from cutpour.kinematics.robot import PR2_GRIPPER_FRAMES
-    from cutpour.nodes.base import HeldThing, Memory
-    from cutpour.nodes.motion import CARRY_TILT_MAX_DEG, MotionLeaf
-
-    class Leaf(MotionLeaf):
-        NODE_TYPE = "test_motion"
-        TIPS_CONTENTS = pours
+    from cutpour.planning.arm import CARRY_TILT_MAX_DEG, Carrying
+    from cutpour.planning.state import HeldThing, Memory, PlanningState
 
     robot = RobotModel.pr2()
     start = robot.parked(robot.neutral())
     gripper = robot.frame_pose(start, PR2_GRIPPER_FRAMES["left"])
     memory = Memory(grasps={"left": HeldThing("cup1", pin.SE3(gripper.rotation.T, np.zeros(3)))})  # upright now
-    leaf = Leaf("move", {})
-    leaf.context = SimpleNamespace(world=_Holding(beads), robot=robot, memory=memory)
+    carrying = Carrying(PlanningState(robot, _Holding(beads), memory), pours=pours)
     end = start.copy()
     end[robot.joint_index("l_wrist_flex_joint")] += 1.2  # rad: 69 degrees
     path = np.linspace(start, end, 30)
-    problem = leaf.tipping(path)
+    problem = carrying.tipping(path)
     assert (problem is not None) == refused, problem
     if refused:
         assert re.fullmatch(rf"it would tip the cup1 69 deg with 30 beads in it \(at most {CARRY_TILT_MAX_DEG:.0f} "
                             r"deg while carried\)", problem), problem
-    assert leaf.tipping(np.linspace(start, start, 5)) is None  # held still, upright
+    assert carrying.tipping(np.linspace(start, start, 5)) is None  # held still, upright
 
 
 @pytest.mark.parametrize("beads, pours, slowed", [(30, False, True), (0, False, False), (30, True, False)])
@@ -384,26 +377,19 @@ def test_a_cup_with_beads_in_it_is_carried_no_faster_than_a_person_carries_one(b
     about at that speed throws its beads out (seed 21 of a pour sweep, case 55): with beads in
     it, the move is timed so that the cup goes no faster than CARRY_SPEED_MAX_M_S, through the
     same waypoints; an empty cup, or a pour's tilt, keeps its timing."""
-    from types import SimpleNamespace
-
     import pinocchio as pin
 
     from cutpour.kinematics import RobotModel
     from cutpour.kinematics.robot import PR2_GRIPPER_FRAMES
     from cutpour.kinematics.trajectory import joint_motion
-    from cutpour.nodes.base import HeldThing, Memory
-    from cutpour.nodes.motion import CARRY_SPEED_MAX_M_S, MotionLeaf
-
-    class Leaf(MotionLeaf):
-        NODE_TYPE = "test_motion"
-        TIPS_CONTENTS = pours
+    from cutpour.planning.arm import CARRY_SPEED_MAX_M_S, Carrying
+    from cutpour.planning.state import HeldThing, Memory, PlanningState
 
     robot = RobotModel.pr2()
     start = robot.parked(robot.neutral())
     in_gripper = pin.SE3(np.eye(3), np.array([0.0, 0.0, -0.05]))
     memory = Memory(grasps={"left": HeldThing("cup1", in_gripper)})
-    leaf = Leaf("move", {})
-    leaf.context = SimpleNamespace(world=_Holding(beads), robot=robot, memory=memory)
+    carrying = Carrying(PlanningState(robot, _Holding(beads), memory), pours=pours)
     end = start.copy()
     end[robot.joint_index("l_shoulder_pan_joint")] += 0.8
     end[robot.joint_index("l_elbow_flex_joint")] += 0.5
@@ -415,7 +401,7 @@ def test_a_cup_with_beads_in_it_is_carried_no_faster_than_a_person_carries_one(b
         return np.linalg.norm(np.diff(cup, axis=0), axis=1) / np.diff(trajectory.times)
 
     assert speeds(fast).max() > 2 * CARRY_SPEED_MAX_M_S  # the move as planned
-    timed = leaf.gently(fast)
+    timed = carrying.gently(fast)
     assert np.array_equal(timed.positions, fast.positions)
     if slowed:
         assert speeds(timed).max() <= CARRY_SPEED_MAX_M_S + 1e-9
@@ -430,7 +416,7 @@ def test_a_target_too_far_in_is_put_nearer_the_edge_before_the_pour(name: str) -
     in than a tilt reaches from anywhere along it: the robot first takes cup2 and puts it
     down upright 0.2 m in from the near edge (before it takes cup1, with nothing in it), then
     pours into it there."""
-    from cutpour.nodes.rearranging import NEARER_IN_M
+    from cutpour.planning.spots import NEARER_IN_M
 
     report, _, _, out = scenario_run(name)
     assert report.expect["passed"], (report.expect, report.failures)

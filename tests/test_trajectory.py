@@ -93,31 +93,29 @@ def test_a_jump_is_refused(pr2: RobotModel, above_board: np.ndarray) -> None:
 
 def test_a_line_on_which_a_joint_would_jump_is_tried_again_in_finer_steps(pr2: RobotModel,
                                                                            above_board: np.ndarray) -> None:
-    """A leaf's straight line whose steps are too coarse for a joint (near a singularity a joint
+    """The arm planner's straight line whose steps are too coarse for a joint (near a singularity a joint
     turns fast for a little of the line: a tilt of pour_sink case 123 of seed 7 stopped so) is
     planned again with steps LINE_REFINE times finer; one out of reach still fails, saying so."""
     from types import SimpleNamespace
 
-    from cutpour.nodes.motion import LINE_REFINE, MotionLeaf, NodeFailure
+    from cutpour.planning.arm import LINE_REFINE, ArmPlanner, Carrying
+    from cutpour.planning.failure import NodeFailure
+    from cutpour.planning.state import Memory, PlanningState
 
-    class Leaf(MotionLeaf):
-        NODE_TYPE = "test_line"
-
-    leaf = Leaf("line", {})
-    leaf.context = SimpleNamespace(world=SimpleNamespace(base=pin.SE3.Identity()), robot=pr2, memory=None)
+    state = PlanningState(pr2, SimpleNamespace(base=pin.SE3.Identity()), Memory())
+    planner = ArmPlanner(state, Carrying(state, pours=True))
     clear = SimpleNamespace(constraints=None, check=lambda q: SimpleNamespace(collision=None), allowed=None,
                             moving=None, scene=SimpleNamespace(proximities=lambda *args, **kwargs: []))
-    leaf.guard = lambda arm, contacts=None: clear
-    leaf._checks = {}  # as the leaf's initialise sets it
+    planner.guard = lambda arm, contacts=None: clear
     start = pr2.frame_pose(above_board, FRAME)
     goal = start * pin.SE3(pin.rpy.rpyToMatrix(math.radians(30), 0.0, 0.0), np.zeros(3))
     coarse = {"max_angular_step_rad": math.radians(40), "max_joint_step_rad": 0.2}
-    trajectory = leaf.line_to("right", FRAME, goal, "turn", **coarse).plan(above_board)
+    trajectory = planner.line("right", FRAME, goal, above_board, "turn", **coarse)
     assert len(trajectory.times) == 1 + math.ceil(30 / (40 / LINE_REFINE))
     assert pose_error(pr2.frame_pose(trajectory.final, FRAME), goal)[0] < 1e-3
     far = pin.SE3(start.rotation, start.translation + np.array([2.0, 0.0, 0.0]))
     with pytest.raises(NodeFailure, match="out of reach"):
-        leaf.line_to("right", FRAME, far, "reach", **coarse).plan(above_board)
+        planner.line("right", FRAME, far, above_board, "reach", **coarse)
 
 
 def test_both_grippers_move_together(pr2: RobotModel) -> None:

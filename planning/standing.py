@@ -1,5 +1,6 @@
 """Where to stand: base poses facing the worktop that holds what a task needs, nearest first,
-and a resolver's view of the world as it would be from one of them.
+and how far what a task needs is from the shoulders there; a resolver checks a place with
+``state.standing_at(pose)``, the robot's view as it would be from there.
 
 A resolver checks its key poses (a knife's grasp, the hold, the slices) from where the robot
 stands; when they are not all reachable it checks them from each candidate place along the
@@ -12,8 +13,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from contextlib import contextmanager
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
@@ -26,13 +26,12 @@ from cutpour.kinematics.base_planner import standable
 from cutpour.scene_checks import PR2_BASE_HALF_M, surface_outline
 from cutpour.kinematics.reproducible import norm
 
-from .collisions import planning_scene, surface_under
+from .scene import planning_scene, surface_under
 
 if TYPE_CHECKING:
-    from cutpour.robot_interface import RobotInterface
-    from .base import Leaf
+    from .state import PlanningState, Senses
 
-__all__ = ["from_shoulders", "from_the_nearest", "stand_candidates", "standing_at", "seeing", "stand_value", "here_pose", "within_reach", "SHOULDER_REACH_M", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M", "TURNED_TO"]
+__all__ = ["from_shoulders", "from_the_nearest", "stand_candidates", "stand_value", "here_pose", "within_reach", "SHOULDER_REACH_M", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M", "TURNED_TO"]
 
 #: How far outside a worktop's edge the base's centre stands (m): half the PR2's base and 2 cm
 #: (the base planner keeps 5 mm of the furniture, a drive ends within 1 cm of its goal).
@@ -50,7 +49,7 @@ TURNED_TO = {"right": math.pi / 2, "left": -math.pi / 2}
 TURNED_BACK_OFF_M = (0.0, 0.03, 0.06, 0.09, 0.12)
 
 
-def here_pose(world: RobotInterface) -> np.ndarray:
+def here_pose(world: Senses) -> np.ndarray:
     """Where the base stands: (x, y, yaw)."""
     base = world.base
     return np.array([base.translation[0], base.translation[1], math.atan2(base.rotation[1, 0], base.rotation[0, 0])])
@@ -61,7 +60,7 @@ def stand_value(pose: np.ndarray) -> Stand:
     return Stand.of(pose[0], pose[1], pose[2])
 
 
-def stand_candidates(leaf: Leaf, points: list[np.ndarray], side_to: tuple[str, ...] = ()) -> list[np.ndarray]:
+def stand_candidates(state: PlanningState, points: list[np.ndarray], side_to: tuple[str, ...] = ()) -> list[np.ndarray]:
     """Places to stand (x, y, yaw) to work at the worktop under the first of ``points``:
     where the robot stands now first, then along each edge of that worktop the base fits at
     (on the floor, clear of the other furniture), facing it, within STAND_SPAN_M of the
@@ -71,9 +70,9 @@ def stand_candidates(leaf: Leaf, points: list[np.ndarray], side_to: tuple[str, .
     arms as they are let it stand: that shoulder up to 0.24 m nearer the edge than facing it
     (0.15 m with the arms parked), for the arm to reach further in (to take a thing; a cut or
     a pour needs both arms, or the target in front of the robot)."""
-    here = here_pose(leaf.world)
-    kitchen = leaf.context.kitchen
-    surface = surface_under(leaf, pin.SE3(np.eye(3), np.asarray(points[0], dtype=float)))
+    here = state.here()
+    kitchen = state.kitchen
+    surface = surface_under(state, pin.SE3(np.eye(3), np.asarray(points[0], dtype=float)))
     if kitchen is None or surface is None:
         return [here]
     top = kitchen.surfaces[surface]
@@ -84,9 +83,9 @@ def stand_candidates(leaf: Leaf, points: list[np.ndarray], side_to: tuple[str, .
     room = box(kitchen.floor.x[0], kitchen.floor.y[0], kitchen.floor.x[1], kitchen.floor.y[1]) \
         if kitchen.floor is not None else None
     # where the base, the arms as they are, would come too near an object at the edge: no place
-    scene, _ = planning_scene(leaf)
+    scene, _ = planning_scene(state)
     floor = (*kitchen.floor.x, *kitchen.floor.y) if kitchen.floor is not None else None
-    free = standable(scene, leaf.world.joint_positions(), floor)
+    free = standable(scene, state.joint_positions(), floor)
 
     def fits(x: float, y: float, yaw: float) -> bool:
         square = affinity.rotate(box(x - PR2_BASE_HALF_M, y - PR2_BASE_HALF_M, x + PR2_BASE_HALF_M, y + PR2_BASE_HALF_M),
@@ -119,60 +118,27 @@ def stand_candidates(leaf: Leaf, points: list[np.ndarray], side_to: tuple[str, .
     return [here] + [pose for _, pose in found]
 
 
-class _Elsewhere:
-    """The robot's senses as they would be with its base at another pose (the arms as they
-    are): what a resolver checks a place to stand with."""
-
-    def __init__(self, world: RobotInterface, base: pin.SE3):
-        self._senses, self._base = world, base
-
-    @property
-    def base(self) -> pin.SE3:
-        return self._base
-
-    def __getattr__(self, name: str) -> Any:
-        return getattr(self._senses, name)
-
-
-@contextmanager
-def seeing(leaf: Leaf, view: Any):
-    """Within it, ``leaf`` (and the helpers it calls) sense the world through ``view``, a
-    wrapper of the senses they had (a resolver's what-if)."""
-    context = leaf.context
-    world = context.world
-    context.world = view
-    try:
-        yield
-    finally:
-        context.world = world
-
-
-def standing_at(leaf: Leaf, pose: np.ndarray):
-    """Within it, ``leaf`` (and the helpers it calls) see the world as from base ``pose``."""
-    return seeing(leaf, _Elsewhere(leaf.context.world, base_placement(pose)))
-
-
 #: How far (horizontally) from a shoulder the PR2's gripper reaches (m): a place to stand
 #: from which a needed point is further from both shoulders is not tried.
 SHOULDER_REACH_M = 0.85
 
 
-def within_reach(leaf: Leaf, stand: np.ndarray, points: list[np.ndarray], arm: str | None = None) -> bool:
+def within_reach(state: PlanningState, stand: np.ndarray, points: list[np.ndarray], arm: str | None = None) -> bool:
     """Whether every point is within SHOULDER_REACH_M of a shoulder (``arm``'s, when given),
     the base at ``stand``."""
-    return all(from_shoulders(leaf, stand, p, arm) <= SHOULDER_REACH_M for p in points)
+    return all(from_shoulders(state, stand, p, arm) <= SHOULDER_REACH_M for p in points)
 
 
-def from_shoulders(leaf: Leaf, stand: np.ndarray, point: np.ndarray, arm: str | None = None) -> float:
+def from_shoulders(state: PlanningState, stand: np.ndarray, point: np.ndarray, arm: str | None = None) -> float:
     """How far (horizontally, m) ``point`` is from the nearer shoulder (``arm``'s, when
     given), the base at ``stand``."""
     base = base_placement(stand)
-    shoulders = [(base * leaf.robot.frame_pose(leaf.world.joint_positions(), f"{side[0]}_shoulder_pan_link")).translation
+    shoulders = [(base * state.robot.frame_pose(state.joint_positions(), f"{side[0]}_shoulder_pan_link")).translation
                  for side in ((arm,) if arm else ("right", "left"))]
     return min(float(norm((point - s)[:2])) for s in shoulders)
 
 
-def from_the_nearest(leaf: Leaf, nearest: tuple[np.ndarray, list[str]] | None, candidates: list[np.ndarray],
+def from_the_nearest(state: PlanningState, nearest: tuple[np.ndarray, list[str]] | None, candidates: list[np.ndarray],
                      points: dict[str, np.ndarray]) -> str:
     """What a resolver says of the nearest other place it tried (its pose and why not there),
     or, when no place had everything within SHOULDER_REACH_M of a shoulder, how far the
@@ -182,7 +148,7 @@ def from_the_nearest(leaf: Leaf, nearest: tuple[np.ndarray, list[str]] | None, c
         return f" (from the nearest, [{x:.2f}, {y:.2f}]: " + "; ".join(reasons) + ")"
     best = None
     for stand in candidates[1:]:
-        far = max(((from_shoulders(leaf, stand, p), name) for name, p in points.items()), key=lambda d: d[0])
+        far = max(((from_shoulders(state, stand, p), name) for name, p in points.items()), key=lambda d: d[0])
         if best is None or far[0] < best[0][0]:
             best = (far, stand)
     if best is None:

@@ -27,14 +27,15 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pinocchio as pin
 
-from cutpour.geometry import is_slice_of
+from cutpour.geometry import furniture_boxes, is_slice_of
 from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, FrameTask, MotionError, solve_pose
 from cutpour.kinematics.robot import pr2_finger_angle
 from cutpour.kinematics.collision import TOUCH, Allowance, CollisionScene, PathCheck, Shape
 
+from .reach import REACH_TOLERANCE, held_now
+
 if TYPE_CHECKING:
-    from .base import Leaf
-    from cutpour.context import RunContext
+    from .state import PlanningState
 
 __all__ = ["Rehearsal", "clear_of_surface", "surface_height", "planning_scene", "allowance", "closing_on", "putting_down", "cutting", "Guard", "object_shape", "Contacts",
            "SURFACE_TOUCH_M", "BLADE_ABOVE_SURFACE_M"]
@@ -63,23 +64,21 @@ def object_shape(seen: Any) -> tuple[Shape, pin.SE3]:
     return Shape.box(seen.half), pin.SE3.Identity()
 
 
-def planning_scene(leaf: Leaf) -> tuple[CollisionScene, dict[str, pin.SE3]]:
+def planning_scene(state: PlanningState) -> tuple[CollisionScene, dict[str, pin.SE3]]:
     """The run's collision scene, brought up to date with what the robot senses and remembers,
     and where it places each object now (one detection each; a held one by its grasp)."""
-    from .motion import frame_pose, held_now
-
-    context = leaf.context
-    scene = context.collision_scene
+    cache = state.cache
+    scene = cache.scene
     if scene is None:
-        scene = context.collision_scene = CollisionScene(leaf.robot)
-    world = leaf.world
+        scene = cache.scene = CollisionScene(state.robot)
+    world = state.senses
     scene.set_base(world.base)
-    held = _held(leaf)
+    held = _held(state)
     obstacles = [(box.part_of if box.part_of != "walls" else "wall", Shape.box(box.half),
-                  pin.SE3(np.eye(3), np.array(box.center))) for box in _furniture(context)]
+                  pin.SE3(np.eye(3), np.array(box.center))) for box in _furniture(state)]
     poses: dict[str, pin.SE3] = {}
     for arm, name in held.items():
-        poses[name] = frame_pose(leaf, PR2_GRIPPER_FRAMES[arm]) * held_now(leaf, arm).in_gripper
+        poses[name] = state.frame_pose(PR2_GRIPPER_FRAMES[arm]) * held_now(state, arm).in_gripper
     for name in world.visible():
         if name in poses:
             continue
@@ -91,7 +90,7 @@ def planning_scene(leaf: Leaf) -> tuple[CollisionScene, dict[str, pin.SE3]]:
         scene.set_fingers(arm, pr2_finger_angle(world.gripper_opening(arm)))
     for arm in _ARMS:
         if arm in held:
-            thing = leaf.memory.grasps[arm]
+            thing = state.grasps[arm]
             shape, placement = object_shape(world.perceive(thing.name))
             scene.hold(arm, thing.name, shape, thing.in_gripper * placement)
         else:
@@ -99,28 +98,26 @@ def planning_scene(leaf: Leaf) -> tuple[CollisionScene, dict[str, pin.SE3]]:
     return scene, poses
 
 
-def _held(leaf: Leaf) -> dict[str, str]:
+def _held(state: PlanningState) -> dict[str, str]:
     """What each gripper holds by the robot's own record of its grasps, where it still feels it."""
     out = {}
     for arm in _ARMS:
-        thing = leaf.memory.grasps.get(arm)
-        if thing is not None and leaf.world.holding(arm) == thing.name and leaf.world.perceive(thing.name):
+        thing = state.grasps.get(arm)
+        if thing is not None and state.senses.holding(arm) == thing.name and state.senses.perceive(thing.name):
             out[arm] = thing.name
     return out
 
 
-def _furniture(context: RunContext) -> list:
-    from cutpour.geometry import furniture_boxes
-
-    boxes = context.furniture
+def _furniture(state: PlanningState) -> list:
+    boxes = state.cache.furniture
     if boxes is None:
-        boxes = context.furniture = furniture_boxes(context.kitchen) if context.kitchen else []
+        boxes = state.cache.furniture = furniture_boxes(state.kitchen) if state.kitchen else []
     return boxes
 
 
-def surface_under(leaf: Leaf, pose: pin.SE3 | None) -> str | None:
+def surface_under(state: PlanningState, pose: pin.SE3 | None) -> str | None:
     """The surface of the map whose footprint holds ``pose`` (its world x, y)."""
-    kitchen = leaf.context.kitchen
+    kitchen = state.kitchen
     if kitchen is None or pose is None:
         return None
     position = pose.translation
@@ -130,13 +127,13 @@ def surface_under(leaf: Leaf, pose: pin.SE3 | None) -> str | None:
     return None
 
 
-def surface_height(leaf: Leaf, surface: str | None) -> float | None:
+def surface_height(state: PlanningState, surface: str | None) -> float | None:
     """The height of a surface's top in the map (m), None for no surface."""
-    kitchen = leaf.context.kitchen
+    kitchen = state.kitchen
     return None if surface is None or kitchen is None else float(kitchen.surfaces[surface].height)
 
 
-def clear_of_surface(leaf: Leaf, arm: str, grasp: pin.SE3, width: float, floor_z: float | None,
+def clear_of_surface(state: PlanningState, arm: str, grasp: pin.SE3, width: float, floor_z: float | None,
                      into: float = 0.0) -> pin.SE3:
     """``grasp`` (a gripper pose from above) raised as far as it takes for the fingers, closed
     on a ``width`` m wide object, to reach no lower than ``into`` m under the height
@@ -144,7 +141,7 @@ def clear_of_surface(leaf: Leaf, arm: str, grasp: pin.SE3, width: float, floor_z
     a thin knife is taken higher up its handle."""
     if floor_z is None:
         return grasp
-    scene = leaf.context.collision_scene or planning_scene(leaf)[0]
+    scene = state.cache.scene or planning_scene(state)[0]
     reach = scene.lowest_finger_point(arm, pr2_finger_angle(width))
     lowest = grasp.translation[2] + reach * grasp.rotation[2, 0]  # along the approach axis
     deficit = floor_z - into - lowest
@@ -158,31 +155,31 @@ def clear_of_surface(leaf: Leaf, arm: str, grasp: pin.SE3, width: float, floor_z
 GRASP_TIPS_INTO_M = 0.003
 
 
-#: Contacts a motion adds to the standing ones: a function of the leaf and of where the
+#: Contacts a motion adds to the standing ones: a function of the planning state and of where the
 #: objects are now (by name), giving floors by (body, obstacle).
 Contacts = Callable[[Any, dict[str, pin.SE3]], dict[tuple[str, str], float]]
 
 
-def allowance(leaf: Leaf, poses: dict[str, pin.SE3], extra: Contacts | None = None) -> Allowance:
+def allowance(state: PlanningState, poses: dict[str, pin.SE3], extra: Contacts | None = None) -> Allowance:
     """The contacts every motion may make now (see the module's rules), and ``extra`` ones."""
     floors: dict[tuple[str, str], float] = {}
-    for arm, name in _held(leaf).items():
+    for arm, name in _held(state).items():
         floors[(f"{arm} gripper", name)] = TOUCH
-        surface = surface_under(leaf, poses.get(name))
+        surface = surface_under(state, poses.get(name))
         if surface is not None:
             floors[(f"{arm} gripper", surface)] = SURFACE_TOUCH_M
             floors[(name, surface)] = SURFACE_TOUCH_M
     if extra is not None:
-        floors.update(extra(leaf, poses))
+        floors.update(extra(state, poses))
     return Allowance(floors)
 
 
 def closing_on(arm: str, name: str) -> Contacts:
     """The contacts of ``arm``'s fingers closing on object ``name``."""
 
-    def contacts(leaf: Leaf, poses: dict[str, pin.SE3]) -> dict[tuple[str, str], float]:
+    def contacts(state: PlanningState, poses: dict[str, pin.SE3]) -> dict[tuple[str, str], float]:
         floors = {(f"{arm} gripper", name): TOUCH}
-        surface = surface_under(leaf, poses.get(name))
+        surface = surface_under(state, poses.get(name))
         if surface is not None:
             floors[(f"{arm} gripper", surface)] = SURFACE_TOUCH_M
         return floors
@@ -193,7 +190,7 @@ def closing_on(arm: str, name: str) -> Contacts:
 def putting_down(arm: str, name: str, surface: str | None) -> Contacts:
     """The contacts of an object put down on ``surface`` (and of the fingers letting it go)."""
 
-    def contacts(leaf: Leaf, poses: dict[str, pin.SE3]) -> dict[tuple[str, str], float]:
+    def contacts(state: PlanningState, poses: dict[str, pin.SE3]) -> dict[tuple[str, str], float]:
         if surface is None:
             return {}
         return {(name, surface): SURFACE_TOUCH_M, (f"{arm} gripper", surface): SURFACE_TOUCH_M}
@@ -207,12 +204,12 @@ def cutting(knife: str, food: str) -> Contacts:
     holding the knife as a held object's may be (wherever the knife is when the motion is
     planned: one carried in from beside the worktop comes down to it)."""
 
-    def contacts(leaf: Leaf, poses: dict[str, pin.SE3]) -> dict[tuple[str, str], float]:
+    def contacts(state: PlanningState, poses: dict[str, pin.SE3]) -> dict[tuple[str, str], float]:
         floors = {(knife, piece): TOUCH for piece in poses if piece == food or is_slice_of(piece, food)}
-        surface = surface_under(leaf, poses.get(food))
+        surface = surface_under(state, poses.get(food))
         if surface is not None:
             floors[(knife, surface)] = BLADE_ABOVE_SURFACE_M
-            for arm, name in _held(leaf).items():
+            for arm, name in _held(state).items():
                 if name == knife:
                     floors[(f"{arm} gripper", surface)] = SURFACE_TOUCH_M
         return floors
@@ -228,15 +225,15 @@ class Guard:
         self.scene, self.allowed, self.moving = scene, allowed, moving
 
     @classmethod
-    def for_arms(cls, leaf: Leaf, arms: Iterable[str], extra: Contacts | None = None) -> "Guard":
-        mask = np.zeros(leaf.robot.nv, dtype=bool)
+    def for_arms(cls, state: PlanningState, arms: Iterable[str], extra: Contacts | None = None) -> "Guard":
+        mask = np.zeros(state.robot.nv, dtype=bool)
         for arm in arms:
-            mask |= leaf.robot.joint_mask(PR2_ARM_JOINTS[arm])
-        scene, poses = planning_scene(leaf)
-        allowed = allowance(leaf, poses, extra)
+            mask |= state.robot.joint_mask(PR2_ARM_JOINTS[arm])
+        scene, poses = planning_scene(state)
+        allowed = allowance(state, poses, extra)
         # a contact the robot is in already (something was moved into its fingers) may be left,
         # never deepened
-        stuck = scene.contacts_in(leaf.world.joint_positions(), allowed, mask)
+        stuck = scene.contacts_in(state.senses.joint_positions(), allowed, mask)
         return cls(scene, allowed.merged(stuck) if stuck else allowed, mask)
 
     def constraints(self, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
@@ -274,22 +271,22 @@ class Rehearsal:
     IK's distance constraints, as a motion would be.
     """
 
-    def __init__(self, leaf: Leaf, held: dict[str, tuple[str, pin.SE3]], fingers: dict[str, float],
+    def __init__(self, state: PlanningState, held: dict[str, tuple[str, pin.SE3]], fingers: dict[str, float],
                  floors: dict[tuple[str, str], float]):
-        self.leaf, self.held, self.fingers, self.allowed = leaf, held, fingers, Allowance(floors)
+        self.state, self.held, self.fingers, self.allowed = state, held, fingers, Allowance(floors)
 
     def __enter__(self) -> "Rehearsal":
-        self.scene, _ = planning_scene(self.leaf)
+        self.scene, _ = planning_scene(self.state)
         for arm, (name, in_gripper) in self.held.items():
             self.scene.remove_obstacle(name)
-            shape, placement = object_shape(self.leaf.world.perceive(name))
+            shape, placement = object_shape(self.state.senses.perceive(name))
             self.scene.hold(arm, name, shape, in_gripper * placement)
         for arm, width in self.fingers.items():
             self.scene.set_fingers(arm, pr2_finger_angle(width))
         return self
 
     def __exit__(self, *exc: Any) -> None:
-        planning_scene(self.leaf)  # the scene as the robot senses it again
+        planning_scene(self.state)  # the scene as the robot senses it again
 
     def clash(self, positions: np.ndarray) -> Any:
         """The deepest collision at ``positions`` (None: clear)."""
@@ -300,7 +297,7 @@ class Rehearsal:
         """The first collision along the straight joint move from ``start`` to ``end``, checked
         at ``samples`` configurations after the start (None: clear); a continuous joint turns
         the short way, as ``joint_motion`` turns it."""
-        end = self.leaf.robot.nearest_turn(end, start)
+        end = self.state.robot.nearest_turn(end, start)
         for f in np.linspace(0.0, 1.0, samples + 1)[1:]:
             hit = self.clash(start + f * (end - start))
             if hit is not None:
@@ -316,7 +313,7 @@ class Rehearsal:
         if again is not None:
             return again, None
         q = seed.copy()
-        mask = self.leaf.robot.joint_mask(PR2_ARM_JOINTS[arm])
+        mask = self.state.robot.joint_mask(PR2_ARM_JOINTS[arm])
         q[mask] = found[mask]
         hit = self.clash(q)
         return (q, None) if hit is None else (None, hit)
@@ -330,12 +327,10 @@ class Rehearsal:
         everything; (None, the first MotionError) when none. Near the end of the reach, or a
         singularity, the key poses each have an IK solution while no arm motion goes straight
         from one to the next, and one configuration's lines jump where another's do not."""
-        from .motion import REACH_TOLERANCE
-
-        robot = self.leaf.robot
+        robot = self.state.robot
         mask = robot.joint_mask(PR2_ARM_JOINTS[arm])
         avoid = Guard(self.scene, self.allowed, mask).constraints
-        task = FrameTask(PR2_GRIPPER_FRAMES[arm], self.leaf.world.base.actInv(over))
+        task = FrameTask(PR2_GRIPPER_FRAMES[arm], self.state.senses.base.actInv(over))
         rng = np.random.default_rng(seed)
         first = None
         for attempt in range(1 + restarts):
@@ -358,16 +353,14 @@ class Rehearsal:
         """Joint positions putting ``arm``'s gripper at ``target_world``, the rest as in ``seed``,
         clear of everything: solved from ``seed``, else kept off what it meets on the way, as a
         motion's IK is (None: neither is clear)."""
-        from .motion import REACH_TOLERANCE
-
-        leaf = self.leaf
-        mask = leaf.robot.joint_mask(PR2_ARM_JOINTS[arm])
-        task = FrameTask(PR2_GRIPPER_FRAMES[arm], leaf.world.base.actInv(target_world))
-        result = solve_pose(leaf.robot, [task], seed, active=mask, max_iterations=400, **REACH_TOLERANCE)
+        state = self.state
+        mask = state.robot.joint_mask(PR2_ARM_JOINTS[arm])
+        task = FrameTask(PR2_GRIPPER_FRAMES[arm], state.senses.base.actInv(target_world))
+        result = solve_pose(state.robot, [task], seed, active=mask, max_iterations=400, **REACH_TOLERANCE)
         if result.success and self.clash(result.positions) is None:
             return result.positions
         guard = Guard(self.scene, self.allowed, mask)
-        result = solve_pose(leaf.robot, [task], seed, active=mask, max_iterations=400, avoid=guard.constraints,
+        result = solve_pose(state.robot, [task], seed, active=mask, max_iterations=400, avoid=guard.constraints,
                             **REACH_TOLERANCE)
         if result.success and self.clash(result.positions) is None:
             return result.positions
@@ -375,8 +368,8 @@ class Rehearsal:
         # down into the worktop); the motion that gets there tries other arm configurations too
         rng = np.random.default_rng(REHEARSAL_SEED)
         for _ in range(REHEARSAL_RESTARTS):
-            start = np.where(mask, leaf.robot.random_positions(rng), seed)
-            result = solve_pose(leaf.robot, [task], start, active=mask, max_iterations=400, **REACH_TOLERANCE)
+            start = np.where(mask, state.robot.random_positions(rng), seed)
+            result = solve_pose(state.robot, [task], start, active=mask, max_iterations=400, **REACH_TOLERANCE)
             if result.success and self.clash(result.positions) is None:
                 return result.positions
         return None

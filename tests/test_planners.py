@@ -1,0 +1,180 @@
+"""The planners on their own (cutpour.planning), each on a scenario's planning state with no
+simulator: where to stand, where to take a thing from, the arm planner's ways, and what-ifs
+that leave the state they were made from as it was. Each test plans in milliseconds."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from cutpour.kinematics import PR2_GRIPPER_FRAMES, FrameTask, RobotModel, joint_motion
+from cutpour.planning.arm import VIA_HEIGHT_M, WAYS, ArmPlanner, Carrying, InFromTheSide, Move, OverTheTop
+from cutpour.planning.failure import NodeFailure
+from cutpour.planning.poses import down_pose, level_axes
+from cutpour.planning.standing import SHOULDER_REACH_M, STAND_OFF_M, from_shoulders, stand_candidates
+from cutpour.planning.state import PlanningState, scenario_state
+from cutpour.planning.take import where_to_take
+from cutpour.kinematics.reproducible import norm
+from cutpour.scenario import load_scenario
+
+FRAME = PR2_GRIPPER_FRAMES["right"]
+
+
+@pytest.fixture(scope="module")
+def robot() -> RobotModel:
+    return RobotModel.pr2()
+
+
+def _state(robot: RobotModel, name: str, kitchen_changes: dict | None = None, **at: list[float]) -> PlanningState:
+    """Scenario ``name``'s state as it begins, objects moved to ``at`` (name: [x, y]), the
+    island changed by ``kitchen_changes``."""
+    loaded = load_scenario(name)
+    objects = {key: placed.model_copy(update={"at": at[key]}) if key in at else placed
+               for key, placed in loaded.scenario.objects.items()}
+    kitchen = loaded.kitchen
+    if kitchen_changes:
+        surfaces = dict(kitchen.surfaces)
+        surfaces["island"] = surfaces["island"].model_copy(update=kitchen_changes)
+        kitchen = kitchen.model_copy(update={"surfaces": surfaces})
+    return scenario_state(loaded.scenario.model_copy(update={"objects": objects}), kitchen, loaded.knowledge, robot)
+
+
+# -- where to take a thing ------------------------------------------------------------------------
+
+
+def test_a_knife_in_reach_is_taken_from_where_the_robot_stands(robot) -> None:
+    state = _state(robot, "bread_island")
+    place = where_to_take(state, "right", state.senses.perceive("knife"))
+    assert place.here and np.allclose(place.stand, state.here())
+
+
+def test_a_knife_beyond_the_near_edge_s_reach_is_taken_from_the_far_edge(robot) -> None:
+    """The island is 0.9 m deep: a knife 0.52 m in from the edge the robot faces is out of the
+    right arm's reach there, within it from the far edge (facing it, the knife nearest)."""
+    state = _state(robot, "bread_island", knife=[-1.2, 1.25])
+    place = where_to_take(state, "right", state.senses.perceive("knife"))
+    x, y, yaw = place.stand
+    island = state.kitchen.surfaces["island"]
+    assert not place.here
+    assert x == pytest.approx(island.center[0] - island.size[0] / 2 - STAND_OFF_M) and yaw == pytest.approx(0.0)
+    assert from_shoulders(state, place.stand, state.senses.detect("knife").translation, "right") <= SHOULDER_REACH_M
+
+
+def test_a_knife_out_of_reach_from_everywhere_says_how_far_it_is_where_it_comes_closest(robot) -> None:
+    """On an island 1.7 m deep whose far side the room leaves no floor at, a knife in its
+    middle is out of reach from every place: the answer says so, before anything moves."""
+    state = _state(robot, "bread_island", {"size": (1.7, 2.2), "center": (-1.53, 0.9)}, knife=[-1.53, 0.9])
+    with pytest.raises(NodeFailure) as failure:
+        where_to_take(state, "right", state.senses.perceive("knife"))
+    words = str(failure.value)
+    assert words.startswith("the right arm cannot reach the way to the knife (")
+    assert "from no place to stand along the worktop (where it comes closest" in words
+    assert f"an arm reaches {SHOULDER_REACH_M:.2f} m)" in words
+
+
+def test_a_gripper_that_holds_something_takes_nothing_else(robot) -> None:
+    state = _state(robot, "bread_island")
+    state.senses.held = {"right": "bread"}
+    with pytest.raises(NodeFailure, match="the right gripper already holds the bread"):
+        where_to_take(state, "right", state.senses.perceive("knife"))
+
+
+# -- where to stand ---------------------------------------------------------------------------------
+
+
+def test_places_to_stand_are_here_first_then_facing_the_worktop_nearest_first(robot) -> None:
+    """Each place faces the island from STAND_OFF_M outside one of its edges, the nearest to
+    where the robot stands first."""
+    state = _state(robot, "pour_island")
+    points = [state.senses.detect(name).translation for name in ("cup1", "cup2")]
+    places = stand_candidates(state, points)
+    assert np.allclose(places[0], state.here()) and len(places) > 10
+    (cx, cy), (sx, sy) = state.kitchen.surfaces["island"].center, state.kitchen.surfaces["island"].size
+    edges = {0.0: (0, cx - sx / 2 - STAND_OFF_M), math.pi: (0, cx + sx / 2 + STAND_OFF_M),
+             math.pi / 2: (1, cy - sy / 2 - STAND_OFF_M), -math.pi / 2: (1, cy + sy / 2 + STAND_OFF_M)}
+    for place in places[1:]:
+        axis, line = next(edge for yaw, edge in edges.items() if abs(math.remainder(place[2] - yaw, 2 * math.pi)) < 1e-9)
+        assert place[axis] == pytest.approx(line)
+    distances = [float(norm(p[:2] - state.here()[:2])) for p in places[1:]]
+    assert distances == sorted(distances)
+
+
+def test_a_place_turned_side_on_is_offered_only_after_every_facing_one(robot) -> None:
+    """With an arm's side to the worktop a base stands nearer to reach further in: those places
+    come after every place facing it, which keep their order."""
+    state = _state(robot, "bread_island")
+    at = state.senses.detect("knife").translation
+    facing = stand_candidates(state, [at])
+    both = stand_candidates(state, [at], side_to=("right",))
+    assert len(both) > len(facing)
+    assert all(np.allclose(a, b) for a, b in zip(both, facing))
+    turned = [math.remainder(p[2] - f[2], 2 * math.pi) for p in both[len(facing):] for f in facing[1:]
+              if np.allclose(p[:2], f[:2], atol=0.15)]
+    assert turned and all(abs(abs(t) - math.pi / 2) < 1e-9 for t in turned)
+
+
+# -- the arm planner ----------------------------------------------------------------------------------
+
+
+def _across(robot: RobotModel, height_m: float) -> tuple[ArmPlanner, Move]:
+    """The right gripper, pointing down, from 0.25 m to the right of the robot's centre line to
+    0.1 m to the left of it, ``height_m`` over the island, the bread lying across the way."""
+    state = _state(robot, "bread_island", bread=[-0.8, 1.0])
+    planner = ArmPlanner(state, Carrying(state))
+    guard = planner.guard("right")
+    start_pose = down_pose(np.array([-0.8, 1.25, 0.9 + height_m]), np.array([1.0, 0.0, 0.0]))
+    goal_pose = down_pose(np.array([-0.8, 0.8, 0.9 + height_m]), np.array([1.0, 0.0, 0.0]))
+    start = planner.clear_solution("right", FrameTask(FRAME, planner.to_base(start_pose)), state.joint_positions(),
+                                   guard)
+    goal = planner.clear_solution("right", FrameTask(FRAME, planner.to_base(goal_pose)), start.positions, guard)
+    assert start.success and goal.success
+    return planner, Move("right", FRAME, goal_pose, start.positions, goal.positions, guard, "across", 0.8)
+
+
+def test_a_move_clear_in_joint_space_goes_straight_there(robot) -> None:
+    planner, move = _across(robot, 0.10)
+    trajectory = planner.path_to(move)
+    assert planner.way == "JointMove"
+    assert np.allclose(trajectory.positions[0], move.start) and np.allclose(trajectory.final, move.goal)
+    assert move.guard.check(trajectory.positions).collision is None
+
+
+def test_a_move_through_the_bread_goes_over_the_top_of_it(robot) -> None:
+    """5 cm over the island, the joint move and the straight line both pass through the bread
+    (10 cm high): the gripper goes up VIA_HEIGHT_M over the higher end, across and down, and
+    the collision check the planner made is kept for the leaf that runs it."""
+    planner, move = _across(robot, 0.05)
+    straight = joint_motion(robot, move.start, move.goal, velocity_scale=move.velocity_scale)
+    assert move.guard.check(straight.positions).collision is not None
+    trajectory = planner.path_to(move)
+    assert planner.way == "OverTheTop"
+    heights = [planner.frame_pose(FRAME, q).translation[2] for q in trajectory.positions]
+    assert max(heights) == pytest.approx(move.goal_world.translation[2] + VIA_HEIGHT_M, abs=2e-3)
+    assert move.guard.check(trajectory.positions).collision is None
+    assert planner.checks[id(trajectory)][0] is trajectory
+
+
+def test_the_ways_are_tried_in_order_and_those_from_the_side_only_when_asked(robot) -> None:
+    assert [type(way).__name__ for way in WAYS] == ["AlongTheLine", "OverTheTop", "InFromTheSide", "Swing", "Sampled"]
+    assert [way.sideways for way in WAYS] == [False, False, True, True, True]
+    planner, move = _across(robot, 0.05)
+    over = OverTheTop().routes(planner, move)
+    assert len(over) == 1 and len(over[0]) == 3
+    sides = InFromTheSide().routes(planner, move)
+    assert len(sides) == 4 * len(level_axes(move.goal_world))  # each axis both ways, straight or over
+    assert all(route[-1] is move.goal_world for route in sides)
+
+
+def test_a_what_if_leaves_the_state_it_was_made_from_as_it_was(robot) -> None:
+    state = _state(robot, "bread_island")
+    here, joints = state.here(), state.joint_positions()
+    there = state.standing_at(np.array([-1.9, 0.9, 0.0])).with_torso_at(0.31)
+    assert np.allclose(there.here(), [-1.9, 0.9, 0.0])
+    assert there.joint_positions()[robot.joint_index("torso_lift_joint")] == pytest.approx(0.31)
+    assert np.allclose(state.here(), here) and np.array_equal(state.joint_positions(), joints)
+    moved = pin.SE3(np.eye(3), np.array([-0.9, 0.7, 0.95]))
+    assert np.allclose(there.with_object_moved("bread", moved).senses.detect("bread").translation, moved.translation)
+    assert not np.allclose(there.senses.detect("bread").translation, moved.translation)
