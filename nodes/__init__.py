@@ -4,7 +4,8 @@ Each leaf declares its parameters, and the blackboard keys it writes, on its cla
 :mod:`cutpour.nodes.base`); :func:`register_nodes` puts them in a registry. The generic leaves
 are in :mod:`.generic`, the robot's in :mod:`.manipulation`, :mod:`.cutting`, :mod:`.pouring`, :mod:`.navigation` and :mod:`.torso`, on the motion
 lifecycle of :mod:`.motion`. They sense and act on the world only through
-:class:`cutpour.robot_interface.RobotInterface` and plan with the run context's own model.
+:class:`cutpour.robot_interface.RobotInterface`, and plan by asking :mod:`cutpour.planning` on
+the robot's beliefs (``Leaf.state``).
 """
 
 from cutpour.registry import Registry

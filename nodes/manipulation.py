@@ -22,6 +22,7 @@ from cutpour.plans import PourPlan
 from cutpour.registry import Param
 from cutpour.kinematics.reproducible import norm
 
+from cutpour.planning.arm import Move, Sampled
 from cutpour.planning.grasps import PLACE_HEIGHTS_M, edge_frame, edge_pose, pickup_poses
 from cutpour.planning.pour_geometry import beside_target
 from cutpour.planning.poses import level_unit
@@ -312,7 +313,8 @@ class ParkArms(MotionLeaf):
                 direct = direct or check.collision
         # a hand at the end of the reach, low over the worktop beside what it put down: every
         # staged joint move swings it through one or the other; a sampled path goes round
-        sampled = self._sampled(arm, start, np.where(mask, parked, start), guard, SPEED["velocity_scale"])
+        sampled = Sampled().plan(self.planner(), Move(arm, gripper, hand_parked, start, np.where(mask, parked, start), guard,
+                                                      what, SPEED["velocity_scale"]))
         if sampled is not None:
             return [sampled]
         raise NodeFailure(f"{what}: {direct.describe()}")

@@ -110,7 +110,7 @@ class ResolverLeaf(Leaf):
 
 class MotionLeaf(Leaf):
     """Subclasses implement :meth:`segments`. Every trajectory is checked for collisions
-    before it runs (see :mod:`cutpour.nodes.collisions` for what it may touch); the IK of
+    before it runs (see :mod:`cutpour.planning.scene` for what it may touch); the IK of
     :meth:`move_to` and :meth:`line_to` keeps away from obstacles, and a joint move that would
     collide goes along the straight line or over the top instead."""
 

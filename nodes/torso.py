@@ -15,31 +15,15 @@ from typing import TYPE_CHECKING, Any, Callable
 import numpy as np
 
 from cutpour.kinematics import PR2_TORSO, joint_motion
+from cutpour.planning.torso import TORSO_TOLERANCE_M, torso_height, torso_top
 from cutpour.registry import Param
 
 from .motion import SPEED, MotionLeaf, NodeFailure, Segment
 
 if TYPE_CHECKING:
-    from cutpour.kinematics import RobotModel
-    from cutpour.planning.state import PlanningState
-
     from .base import Leaf
 
-__all__ = ["MoveTorso", "torso_motion", "torso_height", "torso_top", "TORSO_LEAVES", "TORSO_TOLERANCE_M"]
-
-#: How near its goal the torso counts as there (m): the world follows its trajectory exactly.
-TORSO_TOLERANCE_M = 1e-4
-
-
-def torso_height(state: PlanningState) -> float:
-    """The torso's height, as the robot reads it back (m)."""
-    return float(state.joint_positions()[state.robot.joint_index(PR2_TORSO)])
-
-
-def torso_top(robot: RobotModel) -> float:
-    """The highest the torso goes (m, the robot model's limit)."""
-    return float(robot.upper[robot.joint_index(PR2_TORSO)])
-
+__all__ = ["MoveTorso", "torso_motion", "TORSO_LEAVES"]
 
 class MoveTorso(MotionLeaf):
     """Raise or lower the torso to ``height``, the arms as they are (what they hold goes with

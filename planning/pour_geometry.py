@@ -22,7 +22,10 @@ from .reach import looked_at
 if TYPE_CHECKING:
     from .state import Senses
 
-__all__ = ["side_direction", "TILT_SPEED", "POURING", "CARRY", "TURNING", "UPRIGHTING", "LIFT_M", "RIM_MARGIN_M", "EMPTYING_RESTARTS", "EMPTYING_SEED", "TAKE_RESTARTS", "TAKE_SEED", "POUR_INSET_M", "TARGET_TOLERANCE_M", "CLEARANCE_M", "ABOVE_TILT_APPROACH_M", "container_geometry", "beside_target", "lip_frame", "SIDE_GRASP_PITCH_DEG", "FINGERS_CLEAR_DEG", "AWAY_GRASP_MAX_TURN_DEG", "TAKE_PLACES_TRIED", "POUR_PLACES_TRIED", "MOVER_PLACES_TRIED", "TAKE_PATH_SAMPLES", "side_grasp", "side_pickup", "fingers_clear", "pour_turn", "lip_drop", "lip_height", "approach_offset", "lip_pose", "tilt_waypoints", "untilt_waypoints", "lip_in_source", "tilted", "pour_lines", "follow", "PourAsk"]
+#: The sides of a target a pour may come from.
+SIDES = ("front", "back", "left", "right")
+
+__all__ = ["SIDES", "side_direction", "TILT_SPEED", "POURING", "CARRY", "TURNING", "UPRIGHTING", "LIFT_M", "RIM_MARGIN_M", "EMPTYING_RESTARTS", "EMPTYING_SEED", "TAKE_RESTARTS", "TAKE_SEED", "POUR_INSET_M", "TARGET_TOLERANCE_M", "CLEARANCE_M", "ABOVE_TILT_APPROACH_M", "container_geometry", "beside_target", "lip_frame", "SIDE_GRASP_PITCH_DEG", "FINGERS_CLEAR_DEG", "AWAY_GRASP_MAX_TURN_DEG", "TAKE_PLACES_TRIED", "POUR_PLACES_TRIED", "MOVER_PLACES_TRIED", "TAKE_PATH_SAMPLES", "side_grasp", "side_pickup", "fingers_clear", "pour_turn", "lip_drop", "lip_height", "approach_offset", "lip_pose", "tilt_waypoints", "untilt_waypoints", "lip_in_source", "tilted", "pour_lines", "follow", "PourAsk"]
 
 TILT_SPEED = math.radians(40.0)  # rad/s
 POURING = {"angular_speed": TILT_SPEED, "linear_speed": 0.08, "max_angular_step_rad": math.radians(4.0)}

@@ -11,6 +11,7 @@ import pinocchio as pin
 import pytest
 
 from cutpour.kinematics import PR2_GRIPPER_FRAMES, FrameTask, RobotModel, joint_motion
+from cutpour.planning.cut import CutSearch
 from cutpour.planning.arm import VIA_HEIGHT_M, WAYS, ArmPlanner, Carrying, InFromTheSide, Move, OverTheTop
 from cutpour.planning.failure import NodeFailure
 from cutpour.planning.poses import down_pose, level_axes
@@ -178,3 +179,40 @@ def test_a_what_if_leaves_the_state_it_was_made_from_as_it_was(robot) -> None:
     moved = pin.SE3(np.eye(3), np.array([-0.9, 0.7, 0.95]))
     assert np.allclose(there.with_object_moved("bread", moved).senses.detect("bread").translation, moved.translation)
     assert not np.allclose(there.senses.detect("bread").translation, moved.translation)
+
+
+# -- a cut's search -------------------------------------------------------------------------------
+
+
+def _cut(state: PlanningState, food_name: str, moving: bool):  # noqa: ANN202
+    food = state.senses.perceive(food_name)
+    cut = food.knowledge.cut
+    tool = next(n for n in state.senses.visible() if state.senses.perceive(n).type == cut.tool)
+    return CutSearch(state.robot).search(state, food, cut, cut.thickness, ["right", "left"], tool, moving)
+
+
+def test_a_cut_in_reach_is_planned_from_here_the_knife_in_the_right_hand(robot) -> None:
+    """bread_island: the 0.2 m loaf in 20 mm slices, one kept for the holding hand; the knife
+    in the right hand, the left holds the end on its side; each slice across the loaf."""
+    state = _state(robot, "bread_island")
+    choice = _cut(state, "bread", moving=False)
+    assert choice.here and np.allclose(choice.stand, state.here()) and np.allclose(choice.knife_stand, choice.stand)
+    assert (choice.tool, choice.knife_arm, choice.hold_arm) == ("knife", "right", "left")
+    assert [s["index"] for s in choice.slices] == list(range(1, 10)) and {s["of"] for s in choice.slices} == {9}
+    bread = state.senses.detect("bread")
+    along = [float(bread.actInv(np.array(s["at"]))[0]) for s in choice.slices]
+    assert np.allclose(np.diff(along), np.diff(along)[0]) and abs(np.diff(along)[0]) == pytest.approx(0.02)
+    hold_side = float(bread.actInv(state.frame_pose(PR2_GRIPPER_FRAMES["left"]).translation)[0])
+    assert np.sign(choice.hold_x) == np.sign(hold_side)  # the end nearer the left hand
+    assert "over_joints" in choice.slices[0] and "over_joints" in choice.slices[-1]
+
+
+def test_a_cut_out_of_reach_here_says_why_and_with_moving_drives_to_the_far_side(robot) -> None:
+    state = _state(robot, "bread_island_far_side")
+    with pytest.raises(NodeFailure, match=r"^the right arm cannot reach the knife \(\d+ mm short\); the left arm"):
+        _cut(state, "bread", moving=False)
+    choice = _cut(state, "bread", moving=True)
+    island = state.kitchen.surfaces["island"]
+    assert not choice.here and np.allclose(choice.knife_stand, choice.stand)
+    assert choice.stand[0] == pytest.approx(island.center[0] - island.size[0] / 2 - STAND_OFF_M)
+    assert choice.stand[2] == pytest.approx(0.0)  # facing the island from its far side
