@@ -23,11 +23,11 @@ from cutpour.registry import Param
 from cutpour.kinematics.reproducible import norm
 
 from cutpour.planning.arm import Move, Sampled
+from cutpour.planning.retreat import plan_retreat, retreat_ways
 from cutpour.planning.grasps import PLACE_HEIGHTS_M, edge_frame, edge_pose, pickup_poses
 from cutpour.planning.pour_geometry import beside_target
-from cutpour.planning.poses import level_unit
 from cutpour.planning.reach import gripper_reach, scene_object
-from cutpour.planning.scene import Contacts, closing_on, putting_down, surface_under
+from cutpour.planning.scene import closing_on, putting_down, surface_under
 from cutpour.planning.spots import spots_beside
 from cutpour.planning.standing import here_pose, stand_value
 from cutpour.planning.take import where_to_take
@@ -41,7 +41,6 @@ __all__ = [
 
 ARM = Param("arm", "str", doc="left or right", choices=("left", "right"))
 OBJECT = Param("object", "object", doc="the name of an object in the scene")
-RETRACT_ASIDE_M = 0.10  # how far a retract that cannot go straight up goes aside as well (m)
 
 
 class Detect(Leaf):
@@ -156,66 +155,23 @@ class PickUp(MotionLeaf):
 
 class Retract(MotionLeaf):
     """Lift the gripper away from the work: up, or up and back, or up and away from the other
-    gripper, or lower and further back, by the first way that plans, in a line or a joint move.
-
-    The ways, in the order they are tried:
-
-    - the targets, in this order: straight up; up and back towards the robot; up and away from
-      the other gripper (the arm that holds the food may be in the way); half as high and
-      twice as far back (an arm at the end of its reach);
-    - to each target in a straight line, then through joint space with the gripper as it is
-      turned, then through joint space turned any way (the way out matters, not its angle);
-    - last, straight up only half as high (an arm at the end of its reach after a pour gets
-      most of the way up).
-
-    Thirteen ways at most."""
+    gripper, or lower and further back, by the first way that plans, in a line or a joint move
+    (cutpour.planning.retreat names the thirteen ways in the order they are tried)."""
 
     NODE_TYPE = "retract"
     PARAMS = (ARM, Param("height", "float", 0.12, "how far up", unit="m", minimum=0.0))
 
     def segments(self) -> list[Segment]:
         arm = self.value("arm")
-        gripper = self.gripper(arm)
-        here = self.frame_pose(gripper)
-        up = np.array([0.0, 0.0, float(self.value("height"))])
-        other = self.frame_pose(self.gripper("left" if arm == "right" else "right")).translation
-        sides = [d for d in (level_unit(self.world.base.translation - here.translation),
-                             level_unit(here.translation - other)) if d is not None]
-        ways = [up] + [up + RETRACT_ASIDE_M * d for d in sides]
+        ways = retreat_ways(self.state, arm, float(self.value("height")))
         left = self.memory.let_go.get(arm)
         leaving = closing_on(arm, left) if left is not None and self.world.holding(arm) is None else None
-        targets = [pin.SE3(here.rotation, here.translation + way) for way in ways]
-        routes = [self.line_to(arm, gripper, target, "retract", leaving) for target in targets]
-        # an arm at the end of its reach may not get straight up: half as high and twice as
-        # far back, then through joint space to any of them
-        if sides:
-            low = pin.SE3(here.rotation, here.translation + up / 2 + 2 * RETRACT_ASIDE_M * sides[0])
-            routes.append(self.line_to(arm, gripper, low, "retract", leaving))
-            targets.append(low)
-        routes += [self.move_to(arm, gripper, target, "retract", contacts=leaving) for target in targets]
-        # the way out matters, not the gripper's angle
-        routes += [self._loosely(arm, gripper, target, leaving) for target in targets]
-        # else only half as high, straight: an arm at the end of its reach after a pour gets
-        # most of the way up
-        routes.append(self.line_to(arm, gripper, pin.SE3(here.rotation, here.translation + up / 2), "retract",
-                                   leaving))
 
-        return [Segment("retract", first_that_plans(routes), contacts=leaving)]
+        def plan(positions: np.ndarray) -> JointTrajectory:
+            trajectory, _ = plan_retreat(self.planner(), arm, ways, positions, leaving)
+            return trajectory
 
-    def _loosely(self, arm: str, gripper: str, target: pin.SE3, leaving: Contacts | None) -> Segment:
-        """A joint move putting the gripper at ``target``'s position, turned any way."""
-
-        def plan(positions: np.ndarray) -> Any:
-            guard = self.guard(arm, leaving)
-            task = FrameTask(gripper, self.to_base(target), orientation_cost=0.0)
-            result = self.clear_solution(arm, task, positions, guard)
-            if not result.success:
-                raise NodeFailure(f"retract: unreachable with the {arm} arm ({result.reason})")
-            goal = pin.SE3(self.state.frame_pose(gripper, result.positions).rotation, target.translation)
-            return self.path_to(arm, gripper, goal, positions, result.positions, guard, "retract",
-                                SPEED["velocity_scale"])
-
-        return Segment("retract", plan, contacts=leaving)
+        return [Segment("retract", plan, contacts=leaving)]
 
 
 #: How far an arm in the way of something beside it is raised before it parks (m).

@@ -9,22 +9,21 @@ or its check fails. An interrupted motion is stopped in ``terminate``.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import pinocchio as pin
 from py_trees.common import Status
 
 from cutpour.context import MotionUnderWay
-from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, FrameTask, JointTrajectory
-from cutpour.planning.arm import CARRY_TILT_MAX_DEG, PATH_TOLERANCE_M, SPEED, ArmPlanner, Carrying, Move, Reach
+from cutpour.kinematics import PR2_GRIPPER_FRAMES, JointTrajectory
+from cutpour.planning.arm import CARRY_TILT_MAX_DEG, PATH_TOLERANCE_M, SPEED
 from cutpour.planning.failure import NodeFailure
 from cutpour.planning.reach import looked_at
-from cutpour.planning.scene import Contacts, Guard
+from cutpour.planning.scene import Guard
 
 from .base import HeldThing, Leaf, MissingInput
+from .segments import ArmSegments, Segment, first_that_plans
 
 __all__ = ["MotionLeaf", "ResolverLeaf", "Segment", "NodeFailure", "first_that_plans", "close_on", "SPEED",
            "PATH_TOLERANCE_M", "TRACKING_TOLERANCE_RAD", "CARRY_TILT_MAX_DEG"]
@@ -46,20 +45,6 @@ class _Command:
         self.moving = np.flatnonzero(np.any(np.abs(positions - positions[0]) > 1e-12, axis=0))
 
 
-@dataclass
-class Segment:
-    """One part of a motion: ``plan`` makes its trajectory from the current joint positions
-    (None: nothing to move); ``then`` runs when it has finished (a grasp, a check); ``until``,
-    asked every tick while it runs, ends it early when it says so (the flow has stopped)."""
-
-    what: str
-    plan: Callable[[np.ndarray], JointTrajectory | None]
-    then: Callable[[], None] | None = None
-    until: Callable[[], bool] | None = None
-    contacts: Contacts | None = None  # contacts it may make beyond the standing ones
-    target: tuple[str, pin.SE3] | None = None  # the frame a move brings to a world pose, and the pose
-
-
 def close_on(leaf: Leaf, arm: str, name: str) -> None:
     """Close ``arm``'s fingers on ``name``: a NodeFailure (the gripper open again) when they
     close on nothing or on something else; else note where it sits in the gripper, as seen
@@ -74,22 +59,6 @@ def close_on(leaf: Leaf, arm: str, name: str) -> None:
     seen = leaf.world.perceive(name)
     leaf.memory.grasps[arm] = HeldThing(name, gripper.actInv(looked_at(leaf.world, name)),
                                         None if seen is None else seen.half.copy())
-
-
-def first_that_plans(segments: list["Segment"]) -> Callable[[np.ndarray], Any]:
-    """A plan that is the first of ``segments``' plans that exists (the first one's failure
-    when none does): other ways to the same place, tried in order."""
-
-    def plan(positions: np.ndarray) -> Any:
-        first = None
-        for segment in segments:
-            try:
-                return segment.plan(positions)
-            except NodeFailure as problem:
-                first = first or problem
-        raise first
-
-    return plan
 
 
 class ResolverLeaf(Leaf):
@@ -108,156 +77,14 @@ class ResolverLeaf(Leaf):
         return Status.SUCCESS
 
 
-class MotionLeaf(Leaf):
+class MotionLeaf(ArmSegments):
     """Subclasses implement :meth:`segments`. Every trajectory is checked for collisions
     before it runs (see :mod:`cutpour.planning.scene` for what it may touch); the IK of
     :meth:`move_to` and :meth:`line_to` keeps away from obstacles, and a joint move that would
     collide goes along the straight line or over the top instead."""
 
-    #: Whether this leaf's motions may tip a held container with contents (a pour's tilt).
-    TIPS_CONTENTS: bool = False
-
     def segments(self) -> list[Segment]:
         raise NotImplementedError
-
-    def planner(self) -> ArmPlanner:
-        """The arm planner, on the robot as it senses itself now, with this leaf's contacts and
-        its rule for what the grippers carry."""
-        return ArmPlanner(self.state, Carrying(self.state, pours=self.TIPS_CONTENTS), self.contacts(), self._checks)
-
-    def tipping(self, positions: np.ndarray) -> str | None:
-        """Why a trajectory must not run: it tips a held container with contents in it (see
-        :class:`~cutpour.planning.arm.Carrying`); None when it does not, or when this leaf pours."""
-        return Carrying(self.state, pours=self.TIPS_CONTENTS).tipping(positions)
-
-    def gently(self, trajectory: JointTrajectory) -> JointTrajectory:
-        """``trajectory`` timed so that no held container with contents in it moves faster than
-        a cup is carried; a pour's tilt and tilt-back set their own pace."""
-        return Carrying(self.state, pours=self.TIPS_CONTENTS).gently(trajectory)
-
-    def contacts(self) -> Contacts | None:
-        """Contacts every segment of this leaf may make (a blade in its food): none by default."""
-        return None
-
-    # -- helpers for subclasses: segments the arm planner plans when they start ---------------
-
-    def arm_mask(self, arm: str) -> np.ndarray:
-        return self.robot.joint_mask(PR2_ARM_JOINTS[arm])
-
-    def to_base(self, pose_world: pin.SE3) -> pin.SE3:
-        return self.world.base.actInv(pose_world)
-
-    def frame_pose(self, frame: str) -> pin.SE3:
-        return self.state.frame_pose(frame)
-
-    def guard(self, arms: str | list[str], contacts: Contacts | None = None) -> Guard:
-        """The collision rules of a motion of ``arms`` now, with the leaf's and ``contacts``'s
-        allowed contacts."""
-        return self.planner().guard(arms, contacts)
-
-    def clear_solution(self, arm: str, task: FrameTask, seed: np.ndarray, guard: Guard, avoid: bool = True) -> Any:
-        """See :meth:`ArmPlanner.clear_solution`."""
-        return self.planner().clear_solution(arm, task, seed, guard, avoid)
-
-    def path_to(self, arm: str, frame: str, goal_world: pin.SE3, positions: np.ndarray, goal: np.ndarray,
-                guard: Guard, what: str, velocity_scale: float, sideways: bool = True) -> JointTrajectory:
-        """A collision-free motion of ``arm`` from ``positions`` to ``goal`` (where ``frame`` is
-        at ``goal_world``): see :meth:`ArmPlanner.path_to`."""
-        return self.planner().path_to(Move(arm, frame, goal_world, positions, goal, guard, what, velocity_scale),
-                                      sideways)
-
-    def _checked(self, trajectory: JointTrajectory, check: Any, guard: Guard) -> JointTrajectory:
-        """Remember the check of a trajectory this leaf planned (so it is not checked twice)."""
-        return self.planner().checked(trajectory, check, guard)
-
-    def move_to(self, arm: str, frame: str, goal_world: pin.SE3, what: str, velocity_scale: float | None = None,
-                contacts: Contacts | None = None) -> Segment:
-        """A move of ``arm`` to where ``frame`` is at ``goal_world``: to an IK solution clear
-        of obstacles, straight in joint space when that is free (see :meth:`ArmPlanner.path_to`)."""
-
-        def plan(positions: np.ndarray) -> JointTrajectory:
-            return self.planner().move(arm, frame, goal_world, positions, what,
-                                       velocity_scale or SPEED["velocity_scale"], contacts)
-
-        return Segment(what, plan, contacts=contacts, target=(frame, goal_world))
-
-    def line_to(self, arm: str, frame: str, goal_world: pin.SE3, what: str, contacts: Contacts | None = None,
-                **options: Any) -> Segment:
-        """A straight line of ``frame`` to ``goal_world``, only ``arm`` moving, the rest of the
-        arm kept off obstacles."""
-
-        def plan(positions: np.ndarray) -> JointTrajectory:
-            return self.planner().line(arm, frame, goal_world, positions, what, contacts, **options)
-
-        return Segment(what, plan, contacts=contacts)
-
-    def line_or_move(self, arm: str, frame: str, goal_world: pin.SE3, what: str, contacts: Contacts | None = None,
-                     **options: Any) -> Segment:
-        """A straight line when one exists, else a joint-space move (a retreat need not be straight)."""
-        line = self.line_to(arm, frame, goal_world, what, contacts, **options)
-        move = self.move_to(arm, frame, goal_world, what, contacts=contacts)
-
-        def plan(positions: np.ndarray) -> JointTrajectory:
-            try:
-                return line.plan(positions)
-            except NodeFailure:
-                return move.plan(positions)
-
-        return Segment(what, plan, contacts=contacts)
-
-    def reach_for(
-        self,
-        arm: str,
-        line: Segment,
-        move: Segment,
-        then_possible: Callable[[np.ndarray], bool],
-        failure: str,
-        *,
-        seed: int,
-        velocity_scale: float,
-        try_line: Callable[[], bool] = lambda: True,
-        starts: list[np.ndarray] = (),
-    ) -> Callable[[np.ndarray], JointTrajectory]:
-        """A plan to a pose from which the next motion exists (``then_possible`` at the end):
-        the straight ``line`` when ``try_line()`` and it qualifies, else the arm planner's
-        reach for ``move``'s target (:meth:`ArmPlanner.reach`)."""
-        frame, goal = move.target
-
-        def plan(positions: np.ndarray) -> JointTrajectory:
-            if try_line():
-                try:
-                    trajectory = line.plan(positions)
-                    if then_possible(trajectory.final):
-                        return trajectory
-                except NodeFailure:
-                    pass
-            return self.planner().reach(Reach(arm, frame, goal, move.what, then_possible, failure, seed, velocity_scale,
-                                              move.contacts, tuple(starts)), positions)
-
-        return plan
-
-    def move_above(self, arm: str, frame: str, above: pin.SE3, then: Segment, what: str, seed: int = 0,
-                   starts: list[np.ndarray] = ()) -> Segment:
-        """A move of ``arm`` to where ``frame`` is at ``above``, in an arm configuration from
-        which the motion ``then`` (a grasp's straight way in) can be planned: near the end of
-        the arm's reach, not every configuration over it can go straight down. ``starts``: the
-        arm's joints to solve from first (a configuration a resolver found can go on)."""
-        move = self.move_to(arm, frame, above, what)
-
-        def can_go_on(positions: np.ndarray) -> bool:
-            try:
-                then.plan(positions)
-                return True
-            except NodeFailure:
-                return False
-
-        plan = self.reach_for(arm, move, move, can_go_on, f"{what}: no arm configuration there can go on to "
-                              f"{then.what}", seed=seed, velocity_scale=SPEED["velocity_scale"], try_line=lambda: False,
-                              starts=starts)
-        return Segment(what, plan, target=move.target)
-
-    def gripper(self, arm: str) -> str:
-        return PR2_GRIPPER_FRAMES[arm]
 
     # -- lifecycle ------------------------------------------------------------------------
 

@@ -162,6 +162,9 @@ class PlanningState:
         senses = self.senses if isinstance(self.senses, _WhatIf) else _WhatIf(self.senses)
         return dataclasses.replace(self, senses=dataclasses.replace(senses, **changes))
 
+    def _overrides(self, kind: str) -> tuple:
+        return getattr(self.senses, kind) if isinstance(self.senses, _WhatIf) else ()
+
     def standing_at(self, pose: np.ndarray) -> "PlanningState":
         """The robot's view with its base at ``pose`` (x, y, yaw rad), the arms as they are."""
         return self._what_if(base_at=base_placement(pose))
@@ -171,12 +174,12 @@ class PlanningState:
         from cutpour.kinematics import PR2_TORSO
 
         index = self.robot.joint_index(PR2_TORSO)
-        kept = tuple(j for j in getattr(self.senses, "joints", ()) if j[0] != index)
+        kept = tuple(j for j in self._overrides("joints") if j[0] != index)
         return self._what_if(joints=(*kept, (index, height)))
 
     def with_object_moved(self, name: str, pose: pin.SE3) -> "PlanningState":
         """The robot's view with object ``name`` at ``pose`` (a resolver's plan to move it)."""
-        kept = tuple(m for m in getattr(self.senses, "moved", ()) if m[0] != name)
+        kept = tuple(m for m in self._overrides("moved") if m[0] != name)
         return self._what_if(moved=(*kept, (name, pose)))
 
     # -- what it senses and remembers ---------------------------------------------------------

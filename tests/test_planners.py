@@ -11,14 +11,19 @@ import pinocchio as pin
 import pytest
 
 from cutpour.kinematics import PR2_GRIPPER_FRAMES, FrameTask, RobotModel, joint_motion
-from cutpour.planning.cut import CutSearch
+from cutpour.kinematics.reproducible import matmul, norm
+from cutpour.nodes.pouring import FEEL_LEAD_DEG
 from cutpour.planning.arm import VIA_HEIGHT_M, WAYS, ArmPlanner, Carrying, InFromTheSide, Move, OverTheTop
+from cutpour.planning.cut import CutSearch
 from cutpour.planning.failure import NodeFailure
 from cutpour.planning.poses import down_pose, level_axes
+from cutpour.planning.pour import PourSearch
+from cutpour.planning.pour_geometry import PourAsk
+from cutpour.planning.pour_shape import emptying_angle_deg, flow_angle_deg
+from cutpour.planning.retreat import RETRACT_ASIDE_M, plan_retreat, retreat_ways
 from cutpour.planning.standing import SHOULDER_REACH_M, STAND_OFF_M, from_shoulders, stand_candidates
 from cutpour.planning.state import PlanningState, scenario_state
 from cutpour.planning.take import where_to_take
-from cutpour.kinematics.reproducible import norm
 from cutpour.scenario import load_scenario
 
 FRAME = PR2_GRIPPER_FRAMES["right"]
@@ -216,3 +221,112 @@ def test_a_cut_out_of_reach_here_says_why_and_with_moving_drives_to_the_far_side
     assert not choice.here and np.allclose(choice.knife_stand, choice.stand)
     assert choice.stand[0] == pytest.approx(island.center[0] - island.size[0] / 2 - STAND_OFF_M)
     assert choice.stand[2] == pytest.approx(0.0)  # facing the island from its far side
+
+
+# -- the retreat after a slice ------------------------------------------------------------------------
+
+
+def _over_the_island(robot: RobotModel, bread_over_m: float | None = None) -> tuple[PlanningState, np.ndarray]:
+    """bread_island's state with the right gripper pointing down 12 cm over the island, 0.6 m
+    in front of the robot (where a slice ends); the bread hanging ``bread_over_m`` over the
+    worktop above it, when given (something in the way up)."""
+    from cutpour.kinematics import pose_from_xyz_rpy
+    from cutpour.planning.state import SeenObject
+
+    state = _state(robot, "bread_island")
+    planner = ArmPlanner(state, Carrying(state))
+    over = down_pose(np.array([-0.9, 1.0, 1.02]), np.array([1.0, 0.0, 0.0]))
+    reached = planner.clear_solution("right", FrameTask(FRAME, planner.to_base(over)), state.joint_positions(),
+                                     planner.guard("right"))
+    assert reached.success
+    state.senses.joints = reached.positions
+    if bread_over_m is not None:
+        bread = state.senses.objects["bread"]
+        state.senses.objects = {**state.senses.objects, "bread": SeenObject(
+            bread.seen, pose_from_xyz_rpy([-0.9, 1.0, 0.9 + bread_over_m], [0.0, 0.0, 0.0]))}
+    return state, reached.positions
+
+
+def test_a_retreat_tries_its_thirteen_ways_in_order(robot) -> None:
+    state, _ = _over_the_island(robot)
+    ways = retreat_ways(state, "right", 0.12)
+    assert [(w.how, w.where) for w in ways[:4]] == [("line", "straight up"), ("line", "up and back"),
+                                                    ("line", "up and away from the other gripper"),
+                                                    ("line", "half as high and twice as far back")]
+    assert [w.how for w in ways] == ["line"] * 4 + ["move"] * 4 + ["loosely"] * 4 + ["line"]
+    here = state.frame_pose(FRAME).translation
+    assert np.allclose(ways[0].target.translation, here + [0.0, 0.0, 0.12])
+    assert np.allclose(ways[-1].target.translation, here + [0.0, 0.0, 0.06])
+    back = ways[1].target.translation - here
+    assert back[2] == pytest.approx(0.12) and float(norm(back[:2])) == pytest.approx(RETRACT_ASIDE_M)
+    assert float(matmul(back[:2], state.base.translation[:2] - here[:2])) > 0  # towards the robot
+
+
+def test_a_retreat_with_nothing_above_goes_straight_up(robot) -> None:
+    state, positions = _over_the_island(robot)
+    planner = ArmPlanner(state, Carrying(state))
+    trajectory, way = plan_retreat(planner, "right", retreat_ways(state, "right", 0.12), positions)
+    assert (way.how, way.where) == ("line", "straight up")
+    assert np.allclose(state.frame_pose(FRAME, trajectory.final).translation, way.target.translation, atol=2e-3)
+
+
+def test_a_retreat_blocked_above_takes_the_next_way_that_is_clear(robot) -> None:
+    """The bread hanging 35 cm over the worktop, its bottom a little over the gripper's top:
+    up is blocked for the palm, and the first way that is clear goes aside."""
+    state, positions = _over_the_island(robot, bread_over_m=0.35)
+    planner = ArmPlanner(state, Carrying(state))
+    trajectory, way = plan_retreat(planner, "right", retreat_ways(state, "right", 0.12), positions)
+    assert way.where != "straight up"
+    assert planner.guard("right").check(trajectory.positions).collision is None
+    assert state.frame_pose(FRAME, trajectory.final).translation[2] > state.frame_pose(FRAME).translation[2] + 0.1
+
+
+# -- a pour's search --------------------------------------------------------------------------------
+
+
+def _pour(robot: RobotModel, name: str, moving: bool):  # noqa: ANN202
+    """Scenario ``name``'s pour searched as resolve_pour does with its defaults (any arm and
+    side, the angle from the source's shape and beads), from here only or (``moving``) from
+    anywhere: the search, and what it found (None, and why not from here)."""
+    loaded = load_scenario(name)
+    state = scenario_state(loaded.scenario, loaded.kitchen, loaded.knowledge, robot)
+    asked = loaded.scenario.task.with_
+    source, target = state.senses.perceive(asked["source"]), state.senses.perceive(asked["target"])
+    contents = loaded.scenario.objects[source.name].contents or source.knowledge.contents
+    state.senses.beads = {source.name: contents.particles}
+    angle = flow_angle_deg(source.knowledge, contents.particles, contents.radius)
+    extra = max(emptying_angle_deg(source.knowledge, contents.radius), angle + FEEL_LEAD_DEG) - angle
+    points = [state.senses.detect(n).translation for n in (source.name, target.name)]
+    search = PourSearch(robot, extra, allow_short=True, raise_torso=False)
+    reasons, _ = search.search(state, PourAsk(["right", "left"], "auto", None, source, target, angle, None),
+                               stand_candidates(state, points) if moving else [state.here()], points, moving, None)
+    return state, search, reasons
+
+
+def test_a_pour_in_reach_is_planned_from_here_with_the_nearer_arm_from_its_side(robot) -> None:
+    """pour_sink: cup1 to the right of cup2, in front of the robot: the right arm takes it and
+    pours from cup2's right side, standing where it is, the torso as it is."""
+    state, search, reasons = _pour(robot, "pour_sink", moving=False)
+    assert reasons is None
+    choice = search.choice()
+    assert (choice.pour_arm, choice.pour.side, choice.held) == ("right", "right", False)
+    assert np.allclose(choice.stand.xy, state.here()[:2]) and choice.source_stand == choice.stand
+    assert choice.torso == pytest.approx(0.2) and choice.said == "pour from the right of the cup2 with the right arm"
+    assert choice.pour.max_angle_deg > choice.pour.angle_deg  # room to tip further to empty it
+    assert choice.pour.beads.source == 40 and choice.pour.beads.target == 0
+
+
+def test_a_pour_out_of_reach_here_takes_the_source_at_one_place_and_pours_from_another(robot) -> None:
+    """pour_sink_apart: the cups 1.1 m apart along the sink area, out of one place's reach: from
+    here the right arm falls short of cup1; moving, it takes cup1 standing in front of it and
+    pours standing in front of cup2, the grasp turned as the base turns on the way."""
+    state, _, reasons = _pour(robot, "pour_sink_apart", moving=False)
+    assert reasons and reasons[0].startswith("right side with the right arm: cannot reach the way to the source (")
+    state, search, reasons = _pour(robot, "pour_sink_apart", moving=True)
+    assert reasons is None
+    choice = search.choice()
+    cup1, cup2 = (state.senses.detect(n).translation for n in ("cup1", "cup2"))
+    assert choice.source_stand != choice.stand
+    assert abs(choice.source_stand.xy[1] - cup1[1]) < abs(choice.source_stand.xy[1] - cup2[1])
+    assert abs(choice.stand.xy[1] - cup2[1]) < abs(choice.stand.xy[1] - cup1[1])
+    assert f"(the cup1 taken at {choice.source_stand.xy})" in choice.said
