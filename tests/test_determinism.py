@@ -1,7 +1,7 @@
 """A run is a function of its files and its seed, whatever BLAS kernel or SIMD path numpy
 picks on the machine (docs/determinism.md): one cut and two pours, run in this test process
 (under whatever this machine and its environment pick) and in fresh processes under two other
-settings, write the same trace.jsonl byte for byte and the same report.json but for its wall
+settings (one, when this process runs under the other already), write the same trace.jsonl byte for byte and the same report.json but for its wall
 times. benchmarks/determinism.py does the same for every scenario and a sweep."""
 
 from __future__ import annotations
@@ -45,7 +45,11 @@ def test_the_same_run_under_every_kernel_and_simd_path(name: str, tmp_path: Path
     *_, here = scenario_run(name)  # the session's run of it, in this process
     trace, report = _files(here)
     assert report["status"] == "success" and trace.count(b"\n") > 40  # a whole run, with motions and decisions
-    for setting in SETTINGS:
+    # a setting this process runs under already is the session's own run
+    others = [setting for setting, values in SETTINGS.items()
+              if any(os.environ.get(key) != value for key, value in values.items())]
+    assert others
+    for setting in others:
         other_trace, other_report = _run(name, setting, tmp_path / setting)
         assert other_trace == trace, f"{name}: the trace differs under {setting}"
         assert other_report == report, f"{name}: the report differs under {setting}"

@@ -1,6 +1,7 @@
 """cutpour as a user installs it: a wheel built from the sdist, installed without ``-e`` into a
-fresh virtual environment, runs a built-in scenario and validates it from a folder outside
-the checkout (an editable install hides a package or data file left out of the wheel)."""
+fresh virtual environment (its dependencies this one's), runs a built-in scenario and
+validates it from a folder outside the checkout (an editable install hides a package or data
+file left out of the wheel); the wheel's metadata asks for what pyproject.toml names."""
 
 from __future__ import annotations
 
@@ -9,6 +10,8 @@ import shutil
 import subprocess
 import sys
 import tarfile
+import sysconfig
+import tomllib
 import venv
 import zipfile
 from collections.abc import Iterator
@@ -44,16 +47,42 @@ def dist(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 @pytest.fixture(scope="module")
 def installed(dist: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
-    """A fresh virtual environment with the wheel (and its dependencies) installed; removed
-    afterwards (it takes about 1.6 GB)."""
+    """A fresh virtual environment with the wheel installed from the wheel alone (``--no-deps``):
+    its dependencies are this environment's, seen through a site directory added by a .pth
+    file (installing them again would take 1.6 GB and most of this test's time; that the
+    wheel asks for them is checked on its metadata). The checkout's own editable install is
+    there too, behind the wheel's copy: the test asserts which one is imported."""
     env_dir = tmp_path_factory.mktemp("venv") / "env"
-    venv.EnvBuilder(with_pip=True).create(env_dir)
+    venv.EnvBuilder(with_pip=False).create(env_dir)
+    python = env_dir / "bin" / "python"
+    site_dir = Path(subprocess.run([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+                                   capture_output=True, text=True, check=True).stdout.strip())
+    deps = sysconfig.get_paths()["purelib"]
+    (site_dir / "zz_dependencies.pth").write_text(f"import site; site.addsitedir({deps!r})\n")
     wheel = next(dist.glob("cutpour-*.whl"))
-    pip = subprocess.run([str(env_dir / "bin" / "python"), "-m", "pip", "install", "--quiet", str(wheel)],
-                         capture_output=True, text=True, env=_clean_env())
+    pip = subprocess.run([sys.executable, "-m", "pip", "--python", str(python), "install", "--no-deps", "--quiet",
+                          str(wheel)], capture_output=True, text=True, env=_clean_env())
     assert pip.returncode == 0, pip.stderr[-3000:]
     yield env_dir
     shutil.rmtree(env_dir, ignore_errors=True)
+
+
+def test_the_wheel_asks_for_every_dependency_pyproject_names(dist: Path) -> None:
+    """What a plain ``pip install`` of the wheel brings in is what pyproject.toml says."""
+    wheel = next(dist.glob("cutpour-*.whl"))
+    with zipfile.ZipFile(wheel) as archive:
+        metadata = archive.read(next(n for n in archive.namelist() if n.endswith(".dist-info/METADATA"))).decode()
+    from packaging.requirements import Requirement
+    from packaging.utils import canonicalize_name
+
+    def key(text: str) -> tuple[str, frozenset[str]]:
+        requirement = Requirement(text)
+        return canonicalize_name(requirement.name), frozenset(str(s) for s in requirement.specifier)
+
+    asked = {key(line.split(":", 1)[1]) for line in metadata.splitlines()
+             if line.startswith("Requires-Dist:") and "extra ==" not in line}
+    declared = {key(d) for d in tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["dependencies"]}
+    assert asked == declared and declared
 
 
 def _expected_files() -> set[str]:
