@@ -37,7 +37,7 @@ def per_configuration(configs: int) -> dict:
 
     from cutpour.kinematics import PR2_ARM_JOINTS, RobotModel
     from cutpour.kinematics.collision import Allowance, CollisionScene, Shape
-    from cutpour.scenario import load_scenario
+    from cutpour.files.scenario import load_scenario
     from cutpour.geometry import furniture_boxes
 
     loaded = load_scenario("bread_island")
@@ -64,7 +64,7 @@ def per_configuration(configs: int) -> dict:
 
 def per_motion(names: list[str]) -> dict:
     from cutpour.kinematics.collision import CollisionScene
-    from cutpour.scenario_run import RunOptions, run_scenario
+    from cutpour.running.scenario_run import RunOptions, run_scenario
 
     original = CollisionScene.check_path
     motions: list[tuple[int, float]] = []
@@ -100,7 +100,7 @@ def ik_with_and_without(targets: int) -> dict:
     from cutpour.kinematics import PR2_ARM_JOINTS, FrameTask, RobotModel, solve_pose
     from cutpour.kinematics.collision import Allowance, CollisionScene, Shape
     from cutpour.geometry import furniture_boxes
-    from cutpour.scenario import load_scenario
+    from cutpour.files.scenario import load_scenario
 
     loaded = load_scenario("bread_island")
     robot = RobotModel.pr2()

@@ -24,7 +24,7 @@ import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from cutpour.report import without_wall_times
+from cutpour.running.report import without_wall_times
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -49,7 +49,7 @@ def environment(setting: str) -> dict[str, str]:
 
 def run_files(name: str, setting: str, out: Path) -> dict[str, object]:
     """What one run of ``name`` under ``setting`` leaves that must not depend on it."""
-    subprocess.run([sys.executable, "-m", "cutpour.cli", "run", name, "--out", str(out), "--no-view"],
+    subprocess.run([sys.executable, "-m", "cutpour.faces.cli", "run", name, "--out", str(out), "--no-view"],
                    env=environment(setting), capture_output=True, text=True, cwd=ROOT, timeout=1800)
     report = out / "report.json"
     trace = out / "trace.jsonl"
@@ -58,7 +58,7 @@ def run_files(name: str, setting: str, out: Path) -> dict[str, object]:
 
 
 def sweep_files(name: str, cases: int, setting: str, out: Path) -> dict[str, object]:
-    subprocess.run([sys.executable, "-m", "cutpour.cli", "sweep", name, "--cases", str(cases), "--out", str(out),
+    subprocess.run([sys.executable, "-m", "cutpour.faces.cli", "sweep", name, "--cases", str(cases), "--out", str(out),
                     "--no-view", "--workers", "1"], env=environment(setting), capture_output=True, text=True,
                    cwd=ROOT, timeout=7200)
     lines = (out / "cases.jsonl").read_text().splitlines() if (out / "cases.jsonl").exists() else []

@@ -27,8 +27,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", type=Path)
     args = parser.parse_args(argv)
     sys.path.insert(0, str(ROOT))
-    from cutpour.sweeping import run_sweep
-    from cutpour.yamlsource import load_yaml
+    from cutpour.running.sweeping import run_sweep
+    from cutpour.files.yamlsource import load_yaml
 
     files = sorted((ROOT / "sweeps").glob("faults_*.yaml"))
     if args.names:

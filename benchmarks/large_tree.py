@@ -65,7 +65,7 @@ def main(argv: list[str] | None = None) -> int:
     sys.path.insert(0, str(ROOT))
     import yaml
 
-    from cutpour.validate import validate_paths
+    from cutpour.files.validate import validate_paths
 
     text = generate(args.nodes)
     if args.keep:

@@ -27,7 +27,7 @@ def timed_run(name: str, *options: str, renderer: str | None = None) -> tuple[fl
     env = dict(os.environ, **({"CUTPOUR_RENDERER": renderer} if renderer else {}))
     with tempfile.TemporaryDirectory() as out:
         started = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "cutpour.cli", "run", name, "--out", out, *options],
+        subprocess.run([sys.executable, "-m", "cutpour.faces.cli", "run", name, "--out", out, *options],
                        capture_output=True, text=True, cwd=ROOT, env=env, check=False)
         wall = time.perf_counter() - started
         return wall, json.loads((Path(out) / "report.json").read_text())
@@ -36,9 +36,9 @@ def timed_run(name: str, *options: str, renderer: str | None = None) -> tuple[fl
 def page_seconds(name: str) -> float:
     """How long writing view.html takes alone, from a kept run's folder."""
     with tempfile.TemporaryDirectory() as out:
-        subprocess.run([sys.executable, "-m", "cutpour.cli", "run", name, "--out", out, "--no-view"],
+        subprocess.run([sys.executable, "-m", "cutpour.faces.cli", "run", name, "--out", out, "--no-view"],
                        capture_output=True, cwd=ROOT, check=False)
-        code = ("import sys, time; from cutpour.view import write_run_page; t = time.perf_counter(); "
+        code = ("import sys, time; from cutpour.faces.view import write_run_page; t = time.perf_counter(); "
                 "write_run_page(sys.argv[1]); print(time.perf_counter() - t)")
         run = subprocess.run([sys.executable, "-c", code, out], capture_output=True, text=True, cwd=ROOT, check=True)
         return float(run.stdout.strip().splitlines()[-1])

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Replay check: each scenario's states.npz replayed through cutpour.replay (PyBullet, the PR2
+"""Replay check: each scenario's states.npz replayed through cutpour.running.replay (PyBullet, the PR2
 of the URDF, the kitchen and the objects, its own rules for allowed contacts; nothing of the
 planner). Per scenario: how many frames have a robot link or a held object more than 5 mm
 inside something it may not touch, and the deepest. The test suite asserts none do; this
@@ -28,14 +28,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", type=Path)
     args = parser.parse_args(argv)
     sys.path.insert(0, str(ROOT))
-    from cutpour.replay import PENETRATION_M, replay
-    from cutpour.scenario import load_scenario
+    from cutpour.running.replay import PENETRATION_M, replay
+    from cutpour.files.scenario import load_scenario
 
     rows = {}
     if args.states:
         rows[args.scenario] = replay(args.states, load_scenario(args.scenario).kitchen).as_row()
     else:
-        from cutpour.scenario_run import RunOptions, run_scenario
+        from cutpour.running.scenario_run import RunOptions, run_scenario
 
         names = args.names or sorted([p.stem for p in (ROOT / "scenarios").glob("*.yaml")]
                                      + [f"faults/{p.stem}" for p in (ROOT / "scenarios" / "faults").glob("*.yaml")])

@@ -32,7 +32,7 @@ def main() -> int:
         for _ in range(args.repeat):
             with tempfile.TemporaryDirectory() as out:
                 started = time.perf_counter()
-                run = subprocess.run([sys.executable, "-m", "cutpour.cli", name, "--out", out],
+                run = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", name, "--out", out],
                                      capture_output=True, text=True, cwd=ROOT)
                 walls.append(time.perf_counter() - started)
                 report = json.loads((Path(out) / "report.json").read_text())

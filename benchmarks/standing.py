@@ -22,8 +22,8 @@ import yaml
 
 from cutpour.nodes.cutting import ResolveCut
 from cutpour.nodes.pouring import ResolvePour
-from cutpour.scenario_run import RunOptions, run_scenario
-from cutpour.sweeping import _specs, load_sweep
+from cutpour.running.scenario_run import RunOptions, run_scenario
+from cutpour.running.sweeping import _specs, load_sweep
 
 #: Long enough for the resolvers at the start of a tree, too short for any motion (s simulated).
 RESOLVE_ONLY_S = 0.05

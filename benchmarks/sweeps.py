@@ -36,7 +36,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", type=Path)
     args = parser.parse_args(argv)
     sys.path.insert(0, str(ROOT))
-    from cutpour.sweeping import run_sweep
+    from cutpour.running.sweeping import run_sweep
 
     rows = {}
     with tempfile.TemporaryDirectory() as folder:

@@ -6,6 +6,6 @@
 
 __version__ = "0.1.0"
 
-from .api import run, sweep  # noqa: E402
+from cutpour.faces.api import run, sweep  # noqa: E402
 
 __all__ = ["__version__", "run", "sweep"]

@@ -11,10 +11,10 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from .kinematics import RobotModel
-    from .knowledge import ObjectKnowledge
-    from .robot_interface import RobotInterface
-    from .scenario import Kitchen
+    from cutpour.kinematics import RobotModel
+    from cutpour.files.knowledge import ObjectKnowledge
+    from cutpour.robot_interface import RobotInterface
+    from cutpour.files.scenario import Kitchen
     from cutpour.planning.state import Memory, PlanningCache
 
 __all__ = ["SimClock", "RunContext", "MotionUnderWay"]
@@ -36,8 +36,8 @@ class SimClock:
 @dataclass
 class MotionUnderWay:
     """The motion the robot is executing, as the leaf that checked it before it ran left it:
-    ``guard`` its collision rules (nodes/collisions.py's Guard), by which each tick's
-    clearance is measured (cutpour/clearance.py), and ``node`` that leaf's path."""
+    ``guard`` its collision rules (planning/scene.py's Guard), by which each tick's
+    clearance is measured (cutpour/running/clearance.py), and ``node`` that leaf's path."""
 
     guard: Any
     node: str

@@ -13,8 +13,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from .knowledge import Container
-    from .scenario import Kitchen
+    from cutpour.files.knowledge import Container
+    from cutpour.files.scenario import Kitchen
 
 __all__ = ["furniture_boxes", "FurnitureBox", "floor_thickness_for", "slice_name", "is_slice_of", "WORKTOP_COLOR",
            "WALL_COLOR", "BASIN_COLOR"]

@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 import numpy as np
 import pinocchio as pin
 
-from cutpour.knowledge import ObjectKnowledge
+from cutpour.files.knowledge import ObjectKnowledge
 
 if TYPE_CHECKING:
     from cutpour.kinematics import JointTrajectory

@@ -8,7 +8,7 @@ lifecycle of :mod:`.motion`. They sense and act on the world only through
 the robot's beliefs (``Leaf.state``).
 """
 
-from cutpour.registry import Registry
+from cutpour.language.registry import Registry
 
 from .base import BadStatus, Leaf, MissingInput, leaf_type
 from .cutting import CUTTING_LEAVES

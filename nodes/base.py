@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 import py_trees
 
-from cutpour.registry import BlackboardRef, NodeType, Param, check_value
+from cutpour.language.registry import BlackboardRef, NodeType, Param, check_value
 
 if TYPE_CHECKING:
     from cutpour.context import RunContext

@@ -20,7 +20,7 @@ from cutpour.planning.grasps import edge_frame
 from cutpour.planning.reach import scene_object
 from cutpour.planning.scene import Contacts, closing_on, cutting
 from cutpour.planning.standing import stand_value
-from cutpour.registry import Param
+from cutpour.language.registry import Param
 
 from .manipulation import ARM, OBJECT
 from .motion import SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, first_that_plans

@@ -6,7 +6,7 @@ from typing import Any
 
 from py_trees.common import Status
 
-from cutpour.registry import Param, same_value
+from cutpour.language.registry import Param, same_value
 
 from .base import Leaf, MissingInput
 

@@ -19,7 +19,7 @@ from py_trees.common import Status
 from cutpour.kinematics import (PR2_ARM_JOINTS, FrameTask, JointTrajectory, MotionError, cartesian_motion, concatenate,
                                 joint_motion)
 from cutpour.plans import PourPlan
-from cutpour.registry import Param
+from cutpour.language.registry import Param
 from cutpour.kinematics.reproducible import norm
 
 from cutpour.planning.arm import Move, Sampled

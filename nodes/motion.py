@@ -160,7 +160,7 @@ class MotionLeaf(ArmSegments):
             check = guard.check(trajectory.positions)
             if check.collision is not None:
                 raise NodeFailure(f"{segment.what}: {check.collision.describe()}")
-        # the motion under way, by whose rules each tick's clearance is measured (cutpour.clearance)
+        # the motion under way, by whose rules each tick's clearance is measured (cutpour.running.clearance)
         self.context.motion = MotionUnderWay(guard, self.name)
 
     def _not_following(self) -> str:

@@ -16,7 +16,7 @@ from cutpour.kinematics import MotionError
 from cutpour.kinematics.base_motion import base_path, wrap_angle
 from cutpour.kinematics.base_planner import plan_base_path
 from cutpour.plans import Stand
-from cutpour.registry import Param
+from cutpour.language.registry import Param
 from cutpour.kinematics.reproducible import matmul, norm
 
 from .base import Leaf, MissingInput

@@ -19,7 +19,7 @@ from py_trees.common import Status
 
 from cutpour.kinematics import PR2_GRIPPER_FRAMES, JointTrajectory, MotionError
 from cutpour.kinematics.reproducible import matmul, norm
-from cutpour.knowledge import Contents
+from cutpour.files.knowledge import Contents
 from cutpour.planning.pour import PourChoice, PourSearch
 from cutpour.planning.pour_feel import EMPTY_BEADS, FLOW_WINDOW_S, PourFeel, WristScale
 from cutpour.planning.pour_geometry import (ABOVE_TILT_APPROACH_M, CARRY, POURING, SIDES, TARGET_TOLERANCE_M, TURNING,
@@ -29,7 +29,7 @@ from cutpour.planning.pour_shape import emptying_angle_deg, flow_angle_deg
 from cutpour.planning.reach import held_pose, scene_object
 from cutpour.planning.standing import from_the_nearest, here_pose, stand_candidates
 from cutpour.plans import BeadCounts, PourPlan
-from cutpour.registry import Param
+from cutpour.language.registry import Param
 
 from .base import Leaf
 from .motion import SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, first_that_plans

@@ -16,7 +16,7 @@ import numpy as np
 
 from cutpour.kinematics import PR2_TORSO, joint_motion
 from cutpour.planning.torso import TORSO_TOLERANCE_M, torso_height, torso_top
-from cutpour.registry import Param
+from cutpour.language.registry import Param
 
 from .motion import SPEED, MotionLeaf, NodeFailure, Segment
 

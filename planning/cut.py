@@ -30,11 +30,12 @@ from .poses import down_pose
 from .reach import gripper_reach, looked_at, scene_object
 from .scene import BLADE_ABOVE_SURFACE_M, SURFACE_TOUCH_M, Rehearsal, surface_under
 from .spots import NEARER_SPOTS_TRIED, spots_to_move_to
-from .standing import SHOULDER_REACH_M, from_shoulders, from_the_nearest, stand_candidates, stand_value, within_reach
+from .standing import (SHOULDER_REACH_M, first_place, from_shoulders, from_the_nearest, stand_candidates, stand_value,
+                       within_reach)
 
 if TYPE_CHECKING:
     from cutpour.kinematics import RobotModel
-    from cutpour.knowledge import CutKnowledge
+    from cutpour.files.knowledge import CutKnowledge
     from cutpour.robot_interface import Seen
 
     from .state import PlanningState
@@ -105,26 +106,19 @@ class CutSearch:
         candidates = stand_candidates(state, [food_at, knife_at])
         if not moving:
             candidates = candidates[:1]
-        here_reasons: list[str] = []
-        nearest: tuple | None = None  # the nearest other place tried, and why not there
-        for k, stand in enumerate(candidates):
-            if k > 0 and not within_reach(state, stand, [food_at, knife_at]):
-                continue
-            found, reasons = self._assign(state.standing_at(stand), food, cut, thickness, choices, tool)
-            if k == 0:
-                here_reasons = reasons
-            elif nearest is None:
-                nearest = (stand, reasons)
-            if found is not None:
-                knife_stand = stand  # one place for all
-                break
+        place = first_place(state, candidates, [food_at, knife_at],
+                            lambda there: self._assign(there, food, cut, thickness, choices, tool))
+        if place.stand is not None:
+            stand = knife_stand = place.stand  # one place for all
+            found = place.found
         else:
             two = self._two_places(state, food, cut, thickness, choices, tool, food_at, knife_at) if moving else None
             if two is None and not moving:
-                raise NodeFailure("; ".join(here_reasons))
+                raise NodeFailure("; ".join(place.here_reasons))
             if two is None:
-                raise NodeFailure("; ".join(here_reasons) + "; and from no place to stand along the worktop"
-                                  + from_the_nearest(state, nearest, candidates, {food.name: food_at, tool: knife_at})
+                raise NodeFailure("; ".join(place.here_reasons) + "; and from no place to stand along the worktop"
+                                  + from_the_nearest(state, place.nearest, candidates,
+                                                     {food.name: food_at, tool: knife_at})
                                   + ", nor "
                                   f"from one for the {tool} and one for the {food.name}")
             stand, knife_stand, found = two

@@ -37,7 +37,7 @@ from .pour_geometry import (ABOVE_TILT_APPROACH_M, AWAY_GRASP_MAX_TURN_DEG, EMPT
 from .reach import gripper_reach, held_pose, reach_each
 from .scene import Rehearsal
 from .spots import NEARER_SPOTS_TRIED, spots_to_move_to
-from .standing import from_shoulders, stand_candidates, stand_value, within_reach
+from .standing import first_place, from_shoulders, stand_candidates, stand_value, within_reach
 from .torso import TORSO_TOLERANCE_M, torso_height, torso_top
 
 if TYPE_CHECKING:
@@ -203,19 +203,11 @@ class PourSearch:
         """Choose (write) a place, arm and side: here first, then the other ``candidates``, then
         two places. (None, None) when written; else why not from here, and the nearest other
         place tried with why not there."""
-        here_reasons: list[str] = []
-        nearest: tuple | None = None
-        for k, stand in enumerate(candidates):
-            if k > 0 and not within_reach(state, stand, points):
-                continue
-            found, reasons = self._sides(state.standing_at(stand), ask)
-            if k == 0:
-                here_reasons = reasons
-            elif nearest is None:
-                nearest = (stand, reasons)
-            if found:
-                self._write_stands(stand, stand if taken_at is None else taken_at, k > 0)
-                return None, None
+        place = first_place(state, candidates, points, lambda there: self._sides(there, ask))
+        if place.stand is not None:
+            self._write_stands(place.stand, place.stand if taken_at is None else taken_at, place.index > 0)
+            return None, None
+        here_reasons, nearest = place.here_reasons, place.nearest
         if moving and ask.holder is None:
             two = self._two_places(state, ask, points)
             if two is not None:

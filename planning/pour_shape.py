@@ -16,7 +16,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from cutpour.knowledge import Container, ObjectKnowledge
+from cutpour.files.knowledge import Container, ObjectKnowledge
 from cutpour.geometry import floor_thickness_for
 
 __all__ = ["PACKING", "REPOSE_DEG", "EMPTYING_MARGIN_DEG", "CLOGGING_BEADS", "held_below_lip", "flow_angle_deg", "emptying_angle_deg", "contents_volume"]

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pinocchio as pin
 
-from cutpour.scene_checks import basin_outline, footprint_outline, surface_outline
+from cutpour.files.scene_checks import basin_outline, footprint_outline, surface_outline
 from cutpour.kinematics.reproducible import norm
 
 from .failure import NodeFailure

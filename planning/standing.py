@@ -13,7 +13,9 @@ from __future__ import annotations
 
 import itertools
 import math
-from typing import TYPE_CHECKING
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
@@ -23,7 +25,7 @@ from shapely.geometry import box
 from cutpour.kinematics.base_motion import base_placement
 from cutpour.plans import Stand
 from cutpour.kinematics.base_planner import standable
-from cutpour.scene_checks import PR2_BASE_HALF_M, surface_outline
+from cutpour.files.scene_checks import PR2_BASE_HALF_M, surface_outline
 from cutpour.kinematics.reproducible import norm
 
 from .scene import planning_scene, surface_under
@@ -31,7 +33,7 @@ from .scene import planning_scene, surface_under
 if TYPE_CHECKING:
     from .state import PlanningState, Senses
 
-__all__ = ["from_shoulders", "from_the_nearest", "stand_candidates", "stand_value", "here_pose", "within_reach", "SHOULDER_REACH_M", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M", "TURNED_TO"]
+__all__ = ["from_shoulders", "from_the_nearest", "stand_candidates", "stand_value", "here_pose", "within_reach", "first_place", "FirstPlace", "SHOULDER_REACH_M", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M", "TURNED_TO"]
 
 #: How far outside a worktop's edge the base's centre stands (m): half the PR2's base and 2 cm
 #: (the base planner keeps 5 mm of the furniture, a drive ends within 1 cm of its goal).
@@ -156,3 +158,38 @@ def from_the_nearest(state: PlanningState, nearest: tuple[np.ndarray, list[str]]
     (distance, name), (x, y, _) = best
     return (f" (where it comes closest, [{x:.2f}, {y:.2f}], the {name} is {distance:.2f} m from a shoulder; "
             f"an arm reaches {SHOULDER_REACH_M:.2f} m)")
+
+
+@dataclass(frozen=True)
+class FirstPlace:
+    """What :func:`first_place` found: the place (x, y, yaw; None when none did), its index
+    among the candidates (0: where the robot stands), what the check there gave, why not
+    from where the robot stands, and the nearest other place tried with why not there."""
+
+    stand: np.ndarray | None
+    index: int
+    found: Any
+    here_reasons: list[str]
+    nearest: tuple[np.ndarray, list[str]] | None
+
+
+def first_place(state: PlanningState, candidates: list[np.ndarray], points: list[np.ndarray],
+                check: Callable[[PlanningState], tuple[Any, list[str]]], arm: str | None = None) -> FirstPlace:
+    """The first of ``candidates`` (where the robot stands first, see :func:`stand_candidates`)
+    from which ``check`` finds the task (a true first value), asked of the robot's view from
+    there; the others only where every one of ``points`` is within reach of a shoulder
+    (``arm``'s, when given). The one search for where to stand of every resolver: each gives
+    only its key points and its check, which says why not (its second value) where it fails."""
+    here_reasons: list[str] = []
+    nearest = None
+    for k, stand in enumerate(candidates):
+        if k > 0 and not within_reach(state, stand, points, arm):
+            continue
+        found, reasons = check(state.standing_at(stand))
+        if k == 0:
+            here_reasons = reasons
+        elif nearest is None:
+            nearest = (stand, reasons)
+        if found:
+            return FirstPlace(stand, k, found, here_reasons, nearest)
+    return FirstPlace(None, -1, None, here_reasons, nearest)

@@ -31,7 +31,7 @@ if TYPE_CHECKING:
     from cutpour.kinematics import RobotModel
     from cutpour.kinematics.collision import CollisionScene
     from cutpour.robot_interface import Seen
-    from cutpour.scenario import Kitchen
+    from cutpour.files.scenario import Kitchen
 
 __all__ = ["Senses", "HeldThing", "Memory", "PlanningCache", "PlanningState", "Snapshot", "SeenObject", "scenario_state"]
 

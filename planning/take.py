@@ -12,7 +12,7 @@ import numpy as np
 from .failure import NodeFailure
 from .grasps import pickup_poses
 from .reach import reach_each
-from .standing import from_the_nearest, stand_candidates, within_reach
+from .standing import first_place, from_the_nearest, stand_candidates
 
 if TYPE_CHECKING:
     from cutpour.robot_interface import Seen
@@ -46,16 +46,12 @@ def where_to_take(state: PlanningState, arm: str, thing: Seen) -> TakePlace:
         raise NodeFailure(f"the {arm} gripper already holds the {state.senses.holding(arm)}")
     at = state.senses.detect(thing.name).translation
     candidates = stand_candidates(state, [at], side_to=(arm,))
-    here_problem, nearest = "", None
-    for k, stand in enumerate(candidates):
-        if k > 0 and not within_reach(state, stand, [at], arm):
-            continue
-        problem = cannot_take(state.standing_at(stand), arm, thing)
-        if problem is None:
-            return TakePlace(stand, k == 0)
-        if k == 0:
-            here_problem = problem
-        elif nearest is None:
-            nearest = (stand, [problem])
-    raise NodeFailure(f"{here_problem}; and from no place to stand along the worktop"
-                      + from_the_nearest(state, nearest, candidates, {thing.name: at}))
+    def check(there: PlanningState) -> tuple[bool, list[str]]:
+        problem = cannot_take(there, arm, thing)
+        return problem is None, [] if problem is None else [problem]
+
+    place = first_place(state, candidates, [at], check, arm)
+    if place.stand is not None:
+        return TakePlace(place.stand, place.index == 0)
+    raise NodeFailure(f"{'; '.join(place.here_reasons)}; and from no place to stand along the worktop"
+                      + from_the_nearest(state, place.nearest, candidates, {thing.name: at}))

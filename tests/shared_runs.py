@@ -11,9 +11,9 @@ from typing import Any
 
 import pytest
 
-from cutpour.report import Report
-from cutpour.scenario_run import RunOptions, run_scenario
-from cutpour.scenario import LoadedScenario, builtin_scenarios_dir
+from cutpour.running.report import Report
+from cutpour.running.scenario_run import RunOptions, run_scenario
+from cutpour.files.scenario import LoadedScenario, builtin_scenarios_dir
 
 __all__ = ["SCENARIOS", "scenario_run", "by_scenario", "MODELS", "sweep_pour", "SMALL", "small_sweep"]
 
@@ -99,7 +99,7 @@ expect: {success_rate: {min: 0.5}}
 def small_sweep() -> tuple[Any, Path]:
     """The one run of SMALL on the process pool, with --keep (each case's trace and page): its
     summary and folder. Tests that use it are in the ``sweeps`` xdist group."""
-    from cutpour.sweeping import run_sweep
+    from cutpour.running.sweeping import run_sweep
 
     path = _OUT / "small.yaml"
     path.write_text(SMALL)

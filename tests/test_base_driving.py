@@ -14,8 +14,8 @@ import pytest
 from cutpour.kinematics.base_motion import PR2_BASE_LIMITS, base_path
 from cutpour.kinematics.base_planner import standable
 from cutpour.kinematics.collision import CollisionScene, Shape
-from cutpour.replay import replay
-from cutpour.scenario_run import RunOptions, run_scenario
+from cutpour.running.replay import replay
+from cutpour.running.scenario_run import RunOptions, run_scenario
 
 DRIVE_TREE = """name: drive_to
 doc: park both arms, drive to a pose.

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from cutpour.cli import main
+from cutpour.faces.cli import main
 
 
 def test_reachable_pose_exits_0_and_shows_the_joints(capsys: pytest.CaptureFixture[str]) -> None:
@@ -48,20 +48,20 @@ def test_unreachable_pose_exits_1_with_the_reason(capsys: pytest.CaptureFixture[
     ],
 )
 def test_bad_input_exits_2_without_traceback(argv: list[str], message: str) -> None:
-    run = subprocess.run([sys.executable, "-m", "cutpour.cli", *argv], capture_output=True, text=True)
+    run = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", *argv], capture_output=True, text=True)
     assert run.returncode == 2
     assert message in run.stderr
     assert "Traceback" not in run.stderr
 
 
 def test_a_run_out_of_time_is_a_timeout_that_expect_can_ask_for(tmp_path: Path) -> None:
-    from cutpour.scenario import builtin_scenarios_dir
+    from cutpour.files.scenario import builtin_scenarios_dir
 
     text = (builtin_scenarios_dir() / "weisswurst_island.yaml").read_text()
     start = text.index("expect:")
     path = tmp_path / "short.yaml"
     path.write_text(text[:start] + "expect: {status: timeout}\n")
-    run = subprocess.run([sys.executable, "-m", "cutpour.cli", str(path), "--max-seconds", "1", "--out",
+    run = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", str(path), "--max-seconds", "1", "--out",
                           str(tmp_path / "out")], capture_output=True, text=True)
     assert run.returncode == 0, run.stdout + run.stderr
     assert "ok   status: expected timeout, got timeout" in run.stdout
@@ -91,7 +91,7 @@ def test_record_without_a_file_puts_the_video_beside_the_page_and_no_view_writes
 def test_an_unknown_renderer_is_exit_2_before_anything_runs(tmp_path: Path) -> None:
     import os
 
-    run = subprocess.run([sys.executable, "-m", "cutpour.cli", "weisswurst_island", "--record", "--out", str(tmp_path)],
+    run = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", "weisswurst_island", "--record", "--out", str(tmp_path)],
                          capture_output=True, text=True, env=dict(os.environ, CUTPOUR_RENDERER="vulkan"))
     assert run.returncode == 2 and "CUTPOUR_RENDERER=vulkan: expected egl or tiny" in run.stderr
     assert not (tmp_path / "report.json").exists()
@@ -104,7 +104,7 @@ def test_output_into_a_closed_pipe_ends_quietly(argv: list[str]) -> None:
     the exit status a shell gives a process its pipe closed on (141, 128 + SIGPIPE)."""
     root = Path(__file__).resolve().parents[1]
     reader = subprocess.Popen(["head", "-c", "1"], stdin=subprocess.PIPE, stdout=subprocess.DEVNULL)
-    writer = subprocess.run([sys.executable, "-m", "cutpour.cli", *argv, *(["--format", "markdown"] if argv == ["nodes"]
+    writer = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", *argv, *(["--format", "markdown"] if argv == ["nodes"]
                                                                            else [])],
                             stdout=reader.stdin, stderr=subprocess.PIPE, text=True, cwd=root, timeout=120)
     reader.stdin.close()
@@ -118,8 +118,8 @@ def test_a_closed_pipe_is_exit_141_without_a_traceback(monkeypatch: pytest.Monke
     def closed(*args: object, **kwargs: object) -> int:
         raise BrokenPipeError(32, "Broken pipe")
 
-    monkeypatch.setattr("cutpour.cli._nodes", closed)
-    monkeypatch.setitem(__import__("cutpour.cli", fromlist=["_COMMANDS"])._COMMANDS, "nodes", closed)
+    monkeypatch.setattr("cutpour.faces.cli._nodes", closed)
+    monkeypatch.setitem(__import__("cutpour.faces.cli", fromlist=["_COMMANDS"])._COMMANDS, "nodes", closed)
     assert main(["nodes"]) == 141
     assert capsys.readouterr().err == ""
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from cutpour.report import without_wall_times
+from cutpour.running.report import without_wall_times
 from shared_runs import by_scenario, scenario_run
 
 #: What other x86-64 machines would pick, each unlike the other and unlike numpy's choice on
@@ -34,7 +34,7 @@ def _files(out: Path) -> tuple[bytes, dict]:
 
 def _run(name: str, setting: str, out: Path) -> tuple[bytes, dict]:
     env = {k: v for k, v in os.environ.items() if k not in CLEARED} | SETTINGS[setting]
-    done = subprocess.run([sys.executable, "-m", "cutpour.cli", name, "--out", str(out), "--no-view"], env=env,
+    done = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", name, "--out", str(out), "--no-view"], env=env,
                           capture_output=True, text=True, timeout=600)
     assert done.returncode in (0, 1), done.stderr
     return _files(out)

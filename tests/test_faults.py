@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cutpour.scenario import builtin_scenarios_dir
+from cutpour.files.scenario import builtin_scenarios_dir
 from shared_runs import by_scenario, scenario_run
 
 FAULTS = builtin_scenarios_dir() / "faults"
@@ -107,10 +107,10 @@ def test_an_unrecoverable_fault_fails_truthfully(name: str, tmp_path: Path) -> N
         ("resolve_cut", "no bread in the scene", None), ("other_arm", "no bread in the scene", None),
         ("where_to_put_the_food", "no bread in the scene", None)]
     assert report.faults == [{"kind": "missing", "sim_time_s": 0.0, "what": "not in the scene", "object": "bread"}]
-    ran = subprocess.run([sys.executable, "-m", "cutpour.cli", str(path), "--out", str(tmp_path / "a")],
+    ran = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", str(path), "--out", str(tmp_path / "a")],
                          capture_output=True, text=True)
     assert ran.returncode == 0, ran.stdout
-    ran = subprocess.run([sys.executable, "-m", "cutpour.cli", str(path), "--no-expect", "--out", str(tmp_path / "b")],
+    ran = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", str(path), "--no-expect", "--out", str(tmp_path / "b")],
                          capture_output=True, text=True)
     assert ran.returncode == 1 and "no bread in the scene" in ran.stdout
 
@@ -131,7 +131,7 @@ def test_a_wrong_fault_is_one_clear_message_and_exit_2(fault: str, message: str,
     end = text.index("expect:")
     path = tmp_path / "wrong.yaml"
     path.write_text(text[:start] + f"faults:\n  - {fault}\n" + text[end:])
-    ran = subprocess.run([sys.executable, "-m", "cutpour.cli", "validate", str(path)], capture_output=True, text=True)
+    ran = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", "validate", str(path)], capture_output=True, text=True)
     assert ran.returncode == 2 and "Traceback" not in ran.stderr, ran.stderr
     assert message in ran.stderr and f"{path}:" in ran.stderr, ran.stderr
 
@@ -139,10 +139,10 @@ def test_a_wrong_fault_is_one_clear_message_and_exit_2(fault: str, message: str,
 def test_a_node_stuck_running_fails_at_its_timeout_and_is_reported(tmp_path: Path) -> None:
     """A wait that would run for 100 s inside a 2 s timeout: the timeout fails it, and the
     report names the timeout, the leaf it stopped, and that nothing recovered it."""
-    from cutpour.compiler import compile_tree
+    from cutpour.language.compiler import compile_tree
     from cutpour.context import RunContext
-    from cutpour.report import TreeShape, failures_from_trace
-    from cutpour.runner import tick_tree
+    from cutpour.running.report import TreeShape, failures_from_trace
+    from cutpour.running.runner import tick_tree
 
     tree_file = tmp_path / "stuck.yaml"
     tree_file.write_text("name: stuck\nroot:\n  timeout:\n    seconds: 2\n    child: {wait: {seconds: 100}}\n")

@@ -8,10 +8,10 @@ from pathlib import Path
 import jsonschema
 import pytest
 
-from cutpour.cli import main
-from cutpour.knowledge import builtin_objects_dir, load_object
-from cutpour.scenario import builtin_scenarios_dir
-from cutpour.yamlsource import load_yaml
+from cutpour.faces.cli import main
+from cutpour.files.knowledge import builtin_objects_dir, load_object
+from cutpour.files.scenario import builtin_scenarios_dir
+from cutpour.files.yamlsource import load_yaml
 
 HERE = Path(__file__).parent
 SCENARIO = (HERE / "scenarios" / "bread_check.yaml").read_text()

@@ -16,11 +16,11 @@ import yaml
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
-from cutpour.knowledge import builtin_objects_dir
-from cutpour.scenario import builtin_scenarios_dir, load_scenario
-from cutpour.validate import validate_paths
+from cutpour.files.knowledge import builtin_objects_dir
+from cutpour.files.scenario import builtin_scenarios_dir, load_scenario
+from cutpour.files.validate import validate_paths
 from cutpour.world.scene import World
-from cutpour.yamlsource import load_yaml
+from cutpour.files.yamlsource import load_yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = sorted(builtin_scenarios_dir().glob("*.yaml")) + sorted((builtin_scenarios_dir() / "faults").glob("*.yaml"))
@@ -145,8 +145,8 @@ SWEEPS = sorted((ROOT / "sweeps").glob("*.yaml"))
 @given(mutants(SWEEPS))
 def test_mutated_sweeps_are_valid_or_refused(mutant: tuple[str, str]) -> None:
     """A valid mutant draws its first cases (each possible, or said to be impossible)."""
-    from cutpour.sampling import draw_cases
-    from cutpour.sweep_file import load_sweep
+    from cutpour.files.sampling import draw_cases
+    from cutpour.files.sweep_file import load_sweep
 
     name, text = mutant
     with tempfile.TemporaryDirectory() as folder:

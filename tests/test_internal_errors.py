@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from cutpour.cli import main
+from cutpour.faces.cli import main
 
 
 def _boom(*args: object, **kwargs: object) -> None:
@@ -38,7 +38,7 @@ def test_a_bug_is_exit_3_with_a_report_and_the_traceback_in_a_file(target: str, 
 
 
 def test_a_bug_outside_a_run_is_exit_3_too(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
-    monkeypatch.setattr("cutpour.validate.validate_paths", _boom)
+    monkeypatch.setattr("cutpour.files.validate.validate_paths", _boom)
     assert main(["validate", "bread_island"]) == 3
     err = capsys.readouterr().err
     assert err.startswith("bt-run: internal error: RuntimeError: boom: a bug") and "Traceback" not in err

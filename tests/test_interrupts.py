@@ -1,5 +1,5 @@
 """A run stopped by Ctrl-C or SIGTERM keeps what it did, and a run folder holds only its last
-run's files (cutpour.interrupts, cutpour.scenario_run.run_folder)."""
+run's files (cutpour.running.interrupts, cutpour.running.scenario_run.run_folder)."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cutpour.cli import main
+from cutpour.faces.cli import main
 
 #: Enough of bread_island's trace to be well into its run (it has about 200 events, the first
 #: slice near the 60th) and far from its end.
@@ -23,7 +23,7 @@ EVENTS_BEFORE_THE_SIGNAL = 40
 
 def _start(out: Path) -> subprocess.Popen:
     # a fresh process with Python's own handlers (SIGINT raises KeyboardInterrupt), as a terminal's
-    return subprocess.Popen([sys.executable, "-m", "cutpour.cli", "bread_island", "--out", str(out), "--no-view"],
+    return subprocess.Popen([sys.executable, "-m", "cutpour.faces.cli", "bread_island", "--out", str(out), "--no-view"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
 
 
@@ -152,7 +152,7 @@ def test_the_python_api_raises_run_interrupted_with_the_report_so_far(tmp_path: 
     import threading
 
     import cutpour
-    from cutpour.scenario_run import RunInterrupted
+    from cutpour.running.scenario_run import RunInterrupted
 
     out = tmp_path / "run"
     late: list[int] = []

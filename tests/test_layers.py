@@ -19,9 +19,8 @@ RULES = {
     "kinematics": ("cutpour.world", "cutpour.nodes", "pybullet"),
     "cutpour/robot_interface.py": ("cutpour.world", "pybullet"),
     "cutpour/geometry.py": ("cutpour.world", "pybullet"),
-    "cutpour/scene_checks.py": ("cutpour.world", "pybullet"),
-    "cutpour/compiler.py": ("cutpour.world", "pybullet"),
-    "cutpour/validate.py": ("cutpour.world", "pybullet"),
+    "cutpour/language": ("cutpour.world", "pybullet", "cutpour.running", "cutpour.faces"),
+    "cutpour/files": ("cutpour.world", "pybullet", "cutpour.running", "cutpour.faces"),
 }
 #: The installed package name of each top-level folder, to read its relative imports.
 PACKAGE = {"nodes": "cutpour.nodes", "planning": "cutpour.planning", "kinematics": "cutpour.kinematics", "cutpour": "cutpour"}

@@ -14,12 +14,12 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from py_trees.common import Status
 
-from cutpour.cli import main
-from cutpour.compiler import TreeLibrary, compile_tree
+from cutpour.faces.cli import main
+from cutpour.language.compiler import TreeLibrary, compile_tree
 from cutpour.errors import InputError
 from cutpour.nodes import BadStatus, Leaf, leaf_type
-from cutpour.nodes_registry import default_registry
-from cutpour.runner import tick_tree
+from cutpour.language.nodes_registry import default_registry
+from cutpour.running.runner import tick_tree
 from cutpour.context import RunContext
 from shared_runs import by_scenario, scenario_run
 
@@ -30,7 +30,7 @@ ODD_VALUES = st.one_of(st.none(), st.booleans(), st.integers(-10**12, 10**12), s
 @settings(max_examples=150, deadline=None)
 @given(seed=ODD_VALUES, max_seconds=ODD_VALUES)
 def test_run_options_take_a_seed_and_a_budget_or_refuse_them(seed: object, max_seconds: object) -> None:
-    from cutpour.scenario_run import RunOptions
+    from cutpour.running.scenario_run import RunOptions
 
     try:
         options = RunOptions(seed=seed, max_seconds=max_seconds)
@@ -44,7 +44,7 @@ def test_run_options_take_a_seed_and_a_budget_or_refuse_them(seed: object, max_s
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(cases=ODD_VALUES, seed=ODD_VALUES)
 def test_a_sweep_takes_a_count_and_a_seed_or_refuses_them(cases: object, seed: object) -> None:
-    from cutpour.sweeping import dry_run
+    from cutpour.running.sweeping import dry_run
 
     try:
         first = next(iter(dry_run("cut_island", cases=cases, seed=seed)), None)

@@ -16,10 +16,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cutpour.cli import main
-from cutpour.view import run_data, write_run_page, write_sweep_page
-from cutpour.view.page import page_html
-from cutpour.view.run_page import leaf_spans
+from cutpour.faces.cli import main
+from cutpour.faces.view import run_data, write_run_page, write_sweep_page
+from cutpour.faces.view.page import page_html
+from cutpour.faces.view.run_page import leaf_spans
 
 import browser
 from shared_runs import by_scenario, scenario_run, small_sweep
@@ -162,7 +162,7 @@ def test_a_run_page_shows_the_tree_the_timeline_and_the_plots_in_chromium(name: 
 @needs_browser
 @pytest.mark.parametrize("name", by_scenario("weisswurst_island"))
 def test_clicking_the_timeline_seeks_the_video(name: str, chromium, tmp_path: Path) -> None:
-    from cutpour.scenario import load_scenario
+    from cutpour.files.scenario import load_scenario
     from cutpour.world.camera import Recorder, Renderer
     from cutpour.world.scene import World
 

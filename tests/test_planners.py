@@ -24,7 +24,7 @@ from cutpour.planning.retreat import RETRACT_ASIDE_M, plan_retreat, retreat_ways
 from cutpour.planning.standing import SHOULDER_REACH_M, STAND_OFF_M, from_shoulders, stand_candidates
 from cutpour.planning.state import PlanningState, scenario_state
 from cutpour.planning.take import where_to_take
-from cutpour.scenario import load_scenario
+from cutpour.files.scenario import load_scenario
 
 FRAME = PR2_GRIPPER_FRAMES["right"]
 

@@ -12,12 +12,12 @@ from pathlib import Path
 
 import pytest
 
-from cutpour.scenario import builtin_scenarios_dir
+from cutpour.files.scenario import builtin_scenarios_dir
 
 BEEP = '''
 from py_trees.common import Status
 from cutpour.nodes import Leaf, leaf_type
-from cutpour.registry import Param
+from cutpour.language.registry import Param
 
 
 class Beep(Leaf):
@@ -49,7 +49,7 @@ def _distribution(site: Path, name: str, module: str, source: str | None, entry:
 
 def _bt_run(site: Path, *args: str, cwd: Path) -> subprocess.CompletedProcess:
     env = {**os.environ, "PYTHONPATH": str(site)}
-    return subprocess.run([sys.executable, "-m", "cutpour.cli", *args], capture_output=True, text=True, cwd=cwd,
+    return subprocess.run([sys.executable, "-m", "cutpour.faces.cli", *args], capture_output=True, text=True, cwd=cwd,
                           env=env)
 
 
@@ -112,7 +112,7 @@ MISBEHAVING = '''
 import sys
 from py_trees.common import Status
 from cutpour.nodes import Leaf, leaf_type
-from cutpour.registry import Param
+from cutpour.language.registry import Param
 
 
 class Odd(Leaf):

@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 import yaml
 
-from cutpour.knowledge import Container, Neck
-from cutpour.scenario_run import RunOptions, run_scenario
-from cutpour.scenario import builtin_scenarios_dir, load_scenario
+from cutpour.files.knowledge import Container, Neck
+from cutpour.running.scenario_run import RunOptions, run_scenario
+from cutpour.files.scenario import builtin_scenarios_dir, load_scenario
 from cutpour.world.containers import container_pieces
 from cutpour.world.scene import World
 from cutpour.planning.pour_feel import GRAVITY_M_S2, PourFeel, WristScale
@@ -110,7 +110,7 @@ def test_a_tilt_approach_pose_with_a_rotation_is_refused(tmp_path: Path) -> None
     cup["poses"] = {"tilt_approach": {"xyz": [-0.05, 0.0, 0.02], "rpy_deg": [0, 10, 0]}}
     path = tmp_path / "cup.yaml"
     path.write_text(yaml.safe_dump(cup))
-    run = subprocess.run([sys.executable, "-m", "cutpour.cli", "validate", str(path)], capture_output=True, text=True)
+    run = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", "validate", str(path)], capture_output=True, text=True)
     assert run.returncode == 2 and "Traceback" not in run.stderr
     assert "the tilt_approach pose is a position" in run.stderr and f"{path}:" in run.stderr
 
@@ -572,7 +572,7 @@ def test_where_a_container_begins_to_pour_and_how_far_it_tips_come_from_its_shap
     take up would, and flow 20 deg later (REPOSE_DEG); fuller, sooner; a wide low bowl sooner
     than the cup; nothing stays below the lip of a cup past 90 deg, and a bottle, whose neck is
     under six beads across, is tipped as far as upside down. Knowledge overrides both."""
-    from cutpour.knowledge import Container, ObjectKnowledge, PourKnowledge, Shape
+    from cutpour.files.knowledge import Container, ObjectKnowledge, PourKnowledge, Shape
     from cutpour.planning.pour_shape import REPOSE_DEG, held_below_lip
 
     def knowledge(container: Container, pour: PourKnowledge | None = None) -> ObjectKnowledge:

@@ -53,7 +53,7 @@ def test_the_readme_shows_commands_with_their_output() -> None:
 def test_a_readme_console_block_is_what_the_command_prints(command: str, output: list[str], tmp_path: Path) -> None:
     words = shlex.split(command)
     assert words[0] == ".venv/bin/bt-run"
-    ran = subprocess.run([sys.executable, "-m", "cutpour.cli", *words[1:]], capture_output=True, text=True,
+    ran = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", *words[1:]], capture_output=True, text=True,
                          cwd=tmp_path, timeout=600)
     assert ran.returncode == 0, ran.stderr
     assert _plain(ran.stdout.splitlines()) == _plain(output)

@@ -11,8 +11,8 @@ import pytest
 from cutpour.kinematics import RobotModel
 from cutpour.planning.spots import NEARER_CLEAR_M, NEARER_IN_M, nearer_spots
 from cutpour.planning.state import PlanningState, scenario_state
-from cutpour.scenario import load_scenario
-from cutpour.scene_checks import footprint_outline
+from cutpour.files.scenario import load_scenario
+from cutpour.files.scene_checks import footprint_outline
 
 ISLAND_NEAR_EDGE, ISLAND_FAR_EDGE = -0.68, -1.58
 FACING_BOTH_LONG_EDGES = [np.array([-0.3, 1.0, np.pi]), np.array([-1.95, 1.0, 0.0])]

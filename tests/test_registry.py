@@ -6,8 +6,8 @@ import pytest
 
 from cutpour.errors import CutpourError
 from cutpour.nodes import Succeed, leaf_type
-from cutpour.nodes_registry import default_registry
-from cutpour.registry import Param, Registry, check_value
+from cutpour.language.nodes_registry import default_registry
+from cutpour.language.registry import Param, Registry, check_value
 
 
 def test_a_duplicate_name_is_an_error_naming_both_origins() -> None:

@@ -11,8 +11,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cutpour.scenario_run import RunOptions, run_scenario
-from cutpour.scenario import builtin_scenarios_dir
+from cutpour.running.scenario_run import RunOptions, run_scenario
+from cutpour.files.scenario import builtin_scenarios_dir
 from shared_runs import SCENARIOS, by_scenario, scenario_run
 
 @pytest.mark.parametrize("name", by_scenario(*(p.stem for p in SCENARIOS)))
@@ -76,17 +76,17 @@ def test_the_held_loaf_is_where_the_planner_thinks_as_slices_come_off_it(name: s
 def test_a_wrong_scenario_exits_2_and_a_failed_expect_exits_1(tmp_path: Path) -> None:
     bad = tmp_path / "bad.yaml"
     bad.write_text((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text().replace("on: island", "on: iland"))
-    run = subprocess.run([sys.executable, "-m", "cutpour.cli", str(bad), "--out", str(tmp_path / "o")],
+    run = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", str(bad), "--out", str(tmp_path / "o")],
                          capture_output=True, text=True)
     assert run.returncode == 2 and "did you mean 'island'?" in run.stderr and "Traceback" not in run.stderr
     strict = tmp_path / "strict.yaml"
     strict.write_text((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text()
                       .replace("slices: {min: 2}", "slices: {min: 5}"))
-    run = subprocess.run([sys.executable, "-m", "cutpour.cli", str(strict), "--out", str(tmp_path / "s")],
+    run = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", str(strict), "--out", str(tmp_path / "s")],
                          capture_output=True, text=True)
     assert run.returncode == 1
     assert "FAIL slices.min: expected 5.0, got 2.0" in run.stdout and "expect: NOT met" in run.stdout
-    run = subprocess.run([sys.executable, "-m", "cutpour.cli", str(strict), "--no-expect", "--out",
+    run = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", str(strict), "--no-expect", "--out",
                           str(tmp_path / "s")], capture_output=True, text=True)
     assert run.returncode == 0  # the task itself succeeded
 
@@ -97,7 +97,7 @@ def test_a_cut_out_of_reach_drives_to_where_it_reaches(tmp_path: Path) -> None:
     here), the robot drives there and back, and nothing passes through anything on the way."""
     import numpy as np
 
-    from cutpour.replay import replay
+    from cutpour.running.replay import replay
 
     far = tmp_path / "far.yaml"
     far.write_text((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text()
@@ -115,7 +115,7 @@ def test_a_cut_out_of_reach_drives_to_where_it_reaches(tmp_path: Path) -> None:
 def test_a_food_no_place_reaches_is_put_nearer_an_edge_and_cut(tmp_path: Path) -> None:
     """The weisswurst at the island's centre, 0.45 m from every edge: no cut reaches it from
     anywhere (said before anything moves), so it is taken and put nearer an edge, then cut."""
-    from cutpour.replay import replay
+    from cutpour.running.replay import replay
 
     centre = tmp_path / "centre.yaml"
     centre.write_text((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text()
@@ -237,11 +237,11 @@ def test_every_run_records_its_states_for_a_replay(name: str) -> None:
 
 
 def test_the_replay_check_finds_a_robot_inside_the_furniture(tmp_path: Path) -> None:
-    """cutpour.replay, independent of the planner: the parked robot where bread_island puts it
+    """cutpour.running.replay, independent of the planner: the parked robot where bread_island puts it
     touches nothing; the same robot moved into the island is found inside it."""
     import numpy as np
 
-    from cutpour.replay import replay
+    from cutpour.running.replay import replay
 
     _, _, loaded = run_scenario("bread_island", RunOptions(out=tmp_path / "run", max_seconds=0.1))
     states = dict(np.load(tmp_path / "run" / "states.npz"))
@@ -255,14 +255,14 @@ def test_the_replay_check_finds_a_robot_inside_the_furniture(tmp_path: Path) -> 
 
 @pytest.mark.parametrize("name", by_scenario(*(p.stem for p in SCENARIOS)))
 def test_no_motion_passes_through_anything(name: str) -> None:
-    """Every shipped scenario's states.npz replayed in PyBullet (cutpour.replay, its own contact
+    """Every shipped scenario's states.npz replayed in PyBullet (cutpour.running.replay, its own contact
     rules): no robot link and no held object goes more than 5 mm into anything not allowed.
     report.json gives the least clearance per motion and for the run, measured as states.npz's
-    per tick (cutpour.clearance), and no tick comes under the safety margin."""
+    per tick (cutpour.running.clearance), and no tick comes under the safety margin."""
     import numpy as np
 
     from cutpour.kinematics.collision import SAFETY_MARGIN_M
-    from cutpour.replay import PENETRATION_M, replay
+    from cutpour.running.replay import PENETRATION_M, replay
 
     report, _, loaded, out = scenario_run(name)
     result = replay(out / "states.npz", loaded.kitchen)

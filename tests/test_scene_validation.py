@@ -10,9 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from cutpour.cli import main
-from cutpour.knowledge import builtin_objects_dir
-from cutpour.scenario import builtin_scenarios_dir, load_scenario
+from cutpour.faces.cli import main
+from cutpour.files.knowledge import builtin_objects_dir
+from cutpour.files.scenario import builtin_scenarios_dir, load_scenario
 from cutpour.world.scene import World
 
 BREAD = (builtin_scenarios_dir() / "bread_island.yaml").read_text()

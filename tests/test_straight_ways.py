@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from cutpour.scenario_run import RunOptions, run_scenario
+from cutpour.running.scenario_run import RunOptions, run_scenario
 from shared_runs import sweep_pour
 
 

@@ -17,12 +17,12 @@ from pathlib import Path
 import pytest
 from shapely.geometry import Point, box
 
-from cutpour.cli import main
+from cutpour.faces.cli import main
 from cutpour.errors import InputError
-from cutpour.sampling import standing_region
-from cutpour.scenario import load_scenario
-from cutpour.sweep_runner import LocalPool, run_case
-from cutpour.sweeping import dry_run, run_sweep, wilson
+from cutpour.files.sampling import standing_region
+from cutpour.files.scenario import load_scenario
+from cutpour.running.sweep_runner import LocalPool, run_case
+from cutpour.running.sweeping import dry_run, run_sweep, wilson
 
 from shared_runs import SMALL, small_sweep
 
@@ -67,16 +67,16 @@ def test_another_seed_draws_the_cases_of_a_file_with_that_seed(small: Path, tmp_
     assert main(["sweep", str(small), "--seed", "3", "--cases", "2", "--dry-run"]) == 0
     printed = capsys.readouterr().out.splitlines()
     assert printed == [line for line in _dry_lines(copy) if line.startswith(("case 0:", "case 1:"))]
-    bad = subprocess.run([sys.executable, "-m", "cutpour.cli", "sweep", str(small), "--seed", "-1", "--dry-run"],
+    bad = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", "sweep", str(small), "--seed", "-1", "--dry-run"],
                          capture_output=True, text=True)
     assert bad.returncode == 2 and "--seed: expected a seed of 0 or more" in bad.stderr and not bad.stdout
-    from cutpour.sweep_runner import sweep_fingerprint
+    from cutpour.running.sweep_runner import sweep_fingerprint
 
     assert sweep_fingerprint(small, extra="seed=3") != sweep_fingerprint(small)
 
 
 def _dry_lines(path: Path) -> list[str]:
-    run = subprocess.run([sys.executable, "-m", "cutpour.cli", "sweep", str(path), "--dry-run"], capture_output=True,
+    run = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", "sweep", str(path), "--dry-run"], capture_output=True,
                          text=True, check=True)
     return run.stdout.splitlines()
 
@@ -98,8 +98,8 @@ def test_a_reused_process_gives_the_outcome_of_a_fresh_one(small: Path, tmp_path
     """The physics carries nothing from one case to the next: a case run after another in the
     same process (as on a Ray worker) equals the same case in a process of its own (the pool
     forks one per case)."""
-    from cutpour.sweep_file import load_sweep
-    from cutpour.sweeping import _specs
+    from cutpour.files.sweep_file import load_sweep
+    from cutpour.running.sweeping import _specs
 
     sweep, _, scenario_path, base, loaded = load_sweep(str(small))
     specs = list(_specs(sweep, base, scenario_path, loaded.kitchen, tmp_path / "out", False, None))
@@ -112,7 +112,7 @@ def test_a_reused_process_gives_the_outcome_of_a_fresh_one(small: Path, tmp_path
 
 def test_a_killed_sweep_resumes_with_every_case_exactly_once(small: Path, tmp_path: Path) -> None:
     out = tmp_path / "out"
-    sweep = subprocess.Popen([sys.executable, "-m", "cutpour.cli", "sweep", str(small), "--workers", "1",
+    sweep = subprocess.Popen([sys.executable, "-m", "cutpour.faces.cli", "sweep", str(small), "--workers", "1",
                               "--out", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     results = out / "cases.jsonl"
     deadline = time.time() + 120
@@ -143,7 +143,7 @@ def test_a_worker_killed_mid_case_is_run_again_then_recorded(tmp_path: Path, mon
             os.kill(os.getpid(), signal.SIGKILL)
         return {"id": spec["id"], "values": {}, "expect_met": True, "status": "success", "failures": []}
 
-    monkeypatch.setattr("cutpour.sweep_runner.run_case", dying)
+    monkeypatch.setattr("cutpour.running.sweep_runner.run_case", dying)
     specs = [{"id": i, "values": {}} for i in range(3)]
     records = {r["id"]: r for r in LocalPool(2).run(specs)}
     assert records[0]["status"] == "success" and records[2]["status"] == "success"
@@ -188,7 +188,7 @@ def test_the_python_api_runs_a_dict_and_a_sweep(small: Path, tmp_path: Path) -> 
 
     import cutpour
 
-    from cutpour.scenario import builtin_scenarios_dir
+    from cutpour.files.scenario import builtin_scenarios_dir
 
     scenario = yaml.safe_load((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text())
     report = cutpour.run(scenario, out=str(tmp_path / "run"), seed=2)  # a YAML 1.1 `on:` key comes back
@@ -199,7 +199,7 @@ def test_the_python_api_runs_a_dict_and_a_sweep(small: Path, tmp_path: Path) -> 
 
 def test_a_ray_cluster_left_by_a_killed_sweep_is_stopped_and_no_other(tmp_path: Path,
                                                                         monkeypatch: pytest.MonkeyPatch) -> None:
-    from cutpour import sweep_runner
+    from cutpour.running import sweep_runner
 
     session = f"/tmp/ray/session_left_behind_{os.getpid()}"
     left = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(600)", session])
@@ -238,8 +238,8 @@ def _local_sweep(folder: Path, tree_doc: str = "Wait, then succeed.") -> Path:
 
 
 def test_resume_refuses_results_that_another_version_of_any_file_made(tmp_path: Path) -> None:
-    from cutpour.sweep_file import load_sweep
-    from cutpour.sweeping import sweep_inputs
+    from cutpour.files.sweep_file import load_sweep
+    from cutpour.running.sweeping import sweep_inputs
 
     path = _local_sweep(tmp_path)
     sweep, file, scenario_path, _, loaded = load_sweep(str(path))
@@ -262,7 +262,7 @@ def test_resume_refuses_results_that_another_version_of_any_file_made(tmp_path: 
     ("not json", "not a case's record (not JSON)"),
 ])
 def test_resume_refuses_a_results_file_with_what_no_case_wrote(line: str, says: str, tmp_path: Path) -> None:
-    from cutpour.sweep_runner import Results
+    from cutpour.running.sweep_runner import Results
 
     folder = tmp_path / "out"
     Results(folder, "abc", 3, False).close()

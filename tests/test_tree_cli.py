@@ -8,10 +8,10 @@ from pathlib import Path
 import pytest
 from py_trees.common import Status
 
-from cutpour.cli import main
-from cutpour.compiler import TreeLibrary, compile_tree
-from cutpour.nodes_registry import default_registry
-from cutpour.runner import tick_tree
+from cutpour.faces.cli import main
+from cutpour.language.compiler import TreeLibrary, compile_tree
+from cutpour.language.nodes_registry import default_registry
+from cutpour.running.runner import tick_tree
 
 TREES = Path(__file__).parent / "trees"
 
@@ -68,8 +68,8 @@ def test_schema_covers_every_node_type(capsys: pytest.CaptureFixture[str]) -> No
 def test_schema_accepts_the_example_trees_and_rejects_a_typo(capsys: pytest.CaptureFixture[str]) -> None:
     import jsonschema
 
-    from cutpour.schema import tree_schema
-    from cutpour.yamlsource import load_yaml
+    from cutpour.language.schema import tree_schema
+    from cutpour.files.yamlsource import load_yaml
 
     schema = tree_schema(default_registry())
     for path in TREES.glob("*.yaml"):

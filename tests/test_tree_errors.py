@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from cutpour.cli import main
+from cutpour.faces.cli import main
 
 OK_ROOT = "root: {succeed: {}}\n"
 
@@ -114,6 +114,6 @@ def test_billion_laughs_is_refused_quickly(folder: Path, capsys: pytest.CaptureF
 def test_render_of_a_bad_tree_exits_2_without_traceback(folder: Path) -> None:
     path = folder / "t.yaml"
     path.write_text(CASES["unknown_node_type"][0])
-    run = subprocess.run([sys.executable, "-m", "cutpour.cli", "render", str(path)], capture_output=True, text=True)
+    run = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", "render", str(path)], capture_output=True, text=True)
     assert run.returncode == 2
     assert "did you mean 'sequence'?" in run.stderr and "Traceback" not in run.stderr

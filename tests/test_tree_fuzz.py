@@ -9,9 +9,9 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from cutpour.compiler import TreeLibrary, compile_tree
-from cutpour.diagnostics import InputErrors
-from cutpour.yamlsource import load_yaml_text
+from cutpour.language.compiler import TreeLibrary, compile_tree
+from cutpour.files.diagnostics import InputErrors
+from cutpour.files.yamlsource import load_yaml_text
 
 HERE = Path(__file__).parent
 REAL_TREES = sorted((HERE / "trees").glob("*.yaml"))

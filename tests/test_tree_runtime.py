@@ -12,14 +12,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from py_trees.common import Status
 
-from cutpour.compiler import TreeLibrary, compile_tree
-from cutpour.diagnostics import InputErrors
+from cutpour.language.compiler import TreeLibrary, compile_tree
+from cutpour.files.diagnostics import InputErrors
 from cutpour.errors import CutpourError
 from cutpour.nodes import Succeed, leaf_type
-from cutpour.nodes_registry import default_registry
-from cutpour.registry import KEY_PATTERN, Param
-from cutpour.render import render
-from cutpour.report import Report, TreeShape, count_retries, failures_from_trace, summary_table
+from cutpour.language.nodes_registry import default_registry
+from cutpour.language.registry import KEY_PATTERN, Param
+from cutpour.language.render import render
+from cutpour.running.report import Report, TreeShape, count_retries, failures_from_trace, summary_table
 from treekit import compile_inline, run
 
 
@@ -290,7 +290,7 @@ def test_a_tree_at_the_depth_limit_validates_renders_and_runs(tmp_path: Path) ->
 # 12. one rule for finding a subtree, and what the docs promised ----------------------------
 
 def test_a_tree_named_otherwise_than_its_file_is_a_warning(tmp_path: Path) -> None:
-    from cutpour.validate import validate_paths
+    from cutpour.files.validate import validate_paths
 
     (tmp_path / "pause.yaml").write_text("name: pausing\nroot: {succeed: {}}\n")
     report = validate_paths([str(tmp_path / "pause.yaml")])

@@ -8,7 +8,7 @@ import py_trees
 import pytest
 from py_trees.common import Status
 
-from cutpour.diagnostics import InputErrors
+from cutpour.files.diagnostics import InputErrors
 from treekit import compile_inline, run, write
 
 

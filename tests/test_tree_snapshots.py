@@ -11,8 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from cutpour.compiler import TreeLibrary, builtin_trees_dir, compile_tree
-from cutpour.render import FORMATS, render
+from cutpour.language.compiler import TreeLibrary, builtin_trees_dir, compile_tree
+from cutpour.language.render import FORMATS, render
 
 HERE = Path(__file__).parent
 SNAPSHOTS = HERE / "snapshots"

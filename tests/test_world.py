@@ -8,7 +8,7 @@ import imageio.v2 as imageio
 import numpy as np
 import pybullet
 
-from cutpour.scenario import load_scenario
+from cutpour.files.scenario import load_scenario
 from cutpour.world.camera import Recorder
 from cutpour.world.scene import World
 
@@ -72,7 +72,7 @@ def test_the_recorder_draws_the_scene_shaded_and_captioned(tmp_path: Path) -> No
 
 
 def test_the_sink_is_a_basin_that_things_fall_into() -> None:
-    from cutpour.scenario import Placement
+    from cutpour.files.scenario import Placement
 
     loaded = load_scenario("pour_sink")
     objects = {**loaded.scenario.objects,
@@ -120,8 +120,8 @@ def test_a_locked_arm_does_not_follow_its_commands() -> None:
 def test_a_video_caption_says_what_just_failed_for_three_seconds_and_not_a_conditions_no() -> None:
     from types import SimpleNamespace
 
-    from cutpour.report import TreeShape
-    from cutpour.scenario_run import _Progress
+    from cutpour.running.report import TreeShape
+    from cutpour.running.scenario_run import _Progress
     from cutpour.world.camera import Caption
 
     shape = TreeShape(types={"t": "sequence", "t/holding": "holding", "t/slice_down": "slice_down"},

@@ -9,12 +9,12 @@ from typing import Any
 
 from py_trees.common import Status
 
-from cutpour.compiler import CompiledTree, TreeLibrary, compile_tree
+from cutpour.language.compiler import CompiledTree, TreeLibrary, compile_tree
 from cutpour.context import RunContext
 from cutpour.nodes import Leaf, leaf_type
-from cutpour.nodes_registry import default_registry
-from cutpour.registry import Param, Registry
-from cutpour.runner import TickResult, tick_tree
+from cutpour.language.nodes_registry import default_registry
+from cutpour.language.registry import Param, Registry
+from cutpour.running.runner import TickResult, tick_tree
 
 _OUTCOMES = {"success": Status.SUCCESS, "failure": Status.FAILURE}
 

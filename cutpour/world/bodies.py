@@ -7,7 +7,7 @@ from collections.abc import Sequence
 import numpy as np
 import pybullet
 
-from cutpour.knowledge import ObjectKnowledge
+from cutpour.files.knowledge import ObjectKnowledge
 
 from .containers import container_mesh
 

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from cutpour.geometry import floor_thickness_for
-from cutpour.knowledge import Container
+from cutpour.files.knowledge import Container
 from cutpour.kinematics.reproducible import matmul, norm
 
 __all__ = ["container_mesh", "container_pieces"]

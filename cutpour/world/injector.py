@@ -15,7 +15,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from cutpour.faults import Missing, Moved, Noise, Slip, Tough, Unreachable
+from cutpour.files.faults import Missing, Moved, Noise, Slip, Tough, Unreachable
 
 __all__ = ["FaultInjector", "FaultHooks", "missing_objects"]
 

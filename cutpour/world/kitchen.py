@@ -4,7 +4,7 @@ its worktop (a hollow that things fall into and rest in, at the basin's depth)."
 from __future__ import annotations
 
 from cutpour.geometry import BASIN_COLOR, WALL_COLOR, WORKTOP_COLOR, FurnitureBox, furniture_boxes
-from cutpour.scenario import Kitchen
+from cutpour.files.scenario import Kitchen
 
 from .bodies import static_box
 

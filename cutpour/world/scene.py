@@ -19,13 +19,13 @@ import pinocchio as pin
 import pybullet
 
 from cutpour.geometry import floor_thickness_for, slice_name
-from cutpour.knowledge import ObjectKnowledge
+from cutpour.files.knowledge import ObjectKnowledge
 from cutpour.kinematics import (PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, PR2_TORSO, JointTrajectory, RobotModel,
                                 pose_from_xyz_rpy)
 from cutpour.kinematics.base_motion import base_placement
 from cutpour.kinematics.robot import PR2_GRIPPER_OPENING_M as GRIPPER_OPENING_M
 from cutpour.robot_interface import GRAVITY_M_S2, WRIST_FORCE_RESOLUTION_N
-from cutpour.scenario import Kitchen, Scenario
+from cutpour.files.scenario import Kitchen, Scenario
 from cutpour.kinematics.reproducible import matmul, norm
 
 from .bodies import dynamic_box, half_extents, object_body, particles

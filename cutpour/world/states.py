@@ -12,7 +12,7 @@ least clearance (m) of the robot and what it holds to anything they may not touc
 planner's collision model measures it (capped at its 5 cm range; NaN before the first
 motion); per container ``<name>.beads`` (T,) the beads inside it; ``grippers`` (T, 2, 3) where
 the right and the left gripper's tool frame is in the world (m); ``clearance_between`` (T, 2)
-the two bodies of that clearance ("" when nothing was within range), as cutpour.clearance
+the two bodies of that clearance ("" when nothing was within range), as cutpour.running.clearance
 measures it.
 """
 
@@ -48,7 +48,7 @@ class StateRecorder:
 
     def __init__(self, world: Any, clearance: Any = None):
         self.world = world
-        self.measure_clearance = clearance  # () -> this tick's cutpour.clearance.Measured
+        self.measure_clearance = clearance  # () -> this tick's cutpour.running.clearance.Measured
         self.clearance: list[float] = []
         self.clearance_between: list[tuple[str, str]] = []
         self.joint_names = [*world.kinematics.joint_names, *FINGER_JOINTS["right"], *FINGER_JOINTS["left"]]
