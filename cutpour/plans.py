@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["BeadCounts", "PourPlan", "Stand"]
+__all__ = ["Amount", "BeadCounts", "PourPlan", "Stand"]
 
 
 @dataclass(frozen=True)
@@ -61,3 +61,36 @@ class Stand:
     def of(cls, x: float, y: float, yaw_rad: float) -> "Stand":
         """A base pose in the resolution a plan keeps: 0.1 mm and a thousandth of a degree."""
         return cls([round(float(x), 4), round(float(y), 4)], round(math.degrees(yaw_rad), 3))
+
+
+@dataclass(frozen=True)
+class Amount:
+    """What a pour asks for, as a tree writes it (a parameter of type ``amount``): a
+    ``fraction`` of what the source holds (1: all that will come out), or a number of beads
+    (``particles``). Decoded here once, for the tilt that pours it, the check that measures it
+    and the report."""
+
+    fraction: float | None = None
+    particles: int | None = None
+
+    @classmethod
+    def of(cls, value: float | dict) -> "Amount":
+        """The amount a tree wrote (checked already: ``cutpour.registry.amount_problem``)."""
+        if isinstance(value, Amount):
+            return value
+        if isinstance(value, dict):
+            return cls(particles=int(value["particles"]))
+        return cls(fraction=float(value))
+
+    @property
+    def all(self) -> bool:
+        """Whether it asks for all that will come out."""
+        return self.particles is None and self.fraction >= 1.0
+
+    def beads_of(self, held: float) -> float:
+        """How many beads it asks for of a source that holds ``held`` (no more than that)."""
+        return min(held, self.particles) if self.particles is not None else self.fraction * held
+
+    def fraction_of(self, held: int) -> float:
+        """What it asks for as a fraction of ``held`` beads (at most 1)."""
+        return min(1.0, self.particles / held) if self.particles is not None else self.fraction

@@ -28,7 +28,7 @@ from cutpour.planning.pour_geometry import (ABOVE_TILT_APPROACH_M, CARRY, POURIN
 from cutpour.planning.pour_shape import emptying_angle_deg, flow_angle_deg
 from cutpour.planning.reach import held_pose, scene_object
 from cutpour.planning.standing import from_the_nearest, here_pose, stand_candidates
-from cutpour.plans import BeadCounts, PourPlan
+from cutpour.plans import Amount, BeadCounts, PourPlan
 from cutpour.language.registry import Param
 
 from .base import Leaf
@@ -237,16 +237,16 @@ class Tilt(MotionLeaf):
     def _weighed(self) -> None:
         """Tipped short of the flow: weigh what it holds (what was read since the tilt began),
         then tip on slowly until it flows."""
-        amount = self.value("amount")
+        amount = Amount.of(self.value("amount"))
         self._feel = PourFeel(self._scale, None, float(self.value("settle")))
         held = self._feel.weigh(self._began_at)
-        asked = None
-        if isinstance(amount, dict):
-            asked = float(amount["particles"]) if amount["particles"] < held - EMPTY_BEADS else None
-        elif amount < 1.0:
-            asked = float(amount) * max(held, 0.0)
+        asked = None  # all that will come out: the tilt goes on while it flows
+        if amount.particles is not None:
+            asked = float(amount.particles) if amount.particles < held - EMPTY_BEADS else None
+        elif not amount.all:
+            asked = amount.beads_of(max(held, 0.0))
         self._feel.asked = asked
-        self.trace_data = {"source": self._source.name, "asked": amount, "felt_beads": round(held, 1),
+        self.trace_data = {"source": self._source.name, "asked": self.value("amount"), "felt_beads": round(held, 1),
                            "asked_beads": None if asked is None else round(asked, 1)}
         self._then(self._tip_until_it_flows("tip until it flows"))
 
@@ -464,8 +464,7 @@ class CheckPour(Leaf):
             return Status.FAILURE
         arrived = world.beads_seen(target.name) - counts.target
         left = world.beads_seen(source.name)
-        amount = self.value("amount")
-        asked = min(held, amount["particles"]) if isinstance(amount, dict) else float(amount) * held
+        asked = Amount.of(self.value("amount")).beads_of(held)
         slack = max(float(self.value("tolerance")) * held, float(self.value("tolerance_beads")))
         least = self.value("min")
         low = float(least) * held if isinstance(least, (int, float)) and not isinstance(least, bool) else asked - slack

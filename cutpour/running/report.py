@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from cutpour.files.scenario import Expect
+from cutpour.plans import Amount
 
 __all__ = ["Report", "TraceFile", "TreeShape", "check_expect", "clearance_report", "count_retries", "failures_from_trace", "summary_table", "with_asked", "without_wall_times", "RECOVERERS",
            "ABSORBERS"]
@@ -220,8 +221,7 @@ def with_asked(pours: list[dict], trace: list[dict]) -> list[dict]:
             asked[data["source"]] = data["asked"]
     out = []
     for pour in pours:
-        amount = asked.get(pour["source"], 1.0)
-        fraction = min(1.0, amount["particles"] / pour["particles"]) if isinstance(amount, dict) else float(amount)
+        fraction = Amount.of(asked.get(pour["source"], 1.0)).fraction_of(pour["particles"])
         out.append({**pour, "asked": round(fraction, 4), "error": round(pour["in_target"] - fraction, 4)})
     return out
 
