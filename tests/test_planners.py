@@ -13,7 +13,8 @@ import pytest
 from cutpour.kinematics import PR2_GRIPPER_FRAMES, FrameTask, RobotModel, joint_motion
 from cutpour.kinematics.reproducible import matmul, norm
 from cutpour.nodes.pouring import FEEL_LEAD_DEG
-from cutpour.planning.arm import VIA_HEIGHT_M, WAYS, ArmPlanner, Carrying, InFromTheSide, Move, OverTheTop
+from cutpour.planning.arm import (SIDE_IN_M, SWING_OVER_M, VIA_HEIGHT_M, WAYS, AlongTheLine, ArmPlanner, Carrying,
+                                  InFromTheSide, Move, OverTheTop)
 from cutpour.planning.cut import CutSearch
 from cutpour.planning.failure import NodeFailure
 from cutpour.planning.poses import down_pose, level_axes
@@ -161,6 +162,45 @@ def test_a_move_through_the_bread_goes_over_the_top_of_it(robot) -> None:
     assert max(heights) == pytest.approx(move.goal_world.translation[2] + VIA_HEIGHT_M, abs=2e-3)
     assert move.guard.check(trajectory.positions).collision is None
     assert planner.checks[id(trajectory)][0] is trajectory
+
+
+def _frame_path(planner: ArmPlanner, trajectory) -> np.ndarray:  # noqa: ANN001
+    return np.array([planner.frame_pose(FRAME, q).translation for q in trajectory.positions])
+
+
+def test_each_way_on_its_own_ends_at_the_goal_clear_of_everything_and_keeps_its_shape(robot) -> None:
+    """Each way asked for the move 10 cm over the island (clear): the line keeps to its line, over
+    the top rises VIA_HEIGHT_M over the higher end, in from the side comes level from SIDE_IN_M
+    beside the goal, a swing ends over the goal and comes down from SWING_OVER_M, a sampled path
+    reaches the goal through corners; every one ends at the goal with nothing hit."""
+    planner, move = _across(robot, 0.10)
+    goal, start = move.goal_world.translation, planner.frame_pose(FRAME, move.start).translation
+    paths = {}
+    for way in WAYS:
+        trajectory = way.plan(planner, move)
+        assert trajectory is not None, type(way).__name__
+        assert move.guard.check(trajectory.positions).collision is None
+        path = paths[type(way).__name__] = _frame_path(planner, trajectory)
+        assert float(norm(path[-1] - goal)) < 1e-3, type(way).__name__
+    line = goal - start
+    off_line = [float(norm(np.cross(p - start, line))) / float(norm(line)) for p in paths["AlongTheLine"]]
+    assert max(off_line) < 2e-3
+    assert paths["OverTheTop"][:, 2].max() == pytest.approx(goal[2] + VIA_HEIGHT_M, abs=2e-3)
+    beside = [goal + SIDE_IN_M * side for axis in level_axes(move.goal_world) for side in (axis, -axis)]
+    assert min(float(norm(p - b)) for p in paths["InFromTheSide"] for b in beside) < 2e-3
+    assert paths["InFromTheSide"][:, 2].max() == pytest.approx(goal[2], abs=2e-3)  # level all the way
+    assert paths["Swing"][:, 2].max() == pytest.approx(goal[2] + SWING_OVER_M[0], abs=2e-3)
+
+
+def test_with_the_bread_in_the_way_the_line_is_refused_and_every_other_way_goes_round(robot) -> None:
+    planner, move = _across(robot, 0.05)
+    assert AlongTheLine().plan(planner, move) is None
+    for way in WAYS[1:]:
+        trajectory = way.plan(planner, move)
+        assert trajectory is not None and move.guard.check(trajectory.positions).collision is None, type(way).__name__
+        path = _frame_path(planner, trajectory)
+        assert float(norm(path[-1] - move.goal_world.translation)) < 1e-3
+        assert path[:, 2].max() > move.goal_world.translation[2] + 0.04  # over the bread, 10 cm high
 
 
 def test_the_ways_are_tried_in_order_and_those_from_the_side_only_when_asked(robot) -> None:
