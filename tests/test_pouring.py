@@ -593,3 +593,17 @@ def test_where_a_container_begins_to_pour_and_how_far_it_tips_come_from_its_shap
     assert emptying_angle_deg(knowledge(bottle), 0.001) < 180.0  # fine sand runs out of the same neck
     given = knowledge(cup, PourKnowledge(angle_deg=95.0, max_angle_deg=150.0))
     assert flow_angle_deg(given, 60, 0.003) == 95.0 and emptying_angle_deg(given, 0.003) == 150.0
+
+
+def test_the_report_reads_what_was_asked_from_the_plan_the_tilt_ran() -> None:
+    """cup1 tilted into cup2 for half of it, then (planned again) into cup3 for a quarter, its
+    beads mostly in cup2: the pour into cup2 was asked for half, not the last tilt's quarter; a
+    pour whose target no tilt planned reads the last tilt of its source, and none, all of it."""
+    from cutpour.running.report import with_asked
+
+    trace = [{"node": "pour/tilt", "data": {"source": "cup1", "target": "cup2", "asked": 0.5}},
+             {"node": "pour/tilt", "data": {"source": "cup1", "target": "cup3", "asked": {"particles": 10}}}]
+    pour = {"source": "cup1", "target": "cup2", "particles": 40, "in_target": 0.45}
+    assert with_asked([pour], trace)[0]["asked"] == 0.5 and with_asked([pour], trace)[0]["error"] == -0.05
+    assert with_asked([{**pour, "target": "bowl"}], trace)[0]["asked"] == 0.25  # 10 of its 40 beads
+    assert with_asked([{**pour, "source": "cup4"}], trace)[0]["asked"] == 1.0

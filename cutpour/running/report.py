@@ -212,16 +212,20 @@ def _range_checks(name: str, spec: Any, lowest: float | None, highest: float | N
 
 def with_asked(pours: list[dict], trace: list[dict]) -> list[dict]:
     """The world's pours, each with what its tree asked (``asked``: a fraction of the source's
-    beads, as the last tilt of that source recorded it in the trace; 1 when none did) and how
-    far off it came (``error``: what reached the target less what was asked, as a fraction)."""
-    asked: dict[str, Any] = {}
+    beads, as the tilt of the plan from that source into that target recorded it in the trace,
+    the last one when a tree tilted it again; a source whose beads went mostly elsewhere, the
+    last tilt of that source; 1 when none did) and how far off it came (``error``: what
+    reached the target less what was asked, as a fraction)."""
+    by_plan: dict[tuple[str, str | None], Any] = {}
+    by_source: dict[str, Any] = {}
     for event in trace:
         data = event.get("data") or {}
         if "asked" in data and "source" in data:
-            asked[data["source"]] = data["asked"]
+            by_plan[data["source"], data.get("target")] = by_source[data["source"]] = data["asked"]
     out = []
     for pour in pours:
-        fraction = Amount.of(asked.get(pour["source"], 1.0)).fraction_of(pour["particles"])
+        asked = by_plan.get((pour["source"], pour["target"]), by_source.get(pour["source"], 1.0))
+        fraction = Amount.of(asked).fraction_of(pour["particles"])
         out.append({**pour, "asked": round(fraction, 4), "error": round(pour["in_target"] - fraction, 4)})
     return out
 
