@@ -140,7 +140,9 @@ class _BladeLeaf(MotionLeaf):
         """The knife edge over this slice's cut point (see :func:`blade_target`)."""
         food = scene_object(self.state, self.value("object"))
         plan = self.value("slice")
-        turned = plan.get("turned", handle_to_robot(self.world, food))
+        # which way round the resolver chose; a slice written by hand without it, the natural
+        # way (asked only then: a look at the food is a detection, noisy under a fault)
+        turned = plan["turned"] if "turned" in plan else handle_to_robot(self.world, food)
         return blade_target(self.world, food, np.array(plan["at"]), height, turned)
 
     def contacts(self) -> Contacts | None:
