@@ -324,12 +324,12 @@ def test_a_retreat_blocked_above_takes_the_next_way_that_is_clear(robot) -> None
 # -- a pour's search --------------------------------------------------------------------------------
 
 
-def _pour(robot: RobotModel, name: str, moving: bool):  # noqa: ANN202
-    """Scenario ``name``'s pour searched as resolve_pour does with its defaults (any arm and
-    side, the angle from the source's shape and beads), from here only or (``moving``) from
-    anywhere: the search, and what it found (None, and why not from here)."""
+def _pour(robot: RobotModel, name: str, moving: bool, **at: list[float]):  # noqa: ANN202
+    """Scenario ``name``'s pour (its objects moved to ``at``) searched as resolve_pour does with
+    its defaults (any arm and side, the angle from the source's shape and beads), from here only
+    or (``moving``) from anywhere: the search, and what it found (None, and why not from here)."""
     loaded = load_scenario(name)
-    state = scenario_state(loaded.scenario, loaded.kitchen, loaded.knowledge, robot)
+    state = _state(robot, name, **at)
     asked = loaded.scenario.task.with_
     source, target = state.senses.perceive(asked["source"]), state.senses.perceive(asked["target"])
     contents = loaded.scenario.objects[source.name].contents or source.knowledge.contents
@@ -370,3 +370,19 @@ def test_a_pour_out_of_reach_here_takes_the_source_at_one_place_and_pours_from_a
     assert abs(choice.source_stand.xy[1] - cup1[1]) < abs(choice.source_stand.xy[1] - cup2[1])
     assert abs(choice.stand.xy[1] - cup2[1]) < abs(choice.stand.xy[1] - cup1[1])
     assert f"(the cup1 taken at {choice.source_stand.xy})" in choice.said
+
+
+def test_a_pour_from_two_places_pours_from_the_one_nearest_the_target_s_shoulder(robot) -> None:
+    """cup1 0.38 m into the island from the robot's edge, cup2 at its far corner (pour_island case
+    77 of seed 1): no one place has both in reach; the five places to pour from that were tried
+    were once the nearest to the robot, all along the far end's edge with cup2 at the end of an
+    arm's reach. Those nearest a shoulder to cup2 are tried first, and the first is chosen."""
+    state, search, reasons = _pour(robot, "pour_island", moving=True, cup1=[-1.057388, 0.856353],
+                                   cup2=[-1.243619, 1.584678])
+    assert reasons is None
+    choice = search.choice()
+    assert "(the cup1 taken at" in choice.said
+    cup2 = state.senses.detect("cup2").translation
+    nearest = min((p for p in stand_candidates(state, [cup2])[1:]), key=lambda p: from_shoulders(state, p, cup2))
+    assert np.allclose(choice.stand.xy, nearest[:2], atol=1e-4)
+

@@ -542,18 +542,6 @@ def test_a_source_is_tilted_back_to_where_its_tilt_began(tmp_path: Path) -> None
     assert not [f for f in report.failures if f["node"] == "tilt_back"], report.failures
 
 
-def test_a_pour_from_two_places_tries_those_nearest_the_target_first(tmp_path: Path) -> None:
-    """cup1 0.38 m into the island from the robot's edge, cup2 at its far corner: no one place
-    has both in reach, and the five places to pour from that were tried were the nearest to
-    the robot, all along the far end's edge with cup2 at the end of an arm's reach ("nor from
-    one to take the source and one to pour"). Those nearest cup2 first, it is poured (pour_island
-    case 77 of seed 1)."""
-    report, trace = sweep_pour(tmp_path, "poured_from_nearest_the_target", (-1.057388, 0.856353),
-                               (-1.243619, 1.584678), on="island")
-    planned = next(e["message"] for e in trace if e["status"] == "SUCCESS" and e["node"].endswith("/any_arm_or_side"))
-    assert "(the cup1 taken at" in planned, planned
-
-
 def test_a_source_that_keeps_the_base_from_its_place_is_poured_from_another(tmp_path: Path) -> None:
     """cup1 taken at the island's far end and carried to pour into cup2, 0.12 m from the edge:
     held high over it as it is carried, the arm would come within 15 mm of cup2 at the place

@@ -155,18 +155,6 @@ def test_a_cut_no_place_reaches_fails_before_the_robot_moves(tmp_path: Path) -> 
     assert report.failures[-1]["reason"] == "the weisswurst cannot be picked up to be put nearer", report.failures
 
 
-def test_a_pour_from_two_places_is_planned_before_the_robot_moves(tmp_path: Path) -> None:
-    """Cups 1.5 m apart at the sink: one place to take the source at, another to pour from."""
-    report, _, _ = run_scenario("pour_sink_apart", RunOptions(out=tmp_path / "out", max_seconds=0.05))
-    trace = [json.loads(line) for line in (tmp_path / "out" / "trace.jsonl").read_text().splitlines()]
-    plan = next(e for e in trace if e["node"].endswith("any_arm_or_side") and e["status"] == "SUCCESS")
-    taken = re.search(r"standing at \[(-?[\d.]+), (-?[\d.]+)\] \(the cup1 taken at \[(-?[\d.]+), (-?[\d.]+)\]\)",
-                      plan["message"])
-    assert taken, plan["message"]
-    pour_at, take_at = np.array(taken.groups()[:2], float), np.array(taken.groups()[2:], float)
-    assert np.linalg.norm(pour_at - take_at) > 0.3
-
-
 def test_a_missing_tool_is_a_clear_failure(tmp_path: Path) -> None:
     bare = tmp_path / "bare.yaml"
     text = (builtin_scenarios_dir() / "weisswurst_island.yaml").read_text()
