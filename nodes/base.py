@@ -74,10 +74,19 @@ class Leaf(py_trees.behaviour.Behaviour):
             method = cls.__dict__.get(name)
             if method is not None and not getattr(method, "cutpour_guarded", False):
                 setattr(cls, name, _guarded(method, name))
+        unknown = sorted(set(cls.OUTPUT_TYPES) - set(cls.OUTPUTS))
+        if unknown:
+            raise TypeError(f"{cls.__name__}.OUTPUT_TYPES names keys it does not write: {', '.join(unknown)}")
+        cls._written = {key: Param(key, kind) for key, kind in cls.OUTPUT_TYPES.items()}  # checks each on write
 
     NODE_TYPE: ClassVar[str] = ""
     PARAMS: ClassVar[tuple[Param, ...]] = ()
     OUTPUTS: ClassVar[tuple[str, ...]] = ()  # blackboard keys written, in the subtree's namespace
+    #: The parameter type (cutpour.registry.TYPE_WORDS) of what each output key holds: a value
+    #: written that is not of it is a bug of the leaf, found where it is written; a reader of the
+    #: key is matched against it (a node's parameter of that type).
+    OUTPUT_TYPES: ClassVar[dict[str, str]] = {}
+    _written: ClassVar[dict[str, Param]] = {}
     #: A condition answers a question (is it held? equal?): its "no" that a fallback or a
     #: recovery takes is a choice of branch, not a failure in the report.
     CONDITION: ClassVar[bool] = False
@@ -166,6 +175,10 @@ class Leaf(py_trees.behaviour.Behaviour):
         return value
 
     def write(self, key: str, value: Any) -> None:
+        declared = self._written.get(key)
+        problem = check_value(declared, value) if declared is not None else None
+        if problem:
+            raise TypeError(f"{self.NODE_TYPE} writes {key!r} as {declared.type}, not {value!r} ({problem})")
         self.blackboard.set(self.output_path(key), value)
 
 
@@ -183,4 +196,5 @@ def leaf_type(cls: type[Leaf], doc: str | None = None, origin: str = "cutpour") 
         doc=doc if doc is not None else (cls.__doc__ or "").strip().split("\n\n")[0],
         origin=origin,
         outputs=cls.OUTPUTS,
+        output_types=dict(cls.OUTPUT_TYPES),
     )

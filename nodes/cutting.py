@@ -52,6 +52,8 @@ class ResolveCut(ResolverLeaf):
     )
     OUTPUTS = ("tool", "knife_arm", "hold_arm", "slices", "hold_x", "stand", "knife_stand", "food_arm", "food_stand",
                "food_at")
+    OUTPUT_TYPES = {"tool": "object", "knife_arm": "str", "hold_arm": "str", "slices": "list", "hold_x": "float",
+                    "stand": "stand", "knife_stand": "stand", "food_arm": "str", "food_stand": "stand", "food_at": "xy"}
 
     def resolve(self) -> None:
         state = self.state

@@ -49,6 +49,7 @@ class Detect(Leaf):
     NODE_TYPE = "detect"
     PARAMS = (OBJECT,)
     OUTPUTS = ("detected",)
+    OUTPUT_TYPES = {"detected": "dict"}
 
     def update(self) -> Status:
         name = self.value("object")
@@ -81,6 +82,7 @@ class ResolvePickUp(ResolverLeaf):
     NODE_TYPE = "resolve_pick_up"
     PARAMS = (OBJECT, ARM)
     OUTPUTS = ("take_stand",)
+    OUTPUT_TYPES = {"take_stand": "stand"}
 
     def resolve(self) -> None:
         arm = self.value("arm")

@@ -73,6 +73,8 @@ class ResolvePour(ResolverLeaf):
               "stand at to move it (target_arm, target_stand)"),
     )
     OUTPUTS = ("pour_arm", "pour", "held", "stand", "source_stand", "target_arm", "target_stand", "target_at", "torso")
+    OUTPUT_TYPES = {"pour_arm": "str", "pour": "pour_plan", "held": "bool", "stand": "stand", "source_stand": "stand",
+                    "target_arm": "str", "target_stand": "stand", "target_at": "xy", "torso": "float"}
 
     def resolve(self) -> None:
         state = self.state

@@ -172,3 +172,27 @@ def test_a_plugin_leaf_that_cannot_be_built_is_named_where_it_is_used(site: Path
         assert ran.returncode == 2 and "Traceback" not in ran.stderr + ran.stdout, ran.stderr
         assert ran.stderr.startswith("beeping.yaml:2:") and "cannot build odd: plug-in 'nodes' of odd-nodes " \
             "1.0 raised RuntimeError: odd cannot be built (a bug in that plug-in)" in ran.stderr, ran.stderr
+
+
+def test_a_leaf_that_writes_what_it_did_not_declare_is_found_where_it_writes() -> None:
+    """A leaf declares the type of each key it writes (OUTPUT_TYPES): a write of anything else
+    is the leaf's bug, raised where it happens with what was written; a type declared for a key
+    it does not write is refused when the class is made."""
+    from cutpour.nodes import Leaf
+    from cutpour.plans import Stand
+
+    class Resolver(Leaf):
+        NODE_TYPE = "where_to"
+        OUTPUTS = ("where",)
+        OUTPUT_TYPES = {"where": "stand"}
+
+        def update(self):  # noqa: ANN202
+            raise NotImplementedError
+
+    leaf = Resolver("where_to", {})
+    leaf.write("where", Stand.of(0.5, 0.5, 0.0))
+    assert leaf.blackboard.get(leaf.output_path("where")) == Stand.of(0.5, 0.5, 0.0)
+    with pytest.raises(TypeError, match=r"where_to writes 'where' as stand, not 5 \(wrong type\)"):
+        leaf.write("where", 5)
+    with pytest.raises(TypeError, match="OUTPUT_TYPES names keys it does not write: elsewhere"):
+        type("Wrong", (Leaf,), {"NODE_TYPE": "wrong", "OUTPUTS": ("where",), "OUTPUT_TYPES": {"elsewhere": "stand"}})

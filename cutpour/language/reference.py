@@ -40,7 +40,8 @@ def node_reference(registry: Registry, fmt: str = "text") -> str:
                     lines.append(f"| `{p.name}` | {p.describe()} | {default} | {doc} |")
                 lines.append("")
             if node_type.outputs:
-                lines += ["Writes: " + ", ".join(f"`{o}`" for o in node_type.outputs), ""]
+                lines += ["Writes: " + ", ".join(f"`{o}`" + (f" ({node_type.output_types[o]})" if o in node_type.output_types
+                                                              else "") for o in node_type.outputs), ""]
         else:
             lines.append(f"{names}  [{node_type.kind}{', takes ' + children if children else ''}]")
             lines.append(f"    {node_type.doc}")
@@ -48,6 +49,7 @@ def node_reference(registry: Registry, fmt: str = "text") -> str:
                 default = "required" if p.required else f"default {format_value(p.default)}"
                 lines.append(f"    {p.name}: {p.describe()}, {default}. {p.doc}")
             if node_type.outputs:
-                lines.append(f"    writes: {', '.join(node_type.outputs)}")
+                lines.append("    writes: " + ", ".join(o + (f" ({node_type.output_types[o]})" if o in node_type.output_types
+                                                             else "") for o in node_type.outputs))
             lines.append("")
     return "\n".join(lines).rstrip("\n") + "\n"

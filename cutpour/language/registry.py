@@ -239,6 +239,7 @@ class NodeType:
     aliases: tuple[str, ...] = ()
     origin: str = "cutpour"
     outputs: tuple[str, ...] = ()  # blackboard keys it writes (documentation)
+    output_types: dict[str, str] = field(default_factory=dict)  # the type of what each holds
 
     def param(self, name: str) -> Param | None:
         for p in self.params:
