@@ -72,7 +72,7 @@ def test_the_node_reference_lists_subtree_and_what_nodes_write(capsys: pytest.Ca
     assert main(["nodes"]) == 0
     out = capsys.readouterr().out
     assert "subtree  [subtree]" in out and "tree: a string, required" in out
-    assert "writes: tool, knife_arm, hold_arm, slices, hold_x" in out
+    assert "writes: tool (object), knife_arm (str), hold_arm (str), slices (list), hold_x (float)" in out
 
 
 def test_record_without_a_file_puts_the_video_beside_the_page_and_no_view_writes_none(
