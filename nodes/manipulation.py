@@ -203,7 +203,7 @@ class ParkArms(MotionLeaf):
             guard = self.guard(arms)
             check = guard.check(straight.positions, deepest=True)
             if check.collision is None:
-                return self._checked(straight, check, guard)
+                return self._checked(straight, check, guard, "JointMove")
             # in the way of something beside it (a held knife): one arm at a time, each
             # straight up first
             pieces, start = [], positions
@@ -214,7 +214,8 @@ class ParkArms(MotionLeaf):
             again = guard.check(trajectory.positions)
             if again.collision is not None:
                 raise NodeFailure(f"{what}: {check.collision.describe()}")
-            return self._checked(trajectory, again, guard)
+            ways = [self._checks[id(p)][3] for p in pieces if id(p) in self._checks]
+            return self._checked(trajectory, again, guard, "Sampled" if "Sampled" in ways else "UpAndPark")
 
         return [Segment(what, plan)]
 

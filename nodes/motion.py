@@ -92,9 +92,10 @@ class MotionLeaf(ArmSegments):
         self.failure = ""
         self.done = "done"  # what the leaf says when it succeeds (a segment's plan may say more)
         self.motion_key = self.name
-        self._checks: dict[int, tuple[JointTrajectory, Any, Guard]] = {}
+        self._checks: dict[int, tuple[JointTrajectory, Any, Guard, str]] = {}
         self._held = self._grasped()
         self.commanded: _Command | None = None
+        self.trace_data: dict[str, Any] | None = None  # what the trace keeps of it: the ways its motions went
         try:
             self.queue = self.segments()
         except (NodeFailure, MissingInput) as failure:
@@ -152,7 +153,8 @@ class MotionLeaf(ArmSegments):
             raise NodeFailure(f"{segment.what}: {tips}")
         checked = self._checks.pop(id(trajectory), None)
         if checked is not None and checked[0] is trajectory:
-            _, check, guard = checked
+            _, check, guard, way = checked
+            self._went(segment.what, way)
         else:
             moving = np.any(np.abs(trajectory.positions - trajectory.positions[0]) > 1e-12, axis=0)
             arms = [arm for arm in ("left", "right") if np.any(moving & self.arm_mask(arm))]
@@ -162,6 +164,12 @@ class MotionLeaf(ArmSegments):
                 raise NodeFailure(f"{segment.what}: {check.collision.describe()}")
         # the motion under way, by whose rules each tick's clearance is measured (cutpour.running.clearance)
         self.context.motion = MotionUnderWay(guard, self.name)
+
+    def _went(self, what: str, way: str) -> None:
+        """Keep, for the trace, which way the arm planner found for the motion ``what``."""
+        data = self.trace_data if self.trace_data is not None else {}
+        data.setdefault("ways", []).append([what, way])
+        self.trace_data = data
 
     def _not_following(self) -> str:
         """Why the arm is not where its running trajectory commands it (the joint states read

@@ -83,7 +83,7 @@ class PourByFeel(MotionLeaf):
         elif not amount.all:
             asked = amount.beads_of(max(held, 0.0))
         self._feel.asked = asked
-        self.trace_data = {"source": self._source.name, "target": self.value("pour").target,
+        self.trace_data = {**(self.trace_data or {}), "source": self._source.name, "target": self.value("pour").target,
                            "asked": self.value("amount"), "felt_beads": round(held, 1),
                            "asked_beads": None if asked is None else round(asked, 1)}
         self._then(self._tip_until_it_flows("tip until it flows"))

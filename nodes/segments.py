@@ -108,9 +108,10 @@ class ArmSegments(Leaf):
         return self.planner().path_to(Move(arm, frame, goal_world, positions, goal, guard, what, velocity_scale),
                                       sideways)
 
-    def _checked(self, trajectory: JointTrajectory, check: Any, guard: Guard) -> JointTrajectory:
-        """Remember the check of a trajectory this leaf planned (so it is not checked twice)."""
-        return self.planner().checked(trajectory, check, guard)
+    def _checked(self, trajectory: JointTrajectory, check: Any, guard: Guard, way: str) -> JointTrajectory:
+        """Remember the check of a trajectory this leaf planned going ``way`` (so it is not
+        checked twice, and its trace says how it went)."""
+        return self.planner().checked(trajectory, check, guard, way)
 
     def move_to(self, arm: str, frame: str, goal_world: pin.SE3, what: str, velocity_scale: float | None = None,
                 contacts: Contacts | None = None) -> Segment:

@@ -236,7 +236,7 @@ class _Lines(Way):
                     start = piece.final
             except MotionError:
                 continue
-            clear = planner.clear(pieces, move.guard)
+            clear = planner.clear(pieces, move.guard, type(self).__name__)
             if clear is not None:
                 return clear
         return None
@@ -312,7 +312,7 @@ class Swing(Way):
                                         avoid=guard.constraints, **options)
             except MotionError:
                 return None
-            return planner.clear([*lead, swing, line], guard)
+            return planner.clear([*lead, swing, line], guard, "Swing")
 
         found = []  # the configurations near the goal that are clear, solved once for both passes
         for at in vias:
@@ -361,7 +361,7 @@ class Sampled(Way):
         if corners is None:
             return None
         return planner.clear([joint_motion(kin, a, b, velocity_scale=move.velocity_scale)
-                              for a, b in zip(corners, corners[1:])], guard)
+                              for a, b in zip(corners, corners[1:])], guard, "Sampled")
 
 
 #: The ways a move that cannot go straight in joint space tries, in order.
@@ -378,7 +378,7 @@ class JointMove:
         check = move.guard.check(trajectory.positions, deepest=True)
         tips = planner.carrying.tipping(trajectory.positions)
         if check.collision is None and tips is None:
-            return planner.checked(trajectory, check, move.guard), ""
+            return planner.checked(trajectory, check, move.guard, "JointMove"), ""
         return None, check.collision.describe() if check.collision is not None else tips
 
 
@@ -417,17 +417,19 @@ class ArmPlanner:
         merged = both if own is not None and contacts is not None else own or contacts
         return Guard.for_arms(self.state, [arms] if isinstance(arms, str) else arms, merged)
 
-    def checked(self, trajectory: JointTrajectory, check: PathCheck, guard: Guard) -> JointTrajectory:
-        """Keep the check of a trajectory planned here (so it is not checked twice)."""
-        self.checks[id(trajectory)] = (trajectory, check, guard)
+    def checked(self, trajectory: JointTrajectory, check: PathCheck, guard: Guard, way: str) -> JointTrajectory:
+        """Keep the check of a trajectory planned here (so it is not checked twice), and the
+        way it goes (the leaf that runs it says so in its trace)."""
+        self.checks[id(trajectory)] = (trajectory, check, guard, way)
         return trajectory
 
-    def clear(self, pieces: list[JointTrajectory], guard: Guard) -> JointTrajectory | None:
-        """The pieces as one motion when it is clear of everything and tips nothing held."""
+    def clear(self, pieces: list[JointTrajectory], guard: Guard, way: str) -> JointTrajectory | None:
+        """The pieces as one motion, going ``way``, when it is clear of everything and tips
+        nothing held."""
         trajectory = concatenate(pieces)
         check = guard.check(trajectory.positions)
         if check.collision is None and self.carrying.tipping(trajectory.positions) is None:
-            return self.checked(trajectory, check, guard)
+            return self.checked(trajectory, check, guard, way)
         return None
 
     # -- IK ----------------------------------------------------------------------------------
@@ -500,7 +502,7 @@ class ArmPlanner:
         check = guard.check(trajectory.positions)
         if check.collision is not None:
             raise NodeFailure(f"{what}: {check.collision.describe()}")
-        return self.checked(trajectory, check, guard)
+        return self.checked(trajectory, check, guard, "Line")
 
     def reach(self, reach: Reach, positions: np.ndarray) -> JointTrajectory:
         """Joint moves to IK solutions of ``reach`` found from the arm's joints now, then from

@@ -1,5 +1,5 @@
 """The straight motions a resolver's plan relies on are checked as lines, not only at their
-ends: the way in to a source's side grasp, and the cut down from over the first and the last
+ends (each test asserts the way the motion went, as the trace says, where that is the point): the way in to a source's side grasp, and the cut down from over the first and the last
 slice; and a motion that can go neither straight nor over the top comes in level from beside
 its goal, or swings to near it first, or follows a path a sampling planner found. Near the
 end of the reach every key pose has an IK solution while no arm motion goes straight from one
@@ -20,6 +20,17 @@ def _run(tmp_path: Path, text: str):  # noqa: ANN202
     path.write_text(text)
     report, _, _ = run_scenario(str(path), RunOptions(out=tmp_path / "out"))
     return report
+
+
+def ways(trace: list[dict], leaf: str) -> list[tuple[str, str]]:
+    """Which way each motion of the leaves of type ``leaf`` went, as the trace says: (the
+    motion, the way), in the order they ran, those that ended in a failure too."""
+    return [tuple(w) for e in trace if e["node"].rsplit("/", 1)[-1] == leaf and "data" in e
+            for w in e["data"].get("ways", [])]
+
+
+def _trace(tmp_path: Path) -> list[dict]:
+    return [json.loads(line) for line in (tmp_path / "out" / "trace.jsonl").read_text().splitlines()]
 
 
 #: Where the cut sweeps start the robot: bread_sink's place, and bread_island's.
@@ -63,6 +74,8 @@ def test_a_cut_is_planned_from_where_the_knife_goes_straight_down(tmp_path: Path
                               "{type: weisswurst, on: sink_area, at: [1.406641, 0.372324], yaw_deg: 165.614192}",
                               "{type: knife, on: sink_area, at: [1.33496, 0.621112], yaw_deg: 211.770717}")
     assert not [f for f in report.failures if f["node"] in ("slice_down", "approach")], report.failures
+    downs = ways(_trace(tmp_path), "slice_down")
+    assert downs and all(way == "Line" for _, way in downs), downs  # every cut down straight
 
 
 def test_a_knife_comes_in_level_to_a_slice_beside_the_holding_hand(tmp_path: Path) -> None:
@@ -75,6 +88,7 @@ def test_a_knife_comes_in_level_to_a_slice_beside_the_holding_hand(tmp_path: Pat
                               "{type: weisswurst, on: sink_area, at: [1.439915, 0.284724], yaw_deg: 135.838093}",
                               "{type: knife, on: sink_area, at: [1.227972, 0.631354], yaw_deg: 314.953429}")
     assert not [f for f in report.failures if f["node"] in ("slice_down", "approach")], report.failures
+    assert ways(_trace(tmp_path), "approach")[0] == ("knife over slice 1", "InFromTheSide")
 
 
 def test_a_knife_swung_across_the_robot_comes_to_its_slice_from_nearer_the_robot(tmp_path: Path) -> None:
@@ -88,6 +102,7 @@ def test_a_knife_swung_across_the_robot_comes_to_its_slice_from_nearer_the_robot
                               "{type: bread, on: sink_area, at: [1.220757, 0.8591], yaw_deg: 8.805039}",
                               "{type: big_knife, on: sink_area, at: [1.459799, -0.174124], yaw_deg: 3.698738}")
     assert not [f for f in report.failures if f["node"] == "approach"], report.failures
+    assert ways(_trace(tmp_path), "approach")[0] == ("knife over slice 1", "Swing")
 
 
 def test_a_knife_beside_the_fingers_holding_a_short_food_comes_down_on_a_sampled_path(tmp_path: Path) -> None:
@@ -101,6 +116,7 @@ def test_a_knife_beside_the_fingers_holding_a_short_food_comes_down_on_a_sampled
                               "{type: knife, on: island, at: [-1.388085, 0.138093], yaw_deg: 334.751128}",
                               base=AT_THE_ISLAND)
     assert not [f for f in report.failures if f["node"] == "approach"], report.failures
+    assert ways(_trace(tmp_path), "approach")[0] == ("knife over slice 1", "Sampled")
 
 
 def test_the_knife_arm_in_the_way_of_the_holding_hand_is_parked_first(tmp_path: Path) -> None:
@@ -160,5 +176,6 @@ def test_an_arm_that_put_a_cup_back_at_the_end_of_its_reach_parks_on_a_sampled_p
     to the park posture swept the fingers within 5 mm of the cup or of the worktop ("park right
     arm: the right gripper l finger tip would pass 5 mm from the cup1"). `park_arms` then
     follows a path the sampling planner found (pour_sink case 29 of seed 1)."""
-    report, _ = sweep_pour(tmp_path, "parked_on_a_sampled_path", (1.475473, -0.474241), (1.322807, 0.01298))
+    report, trace = sweep_pour(tmp_path, "parked_on_a_sampled_path", (1.475473, -0.474241), (1.322807, 0.01298))
     assert not [f for f in report.failures if f["node"] == "park_arms"], report.failures
+    assert ("park right arm", "Sampled") in ways(trace, "park_arms")
