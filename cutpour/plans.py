@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["Amount", "BeadCounts", "PourPlan", "Stand"]
+__all__ = ["Amount", "BeadCounts", "PourPlan", "SlicePlan", "Stand"]
 
 
 @dataclass(frozen=True)
@@ -94,3 +94,30 @@ class Amount:
     def fraction_of(self, held: int) -> float:
         """What it asks for as a fraction of ``held`` beads (at most 1)."""
         return min(1.0, self.particles / held) if self.particles is not None else self.fraction
+
+
+@dataclass(frozen=True)
+class SlicePlan:
+    """One slice of a cut's plan, as resolve_cut writes them (``slices``, one per slice) and
+    approach, slice_down and slice_up read one (``slice``): the ``index``-th of ``of`` slices,
+    the cut point ``at`` (world x, y, z; m), whether the knife is ``turned`` half a turn from
+    the food's axes for its handle to point at the robot (None: not said, the natural way
+    round), and the knife arm's joints (rad) the straight cut down over it was found from (the
+    first and the last slice; None for the others). A tree may write one as a mapping."""
+
+    index: int
+    of: int
+    at: list[float]
+    turned: bool | None = None
+    over_joints: list[float] | None = None
+
+    FIELDS = ("index", "of", "at", "turned", "over_joints")
+
+    def __repr__(self) -> str:
+        # shown as the mapping a tree writes for one (a check's message, say)
+        return repr({k: getattr(self, k) for k in self.FIELDS if getattr(self, k) is not None})
+
+    @classmethod
+    def read(cls, value: "SlicePlan | dict") -> "SlicePlan":
+        """A slice plan from what a parameter of type ``slice_plan`` holds (checked already)."""
+        return value if isinstance(value, SlicePlan) else cls(**value)

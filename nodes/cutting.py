@@ -21,6 +21,7 @@ from cutpour.planning.reach import scene_object
 from cutpour.planning.scene import Contacts, closing_on, cutting
 from cutpour.planning.standing import stand_value
 from cutpour.language.registry import Param
+from cutpour.plans import SlicePlan
 
 from .manipulation import ARM, OBJECT
 from .motion import SPEED, MotionLeaf, NodeFailure, ResolverLeaf, Segment, close_on, first_that_plans
@@ -28,7 +29,7 @@ from .pouring import tilt_approach_segments
 from .rearranging import write_move
 
 __all__ = ["ResolveCut", "Hold", "Approach", "SliceDown", "SliceUp", "CUTTING_LEAVES"]
-SLICE = Param("slice", "dict", doc="one entry of the slice plan ({index, of, at: world xyz}), usually \"{slice}\"")
+SLICE = Param("slice", "slice_plan", doc="one slice of the cut's plan, usually \"{slice}\"")
 SAW_STROKES = 6
 SAW_AMPLITUDE_M = 0.025
 BLADE_STOPPED_M = 0.003  # the blade this far above its slice-down pose: the food stopped it (m)
@@ -141,11 +142,15 @@ class _BladeLeaf(MotionLeaf):
     def blade_pose(self, height: float) -> pin.SE3:
         """The knife edge over this slice's cut point (see :func:`blade_target`)."""
         food = scene_object(self.state, self.value("object"))
-        plan = self.value("slice")
+        plan = self.slice()
         # which way round the resolver chose; a slice written by hand without it, the natural
         # way (asked only then: a look at the food is a detection, noisy under a fault)
-        turned = plan["turned"] if "turned" in plan else handle_to_robot(self.world, food)
-        return blade_target(self.world, food, np.array(plan["at"]), height, turned)
+        turned = plan.turned if plan.turned is not None else handle_to_robot(self.world, food)
+        return blade_target(self.world, food, np.array(plan.at), height, turned)
+
+    def slice(self) -> SlicePlan:
+        """This leaf's slice of the cut's plan."""
+        return SlicePlan.read(self.value("slice"))
 
     def contacts(self) -> Contacts | None:
         """The blade in the food it cuts (an approach to pour holds no blade)."""
@@ -179,7 +184,7 @@ class Approach(_BladeLeaf):
     PARAMS = (
         ARM, OBJECT,
         Param("pose", "str", "slice_up", "slice_up or tilt_approach", choices=("slice_up", "tilt_approach")),
-        Param("slice", "any", None, "with slice_up: one entry of the slice plan, usually \"{slice}\""),
+        Param("slice", "slice_plan", None, "with slice_up: one slice of the cut's plan, usually \"{slice}\""),
         Param("pour", "pour_plan", None, "with tilt_approach: the pour plan, usually \"{pour}\""),
     )
 
@@ -192,10 +197,10 @@ class Approach(_BladeLeaf):
         frame = self.blade()
         up = self.blade_pose(self.height("slice_up"))
         down = self.blade_pose(self.height("slice_down"))
-        what = f"knife over slice {self.value('slice')['index']}"
+        what = f"knife over slice {self.slice().index}"
         line, move = self.line_to(arm, frame, up, what), self.move_to(arm, frame, up, what)
         # the cut down as slice_down plans it: kept off the worktop and the other arm
-        cut_down = self.line_to(arm, frame, down, f"slice {self.value('slice')['index']} down",
+        cut_down = self.line_to(arm, frame, down, f"slice {self.slice().index} down",
                                 linear_speed=SLICING_SPEED)
 
         def can_slice_from(positions: np.ndarray) -> bool:
@@ -207,10 +212,10 @@ class Approach(_BladeLeaf):
 
         # the slice-up pose, in a configuration from which the straight cut down exists: the
         # straight line when near, else IK solutions tried one after another
-        over = self.value("slice").get("over_joints")  # as resolve_cut found it
+        over = self.slice().over_joints  # as resolve_cut found it
         plan = self.reach_for(
             arm, line, move, can_slice_from, f"{what}: no arm configuration over the slice can cut straight down",
-            seed=int(self.value("slice")["index"]), velocity_scale=SPEED["velocity_scale"],
+            seed=self.slice().index, velocity_scale=SPEED["velocity_scale"],
             try_line=lambda: norm(self.frame_pose(frame).translation - up.translation) <= 0.08,
             starts=[over] if over is not None else [],
         )
@@ -233,7 +238,7 @@ class SliceDown(_BladeLeaf):
         frame = self.blade()
         target = self.blade_pose(self.height("slice_down"))
         food = self.value("object")
-        index = self.value("slice")["index"]
+        index = self.slice().index
 
         def check() -> None:
             """The blade got down to the slice-down pose (the joint states say so), or the food
@@ -269,7 +274,7 @@ class SliceUp(_BladeLeaf):
     def segments(self) -> list[Segment]:
         frame = self.blade()
         target = self.blade_pose(self.height("slice_up"))
-        return [self.line_to(self.value("arm"), frame, target, f"slice {self.value('slice')['index']} up")]
+        return [self.line_to(self.value("arm"), frame, target, f"slice {self.slice().index} up")]
 
 
 CUTTING_LEAVES = (ResolveCut, Hold, Approach, SliceDown, SliceUp)

@@ -22,6 +22,8 @@ from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, cartesian_mot
 from cutpour.kinematics.collision import SAFETY_MARGIN_M, TOUCH
 from cutpour.kinematics.reproducible import matmul
 
+from cutpour.plans import SlicePlan
+
 from .arm import PATH_TOLERANCE_M, SPEED
 from .cut_geometry import blade_target, handle_to_robot, hold_grasp, slice_height
 from .failure import NodeFailure
@@ -71,7 +73,7 @@ class CutChoice:
     knife_arm: str
     hold_arm: str
     hold_x: float
-    slices: list[dict[str, Any]]
+    slices: list[SlicePlan]
     thickness: float
 
 
@@ -127,8 +129,7 @@ class CutSearch:
         # over the first and the last slice: the knife arm's joints the straight cut down was
         # found from (approach starts its search there)
         return CutChoice(stand, knife_stand, stand is candidates[0], tool, arm, hold_arm, float(hold_x),
-                         [{"index": i + 1, "of": len(points), "at": p, "turned": turned,
-                           **({"over_joints": self._over_joints[i + 1]} if i + 1 in self._over_joints else {})}
+                         [SlicePlan(i + 1, len(points), p, turned, self._over_joints.get(i + 1))
                           for i, p in enumerate(points)], thickness)
 
     def move_food(self, state: PlanningState, food: Seen, cut: CutKnowledge, thickness: float, choices: list[str],

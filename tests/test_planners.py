@@ -243,13 +243,14 @@ def test_a_cut_in_reach_is_planned_from_here_the_knife_in_the_right_hand(robot) 
     choice = _cut(state, "bread", moving=False)
     assert choice.here and np.allclose(choice.stand, state.here()) and np.allclose(choice.knife_stand, choice.stand)
     assert (choice.tool, choice.knife_arm, choice.hold_arm) == ("knife", "right", "left")
-    assert [s["index"] for s in choice.slices] == list(range(1, 10)) and {s["of"] for s in choice.slices} == {9}
+    assert [s.index for s in choice.slices] == list(range(1, 10)) and {s.of for s in choice.slices} == {9}
     bread = state.senses.detect("bread")
-    along = [float(bread.actInv(np.array(s["at"]))[0]) for s in choice.slices]
+    along = [float(bread.actInv(np.array(s.at))[0]) for s in choice.slices]
     assert np.allclose(np.diff(along), np.diff(along)[0]) and abs(np.diff(along)[0]) == pytest.approx(0.02)
     hold_side = float(bread.actInv(state.frame_pose(PR2_GRIPPER_FRAMES["left"]).translation)[0])
     assert np.sign(choice.hold_x) == np.sign(hold_side)  # the end nearer the left hand
-    assert "over_joints" in choice.slices[0] and "over_joints" in choice.slices[-1]
+    assert choice.slices[0].over_joints and choice.slices[-1].over_joints  # the straight cut down found there
+    assert all(s.over_joints is None for s in choice.slices[1:-1])
 
 
 def test_a_cut_out_of_reach_here_says_why_and_with_moving_drives_to_the_far_side(robot) -> None:

@@ -98,3 +98,22 @@ def test_value_checks() -> None:
     assert check_value(side, "left") == "not one of the choices"
     with pytest.raises(CutpourError):
         Param("x", "number")
+
+
+def test_a_slice_plan_is_what_resolve_cut_writes_or_the_mapping_a_tree_writes() -> None:
+    """A parameter of type slice_plan takes a SlicePlan, or {index, of, at: [x, y, z]} (turned
+    and over_joints optional) written in a tree, and nothing else; a SlicePlan shows as that
+    mapping."""
+    from cutpour.plans import SlicePlan
+    from cutpour.registry import Param, check_value
+
+    param = Param("slice", "slice_plan")
+    written = {"index": 2, "of": 9, "at": [-0.9, 0.85, 0.95]}
+    assert check_value(param, SlicePlan(2, 9, [-0.9, 0.85, 0.95], True)) is None
+    assert check_value(param, written) is None and check_value(param, {**written, "turned": False}) is None
+    assert SlicePlan.read(written) == SlicePlan(2, 9, [-0.9, 0.85, 0.95])
+    assert repr(SlicePlan(2, 9, [-0.9, 0.85, 0.95])) == repr(written)
+    for wrong in ({"index": 2, "at": [0.0, 0.0, 0.0]}, {**written, "at": [0.0, 0.0]}, {**written, "index": 0},
+                  {**written, "speed": 1}, {**written, "turned": "yes"}, [1, 9, [0.0, 0.0, 0.0]], None):
+        assert check_value(param, wrong) == "wrong type", wrong
+    assert check_value(Param("slice", "slice_plan", None), None) is None  # optional, left out

@@ -43,7 +43,9 @@ TYPE_WORDS = {"str": "a string", "int": "an integer", "float": "a number", "bool
               "object": "the name of an object of the scenario", "key": "a blackboard key",
               "amount": "a fraction above 0 and at most 1, or {particles: N}",
               "pour_plan": "a pour plan, as resolve_pour writes it (from the blackboard: \"{pour}\")",
-              "stand": "a place to stand: {xy: [x, y], yaw_deg: a} (m, deg), or one a resolver wrote"}
+              "stand": "a place to stand: {xy: [x, y], yaw_deg: a} (m, deg), or one a resolver wrote",
+              "slice_plan": "one slice of a cut's plan: {index, of, at: [x, y, z]} (m), as resolve_cut writes "
+                            "them (\"{slice}\" of its slices)"}
 _TYPES = tuple(TYPE_WORDS)
 
 #: A blackboard key: a word of letters, digits and _, not starting with a digit. Keys never
@@ -92,7 +94,7 @@ class Param:
     """One declared parameter of a node type."""
 
     name: str
-    type: str = "any"  # one of TYPE_WORDS: str, int, float, bool, list, dict, any, object, key, xy, amount, pour_plan, stand
+    type: str = "any"  # one of TYPE_WORDS: str, int, float, bool, list, dict, any, object, key, xy, amount, pour_plan, stand, slice_plan
     default: Any = REQUIRED
     doc: str = ""
     unit: str = ""
@@ -150,6 +152,7 @@ def check_value(param: Param, value: Any) -> str | None:
         # a resolver's plan: only ever read from the blackboard; null where the default is null
         "pour_plan": (value is None and param.default is None) or _is_pour_plan(value),
         "stand": _is_stand(value),
+        "slice_plan": (value is None and param.default is None) or _is_slice_plan(value),
     }[kind]
     if not ok:
         if kind == "amount":
@@ -184,6 +187,24 @@ def _is_stand(value: Any) -> bool:
         return True
     return (isinstance(value, dict) and "xy" in value and set(value) <= {"xy", "yaw_deg"}
             and _is_point(value["xy"]) and _finite_number(value.get("yaw_deg", 0.0)))
+
+
+def _is_slice_plan(value: Any) -> bool:
+    """A SlicePlan resolve_cut wrote, or ``{index, of, at: [x, y, z]}`` (``turned``,
+    ``over_joints`` optional) in a tree."""
+    from cutpour.plans import SlicePlan
+
+    if isinstance(value, SlicePlan):
+        return True
+    if not (isinstance(value, dict) and {"index", "of", "at"} <= set(value) <= set(SlicePlan.FIELDS)):
+        return False
+    whole = all(isinstance(value[k], int) and not isinstance(value[k], bool) and value[k] >= 1 for k in ("index", "of"))
+    at = value["at"]
+    point = isinstance(at, list) and len(at) == 3 and all(map(_finite_number, at))
+    turned = value.get("turned") is None or isinstance(value["turned"], bool)
+    joints = value.get("over_joints") is None or (isinstance(value["over_joints"], list)
+                                                   and all(map(_finite_number, value["over_joints"])))
+    return whole and point and turned and joints
 
 
 def _is_pour_plan(value: Any) -> bool:

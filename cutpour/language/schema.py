@@ -31,6 +31,13 @@ def _param_schema(param: Param) -> dict[str, Any]:
         schema.update(type="object", required=["xy"], additionalProperties=False,
                       properties={"xy": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2},
                                   "yaw_deg": {"type": "number"}})
+    if param.type == "slice_plan":
+        schema.update(type=["object", "null"] if param.default is None else "object", required=["index", "of", "at"],
+                      additionalProperties=False,
+                      properties={"index": {"type": "integer", "minimum": 1}, "of": {"type": "integer", "minimum": 1},
+                                  "at": {"type": "array", "items": {"type": "number"}, "minItems": 3, "maxItems": 3},
+                                  "turned": {"type": ["boolean", "null"]},
+                                  "over_joints": {"type": ["array", "null"], "items": {"type": "number"}}})
     if param.type == "pour_plan":  # only ever read from the blackboard (or left null)
         schema.update({"type": "null"} if param.default is None else {"not": {}})
     if param.choices:
