@@ -8,14 +8,19 @@ trees against a scripted clock.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from cutpour.kinematics import RobotModel
+    from collections.abc import Callable
+
+    from py_trees.behaviour import Behaviour
+
     from cutpour.files.knowledge import ObjectKnowledge
-    from cutpour.robot_interface import RobotInterface
     from cutpour.files.scenario import Kitchen
+    from cutpour.kinematics import RobotModel
+    from cutpour.planning.scene import Guard
     from cutpour.planning.state import Memory, PlanningCache
+    from cutpour.robot_interface import RobotInterface
 
 __all__ = ["SimClock", "RunContext", "MotionUnderWay"]
 
@@ -39,7 +44,7 @@ class MotionUnderWay:
     ``guard`` its collision rules (planning/scene.py's Guard), by which each tick's
     clearance is measured (cutpour/running/clearance.py), and ``node`` that leaf's path."""
 
-    guard: Any
+    guard: "Guard"
     node: str
 
 
@@ -53,7 +58,7 @@ class RunContext:
     knowledge: "dict[str, ObjectKnowledge] | None" = None  # object knowledge by type
     kitchen: "Kitchen | None" = None  # the robot's map of the kitchen it works in
     seed: int = 0  # the run's seed
-    on_start: list[Any] = field(default_factory=list)  # called with each leaf as it starts
+    on_start: "list[Callable[[Behaviour], None]]" = field(default_factory=list)  # called with each leaf as it starts
     #: what the robot remembers during the run (its grasps, where it took what from), made by
     #: the first leaf that asks
     memory: "Memory | None" = None
