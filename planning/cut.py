@@ -4,9 +4,9 @@ will go (every key pose reached, both arms rehearsed where the plan puts them to
 
 From where the robot stands first, then from one place along the worktop for everything, then
 from one place for the knife and one for the cut; or, asked to, with the food put nearer an
-edge first. A search's working notes (the knife's ways in, the food as a few looks saw it, the
-grasp and lift last checked, the joints over the first and last slice) are kept on the
-:class:`CutSearch` for the one search it makes.
+edge first. A search's working notes (the knife's ways in, already checked, and the food as a
+few looks saw it) are kept on the :class:`CutSearch` for the one search it makes; what each
+check found comes back from it.
 """
 
 from __future__ import annotations
@@ -87,6 +87,18 @@ class FoodMove:
     spot: np.ndarray
 
 
+@dataclass(frozen=True)
+class _Checked:
+    """What the check of one assignment found when every key pose was reached: the knife's
+    grasp, the knife arm's joints as it lifts the knife (None where that was not checked) and
+    its joints over the first and the last slice, by index, that the straight cut down was
+    found from."""
+
+    grasp: pin.SE3
+    lifted: np.ndarray | None
+    over_joints: dict[int, list[float]]
+
+
 class CutSearch:
     """One cut's search, on the robot's own kinematic model."""
 
@@ -124,12 +136,12 @@ class CutSearch:
                                   + ", nor "
                                   f"from one for the {tool} and one for the {food.name}")
             stand, knife_stand, found = two
-        arm, plan, turned, _ = found
+        arm, plan, turned, checked = found
         hold_arm, hold_x, points = plan
         # over the first and the last slice: the knife arm's joints the straight cut down was
         # found from (approach starts its search there)
         return CutChoice(stand, knife_stand, stand is candidates[0], tool, arm, hold_arm, float(hold_x),
-                         [SlicePlan(i + 1, len(points), p, turned, self._over_joints.get(i + 1))
+                         [SlicePlan(i + 1, len(points), p, turned, checked.over_joints.get(i + 1))
                           for i, p in enumerate(points)], thickness)
 
     def move_food(self, state: PlanningState, food: Seen, cut: CutKnowledge, thickness: float, choices: list[str],
@@ -238,9 +250,11 @@ class CutSearch:
 
     def _assign(self, state: PlanningState, food: Any, cut: Any, thickness: float, choices: list[str], tool: str, knife: bool = True,
                 cutting: bool = True, knife_grasp: pin.SE3 | None = None) -> tuple[tuple | None, list[str]]:
-        """The knife arm, the plan, the blade's way round and the knife's grasp that work from
-        where the robot (as it sees itself) stands, for the knife's grasp and/or the cut (with
-        the knife taken by ``knife_grasp``, when known); else None and why not, per arm."""
+        """The knife arm, the plan, the blade's way round and what the check of them found (the
+        knife's grasp, its lift, the joints over the first and last slice: :class:`_Checked`)
+        that work from where the robot (as it sees itself) stands, for the knife's grasp and/or
+        the cut (with the knife taken by ``knife_grasp``, when known); else None and why not,
+        per arm."""
         reasons = []
         natural = handle_to_robot(state.senses, food)
         for arm in choices:
@@ -252,8 +266,8 @@ class CutSearch:
                 for turned in (natural, not natural) if cutting else (natural,):
                     problem = self._unreachable(state, food, scene_object(state, tool), arm, plan, turned, knife, cutting,
                                                 knife_grasp)
-                    if problem is None:
-                        return (arm, plan, turned, self._grasp), reasons
+                    if isinstance(problem, _Checked):
+                        return (arm, plan, turned, problem), reasons
             reasons.append(problem)
         return None, reasons
 
@@ -271,7 +285,7 @@ class CutSearch:
             if (k, arm) not in takes:
                 took, _ = self._assign(state.standing_at(knife_stands[arm][k]), food, cut, thickness, [arm], tool,
                                        cutting=False)
-                takes[k, arm] = None if took is None else (took, self._lifted)
+                takes[k, arm] = took
             return takes[k, arm]
 
         for stand in stand_candidates(state, [food_at])[1:]:
@@ -288,9 +302,9 @@ class CutSearch:
                 # the knife sits in the hand as it was taken there: the cut checked with it
                 there = state.standing_at(stand)
                 problem = self._unreachable(there, food, scene_object(there, tool), arm, found[1], found[2], knife=False,
-                                            knife_grasp=took[0][3], knife_lifted=took[1])
-                if problem is None:
-                    return stand, knife_stand, found
+                                            knife_grasp=took[3].grasp, knife_lifted=took[3].lifted)
+                if isinstance(problem, _Checked):
+                    return stand, knife_stand, (*found[:3], problem)
         return None
 
     def _plan(self, state: PlanningState, food: Any, cut: Any, thickness: float, arm: str, tool: str, far_end: bool = False
@@ -325,13 +339,13 @@ class CutSearch:
 
     def _unreachable(self, state: PlanningState, food: Any, tool: Any, arm: str, plan: tuple, turned: bool, knife: bool = True,
                      cut: bool = True, knife_grasp: pin.SE3 | None = None, knife_lifted: np.ndarray | None = None
-                     ) -> str | None:
-        """Why this assignment of arms cannot do the cut (None: every key pose is reachable):
-        the knife's grasp (``knife``: the one pick_up takes, noted as ``_grasp``), and the hold
-        and the blade down at every slice and over the first and the last (``cut``), the knife held as
-        ``knife_grasp`` (default: taken straight from above) or as it was just checked; then the
-        two arms together (:meth:`_clash`), the knife arm as it lifted the knife (``knife_lifted``,
-        or as just checked: noted as ``_lifted``)."""
+                     ) -> str | _Checked:
+        """Why this assignment of arms cannot do the cut, or what its check found when every
+        key pose is reachable (:class:`_Checked`): the knife's grasp (``knife``: the one pick_up
+        takes), and the hold and the blade down at every slice and over the first and the last
+        (``cut``), the knife held as ``knife_grasp`` (default: taken straight from above) or as
+        it was just checked; then the two arms together (:meth:`_clash`), the knife arm as it
+        lifted the knife (``knife_lifted``, or as just checked)."""
         world = state.senses
         hold_arm, hold_x, points = plan
         knife_pose = world.detect(tool.name)
@@ -339,7 +353,7 @@ class CutSearch:
             grasp = top_pickup(state, arm, tool, knife_pose)
         else:
             grasp = knife_grasp if knife_grasp is not None else top_pickup(state, arm, tool, knife_pose, reach=False)
-        self._grasp = grasp
+        lifted_at = None
         edge_in_gripper = grasp.actInv(knife_pose * edge_pose(tool))
         # the grasps and the ways in to them (from above: the pick-up's and the hold's)
         way_in = pin.SE3(grasp.rotation, grasp.translation - pregrasp_height(tool) * grasp.rotation[:, 0])
@@ -364,14 +378,15 @@ class CutSearch:
             result = gripper_reach(state, arm, lifted)
             if not result.success:
                 return f"the {arm} arm cannot lift the {tool.name} ({result.position_error_m * 1000:.0f} mm short)"
-            self._lifted = result.positions
+            lifted_at = result.positions
             problem = self._cannot_go_in(state, arm, tool, knife_pose, way_in, grasp)
             if problem is not None:
                 return f"the {arm} arm {problem}"
         if not cut:
-            return None
-        return self._clash(state, food, tool, arm, hold_arm, grasp.actInv(knife_pose), reached,
-                           self._lifted if knife else knife_lifted)
+            return _Checked(grasp, lifted_at, {})
+        over = self._clash(state, food, tool, arm, hold_arm, grasp.actInv(knife_pose), reached,
+                           lifted_at if knife else knife_lifted)
+        return over if isinstance(over, str) else _Checked(grasp, lifted_at, over)
 
     def _cannot_go_in(self, state: PlanningState, arm: str, tool: Any, knife_pose: pin.SE3, way_in: pin.SE3, grasp: pin.SE3) -> str | None:
         """Why the gripper cannot go straight down from ``way_in`` to the knife's ``grasp``, as
@@ -390,10 +405,12 @@ class CutSearch:
         return self._ways_in[key]
 
     def _clash(self, state: PlanningState, food: Any, tool: Any, arm: str, hold_arm: str, knife_in_gripper: pin.SE3,
-               reached: list[tuple[str, str, pin.SE3, np.ndarray]], lifted: np.ndarray | None) -> str | None:
-        """Why the arms would collide (None: clear) where the plan puts both at once: the food
-        held while the other hand has just lifted the knife (``lifted``, when known), and each
-        slice with the food held; a configuration that collides is solved again around it."""
+               reached: list[tuple[str, str, pin.SE3, np.ndarray]], lifted: np.ndarray | None
+               ) -> str | dict[int, list[float]]:
+        """Why the arms would collide where the plan puts both at once: the food held while the
+        other hand has just lifted the knife (``lifted``, when known), and each slice with the
+        food held; a configuration that collides is solved again around it. When clear: the
+        knife arm's joints over the first and the last slice (by index) the cut down goes from."""
         world = state.senses
         kin = self.robot
         knife_mask = kin.joint_mask(PR2_ARM_JOINTS[arm])
@@ -427,8 +444,7 @@ class CutSearch:
             if isinstance(holding, str):
                 return holding
             # the slices one after another, each from the one before, as the blade goes
-            previous, slices = holding, []
-            self._over_joints = {}
+            previous, slices, over_joints = holding, [], {}
             for who, what, target, q in reached:
                 if who == arm and what.startswith("slice "):
                     previous = settled(arm, target, q, previous, f"the knife at {what}, the {food.name} held")
@@ -443,7 +459,7 @@ class CutSearch:
                     if cut_from is None:
                         return (f"the knife at {what}, the {food.name} held: no straight cut down "
                                 f"({why or 'no clear arm configuration over it'})")
-                    self._over_joints[int(what.split()[1])] = cut_from[kin.joint_mask(PR2_ARM_JOINTS[arm])].round(5).tolist()
-        return None
+                    over_joints[int(what.split()[1])] = cut_from[kin.joint_mask(PR2_ARM_JOINTS[arm])].round(5).tolist()
+        return over_joints
 
 
