@@ -7,8 +7,8 @@ tilt-approach, both arms rehearsed where the plan puts them together).
 From where the robot stands first, then from each place along the worktop, then from a place
 to take the source at and another to pour from; with the torso at its top when only that lets
 the source be emptied; a pour that cannot empty the source when none can and it is allowed.
-A search's working notes (the pour it must empty, the joints over the tilt-approach and where
-the way in to the grasp was found from, the turn of the hand) are kept on the
+What each check found comes back from it (:class:`_PourChecked`); the search's mode (whether
+the pour must empty the source, whether only pours that cannot were found) is kept on the
 :class:`PourSearch` for the one search it makes; what it chose is a :class:`PourChoice`.
 """
 
@@ -61,6 +61,19 @@ class PourChoice:
     source_stand: Stand
     torso: float | None
     said: str
+
+
+@dataclass(frozen=True)
+class _PourChecked:
+    """What the check of one arm and side found when every key pose was reached: the way the
+    grasp points as the source is taken (before the base turns), the arm's joints over the
+    source's way in (None: the source was held), its joints over the tilt-approach from which
+    the pour (and the tip that empties it) goes, and the turn of the source in the hand (deg)."""
+
+    take_direction: np.ndarray
+    take_joints: np.ndarray | None
+    above_joints: np.ndarray
+    turn_deg: float
 
 
 class PourSearch:
@@ -186,9 +199,10 @@ class PourSearch:
             for arm in arms:
                 before, grasp, lifted = side_pickup(there.senses, target, at, None,
                                                     lambda pose: gripper_reach(there, arm, pose).success)
-                problem = self._cannot_take(there, arm, target, [(f"the way to the {target.name}", before),
-                                                                 (f"the {target.name}", grasp),
-                                                                 (f"the {target.name} lifted", lifted)])
+                taken = self._cannot_take(there, arm, target, [(f"the way to the {target.name}", before),
+                                                               (f"the {target.name}", grasp),
+                                                               (f"the {target.name} lifted", lifted)])
+                problem = taken if isinstance(taken, str) else None
                 if problem is None:
                     put = pin.SE3(grasp.rotation, grasp.translation + (moved.translation - at.translation))
                     over = pin.SE3(put.rotation, put.translation + np.array([0.0, 0.0, LIFT_M]))
@@ -280,16 +294,17 @@ class PourSearch:
             order = [c for c in order if c != avoided]
             for candidate in order:
                 problem = self._unreachable(state, arm, source, target, candidate, math.radians(angle), grasp_from)
-                if problem is None:
+                if isinstance(problem, _PourChecked):
+                    checked = problem
                     direction = side_direction(world, candidate, world.detect(target.name))
                     self._chose("pour_arm", arm)
                     self._chose("held", holder is not None)
                     self._chose("pour", PourPlan(
                         source=source.name, target=target.name, side=candidate,
-                        direction=direction.round(6).tolist(), take_direction=self._take_direction.round(6).tolist(),
+                        direction=direction.round(6).tolist(), take_direction=checked.take_direction.round(6).tolist(),
                         angle_deg=angle, max_angle_deg=round(angle + self._extra_deg, 3),
-                        above_joints=self._above_joints.round(5).tolist(), turn_deg=round(self._turn_deg, 3),
-                        take_joints=None if self._take_joints is None else self._take_joints.round(5).tolist(),
+                        above_joints=checked.above_joints.round(5).tolist(), turn_deg=round(checked.turn_deg, 3),
+                        take_joints=None if checked.take_joints is None else checked.take_joints.round(5).tolist(),
                         beads=BeadCounts(world.beads_seen(source.name), world.beads_seen(target.name))))
                     self.said = f"pour from the {candidate} of the {target.name} with the {arm} arm"
                     return True, reasons
@@ -297,10 +312,11 @@ class PourSearch:
         return False, reasons
 
     def _unreachable(self, state: PlanningState, arm: str, source: Any, target: Any, side: str, angle: float,
-                     grasp_from: np.ndarray | None = None) -> str | None:
-        """Why ``arm`` cannot pour from ``side`` (None: every key pose is reachable): the
-        source's grasp, the way to it and its lift (from ``grasp_from``, when given), the tilt-approach
-        and the tilt's poses, the source held as it was taken."""
+                     grasp_from: np.ndarray | None = None) -> str | _PourChecked:
+        """Why ``arm`` cannot pour from ``side``, or what its check found when every key pose
+        is reachable (:class:`_PourChecked`): the source's grasp, the way to it and its lift
+        (from ``grasp_from``, when given), the tilt-approach and the tilt's poses, the source
+        held as it was taken."""
         world = state.senses
         direction = side_direction(world, side, world.detect(target.name))
         held = world.holding(arm) == source.name
@@ -310,9 +326,9 @@ class PourSearch:
         carried = pin.SE3.Identity()
         if grasp_from is not None:
             carried = world.base * base_placement(grasp_from).inverse()
-        self._take_direction = matmul(carried.rotation.T, direction)
-        self._take_joints = None
-        away = self._take_direction if beside_target(source, target, direction) else None
+        take_direction = matmul(carried.rotation.T, direction)
+        take_joints = None
+        away = take_direction if beside_target(source, target, direction) else None
         takes = []
         if not held:
             taker = state.standing_at(grasp_from) if grasp_from is not None else state
@@ -320,15 +336,16 @@ class PourSearch:
                                                 lambda pose: gripper_reach(taker, arm, pose).success)
             taking = [("the way to the source", before), ("the source", grasp), ("the source lifted", lifted)]
             if grasp_from is not None:  # checked from there, now
-                problem = self._cannot_take(taker, arm, source, taking)
-                if problem is not None:
-                    return problem
+                taken = self._cannot_take(taker, arm, source, taking)
+                if isinstance(taken, str):
+                    return taken
+                take_joints = taken
             else:  # checked from here, once the grasp is known to keep the fingers clear
                 takes = taking
             grasp, source_pose = carried * grasp, carried * source_pose
         if held:
             grasp = state.frame_pose(PR2_GRIPPER_FRAMES[arm])
-        self._turn_deg = 0.0
+        turn_deg = 0.0
         if beside_target(source, target, direction) and not fingers_clear(grasp, direction):
             # a finger or the palm would come between the cups: the hand turns the source about
             # the vertical on the way, until the gripper points where it pours
@@ -340,7 +357,7 @@ class PourSearch:
             axis = source_pose.translation
             grasp = pin.SE3(matmul(turn, grasp.rotation), axis + matmul(turn, grasp.translation - axis))
             source_pose = pin.SE3(matmul(turn, source_pose.rotation), axis)
-            self._turn_deg = math.degrees(yaw)
+            turn_deg = math.degrees(yaw)
         lip = lip_in_source(source, direction, source_pose.rotation)
         lip_in_gripper = grasp.actInv(source_pose * lip)
         start = lip_pose(world, source, target, direction, source_pose.rotation)
@@ -350,9 +367,10 @@ class PourSearch:
                   ("the tilt-approach pose", start * lip_in_gripper.inverse())]
         checks += [(f"the pose of '{what}'", pose * lip_in_gripper.inverse()) for what, pose, _ in turns]
         if takes:
-            problem = self._cannot_take(state, arm, source, takes)
-            if problem is not None:
-                return problem
+            taken = self._cannot_take(state, arm, source, takes)
+            if isinstance(taken, str):
+                return taken
+            take_joints = taken
         reached, problem = reach_each(state, arm, checks)
         if problem is not None:
             return problem
@@ -360,17 +378,21 @@ class PourSearch:
         clash, above_at = self._clash(state, arm, source, in_gripper, reached)
         if clash is not None:
             return clash
-        self._above_joints = above_at[self.robot.joint_mask(PR2_ARM_JOINTS[arm])]
-        if not self._must_empty:
-            return None
-        short = self._cannot_empty(state, arm, source, in_gripper, lip_in_gripper, start, turns, direction, above_at)
-        self._tips_short = self._tips_short or short is not None
-        return short
+        above_joints = above_at[self.robot.joint_mask(PR2_ARM_JOINTS[arm])]
+        if self._must_empty:
+            emptying = self._cannot_empty(state, arm, source, in_gripper, lip_in_gripper, start, turns, direction,
+                                          above_at)
+            self._tips_short = self._tips_short or isinstance(emptying, str)
+            if isinstance(emptying, str):
+                return emptying
+            above_joints = emptying
+        return _PourChecked(take_direction, take_joints, above_joints, turn_deg)
 
     def _cannot_empty(self, state: PlanningState, arm: str, source: Any, in_gripper: pin.SE3 | None, lip_in_gripper: pin.SE3,
-                      start: pin.SE3, turns: list[tuple], direction: np.ndarray, above_at: np.ndarray) -> str | None:
+                      start: pin.SE3, turns: list[tuple], direction: np.ndarray, above_at: np.ndarray
+                      ) -> str | np.ndarray:
         """Why the arm could not tip the source as far as its shape needs to empty it about
-        its lip (None: it can), going the way `approach` and `tilt` go: from the arm's joints over
+        its lip (else the arm's joints over the tilt-approach the emptying goes from), going the way `approach` and `tilt` go: from the arm's joints over
         the tilt-approach as rehearsed (``above_at``), the lip straight down to ``start``, along
         the tilt's ``turns`` and on about the lip, each line kept off obstacles. Reached one IK
         solution at a time, the tilt's poses say little of this: an arm that follows the lines
@@ -389,15 +411,16 @@ class PourSearch:
                 arm, over, above_at, lambda q, avoid: follow(robot, q, frame, base, lines, mask, avoid),
                 EMPTYING_RESTARTS, EMPTYING_SEED)
         if positions is not None:
-            self._above_joints = positions[mask]
-            return None
+            return positions[mask]
         return (f"cannot tip the {source.name} {self._extra_deg:.0f} deg past the pour's angle to empty "
                 f"it ({first.reason})")
 
-    def _cannot_take(self, state: PlanningState, arm: str, source: Any, taking: list[tuple[str, pin.SE3]]) -> str | None:
+    def _cannot_take(self, state: PlanningState, arm: str, source: Any, taking: list[tuple[str, pin.SE3]]
+                     ) -> str | np.ndarray:
         """Why ``arm`` cannot take the source from where the robot (as it sees itself) stands:
         the way to it, the grasp and the lift, each reached, and each clear of everything from
-        the one before (the fingers may touch the source); None: it can."""
+        the one before (the fingers may touch the source); else the arm's joints over the way
+        in that the straight way in goes from (:meth:`_cannot_go_in`)."""
         reached, problem = reach_each(state, arm, taking)
         if problem is not None:
             return problem
@@ -417,10 +440,9 @@ class PourSearch:
             return self._cannot_go_in(state, arm, rehearsal, way_in, taking[0][1], taking[1][1])
 
     def _cannot_go_in(self, state: PlanningState, arm: str, rehearsal: Rehearsal, way_in: np.ndarray, before: pin.SE3,
-                      grasp: pin.SE3) -> str | None:
+                      grasp: pin.SE3) -> str | np.ndarray:
         """Why the gripper cannot go straight from ``before`` in to the ``grasp``, as pick_up
-        goes (None: it can, and ``_take_joints`` is the arm's configuration at ``before`` it
-        goes from): from ``way_in`` (as rehearsed), else from a few other configurations over
+        goes, else the arm's joints at ``before`` it goes from: from ``way_in`` (as rehearsed), else from a few other configurations over
         the same pose (:meth:`Rehearsal.going_on`)."""
         robot, base = self.robot, state.senses.base
         mask = robot.joint_mask(PR2_ARM_JOINTS[arm])
@@ -431,8 +453,7 @@ class PourSearch:
 
         positions, first = rehearsal.going_on(arm, before, way_in, go_in, TAKE_RESTARTS, TAKE_SEED)
         if positions is not None:
-            self._take_joints = positions[mask]
-            return None
+            return positions[mask]
         return f"cannot go straight in to the source's grasp ({first.reason if first else 'no clear arm configuration'})"
 
     def _clash(self, state: PlanningState, arm: str, source: Any, in_gripper: pin.SE3 | None, reached: list[tuple]
