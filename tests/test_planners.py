@@ -311,6 +311,36 @@ def test_a_retreat_with_nothing_above_goes_straight_up(robot) -> None:
     assert np.allclose(state.frame_pose(FRAME, trajectory.final).translation, way.target.translation, atol=2e-3)
 
 
+def test_a_retreat_after_the_last_slice_lifts_the_knife_straight_up_out_of_the_loaf(robot) -> None:
+    """The knife held as pick_up takes it, its blade 2 cm over bread_island's loaf (where the
+    last slice_up leaves it): the knife is one of the held things the motion is checked with,
+    and it goes straight up by the height asked."""
+    from cutpour.planning.grasps import top_grasp
+    from cutpour.planning.state import HeldThing
+
+    state = _state(robot, "bread_island")
+    knife, knife_pose = state.senses.perceive("knife"), state.senses.detect("knife")
+    grasp = top_grasp(knife, knife_pose)
+    in_gripper = grasp.actInv(knife_pose)
+    bread = state.senses.detect("bread")
+    top = bread.translation[2] + state.senses.perceive("bread").half[2]
+    hanging = float(matmul(grasp.rotation, in_gripper.translation)[2])  # the knife's centre under the grip
+    over = pin.SE3(grasp.rotation, np.array([bread.translation[0], bread.translation[1] + 0.05,
+                                             top + 0.02 + float(knife.half.min()) - hanging]))
+    planner = ArmPlanner(state, Carrying(state))
+    reached = planner.clear_solution("right", FrameTask(FRAME, planner.to_base(over)), state.joint_positions(),
+                                     planner.guard("right"))
+    assert reached.success
+    state.senses.joints, state.senses.held = reached.positions, {"right": "knife"}
+    state.memory.grasps["right"] = HeldThing("knife", in_gripper, knife.half.copy())
+    planner = ArmPlanner(state, Carrying(state))
+    assert planner.guard("right").scene.held["right"].name == "knife"  # checked as part of the arm
+    trajectory, way = plan_retreat(planner, "right", retreat_ways(state, "right", 0.12), reached.positions)
+    assert (way.how, way.where) == ("line", "straight up")
+    rise = (state.frame_pose(FRAME, trajectory.final) * in_gripper).translation - (over * in_gripper).translation
+    assert np.allclose(rise, [0.0, 0.0, 0.12], atol=2e-3)
+
+
 def test_a_retreat_blocked_above_takes_the_next_way_that_is_clear(robot) -> None:
     """The bread hanging 35 cm over the worktop, its bottom a little over the gripper's top:
     up is blocked for the palm, and the first way that is clear goes aside."""
