@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import inspect
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -99,8 +100,6 @@ def held_back(guard: Guard, error: MotionError) -> str:
     the right upper arm is 5 mm from the island (it keeps 5 mm))"): the pair nearest its floor where the IK
     stopped, when within HELD_BACK_M of it; "" when nothing was that near (a joint limit, or
     the end of the reach)."""
-    import math
-
     if error.positions is None:
         return ""
     found = [p for p in guard.scene.proximities(np.asarray(error.positions, dtype=float), guard.allowed, guard.moving,

@@ -29,9 +29,10 @@ from cutpour.files.scene_checks import PR2_BASE_HALF_M, surface_outline
 from cutpour.kinematics.reproducible import norm
 
 from .scene import planning_scene, surface_under
+from .state import here_pose
 
 if TYPE_CHECKING:
-    from .state import PlanningState, Senses
+    from .state import PlanningState
 
 __all__ = ["from_shoulders", "from_the_nearest", "stand_candidates", "stand_value", "here_pose", "within_reach", "first_place", "FirstPlace", "SHOULDER_REACH_M", "STAND_OFF_M", "STAND_STEP_M", "STAND_SPAN_M", "TURNED_TO"]
 
@@ -49,12 +50,6 @@ TURNED_TO = {"right": math.pi / 2, "left": -math.pi / 2}
 #: How much further off the edge than STAND_OFF_M a base with a side to the worktop may stand,
 #: the nearest that is clear first (m): a parked arm reaches 7 cm out at the side.
 TURNED_BACK_OFF_M = (0.0, 0.03, 0.06, 0.09, 0.12)
-
-
-def here_pose(world: Senses) -> np.ndarray:
-    """Where the base stands: (x, y, yaw)."""
-    base = world.base
-    return np.array([base.translation[0], base.translation[1], math.atan2(base.rotation[1, 0], base.rotation[0, 0])])
 
 
 def stand_value(pose: np.ndarray) -> Stand:

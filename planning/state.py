@@ -33,7 +33,7 @@ if TYPE_CHECKING:
     from cutpour.robot_interface import Seen
     from cutpour.files.scenario import Kitchen
 
-__all__ = ["Senses", "HeldThing", "Memory", "PlanningCache", "PlanningState", "Snapshot", "SeenObject", "scenario_state"]
+__all__ = ["Senses", "HeldThing", "Memory", "PlanningCache", "PlanningState", "Snapshot", "SeenObject", "scenario_state", "here_pose"]
 
 
 class Senses(Protocol):
@@ -208,8 +208,13 @@ class PlanningState:
 
     def here(self) -> np.ndarray:
         """Where the base stands: (x, y, yaw)."""
-        base = self.senses.base
-        return np.array([base.translation[0], base.translation[1], math.atan2(base.rotation[1, 0], base.rotation[0, 0])])
+        return here_pose(self.senses)
+
+
+def here_pose(senses: Senses) -> np.ndarray:
+    """Where the base stands, as ``senses`` has it: (x, y, yaw)."""
+    base = senses.base
+    return np.array([base.translation[0], base.translation[1], math.atan2(base.rotation[1, 0], base.rotation[0, 0])])
 
 
 @dataclass(frozen=True)
