@@ -167,6 +167,8 @@ class RobotModel:
         self.velocity_limit = np.array(model.velocityLimit, dtype=float)
         self._frame_ids: dict[str, int] = {}
         self._n_urdf_frames = len(model.frames)
+        #: the tool frames added (add_tool_frame), by name: their parent frame and offset
+        self.tool_frames: dict[str, tuple[str, pin.SE3]] = {}
         self.identity = np.eye(nv)
         self.identity.flags.writeable = False
 
@@ -302,6 +304,7 @@ class RobotModel:
             self.model.addFrame(frame, False)
         self.data = self.model.createData()
         self._frame_ids.pop(name, None)
+        self.tool_frames[name] = (parent, offset.copy())
 
     def frame_pose(self, positions: np.ndarray, frame: str) -> pin.SE3:
         """Pose of ``frame`` in the root frame for joint ``positions``."""

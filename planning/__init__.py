@@ -14,11 +14,13 @@ robot believes, with no PyBullet and no behaviour in them, so that each is teste
   :mod:`.poses`: what an arm reaches, how a thing is taken, the poses of a cut and of a pour,
   spots to put a thing at;
 - :mod:`.pour_shape`, :mod:`.pour_feel`: how far a container tips before its contents flow and
-  before it is empty; what the wrist's force sensor says of a pour.
+  before it is empty; what the wrist's force sensor says of a pour;
+- :mod:`.record`: a planning state written down and read back to the same bits (a run's, for a
+  test to plan from again).
 
 planning/ may import kinematics/ and the core, never nodes/ nor cutpour.world
 (tests/test_layers.py); docs/architecture.md shows where it sits.
 """
 
 __all__ = ["state", "arm", "scene", "standing", "take", "reach", "grasps", "cut_geometry", "pour_geometry", "spots",
-           "poses", "pour_shape", "pour_feel", "failure"]
+           "poses", "pour_shape", "pour_feel", "failure", "record"]

@@ -417,3 +417,36 @@ def test_a_pour_from_two_places_pours_from_the_one_nearest_the_target_s_shoulder
     nearest = min((p for p in stand_candidates(state, [cup2])[1:]), key=lambda p: from_shoulders(state, p, cup2))
     assert np.allclose(choice.stand.xy, nearest[:2], atol=1e-4)
 
+
+
+def test_a_recorded_state_reads_back_to_the_same_bits(robot) -> None:
+    """A planning state written down (cutpour.planning.record) and read back is the same to the
+    last bit: the senses, the memory, the tool frames, the typed plans among the parameters;
+    what makes a leaf planned again from a run's record plan what it planned in the run."""
+    import json
+
+    from cutpour.planning.record import record_state, restore_state
+    from cutpour.planning.state import HeldThing
+    from cutpour.plans import SlicePlan, Stand
+
+    loaded = load_scenario("bread_island")
+    state = scenario_state(loaded.scenario, loaded.kitchen, loaded.knowledge, RobotModel.pr2())
+    grip = pin.SE3(pin.rpy.rpyToMatrix(0.1, 0.2, 0.3), np.array([0.01, -0.02, 0.123456789]))
+    state.memory.grasps["right"] = HeldThing("knife", grip, np.array([0.1, 0.01, 0.02]))
+    state.senses.held = {"right": "knife"}
+    state.robot.add_tool_frame("right_held_tool_edge", FRAME, grip.inverse())
+    params = {"arm": "right", "slice": SlicePlan(1, 9, [-0.9, 0.8512345678, 0.95], True, [0.1, 0.2]),
+              "stand": Stand.of(-0.3, 0.9, math.pi), "x": 0.1 + 0.2}
+    text = json.dumps(record_state(state, params))
+    again, read = restore_state(json.loads(text), RobotModel.pr2(), loaded.knowledge, loaded.kitchen)
+    assert read == params
+    assert np.array_equal(again.joint_positions(), state.joint_positions())
+    assert np.array_equal(again.base.homogeneous, state.base.homogeneous)
+    for name in state.senses.visible():
+        assert np.array_equal(again.senses.detect(name).homogeneous, state.senses.detect(name).homogeneous)
+        assert np.array_equal(again.senses.perceive(name).half, state.senses.perceive(name).half)
+    assert again.senses.holding("right") == "knife" and again.senses.holding("left") is None
+    assert np.array_equal(again.grasps["right"].in_gripper.homogeneous, grip.homogeneous)
+    edge = "right_held_tool_edge"
+    assert np.array_equal(again.robot.frame_pose(again.joint_positions(), edge).homogeneous,
+                          state.robot.frame_pose(state.joint_positions(), edge).homogeneous)

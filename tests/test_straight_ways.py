@@ -1,10 +1,15 @@
 """The straight motions a resolver's plan relies on are checked as lines, not only at their
-ends (each test asserts the way the motion went, as the trace says, where that is the point): the way in to a source's side grasp, and the cut down from over the first and the last
+ends: the way in to a source's side grasp, and the cut down from over the first and the last
 slice; and a motion that can go neither straight nor over the top comes in level from beside
 its goal, or swings to near it first, or follows a path a sampling planner found. Near the
 end of the reach every key pose has an IK solution while no arm motion goes straight from one
 to the next (the placements are sweep cases of seed 7, pour_sink 2 and 25, cut_sink 5, 22, 41 and 132,
-cut_island 110, and of seed 1, pour_sink 29, where the robot had stopped)."""
+cut_island 110, and of seed 1, pour_sink 29, where the robot had stopped).
+
+Each test asserts the way the motion went. Where the point is one leaf's motion, it is
+planned again from the state the run's robot was in as that leaf began (tests/states/, see
+tests/planning_states.py), in a fraction of a second; the others run their case whole and
+read the way from the trace."""
 
 from __future__ import annotations
 
@@ -12,6 +17,7 @@ import json
 from pathlib import Path
 
 from cutpour.running.scenario_run import RunOptions, run_scenario
+from planning_states import first_motion
 from shared_runs import sweep_pour
 
 
@@ -65,58 +71,44 @@ def test_a_source_is_taken_from_a_configuration_that_goes_straight_in(tmp_path: 
     assert not [f for f in report.failures if f["node"] == "pick_up"], report.failures
 
 
-def test_a_cut_is_planned_from_where_the_knife_goes_straight_down(tmp_path: Path) -> None:
+def test_a_cut_is_planned_from_where_the_knife_goes_straight_down() -> None:
     """A weisswurst at the sink area turned 166 degrees: from the first place tried every
     slice's pose is reached, but over slice 2 no arm configuration went straight down (8.7 mm
     short at waypoint 2 of 4, then sawing, four times). The resolver now follows the cut down
     over the first and the last slice and chooses another arm or place when it stops."""
-    report = _cut(tmp_path, "turned_weisswurst_at_the_sink",
-                              "{type: weisswurst, on: sink_area, at: [1.406641, 0.372324], yaw_deg: 165.614192}",
-                              "{type: knife, on: sink_area, at: [1.33496, 0.621112], yaw_deg: 211.770717}")
-    assert not [f for f in report.failures if f["node"] in ("slice_down", "approach")], report.failures
-    downs = ways(_trace(tmp_path), "slice_down")
-    assert downs and all(way == "Line" for _, way in downs), downs  # every cut down straight
+    what, way, _ = first_motion("turned_weisswurst_at_the_sink")  # planned again from where the run's robot was as it began
+    assert (what, way) == ("knife over slice 1", "AlongTheLine")
 
 
-def test_a_knife_comes_in_level_to_a_slice_beside_the_holding_hand(tmp_path: Path) -> None:
+def test_a_knife_comes_in_level_to_a_slice_beside_the_holding_hand() -> None:
     """A weisswurst turned 136 degrees at the sink area, its knife 0.4 m away: the knife, lifted
     at the end of the arm's reach, could neither come down over slice 1 (it met the palm of
     the hand holding the weisswurst: "the knife would pass 45 mm into the left gripper palm")
     nor rise to go over the top (7 mm short). It now comes to 12 cm beside the slice at its
     height and in level from there."""
-    report = _cut(tmp_path, "knife_in_from_beside",
-                              "{type: weisswurst, on: sink_area, at: [1.439915, 0.284724], yaw_deg: 135.838093}",
-                              "{type: knife, on: sink_area, at: [1.227972, 0.631354], yaw_deg: 314.953429}")
-    assert not [f for f in report.failures if f["node"] in ("slice_down", "approach")], report.failures
-    assert ways(_trace(tmp_path), "approach")[0] == ("knife over slice 1", "InFromTheSide")
+    what, way, _ = first_motion("knife_in_from_beside")  # planned again from where the run's robot was as it began
+    assert (what, way) == ("knife over slice 1", "InFromTheSide")
 
 
-def test_a_knife_swung_across_the_robot_comes_to_its_slice_from_nearer_the_robot(tmp_path: Path) -> None:
+def test_a_knife_swung_across_the_robot_comes_to_its_slice_from_nearer_the_robot() -> None:
     """Bread 0.26 m to the left of the robot, its big knife 0.8 m to the right: the knife,
     lifted at the end of the right arm's reach, swung in joint space round the far side of the
     bread, into the fingers of the hand holding it ("the knife would pass 30 mm into the left
     gripper r finger"), and no line reaches across (both ends near the end of the reach): nine
     tries failed. It now swings to 12 cm nearer the robot than slice 1 and comes in from there
     (cut_sink case 132 of seed 7)."""
-    report = _cut(tmp_path, "knife_swung_across",
-                              "{type: bread, on: sink_area, at: [1.220757, 0.8591], yaw_deg: 8.805039}",
-                              "{type: big_knife, on: sink_area, at: [1.459799, -0.174124], yaw_deg: 3.698738}")
-    assert not [f for f in report.failures if f["node"] == "approach"], report.failures
-    assert ways(_trace(tmp_path), "approach")[0] == ("knife over slice 1", "Swing")
+    what, way, _ = first_motion("knife_swung_across")  # planned again from where the run's robot was as it began
+    assert (what, way) == ("knife over slice 1", "Swing")
 
 
-def test_a_knife_beside_the_fingers_holding_a_short_food_comes_down_on_a_sampled_path(tmp_path: Path) -> None:
+def test_a_knife_beside_the_fingers_holding_a_short_food_comes_down_on_a_sampled_path() -> None:
     """A weisswurst on the island, its knife 0.3 m to one side: slice 1 lies a few centimetres
     from the fingers holding it, and every straight, Cartesian and swung way of the knife
     there passed within 5 mm of them ("the knife would pass 21 mm into the left gripper l
     finger" on the straight joint move; nine tries). The sampling planner finds a path round
     them (cut_island case 110 of seed 7)."""
-    report = _cut(tmp_path, "knife_beside_the_fingers",
-                              "{type: weisswurst, on: island, at: [-1.229601, 0.39548], yaw_deg: 174.081052}",
-                              "{type: knife, on: island, at: [-1.388085, 0.138093], yaw_deg: 334.751128}",
-                              base=AT_THE_ISLAND)
-    assert not [f for f in report.failures if f["node"] == "approach"], report.failures
-    assert ways(_trace(tmp_path), "approach")[0] == ("knife over slice 1", "Sampled")
+    what, way, _ = first_motion("knife_beside_the_fingers")  # planned again from where the run's robot was as it began
+    assert (what, way) == ("knife over slice 1", "Sampled")
 
 
 def test_the_knife_arm_in_the_way_of_the_holding_hand_is_parked_first(tmp_path: Path) -> None:
@@ -170,12 +162,13 @@ def test_a_source_put_back_from_lower_is_lifted_off_to_where_it_came_down_from(t
     assert not [f for f in report.failures if f["node"] == "place"], report.failures
 
 
-def test_an_arm_that_put_a_cup_back_at_the_end_of_its_reach_parks_on_a_sampled_path(tmp_path: Path) -> None:
+def test_an_arm_that_put_a_cup_back_at_the_end_of_its_reach_parks_on_a_sampled_path() -> None:
     """cup1 near the sink area's end, 0.38 m in from its edge, poured into cup2 and put back where
     it was taken: from the hand low and far out beside it every straight and staged joint move
     to the park posture swept the fingers within 5 mm of the cup or of the worktop ("park right
     arm: the right gripper l finger tip would pass 5 mm from the cup1"). `park_arms` then
     follows a path the sampling planner found (pour_sink case 29 of seed 1)."""
-    report, trace = sweep_pour(tmp_path, "parked_on_a_sampled_path", (1.475473, -0.474241), (1.322807, 0.01298))
-    assert not [f for f in report.failures if f["node"] == "park_arms"], report.failures
-    assert ("park right arm", "Sampled") in ways(trace, "park_arms")
+    what, way, _ = first_motion("parked_on_a_sampled_path")  # planned again from where the run's robot was as it began
+    assert (what, way) == ("park right arm", "Sampled")
+
+
