@@ -17,10 +17,12 @@ STATES = Path(__file__).parent / "states"
 LEAVES = {cls.NODE_TYPE: cls for cls in BUILTIN_LEAVES}
 
 
-def first_motion(name: str) -> tuple[str, str, object]:
-    """The first motion of the leaf recorded in ``tests/states/<name>.json`` (its scenario
-    beside it), planned again: what it is, the way it went, and the leaf (its trajectory
-    checked for collisions, as the run checks one)."""
+def motions(name: str, count: int = 1) -> tuple[list[tuple[str, str]], object]:
+    """The first ``count`` motions of the leaf recorded in ``tests/states/<name>.json`` (its
+    scenario beside it), planned again one after another, each from where the one before it
+    ends (none of them but the last may have a ``then``: a grasp acts on a world there is not):
+    what each is and the way it went, each checked for collisions as the run checks one; and
+    the leaf."""
     record = json.loads((STATES / f"{name}.json").read_text())
     loaded = load_scenario(str(STATES / record["scenario"]))
     state, params = restore_state(record, RobotModel.pr2(), loaded.knowledge, loaded.kitchen)
@@ -29,8 +31,19 @@ def first_motion(name: str) -> tuple[str, str, object]:
                                   kitchen=loaded.kitchen, memory=state.memory))
     leaf.initialise()
     assert not leaf.failure, leaf.failure
-    segment = leaf.queue[0]
-    trajectory = segment.plan(state.joint_positions())
-    _, check, _, way = leaf._checks[id(trajectory)]
-    assert check.collision is None
-    return segment.what, way, leaf
+    went, positions = [], state.joint_positions()
+    for segment in leaf.queue[:count]:
+        assert not went or leaf.queue[len(went) - 1].then is None, "a motion after a grasp needs the world"
+        trajectory = segment.plan(positions)
+        _, check, _, way = leaf._checks[id(trajectory)]
+        assert check.collision is None
+        went.append((segment.what, way))
+        positions = trajectory.final
+    return went, leaf
+
+
+def first_motion(name: str) -> tuple[str, str, object]:
+    """The first motion of a recorded leaf (:func:`motions`): what it is, its way, the leaf."""
+    went, leaf = motions(name)
+    (what, way), = went
+    return what, way, leaf

@@ -13,11 +13,10 @@ read the way from the trace."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 from cutpour.running.scenario_run import RunOptions, run_scenario
-from planning_states import first_motion
+from planning_states import first_motion, motions
 from shared_runs import sweep_pour
 
 
@@ -33,10 +32,6 @@ def ways(trace: list[dict], leaf: str) -> list[tuple[str, str]]:
     motion, the way), in the order they ran, those that ended in a failure too."""
     return [tuple(w) for e in trace if e["node"].rsplit("/", 1)[-1] == leaf and "data" in e
             for w in e["data"].get("ways", [])]
-
-
-def _trace(tmp_path: Path) -> list[dict]:
-    return [json.loads(line) for line in (tmp_path / "out" / "trace.jsonl").read_text().splitlines()]
 
 
 #: Where the cut sweeps start the robot: bread_sink's place, and bread_island's.
@@ -61,14 +56,14 @@ expect: {{status: success, slices: {{min: 2}}, thickness_mm: {{min: 16, max: 24}
     return report
 
 
-def test_a_source_is_taken_from_a_configuration_that_goes_straight_in(tmp_path: Path) -> None:
+def test_a_source_is_taken_from_a_configuration_that_goes_straight_in() -> None:
     """cup1 at the sink area's room end, 1.2 m from cup2: from the place chosen, the IK from
     where the left arm was put it over the way in in a configuration whose straight line in
     stopped at its first waypoint 4 mm short (three tries the same, then the right arm, blocked
     by the left). The resolver now follows that line and hands pick_up the configuration it
     found: the cup is taken at the first try and poured."""
-    report, _ = sweep_pour(tmp_path, "far_source_at_the_sink", (1.261028, -0.099723), (1.230038, 1.092659))
-    assert not [f for f in report.failures if f["node"] == "pick_up"], report.failures
+    went, _ = motions("far_source_at_the_sink", 2)  # planned again from where the run's robot was
+    assert went == [("to the cup1", "JointMove"), ("reach the cup1", "Line")]  # and straight in from there
 
 
 def test_a_cut_is_planned_from_where_the_knife_goes_straight_down() -> None:
@@ -125,30 +120,24 @@ def test_the_knife_arm_in_the_way_of_the_holding_hand_is_parked_first(tmp_path: 
     assert len(report.failures) == 1, report.failures
 
 
-def test_a_knife_is_put_back_from_lower_when_no_way_down_from_higher(tmp_path: Path) -> None:
+def test_a_knife_is_put_back_from_lower_when_no_way_down_from_higher() -> None:
     """Bread and its big knife at the sink area: the cut done, the knife goes back where it
     was, but from 15 cm over its place no arm configuration of the left arm went straight down
     (each put the left forearm into the held knife: "the left forearm 27 mm into the knife").
     `place` now tries from 8 and 4 cm over it too (cut_sink case 59 of seed 7)."""
-    report = _cut(tmp_path, "knife_put_back_from_lower",
-                              "{type: bread, on: sink_area, at: [1.300723, 0.175378], yaw_deg: 83.875529}",
-                              "{type: big_knife, on: sink_area, at: [1.269769, 1.127101], yaw_deg: 327.982382}")
-    assert not [f for f in report.failures if f["node"] == "place"], report.failures
+    went, _ = motions("knife_put_back_from_lower", 2)  # planned again from where the run's robot was
+    assert went == [("to above where the knife goes", "Swing"), ("put the knife down", "Line")]
 
 
-def test_a_knife_whose_place_the_cut_food_lies_too_near_is_put_down_beside_it(tmp_path: Path) -> None:
+def test_a_knife_whose_place_the_cut_food_lies_too_near_is_put_down_beside_it() -> None:
     """Bread at the sink area with its big knife beside it: after nine slices the loaf's end
     lies so near the knife's place that the blade coming down is held back 1.3 mm short,
     keeping its margin ("held back keeping clear: the knife is 6 mm from the food"), from every
     arm configuration. `place` puts it 5 cm beside its place instead (cut_sink case 149 of
     seed 7)."""
-    report = _cut(tmp_path, "knife_put_down_beside",
-                  "{type: bread, on: sink_area, at: [1.473257, 1.057325], yaw_deg: 218.098228}",
-                  "{type: big_knife, on: sink_area, at: [1.305828, 0.861245], yaw_deg: 304.665529}")
-    assert not [f for f in report.failures if f["node"] == "place"], report.failures
-    trace = [json.loads(line) for line in (tmp_path / "out" / "trace.jsonl").read_text().splitlines()]
-    placed = [e["message"] for e in trace if e["node"] == "cut/place/place" and e["status"] == "SUCCESS"]
-    assert placed == ["the knife put down 5 cm beside where it was taken"], placed
+    went, leaf = motions("knife_put_down_beside", 2)  # planned again from where the run's robot was
+    assert leaf.done == "the knife put down 5 cm beside where it was taken"
+    assert went[1] == ("put the knife down", "Line")
 
 
 def test_a_source_put_back_from_lower_is_lifted_off_to_where_it_came_down_from(tmp_path: Path) -> None:
@@ -158,8 +147,11 @@ def test_a_source_put_back_from_lower_is_lifted_off_to_where_it_came_down_from(t
     came from ("retract: unreachable with the right arm (the only joint positions found put
     the right upper arm 84 mm into the sink_area)"). It now goes back up the way it came
     down (pour_sink case 2 of seed 7)."""
-    report, _ = sweep_pour(tmp_path, "source_put_back_from_lower", (1.297832, 0.258954), (1.481447, 0.653516))
+    report, trace = sweep_pour(tmp_path, "source_put_back_from_lower", (1.297832, 0.258954), (1.481447, 0.653516))
     assert not [f for f in report.failures if f["node"] == "place"], report.failures
+    # cup1 put back: swung to over its place from lower, down, and back up in a line
+    assert ways(trace, "place")[-3:] == [("to above where the cup1 goes", "Swing"), ("put the cup1 down", "Line"),
+                                         ("retract", "Line")]
 
 
 def test_an_arm_that_put_a_cup_back_at_the_end_of_its_reach_parks_on_a_sampled_path() -> None:
