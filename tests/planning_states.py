@@ -8,13 +8,23 @@ import json
 from pathlib import Path
 
 from cutpour.context import RunContext
-from cutpour.files.scenario import load_scenario
+from cutpour.files.scenario import LoadedScenario, load_scenario
 from cutpour.kinematics import RobotModel
 from cutpour.nodes import BUILTIN_LEAVES
 from cutpour.planning.record import restore_state
+from cutpour.planning.state import PlanningState
 
 STATES = Path(__file__).parent / "states"
 LEAVES = {cls.NODE_TYPE: cls for cls in BUILTIN_LEAVES}
+
+
+def restored(name: str) -> tuple[PlanningState, dict, LoadedScenario]:
+    """The planning state recorded in ``tests/states/<name>.json``, the leaf's parameters as it
+    read them, and the scenario beside the record (its kitchen, its objects' knowledge)."""
+    record = json.loads((STATES / f"{name}.json").read_text())
+    loaded = load_scenario(str(STATES / record["scenario"]))
+    state, params = restore_state(record, RobotModel.pr2(), loaded.knowledge, loaded.kitchen)
+    return state, params, loaded
 
 
 def motions(name: str, count: int = 1) -> tuple[list[tuple[str, str]], object]:
@@ -24,8 +34,7 @@ def motions(name: str, count: int = 1) -> tuple[list[tuple[str, str]], object]:
     what each is and the way it went, each checked for collisions as the run checks one; and
     the leaf."""
     record = json.loads((STATES / f"{name}.json").read_text())
-    loaded = load_scenario(str(STATES / record["scenario"]))
-    state, params = restore_state(record, RobotModel.pr2(), loaded.knowledge, loaded.kitchen)
+    state, params, loaded = restored(name)
     leaf = LEAVES[record["type"]](record["node"], params)
     leaf.setup(context=RunContext(world=state.senses, robot=state.robot, knowledge=loaded.knowledge,
                                   kitchen=loaded.kitchen, memory=state.memory))

@@ -11,6 +11,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from cutpour.kinematics import MotionError
 from cutpour.kinematics.base_motion import PR2_BASE_LIMITS, base_path
 from cutpour.kinematics.base_planner import standable
 from cutpour.kinematics.collision import CollisionScene, Shape
@@ -177,28 +178,31 @@ def test_where_the_base_may_not_stand_it_says_what_is_in_the_way(pr2) -> None:
         assert _in_the_way(scene, positions, here, DRIVE_MARGIN_M) == ([] if free else ["the food_slice_1"])
 
 
-def test_the_knife_is_carried_over_the_slices_before_the_base_drives_it_back(tmp_path: Path) -> None:
+def test_the_knife_is_carried_over_the_slices_before_the_base_drives_it_back() -> None:
     """A loaf cut from the island's +x side, its knife taken at the far -x side: retracted after
     the last slice, the knife and the arm holding it were within the base's 15 mm of slices 7
     to 9, and the base could not leave ("the base cannot leave [-0.32, 1.06]", cut_island case 19
-    of seed 1). cut.yaml carries the knife over what lies on the worktop first, and drives."""
-    path = tmp_path / "case.yaml"
-    path.write_text("""
-name: knife_carried_back
-kitchen: kitchen
-robot: {base: {xy: [-0.3, 0.9], yaw_deg: 180}, torso: 0.2}
-objects:
-  food: {type: bread, on: island, at: [-0.90724, 1.361122], yaw_deg: 4.230929}
-  knife: {type: big_knife, on: island, at: [-1.339955, 1.644946], yaw_deg: 202.220902}
-task: {tree: cut, with: {object: food}}
-expect: {status: success, slices: {min: 2}, thickness_mm: {min: 16, max: 24}}
-""")
-    report, trace, _ = run_scenario(str(path), RunOptions(out=tmp_path / "out"))
-    # what was fixed: the base drives back only after the knife was carried over the slices,
-    # and it can leave (the rest of the run is the cut's, tested elsewhere)
-    ends = [(e["node"].rsplit("/", 1)[-1], e["status"]) for e in trace if e["status"] in ("SUCCESS", "FAILURE")]
-    drives = [i for i, end in enumerate(ends) if end[0] == "back_to_the_knife"]
-    assert drives, f"the run never drove back to the knife: {report.failures}"
-    assert ("carry_the_knife", "SUCCESS") in ends[:drives[0]]
-    assert ends[drives[0]] == ("back_to_the_knife", "SUCCESS")
-    assert not [f for f in report.failures if "cannot leave" in f["reason"]]
+    of seed 1). cut.yaml carries the knife over what lies on the worktop first, and drives: the
+    base planner, from the states the run's robot was in as carry_the_knife and then
+    back_to_the_knife began (tests/states/), finds no way before the carry and one after it."""
+    from planning_states import restored
+
+    from cutpour.kinematics.base_planner import plan_base_path
+    from cutpour.planning.scene import allowance, planning_scene
+    from cutpour.planning.state import here_pose
+
+    def drive(name: str, goal: np.ndarray) -> list:
+        state, _, loaded = restored(name)
+        scene, poses = planning_scene(state)
+        floor = (*loaded.kitchen.floor.x, *loaded.kitchen.floor.y)
+        return plan_base_path(scene, state.joint_positions(), here_pose(state.senses), goal, floor,
+                              allowance(state, poses))
+
+    _, params, _ = restored("knife_carried_back")  # move_base back to the knife's place
+    stand = params["pose"]
+    goal = np.array([*stand.xy, math.radians(stand.yaw_deg)])
+    with pytest.raises(MotionError, match=r"the base cannot leave \[-0\.32, 1\.06\]: .* within 15 mm of the food_slice"):
+        drive("knife_before_carry", goal)
+    assert len(drive("knife_carried_back", goal)) >= 2
+
+
