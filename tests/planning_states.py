@@ -1,18 +1,26 @@
-"""A leaf planned again from a state a run recorded (tests/states/, written by
-tests/states/capture.py): its first motion, on the robot's planning state as the run had it,
-with no simulator; the way the arm planner found for it."""
+"""A leaf planned again from the state a run recorded as it began (tests/states/, written by
+tests/states/capture.py), on the robot's planning state as the run had it, with no
+simulator: a motion leaf's first motions and the ways the arm planner found for them, a
+resolver's answer, the base planner's way to a place."""
 
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
+
+import numpy as np
+import py_trees
 
 from cutpour.context import RunContext
 from cutpour.files.scenario import LoadedScenario, load_scenario
 from cutpour.kinematics import RobotModel
 from cutpour.nodes import BUILTIN_LEAVES
 from cutpour.planning.record import restore_state
-from cutpour.planning.state import PlanningState
+from cutpour.kinematics.base_planner import plan_base_path
+from cutpour.planning.scene import allowance, planning_scene
+from cutpour.planning.state import PlanningState, here_pose
+from cutpour.plans import Stand
 
 STATES = Path(__file__).parent / "states"
 LEAVES = {cls.NODE_TYPE: cls for cls in BUILTIN_LEAVES}
@@ -56,3 +64,30 @@ def first_motion(name: str) -> tuple[str, str, object]:
     went, leaf = motions(name)
     (what, way), = went
     return what, way, leaf
+
+
+def resolved(name: str) -> dict:
+    """The resolver recorded in ``tests/states/<name>.json``, asked again (its ``resolve``): what
+    it wrote, by output key (the blackboard emptied after, as every run empties it first)."""
+    record = json.loads((STATES / f"{name}.json").read_text())
+    state, params, loaded = restored(name)
+    leaf = LEAVES[record["type"]](record["node"], params)
+    leaf.setup(context=RunContext(world=state.senses, robot=state.robot, knowledge=loaded.knowledge,
+                                  kitchen=loaded.kitchen, memory=state.memory))
+    try:
+        leaf.resolve()
+        return {key: leaf.blackboard.get(leaf.output_path(key)) for key in leaf.OUTPUTS
+                if leaf.blackboard.exists(leaf.output_path(key))}
+    finally:
+        py_trees.blackboard.Blackboard.clear()
+
+
+def base_path_to(name: str, stand: Stand) -> list:
+    """The way move_base plans to ``stand`` from the state recorded in ``tests/states/<name>.json``
+    (MotionError saying why there is none)."""
+    state, _, loaded = restored(name)
+    scene, poses = planning_scene(state)
+    floor = (*loaded.kitchen.floor.x, *loaded.kitchen.floor.y) if loaded.kitchen.floor is not None else None
+    goal = np.array([*stand.xy, math.radians(stand.yaw_deg)])
+    return plan_base_path(scene, state.joint_positions(), here_pose(state.senses), goal, floor,
+                          allowance(state, poses))

@@ -185,24 +185,11 @@ def test_the_knife_is_carried_over_the_slices_before_the_base_drives_it_back() -
     of seed 1). cut.yaml carries the knife over what lies on the worktop first, and drives: the
     base planner, from the states the run's robot was in as carry_the_knife and then
     back_to_the_knife began (tests/states/), finds no way before the carry and one after it."""
-    from planning_states import restored
-
-    from cutpour.kinematics.base_planner import plan_base_path
-    from cutpour.planning.scene import allowance, planning_scene
-    from cutpour.planning.state import here_pose
-
-    def drive(name: str, goal: np.ndarray) -> list:
-        state, _, loaded = restored(name)
-        scene, poses = planning_scene(state)
-        floor = (*loaded.kitchen.floor.x, *loaded.kitchen.floor.y)
-        return plan_base_path(scene, state.joint_positions(), here_pose(state.senses), goal, floor,
-                              allowance(state, poses))
+    from planning_states import base_path_to, restored
 
     _, params, _ = restored("knife_carried_back")  # move_base back to the knife's place
-    stand = params["pose"]
-    goal = np.array([*stand.xy, math.radians(stand.yaw_deg)])
     with pytest.raises(MotionError, match=r"the base cannot leave \[-0\.32, 1\.06\]: .* within 15 mm of the food_slice"):
-        drive("knife_before_carry", goal)
-    assert len(drive("knife_carried_back", goal)) >= 2
+        base_path_to("knife_before_carry", params["pose"])
+    assert len(base_path_to("knife_carried_back", params["pose"])) >= 2
 
 

@@ -542,17 +542,24 @@ def test_a_source_is_tilted_back_to_where_its_tilt_began(tmp_path: Path) -> None
     assert not [f for f in report.failures if f["node"] == "tilt_back"], report.failures
 
 
-def test_a_source_that_keeps_the_base_from_its_place_is_poured_from_another(tmp_path: Path) -> None:
+def test_a_source_that_keeps_the_base_from_its_place_is_poured_from_another() -> None:
     """cup1 taken at the island's far end and carried to pour into cup2, 0.12 m from the edge:
     held high over it as it is carried, the arm would come within 15 mm of cup2 at the place
     planned with the arms parked ("the base cannot stand at [-0.32, 1.04]"). Another place is
-    found with the arms as they hold it, and the pour is made from there (pour_island case 54 of
-    seed 1)."""
-    report, trace = sweep_pour(tmp_path, "poured_from_another_place", (-1.354696, 1.853876), (-0.801772, 1.143999),
-                               on="island")
-    failed = {e["node"].rsplit("/", 1)[-1] for e in trace if e["status"] == "FAILURE"}
-    done = {e["node"].rsplit("/", 1)[-1] for e in trace if e["status"] == "SUCCESS"}
-    assert "to_the_pour" in failed and {"where_to_pour_it", "to_pour_there"} <= done, (failed, done)
+    found with the arms as they hold it, and the base drives there (pour_island case 54 of
+    seed 1): asked of the base planner and of resolve_pour from the states the run's robot was
+    in as to_the_pour and where_to_pour_it began (tests/states/)."""
+    from planning_states import base_path_to, resolved, restored
+
+    from cutpour.kinematics import MotionError
+
+    _, first, _ = restored("pour_place_blocked")
+    with pytest.raises(MotionError, match=r"the base cannot stand at \[-0\.32, 1\.04\] .* within 15 mm of the cup2"):
+        base_path_to("pour_place_blocked", first["pose"])
+    again = resolved("pour_planned_again")
+    stand = again["stand"]
+    assert stand != first["pose"] and again["held"] is True and again["pour_arm"] == "left"
+    assert len(base_path_to("pour_planned_again", stand)) >= 2
 
 
 def test_where_a_container_begins_to_pour_and_how_far_it_tips_come_from_its_shape() -> None:
