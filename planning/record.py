@@ -84,7 +84,8 @@ def record_state(state: PlanningState, params: dict[str, Any]) -> dict[str, Any]
         "grasps": {arm: {"name": g.name, "in_gripper": encode(g.in_gripper),
                          "half": None if g.half is None else encode(g.half)} for arm, g in memory.grasps.items()},
         "memory": {"picked_from": encode(memory.picked_from), "picked_at": encode(memory.picked_at),
-                   "let_go": memory.let_go},
+                   "let_go": memory.let_go, "tipped_deg": memory.tipped_deg, "tip_stopped": memory.tip_stopped,
+                   "tilted_from": encode(memory.tilted_from)},
         "tool_frames": {name: [parent, encode(offset)] for name, (parent, offset) in state.robot.tool_frames.items()},
         "params": encode(params),
     }
@@ -106,5 +107,6 @@ def restore_state(record: dict[str, Any], robot: RobotModel, knowledge: dict[str
               for arm, g in record["grasps"].items()}
     kept = record["memory"]
     memory = Memory(grasps=grasps, picked_from=decode(kept["picked_from"]), picked_at=decode(kept["picked_at"]),
-                    let_go=dict(kept["let_go"]))
+                    let_go=dict(kept["let_go"]), tipped_deg=dict(kept["tipped_deg"]),
+                    tip_stopped=dict(kept["tip_stopped"]), tilted_from=decode(kept["tilted_from"]))
     return PlanningState(robot, snapshot, memory, kitchen), decode(record["params"])

@@ -22,7 +22,7 @@ from cutpour.world.scene import World
 from cutpour.planning.pour_feel import GRAVITY_M_S2, PourFeel, WristScale
 from cutpour.planning.pour_shape import emptying_angle_deg, flow_angle_deg
 from cutpour.planning.pour_geometry import RIM_MARGIN_M, lip_pose, side_direction, tilt_waypoints
-from shared_runs import by_scenario, scenario_run, sweep_pour
+from shared_runs import by_scenario, scenario_run
 
 BOTTLE = Container(radius=0.036, height=0.13, wall=0.003, neck=Neck(radius=0.014, height=0.051, shoulder=0.04))
 
@@ -519,27 +519,32 @@ expect: {status: success}
     assert bottom[-1] - top[-1] == pytest.approx(CARRY_CLEARANCE_M, abs=2e-3)
 
 
-def test_a_pour_planned_again_with_the_source_in_hand_raises_the_torso_if_only_that_empties_it(tmp_path: Path) -> None:
+def test_a_pour_planned_again_with_the_source_in_hand_raises_the_torso_if_only_that_empties_it() -> None:
     """cup2 at the sink area's far edge is moved nearer, and a pour from its left is found to
     empty cup1 with the grasp planned; with cup1 in the hand as it was really taken, no side
     can tip it far enough at the torso's 0.2 m (the tip to empty it 4 mm out of reach): the
     pour planned over cup2 raises the torso and empties it, where it had poured 55% (pour_sink
-    case 142 of seed 7)."""
-    report, trace = sweep_pour(tmp_path, "replanned_with_the_torso_raised", (1.477252, 0.229813), (1.492421, -0.087768))
-    done = {e["node"].rsplit("/", 1)[-1]: e["message"] for e in trace if e["status"] == "SUCCESS"}
-    assert done["torso_for_the_pour"] == "the torso at 0.20 m already"  # planned before the take: no need
-    assert done["replan"].endswith("the torso raised to 0.31 m"), done["replan"]
-    assert done["torso_as_replanned"] == "the torso at 0.31 m"
+    case 142 of seed 7). resolve_pour asked again from the states the run's robot was in as it
+    planned the pour with cup2 nearer, and as it planned again over cup2 (tests/states/)."""
+    from planning_states import resolved
+
+    before = resolved("planned_with_the_target_nearer")  # planned before the take: no need
+    assert (before["torso"], before["pour"].side) == (0.2, "left")
+    again = resolved("replanned_with_the_torso_raised")
+    assert again["torso"] == 0.31 and again["held"] is True
 
 
-def test_a_source_is_tilted_back_to_where_its_tilt_began(tmp_path: Path) -> None:
+def test_a_source_is_tilted_back_to_where_its_tilt_began() -> None:
     """cup1 poured into cup2 from the arm's end of reach: the pose upright worked out again
     from the hand after the tip was 0.2 mm beyond where the tilt had begun, and no arm
     configuration reached it ("tilt back: unreachable with the right arm (... 0.3 mm and 0.02
     deg remain after 400 iterations and 28 restarts)"), 98% poured. `tilt_back` now goes back to
-    the arm's joints where the tilt began (pour_sink case 62 of seed 2)."""
-    report, trace = sweep_pour(tmp_path, "tilted_back_to_where_it_began", (1.458528, 1.088223), (1.246768, 0.713308))
-    assert not [f for f in report.failures if f["node"] == "tilt_back"], report.failures
+    the arm's joints where the tilt began (pour_sink case 62 of seed 2): planned again from the
+    state the run's robot was in as tilt_back began (tests/states/)."""
+    from planning_states import motions
+
+    went, _ = motions("tilted_back_to_where_it_began")
+    assert went == [("tilt back", "Line")]
 
 
 def test_a_source_that_keeps_the_base_from_its_place_is_poured_from_another() -> None:
