@@ -9,14 +9,18 @@ It needs no simulator: nodes/ and the planners import it, never cutpour.world.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+import numpy as np
+import pinocchio as pin
+
 if TYPE_CHECKING:
     from cutpour.files.knowledge import Container
-    from cutpour.files.scenario import Kitchen
+    from cutpour.files.scenario import Kitchen, Placement
 
-__all__ = ["furniture_boxes", "FurnitureBox", "floor_thickness_for", "slice_name", "is_slice_of", "WORKTOP_COLOR",
+__all__ = ["placed_pose", "furniture_boxes", "FurnitureBox", "floor_thickness_for", "slice_name", "is_slice_of", "WORKTOP_COLOR",
            "WALL_COLOR", "BASIN_COLOR"]
 
 WORKTOP_COLOR = (0.85, 0.82, 0.75, 1.0)
@@ -88,3 +92,14 @@ def slice_name(food: str, index: int) -> str:
 def is_slice_of(name: str, food: str) -> bool:
     """Whether ``name`` is a slice cut off ``food``."""
     return name.startswith(f"{food}_slice_")
+
+
+def placed_pose(placed: Placement, kitchen: Kitchen, half: np.ndarray, gap_m: float = 0.0) -> pin.SE3:
+    """Where a scenario places an object: at its ``pose``, or at ``at`` on its surface, turned
+    ``yaw_deg``, its bottom ``gap_m`` over the top (the world drops it from 0.5 mm, to settle)."""
+    from cutpour.kinematics import pose_from_xyz_rpy
+
+    if placed.pose is not None:
+        return pose_from_xyz_rpy(placed.pose.xyz, placed.pose.rpy_deg)
+    rotation = pin.rpy.rpyToMatrix(0.0, 0.0, math.radians(placed.yaw_deg))
+    return pin.SE3(rotation, np.array([*placed.at, kitchen.surfaces[placed.on].height + half[2] + gap_m]))

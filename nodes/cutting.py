@@ -203,18 +203,11 @@ class Approach(_BladeLeaf):
         cut_down = self.line_to(arm, frame, down, f"slice {self.slice().index} down",
                                 linear_speed=SLICING_SPEED)
 
-        def can_slice_from(positions: np.ndarray) -> bool:
-            try:
-                cut_down.plan(positions)
-                return True
-            except NodeFailure:
-                return False
-
         # the slice-up pose, in a configuration from which the straight cut down exists: the
         # straight line when near, else IK solutions tried one after another
         over = self.slice().over_joints  # as resolve_cut found it
         plan = self.reach_for(
-            arm, line, move, can_slice_from, f"{what}: no arm configuration over the slice can cut straight down",
+            arm, line, move, cut_down.plans, f"{what}: no arm configuration over the slice can cut straight down",
             seed=self.slice().index, velocity_scale=SPEED["velocity_scale"],
             try_line=lambda: norm(self.frame_pose(frame).translation - up.translation) <= 0.08,
             starts=[over] if over is not None else [],

@@ -39,6 +39,15 @@ class Segment:
     contacts: Contacts | None = None  # contacts it may make beyond the standing ones
     target: tuple[str, pin.SE3] | None = None  # the frame a move brings to a world pose, and the pose
 
+    def plans(self, positions: np.ndarray) -> bool:
+        """Whether this segment can be planned from ``positions`` (a motion that must be able
+        to go on to it ends where it can)."""
+        try:
+            self.plan(positions)
+            return True
+        except NodeFailure:
+            return False
+
 
 def first_that_plans(segments: list["Segment"]) -> Callable[[np.ndarray], Any]:
     """A plan that is the first of ``segments``' plans that exists (the first one's failure
@@ -66,20 +75,26 @@ class ArmSegments(Leaf):
         """Contacts every segment of this leaf may make (a blade in its food): none by default."""
         return None
 
+    def carrying(self) -> Carrying:
+        """What this leaf's motions may not do with a held container that has contents in it
+        (nothing, for a pour's: see :class:`~cutpour.planning.arm.Carrying`)."""
+        return Carrying(self.state, pours=self.TIPS_CONTENTS)
+
     def planner(self) -> ArmPlanner:
         """The arm planner, on the robot as it senses itself now, with this leaf's contacts and
         its rule for what the grippers carry."""
-        return ArmPlanner(self.state, Carrying(self.state, pours=self.TIPS_CONTENTS), self.contacts(), self._checks)
+        carrying = self.carrying()
+        return ArmPlanner(carrying.state, carrying, self.contacts(), self._checks)
 
     def tipping(self, positions: np.ndarray) -> str | None:
-        """Why a trajectory must not run: it tips a held container with contents in it (see
-        :class:`~cutpour.planning.arm.Carrying`); None when it does not, or when this leaf pours."""
-        return Carrying(self.state, pours=self.TIPS_CONTENTS).tipping(positions)
+        """Why a trajectory must not run: it tips a held container with contents in it; None
+        when it does not, or when this leaf pours."""
+        return self.carrying().tipping(positions)
 
     def gently(self, trajectory: JointTrajectory) -> JointTrajectory:
         """``trajectory`` timed so that no held container with contents in it moves faster than
         a cup is carried; a pour's tilt and tilt-back set their own pace."""
-        return Carrying(self.state, pours=self.TIPS_CONTENTS).gently(trajectory)
+        return self.carrying().gently(trajectory)
 
     # -- helpers for subclasses: segments the arm planner plans when they start ---------------
 
@@ -186,15 +201,7 @@ class ArmSegments(Leaf):
         the arm's reach, not every configuration over it can go straight down. ``starts``: the
         arm's joints to solve from first (a configuration a resolver found can go on)."""
         move = self.move_to(arm, frame, above, what)
-
-        def can_go_on(positions: np.ndarray) -> bool:
-            try:
-                then.plan(positions)
-                return True
-            except NodeFailure:
-                return False
-
-        plan = self.reach_for(arm, move, move, can_go_on, f"{what}: no arm configuration there can go on to "
+        plan = self.reach_for(arm, move, move, then.plans, f"{what}: no arm configuration there can go on to "
                               f"{then.what}", seed=seed, velocity_scale=SPEED["velocity_scale"], try_line=lambda: False,
                               starts=starts)
         return Segment(what, plan, target=move.target)

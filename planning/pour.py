@@ -85,7 +85,6 @@ class PourSearch:
         self.robot, self._extra_deg, self.allow_short, self.raise_torso = robot, extra_deg, allow_short, raise_torso
         self._chosen: dict[str, Any] = {}  # what the search chose, by resolve_pour's output
         self.said = ""
-        self._source_name = ""
 
     def _chose(self, key: str, value: Any) -> None:
         self._chosen[key] = value
@@ -102,7 +101,6 @@ class PourSearch:
         the torso at its top; for one that cannot, when there is no other and ``allow_short``
         lets it (at the torso's height, else at its top). The torso's height for the pour is
         chosen (``torso``)."""
-        self._source_name = ask.source.name
         now = torso_height(state)
         self._must_empty, self._tips_short = True, False
         here_reasons, nearest = self._search(state, ask, candidates, points, moving, taken_at)
@@ -143,7 +141,6 @@ class PourSearch:
         of them), from which place and with which free arm it can be taken and put there, such
         that a pour into it is found with it there (rehearsed in full, as ``move`` would)."""
         target = ask.target
-        self._source_name = ask.source.name
         if ask.holder is not None:
             raise NodeFailure(f"the {ask.source.name} is held already: a target is moved nearer before it is taken")
         at, spots = spots_to_move_to(state, target)
@@ -219,23 +216,23 @@ class PourSearch:
         place tried with why not there."""
         place = first_place(state, candidates, points, lambda there: self._sides(there, ask))
         if place.stand is not None:
-            self._write_stands(place.stand, place.stand if taken_at is None else taken_at, place.index > 0)
+            self._write_stands(ask, place.stand, place.stand if taken_at is None else taken_at, place.index > 0)
             return None, None
         here_reasons, nearest = place.here_reasons, place.nearest
         if moving and ask.holder is None:
             two = self._two_places(state, ask, points)
             if two is not None:
-                self._write_stands(*two, True)
+                self._write_stands(ask, *two, True)
                 return None, None
         return here_reasons, nearest
 
-    def _write_stands(self, stand: np.ndarray, source_stand: np.ndarray, moved: bool) -> None:
+    def _write_stands(self, ask: PourAsk, stand: np.ndarray, source_stand: np.ndarray, moved: bool) -> None:
         self._chose("stand", stand_value(stand))
         self._chose("source_stand", stand_value(source_stand))
         if moved:
             self.said += f", standing at {stand_value(stand).xy}"
             if not np.allclose(stand, source_stand):
-                self.said += f" (the {self._source_name} taken at {stand_value(source_stand).xy})"
+                self.said += f" (the {ask.source.name} taken at {stand_value(source_stand).xy})"
 
     def _two_places(self, state: PlanningState, ask: PourAsk, points: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray] | None:
         """No one place has source and target in reach: a place to pour from (the nearest

@@ -102,8 +102,8 @@ def _held(state: PlanningState) -> dict[str, str]:
     """What each gripper holds by the robot's own record of its grasps, where it still feels it."""
     out = {}
     for arm in _ARMS:
-        thing = state.grasps.get(arm)
-        if thing is not None and state.senses.holding(arm) == thing.name and state.senses.perceive(thing.name):
+        thing = state.holds(arm)
+        if thing is not None and state.senses.perceive(thing.name):
             out[arm] = thing.name
     return out
 

@@ -268,7 +268,8 @@ def scenario_state(scenario: Any, kitchen: "Kitchen", knowledge: Mapping[str, An
     scenario puts it, the torso at its height, the arms parked, each object where the file
     places it (on its surface, or at its pose), nothing held. What a planner decides from it is
     what it decides at a run's first tick, but for detection's noise and objects settling."""
-    from cutpour.kinematics import PR2_TORSO, pose_from_xyz_rpy
+    from cutpour.geometry import placed_pose
+    from cutpour.kinematics import PR2_TORSO
     from cutpour.robot_interface import Seen
 
     placement = scenario.robot
@@ -280,11 +281,7 @@ def scenario_state(scenario: Any, kitchen: "Kitchen", knowledge: Mapping[str, An
     for name, placed in scenario.objects.items():
         known = knowledge[placed.type]
         half = np.array(known.shape.half_extents())
-        if placed.pose is not None:
-            pose = pose_from_xyz_rpy(placed.pose.xyz, placed.pose.rpy_deg)
-        else:
-            rotation = pin.rpy.rpyToMatrix(0.0, 0.0, math.radians(placed.yaw_deg))
-            pose = pin.SE3(rotation, np.array([*placed.at, kitchen.surfaces[placed.on].height + half[2]]))
+        pose = placed_pose(placed, kitchen, half)
         objects[name] = SeenObject(Seen(name, known, half), pose)
     snapshot = Snapshot(base, robot.parked(joints), objects)
     return PlanningState(robot, snapshot, memory or Memory(), kitchen)

@@ -26,13 +26,27 @@ STATES = Path(__file__).parent / "states"
 LEAVES = {cls.NODE_TYPE: cls for cls in BUILTIN_LEAVES}
 
 
-def restored(name: str) -> tuple[PlanningState, dict, LoadedScenario]:
-    """The planning state recorded in ``tests/states/<name>.json``, the leaf's parameters as it
-    read them, and the scenario beside the record (its kitchen, its objects' knowledge)."""
-    record = json.loads((STATES / f"{name}.json").read_text())
+def _restored(record: dict) -> tuple[PlanningState, dict, LoadedScenario]:
     loaded = load_scenario(str(STATES / record["scenario"]))
     state, params = restore_state(record, RobotModel.pr2(), loaded.knowledge, loaded.kitchen)
     return state, params, loaded
+
+
+def restored(name: str) -> tuple[PlanningState, dict, LoadedScenario]:
+    """The planning state recorded in ``tests/states/<name>.json``, the leaf's parameters as it
+    read them, and the scenario beside the record (its kitchen, its objects' knowledge)."""
+    return _restored(json.loads((STATES / f"{name}.json").read_text()))
+
+
+def _leaf(name: str) -> tuple[object, PlanningState]:
+    """The leaf recorded in ``tests/states/<name>.json``, made with the parameters it read and
+    set up on the state it began in, and that state."""
+    record = json.loads((STATES / f"{name}.json").read_text())
+    state, params, loaded = _restored(record)
+    leaf = LEAVES[record["type"]](record["node"], params)
+    leaf.setup(context=RunContext(world=state.senses, robot=state.robot, knowledge=loaded.knowledge,
+                                  kitchen=loaded.kitchen, memory=state.memory))
+    return leaf, state
 
 
 def motions(name: str, count: int = 1) -> tuple[list[tuple[str, str]], object]:
@@ -41,11 +55,7 @@ def motions(name: str, count: int = 1) -> tuple[list[tuple[str, str]], object]:
     ends (none of them but the last may have a ``then``: a grasp acts on a world there is not):
     what each is and the way it went, each checked for collisions as the run checks one; and
     the leaf."""
-    record = json.loads((STATES / f"{name}.json").read_text())
-    state, params, loaded = restored(name)
-    leaf = LEAVES[record["type"]](record["node"], params)
-    leaf.setup(context=RunContext(world=state.senses, robot=state.robot, knowledge=loaded.knowledge,
-                                  kitchen=loaded.kitchen, memory=state.memory))
+    leaf, state = _leaf(name)
     leaf.initialise()
     assert not leaf.failure, leaf.failure
     went, positions = [], state.joint_positions()
@@ -69,11 +79,7 @@ def first_motion(name: str) -> tuple[str, str, object]:
 def resolved(name: str) -> dict:
     """The resolver recorded in ``tests/states/<name>.json``, asked again (its ``resolve``): what
     it wrote, by output key (the blackboard emptied after, as every run empties it first)."""
-    record = json.loads((STATES / f"{name}.json").read_text())
-    state, params, loaded = restored(name)
-    leaf = LEAVES[record["type"]](record["node"], params)
-    leaf.setup(context=RunContext(world=state.senses, robot=state.robot, knowledge=loaded.knowledge,
-                                  kitchen=loaded.kitchen, memory=state.memory))
+    leaf, _ = _leaf(name)
     try:
         leaf.resolve()
         return {key: leaf.blackboard.get(leaf.output_path(key)) for key in leaf.OUTPUTS

@@ -18,7 +18,7 @@ import numpy as np
 import pinocchio as pin
 import pybullet
 
-from cutpour.geometry import floor_thickness_for, slice_name
+from cutpour.geometry import floor_thickness_for, placed_pose, slice_name
 from cutpour.files.knowledge import ObjectKnowledge
 from cutpour.kinematics import (PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, PR2_TORSO, JointTrajectory, RobotModel,
                                 pose_from_xyz_rpy)
@@ -36,6 +36,8 @@ from .states import FINGER_JOINTS, finger_angle
 __all__ = ["World", "SceneObject", "Grasp", "CutEvent"]
 
 PHYSICS_HZ = 240
+#: How far over its surface an object placed on one starts, to settle onto it (m).
+DROP_GAP_M = 0.0005
 CONTACT_M = 0.004
 SOLVER_ITERATIONS = 5  # measured: as good a pour as 10, a third less time per step
 GRAVITY = np.array([0.0, 0.0, -GRAVITY_M_S2])
@@ -220,12 +222,7 @@ class World:
 
     def _add_object(self, name: str, knowledge: ObjectKnowledge, placed) -> None:
         half = half_extents(knowledge)
-        if placed.pose is not None:
-            pose = pose_from_xyz_rpy(placed.pose.xyz, placed.pose.rpy_deg)
-        else:
-            height = self.kitchen.surfaces[placed.on].height
-            rotation = pin.rpy.rpyToMatrix(0.0, 0.0, math.radians(placed.yaw_deg))
-            pose = pin.SE3(rotation, np.array([*placed.at, height + half[2] + 0.0005]))
+        pose = placed_pose(placed, self.kitchen, half, gap_m=DROP_GAP_M)
         position, orientation = _bullet_from_pose(pose)
         body = object_body(self.client, knowledge, position, orientation)
         self.objects[name] = SceneObject(name, knowledge, body, half)
