@@ -214,8 +214,10 @@ class CollisionScene:
         self._obstacle_arrays: tuple | None = None
         self._pair_cache: dict = {}
         self._finger_angles = {"left": round(PR2_FINGER_OPEN_RAD, 2), "right": round(PR2_FINGER_OPEN_RAD, 2)}
-        self._floor_cache: tuple | None = None
-        self._radii_cache: tuple | None = None
+        self._floor_cache: dict = {}
+        self._robot_cache: _RobotArrays | None = None
+        self._moving_cache: dict[bytes, list[int]] = {}
+        self._reach_cache: dict[tuple, np.ndarray] = {}
 
     def set_fingers(self, arm: str, angle: float) -> None:
         """Put ``arm``'s finger links at ``angle`` (rad, :func:`~cutpour.kinematics.robot.pr2_finger_angle`
@@ -228,6 +230,7 @@ class CollisionScene:
             if body.arm == arm and body.name in placements:
                 body.placement = placements[body.name]
         self._finger_angles[arm] = key
+        self._robot_cache = None
 
     def lowest_finger_point(self, arm: str, angle: float) -> float:
         """How far beyond ``arm``'s gripper frame (along its approach axis, m) its fingers
@@ -267,23 +270,43 @@ class CollisionScene:
         self.held[arm] = _Body(name, frame.parentJoint, frame.placement * in_gripper, shape.geometry(), np.zeros(3),
                                float(norm(shape.half)), np.asarray(shape.half), arm=arm,
                                group=f"{arm} held")
-        self._pair_cache.clear()
-        self._reach = self._joint_reach()
+        self._bodies_changed()
 
     def let_go(self, arm: str) -> None:
         if self.held.pop(arm, None) is not None:
-            self._pair_cache.clear()
-            self._reach = self._joint_reach()
+            self._bodies_changed()
+
+    def _bodies_changed(self) -> None:
+        """What is cached of the robot's bodies no longer holds: a grasp or a release changed them."""
+        self._pair_cache.clear()
+        self._floor_cache.clear()
+        self._moving_cache.clear()
+        self._robot_cache = None
+        key = (tuple(sorted(self._finger_angles.items())),
+               tuple((arm, b.joint, b.placement.act(b.center).tobytes(), b.radius) for arm, b in sorted(self.held.items())))
+        if key not in self._reach_cache:  # a planner holds and lets go of the same few things over and over
+            self._reach_cache[key] = self._joint_reach()
+        self._reach = self._reach_cache[key]
 
     # -- queries -------------------------------------------------------------------------------
 
     def moving_bodies(self, moving: np.ndarray | None) -> list[_Body]:
         """The robot's bodies (links, held objects) that the joints of mask ``moving`` carry
         (None: every body, the base's too)."""
+        bodies = self._robot().bodies
+        return [bodies[i] for i in self._moving(moving)]
+
+    def _moving(self, moving: np.ndarray | None) -> list[int]:
+        """The indices in :meth:`_robot`'s bodies of those the joints of mask ``moving`` carry."""
+        bodies = self._robot().bodies
         if moving is None:
-            return [*self.links, *self.held.values()]
-        joints = {int(j) for j in np.flatnonzero(moving)}
-        return [b for b in [*self.links, *self.held.values()] if self._moved_by[b.joint] & joints]
+            return list(range(len(bodies)))
+        key = np.asarray(moving, dtype=bool).tobytes()
+        found = self._moving_cache.get(key)
+        if found is None:
+            joints = {int(j) for j in np.flatnonzero(moving)}
+            found = self._moving_cache[key] = [i for i, b in enumerate(bodies) if self._moved_by[b.joint] & joints]
+        return found
 
     def proximities(self, positions: np.ndarray, allowance: Allowance, moving: np.ndarray | None,
                     within: float = INFLUENCE_M, robot_pairs: bool = True) -> list[Proximity]:
@@ -291,7 +314,7 @@ class CollisionScene:
         first pass finds within ``within`` of their floor, nearest first."""
         q = self.robot.to_q(positions)
         pin.forwardKinematics(self.robot.model, self._data, q)
-        return self._proximities(self._data, allowance, self.moving_bodies(moving), within, with_points=False,
+        return self._proximities(self._data, allowance, self._moving(moving), within, with_points=False,
                                  robot_pairs=robot_pairs)
 
     def contacts_in(self, positions: np.ndarray, allowance: Allowance, moving: np.ndarray | None
@@ -316,7 +339,7 @@ class CollisionScene:
         from each joint's reach, so it holds in every configuration)."""
         waypoints = np.atleast_2d(np.asarray(waypoints, dtype=float))
         moving = np.any(np.abs(waypoints - waypoints[0]) > 1e-12, axis=0)
-        bodies = self.moving_bodies(moving)
+        bodies = self._moving(moving)
         least, first, at, checks = Proximity(math.inf, "", ""), None, -1, 0
         if not bodies:
             return PathCheck(least, None, -1, 0)
@@ -355,7 +378,7 @@ class CollisionScene:
         must hold the joint Jacobians at ``positions`` (``pin.computeJointJacobians``)."""
         model, data = self.robot.model, self.robot.data
         rows, bounds = [], []
-        for near in self._proximities(data, allowance, self.moving_bodies(moving), INFLUENCE_M, with_points=True):
+        for near in self._proximities(data, allowance, self._moving(moving), INFLUENCE_M, with_points=True):
             if near.floor_m == TOUCH:
                 continue
             row = np.zeros(self.robot.nv)
@@ -424,17 +447,33 @@ class CollisionScene:
             )
         return self._obstacle_arrays
 
-    def _proximities(self, data: pin.Data, allowance: Allowance, bodies: list[_Body], within: float,
+    def _robot(self) -> "_RobotArrays":
+        """The robot's bodies (its links, then what its grippers hold) as arrays for the first
+        pass, rebuilt when a grasp, a release or the fingers change them."""
+        if self._robot_cache is None:
+            bodies = [*self.links, *self.held.values()]
+            joints, slot = np.unique(np.array([b.joint for b in bodies], dtype=int), return_inverse=True)
+            self._robot_cache = _RobotArrays(
+                bodies, [int(j) for j in joints], slot.ravel(),
+                np.array([b.placement.act(b.center) for b in bodies]).reshape(-1, 3),
+                np.array([b.radius for b in bodies]))
+        return self._robot_cache
+
+    def _proximities(self, data: pin.Data, allowance: Allowance, moving: list[int], within: float,
                      with_points: bool, robot_pairs: bool = True) -> list[Proximity]:
+        """Exact distances (coal) of the pairs with a robot body of index ``moving`` whose
+        bounding spheres come within ``within`` of their floor. The spheres' centres are
+        computed in numpy for every body at once; the exact poses coal is given, only for the
+        bodies of a near pair, as Pinocchio composes them."""
         import coal
 
         items, obstacle_transforms, rotations, translations, halves = self._arrays()
-        robot_bodies = [*self.links, *self.held.values()]
-        placed = [data.oMi[b.joint] * b.placement for b in robot_bodies]
-        centers = np.array([pose.act(b.center) for b, pose in zip(robot_bodies, placed)])
-        radii = self._radii(robot_bodies)
-        index = {id(b): i for i, b in enumerate(robot_bodies)}
-        moving = [index[id(b)] for b in bodies if id(b) in index]
+        robot = self._robot()
+        robot_bodies, radii = robot.bodies, robot.radii
+        joint_rotations = np.array([data.oMi[j].rotation for j in robot.joints])
+        joint_translations = np.array([data.oMi[j].translation for j in robot.joints])
+        centers = (np.einsum("bij,bj->bi", joint_rotations[robot.slot], robot.centers)
+                   + joint_translations[robot.slot])
         obstacle_floors, pairs, pair_floors = self._floors(allowance, robot_bodies, items, frozenset(moving))
         reach = within + _FIRST_PASS_SLACK_M
         candidates: list[tuple[int, _Body, Any, float]] = []  # body, the other, its pose for coal, floor
@@ -450,7 +489,8 @@ class CollisionScene:
 
         def transform(i: int) -> Any:
             if i not in transforms:
-                transforms[i] = coal.Transform3s(placed[i].rotation, placed[i].translation)
+                placed = data.oMi[robot_bodies[i].joint] * robot_bodies[i].placement
+                transforms[i] = coal.Transform3s(placed.rotation, placed.translation)
             return transforms[i]
 
         if robot_pairs and len(pairs):
@@ -477,20 +517,16 @@ class CollisionScene:
         found.sort(key=lambda p: p.distance_m - p.floor_m)
         return found
 
-    def _radii(self, robot_bodies: list[_Body]) -> np.ndarray:
-        key = len(robot_bodies), tuple(id(b) for b in self.held.values())
-        if self._radii_cache is None or self._radii_cache[0] != key:
-            self._radii_cache = (key, np.array([b.radius for b in robot_bodies]))
-        return self._radii_cache[1]
-
     def _floors(self, allowance: Allowance, robot_bodies: list[_Body], items: list[_Body], moving: frozenset[int]
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The floors of every robot body against every obstacle, the robot pairs to check
         (moving body first) and their floors; a pair allowed to touch at any depth has the floor
         -inf, which the first pass never keeps. Cached for one allowance."""
-        key = (id(allowance), id(self.obstacles), moving, tuple(id(b) for b in self.held.values()))
-        if self._floor_cache is not None and self._floor_cache[0] == key and self._floor_cache[1] is allowance:
-            return self._floor_cache[2]
+        key = (id(allowance), id(self.obstacles), moving)
+        cached = self._floor_cache.get(key)
+        # the cache keeps the allowance and the obstacle list it was made for, so neither id is reused
+        if cached is not None and cached[0] is allowance and cached[1] is self.obstacles:
+            return cached[2]
 
         def floor(a: _Body, b: _Body) -> float:
             value = allowance.floor(a.name, a.group, b.name)
@@ -503,7 +539,9 @@ class CollisionScene:
         pairs = np.array(self._pairs_between(robot_bodies, moving), dtype=int).reshape(-1, 2)
         pair_floors = np.array([floor(robot_bodies[a], robot_bodies[b]) for a, b in pairs], dtype=float)
         value = (obstacle_floors, pairs, pair_floors)
-        self._floor_cache = (key, allowance, value)
+        if len(self._floor_cache) >= _FLOOR_CACHE_SIZE:
+            self._floor_cache.pop(next(iter(self._floor_cache)))
+        self._floor_cache[key] = (allowance, self.obstacles, value)
         return value
 
     def _pairs_between(self, robot_bodies: list[_Body], moving: frozenset[int]) -> list[tuple[int, int]]:
@@ -534,6 +572,22 @@ class CollisionScene:
 #: How far beyond the distances asked for the first pass keeps pairs (m): it bounds with
 #: spheres, so a near pair must not be lost to its rounding.
 _FIRST_PASS_SLACK_M = 0.02
+#: How many (allowance, obstacles, moving bodies) the floors are kept for: a run alternates
+#: between a few (the planner's motion and the clearance monitor's every body) tick by tick.
+_FLOOR_CACHE_SIZE = 16
+
+
+@dataclass(frozen=True)
+class _RobotArrays:
+    """The robot's bodies for the first pass: each body's index in ``joints`` (``slot``), the
+    centre of its bounding sphere in its joint's frame, its radius."""
+
+    bodies: list[_Body]
+    joints: list[int]
+    slot: np.ndarray
+    centers: np.ndarray
+    radii: np.ndarray
+
 @lru_cache(maxsize=64)
 def _geometry(finger_angle: float) -> tuple[RobotModel, Any]:
     """The PR2's collision geometry with every finger at ``finger_angle`` (rad)."""
