@@ -4,6 +4,7 @@ where a held object is by the robot's record of its grasp, an object's pose from
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import TYPE_CHECKING
 
@@ -35,9 +36,14 @@ def gripper_reach(state: PlanningState, arm: str, pose_world: pin.SE3, iteration
     """IK of ``arm``'s gripper to a world pose from the arm's current joints, only that arm
     moving: the ``IKResult`` tells whether the arm can get there (resolvers check key poses)."""
     kin = state.robot
-    return solve_pose(kin, [FrameTask(PR2_GRIPPER_FRAMES[arm], state.base.actInv(pose_world))],
-                      state.joint_positions(), active=kin.joint_mask(PR2_ARM_JOINTS[arm]),
-                      max_iterations=iterations, **REACH_TOLERANCE)
+    target, start = state.base.actInv(pose_world), state.joint_positions()
+    question = (id(kin), arm, target.homogeneous.tobytes(), start.tobytes(), iterations)
+    answer = state.cache.reaches.get(question)
+    if answer is None:
+        answer = state.cache.reaches[question] = solve_pose(
+            kin, [FrameTask(PR2_GRIPPER_FRAMES[arm], target)], start, active=kin.joint_mask(PR2_ARM_JOINTS[arm]),
+            max_iterations=iterations, **REACH_TOLERANCE)
+    return dataclasses.replace(answer, positions=answer.positions.copy())  # the kept answer stays as it was
 
 
 def reach_each(state: PlanningState, arm: str, poses: list[tuple[str, pin.SE3]]) -> tuple[list[tuple], str | None]:

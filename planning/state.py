@@ -96,10 +96,13 @@ class Memory:
 @dataclass
 class PlanningCache:
     """What planning builds once a run and keeps: the collision scene (its shapes are made once;
-    each planning question brings it up to date) and the kitchen's furniture boxes."""
+    each planning question brings it up to date), the kitchen's furniture boxes, and the arms'
+    IK answers by their exact question (a search asks the same pose from the same joints again
+    and again: an answer depends on nothing else, so a kept one is the one a solve would give)."""
 
     scene: "CollisionScene | None" = None
     furniture: "list[FurnitureBox] | None" = None
+    reaches: dict[tuple, Any] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -260,6 +263,11 @@ class Snapshot:
 
     def beads_seen(self, container: str) -> int:
         return self.beads.get(container, 0)
+
+    def release(self, arm: str) -> None:
+        """``arm``'s gripper opens: it holds nothing now. What it held stays where the
+        snapshot has it (a test that moved the hand puts it where the hand let it go)."""
+        self.held = {held_by: name for held_by, name in self.held.items() if held_by != arm}
 
 
 def scenario_state(scenario: Any, kitchen: "Kitchen", knowledge: Mapping[str, Any], robot: "RobotModel",

@@ -19,7 +19,8 @@ from cutpour.nodes import BUILTIN_LEAVES
 from cutpour.planning.record import restore_state
 from cutpour.kinematics.base_planner import plan_base_path
 from cutpour.planning.scene import allowance, planning_scene
-from cutpour.planning.state import PlanningState, here_pose
+from cutpour.planning.reach import held_pose
+from cutpour.planning.state import PlanningState, SeenObject, here_pose
 from cutpour.plans import Stand
 
 STATES = Path(__file__).parent / "states"
@@ -52,21 +53,35 @@ def _leaf(name: str) -> tuple[object, PlanningState]:
 def motions(name: str, count: int = 1) -> tuple[list[tuple[str, str]], object]:
     """The first ``count`` motions of the leaf recorded in ``tests/states/<name>.json`` (its
     scenario beside it), planned again one after another, each from where the one before it
-    ends (none of them but the last may have a ``then``: a grasp acts on a world there is not):
-    what each is and the way it went, each checked for collisions as the run checks one; and
-    the leaf."""
+    ends, the robot's joints there: what each is and the way it went, each checked for
+    collisions as the run checks one; and the leaf. A release between them is acted out on the
+    snapshot (the gripper opens, the object stays where the hand let it go); a grasp cannot
+    be, with no world to close on."""
     leaf, state = _leaf(name)
     leaf.initialise()
     assert not leaf.failure, leaf.failure
     went, positions = [], state.joint_positions()
     for segment in leaf.queue[:count]:
-        assert not went or leaf.queue[len(went) - 1].then is None, "a motion after a grasp needs the world"
+        if went and leaf.queue[len(went) - 1].then is not None:
+            _let_go(state, leaf.queue[len(went) - 1])
         trajectory = segment.plan(positions)
         _, check, _, way = leaf._checks[id(trajectory)]
         assert check.collision is None
         went.append((segment.what, way))
-        positions = trajectory.final
+        positions = state.senses.joints = trajectory.final
     return went, leaf
+
+
+def _let_go(state: PlanningState, segment: object) -> None:
+    """Run ``segment``'s ``then`` on the snapshot, which must be a release: each object a
+    gripper stops holding is seen where the hand holds it now."""
+    senses = state.senses
+    held = {arm: (name, held_pose(state, arm)) for arm, name in senses.held.items()}
+    segment.then()
+    assert all(senses.held.get(arm) in (None, name) for arm, (name, _) in held.items()), "only a release acts here"
+    for arm, (name, pose) in held.items():
+        if senses.held.get(arm) is None:
+            senses.objects = {**senses.objects, name: SeenObject(senses.objects[name].seen, pose)}
 
 
 def first_motion(name: str) -> tuple[str, str, object]:

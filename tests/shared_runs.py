@@ -15,7 +15,7 @@ from cutpour.running.report import Report
 from cutpour.running.scenario_run import RunOptions, run_scenario
 from cutpour.files.scenario import LoadedScenario, builtin_scenarios_dir
 
-__all__ = ["SCENARIOS", "scenario_run", "by_scenario", "MODELS", "sweep_pour", "SMALL", "small_sweep"]
+__all__ = ["SCENARIOS", "scenario_run", "by_scenario", "MODELS", "SMALL", "small_sweep"]
 
 SCENARIOS = sorted(builtin_scenarios_dir().glob("*.yaml")) + sorted((builtin_scenarios_dir() / "faults").glob("*.yaml"))
 _OUT = Path(tempfile.mkdtemp(prefix="cutpour-runs-"))
@@ -52,32 +52,6 @@ def scenario_run(name: str) -> tuple[Report, list[dict], LoadedScenario, Path]:
 def by_scenario(*names: str) -> list:
     """Parameters for ``names``, each grouped with the other tests of its scenario's run."""
     return [pytest.param(name, marks=pytest.mark.xdist_group(name), id=name) for name in names]
-
-
-#: Where the pour sweeps' robot starts at each worktop: (x, y) and yaw (deg).
-POUR_SWEEP_STARTS = {"sink_area": ((0.73, 0.6), 0), "island": ((-0.3, 0.9), 180)}
-
-
-def sweep_pour(tmp_path: Path, name: str, cup1: tuple[float, float], cup2: tuple[float, float],
-              on: str = "sink_area") -> tuple[Report, list[dict]]:
-    """A run of a pour sweeps' case (pour_sink's, or pour_island's with ``on="island"``: its
-    start, cup1 into an empty cup2, each where given on that worktop): its report, its expect
-    met, and its trace."""
-    (x, y), yaw = POUR_SWEEP_STARTS[on]
-    path = tmp_path / "case.yaml"
-    path.write_text(f"""
-name: {name}
-kitchen: kitchen
-robot: {{base: {{xy: [{x}, {y}], yaw_deg: {yaw}}}, torso: 0.2}}
-objects:
-  cup1: {{type: cup, on: {on}, at: [{cup1[0]}, {cup1[1]}]}}
-  cup2: {{type: cup, on: {on}, at: [{cup2[0]}, {cup2[1]}], contents: {{particles: 0, radius: 0.003}}}}
-task: {{tree: pour, with: {{source: cup1, target: cup2}}}}
-expect: {{status: success, poured: {{min: 0.9}}, spilled: {{max: 0.05}}}}
-""")
-    report, trace, _ = run_scenario(str(path), RunOptions(out=tmp_path / "out"))
-    assert report.expect["passed"], (report.expect, report.failures)
-    return report, trace
 
 
 #: A sweep of four short cases (a weisswurst cut, a slip now and then): the sweep tests'.

@@ -15,8 +15,14 @@ from cutpour.kinematics import MotionError
 from cutpour.kinematics.base_motion import PR2_BASE_LIMITS, base_path
 from cutpour.kinematics.base_planner import standable
 from cutpour.kinematics.collision import CollisionScene, Shape
+from cutpour.files.scenario import load_scenario
+from cutpour.planning.cut import CutSearch
+from cutpour.planning.failure import NodeFailure
+from cutpour.planning.state import scenario_state
 from cutpour.running.replay import replay
 from cutpour.running.scenario_run import RunOptions, run_scenario
+
+SCENARIOS = Path(__file__).parent / "scenarios"
 
 DRIVE_TREE = """name: drive_to
 doc: park both arms, drive to a pose.
@@ -101,33 +107,21 @@ def test_the_base_stands_under_what_lies_on_the_worktop_not_beside_what_stands_o
         assert standable(scene, positions, None)(here) is not blocks, (bottom, blocks)
 
 
-def test_a_knife_too_far_in_is_taken_with_the_arm_side_to_the_worktop(tmp_path: Path) -> None:
+def test_a_knife_too_far_in_is_taken_with_the_arm_side_to_the_worktop(pr2) -> None:
     """A knife 0.39 m into the sink area (cut_sink case 58 of seed 7): from every place facing
-    the worktop both arms fall 6 to 53 mm short of it. The base turns its right side to the
-    worktop to take it (that shoulder 0.15 m nearer the edge), then cuts facing it, and drives
-    back so to put it back; nothing of the robot passes through anything."""
-    path = tmp_path / "case.yaml"
-    path.write_text("""
-name: knife_far_in_at_the_sink
-kitchen: kitchen
-robot: {base: {xy: [0.73, 0.6], yaw_deg: 0}, torso: 0.2}
-objects:
-  food: {type: weisswurst, on: sink_area, at: [1.30344, 0.45119], yaw_deg: 349.587625}
-  knife: {type: knife, on: sink_area, at: [1.486741, 0.697736], yaw_deg: 277.299813}
-task: {tree: cut, with: {object: food}}
-expect: {status: success, slices: {min: 2}, thickness_mm: {min: 16, max: 24}}
-""")
-    report, _, loaded = run_scenario(str(path), RunOptions(out=tmp_path / "out"))
-    assert report.expect["passed"], (report.expect, report.failures)
-    states = np.load(tmp_path / "out" / "states.npz")
-    yaw, t = states["base"][:, 2], states["t"]
-    turned = np.abs(yaw - math.pi / 2) < 0.02
-    facing = np.abs(yaw) < 0.02
-    # turned to take the knife, facing to cut, turned again to put it back, and facing nothing else
-    assert turned.any() and facing.any()
-    changes = np.flatnonzero(np.diff(turned.astype(int)))
-    assert len(changes) == 3, t[changes]
-    assert replay(tmp_path / "out" / "states.npz", loaded.kitchen).frames == 0
+    the worktop both arms fall short of it. The cut's search has the base turn its right side
+    to the worktop to take it (that shoulder 0.15 m nearer the edge), then cut facing it."""
+    loaded = load_scenario(str(SCENARIOS / "knife_far_in_at_the_sink.yaml"))
+    state = scenario_state(loaded.scenario, loaded.kitchen, loaded.knowledge, pr2)
+    food = state.senses.perceive("food")
+    search = CutSearch(pr2)
+    with pytest.raises(NodeFailure, match=r"^the right arm cannot reach the knife \(\d+ mm short\); the left arm"):
+        search.search(state, food, food.knowledge.cut, food.knowledge.cut.thickness, ["right", "left"], "knife", False)
+    choice = search.search(state, food, food.knowledge.cut, food.knowledge.cut.thickness, ["right", "left"],
+                           "knife", True)
+    assert choice.knife_arm == "right" and not choice.here
+    assert choice.knife_stand[2] == pytest.approx(math.pi / 2)  # the right side to the worktop, to take it
+    assert choice.stand[2] == pytest.approx(0.0)  # facing it, to cut
 
 
 def _lowest_over(scene: CollisionScene, positions: np.ndarray, beyond_x: float) -> tuple[str, float]:

@@ -47,11 +47,27 @@ def test_unreachable_pose_exits_1_with_the_reason(capsys: pytest.CaptureFixture[
         (["sweep", "cut_island", "--ray", "nowhere", "--cases", "2"], "expected host:port"),
     ],
 )
-def test_bad_input_exits_2_without_traceback(argv: list[str], message: str) -> None:
-    run = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", *argv], capture_output=True, text=True)
-    assert run.returncode == 2
-    assert message in run.stderr
-    assert "Traceback" not in run.stderr
+def test_bad_input_exits_2_without_traceback(argv: list[str], message: str, capsys: pytest.CaptureFixture[str]
+                                             ) -> None:
+    if argv[0] == "sweep" and "--ray" in argv:  # a Ray client is not for the test process: its own
+        run = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", *argv], capture_output=True, text=True)
+        code, err = run.returncode, run.stderr
+    else:
+        try:
+            code = main(argv)
+        except SystemExit as exit_:  # argparse's own refusals
+            code = exit_.code
+        err = capsys.readouterr().err
+    assert code == 2
+    assert message in err
+    assert "Traceback" not in err
+
+
+def test_bad_input_from_the_command_line_is_one_line_and_exit_2() -> None:
+    """The same as a user meets it: the installed command, its exit code, its last line."""
+    run = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", "weisswurst_islnd"], capture_output=True, text=True)
+    assert run.returncode == 2 and "Traceback" not in run.stderr
+    assert run.stderr.strip().splitlines()[-1].endswith("did you mean 'weisswurst_island'?"), run.stderr
 
 
 def test_a_run_out_of_time_is_a_timeout_that_expect_can_ask_for(tmp_path: Path) -> None:

@@ -5,6 +5,7 @@ that leave the state they were made from as it was. Each test plans in milliseco
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pinocchio as pin
@@ -262,6 +263,50 @@ def test_a_cut_out_of_reach_here_says_why_and_with_moving_drives_to_the_far_side
     assert not choice.here and np.allclose(choice.knife_stand, choice.stand)
     assert choice.stand[0] == pytest.approx(island.center[0] - island.size[0] / 2 - STAND_OFF_M)
     assert choice.stand[2] == pytest.approx(0.0)  # facing the island from its far side
+
+
+def test_a_weisswurst_out_of_reach_here_is_cut_from_the_island_s_far_side(robot) -> None:
+    """The weisswurst at the island's far side: neither arm reaches its ends from where the
+    robot stands (said before anything moves); with moving, the cut is from the far edge."""
+    state = _state(robot, "weisswurst_island", weisswurst=[-1.5, 0.88])
+    with pytest.raises(NodeFailure, match=r"cannot reach the weisswurst's end \(\d+ mm short\)"):
+        _cut(state, "weisswurst", moving=False)
+    choice = _cut(state, "weisswurst", moving=True)
+    island = state.kitchen.surfaces["island"]
+    assert not choice.here
+    assert choice.stand[0] == pytest.approx(island.center[0] - island.size[0] / 2 - STAND_OFF_M)
+    assert choice.stand[2] == pytest.approx(0.0)  # facing the island from its far side
+
+
+def test_a_food_no_place_reaches_is_to_be_put_nearer_an_edge(robot) -> None:
+    """The weisswurst at the island's centre, 0.45 m from every edge: no cut reaches it from
+    anywhere, and the answer says what is out of reach from where it comes closest; the food
+    is to be moved 0.2 m in from an edge, from a place beside the island that reaches it."""
+    state = _state(robot, "weisswurst_island", weisswurst=[-1.13, 0.9])
+    with pytest.raises(NodeFailure) as failure:
+        _cut(state, "weisswurst", moving=True)
+    assert "and from no place to stand along the worktop" in str(failure.value)
+    assert re.search(r"where it comes closest, \[-?\d+\.\d\d, -?\d+\.\d\d\], the weisswurst is 0\.\d\d m "
+                     rf"from a shoulder; an arm reaches {SHOULDER_REACH_M:.2f} m", str(failure.value)), failure.value
+    food = state.senses.perceive("weisswurst")
+    _, move = CutSearch(robot).move_food(state, food, food.knowledge.cut, food.knowledge.cut.thickness,
+                                         ["right", "left"], "knife")
+    island = state.kitchen.surfaces["island"]
+    edges = (island.center[0] - island.size[0] / 2, island.center[0] + island.size[0] / 2)
+    assert min(move.spot[0] - edges[0], edges[1] - move.spot[0]) < 0.3, move
+    assert from_shoulders(state, move.stand, move.spot, move.arm) <= SHOULDER_REACH_M
+
+
+def test_a_knife_the_asked_arm_cannot_reach_is_taken_by_the_other(robot) -> None:
+    """The knife far on the robot's left: the right arm asked for cannot reach it (said before
+    anything moves); with any free arm, the left takes it from where the robot stands."""
+    state = _state(robot, "bread_island", knife=[-0.8, 0.3], bread=[-0.95, 0.95])
+    food = state.senses.perceive("bread")
+    cut = food.knowledge.cut
+    with pytest.raises(NodeFailure, match=r"^the right arm cannot reach the knife \(\d+ mm short\)$"):
+        CutSearch(robot).search(state, food, cut, cut.thickness, ["right"], "knife", False)
+    choice = CutSearch(robot).search(state, food, cut, cut.thickness, ["right", "left"], "knife", True)
+    assert choice.here and (choice.knife_arm, choice.hold_arm) == ("left", "right")
 
 
 # -- the retreat after a slice ------------------------------------------------------------------------

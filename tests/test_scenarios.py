@@ -8,7 +8,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from cutpour.running.scenario_run import RunOptions, run_scenario
@@ -91,52 +90,6 @@ def test_a_wrong_scenario_exits_2_and_a_failed_expect_exits_1(tmp_path: Path) ->
     assert run.returncode == 0  # the task itself succeeded
 
 
-def test_a_cut_out_of_reach_drives_to_where_it_reaches(tmp_path: Path) -> None:
-    """The weisswurst at the island's far side: no arm reaches it from where the robot stands,
-    so the resolver finds a place to stand (the first resolver, asked not to move, says why not
-    here), the robot drives there and back, and nothing passes through anything on the way."""
-    import numpy as np
-
-    from cutpour.running.replay import replay
-
-    far = tmp_path / "far.yaml"
-    far.write_text((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text()
-                   .replace("at: [-0.92, 0.88]", "at: [-1.5, 0.88]"))
-    report, _, loaded = run_scenario(str(far), RunOptions(out=tmp_path / "out"))
-    assert report.status == "success" and report.expect["passed"], report.failures
-    first = report.failures[0]
-    assert first["type"] == "resolve_cut" and first["recovered_by"] == "fallback"
-    assert "cannot reach the weisswurst's end" in first["reason"]
-    base = np.load(tmp_path / "out" / "states.npz")["base"]
-    assert np.abs(base - base[0]).max() > 0.3  # it drove
-    assert replay(tmp_path / "out" / "states.npz", loaded.kitchen).frames == 0
-
-
-def test_a_food_no_place_reaches_is_put_nearer_an_edge_and_cut(tmp_path: Path) -> None:
-    """The weisswurst at the island's centre, 0.45 m from every edge: no cut reaches it from
-    anywhere (said before anything moves), so it is taken and put nearer an edge, then cut."""
-    from cutpour.running.replay import replay
-
-    centre = tmp_path / "centre.yaml"
-    centre.write_text((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text()
-                      .replace("at: [-0.92, 0.88]", "at: [-1.13, 0.9]"))
-    report, trace, loaded = run_scenario(str(centre), RunOptions(out=tmp_path / "out"))
-    assert report.status == "success" and report.expect["passed"], report.failures
-    reasons = [f["reason"] for f in report.failures if f["node"] == "other_arm"]
-    assert any("and from no place to stand along the worktop" in r for r in reasons), report.failures
-    # what is out of reach, from where: here and the nearest place it could stand at
-    assert any(re.search(r"where it comes closest, \[-?\d+\.\d\d, -?\d+\.\d\d\], the weisswurst is 0\.\d\d m "
-                         r"from a shoulder; an arm reaches 0\.85 m", r) for r in reasons), reasons
-    moved = [e for e in trace if e["node"].endswith("/where_to_put_the_food") and e["status"] == "SUCCESS"]
-    assert moved and moved[0]["message"].startswith("put the weisswurst at "), moved
-    states = np.load(tmp_path / "out" / "states.npz")
-    food = states["weisswurst.pose"][:, :2]
-    island_x = (-1.13 - 0.45, -1.13 + 0.45)
-    # put down nearer an edge (0.2 m in from it) and cut there
-    assert min(food[-1, 0] - island_x[0], island_x[1] - food[-1, 0]) < 0.3, food[-1]
-    assert replay(tmp_path / "out" / "states.npz", loaded.kitchen).frames == 0
-
-
 def test_a_cut_no_place_reaches_fails_before_the_robot_moves(tmp_path: Path) -> None:
     """The same for a food that cannot be picked up (a carrot, as tests/objects describes it):
     the cut fails before the robot moves, saying what is out of reach from where."""
@@ -183,23 +136,6 @@ expect: {{status: success, slices: {{min: 3}}, thickness_mm: {{min: 16, max: 24}
     # turned 33 degrees, the first arms tried would meet over the carrot: the resolver finds
     # that before the robot moves and takes another end, arm or place
     assert report.expect["passed"], (report.expect, report.failures)
-
-
-def test_the_other_arm_takes_over_when_the_asked_one_cannot_reach(tmp_path: Path) -> None:
-    """The knife lies far on the robot's left: the right arm asked for cannot reach it."""
-    text = (builtin_scenarios_dir() / "bread_island.yaml").read_text()
-    text = text.replace("knife: {type: big_knife, on: island, at: [-0.85, 1.25], yaw_deg: -90}",
-                        "knife: {type: big_knife, on: island, at: [-0.8, 0.3], yaw_deg: -90}")
-    text = text.replace("bread: {type: bread, on: island, at: [-0.95, 0.85], yaw_deg: 90}",
-                        "bread: {type: bread, on: island, at: [-0.95, 0.95], yaw_deg: 90}")
-    path = tmp_path / "far_knife.yaml"
-    path.write_text(text)
-    report, _, _ = run_scenario(str(path), RunOptions(out=tmp_path / "out"))
-    assert report.status == "success", report.failures
-    first = report.failures[0]
-    assert first["node"] == "resolve_cut" and first["recovered_by"] == "fallback"
-    assert "the right arm cannot reach the knife" in first["reason"]
-    assert report.retries == 0  # a fallback took it up: nothing was tried again
 
 
 @pytest.mark.parametrize("name", by_scenario("pour_front"))

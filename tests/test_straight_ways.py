@@ -17,7 +17,6 @@ from pathlib import Path
 
 from cutpour.running.scenario_run import RunOptions, run_scenario
 from planning_states import first_motion, motions
-from shared_runs import sweep_pour
 
 
 def _run(tmp_path: Path, text: str):  # noqa: ANN202
@@ -140,18 +139,15 @@ def test_a_knife_whose_place_the_cut_food_lies_too_near_is_put_down_beside_it() 
     assert went[1] == ("put the knife down", "Line")
 
 
-def test_a_source_put_back_from_lower_is_lifted_off_to_where_it_came_down_from(tmp_path: Path) -> None:
+def test_a_source_put_back_from_lower_is_lifted_off_to_where_it_came_down_from() -> None:
     """cup2 at the sink area's far edge is moved nearer, poured into, and cup1 put back where
     it was taken: from 15 cm over that place no configuration of the right arm goes straight
     down, so `place` brings it from lower, and the way back up was to the 15 cm the arm never
     came from ("retract: unreachable with the right arm (the only joint positions found put
     the right upper arm 84 mm into the sink_area)"). It now goes back up the way it came
     down (pour_sink case 2 of seed 7)."""
-    report, trace = sweep_pour(tmp_path, "source_put_back_from_lower", (1.297832, 0.258954), (1.481447, 0.653516))
-    assert not [f for f in report.failures if f["node"] == "place"], report.failures
-    # cup1 put back: swung to over its place from lower, down, and back up in a line
-    assert ways(trace, "place")[-3:] == [("to above where the cup1 goes", "Swing"), ("put the cup1 down", "Line"),
-                                         ("retract", "Line")]
+    went, _ = motions("source_put_back_from_lower", 3)  # planned again from where the run's robot was
+    assert went == [("to above where the cup1 goes", "Swing"), ("put the cup1 down", "Line"), ("retract", "Line")]
 
 
 def test_an_arm_that_put_a_cup_back_at_the_end_of_its_reach_parks_on_a_sampled_path() -> None:

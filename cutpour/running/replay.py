@@ -153,11 +153,15 @@ def replay(states: Path | str, kitchen: object, threshold: float = PENETRATION_M
                     if _gripper_link(link) == arm:
                         continue
                     note(-contact[8], name, link)
-            # the two arms against each other
-            for a in arm_links["left"]:
-                for b in arm_links["right"]:
-                    for contact in pybullet.getClosestPoints(robot.body, robot.body, 0.0, a, b, physicsClientId=client):
-                        note(-contact[8], link_names[a], link_names[b])
+            # the two arms against each other: only links whose bounding boxes meet can touch
+            boxes = {side: np.array([sum(pybullet.getAABB(robot.body, link, physicsClientId=client), ())
+                                     for link in arm_links[side]]).reshape(-1, 6) for side in ("left", "right")}
+            left, right = boxes["left"], boxes["right"]
+            meet = np.all((left[:, None, :3] <= right[None, :, 3:]) & (right[None, :, :3] <= left[:, None, 3:]), axis=2)
+            for i, j in zip(*np.nonzero(meet)):
+                a, b = arm_links["left"][i], arm_links["right"][j]
+                for contact in pybullet.getClosestPoints(robot.body, robot.body, 0.0, a, b, physicsClientId=client):
+                    note(-contact[8], link_names[a], link_names[b])
             result.frames += worst > threshold
         return result
     finally:
