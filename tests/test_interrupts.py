@@ -33,22 +33,37 @@ def _events(out: Path) -> int:
     return trace.read_text().count("\n") if trace.exists() else 0
 
 
-def _wait_for_events(out: Path, process: subprocess.Popen, count: int) -> int:
-    """Waits until the run's trace holds ``count`` events."""
+def _paused_at_events(out: Path, process: subprocess.Popen, count: int) -> int:
+    """Stops the run (SIGSTOP) once its trace holds ``count`` events, and returns how many it
+    holds. The run is looked at only while stopped, so it cannot end between the look and the
+    signal the test then sends: on a loaded machine the rest of the run can take less time
+    than one look of the test's takes to come round."""
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and process.poll() is None:
+        os.kill(process.pid, signal.SIGSTOP)
+        _, status = os.waitpid(process.pid, os.WUNTRACED)
+        if not os.WIFSTOPPED(status):  # it ended just now
+            process.returncode = os.waitstatus_to_exitcode(status)
+            break
         if (seen := _events(out)) >= count:
             return seen
+        os.kill(process.pid, signal.SIGCONT)
         time.sleep(0.02)
     raise AssertionError(f"the run ended or stalled before its trace held {count} events: {process.communicate()}")
+
+
+def _signal_and_go_on(process: subprocess.Popen, signum: int) -> None:
+    """``signum`` to the stopped run, which then goes on and finds it."""
+    os.kill(process.pid, signum)
+    os.kill(process.pid, signal.SIGCONT)
 
 
 @pytest.mark.parametrize("signum, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
 def test_a_stopped_run_writes_its_report_trace_and_states_so_far(signum: int, code: int, tmp_path: Path) -> None:
     out = tmp_path / "run"
     process = _start(out)
-    _wait_for_events(out, process, EVENTS_BEFORE_THE_SIGNAL)
-    process.send_signal(signum)
+    _paused_at_events(out, process, EVENTS_BEFORE_THE_SIGNAL)
+    _signal_and_go_on(process, signum)
     stdout, stderr = process.communicate(timeout=120)
     assert process.returncode == code, (stdout, stderr)
     assert "Traceback" not in stdout + stderr
@@ -73,7 +88,7 @@ def test_a_stopped_run_writes_its_report_trace_and_states_so_far(signum: int, co
 def test_a_run_killed_outright_leaves_the_events_of_every_tick_it_finished(tmp_path: Path) -> None:
     out = tmp_path / "run"
     process = _start(out)
-    seen = _wait_for_events(out, process, EVENTS_BEFORE_THE_SIGNAL)
+    seen = _paused_at_events(out, process, EVENTS_BEFORE_THE_SIGNAL)
     os.killpg(process.pid, signal.SIGKILL)
     process.communicate(timeout=60)
     lines = (out / "trace.jsonl").read_text().splitlines()
