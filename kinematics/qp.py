@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import daqp
 import numpy as np
-import qpsolvers
 
 from .exceptions import QPSolverError, UnknownNameError
 
@@ -27,6 +26,8 @@ _WORKSPACES: dict[int, "daqp.Model"] = {}
 
 def available_solvers() -> list[str]:
     """Backends installed here: qpsolvers' list, plus ``daqp-box`` when DAQP is there."""
+    import qpsolvers  # a quarter of a second (scipy's sparse and linalg): only when a name is asked for
+
     names = sorted(qpsolvers.available_solvers)
     return (["daqp-box"] if "daqp" in names else []) + names
 
@@ -67,6 +68,8 @@ def solve_box_qp(
     """The minimiser of the box-constrained QP, or :class:`QPSolverError`."""
     if solver == "daqp-box":
         return _daqp_box(hessian, linear, lower, upper)
+    import qpsolvers
+
     if solver not in qpsolvers.available_solvers:
         raise UnknownNameError("QP solver", solver, available_solvers())
     kwargs: dict = {}

@@ -1,8 +1,11 @@
 """A run is a function of its files and its seed, whatever BLAS kernel or SIMD path numpy
-picks on the machine (docs/determinism.md): one cut and two pours, run in this test process
-(under whatever this machine and its environment pick) and in fresh processes under two other
-settings (one, when this process runs under the other already), write the same trace.jsonl byte for byte and the same report.json but for its wall
-times. benchmarks/determinism.py does the same for every scenario and a sweep."""
+picks on the machine (docs/determinism.md): one cut and two pours, each run in this test
+process (under whatever this machine and its environment pick) and in a fresh process under
+another setting, write the same trace.jsonl byte for byte and the same report.json but for
+its wall times. The three share out the two other settings: the cut and a pour under the one
+most unlike this machine's pick, the other pour under Haswell's kernels (a run whose setting
+this process runs under already is compared under the other).
+benchmarks/determinism.py compares every scenario and a sweep under every setting."""
 
 from __future__ import annotations
 
@@ -40,16 +43,24 @@ def _run(name: str, setting: str, out: Path) -> tuple[bytes, dict]:
     return _files(out)
 
 
-@pytest.mark.parametrize("name", by_scenario("bread_island", "pour_quarter", "pour_bowl"))
-def test_the_same_run_under_every_kernel_and_simd_path(name: str, tmp_path: Path) -> None:
+#: The setting each run is compared under.
+COMPARED_UNDER = {"bread_island": "sandybridge-no-avx512", "pour_quarter": "haswell", "pour_bowl": "sandybridge-no-avx512"}
+
+
+def _runs_under(setting: str) -> bool:
+    return all(os.environ.get(key) == value for key, value in SETTINGS[setting].items())
+
+
+@pytest.mark.parametrize("name", by_scenario(*COMPARED_UNDER))
+def test_the_same_run_under_another_kernel_and_simd_path(name: str, tmp_path: Path) -> None:
     *_, here = scenario_run(name)  # the session's run of it, in this process
     trace, report = _files(here)
     assert report["status"] == "success" and trace.count(b"\n") > 40  # a whole run, with motions and decisions
-    # a setting this process runs under already is the session's own run
-    others = [setting for setting, values in SETTINGS.items()
-              if any(os.environ.get(key) != value for key, value in values.items())]
-    assert others
-    for setting in others:
-        other_trace, other_report = _run(name, setting, tmp_path / setting)
-        assert other_trace == trace, f"{name}: the trace differs under {setting}"
-        assert other_report == report, f"{name}: the report differs under {setting}"
+    setting = COMPARED_UNDER[name]
+    if _runs_under(setting):  # the session's own run is under it already: the other one
+        setting = next(s for s in SETTINGS if s != setting)
+    assert not _runs_under(setting)
+    other_trace, other_report = _run(name, setting, tmp_path / setting)
+    assert other_trace == trace, f"{name}: the trace differs under {setting}"
+    assert other_report == report, f"{name}: the report differs under {setting}"
+

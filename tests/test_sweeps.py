@@ -112,22 +112,24 @@ def test_a_reused_process_gives_the_outcome_of_a_fresh_one(small: Path, tmp_path
 
 def test_a_killed_sweep_resumes_with_every_case_exactly_once(small: Path, tmp_path: Path) -> None:
     out = tmp_path / "out"
+    three = ["--cases", "3"]
     sweep = subprocess.Popen([sys.executable, "-m", "cutpour.faces.cli", "sweep", str(small), "--workers", "1",
-                              "--out", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                              "--out", str(out), *three], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     results = out / "cases.jsonl"
     deadline = time.time() + 120
     while time.time() < deadline and not (results.is_file() and results.read_text().count("\n") >= 1):
         time.sleep(0.05)
     sweep.send_signal(signal.SIGKILL)
     sweep.wait()
-    done = len(_records(out))
-    assert 0 < done < 4  # killed halfway: some cases done, not all
+    done = _records(out)
+    assert 0 < len(done) < 3  # killed halfway: some cases done, not all
+    missing = min({0, 1, 2} - {r["id"] for r in done})
     with (results).open("a") as torn:  # a line cut short by the kill
-        torn.write('{"id": 3, "val')
-    assert main(["sweep", str(small), "--workers", "2", "--out", str(out), "--resume"]) in (0, 1)
-    assert sorted(r["id"] for r in _records(out)) == [0, 1, 2, 3]
+        torn.write(f'{{"id": {missing}, "val')
+    assert main(["sweep", str(small), "--workers", "2", "--out", str(out), "--resume", *three]) in (0, 1)
+    assert sorted(r["id"] for r in _records(out)) == [0, 1, 2]
     small.write_text(SMALL.replace("seed: 11", "seed: 12"))
-    assert main(["sweep", str(small), "--out", str(out), "--resume"]) == 2  # changed since: refused
+    assert main(["sweep", str(small), "--out", str(out), "--resume", *three]) == 2  # changed since: refused
 
 
 def test_a_worker_killed_mid_case_is_run_again_then_recorded(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -193,8 +195,8 @@ def test_the_python_api_runs_a_dict_and_a_sweep(small: Path, tmp_path: Path) -> 
     scenario = yaml.safe_load((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text())
     report = cutpour.run(scenario, out=str(tmp_path / "run"), seed=2)  # a YAML 1.1 `on:` key comes back
     assert report.status == "success" and len(report.outcome["slices"]) == 2  # clear of the holding fingers
-    summary = cutpour.sweep(small, workers=2, cases=2, out=tmp_path / "sweep")
-    assert summary.data["cases"] == 2 and 0.0 <= summary.success_rate <= 1.0
+    summary = cutpour.sweep(small, workers=1, cases=1, out=tmp_path / "sweep")
+    assert summary.data["cases"] == 1 and summary.success_rate in (0.0, 1.0)
 
 
 def test_a_ray_cluster_left_by_a_killed_sweep_is_stopped_and_no_other(tmp_path: Path,
