@@ -21,14 +21,14 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pinocchio as pin
 
-from .reproducible import matmul, norm
+from .reproducible import einsum, matmul, norm
 from .robot import (PR2_FINGER_JOINTS, PR2_FINGER_OPEN_RAD, PR2_GRIPPER_FRAMES, PR2_TASK_JOINTS, RobotModel,
                     pr2_urdf_path)
 
@@ -100,6 +100,12 @@ class Allowance:
 
     def merged(self, other: Mapping[tuple[str, str], float]) -> "Allowance":
         return Allowance({**self.floors, **other})
+
+    @cached_property
+    def key(self) -> tuple:
+        """What it allows, as a key: two allowances with the same floors give the same floors
+        to every pair (a planner makes a new one per question, most of them alike)."""
+        return tuple(sorted(self.floors.items()))
 
 
 @dataclass(frozen=True)
@@ -216,7 +222,7 @@ class CollisionScene:
         self._finger_angles = {"left": round(PR2_FINGER_OPEN_RAD, 2), "right": round(PR2_FINGER_OPEN_RAD, 2)}
         self._floor_cache: dict = {}
         self._robot_cache: _RobotArrays | None = None
-        self._moving_cache: dict[bytes, list[int]] = {}
+        self._moving_cache: dict[bytes, _Moving] = {}
         self._reach_cache: dict[tuple, np.ndarray] = {}
 
     def set_fingers(self, arm: str, angle: float) -> None:
@@ -294,18 +300,20 @@ class CollisionScene:
         """The robot's bodies (links, held objects) that the joints of mask ``moving`` carry
         (None: every body, the base's too)."""
         bodies = self._robot().bodies
-        return [bodies[i] for i in self._moving(moving)]
+        return [bodies[i] for i in self._moving(moving).indices]
 
-    def _moving(self, moving: np.ndarray | None) -> list[int]:
+    def _moving(self, moving: np.ndarray | None) -> "_Moving":
         """The indices in :meth:`_robot`'s bodies of those the joints of mask ``moving`` carry."""
-        bodies = self._robot().bodies
-        if moving is None:
-            return list(range(len(bodies)))
-        key = np.asarray(moving, dtype=bool).tobytes()
+        key = b"" if moving is None else np.asarray(moving, dtype=bool).tobytes()
         found = self._moving_cache.get(key)
         if found is None:
-            joints = {int(j) for j in np.flatnonzero(moving)}
-            found = self._moving_cache[key] = [i for i, b in enumerate(bodies) if self._moved_by[b.joint] & joints]
+            bodies = self._robot().bodies
+            if moving is None:
+                indices = list(range(len(bodies)))
+            else:
+                joints = {int(j) for j in np.flatnonzero(moving)}
+                indices = [i for i, b in enumerate(bodies) if self._moved_by[b.joint] & joints]
+            found = self._moving_cache[key] = _Moving(indices)
         return found
 
     def proximities(self, positions: np.ndarray, allowance: Allowance, moving: np.ndarray | None,
@@ -341,7 +349,7 @@ class CollisionScene:
         moving = np.any(np.abs(waypoints - waypoints[0]) > 1e-12, axis=0)
         bodies = self._moving(moving)
         least, first, at, checks = Proximity(math.inf, "", ""), None, -1, 0
-        if not bodies:
+        if not bodies.indices:
             return PathCheck(least, None, -1, 0)
         configs = self.configurations(waypoints)
         model, data = self.robot.model, self._data
@@ -459,52 +467,64 @@ class CollisionScene:
                 np.array([b.radius for b in bodies]))
         return self._robot_cache
 
-    def _proximities(self, data: pin.Data, allowance: Allowance, moving: list[int], within: float,
+    def _proximities(self, data: pin.Data, allowance: Allowance, moving: "_Moving", within: float,
                      with_points: bool, robot_pairs: bool = True) -> list[Proximity]:
-        """Exact distances (coal) of the pairs with a robot body of index ``moving`` whose
-        bounding spheres come within ``within`` of their floor. The spheres' centres are
-        computed in numpy for every body at once; the exact poses coal is given, only for the
-        bodies of a near pair, as Pinocchio composes them."""
+        """Exact distances (coal) of the pairs with a robot body of ``moving`` whose bounding
+        spheres come within ``within`` of their floor. The spheres' centres are computed in
+        numpy for every body at once; the exact poses coal is given, only for the bodies of a
+        near pair, as Pinocchio composes them. The IK asks this at every step: it is written
+        for few Python objects per call."""
         import coal
 
         items, obstacle_transforms, rotations, translations, halves = self._arrays()
         robot = self._robot()
         robot_bodies, radii = robot.bodies, robot.radii
-        joint_rotations = np.array([data.oMi[j].rotation for j in robot.joints])
-        joint_translations = np.array([data.oMi[j].translation for j in robot.joints])
-        centers = (np.einsum("bij,bj->bi", joint_rotations[robot.slot], robot.centers)
-                   + joint_translations[robot.slot])
-        obstacle_floors, pairs, pair_floors = self._floors(allowance, robot_bodies, items, frozenset(moving))
+        oMi = data.oMi
+        placed = [oMi[j] for j in robot.joints]
+        joint_rotations = np.array([m.rotation for m in placed])
+        joint_translations = np.array([m.translation for m in placed])
+        centers = einsum("bij,bj->bi", joint_rotations[robot.slot], robot.centers) + joint_translations[robot.slot]
+        floors = self._floors(allowance, robot, items, moving)
         reach = within + _FIRST_PASS_SLACK_M
-        candidates: list[tuple[int, _Body, Any, float]] = []  # body, the other, its pose for coal, floor
-        if items and moving:
+        # body, the other, its pose for coal, floor
+        candidates: list[tuple[int, _Body, Any, float]] = []
+        indices = moving.indices
+        if items and indices:
             # first pass: each moving body's bounding sphere against each obstacle's box
-            local = np.einsum("mji,bmj->bmi", rotations, centers[moving][:, None, :] - translations[None])
+            rows = moving.array
+            local = einsum("mji,bmj->bmi", rotations, centers[rows][:, None, :] - translations[None])
             outside = np.maximum(np.abs(local) - halves[None], 0.0)
-            floors = obstacle_floors[moving]
-            gap = np.linalg.norm(outside, axis=2) - radii[moving][:, None] - floors
-            for row, m in zip(*np.nonzero(gap < reach)):
-                candidates.append((moving[row], items[m], obstacle_transforms[m], float(floors[row, m])))
+            near_floors = floors.obstacle[rows]
+            gap = np.linalg.norm(outside, axis=2) - radii[rows][:, None] - near_floors
+            near_rows, near_items = np.nonzero(gap < reach)
+            for row, m, floor in zip(near_rows.tolist(), near_items.tolist(),
+                                     near_floors[near_rows, near_items].tolist()):
+                candidates.append((indices[row], items[m], obstacle_transforms[m], floor))
         transforms: dict[int, Any] = {}  # each robot body's pose for coal, made once
 
         def transform(i: int) -> Any:
-            if i not in transforms:
-                placed = data.oMi[robot_bodies[i].joint] * robot_bodies[i].placement
-                transforms[i] = coal.Transform3s(placed.rotation, placed.translation)
-            return transforms[i]
+            found = transforms.get(i)
+            if found is None:
+                body = robot_bodies[i]
+                placed_body = oMi[body.joint] * body.placement
+                found = transforms[i] = coal.Transform3s(placed_body.rotation, placed_body.translation)
+            return found
 
+        pairs = floors.pairs
         if robot_pairs and len(pairs):
             gap = (np.linalg.norm(centers[pairs[:, 0]] - centers[pairs[:, 1]], axis=1)
-                   - radii[pairs[:, 0]] - radii[pairs[:, 1]] - pair_floors)
-            for k in np.flatnonzero(gap < reach):
-                a, b = pairs[k]
-                candidates.append((int(a), robot_bodies[b], transform(int(b)), float(pair_floors[k])))
+                   - radii[pairs[:, 0]] - radii[pairs[:, 1]] - floors.pair)
+            pair_list, pair_floors = floors.pair_list, floors.pair_floors
+            for k in np.flatnonzero(gap < reach).tolist():
+                a, b = pair_list[k]
+                candidates.append((a, robot_bodies[b], transform(b), pair_floors[k]))
         found: list[Proximity] = []
         request, result = self._request, self._result
+        distance_of = coal.distance
         for i, other, other_transform, floor in candidates:
             body = robot_bodies[i]
             result.clear()
-            distance = coal.distance(body.geometry, transform(i), other.geometry, other_transform, request, result)
+            distance = distance_of(body.geometry, transform(i), other.geometry, other_transform, request, result)
             if within > 0 and distance - floor >= within:
                 continue
             if with_points:
@@ -517,16 +537,18 @@ class CollisionScene:
         found.sort(key=lambda p: p.distance_m - p.floor_m)
         return found
 
-    def _floors(self, allowance: Allowance, robot_bodies: list[_Body], items: list[_Body], moving: frozenset[int]
-                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _floors(self, allowance: Allowance, robot: "_RobotArrays", items: list[_Body], moving: "_Moving") -> "_Floors":
         """The floors of every robot body against every obstacle, the robot pairs to check
         (moving body first) and their floors; a pair allowed to touch at any depth has the floor
-        -inf, which the first pass never keeps. Cached for one allowance."""
-        key = (id(allowance), id(self.obstacles), moving)
+        -inf, which the first pass never keeps. Kept by what decides them: the allowance's
+        floors, the robot's bodies, the obstacles' names and groups, the moving bodies."""
+        names = tuple((o.name, o.group) for o in items)
+        key = (allowance.key, names, moving.key)
         cached = self._floor_cache.get(key)
-        # the cache keeps the allowance and the obstacle list it was made for, so neither id is reused
-        if cached is not None and cached[0] is allowance and cached[1] is self.obstacles:
-            return cached[2]
+        # the cache keeps the robot's bodies it was made for, which a grasp or a release replaces
+        if cached is not None and cached[0] is robot:
+            return cached[1]
+        robot_bodies = robot.bodies
 
         def floor(a: _Body, b: _Body) -> float:
             value = allowance.floor(a.name, a.group, b.name)
@@ -536,12 +558,13 @@ class CollisionScene:
 
         obstacle_floors = np.array([[floor(body, obstacle) for obstacle in items] for body in robot_bodies]
                                    ).reshape(len(robot_bodies), len(items))
-        pairs = np.array(self._pairs_between(robot_bodies, moving), dtype=int).reshape(-1, 2)
-        pair_floors = np.array([floor(robot_bodies[a], robot_bodies[b]) for a, b in pairs], dtype=float)
-        value = (obstacle_floors, pairs, pair_floors)
+        pair_list = self._pairs_between(robot_bodies, moving.key)
+        pairs = np.array(pair_list, dtype=int).reshape(-1, 2)
+        pair_floors = [floor(robot_bodies[a], robot_bodies[b]) for a, b in pair_list]
+        value = _Floors(obstacle_floors, pairs, np.array(pair_floors, dtype=float), pair_list, pair_floors)
         if len(self._floor_cache) >= _FLOOR_CACHE_SIZE:
             self._floor_cache.pop(next(iter(self._floor_cache)))
-        self._floor_cache[key] = (allowance, self.obstacles, value)
+        self._floor_cache[key] = (robot, value)
         return value
 
     def _pairs_between(self, robot_bodies: list[_Body], moving: frozenset[int]) -> list[tuple[int, int]]:
@@ -577,6 +600,29 @@ _FIRST_PASS_SLACK_M = 0.02
 _FLOOR_CACHE_SIZE = 16
 
 
+class _Moving:
+    """The robot's bodies a mask of joints moves: their indices in :meth:`CollisionScene._robot`'s
+    bodies, as a list, an array and a set."""
+
+    def __init__(self, indices: list[int]):
+        self.indices = indices
+        self.array = np.array(indices, dtype=int)
+        self.key = frozenset(indices)
+
+
+@dataclass(frozen=True)
+class _Floors:
+    """What :meth:`CollisionScene._floors` keeps: the floors of every robot body against every
+    obstacle; the robot pairs to check (moving body first) and their floors, as arrays for the
+    first pass and as Python numbers for the candidates it keeps."""
+
+    obstacle: np.ndarray
+    pairs: np.ndarray
+    pair: np.ndarray
+    pair_list: list[tuple[int, int]]
+    pair_floors: list[float]
+
+
 @dataclass(frozen=True)
 class _RobotArrays:
     """The robot's bodies for the first pass: each body's index in ``joints`` (``slot``), the
@@ -587,6 +633,7 @@ class _RobotArrays:
     slot: np.ndarray
     centers: np.ndarray
     radii: np.ndarray
+
 
 @lru_cache(maxsize=64)
 def _geometry(finger_angle: float) -> tuple[RobotModel, Any]:

@@ -26,7 +26,12 @@ from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["arccos", "arcsin", "arctan2", "dot", "exp", "log", "matmul", "norm", "solve"]
+try:  # numpy 2
+    from numpy._core.multiarray import c_einsum as _einsum
+except ImportError:  # numpy 1.26
+    from numpy.core.multiarray import c_einsum as _einsum
+
+__all__ = ["arccos", "arcsin", "arctan2", "dot", "einsum", "exp", "log", "matmul", "norm", "solve"]
 
 _PRODUCTS = {(1, 1): "i,i->", (2, 1): "ij,j->i", (1, 2): "j,jk->k", (2, 2): "ij,jk->ik"}
 
@@ -42,7 +47,13 @@ def matmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
         spec = "...ij,...jk->...ik"
     if a.shape[-1] != b.shape[0 if b.ndim == 1 else -2]:
         raise ValueError(f"matmul of shapes {a.shape} and {b.shape}: the inner sizes differ")
-    return np.einsum(spec, a, b)
+    return _einsum(spec, a, b)  # np.einsum's own loop, without its Python wrapper (optimize=False)
+
+
+def einsum(spec: str, *operands: np.ndarray) -> np.ndarray:
+    """``np.einsum(spec, *operands)`` (no path optimisation: one loop, the same rounding),
+    called without numpy's Python wrapper, a few microseconds a call in the IK's inner loop."""
+    return _einsum(spec, *operands)
 
 
 def dot(a: np.ndarray, b: np.ndarray) -> float:
