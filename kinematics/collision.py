@@ -224,6 +224,20 @@ class CollisionScene:
         self._robot_cache: _RobotArrays | None = None
         self._moving_cache: dict[bytes, _Moving] = {}
         self._reach_cache: dict[tuple, np.ndarray] = {}
+        #: Answers a planner keeps by the exact question it asked of this scene (the IK kept
+        #: off obstacles: a search asks the same one again from another place it tries).
+        self.answers: dict[tuple, Any] = {}
+
+    def state_key(self) -> tuple:
+        """Everything a distance in this scene depends on besides the joints, as a key: where
+        the base stands, each obstacle's and each held object's name, shape, size and pose,
+        the fingers' angles. Two scenes with equal keys answer every query alike."""
+        def body(b: _Body) -> tuple:
+            return (b.name, b.group, b.joint, type(b.geometry).__name__, np.asarray(b.half, dtype=float).tobytes(),
+                    b.placement.homogeneous.tobytes())
+
+        return (self.base.homogeneous.tobytes(), tuple(body(o) for o in self.obstacles),
+                tuple((arm, body(b)) for arm, b in sorted(self.held.items())), tuple(sorted(self._finger_angles.items())))
 
     def set_fingers(self, arm: str, angle: float) -> None:
         """Put ``arm``'s finger links at ``angle`` (rad, :func:`~cutpour.kinematics.robot.pr2_finger_angle`

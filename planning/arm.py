@@ -443,8 +443,7 @@ class ArmPlanner:
         if result.success and guard.clear(result.positions):
             return result
         if avoid:
-            avoided = solve_pose(kin, [task], seed, active=mask, max_iterations=400, avoid=guard.constraints,
-                                 **REACH_TOLERANCE)
+            avoided = guard.solve(kin, task, seed, active=mask)
             if avoided.success and guard.clear(avoided.positions):
                 return avoided
         if result.success:  # it reaches, but only through something

@@ -20,6 +20,7 @@ left, never deepened.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable, Iterable
 from typing import TYPE_CHECKING, Any
@@ -30,6 +31,7 @@ import pinocchio as pin
 from cutpour.geometry import furniture_boxes, is_slice_of
 from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, FrameTask, MotionError, solve_pose
 from cutpour.kinematics.robot import pr2_finger_angle
+from cutpour.kinematics.inverse import IKResult
 from cutpour.kinematics.collision import TOUCH, Allowance, CollisionScene, PathCheck, Shape
 
 from .reach import REACH_TOLERANCE, held_now
@@ -224,6 +226,30 @@ class Guard:
     def __init__(self, scene: CollisionScene, allowed: Allowance, moving: np.ndarray):
         self.scene, self.allowed, self.moving = scene, allowed, moving
 
+    def solve(self, robot: Any, task: FrameTask, seed: np.ndarray, active: np.ndarray | None = None,
+              max_iterations: int = 400) -> IKResult:
+        """IK of ``task`` from ``seed``, only the ``active`` joints free (default: the moving
+        ones), every step kept off
+        obstacles by the distance constraints (:func:`solve_pose` with ``avoid``). A search asks
+        the same question again and again (the same grasp from the same joints, for each place
+        and side it tries): the scene keeps each answer by its exact question, the scene's
+        state and the contacts allowed included."""
+        seed = np.asarray(seed, dtype=float)
+        active = self.moving if active is None else active
+        question = (id(robot), self.scene.state_key(), self.allowed.key, np.asarray(self.moving, dtype=bool).tobytes(),
+                    np.asarray(active, dtype=bool).tobytes(),
+                    task.frame, task.target.homogeneous.tobytes(), task.position_cost.tobytes(),
+                    task.orientation_cost.tobytes(), seed.tobytes(), max_iterations)
+        answers = self.scene.answers
+        answer = answers.get(question)
+        if answer is None:
+            answer = solve_pose(robot, [task], seed, active=active, max_iterations=max_iterations,
+                                avoid=self.constraints, **REACH_TOLERANCE)
+            if len(answers) >= KEPT_ANSWERS:
+                answers.pop(next(iter(answers)))
+            answers[question] = answer
+        return dataclasses.replace(answer, positions=answer.positions.copy())  # the kept answer stays as it was
+
     @classmethod
     def for_arms(cls, state: PlanningState, arms: Iterable[str], extra: Contacts | None = None) -> "Guard":
         mask = np.zeros(state.robot.nv, dtype=bool)
@@ -252,6 +278,10 @@ class Guard:
     def clear(self, positions: np.ndarray) -> bool:
         return self.first_collision(positions) is None
 
+
+#: How many IK answers kept off obstacles a run's scene keeps (Guard.solve): a place search asks
+#: a few hundred.
+KEPT_ANSWERS = 4096
 
 #: How many other arm configurations (IK from seeded random starts) a rehearsal tries for a
 #: pose the arm reaches only through something from where it is.
@@ -329,20 +359,19 @@ class Rehearsal:
         from one to the next, and one configuration's lines jump where another's do not."""
         robot = self.state.robot
         mask = robot.joint_mask(PR2_ARM_JOINTS[arm])
-        avoid = Guard(self.scene, self.allowed, mask).constraints
+        guard = Guard(self.scene, self.allowed, mask)
         task = FrameTask(PR2_GRIPPER_FRAMES[arm], self.state.senses.base.actInv(over))
         rng = np.random.default_rng(seed)
         first = None
         for attempt in range(1 + restarts):
             positions = at
             if attempt > 0:
-                found = solve_pose(robot, [task], np.where(mask, robot.random_positions(rng), at), active=mask,
-                                   max_iterations=400, avoid=avoid, **REACH_TOLERANCE)
+                found = guard.solve(robot, task, np.where(mask, robot.random_positions(rng), at))
                 if not found.success or self.clash(found.positions) is not None:
                     continue
                 positions = found.positions
             try:
-                go(positions, avoid)
+                go(positions, guard.constraints)
             except MotionError as error:
                 first = first or error
                 continue
@@ -359,9 +388,7 @@ class Rehearsal:
         result = solve_pose(state.robot, [task], seed, active=mask, max_iterations=400, **REACH_TOLERANCE)
         if result.success and self.clash(result.positions) is None:
             return result.positions
-        guard = Guard(self.scene, self.allowed, mask)
-        result = solve_pose(state.robot, [task], seed, active=mask, max_iterations=400, avoid=guard.constraints,
-                            **REACH_TOLERANCE)
+        result = Guard(self.scene, self.allowed, mask).solve(state.robot, task, seed)
         if result.success and self.clash(result.positions) is None:
             return result.positions
         # from where the arm is, IK may only find configurations through something (an elbow
