@@ -366,7 +366,7 @@ def tilt_approach_segments(leaf: Leaf) -> list[Segment]:
         will be."""
         try:
             follow(kin, positions, frame, world.base, pour_lines(goal, turns, emptied if empties else None), mask,
-                   leaf.guard(arm).constraints)
+                   leaf.guard(arm))
             return True
         except MotionError:
             return False

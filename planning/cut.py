@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pinocchio as pin
 
-from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, cartesian_motion
+from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES
 from cutpour.kinematics.collision import SAFETY_MARGIN_M, TOUCH
 from cutpour.kinematics.reproducible import matmul
 
@@ -30,7 +30,7 @@ from .failure import NodeFailure
 from .grasps import edge_pose, pickup_poses, pregrasp_height, top_pickup, width_across, LIFT_M, PLACE_HEIGHTS_M
 from .poses import down_pose
 from .reach import gripper_reach, looked_at, scene_object
-from .scene import BLADE_ABOVE_SURFACE_M, SURFACE_TOUCH_M, Rehearsal, surface_under
+from .scene import BLADE_ABOVE_SURFACE_M, SURFACE_TOUCH_M, Guard, Rehearsal, surface_under
 from .spots import NEARER_SPOTS_TRIED, spots_to_move_to
 from .standing import (SHOULDER_REACH_M, first_place, from_shoulders, from_the_nearest, stand_candidates, stand_value,
                        within_reach)
@@ -241,9 +241,9 @@ class CutSearch:
         robot, base = self.robot, state.senses.base
         mask, frame = robot.joint_mask(PR2_ARM_JOINTS[arm]), PR2_GRIPPER_FRAMES[arm]
 
-        def go(positions: np.ndarray, avoid: Any) -> None:
-            cartesian_motion(robot, positions, {frame: base.actInv(goal)}, active=mask, avoid=avoid,
-                             **{**SPEED, "path_tolerance_m": PATH_TOLERANCE_M, **line})
+        def go(positions: np.ndarray, guard: Guard) -> None:
+            guard.line(robot, positions, {frame: base.actInv(goal)}, active=mask,
+                       **{**SPEED, "path_tolerance_m": PATH_TOLERANCE_M, **line})
 
         found, first = rehearsal.going_on(arm, start, at, go, CUT_DOWN_RESTARTS, CUT_DOWN_SEED)
         return found, (first.reason if first is not None else None)

@@ -35,7 +35,7 @@ from .pour_geometry import (ABOVE_TILT_APPROACH_M, AWAY_GRASP_MAX_TURN_DEG, EMPT
                             TAKE_RESTARTS, TAKE_SEED, PourAsk, beside_target, fingers_clear, follow, lip_in_source,
                             lip_pose, pour_lines, pour_turn, side_direction, side_pickup, tilt_waypoints, tilted)
 from .reach import gripper_reach, held_pose, reach_each
-from .scene import Rehearsal
+from .scene import Guard, Rehearsal
 from .spots import NEARER_SPOTS_TRIED, spots_to_move_to
 from .standing import first_place, from_shoulders, stand_candidates, stand_value, within_reach
 from .torso import TORSO_TOLERANCE_M, torso_height, torso_top
@@ -405,7 +405,7 @@ class PourSearch:
         with self._rehearsal(state, arm, source, in_gripper) as rehearsal:
             # from the configuration rehearsed, else from a few others over the same pose
             positions, first = rehearsal.going_on(
-                arm, over, above_at, lambda q, avoid: follow(robot, q, frame, base, lines, mask, avoid),
+                arm, over, above_at, lambda q, guard: follow(robot, q, frame, base, lines, mask, guard),
                 EMPTYING_RESTARTS, EMPTYING_SEED)
         if positions is not None:
             return positions[mask]
@@ -445,8 +445,8 @@ class PourSearch:
         mask = robot.joint_mask(PR2_ARM_JOINTS[arm])
         line = [(grasp, {**SPEED, "path_tolerance_m": PATH_TOLERANCE_M})]
 
-        def go_in(positions: np.ndarray, avoid: Any) -> None:
-            follow(robot, positions, PR2_GRIPPER_FRAMES[arm], base, line, mask, avoid)
+        def go_in(positions: np.ndarray, guard: Guard) -> None:
+            follow(robot, positions, PR2_GRIPPER_FRAMES[arm], base, line, mask, guard)
 
         positions, first = rehearsal.going_on(arm, before, way_in, go_in, TAKE_RESTARTS, TAKE_SEED)
         if positions is not None:

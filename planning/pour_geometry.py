@@ -12,7 +12,6 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pinocchio as pin
 
-from cutpour.kinematics import cartesian_motion
 from cutpour.kinematics.reproducible import matmul, norm
 
 from .arm import SPEED
@@ -20,6 +19,7 @@ from .failure import NodeFailure
 from .reach import looked_at
 
 if TYPE_CHECKING:
+    from .scene import Guard
     from .state import Senses
 
 #: The sides of a target a pour may come from.
@@ -295,13 +295,12 @@ def pour_lines(start: pin.SE3, turns: list[tuple[pin.SE3, dict]], emptied: pin.S
 
 
 def follow(robot: Any, positions: np.ndarray, frame: str, base: pin.SE3, lines: list[tuple[pin.SE3, dict]],
-           mask: np.ndarray, avoid: Any) -> np.ndarray:
+           mask: np.ndarray, guard: Guard) -> np.ndarray:
     """The arm's joints at the end of ``lines`` (senses poses of ``frame``, each a straight
-    motion from the one before, kept off obstacles by ``avoid``), from ``positions``:
+    motion from the one before, kept off obstacles by ``guard``), from ``positions``:
     MotionError when one does not exist."""
     for pose, speeds in lines:
-        positions = cartesian_motion(robot, positions, {frame: base.actInv(pose)}, active=mask, avoid=avoid,
-                                     **speeds).final
+        positions = guard.line(robot, positions, {frame: base.actInv(pose)}, active=mask, **speeds)
     return positions
 
 

@@ -29,7 +29,7 @@ import numpy as np
 import pinocchio as pin
 
 from cutpour.geometry import furniture_boxes, is_slice_of
-from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, FrameTask, MotionError, solve_pose
+from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, FrameTask, MotionError, cartesian_motion, solve_pose
 from cutpour.kinematics.robot import pr2_finger_angle
 from cutpour.kinematics.inverse import IKResult
 from cutpour.kinematics.collision import TOUCH, Allowance, CollisionScene, PathCheck, Shape
@@ -226,29 +226,58 @@ class Guard:
     def __init__(self, scene: CollisionScene, allowed: Allowance, moving: np.ndarray):
         self.scene, self.allowed, self.moving = scene, allowed, moving
 
-    def solve(self, robot: Any, task: FrameTask, seed: np.ndarray, active: np.ndarray | None = None,
-              max_iterations: int = 400) -> IKResult:
-        """IK of ``task`` from ``seed``, only the ``active`` joints free (default: the moving
-        ones), every step kept off
-        obstacles by the distance constraints (:func:`solve_pose` with ``avoid``). A search asks
-        the same question again and again (the same grasp from the same joints, for each place
-        and side it tries): the scene keeps each answer by its exact question, the scene's
-        state and the contacts allowed included."""
-        seed = np.asarray(seed, dtype=float)
-        active = self.moving if active is None else active
-        question = (id(robot), self.scene.state_key(), self.allowed.key, np.asarray(self.moving, dtype=bool).tobytes(),
-                    np.asarray(active, dtype=bool).tobytes(),
-                    task.frame, task.target.homogeneous.tobytes(), task.position_cost.tobytes(),
-                    task.orientation_cost.tobytes(), seed.tobytes(), max_iterations)
+    def _question(self, robot: Any) -> tuple:
+        """What an answer kept off obstacles depends on besides what was asked: the model, the
+        scene's state, the contacts allowed, the joints whose bodies are kept off."""
+        return (id(robot), self.scene.state_key(), self.allowed.key, np.asarray(self.moving, dtype=bool).tobytes())
+
+    def _kept(self, question: tuple, answer_it: Callable[[], Any]) -> Any:
+        """The scene's kept answer to ``question`` (a MotionError raised again), else
+        ``answer_it()``'s, kept."""
         answers = self.scene.answers
-        answer = answers.get(question)
-        if answer is None:
-            answer = solve_pose(robot, [task], seed, active=active, max_iterations=max_iterations,
-                                avoid=self.constraints, **REACH_TOLERANCE)
+        if question not in answers:
+            try:
+                answer = answer_it()
+            except MotionError as error:
+                answer = error
             if len(answers) >= KEPT_ANSWERS:
                 answers.pop(next(iter(answers)))
             answers[question] = answer
+        answer = answers[question]
+        if isinstance(answer, MotionError):
+            raise answer
+        return answer
+
+    def solve(self, robot: Any, task: FrameTask, seed: np.ndarray, active: np.ndarray | None = None,
+              max_iterations: int = 400) -> IKResult:
+        """IK of ``task`` from ``seed``, only the ``active`` joints free (default: the moving
+        ones), every step kept off obstacles by the distance constraints (:func:`solve_pose`
+        with ``avoid``). A search asks the same question again and again (the same grasp from
+        the same joints, for each place and side it tries): the scene keeps each answer by its
+        exact question, the scene's state and the contacts allowed included."""
+        seed = np.asarray(seed, dtype=float)
+        active = self.moving if active is None else active
+        question = (*self._question(robot), "solve", np.asarray(active, dtype=bool).tobytes(), task.frame,
+                    task.target.homogeneous.tobytes(), task.position_cost.tobytes(), task.orientation_cost.tobytes(),
+                    seed.tobytes(), max_iterations)
+        answer = self._kept(question, lambda: solve_pose(robot, [task], seed, active=active, max_iterations=max_iterations,
+                                                         avoid=self.constraints, **REACH_TOLERANCE))
         return dataclasses.replace(answer, positions=answer.positions.copy())  # the kept answer stays as it was
+
+    def line(self, robot: Any, start: np.ndarray, goals: dict[str, pin.SE3], **options: Any) -> np.ndarray:
+        """Where the joints end when each frame of ``goals`` goes straight to its goal from
+        ``start``, kept off obstacles (:func:`cartesian_motion` with ``options``); MotionError
+        when no such motion exists. Kept by the exact question, as :meth:`solve` keeps its
+        answers: a check of a pour or a cut from each place tried follows the same lines."""
+        start = np.asarray(start, dtype=float)
+        frames = tuple((name, robot.model.frames[robot.frame_id(name)].parentJoint,
+                        robot.model.frames[robot.frame_id(name)].placement.homogeneous.tobytes(), goal.homogeneous.tobytes())
+                       for name, goal in goals.items())
+        asked = tuple((k, v.tobytes() if isinstance(v, np.ndarray) else repr(v)) for k, v in sorted(options.items()))
+        question = (*self._question(robot), "line", start.tobytes(), frames, asked)
+        final = self._kept(question, lambda: cartesian_motion(robot, start, goals, avoid=self.constraints,
+                                                              **options).final)
+        return final.copy()
 
     @classmethod
     def for_arms(cls, state: PlanningState, arms: Iterable[str], extra: Contacts | None = None) -> "Guard":
@@ -351,8 +380,8 @@ class Rehearsal:
     def going_on(self, arm: str, over: pin.SE3, at: np.ndarray, go: Callable[[np.ndarray, Any], Any],
                  restarts: int, seed: int) -> tuple[np.ndarray | None, MotionError | None]:
         """The first configuration with ``arm``'s gripper at ``over`` (world) from which the
-        motion ``go`` exists (``go(positions, avoid)`` plans it with the IK's distance
-        constraints ``avoid``, raising MotionError when it cannot): ``at`` (as rehearsed), else
+        motion ``go`` exists (``go(positions, guard)`` plans it kept off obstacles by ``guard``,
+        raising MotionError when it cannot): ``at`` (as rehearsed), else
         one of ``restarts`` others solved from random starts drawn with ``seed`` and clear of
         everything; (None, the first MotionError) when none. Near the end of the reach, or a
         singularity, the key poses each have an IK solution while no arm motion goes straight
@@ -371,7 +400,7 @@ class Rehearsal:
                     continue
                 positions = found.positions
             try:
-                go(positions, guard.constraints)
+                go(positions, guard)
             except MotionError as error:
                 first = first or error
                 continue
