@@ -4,13 +4,12 @@ what cannot be recovered is reported truthfully, and that a wrong fault is an in
 from __future__ import annotations
 
 import ast
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from cutpour.faces.cli import main
 from cutpour.files.scenario import builtin_scenarios_dir
 from shared_runs import by_scenario, scenario_run
 
@@ -99,7 +98,7 @@ def test_a_tough_slice_is_sawn_through(name: str) -> None:
 
 
 @pytest.mark.parametrize("name", by_scenario("cut_missing"))
-def test_an_unrecoverable_fault_fails_truthfully(name: str, tmp_path: Path) -> None:
+def test_an_unrecoverable_fault_fails_truthfully(name: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     path = FAULTS / "cut_missing.yaml"
     report, _, _, _ = scenario_run(name)
     assert report.status == "failure" and report.expect["passed"]
@@ -107,12 +106,10 @@ def test_an_unrecoverable_fault_fails_truthfully(name: str, tmp_path: Path) -> N
         ("resolve_cut", "no bread in the scene", None), ("other_arm", "no bread in the scene", None),
         ("where_to_put_the_food", "no bread in the scene", None)]
     assert report.faults == [{"kind": "missing", "sim_time_s": 0.0, "what": "not in the scene", "object": "bread"}]
-    ran = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", str(path), "--out", str(tmp_path / "a")],
-                         capture_output=True, text=True)
-    assert ran.returncode == 0, ran.stdout
-    ran = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", str(path), "--no-expect", "--out", str(tmp_path / "b")],
-                         capture_output=True, text=True)
-    assert ran.returncode == 1 and "no bread in the scene" in ran.stdout
+    assert main([str(path), "--out", str(tmp_path / "a")]) == 0, capsys.readouterr().out
+    capsys.readouterr()
+    assert main([str(path), "--no-expect", "--out", str(tmp_path / "b")]) == 1
+    assert "no bread in the scene" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize("fault, message", [
@@ -125,15 +122,16 @@ def test_an_unrecoverable_fault_fails_truthfully(name: str, tmp_path: Path) -> N
     ("{kind: unreachable, arm: right, lasts: node}", "`lasts: node` needs"),
     ("{kind: tough, object: bread, short_mm: 2}", "short_mm"),
 ])
-def test_a_wrong_fault_is_one_clear_message_and_exit_2(fault: str, message: str, tmp_path: Path) -> None:
+def test_a_wrong_fault_is_one_clear_message_and_exit_2(fault: str, message: str, tmp_path: Path,
+                                                       capsys: pytest.CaptureFixture[str]) -> None:
     text = (FAULTS / "cut_slip.yaml").read_text()
     start = text.index("faults:")
     end = text.index("expect:")
     path = tmp_path / "wrong.yaml"
     path.write_text(text[:start] + f"faults:\n  - {fault}\n" + text[end:])
-    ran = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", "validate", str(path)], capture_output=True, text=True)
-    assert ran.returncode == 2 and "Traceback" not in ran.stderr, ran.stderr
-    assert message in ran.stderr and f"{path}:" in ran.stderr, ran.stderr
+    assert main(["validate", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and message in err and f"{path}:" in err, err
 
 
 def test_a_node_stuck_running_fails_at_its_timeout_and_is_reported(tmp_path: Path) -> None:

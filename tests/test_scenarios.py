@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import json
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
+from cutpour.faces.cli import main
 from cutpour.running.scenario_run import RunOptions, run_scenario
 from cutpour.files.scenario import builtin_scenarios_dir
 from shared_runs import SCENARIOS, by_scenario, scenario_run
@@ -72,22 +71,19 @@ def test_the_held_loaf_is_where_the_planner_thinks_as_slices_come_off_it(name: s
     assert grip.shortened(grip.half) is grip
 
 
-def test_a_wrong_scenario_exits_2_and_a_failed_expect_exits_1(tmp_path: Path) -> None:
+def test_a_wrong_scenario_exits_2_and_a_failed_expect_exits_1(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     bad = tmp_path / "bad.yaml"
     bad.write_text((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text().replace("on: island", "on: iland"))
-    run = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", str(bad), "--out", str(tmp_path / "o")],
-                         capture_output=True, text=True)
-    assert run.returncode == 2 and "did you mean 'island'?" in run.stderr and "Traceback" not in run.stderr
+    assert main([str(bad), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "did you mean 'island'?" in err and "Traceback" not in err
     strict = tmp_path / "strict.yaml"
     strict.write_text((builtin_scenarios_dir() / "weisswurst_island.yaml").read_text()
                       .replace("slices: {min: 2}", "slices: {min: 5}"))
-    run = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", str(strict), "--out", str(tmp_path / "s")],
-                         capture_output=True, text=True)
-    assert run.returncode == 1
-    assert "FAIL slices.min: expected 5.0, got 2.0" in run.stdout and "expect: NOT met" in run.stdout
-    run = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", str(strict), "--no-expect", "--out",
-                          str(tmp_path / "s")], capture_output=True, text=True)
-    assert run.returncode == 0  # the task itself succeeded
+    assert main([str(strict), "--out", str(tmp_path / "s")]) == 1
+    out = capsys.readouterr().out
+    assert "FAIL slices.min: expected 5.0, got 2.0" in out and "expect: NOT met" in out
+    assert main([str(strict), "--no-expect", "--out", str(tmp_path / "s")]) == 0  # the task itself succeeded
 
 
 def test_a_cut_no_place_reaches_fails_before_the_robot_moves(tmp_path: Path) -> None:
