@@ -6,14 +6,13 @@ from __future__ import annotations
 
 import math
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
 
+from cutpour.faces.cli import main
 from cutpour.files.knowledge import Container, Neck
 from cutpour.running.scenario_run import RunOptions, run_scenario
 from cutpour.files.scenario import builtin_scenarios_dir, load_scenario
@@ -105,14 +104,14 @@ def test_a_pour_that_misses_fails_with_what_it_got(tmp_path: Path) -> None:
     assert failure["recovered_by"] is None
 
 
-def test_a_tilt_approach_pose_with_a_rotation_is_refused(tmp_path: Path) -> None:
+def test_a_tilt_approach_pose_with_a_rotation_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     cup = yaml.safe_load((Path(__file__).parents[1] / "objects" / "cup.yaml").read_text())
     cup["poses"] = {"tilt_approach": {"xyz": [-0.05, 0.0, 0.02], "rpy_deg": [0, 10, 0]}}
     path = tmp_path / "cup.yaml"
     path.write_text(yaml.safe_dump(cup))
-    run = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", "validate", str(path)], capture_output=True, text=True)
-    assert run.returncode == 2 and "Traceback" not in run.stderr
-    assert "the tilt_approach pose is a position" in run.stderr and f"{path}:" in run.stderr
+    assert main(["validate", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and "the tilt_approach pose is a position" in err and f"{path}:" in err
 
 
 BEAD_N = 0.002 * GRAVITY_M_S2  # a 2 g bead's weight

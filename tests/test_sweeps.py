@@ -66,19 +66,16 @@ def test_another_seed_draws_the_cases_of_a_file_with_that_seed(small: Path, tmp_
     assert list(dry_run(str(small), seed=3)) != list(dry_run(str(small)))
     assert main(["sweep", str(small), "--seed", "3", "--cases", "2", "--dry-run"]) == 0
     printed = capsys.readouterr().out.splitlines()
-    assert printed == [line for line in _dry_lines(copy) if line.startswith(("case 0:", "case 1:"))]
-    bad = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", "sweep", str(small), "--seed", "-1", "--dry-run"],
-                         capture_output=True, text=True)
-    assert bad.returncode == 2 and "--seed: expected a seed of 0 or more" in bad.stderr and not bad.stdout
+    assert main(["sweep", str(copy), "--dry-run"]) == 0
+    assert printed == [line for line in capsys.readouterr().out.splitlines() if line.startswith(("case 0:", "case 1:"))]
+    with pytest.raises(SystemExit) as refused:  # argparse's own refusal
+        main(["sweep", str(small), "--seed", "-1", "--dry-run"])
+    bad = capsys.readouterr()
+    assert refused.value.code == 2
+    assert "--seed: expected a seed of 0 or more" in bad.err and not bad.out
     from cutpour.running.sweep_runner import sweep_fingerprint
 
     assert sweep_fingerprint(small, extra="seed=3") != sweep_fingerprint(small)
-
-
-def _dry_lines(path: Path) -> list[str]:
-    run = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", "sweep", str(path), "--dry-run"], capture_output=True,
-                         text=True, check=True)
-    return run.stdout.splitlines()
 
 
 def test_pool_and_ray_give_the_same_outcomes_case_by_case(small: Path, tmp_path: Path) -> None:

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -111,9 +109,9 @@ def test_billion_laughs_is_refused_quickly(folder: Path, capsys: pytest.CaptureF
     assert "expands to more than 100000 values" in capsys.readouterr().err
 
 
-def test_render_of_a_bad_tree_exits_2_without_traceback(folder: Path) -> None:
+def test_render_of_a_bad_tree_exits_2_without_traceback(folder: Path, capsys: pytest.CaptureFixture[str]) -> None:
     path = folder / "t.yaml"
     path.write_text(CASES["unknown_node_type"][0])
-    run = subprocess.run([sys.executable, "-m", "cutpour.faces.cli", "render", str(path)], capture_output=True, text=True)
-    assert run.returncode == 2
-    assert "did you mean 'sequence'?" in run.stderr and "Traceback" not in run.stderr
+    assert main(["render", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "did you mean 'sequence'?" in err and "Traceback" not in err
