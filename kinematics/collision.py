@@ -224,9 +224,6 @@ class CollisionScene:
         self._robot_cache: _RobotArrays | None = None
         self._moving_cache: dict[bytes, _Moving] = {}
         self._reach_cache: dict[tuple, np.ndarray] = {}
-        #: Answers a planner keeps by the exact question it asked of this scene (the IK kept
-        #: off obstacles: a search asks the same one again from another place it tries).
-        self.answers: dict[tuple, Any] = {}
 
     def state_key(self) -> tuple:
         """Everything a distance in this scene depends on besides the joints, as a key: where
@@ -454,7 +451,7 @@ class CollisionScene:
 
     def _arrays(self) -> tuple:
         """Obstacles in the base frame: their poses as coal takes them, rotations, translations,
-        half extents of their boxes."""
+        half extents of their boxes; and their names and groups (what their floors depend on)."""
         import coal
 
         if self._obstacle_arrays is None:
@@ -466,6 +463,7 @@ class CollisionScene:
                 np.array([p.rotation for p in poses]).reshape(-1, 3, 3),
                 np.array([p.translation for p in poses]).reshape(-1, 3),
                 np.array([o.half for o in items]).reshape(-1, 3),
+                tuple((o.name, o.group) for o in items),
             )
         return self._obstacle_arrays
 
@@ -490,7 +488,7 @@ class CollisionScene:
         for few Python objects per call."""
         import coal
 
-        items, obstacle_transforms, rotations, translations, halves = self._arrays()
+        items, obstacle_transforms, rotations, translations, halves, names = self._arrays()
         robot = self._robot()
         robot_bodies, radii = robot.bodies, robot.radii
         oMi = data.oMi
@@ -498,7 +496,7 @@ class CollisionScene:
         joint_rotations = np.array([m.rotation for m in placed])
         joint_translations = np.array([m.translation for m in placed])
         centers = einsum("bij,bj->bi", joint_rotations[robot.slot], robot.centers) + joint_translations[robot.slot]
-        floors = self._floors(allowance, robot, items, moving)
+        floors = self._floors(allowance, robot, items, names, moving)
         reach = within + _FIRST_PASS_SLACK_M
         # body, the other, its pose for coal, floor
         candidates: list[tuple[int, _Body, Any, float]] = []
@@ -551,12 +549,12 @@ class CollisionScene:
         found.sort(key=lambda p: p.distance_m - p.floor_m)
         return found
 
-    def _floors(self, allowance: Allowance, robot: "_RobotArrays", items: list[_Body], moving: "_Moving") -> "_Floors":
+    def _floors(self, allowance: Allowance, robot: "_RobotArrays", items: list[_Body], names: tuple,
+                moving: "_Moving") -> "_Floors":
         """The floors of every robot body against every obstacle, the robot pairs to check
         (moving body first) and their floors; a pair allowed to touch at any depth has the floor
         -inf, which the first pass never keeps. Kept by what decides them: the allowance's
         floors, the robot's bodies, the obstacles' names and groups, the moving bodies."""
-        names = tuple((o.name, o.group) for o in items)
         key = (allowance.key, names, moving.key)
         cached = self._floor_cache.get(key)
         # the cache keeps the robot's bodies it was made for, which a grasp or a release replaces

@@ -38,11 +38,9 @@ def gripper_reach(state: PlanningState, arm: str, pose_world: pin.SE3, iteration
     kin = state.robot
     target, start = state.base.actInv(pose_world), state.joint_positions()
     question = (id(kin), arm, target.homogeneous.tobytes(), start.tobytes(), iterations)
-    answer = state.cache.reaches.get(question)
-    if answer is None:
-        answer = state.cache.reaches[question] = solve_pose(
-            kin, [FrameTask(PR2_GRIPPER_FRAMES[arm], target)], start, active=kin.joint_mask(PR2_ARM_JOINTS[arm]),
-            max_iterations=iterations, **REACH_TOLERANCE)
+    answer = state.cache.reaches(question, lambda: solve_pose(
+        kin, [FrameTask(PR2_GRIPPER_FRAMES[arm], target)], start, active=kin.joint_mask(PR2_ARM_JOINTS[arm]),
+        max_iterations=iterations, **REACH_TOLERANCE))
     return dataclasses.replace(answer, positions=answer.positions.copy())  # the kept answer stays as it was
 
 

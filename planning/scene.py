@@ -35,6 +35,7 @@ from cutpour.kinematics.inverse import IKResult
 from cutpour.kinematics.collision import TOUCH, Allowance, CollisionScene, PathCheck, Shape
 
 from .reach import REACH_TOLERANCE, held_now
+from .state import CLEAR_WAYS_KEPT, KeptAnswers
 
 if TYPE_CHECKING:
     from .state import PlanningState
@@ -223,30 +224,15 @@ class Guard:
     """One motion's collision rules: the scene, the contacts allowed and the joints that move.
     It gives an IK step its distance constraints and checks a planned trajectory."""
 
-    def __init__(self, scene: CollisionScene, allowed: Allowance, moving: np.ndarray):
+    def __init__(self, scene: CollisionScene, allowed: Allowance, moving: np.ndarray,
+                 kept: KeptAnswers | None = None):
         self.scene, self.allowed, self.moving = scene, allowed, moving
+        self.kept = kept if kept is not None else KeptAnswers(CLEAR_WAYS_KEPT)  # the run's, from its state
 
     def _question(self, robot: Any) -> tuple:
         """What an answer kept off obstacles depends on besides what was asked: the model, the
         scene's state, the contacts allowed, the joints whose bodies are kept off."""
         return (id(robot), self.scene.state_key(), self.allowed.key, np.asarray(self.moving, dtype=bool).tobytes())
-
-    def _kept(self, question: tuple, answer_it: Callable[[], Any]) -> Any:
-        """The scene's kept answer to ``question`` (a MotionError raised again), else
-        ``answer_it()``'s, kept."""
-        answers = self.scene.answers
-        if question not in answers:
-            try:
-                answer = answer_it()
-            except MotionError as error:
-                answer = error
-            if len(answers) >= KEPT_ANSWERS:
-                answers.pop(next(iter(answers)))
-            answers[question] = answer
-        answer = answers[question]
-        if isinstance(answer, MotionError):
-            raise answer
-        return answer
 
     def solve(self, robot: Any, task: FrameTask, seed: np.ndarray, active: np.ndarray | None = None,
               max_iterations: int = 400) -> IKResult:
@@ -260,8 +246,8 @@ class Guard:
         question = (*self._question(robot), "solve", np.asarray(active, dtype=bool).tobytes(), task.frame,
                     task.target.homogeneous.tobytes(), task.position_cost.tobytes(), task.orientation_cost.tobytes(),
                     seed.tobytes(), max_iterations)
-        answer = self._kept(question, lambda: solve_pose(robot, [task], seed, active=active, max_iterations=max_iterations,
-                                                         avoid=self.constraints, **REACH_TOLERANCE))
+        answer = self.kept(question, lambda: solve_pose(robot, [task], seed, active=active, max_iterations=max_iterations,
+                                                        avoid=self.constraints, **REACH_TOLERANCE))
         return dataclasses.replace(answer, positions=answer.positions.copy())  # the kept answer stays as it was
 
     def line(self, robot: Any, start: np.ndarray, goals: dict[str, pin.SE3], **options: Any) -> np.ndarray:
@@ -270,13 +256,13 @@ class Guard:
         when no such motion exists. Kept by the exact question, as :meth:`solve` keeps its
         answers: a check of a pour or a cut from each place tried follows the same lines."""
         start = np.asarray(start, dtype=float)
-        frames = tuple((name, robot.model.frames[robot.frame_id(name)].parentJoint,
-                        robot.model.frames[robot.frame_id(name)].placement.homogeneous.tobytes(), goal.homogeneous.tobytes())
-                       for name, goal in goals.items())
+        frames = [(name, robot.model.frames[robot.frame_id(name)], goal) for name, goal in goals.items()]
         asked = tuple((k, v.tobytes() if isinstance(v, np.ndarray) else repr(v)) for k, v in sorted(options.items()))
-        question = (*self._question(robot), "line", start.tobytes(), frames, asked)
-        final = self._kept(question, lambda: cartesian_motion(robot, start, goals, avoid=self.constraints,
-                                                              **options).final)
+        question = (*self._question(robot), "line", start.tobytes(), asked,
+                    tuple((name, frame.parentJoint, frame.placement.homogeneous.tobytes(), goal.homogeneous.tobytes())
+                          for name, frame, goal in frames))
+        final = self.kept(question, lambda: cartesian_motion(robot, start, goals, avoid=self.constraints,
+                                                             **options).final)
         return final.copy()
 
     @classmethod
@@ -289,7 +275,7 @@ class Guard:
         # a contact the robot is in already (something was moved into its fingers) may be left,
         # never deepened
         stuck = scene.contacts_in(state.senses.joint_positions(), allowed, mask)
-        return cls(scene, allowed.merged(stuck) if stuck else allowed, mask)
+        return cls(scene, allowed.merged(stuck) if stuck else allowed, mask, state.cache.clear_ways)
 
     def constraints(self, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
         return self.scene.constraints(positions, self.allowed, self.moving)
@@ -307,10 +293,6 @@ class Guard:
     def clear(self, positions: np.ndarray) -> bool:
         return self.first_collision(positions) is None
 
-
-#: How many IK answers kept off obstacles a run's scene keeps (Guard.solve): a place search asks
-#: a few hundred.
-KEPT_ANSWERS = 4096
 
 #: How many other arm configurations (IK from seeded random starts) a rehearsal tries for a
 #: pose the arm reaches only through something from where it is.
@@ -388,7 +370,7 @@ class Rehearsal:
         from one to the next, and one configuration's lines jump where another's do not."""
         robot = self.state.robot
         mask = robot.joint_mask(PR2_ARM_JOINTS[arm])
-        guard = Guard(self.scene, self.allowed, mask)
+        guard = Guard(self.scene, self.allowed, mask, self.state.cache.clear_ways)
         task = FrameTask(PR2_GRIPPER_FRAMES[arm], self.state.senses.base.actInv(over))
         rng = np.random.default_rng(seed)
         first = None
@@ -417,7 +399,7 @@ class Rehearsal:
         result = solve_pose(state.robot, [task], seed, active=mask, max_iterations=400, **REACH_TOLERANCE)
         if result.success and self.clash(result.positions) is None:
             return result.positions
-        result = Guard(self.scene, self.allowed, mask).solve(state.robot, task, seed)
+        result = Guard(self.scene, self.allowed, mask, state.cache.clear_ways).solve(state.robot, task, seed)
         if result.success and self.clash(result.positions) is None:
             return result.positions
         # from where the arm is, IK may only find configurations through something (an elbow

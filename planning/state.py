@@ -25,6 +25,7 @@ import numpy as np
 import pinocchio as pin
 
 from cutpour.kinematics.base_motion import base_placement
+from cutpour.kinematics.exceptions import MotionError
 
 if TYPE_CHECKING:
     from cutpour.geometry import FurnitureBox
@@ -93,16 +94,50 @@ class Memory:
     tilted_from: dict[str, Any] = field(default_factory=dict)  # each arm's joints and the base where its tilt began
 
 
+class KeptAnswers:
+    """Answers kept by the exact question they answer, at most ``size`` of them (the oldest goes
+    first; None: no bound). A search asks the same question again and again (the same pose
+    from the same joints, for each place and side it tries), and an answer depends on nothing
+    but its question, so a kept one is the one asking again would give. A MotionError is an
+    answer too: it is raised again."""
+
+    def __init__(self, size: int | None = None):
+        self.size = size
+        self._answers: dict[tuple, Any] = {}
+
+    def __call__(self, question: tuple, answer_it: Any) -> Any:
+        """The answer to ``question``: the kept one, else ``answer_it()``'s, kept."""
+        answers = self._answers
+        if question not in answers:
+            try:
+                answer = answer_it()
+            except MotionError as error:
+                answer = error
+            if self.size is not None and len(answers) >= self.size:
+                answers.pop(next(iter(answers)))
+            answers[question] = answer
+        answer = answers[question]
+        if isinstance(answer, MotionError):
+            raise answer
+        return answer
+
+
+#: How many answers kept off obstacles a run keeps: a place search asks a few hundred, and each
+#: question holds the scene's state (a few kilobytes).
+CLEAR_WAYS_KEPT = 4096
+
+
 @dataclass
 class PlanningCache:
     """What planning builds once a run and keeps: the collision scene (its shapes are made once;
-    each planning question brings it up to date), the kitchen's furniture boxes, and the arms'
-    IK answers by their exact question (a search asks the same pose from the same joints again
-    and again: an answer depends on nothing else, so a kept one is the one a solve would give)."""
+    each planning question brings it up to date), the kitchen's furniture boxes, and answers by
+    their exact question: the arms' plain IK (``reaches``) and the IK and the straight lines kept
+    off obstacles (``clear_ways``, their questions with the scene's state in them)."""
 
     scene: "CollisionScene | None" = None
     furniture: "list[FurnitureBox] | None" = None
-    reaches: dict[tuple, Any] = field(default_factory=dict)
+    reaches: KeptAnswers = field(default_factory=KeptAnswers)
+    clear_ways: KeptAnswers = field(default_factory=lambda: KeptAnswers(CLEAR_WAYS_KEPT))
 
 
 @dataclass(frozen=True)

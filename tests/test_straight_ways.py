@@ -26,13 +26,6 @@ def _run(tmp_path: Path, text: str):  # noqa: ANN202
     return report
 
 
-def ways(trace: list[dict], leaf: str) -> list[tuple[str, str]]:
-    """Which way each motion of the leaves of type ``leaf`` went, as the trace says: (the
-    motion, the way), in the order they ran, those that ended in a failure too."""
-    return [tuple(w) for e in trace if e["node"].rsplit("/", 1)[-1] == leaf and "data" in e
-            for w in e["data"].get("ways", [])]
-
-
 #: Where the cut sweeps start the robot: bread_sink's place, and bread_island's.
 AT_THE_SINK = "{xy: [0.73, 0.6], yaw_deg: 0}"
 AT_THE_ISLAND = "{xy: [-0.3, 0.9], yaw_deg: 180}"

@@ -53,7 +53,6 @@ class ClearanceMonitor:
         self.now: Measured = NOTHING_YET
         self._motion: Any = None  # the guard of the motion under way, and the contacts it began in
         self._began_in: dict[tuple[str, str], float] = {}
-        self._allowed: tuple[tuple, Any] | None = None  # the pieces it was made for, the Allowance
         #: per motion leaf (path): (least m, body, obstacle); "" bodies: nothing came within range
         self.least: dict[str, tuple[float, str, str]] = {}
 
@@ -64,16 +63,14 @@ class ClearanceMonitor:
             return self.now
         guard, node = motion.guard, motion.node
         scene, positions = guard.scene, self.world.positions
-        pieces = tuple((held.name, other.name) for held in scene.held.values() for other in scene.obstacles
-                       if is_slice_of(other.name, held.name))
+        pieces = {(held.name, other.name): TOUCH for held in scene.held.values() for other in scene.obstacles
+                  if is_slice_of(other.name, held.name)}
+        allowed = guard.allowed.merged(pieces) if pieces else guard.allowed
         if guard is not self._motion:  # a new motion: the contacts it begins in are the world's doing
-            self._motion, self._allowed = guard, None
-            self._began_in = scene.contacts_in(positions, self._allowing(guard, pieces), self._every_body)
-        if self._allowed is None or self._allowed[0] != pieces:
-            allowed = self._allowing(guard, pieces)
-            # one Allowance while the motion and its pieces last: the scene keeps its floors for it
-            self._allowed = (pieces, allowed.merged(self._began_in) if self._began_in else allowed)
-        allowed = self._allowed[1]
+            self._motion = guard
+            self._began_in = scene.contacts_in(positions, allowed, self._every_body)
+        if self._began_in:
+            allowed = allowed.merged(self._began_in)
         found = scene.clearance(positions, allowed, self._every_body, within=self.range_m)
         self.now = Measured(found.distance_m, found.body, found.obstacle)
         before = self.least.get(node)
@@ -82,8 +79,3 @@ class ClearanceMonitor:
         elif before is None:
             self.least[node] = (self.range_m, "", "")
         return self.now
-
-    @staticmethod
-    def _allowing(guard: Any, pieces: tuple) -> Any:
-        """The guard's rules with a held food allowed to touch the slices cut from it."""
-        return guard.allowed.merged({pair: TOUCH for pair in pieces}) if pieces else guard.allowed
