@@ -60,6 +60,26 @@ def pr2_srdf_path() -> Path:
     return pr2_urdf_path().parents[1] / "srdf" / "pr2.srdf"
 
 
+@lru_cache(maxsize=1)
+def pinned_coal() -> Any:
+    """coal, its box support pinned: the first query made in this process.
+
+    coal 3.0's support function of a Box keeps, in a function-local static, whether the first
+    direction it is ever asked about has a zero component, and if so inflates every box's far
+    side by 1e-10 from then on (src/narrowphase/support_functions.cpp, ``static const
+    CoalScalar inflate``). Every distance to a box a process measures then depends on which
+    query it made first, a pair 1e-10 nearer or further in one process than in another: a run
+    would not be a function of its files and its seed (a sweep's worker, a test session and a
+    fresh process each make a different first query). Asked here, before any other query, about
+    a box along an axis, every process measures boxes alike."""
+    import coal
+
+    box = coal.Box(1.0, 1.0, 1.0)
+    coal.distance(box, coal.Transform3s(), box, coal.Transform3s(np.eye(3), np.array([3.0, 0.0, 0.0])),
+                  coal.DistanceRequest(), coal.DistanceResult())
+    return coal
+
+
 @dataclass(frozen=True)
 class Shape:
     """A box (``half`` its half extents) or a cylinder about its z axis (``half``: radius,
@@ -182,7 +202,7 @@ class CollisionScene:
     """
 
     def __init__(self, robot: RobotModel, self_collisions: bool = True):
-        import coal
+        coal = pinned_coal()
 
         self.robot = robot
         geometry_robot, model = _geometry(PR2_FINGER_OPEN_RAD)
@@ -489,7 +509,7 @@ class CollisionScene:
         poses coal is given, only for the bodies of a near pair, as Pinocchio composes them. The
         IK asks this at every step: it is written for few Python objects per call. The passes
         only spare coal pairs it would find too far: the answer is coal's for every pair."""
-        import coal
+        coal = pinned_coal()
 
         items, obstacle_transforms, rotations, translations, halves, names = self._arrays()
         robot = self._robot()

@@ -131,3 +131,39 @@ def test_the_same_bits_under_every_blas_kernel_and_simd_path() -> None:
                 {"NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL"}, {"OPENBLAS_NUM_THREADS": "1"}]
     seen = [_bits_under(env) for env in settings]
     assert len({s["ours"] for s in seen}) == 1, seen
+
+
+#: Distances to a box after a first query in a fresh process: along an axis (the box's support
+#: asked about a direction with zero components) or not; with or without cutpour's pin first.
+_FIRST_QUERY_PROBE = """
+import sys
+import numpy as np
+import coal
+if sys.argv[1] == "pinned":
+    from cutpour.kinematics.collision import pinned_coal
+    pinned_coal()
+box = coal.Box(0.9, 2.2, 0.9)
+turned = np.array([[0.36, 0.48, -0.8], [-0.8, 0.6, 0.0], [0.48, 0.64, 0.6]])
+first = np.eye(3) if sys.argv[2] == "along-an-axis" else turned
+coal.distance(coal.Cylinder(0.03, 0.1), coal.Transform3s(first, np.zeros(3)), box,
+              coal.Transform3s(np.eye(3), np.array([0.8, 0.0, 0.3])), coal.DistanceRequest(), coal.DistanceResult())
+print(coal.__version__, np.array([coal.distance(coal.Cylinder(0.03, 0.1), coal.Transform3s(turned, np.array([0.1, 0.05 * k, 0.6])),
+      box, coal.Transform3s(np.eye(3), np.array([0.8, 0.0, 0.3])), coal.DistanceRequest(), coal.DistanceResult())
+      for k in range(30)]).tobytes().hex())
+"""
+
+
+def test_a_distance_to_a_box_does_not_depend_on_the_first_query_of_the_process() -> None:
+    """coal 3.0's box support keeps what its first query in a process was (pinned_coal's
+    docstring): once cutpour's scene has pinned it, distances to boxes are the same bits
+    whatever a process asked first; unpinned, they differ by about 1e-10 m."""
+    def probe(pinned: str, first: str) -> tuple[str, str]:
+        done = subprocess.run([sys.executable, "-c", _FIRST_QUERY_PROBE, pinned, first], capture_output=True, text=True,
+                              timeout=120, check=True)
+        version, bits = done.stdout.split()
+        return version, bits
+
+    version, along = probe("pinned", "along-an-axis")
+    assert probe("pinned", "turned")[1] == along
+    if version.startswith("3.0."):  # the coal this was found in: the probe sees the difference
+        assert probe("unpinned", "turned")[1] != probe("unpinned", "along-an-axis")[1]
