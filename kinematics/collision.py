@@ -167,12 +167,11 @@ def _words(name: str) -> str:
 
 @dataclass(frozen=True)
 class PathCheck:
-    """A motion's check: its least clearance to anything it may not touch (``least.body`` is
-    empty when nothing came within :data:`INFLUENCE_M`), the first collision (None: it is
-    free; an allowed contact deeper than allowed is one too) and how many configurations were
-    checked."""
+    """A motion's check: the first collision (None: it is free; an allowed contact deeper than
+    allowed is one too; with ``stop_at_first`` off, the deepest), the configuration it is at and
+    how many configurations were checked. The clearance a run reports is measured tick by tick
+    as the motion runs (cutpour.running.clearance), not here."""
 
-    least: Proximity
     collision: Proximity | None
     at: int
     checks: int
@@ -349,8 +348,8 @@ class CollisionScene:
 
     def proximities(self, positions: np.ndarray, allowance: Allowance, moving: np.ndarray | None,
                     within: float = INFLUENCE_M, robot_pairs: bool = True) -> list[Proximity]:
-        """Exact distances of the pairs with a body that ``moving`` carries, among those the
-        first pass finds within ``within`` of their floor, nearest first."""
+        """Exact distances of the pairs with a body that ``moving`` carries that come within
+        ``within`` of their floor (0: the pairs in collision), nearest to their floor first."""
         q = self.robot.to_q(positions)
         pin.forwardKinematics(self.robot.model, self._data, q)
         return self._proximities(self._data, allowance, self._moving(moving), within, with_points=False,
@@ -379,24 +378,21 @@ class CollisionScene:
         waypoints = np.atleast_2d(np.asarray(waypoints, dtype=float))
         moving = np.any(np.abs(waypoints - waypoints[0]) > 1e-12, axis=0)
         bodies = self._moving(moving)
-        least, first, at, checks = Proximity(math.inf, "", ""), None, -1, 0
+        first, at, checks = None, -1, 0
         if not bodies.indices:
-            return PathCheck(least, None, -1, 0)
+            return PathCheck(None, -1, 0)
         configs = self.configurations(waypoints)
         model, data = self.robot.model, self._data
         for index, positions in enumerate(configs):
             pin.forwardKinematics(model, data, self.robot.to_q(positions))
-            found = self._proximities(data, allowance, bodies, INFLUENCE_M, with_points=False)
+            found = self._proximities(data, allowance, bodies, 0.0, with_points=False)  # the pairs in collision
             checks += 1
-            near = _least(found, math.inf)
-            if near.distance_m < least.distance_m:
-                least = near
             hit = next((p for p in found if p.colliding), None)
             if hit is not None and (first is None or hit.distance_m - hit.floor_m < first.distance_m - first.floor_m):
                 first, at = hit, index
                 if stop_at_first:
                     break
-        return PathCheck(least, first, at, checks)
+        return PathCheck(first, at, checks)
 
     def configurations(self, waypoints: np.ndarray) -> list[np.ndarray]:
         """The configurations a check of the piecewise-linear path through ``waypoints``
@@ -503,12 +499,13 @@ class CollisionScene:
 
     def _proximities(self, data: pin.Data, allowance: Allowance, moving: "_Moving", within: float,
                      with_points: bool, robot_pairs: bool = True) -> list[Proximity]:
-        """Exact distances (coal) of the pairs with a robot body of ``moving`` whose bounding
-        spheres come within ``within`` of their floor, and (``within`` > 0) whose bounding boxes
-        do too. The spheres' centres are computed in numpy for every body at once; the exact
-        poses coal is given, only for the bodies of a near pair, as Pinocchio composes them. The
-        IK asks this at every step: it is written for few Python objects per call. The passes
-        only spare coal pairs it would find too far: the answer is coal's for every pair."""
+        """Exact distances (coal) of the pairs with a robot body of ``moving`` that come within
+        ``within`` of their floor (0: those nearer than it), among those whose bounding spheres
+        and then bounding boxes do. The spheres' centres are computed in numpy for every body
+        at once; the exact poses coal is given, only for the bodies of a near pair, as Pinocchio
+        composes them. The IK asks this at every step: it is written for few Python objects per
+        call. The passes only spare coal pairs it would find too far: the answer is coal's for
+        every pair (and coal's answers do not depend on what it was asked before: pinned_coal)."""
         coal = pinned_coal()
 
         items, obstacle_transforms, rotations, translations, halves, names = self._arrays()
@@ -539,7 +536,7 @@ class CollisionScene:
                    - radii[pairs[:, 0]] - radii[pairs[:, 1]] - floors.pair)
             near_pairs = np.flatnonzero(gap < reach)
             pair_floors = floors.pair[near_pairs]
-        if within > 0 and (len(near_rows) or len(near_pairs)):
+        if len(near_rows) or len(near_pairs):
             # second pass: the bodies' bounding boxes, which a long link fills far better than
             # a sphere; a pair they keep beyond what is asked would be dropped after coal anyway
             boxes = einsum("bij,bjk->bik", joint_rotations[robot.slot], robot.box_rotations)
@@ -550,7 +547,9 @@ class CollisionScene:
                 np.concatenate([rotations[near_items], boxes[seconds]]),
                 np.concatenate([halves[near_items], robot.box_halves[seconds]]),
                 np.concatenate([translations[near_items], centers[seconds]]))
-            kept = bound - np.concatenate([obstacle_floors, pair_floors]) < within + _BOUND_MARGIN_M
+            # only boxes apart: how deep coal finds two bodies in each other is not bounded by them
+            kept = (bound < _BOUND_MARGIN_M) | (bound - np.concatenate([obstacle_floors, pair_floors])
+                                                < within + _BOUND_MARGIN_M)
             split = len(near_rows)
             near_rows, near_items, obstacle_floors = (near_rows[kept[:split]], near_items[kept[:split]],
                                                       obstacle_floors[kept[:split]])
@@ -580,7 +579,7 @@ class CollisionScene:
             body = robot_bodies[i]
             result.clear()
             distance = distance_of(body.geometry, transform(i), other.geometry, other_transform, request, result)
-            if within > 0 and distance - floor >= within:
+            if distance - floor >= within:
                 continue
             if with_points:
                 witnesses = ((body.joint, np.asarray(result.getNearestPoint1()), 1.0),
