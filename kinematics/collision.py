@@ -492,20 +492,18 @@ class CollisionScene:
             self._robot_cache = _RobotArrays(
                 bodies, [int(j) for j in joints], slot.ravel(),
                 np.array([b.placement.act(b.center) for b in bodies]).reshape(-1, 3),
-                np.array([b.radius for b in bodies]),
-                np.array([b.placement.rotation for b in bodies]).reshape(-1, 3, 3),
-                np.array([b.half for b in bodies], dtype=float).reshape(-1, 3))
+                np.array([b.radius for b in bodies]))
         return self._robot_cache
 
     def _proximities(self, data: pin.Data, allowance: Allowance, moving: "_Moving", within: float,
                      with_points: bool, robot_pairs: bool = True) -> list[Proximity]:
         """Exact distances (coal) of the pairs with a robot body of ``moving`` that come within
         ``within`` of their floor (0: those nearer than it), among those whose bounding spheres
-        and then bounding boxes do. The spheres' centres are computed in numpy for every body
-        at once; the exact poses coal is given, only for the bodies of a near pair, as Pinocchio
-        composes them. The IK asks this at every step: it is written for few Python objects per
-        call. The passes only spare coal pairs it would find too far: the answer is coal's for
-        every pair (and coal's answers do not depend on what it was asked before: pinned_coal)."""
+        do. The spheres' centres are computed in numpy for every body at once; the exact poses
+        coal is given, only for the bodies of a near pair, as Pinocchio composes them. The IK
+        asks this at every step: it is written for few Python objects per call. The first pass
+        only spares coal pairs it would find too far: the answer is coal's for every pair (and
+        coal's answers do not depend on what it was asked before: pinned_coal)."""
         coal = pinned_coal()
 
         items, obstacle_transforms, rotations, translations, halves, names = self._arrays()
@@ -536,24 +534,6 @@ class CollisionScene:
                    - radii[pairs[:, 0]] - radii[pairs[:, 1]] - floors.pair)
             near_pairs = np.flatnonzero(gap < reach)
             pair_floors = floors.pair[near_pairs]
-        if len(near_rows) or len(near_pairs):
-            # second pass: the bodies' bounding boxes, which a long link fills far better than
-            # a sphere; a pair they keep beyond what is asked would be dropped after coal anyway
-            boxes = einsum("bij,bjk->bik", joint_rotations[robot.slot], robot.box_rotations)
-            firsts = np.concatenate([moving.array[near_rows], pairs[near_pairs, 0]])
-            seconds = pairs[near_pairs, 1]
-            bound = _box_distance_bound(
-                boxes[firsts], robot.box_halves[firsts], centers[firsts],
-                np.concatenate([rotations[near_items], boxes[seconds]]),
-                np.concatenate([halves[near_items], robot.box_halves[seconds]]),
-                np.concatenate([translations[near_items], centers[seconds]]))
-            # only boxes apart: how deep coal finds two bodies in each other is not bounded by them
-            kept = (bound < _BOUND_MARGIN_M) | (bound - np.concatenate([obstacle_floors, pair_floors])
-                                                < within + _BOUND_MARGIN_M)
-            split = len(near_rows)
-            near_rows, near_items, obstacle_floors = (near_rows[kept[:split]], near_items[kept[:split]],
-                                                      obstacle_floors[kept[:split]])
-            near_pairs, pair_floors = near_pairs[kept[split:]], pair_floors[kept[split:]]
         transforms: dict[int, Any] = {}  # each robot body's pose for coal, made once
 
         def transform(i: int) -> Any:
@@ -649,24 +629,8 @@ class CollisionScene:
 #: How far beyond the distances asked for the first pass keeps pairs (m): it bounds with
 #: spheres, so a near pair must not be lost to its rounding.
 _FIRST_PASS_SLACK_M = 0.02
-#: How far beyond the distances asked the second pass keeps pairs (m): its bound is exact
-#: arithmetic on boxes, coal's distance is within micrometres of the true one.
-_BOUND_MARGIN_M = 0.001
 _NONE = np.zeros(0, dtype=int)
 _NONE_FLOAT = np.zeros(0, dtype=float)
-
-
-def _box_distance_bound(rotations_a: np.ndarray, halves_a: np.ndarray, centers_a: np.ndarray,
-                        rotations_b: np.ndarray, halves_b: np.ndarray, centers_b: np.ndarray) -> np.ndarray:
-    """For each of n pairs of boxes (rotations n x 3 x 3, half extents and centres n x 3, in
-    one frame), a lower bound on their distance (m): the widest gap between their shadows on
-    any of the six face normals. A shadow on a line is never further apart than the boxes, so
-    anything inside the boxes is at least this far apart; overlapping boxes give <= 0."""
-    between = centers_b - centers_a
-    cosines = np.abs(einsum("nji,njk->nik", rotations_a, rotations_b))  # |a_i . b_k|
-    along_a = np.abs(einsum("nji,nj->ni", rotations_a, between)) - halves_a - einsum("nik,nk->ni", cosines, halves_b)
-    along_b = np.abs(einsum("nji,nj->ni", rotations_b, between)) - halves_b - einsum("nik,ni->nk", cosines, halves_a)
-    return np.maximum(along_a.max(axis=1), along_b.max(axis=1))
 
 
 #: How many (allowance, obstacles, moving bodies) the floors are kept for: a run alternates
@@ -700,16 +664,13 @@ class _Floors:
 @dataclass(frozen=True)
 class _RobotArrays:
     """The robot's bodies for the first pass: each body's index in ``joints`` (``slot``), the
-    centre of its bounding sphere in its joint's frame, its radius, and its bounding box (the
-    sphere's centre is the box's)."""
+    centre of its bounding sphere in its joint's frame, its radius."""
 
     bodies: list[_Body]
     joints: list[int]
     slot: np.ndarray
     centers: np.ndarray
     radii: np.ndarray
-    box_rotations: np.ndarray  # each body's bounding box (about ``centers``) in its joint's frame
-    box_halves: np.ndarray
 
 
 @lru_cache(maxsize=64)

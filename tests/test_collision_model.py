@@ -216,38 +216,11 @@ def _rotation(rng: np.random.Generator) -> np.ndarray:
     return pin.Quaternion(*rng.normal(size=4)).normalized().matrix()
 
 
-def test_the_box_bound_is_never_more_than_coals_distance() -> None:
-    """The second pass's bound, for boxes at random poses, near and far and overlapping: never
-    above coal's distance between the same boxes, and exact for boxes side by side."""
-    import coal
-
-    from cutpour.kinematics.collision import _box_distance_bound
-
-    rng = np.random.default_rng(7)
-    n = 400
-    rotations = [np.array([_rotation(rng) for _ in range(n)]) for _ in range(2)]
-    halves = [rng.uniform(0.005, 0.3, size=(n, 3)) for _ in range(2)]
-    centers = [np.zeros((n, 3)), rng.uniform(-0.6, 0.6, size=(n, 3))]
-    bound = _box_distance_bound(rotations[0], halves[0], centers[0], rotations[1], halves[1], centers[1])
-    request, result = coal.DistanceRequest(), coal.DistanceResult()
-    distances = []
-    for k in range(n):
-        a, b = (coal.Box(*(2 * halves[s][k])) for s in (0, 1))
-        result.clear()
-        distances.append(coal.distance(a, coal.Transform3s(rotations[0][k], centers[0][k]),
-                                       b, coal.Transform3s(rotations[1][k], centers[1][k]), request, result))
-    distances = np.array(distances)
-    assert np.all(bound <= distances + 1e-9)
-    assert np.sum(distances > 0.05) > 50 and np.sum(bound > 0.02) > 20  # far pairs are told apart
-    side_by_side = _box_distance_bound(np.eye(3)[None], np.full((1, 3), 0.1), np.zeros((1, 3)),
-                                       np.eye(3)[None], np.full((1, 3), 0.1), np.array([[0.3, 0.05, 0.0]]))
-    assert side_by_side[0] == pytest.approx(0.1)
-
-
-def test_the_first_passes_spare_coal_only_pairs_it_would_find_too_far(pr2, monkeypatch) -> None:
+def test_the_first_pass_spares_coal_only_pairs_it_would_find_too_far(pr2, monkeypatch) -> None:
     """What proximities answers, for the right arm and a held post about a counter and a shelf,
-    is what coal says of every pair: the bounding spheres and boxes leave out only pairs that
-    are further than asked (the answer of a scene whose passes keep every pair)."""
+    is what coal says of every pair: the bounding spheres leave out only pairs that are further
+    than asked (the answer of a scene whose first pass keeps every pair), in collision (0) or
+    near."""
     from cutpour.kinematics import collision
 
     scene = _counter_scene(pr2)
@@ -264,9 +237,9 @@ def test_the_first_passes_spare_coal_only_pairs_it_would_find_too_far(pr2, monke
         return [[(p.distance_m, p.body, p.obstacle, p.floor_m) for p in scene.proximities(q, Allowance(), mask, within)]
                 for q in configurations]
 
-    passed = {within: answers(within) for within in (0.05, 0.2)}
+    passed = {within: answers(within) for within in (0.0, 0.05, 0.2)}
     monkeypatch.setattr(collision, "_FIRST_PASS_SLACK_M", math.inf)
-    monkeypatch.setattr(collision, "_BOUND_MARGIN_M", math.inf)
     for within, found in passed.items():
         assert found == answers(within)
-    assert sum(len(f) for f in passed[0.2]) > sum(len(f) for f in passed[0.05]) > 20  # near pairs were found
+    counts = [sum(len(f) for f in passed[within]) for within in (0.0, 0.05, 0.2)]
+    assert counts[2] > counts[1] > counts[0] > 0 and counts[1] > 20  # pairs in collision and near ones were found
