@@ -240,6 +240,7 @@ class CollisionScene:
         self._pair_cache: dict = {}
         self._finger_angles = {"left": round(PR2_FINGER_OPEN_RAD, 2), "right": round(PR2_FINGER_OPEN_RAD, 2)}
         self._floor_cache: dict = {}
+        self._last_floors: tuple = (None, None, None, None, None)
         self._robot_cache: _RobotArrays | None = None
         self._moving_cache: dict[bytes, _Moving] = {}
         self._reach_cache: dict[tuple, np.ndarray] = {}
@@ -510,10 +511,8 @@ class CollisionScene:
         robot = self._robot()
         robot_bodies, radii = robot.bodies, robot.radii
         oMi = data.oMi
-        placed = [oMi[j] for j in robot.joints]
-        joint_rotations = np.array([m.rotation for m in placed])
-        joint_translations = np.array([m.translation for m in placed])
-        centers = einsum("bij,bj->bi", joint_rotations[robot.slot], robot.centers) + joint_translations[robot.slot]
+        placed = np.array([oMi[j].homogeneous for j in robot.joints])[robot.slot]  # each body's joint
+        centers = einsum("bij,bj->bi", placed[:, :3, :3], robot.centers) + placed[:, :3, 3]
         floors = self._floors(allowance, robot, items, names, moving)
         reach = within + _FIRST_PASS_SLACK_M
         indices = moving.indices
@@ -525,13 +524,13 @@ class CollisionScene:
             local = einsum("mji,bmj->bmi", rotations, centers[rows][:, None, :] - translations[None])
             outside = np.maximum(np.abs(local) - halves[None], 0.0)
             near_floors = floors.obstacle[rows]
-            gap = np.linalg.norm(outside, axis=2) - radii[rows][:, None] - near_floors
+            gap = np.sqrt(einsum("bmi,bmi->bm", outside, outside)) - radii[rows][:, None] - near_floors
             near_rows, near_items = np.nonzero(gap < reach)
             obstacle_floors = near_floors[near_rows, near_items]
         pairs = floors.pairs
         if robot_pairs and len(pairs):
-            gap = (np.linalg.norm(centers[pairs[:, 0]] - centers[pairs[:, 1]], axis=1)
-                   - radii[pairs[:, 0]] - radii[pairs[:, 1]] - floors.pair)
+            apart = centers[floors.firsts] - centers[floors.seconds]
+            gap = np.sqrt(einsum("pi,pi->p", apart, apart)) - floors.pair_reach
             near_pairs = np.flatnonzero(gap < reach)
             pair_floors = floors.pair[near_pairs]
         transforms: dict[int, Any] = {}  # each robot body's pose for coal, made once
@@ -577,10 +576,14 @@ class CollisionScene:
         (moving body first) and their floors; a pair allowed to touch at any depth has the floor
         -inf, which the first pass never keeps. Kept by what decides them: the allowance's
         floors, the robot's bodies, the obstacles' names and groups, the moving bodies."""
+        last = self._last_floors  # an IK solve or a path's check asks with the same objects each step
+        if last[0] is allowance and last[1] is robot and last[2] is names and last[3] is moving:
+            return last[4]
         key = (allowance.key, names, moving.key)
         cached = self._floor_cache.get(key)
         # the cache keeps the robot's bodies it was made for, which a grasp or a release replaces
         if cached is not None and cached[0] is robot:
+            self._last_floors = (allowance, robot, names, moving, cached[1])
             return cached[1]
         robot_bodies = robot.bodies
 
@@ -595,10 +598,13 @@ class CollisionScene:
         pair_list = self._pairs_between(robot_bodies, moving.key)
         pairs = np.array(pair_list, dtype=int).reshape(-1, 2)
         pair_floors = [floor(robot_bodies[a], robot_bodies[b]) for a, b in pair_list]
-        value = _Floors(obstacle_floors, pairs, np.array(pair_floors, dtype=float), pair_list, pair_floors)
+        pair = np.array(pair_floors, dtype=float)
+        value = _Floors(obstacle_floors, pairs, pair, pair_list, pair_floors, pairs[:, 0].copy(), pairs[:, 1].copy(),
+                        robot.radii[pairs[:, 0]] + robot.radii[pairs[:, 1]] + pair)
         if len(self._floor_cache) >= _FLOOR_CACHE_SIZE:
             self._floor_cache.pop(next(iter(self._floor_cache)))
         self._floor_cache[key] = (robot, value)
+        self._last_floors = (allowance, robot, names, moving, value)
         return value
 
     def _pairs_between(self, robot_bodies: list[_Body], moving: frozenset[int]) -> list[tuple[int, int]]:
@@ -659,6 +665,9 @@ class _Floors:
     pair: np.ndarray
     pair_list: list[tuple[int, int]]
     pair_floors: list[float]
+    firsts: np.ndarray  # the pairs' two bodies, for the first pass
+    seconds: np.ndarray
+    pair_reach: np.ndarray  # how near their bounding spheres' centres may come: both radii and the floor
 
 
 @dataclass(frozen=True)
