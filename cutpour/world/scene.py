@@ -139,6 +139,7 @@ class World:
     _driven: set[str] = field(default_factory=set)  # held containers, moved by their velocities
     _armed: dict[tuple[str, str], bool] = field(default_factory=dict)
     _last_edge: dict[str, np.ndarray] = field(default_factory=dict)
+    _gripper_poses: dict[str, tuple] = field(default_factory=dict)  # by arm: (joints and base, pose)
     _slices: dict[str, int] = field(default_factory=dict)
 
     # -- building -----------------------------------------------------------------------
@@ -514,12 +515,15 @@ class World:
     def _physics_step(self) -> None:
         self.time += 1.0 / PHYSICS_HZ
         finished = []
-        frozen = np.zeros(len(self.positions), dtype=bool)
-        for arm in self._locked:
-            frozen |= self.kinematics.joint_mask(PR2_ARM_JOINTS[arm])
+        frozen = None
+        if self._locked:
+            frozen = np.zeros(len(self.positions), dtype=bool)
+            for arm in self._locked:
+                frozen |= self.kinematics.joint_mask(PR2_ARM_JOINTS[arm])
         for key, motion in self.motions.items():
             sample = motion.trajectory.sample(self.time - motion.started)
-            moving = motion.indices[~frozen[motion.indices]]  # a locked arm does not follow
+            # a locked arm does not follow
+            moving = motion.indices if frozen is None else motion.indices[~frozen[motion.indices]]
             self.positions[moving] = sample[moving]
             if self.time - motion.started >= motion.trajectory.duration:
                 finished.append(key)
@@ -538,7 +542,7 @@ class World:
         if self.robot is not None and (self.motions or finished):
             self.robot.set_joint_positions(self.kinematics.joint_names, self.positions)
         for arm, grasp in self.grasps.items():
-            pose = self.frame_pose(PR2_GRIPPER_FRAMES[arm]) * grasp.offset
+            pose = self._gripper_pose(arm) * grasp.offset
             body = self.objects[grasp.object].body
             if grasp.object in self._driven:
                 self._drive(body, pose)
@@ -558,6 +562,16 @@ class World:
             return None
         edge = self.objects[name].knowledge.tool.edge
         return self.object_pose(name) * pose_from_xyz_rpy(edge.xyz, edge.rpy_deg)
+
+    def _gripper_pose(self, arm: str) -> pin.SE3:
+        """``arm``'s gripper frame in the world now. What it holds follows it every physics
+        step, and the joints and the base stand still between motions: computed again only when
+        either moved."""
+        key = (self.positions.tobytes(), self.base.homogeneous.tobytes())
+        kept = self._gripper_poses.get(arm)
+        if kept is None or kept[0] != key:
+            kept = self._gripper_poses[arm] = (key, self.frame_pose(PR2_GRIPPER_FRAMES[arm]))
+        return kept[1]
 
     def _cut(self) -> None:
         if not self.grasps:
