@@ -201,7 +201,7 @@ class CollisionScene:
     """
 
     def __init__(self, robot: RobotModel, self_collisions: bool = True):
-        coal = pinned_coal()
+        import coal  # shapes only: the queries ask pinned_coal
 
         self.robot = robot
         geometry_robot, model = _geometry(PR2_FINGER_OPEN_RAD)
@@ -527,8 +527,7 @@ class CollisionScene:
             gap = np.sqrt(einsum("bmi,bmi->bm", outside, outside)) - radii[rows][:, None] - near_floors
             near_rows, near_items = np.nonzero(gap < reach)
             obstacle_floors = near_floors[near_rows, near_items]
-        pairs = floors.pairs
-        if robot_pairs and len(pairs):
+        if robot_pairs and floors.pair_list:
             apart = centers[floors.firsts] - centers[floors.seconds]
             gap = np.sqrt(einsum("pi,pi->p", apart, apart)) - floors.pair_reach
             near_pairs = np.flatnonzero(gap < reach)
@@ -597,10 +596,10 @@ class CollisionScene:
                                    ).reshape(len(robot_bodies), len(items))
         pair_list = self._pairs_between(robot_bodies, moving.key)
         pairs = np.array(pair_list, dtype=int).reshape(-1, 2)
-        pair_floors = [floor(robot_bodies[a], robot_bodies[b]) for a, b in pair_list]
-        pair = np.array(pair_floors, dtype=float)
-        value = _Floors(obstacle_floors, pairs, pair, pair_list, pair_floors, pairs[:, 0].copy(), pairs[:, 1].copy(),
-                        robot.radii[pairs[:, 0]] + robot.radii[pairs[:, 1]] + pair)
+        firsts, seconds = pairs[:, 0].copy(), pairs[:, 1].copy()
+        pair = np.array([floor(robot_bodies[a], robot_bodies[b]) for a, b in pair_list], dtype=float)
+        reach = robot.radii[firsts] + robot.radii[seconds] + pair
+        value = _Floors(obstacle_floors, pair, pair_list, firsts, seconds, reach)
         if len(self._floor_cache) >= _FLOOR_CACHE_SIZE:
             self._floor_cache.pop(next(iter(self._floor_cache)))
         self._floor_cache[key] = (robot, value)
@@ -635,6 +634,7 @@ class CollisionScene:
 #: How far beyond the distances asked for the first pass keeps pairs (m): it bounds with
 #: spheres, so a near pair must not be lost to its rounding.
 _FIRST_PASS_SLACK_M = 0.02
+#: No pairs, for a query the first pass finds nothing near in (indices; floors).
 _NONE = np.zeros(0, dtype=int)
 _NONE_FLOAT = np.zeros(0, dtype=float)
 
@@ -657,14 +657,12 @@ class _Moving:
 @dataclass(frozen=True)
 class _Floors:
     """What :meth:`CollisionScene._floors` keeps: the floors of every robot body against every
-    obstacle; the robot pairs to check (moving body first) and their floors, as arrays for the
-    first pass and as Python numbers for the candidates it keeps."""
+    obstacle; the robot pairs to check (moving body first, as a list and as two index arrays)
+    and their floors."""
 
     obstacle: np.ndarray
-    pairs: np.ndarray
     pair: np.ndarray
     pair_list: list[tuple[int, int]]
-    pair_floors: list[float]
     firsts: np.ndarray  # the pairs' two bodies, for the first pass
     seconds: np.ndarray
     pair_reach: np.ndarray  # how near their bounding spheres' centres may come: both radii and the floor

@@ -305,17 +305,3 @@ def test_renderings_show_the_header_and_each_subtree(tmp_path: Path) -> None:
     dot, mermaid = render(tree, "dot"), render(tree, "mermaid")
     assert 'label="t  (p=2)"' in dot and 'label="subtree inner"' in dot and "subgraph cluster_" in dot
     assert 'title: "t  (p=2)"' in mermaid and '["subtree inner"]' in mermaid and "\n  end\n" in mermaid
-
-
-def test_each_tick_looks_at_the_nodes_in_py_trees_order() -> None:
-    """The runner's walk after a tick sees every behaviour of every shipped scenario's tree in
-    the order py_trees' own ``iterate`` gives (children first): the trace's events keep their
-    order."""
-    from cutpour.files.scenario import builtin_scenarios_dir, load_scenario
-    from cutpour.running.runner import _children_first
-
-    for path in sorted(builtin_scenarios_dir().glob("*.yaml")):
-        root = load_scenario(path.stem, []).tree.root
-        walked = _children_first(root)
-        assert [id(b) for b in walked] == [id(b) for b in root.iterate()], path.stem
-        assert len(walked) > 10

@@ -55,9 +55,8 @@ class TraceRecorder(py_trees.visitors.VisitorBase):
             self._record(behaviour)
 
     def after_tick(self) -> None:
-        last = self.last
-        for behaviour in _children_first(self.root):
-            if last.get(behaviour.name) != behaviour.status:
+        for behaviour in self.root.iterate():
+            if self.last.get(behaviour.name) != behaviour.status:
                 self._record(behaviour)
 
     def _record(self, behaviour: py_trees.behaviour.Behaviour, message: str | None = None) -> None:
@@ -71,21 +70,6 @@ class TraceRecorder(py_trees.visitors.VisitorBase):
         if data and behaviour.status in (Status.SUCCESS, Status.FAILURE):
             event["data"] = dict(data)  # what a leaf found or was asked, for the report (a pour's asked amount)
         self.trace.append(event)
-
-
-def _children_first(root: py_trees.behaviour.Behaviour) -> list[py_trees.behaviour.Behaviour]:
-    """The tree's behaviours in ``Behaviour.iterate``'s order (each one's children, then itself),
-    as a list: py_trees' generators pass every node up through each of its ancestors, which at
-    every tick of a deep tree costs more than the tick's own bookkeeping."""
-    found: list[py_trees.behaviour.Behaviour] = []
-
-    def walk(behaviour: py_trees.behaviour.Behaviour) -> None:
-        for child in behaviour.children:
-            walk(child)
-        found.append(behaviour)
-
-    walk(root)
-    return found
 
 
 @dataclass
