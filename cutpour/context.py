@@ -20,6 +20,7 @@ if TYPE_CHECKING:
     from cutpour.kinematics import RobotModel
     from cutpour.planning.scene import Guard
     from cutpour.planning.state import Memory, PlanningCache
+    from cutpour.planning.thinking import StepBudget, ThoughtSoFar
     from cutpour.robot_interface import RobotInterface
 
 __all__ = ["SimClock", "RunContext", "MotionUnderWay"]
@@ -66,3 +67,8 @@ class RunContext:
     #: what planning builds once a run and keeps (cutpour.planning.state.PlanningCache: the
     #: collision scene, the furniture boxes), made by the first leaf that plans
     planning: "PlanningCache | None" = None
+    #: the steps of thinking left in the tick now, shared by the leaves that think in it
+    #: (cutpour.planning.thinking), made by the first leaf that thinks
+    steps: "StepBudget | None" = None
+    #: what each leaf's thinking cost, by its path: steps, ticks, wall time (report.json)
+    thought: "dict[str, ThoughtSoFar]" = field(default_factory=dict)

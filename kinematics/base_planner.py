@@ -25,6 +25,7 @@ from .base_motion import base_placement, wrap_angle
 from .collision import SAFETY_MARGIN_M, Allowance, CollisionScene, _box_corners
 from .exceptions import MotionError
 from .reproducible import matmul, norm
+from .steps import step as planning_step
 
 __all__ = ["plan_base_path", "standable", "free_space", "footprint", "GRID_M"]
 
@@ -309,6 +310,7 @@ def _search(space: _FreeSpace, turn_free, start: np.ndarray, goal: np.ndarray) -
     found = None
     while frontier and len(came) < _MAX_STATES:
         _, here = heapq.heappop(frontier)
+        planning_step()  # one state expanded: its ten neighbours' footprints checked
         at = pose(here)
         # the last leg: straight to the goal at this heading, then the turn to the goal's there
         if norm(at[:2] - goal[:2]) < 3 * GRID_M and _line_free(space, at[:2], goal[:2], at[2]) \

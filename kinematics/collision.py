@@ -29,6 +29,7 @@ import numpy as np
 import pinocchio as pin
 
 from .reproducible import einsum, matmul, norm
+from .steps import step as planning_step
 from .robot import (PR2_FINGER_JOINTS, PR2_FINGER_OPEN_RAD, PR2_GRIPPER_FRAMES, PR2_TASK_JOINTS, RobotModel,
                     pr2_urdf_path)
 
@@ -193,6 +194,16 @@ class _Body:
     group: str = ""  # "<arm> gripper" for palm and fingers
 
 
+@dataclass(frozen=True)
+class SceneState:
+    """A :class:`CollisionScene`'s world at one moment (see :meth:`CollisionScene.snapshot`)."""
+
+    base: pin.SE3
+    obstacles: tuple
+    held: dict
+    finger_angles: dict
+
+
 class CollisionScene:
     """The collision geometry of a :class:`RobotModel` and of the world around it.
 
@@ -255,6 +266,22 @@ class CollisionScene:
 
         return (self.base.homogeneous.tobytes(), tuple(body(o) for o in self.obstacles),
                 tuple((arm, body(b)) for arm, b in sorted(self.held.items())), tuple(sorted(self._finger_angles.items())))
+
+    def snapshot(self) -> "SceneState":
+        """Where the base, the obstacles, the held objects and the fingers are now, to
+        :meth:`load` into another scene of the same robot (the shapes are shared, not copied)."""
+        return SceneState(self.base.copy(), tuple(self.obstacles), dict(self.held), dict(self._finger_angles))
+
+    def load(self, state: "SceneState") -> None:
+        """Put this scene in ``state`` (another scene's :meth:`snapshot`)."""
+        self.set_base(state.base)
+        self.obstacles = list(state.obstacles)
+        self._obstacle_arrays = None
+        for arm, angle in state.finger_angles.items():
+            self.set_fingers(arm, angle)
+        if self.held.keys() != state.held.keys() or any(self.held[a] is not b for a, b in state.held.items()):
+            self.held = dict(state.held)
+            self._bodies_changed()
 
     def set_fingers(self, arm: str, angle: float) -> None:
         """Put ``arm``'s finger links at ``angle`` (rad, :func:`~cutpour.kinematics.robot.pr2_finger_angle`
@@ -351,6 +378,7 @@ class CollisionScene:
                     within: float = INFLUENCE_M, robot_pairs: bool = True) -> list[Proximity]:
         """Exact distances of the pairs with a body that ``moving`` carries that come within
         ``within`` of their floor (0: the pairs in collision), nearest to their floor first."""
+        planning_step()
         q = self.robot.to_q(positions)
         pin.forwardKinematics(self.robot.model, self._data, q)
         return self._proximities(self._data, allowance, self._moving(moving), within, with_points=False,
@@ -385,6 +413,7 @@ class CollisionScene:
         configs = self.configurations(waypoints)
         model, data = self.robot.model, self._data
         for index, positions in enumerate(configs):
+            planning_step()
             pin.forwardKinematics(model, data, self.robot.to_q(positions))
             found = self._proximities(data, allowance, bodies, 0.0, with_points=False)  # the pairs in collision
             checks += 1

@@ -28,6 +28,7 @@ from .posture_task import PostureTask
 from .qp import DEFAULT_SOLVER, solve_box_qp, solve_constrained_qp
 from .robot import RobotModel
 from .solve_ik import build_qp
+from .steps import step as planning_step
 
 __all__ = ["IKResult", "solve_pose"]
 
@@ -130,7 +131,11 @@ def solve_pose(
     qp_failed = False
     success = False
     iteration = 0
+    if avoid is None:
+        planning_step()  # a plain solve is one step; one kept off obstacles, one per iteration
     while True:
+        if avoid is not None:
+            planning_step()
         pin.computeJointJacobians(model, data, q)
         qp = build_qp(robot, positions, tasks, damping, 1.0, error_damping)
         iteration += 1

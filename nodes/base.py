@@ -22,7 +22,8 @@ if TYPE_CHECKING:
     from cutpour.kinematics import RobotModel
     from cutpour.robot_interface import RobotInterface
 
-from cutpour.planning.state import HeldThing, Memory, PlanningCache, PlanningState
+from cutpour.planning.state import HeldThing, Memory, PlanningCache, PlanningState, Snapshot
+from cutpour.planning.thinking import StepBudget, Thinking, ThoughtSoFar
 
 __all__ = ["BadStatus", "Leaf", "MissingInput", "leaf_type", "Memory", "HeldThing"]
 
@@ -90,6 +91,16 @@ class Leaf(py_trees.behaviour.Behaviour):
     #: A condition answers a question (is it held? equal?): its "no" that a fallback or a
     #: recovery takes is a choice of branch, not a failure in the report.
     CONDITION: ClassVar[bool] = False
+    #: Whether this leaf's thinking is done within the tick it begins in, however many steps
+    #: it takes, instead of over ticks: a tilt's decisions, which the wrist's feel makes while
+    #: a tipped source pours.
+    THINKS_WITHIN_A_TICK: ClassVar[bool] = False
+    #: Whether the leaf moves the robot (commands motions named by its path): a fault timed
+    #: from such a leaf's start counts from its first motion, not from its thinking.
+    MOVES: ClassVar[bool] = False
+    _thinking: Thinking | None = None
+    #: When this run of the leaf thought, and how much: [began s, ended s, steps] each time
+    thought_spans: list[list] = []
 
     def __init__(self, name: str, params: dict[str, Any], namespace: str = ""):
         super().__init__(name=name)
@@ -110,9 +121,11 @@ class Leaf(py_trees.behaviour.Behaviour):
     def tick(self):  # noqa: ANN201 - py_trees' generator protocol
         # a leaf that starts is seen by the run's observers (the fault injector watches which
         # actions the robot starts, as a simulator would); the leaf itself learns nothing
-        if self.status != py_trees.common.Status.RUNNING and self.context is not None:
-            for observer in getattr(self.context, "on_start", ()):
-                observer(self)
+        if self.status != py_trees.common.Status.RUNNING:
+            self.thought_spans = []  # this run of it's thinking, for the trace
+            if self.context is not None:
+                for observer in getattr(self.context, "on_start", ()):
+                    observer(self)
         try:
             yield from super().tick()
         except MissingInput as missing:  # a key its writer did not write this time (a branch not taken)
@@ -128,7 +141,11 @@ class Leaf(py_trees.behaviour.Behaviour):
 
     @property
     def world(self) -> RobotInterface:
-        """The world as the robot senses and acts on it."""
+        """The world as the robot senses and acts on it; to the leaf's planner while it thinks,
+        the world as it was sensed when the thinking began (no actuators)."""
+        thinking = self._thinking
+        if thinking is not None and thinking.in_planner():
+            return thinking.senses
         return self.context.world
 
     @property
@@ -149,7 +166,77 @@ class Leaf(py_trees.behaviour.Behaviour):
         context = self.context
         if context.planning is None:
             context.planning = PlanningCache()
-        return PlanningState(context.robot, context.world, self.memory, context.kitchen, context.planning)
+        return PlanningState(context.robot, self.world, self.memory, context.kitchen, context.planning)
+
+    # -- thinking over ticks (cutpour.planning.thinking) --------------------------------------
+
+    def think(self, work: Any) -> None:
+        """Begin thinking ``work()`` (a planner's question), from the world as it is sensed
+        now; :meth:`thought` advances it each tick."""
+        self.call_off_thinking()
+        context = self.context
+        world = context.world if context is not None else None
+        now = context.clock() if context is not None else 0.0
+        if self.THINKS_WITHIN_A_TICK:  # from the world itself: nothing moves on before it is done
+            self._thinking = Thinking(work, world, now, here=True)
+        else:
+            self._thinking = Thinking(work, Snapshot.sensed(world) if world is not None else None, now)
+        self._said_thinking = self.feedback_message
+
+    def thought(self) -> Thinking | None:
+        """Think on with the steps left in this tick: the thinking once it is done (its
+        blackboard writes written, its cost counted; ``.outcome()`` is its answer), else None
+        (the leaf is still thinking: RUNNING)."""
+        thinking, context = self._thinking, self.context
+        if context.steps is None:
+            context.steps = StepBudget(context.clock)
+        budget = context.steps
+        left = budget.left()
+        if self.THINKS_WITHIN_A_TICK:
+            left = None
+        elif left is not None and left <= 0:
+            thinking.wait(context.clock())  # the tick's steps are spent by another leaf: on the next one
+            return None
+        before = thinking.cost.steps
+        self.feedback_message = self._said_thinking  # what its planner says, while it runs
+        done = thinking.advance(left, context.clock())
+        self._said_thinking = self.feedback_message
+        budget.spend(thinking.cost.steps - before)
+        if not done:
+            return None
+        self._thinking = None
+        for key, value in thinking.writes:
+            self.write(key, value)
+        self._count(thinking)
+        return thinking
+
+    def _count(self, thinking: Thinking) -> None:
+        """Keep what a thinking cost: for the report (by leaf) and for the trace (its span)."""
+        if self.context is not None:
+            self.context.thought.setdefault(self.name, ThoughtSoFar()).add(thinking.cost)
+        self.thought_spans.append(thinking.span())
+
+    def thinking(self) -> bool:
+        """Whether the leaf has a thinking under way."""
+        return self._thinking is not None
+
+    def call_off_thinking(self) -> None:
+        """Stop a thinking under way (its planner unwinds at its next step), its writes dropped."""
+        thinking, self._thinking = self._thinking, None
+        if thinking is not None:
+            thinking.call_off()
+            self._count(thinking)
+
+    def stop(self, new_status: py_trees.common.Status = py_trees.common.Status.INVALID) -> None:
+        # halted while it thinks (a monitor failed the task, a timeout ran out): the planner
+        # is called off before the leaf's own terminate runs
+        if self._thinking is not None and not self._thinking.in_planner():
+            self.call_off_thinking()
+        super().stop(new_status)
+
+    def shutdown(self) -> None:
+        self.call_off_thinking()
+        super().shutdown()
 
     def output_path(self, key: str) -> str:
         return f"{self.namespace}/{key}"
@@ -179,6 +266,10 @@ class Leaf(py_trees.behaviour.Behaviour):
         problem = check_value(declared, value) if declared is not None else None
         if problem:
             raise TypeError(f"{self.NODE_TYPE} writes {key!r} as {declared.type}, not {value!r} ({problem})")
+        thinking = self._thinking
+        if thinking is not None and thinking.in_planner():
+            thinking.writes.append((key, value))  # written once it has thought
+            return
         self.blackboard.set(self.output_path(key), value)
 
 

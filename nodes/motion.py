@@ -1,10 +1,13 @@
-"""The base of every leaf that moves an arm: plan in ``initialise``, move while RUNNING.
+"""The base of every leaf that moves an arm: its segments made in ``initialise``, each thought
+out and then followed while RUNNING.
 
 A motion leaf is a list of segments, each planned when the previous one has finished (so
 it starts from where the arm really is): a joint-space move to an IK solution, or a
-Cartesian straight line. ``update`` never blocks: it returns RUNNING while the world
-follows the trajectory, and FAILURE with a readable reason when a segment cannot be planned
-or its check fails. An interrupted motion is stopped in ``terminate``.
+Cartesian straight line. ``update`` never blocks: the planning of a segment is thought out
+over ticks (cutpour.planning.thinking), the arm standing still meanwhile; it returns RUNNING
+while it thinks and while the world follows the trajectory, and FAILURE with a readable
+reason when a segment cannot be planned or its check fails. An interrupted motion is stopped
+(and its thinking called off) in ``terminate``.
 """
 
 from __future__ import annotations
@@ -62,15 +65,23 @@ def close_on(leaf: Leaf, arm: str, name: str) -> None:
 
 
 class ResolverLeaf(Leaf):
-    """A leaf that decides in one tick (fills in what a description leaves open): subclasses
-    implement :meth:`resolve`, which writes its outputs or raises NodeFailure."""
+    """A leaf that decides (fills in what a description leaves open): subclasses implement
+    :meth:`resolve`, which writes its outputs or raises NodeFailure. It thinks over ticks
+    (cutpour.planning.thinking): RUNNING while it does, then SUCCESS or FAILURE."""
 
     def resolve(self) -> None:
         raise NotImplementedError
 
+    def initialise(self) -> None:
+        self.think(self.resolve)
+
     def update(self) -> Status:
+        thinking = self.thought()
+        if thinking is None:
+            self.feedback_message = "thinking"
+            return Status.RUNNING
         try:
-            self.resolve()
+            thinking.outcome()
         except (NodeFailure, MissingInput) as failure:
             self.feedback_message = str(failure)
             return Status.FAILURE
@@ -102,6 +113,7 @@ class MotionLeaf(ArmSegments):
             self.queue = []
             self.failure = str(failure)
         self.running: Segment | None = None
+        self.planning: Segment | None = None  # the segment its planner thinks about
 
     def update(self) -> Status:
         if self.failure:
@@ -124,17 +136,26 @@ class MotionLeaf(ArmSegments):
             self.commanded = None
             if not self._finish(done):
                 return Status.FAILURE
-        while self.queue:
-            segment = self.queue.pop(0)
+        while True:
+            if self.planning is None:
+                if not self.queue:
+                    break
+                segment = self.planning = self.queue.pop(0)
+                # planned from where the arm is as it begins to think: it stands still meanwhile
+                self.think(lambda segment=segment, positions=world.joint_positions(): self._planned(segment, positions))
+            thinking = self.thought()
+            if thinking is None:
+                self.feedback_message = f"thinking: {self.planning.what}"
+                return Status.RUNNING
+            segment, self.planning = self.planning, None
             try:
-                trajectory = segment.plan(world.joint_positions())
-                if trajectory is not None and trajectory.duration > 0:
-                    self._verify(segment, trajectory)
-                    trajectory = self.gently(trajectory)
+                trajectory, guard = thinking.outcome()
             except NodeFailure as failure:
                 self.feedback_message = self.failure = str(failure)
                 return Status.FAILURE
             if trajectory is not None and trajectory.duration > 0:
+                # the motion under way, by whose rules each tick's clearance is measured (cutpour.running.clearance)
+                self.context.motion = MotionUnderWay(guard, self.name)
                 world.execute(self.motion_key, trajectory)
                 self.commanded = _Command(trajectory, world.time)
                 self.running = segment
@@ -145,9 +166,18 @@ class MotionLeaf(ArmSegments):
         self.feedback_message = self.done
         return Status.SUCCESS
 
-    def _verify(self, segment: Segment, trajectory: JointTrajectory) -> None:
+    def _planned(self, segment: Segment, positions: np.ndarray) -> tuple[JointTrajectory | None, Guard | None]:
+        """The segment's trajectory from ``positions``, checked and timed, and the rules it was
+        checked by (None, None: nothing to move); NodeFailure when it cannot be planned."""
+        trajectory = segment.plan(positions)
+        if trajectory is None or trajectory.duration <= 0:
+            return trajectory, None
+        guard = self._verify(segment, trajectory)
+        return self.gently(trajectory), guard
+
+    def _verify(self, segment: Segment, trajectory: JointTrajectory) -> Guard:
         """Check a trajectory for collisions before it runs (unless its plan did already):
-        NodeFailure naming the bodies and the depth; the leaf's least clearance kept."""
+        NodeFailure naming the bodies and the depth; else the rules it was checked by."""
         tips = self.tipping(trajectory.positions)
         if tips is not None:
             raise NodeFailure(f"{segment.what}: {tips}")
@@ -162,8 +192,7 @@ class MotionLeaf(ArmSegments):
             check = guard.check(trajectory.positions)
             if check.collision is not None:
                 raise NodeFailure(f"{segment.what}: {check.collision.describe()}")
-        # the motion under way, by whose rules each tick's clearance is measured (cutpour.running.clearance)
-        self.context.motion = MotionUnderWay(guard, self.name)
+        return guard
 
     def _went(self, what: str, way: str) -> None:
         """Keep, for the trace, which way the arm planner found for the motion ``what``."""

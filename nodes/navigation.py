@@ -55,6 +55,7 @@ class MoveBase(Leaf):
     way; stopped where it is when interrupted."""
 
     NODE_TYPE = "move_base"
+    MOVES = True
     PARAMS = (Param("pose", "stand", doc="where to stand: {xy: [x, y], yaw_deg: a} (world), usually \"{stand}\""),)
 
     def initialise(self) -> None:
@@ -63,26 +64,40 @@ class MoveBase(Leaf):
         self.driving = False
         try:
             self.goal = _pose_of(self.value("pose"))
-            world = self.world
-            start = here_pose(world)
-            if norm(self.goal[:2] - start[:2]) < ARRIVED_M and abs(wrap_angle(self.goal[2] - start[2])) < ARRIVED_RAD:
-                return  # already there
-            scene, poses = planning_scene(self.state)
-            kitchen = self.context.kitchen
-            floor = None
-            if kitchen is not None and kitchen.floor is not None:
-                floor = (*kitchen.floor.x, *kitchen.floor.y)
-            waypoints = plan_base_path(scene, world.joint_positions(), start, self.goal, floor,
-                                       allowance(self.state, poses))
-            world.drive(self.name, base_path(waypoints))
-            self.driving = True
-        except (MissingInput, MotionError) as problem:
-            self.failure = str(getattr(problem, "reason", problem))
+        except MissingInput as problem:
+            self.failure = str(problem)
+            return
+        start = here_pose(self.world)
+        if norm(self.goal[:2] - start[:2]) < ARRIVED_M and abs(wrap_angle(self.goal[2] - start[2])) < ARRIVED_RAD:
+            return  # already there
+        self.think(lambda: self._way(start))
+
+    def _way(self, start: np.ndarray) -> list[np.ndarray]:
+        """The waypoints of a way from ``start`` to the goal (MotionError: none)."""
+        scene, poses = planning_scene(self.state)
+        kitchen = self.context.kitchen
+        floor = None
+        if kitchen is not None and kitchen.floor is not None:
+            floor = (*kitchen.floor.x, *kitchen.floor.y)
+        return plan_base_path(scene, self.world.joint_positions(), start, self.goal, floor,
+                              allowance(self.state, poses))
 
     def update(self) -> Status:
         if self.failure:
             self.feedback_message = self.failure
             return Status.FAILURE
+        if self.thinking():
+            thinking = self.thought()
+            if thinking is None:
+                self.feedback_message = "thinking: a way there"
+                return Status.RUNNING
+            try:
+                waypoints = thinking.outcome()
+            except MotionError as problem:
+                self.feedback_message = self.failure = str(getattr(problem, "reason", problem))
+                return Status.FAILURE
+            self.world.drive(self.name, base_path(waypoints))
+            self.driving = True
         if self.driving and self.world.moving(self.name):
             self.feedback_message = "driving"
             return Status.RUNNING

@@ -64,6 +64,7 @@ class PourByFeel(MotionLeaf):
     ``_most_deg``, ``_began_at``) and how far it is tipped (:meth:`tipped_deg`)."""
 
     TIPS_CONTENTS = True
+    THINKS_WITHIN_A_TICK = True  # its decisions are made in the tick its segment ends, as its feel requires
     # set as it starts (segments): none of them before it first has
     _feel: PourFeel | None = None
     _scale: WristScale | None = None

@@ -234,6 +234,7 @@ class TiltBack(MotionLeaf):
 
     NODE_TYPE = "tilt_back"
     TIPS_CONTENTS = True
+    THINKS_WITHIN_A_TICK = True  # it begins tipped: beads flow until it is upright
     PARAMS = (ARM, POUR)
 
     def segments(self) -> list[Segment]:

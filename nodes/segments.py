@@ -70,6 +70,7 @@ class ArmSegments(Leaf):
 
     #: Whether this leaf's motions may tip a held container with contents (a pour's tilt).
     TIPS_CONTENTS: bool = False
+    MOVES = True
 
     def contacts(self) -> Contacts | None:
         """Contacts every segment of this leaf may make (a blade in its food): none by default."""

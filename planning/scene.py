@@ -228,6 +228,9 @@ class Guard:
                  kept: KeptAnswers | None = None):
         self.scene, self.allowed, self.moving = scene, allowed, moving
         self.kept = kept if kept is not None else KeptAnswers(CLEAR_WAYS_KEPT)  # the run's, from its state
+        # the scene as this motion was planned in: a planner that thinks on afterwards moves the
+        # shared scene about (its what-ifs), and a motion is measured by what it was planned in
+        self.planned_in = scene.snapshot()
 
     def _question(self, robot: Any) -> tuple:
         """What an answer kept off obstacles depends on besides what was asked: the model, the

@@ -274,6 +274,31 @@ class Snapshot:
     held: Mapping[str, str] = field(default_factory=dict)
     openings: Mapping[str, float] = field(default_factory=dict)
     beads: Mapping[str, int] = field(default_factory=dict)
+    time: float = 0.0  # when it was sensed (s, the robot's clock)
+    #: more looks at each object, taken at the same moment, that ``detect`` hands out in turn
+    #: (a plan that averages a few detections averages these: cutpour.planning.reach.looked_at)
+    looks: Mapping[str, list[pin.SE3]] = field(default_factory=dict)
+    _looked: dict[str, int] = field(default_factory=dict)
+
+    @classmethod
+    def sensed(cls, world: Any) -> "Snapshot":
+        """What ``world`` (a ``RobotInterface``) senses now, written down: one look at each
+        object it sees, at each gripper, into each container. A planner that thinks over ticks
+        plans from it (cutpour.planning.thinking), not from a world that moves on meanwhile."""
+        from cutpour.planning.reach import LOOKS
+
+        objects, looks = {}, {}
+        for name in world.visible():
+            seen = world.perceive(name)
+            looks[name] = [world.detect(name) for _ in range(LOOKS)]
+            objects[name] = SeenObject(seen, looks[name][0])
+        arms = ("left", "right")
+        return cls(world.base.copy(), world.joint_positions(), objects,
+                   {arm: world.holding(arm) for arm in arms if world.holding(arm) is not None},
+                   {arm: world.gripper_opening(arm) for arm in arms},
+                   {name: world.beads_seen(name) for name, thing in objects.items()
+                    if thing.seen.knowledge.shape.container is not None},
+                   world.time, looks)
 
     def joint_positions(self) -> np.ndarray:
         return np.array(self.joints, dtype=float)
@@ -286,6 +311,11 @@ class Snapshot:
         return None if thing is None else thing.seen
 
     def detect(self, name: str) -> pin.SE3:
+        looks = self.looks.get(name)
+        if looks:
+            k = self._looked.get(name, 0)
+            self._looked[name] = k + 1
+            return looks[k % len(looks)].copy()
         return self.objects[name].pose.copy()
 
     def holding(self, arm: str) -> str | None:

@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from cutpour.geometry import is_slice_of
-from cutpour.kinematics.collision import TOUCH
+from cutpour.kinematics.collision import TOUCH, CollisionScene
 
 __all__ = ["ClearanceMonitor", "Measured"]
 
@@ -50,6 +50,8 @@ class ClearanceMonitor:
     def __init__(self, context: Any, world: Any, range_m: float):
         self.context, self.world, self.range_m = context, world, range_m
         self._every_body = np.ones(context.robot.nv, dtype=bool)  # not only those the motion moves
+        # its own scene: the planners' is theirs to move about while they think
+        self._scene: CollisionScene | None = None
         self.now: Measured = NOTHING_YET
         self._motion: Any = None  # the guard of the motion under way, and the contacts it began in
         self._began_in: dict[tuple[str, str], float] = {}
@@ -62,11 +64,15 @@ class ClearanceMonitor:
             self.now = NOTHING_YET
             return self.now
         guard, node = motion.guard, motion.node
-        scene, positions = guard.scene, self.world.positions
+        scene, positions = self._scene, self.world.positions
+        if guard is not self._motion:  # a new motion: measured in the scene it was planned in
+            if scene is None:
+                scene = self._scene = CollisionScene(self.context.robot)
+            scene.load(guard.planned_in)
         pieces = {(held.name, other.name): TOUCH for held in scene.held.values() for other in scene.obstacles
                   if is_slice_of(other.name, held.name)}
         allowed = guard.allowed.merged(pieces) if pieces else guard.allowed
-        if guard is not self._motion:  # a new motion: the contacts it begins in are the world's doing
+        if guard is not self._motion:  # the contacts it begins in are the world's doing
             self._motion = guard
             self._began_in = scene.contacts_in(positions, allowed, self._every_body)
         if self._began_in:

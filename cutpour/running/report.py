@@ -13,7 +13,7 @@ from typing import Any
 from cutpour.files.scenario import Expect
 from cutpour.plans import Amount
 
-__all__ = ["Report", "TraceFile", "TreeShape", "check_expect", "clearance_report", "count_retries", "failures_from_trace", "summary_table", "with_asked", "without_wall_times", "RECOVERERS",
+__all__ = ["Report", "TraceFile", "TreeShape", "check_expect", "clearance_report", "count_retries", "failures_from_trace", "summary_table", "thinking_report", "with_asked", "without_wall_times", "RECOVERERS",
            "ABSORBERS"]
 
 #: What takes a failure up and goes on (another try, another branch), and what turns it into
@@ -59,6 +59,7 @@ class Report:
     error: dict | None = None  # status error: the node (or None: the world), the exception and its message
     clearance: dict | None = None  # the least clearance of the run and of each motion leaf (clearance_report)
     stopped_by: str | None = None  # status interrupted: the signal that stopped the run (SIGINT, SIGTERM)
+    thinking: dict | None = None  # what the leaves' planning cost, in all and by leaf (thinking_report)
 
     def to_json(self) -> dict:
         return {
@@ -67,6 +68,7 @@ class Report:
             "ticks": self.ticks, "retries": self.retries, "expect": self.expect, "outcome": self.outcome,
             "failures": self.failures, "faults": self.faults,
             **({"clearance": self.clearance} if self.clearance is not None else {}),
+            **({"thinking": self.thinking} if self.thinking is not None else {}),
             **({"error": self.error} if self.error is not None else {}),
             **({"stopped_by": self.stopped_by} if self.stopped_by is not None else {}),
             "versions": dependency_versions(),
@@ -81,6 +83,19 @@ class Report:
         with (folder / "trace.jsonl").open("w") as out:
             for event in trace:
                 out.write(json.dumps(event) + "\n")
+
+
+def thinking_report(thought: dict, tick_s: float) -> dict:
+    """The run's thinking (cutpour.planning.thinking), in all and by leaf (its path): steps
+    taken, the most in one tick, ticks a leaf waited for its planner (RUNNING while it
+    thought, ``tick_s`` each: ``waited_s`` in all), and wall time."""
+    by_node = {node: {"steps": cost.steps, "most_in_a_tick": cost.most_in_a_tick, "ticks_waited": cost.ticks_waited,
+                      "wall_s": round(cost.wall_s, 4)} for node, cost in thought.items()}
+    waited = sum(n["ticks_waited"] for n in by_node.values())
+    return {"steps": sum(n["steps"] for n in by_node.values()), "ticks_waited": waited,
+            "waited_s": round(waited * tick_s, 3),
+            "wall_s": round(sum(cost.wall_s for cost in thought.values()), 4),
+            "by_node": by_node}
 
 
 def without_wall_times(value: Any) -> Any:
@@ -296,6 +311,10 @@ def summary_table(report: Report) -> str:
         mm = [s["thickness_m"] * 1000 for s in slices]
         lines.append(f"  slices: {len(slices)}, {min(mm):.1f} to {max(mm):.1f} mm "
                      f"(mean {sum(mm) / len(mm):.1f} mm)")
+    thinking = report.thinking or {}
+    if thinking.get("steps"):
+        lines.append(f"  thinking: {thinking['steps']} steps; {thinking['waited_s']:.1f} s ({thinking['ticks_waited']} "
+                     "ticks) spent waiting for a plan")
     for failure in report.failures:
         by = (f"recovered by {failure['recovered_by']}" if failure["recovered_by"]
               else f"absorbed by {failure['absorbed_by']}" if failure.get("absorbed_by") else "not recovered")

@@ -69,6 +69,9 @@ class TraceRecorder(py_trees.visitors.VisitorBase):
         data = getattr(behaviour, "trace_data", None)
         if data and behaviour.status in (Status.SUCCESS, Status.FAILURE):
             event["data"] = dict(data)  # what a leaf found or was asked, for the report (a pour's asked amount)
+        thought = getattr(behaviour, "thought_spans", None)
+        if thought and (message is not None or behaviour.status in (Status.SUCCESS, Status.FAILURE)):
+            event["thought"] = [list(span) for span in thought]  # when it thought: [began s, ended s, steps]
         self.trace.append(event)
 
 

@@ -20,7 +20,7 @@ from cutpour.running.clearance import ClearanceMonitor
 from cutpour.context import RunContext
 from cutpour.errors import CutpourError, InputError
 from cutpour.running.interrupts import Interrupted, StopRequests
-from cutpour.running.report import Report, TraceFile, TreeShape, check_expect, clearance_report, count_retries, failures_from_trace, with_asked
+from cutpour.running.report import Report, TraceFile, TreeShape, check_expect, clearance_report, count_retries, failures_from_trace, thinking_report, with_asked
 from cutpour.running.runner import tick_tree
 from cutpour.files.scenario import LoadedScenario, load_scenario
 
@@ -248,7 +248,7 @@ class _Session:
         return Report(scenario.name, status, self.seed, sim_time_s, time.perf_counter() - started, ticks,
                       retries, expect, outcome, failures, self.injector.struck + self.injector.not_struck(),
                       clearance=clearance_report(self.clearance.least, self.clearance.range_m),
-                      stopped_by=stopped_by)
+                      stopped_by=stopped_by, thinking=thinking_report(self.context.thought, TICK_SECONDS))
 
     def interrupted(self, started: float, signum: int) -> Report:
         """The report of a run that ``signum`` stopped: status ``interrupted``, with the outcome

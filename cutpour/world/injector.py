@@ -49,6 +49,9 @@ class FaultHooks(Protocol):
 
     def has_object(self, name: str) -> bool: ...
 
+    def first_motion(self, key: str, since: float) -> float | None:
+        """When the first motion named ``key`` (a leaf's path) commanded since ``since`` began."""
+
 
 def missing_objects(faults: list) -> set[str]:
     """The objects a scenario lists that the ``missing`` faults leave out of the scene."""
@@ -60,6 +63,7 @@ class _Pending:
     fault: Any
     due: float | None = None  # simulated time it strikes; None: waiting for its node's start
     node: Any = None  # the leaf whose start set it off (``lasts: node``)
+    started: float = 0.0  # when that leaf started (s)
 
 
 @dataclass
@@ -87,17 +91,25 @@ class FaultInjector:
     # -- what the run tells it -------------------------------------------------------------
 
     def node_started(self, leaf: Any) -> None:
-        """A leaf starts (from INVALID or a finished state): count it by type."""
+        """A leaf starts (from INVALID or a finished state): count it by type. A fault at a
+        leaf that moves strikes ``after_s`` after its first motion begins (the robot may think
+        first, standing still); at one that does not, ``after_s`` after it starts."""
         kind = getattr(leaf, "NODE_TYPE", "")
         self._starts[kind] += 1
         for pending in self._pending:
             at = pending.fault.at
-            if pending.due is None and at.node == kind and self._starts[kind] == at.start:
-                pending.due = self.world.time + at.after_s
-                pending.node = leaf
+            if pending.due is None and pending.node is None and at.node == kind and self._starts[kind] == at.start:
+                pending.node, pending.started = leaf, self.world.time
+                if not getattr(leaf, "MOVES", False):
+                    pending.due = self.world.time + at.after_s
 
     def tick(self) -> None:
         """Strike what is due; let a node-long lock go when its node has finished."""
+        for pending in self._pending:
+            if pending.due is None and pending.node is not None:
+                began = self.world.first_motion(pending.node.name, pending.started)
+                if began is not None:
+                    pending.due = began + pending.fault.at.after_s
         for pending in list(self._pending):
             if pending.due is not None and self.world.time + 1e-9 >= pending.due and self._strike(pending):
                 self._pending.remove(pending)

@@ -123,6 +123,7 @@ class World:
     time: float = 0.0
     positions: np.ndarray = field(default_factory=lambda: np.zeros(0))
     motions: dict[str, _Motion] = field(default_factory=dict)
+    motions_begun: list[tuple[float, str]] = field(default_factory=list)  # (s, key) each motion commanded
     drive_motion: tuple[str, Any, float] | None = None  # the base's: (key, BasePath, started)
     contents: dict[str, list[int]] = field(default_factory=dict)  # container -> its particles' bodies
     transfers: list[BeadTransfer] = field(default_factory=list)  # the world's record of beads moving
@@ -318,6 +319,7 @@ class World:
         """Start following ``trajectory`` (its moving joints) from now; ``key`` names the motion."""
         moving = np.flatnonzero(np.any(np.abs(trajectory.positions - trajectory.positions[0]) > 1e-12, axis=0))
         self.motions[key] = _Motion(trajectory, moving, self.time)
+        self.motions_begun.append((self.time, key))
 
     def stop(self, key: str) -> None:
         self.motions.pop(key, None)
@@ -327,6 +329,18 @@ class World:
     def drive(self, key: str, path: Any) -> None:
         """Start driving the base along ``path`` (a BasePath of x, y, yaw) from now."""
         self.drive_motion = (key, path, self.time)
+        self.motions_begun.append((self.time, key))
+
+    def first_motion(self, key: str, since: float) -> float | None:
+        """When the first motion named ``key`` commanded at or after ``since`` (s) began; None:
+        none yet."""
+        first = None
+        for began, named in reversed(self.motions_begun):  # the latest last: only those since
+            if began < since - 1e-9:
+                break
+            if named == key:
+                first = began
+        return first
 
     def attach(self, arm: str, name: str) -> None:
         gripper = self.frame_pose(PR2_GRIPPER_FRAMES[arm])
