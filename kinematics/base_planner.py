@@ -63,6 +63,7 @@ def footprint_parts(scene: CollisionScene, positions: np.ndarray, below: float =
     pin.forwardKinematics(robot.model, data, robot.to_q(positions))
     groups: dict[str, list[np.ndarray]] = {}
     for body in [*scene.links, *scene.held.values()]:
+        planning_step()  # a body seen from above (about 0.2 ms)
         pose = data.oMi[body.joint] * body.placement
         points = np.asarray(body.geometry.points()) if hasattr(body.geometry, "points") else _corners(body)
         placed = matmul(pose.rotation, points.T).T + pose.translation
@@ -141,6 +142,8 @@ class _FreeSpace:
                     for corners in boxes:
                         sums.append((corners[:, None, :] - turned[None, :, :]).reshape(-1, 2))
                         owners.append(np.full(len(sums[-1]), len(owners)))
+            for _ in range(max(1, len(sums) // _PIECES_PER_STEP)):  # a heading's space costs steps by its pieces
+                planning_step()
             blocked = None
             if sums:
                 # a line through a piece's points has their hull, and is built straight from the array
@@ -353,6 +356,9 @@ def _search(space: _FreeSpace, turn_free, start: np.ndarray, goal: np.ndarray) -
     return [p for k, p in enumerate(kept) if k == 0 or np.abs(p - kept[k - 1]).max() > 1e-9]
 
 
+#: How many convex pieces of a heading's free space cost a planning step to grow and join
+#: (about 0.05 ms each, measured on bread_island_far_side's drives: 73 pieces in 4 to 5 ms).
+_PIECES_PER_STEP = 5
 #: What a turn of 45 degrees on the spot costs in the search, as metres driven.
 TURN_COST_M = 0.1
 #: The most states the search visits before it gives up.

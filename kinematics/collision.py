@@ -218,6 +218,7 @@ class CollisionScene:
         geometry_robot, model = _geometry(PR2_FINGER_OPEN_RAD)
         self.links: list[_Body] = []
         for obj in model.geometryObjects:
+            planning_step()  # a link's hull made (a scene is built once a run)
             shape = obj.geometry
             if isinstance(shape, coal.BVHModelBase):
                 shape.buildConvexHull(True, "Qt")  # the true hull: GJK needs its neighbours to be right

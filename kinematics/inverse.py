@@ -68,6 +68,10 @@ class IKResult:
         )
 
 
+#: How many plain IK iterations (no distance constraints: about 0.03 ms each) make one
+#: planning step (cutpour.kinematics.steps).
+_PLAIN_ITERATIONS_PER_STEP = 8
+
 def solve_pose(
     robot: RobotModel,
     tasks: Sequence[FrameTask | PostureTask],
@@ -131,10 +135,10 @@ def solve_pose(
     qp_failed = False
     success = False
     iteration = 0
-    if avoid is None:
-        planning_step()  # a plain solve is one step; one kept off obstacles, one per iteration
     while True:
-        if avoid is not None:
+        # an iteration kept off obstacles is a step (its distance query is most of it); plain
+        # ones are a step every _PLAIN_ITERATIONS_PER_STEP
+        if avoid is not None or iteration % _PLAIN_ITERATIONS_PER_STEP == 0:
             planning_step()
         pin.computeJointJacobians(model, data, q)
         qp = build_qp(robot, positions, tasks, damping, 1.0, error_damping)

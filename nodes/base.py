@@ -207,8 +207,19 @@ class Leaf(py_trees.behaviour.Behaviour):
         self._thinking = None
         for key, value in thinking.writes:
             self.write(key, value)
+        for action in thinking.afterwards:
+            action()
         self._count(thinking)
         return thinking
+
+    def afterwards(self, action: Any) -> None:
+        """Do ``action`` (on the world) once the thinking under way is done, whatever its
+        answer: at once, when the leaf is not thinking. A planner cannot act while it thinks."""
+        thinking = self._thinking
+        if thinking is not None and thinking.in_planner():
+            thinking.afterwards.append(action)
+        else:
+            action()
 
     def _count(self, thinking: Thinking) -> None:
         """Keep what a thinking cost: for the report (by leaf) and for the trace (its span)."""

@@ -148,8 +148,11 @@ class PickUp(MotionLeaf):
             try:
                 return lift.plan(positions)
             except NodeFailure:
-                self.memory.grasps.pop(arm, None)
-                let_go_of(self, arm, name)
+                def let_go() -> None:
+                    self.memory.grasps.pop(arm, None)
+                    let_go_of(self, arm, name)
+
+                self.afterwards(let_go)
                 raise
 
         return dataclasses.replace(lift, plan=plan)

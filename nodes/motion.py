@@ -107,15 +107,29 @@ class MotionLeaf(ArmSegments):
         self._held = self._grasped()
         self.commanded: _Command | None = None
         self.trace_data: dict[str, Any] | None = None  # what the trace keeps of it: the ways its motions went
-        try:
-            self.queue = self.segments()
-        except (NodeFailure, MissingInput) as failure:
-            self.queue = []
-            self.failure = str(failure)
+        self.queue: list[Segment] | None = None  # its segments, once thought out
+        if self.THINKS_WITHIN_A_TICK:  # made now, from the world as it is (a tilt weighs its source from here)
+            try:
+                self.queue = self.segments()
+            except (NodeFailure, MissingInput) as failure:
+                self.queue = []
+                self.failure = str(failure)
+        else:
+            self.think(self.segments)  # making them may plan already (a grasp the arm reaches)
         self.running: Segment | None = None
         self.planning: Segment | None = None  # the segment its planner thinks about
 
     def update(self) -> Status:
+        if self.queue is None:
+            thinking = self.thought()
+            if thinking is None:
+                self.feedback_message = "thinking"
+                return Status.RUNNING
+            try:
+                self.queue = thinking.outcome()
+            except (NodeFailure, MissingInput) as failure:
+                self.queue = []
+                self.failure = str(failure)
         if self.failure:
             self.feedback_message = self.failure
             return Status.FAILURE

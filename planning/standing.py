@@ -27,6 +27,7 @@ from cutpour.plans import Stand
 from cutpour.kinematics.base_planner import standable
 from cutpour.files.scene_checks import PR2_BASE_HALF_M, surface_outline
 from cutpour.kinematics.reproducible import norm
+from cutpour.kinematics.steps import step as planning_step
 
 from .scene import planning_scene, surface_under
 from .state import here_pose
@@ -85,6 +86,7 @@ def stand_candidates(state: PlanningState, points: list[np.ndarray], side_to: tu
     free = standable(scene, state.joint_positions(), floor)
 
     def fits(x: float, y: float, yaw: float) -> bool:
+        planning_step()  # a candidate place checked
         square = affinity.rotate(box(x - PR2_BASE_HALF_M, y - PR2_BASE_HALF_M, x + PR2_BASE_HALF_M, y + PR2_BASE_HALF_M),
                                  yaw, use_radians=True)
         if room is not None and not square.within(room):

@@ -281,7 +281,7 @@ class Snapshot:
     _looked: dict[str, int] = field(default_factory=dict)
 
     @classmethod
-    def sensed(cls, world: Any) -> "Snapshot":
+    def sensed(cls, world: Any) -> "Sensed":
         """What ``world`` (a ``RobotInterface``) senses now, written down: one look at each
         object it sees, at each gripper, into each container. A planner that thinks over ticks
         plans from it (cutpour.planning.thinking), not from a world that moves on meanwhile."""
@@ -293,7 +293,7 @@ class Snapshot:
             looks[name] = [world.detect(name) for _ in range(LOOKS)]
             objects[name] = SeenObject(seen, looks[name][0])
         arms = ("left", "right")
-        return cls(world.base.copy(), world.joint_positions(), objects,
+        return Sensed(world.base.copy(), world.joint_positions(), objects,
                    {arm: world.holding(arm) for arm in arms if world.holding(arm) is not None},
                    {arm: world.gripper_opening(arm) for arm in arms},
                    {name: world.beads_seen(name) for name, thing in objects.items()
@@ -333,6 +333,16 @@ class Snapshot:
         """``arm``'s gripper opens: it holds nothing now. What it held stays where the
         snapshot has it (a test that moved the hand puts it where the hand let it go)."""
         self.held = {held_by: name for held_by, name in self.held.items() if held_by != arm}
+
+
+class Sensed(Snapshot):
+    """What the robot sensed as a planner began to think (:meth:`Snapshot.sensed`): read-only,
+    for a planner cannot act (what a leaf does on a plan's answer, it does once it has thought:
+    ``Leaf.afterwards``)."""
+
+    def release(self, arm: str) -> None:
+        raise RuntimeError(f"a planner cannot act: it opened the {arm} gripper while it thought "
+                           "(an action on a plan's answer belongs in Leaf.afterwards)")
 
 
 def scenario_state(scenario: Any, kitchen: "Kitchen", knowledge: Mapping[str, Any], robot: "RobotModel",

@@ -94,6 +94,7 @@ class Thinking:
         self._here = here  # thought out in the caller's thread, at once (its steps counted)
         self.senses = senses  # what the planner sees: the world as it was when this began
         self.writes: list[tuple[str, Any]] = []  # blackboard writes kept until it has thought
+        self.afterwards: list[Callable[[], None]] = []  # what the leaf does once it has thought
         self.cost = ThoughtSoFar()
         self.began_s = self.ended_s = began_s  # the simulated time it began, and last thought in
         self._go = threading.Semaphore(0)
@@ -155,8 +156,8 @@ class Thinking:
 
     def call_off(self) -> None:
         """Stop the planner at its next step and wait until it has unwound; its writes are
-        dropped. Nothing to do when it is done or never began."""
-        self.writes = []
+        dropped, and what it was to do after. Nothing to do when it is done or never began."""
+        self.writes, self.afterwards = [], []
         if self._done or self._thread is None:
             self._done = True
             return

@@ -59,6 +59,9 @@ def motions(name: str, count: int = 1) -> tuple[list[tuple[str, str]], object]:
     be, with no world to close on."""
     leaf, state = _leaf(name)
     leaf.initialise()
+    if leaf.queue is None:  # its segments made here at once, as a run makes them while it thinks
+        leaf.call_off_thinking()
+        leaf.queue = leaf.segments()
     assert not leaf.failure, leaf.failure
     went, positions = [], state.joint_positions()
     for segment in leaf.queue[:count]:

@@ -26,12 +26,13 @@ RULES = {
 PACKAGE = {"nodes": "cutpour.nodes", "planning": "cutpour.planning", "kinematics": "cutpour.kinematics", "cutpour": "cutpour"}
 
 
-def _imports(path: Path) -> list[tuple[int, str]]:
-    """(line, module) of every import in ``path``, relative ones made absolute."""
+def _imports(path: Path, source: str | None = None) -> list[tuple[int, str]]:
+    """(line, module) of every import in ``path`` (or in ``source``, as if it were there),
+    relative ones made absolute."""
     parts = path.relative_to(ROOT).with_suffix("").parts
     package = [*PACKAGE[parts[0]].split("."), *parts[1:-1]]
     found = []
-    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+    for node in ast.walk(ast.parse(path.read_text() if source is None else source, str(path))):
         if isinstance(node, ast.Import):
             found += [(node.lineno, alias.name) for alias in node.names]
         elif isinstance(node, ast.ImportFrom):
@@ -55,11 +56,8 @@ def test_a_layer_imports_nothing_it_may_not(where: str) -> None:
     assert found == []
 
 
-def test_the_rule_sees_relative_and_lazy_imports(tmp_path: Path) -> None:
+def test_the_rule_sees_relative_and_lazy_imports() -> None:
+    # read as if it were a module of nodes/, never written there (the other tests list nodes/)
     probe = ROOT / "nodes" / "_probe_layers.py"
-    probe.write_text("from ..world.scene import World\n\ndef f():\n    import pybullet\n")
-    try:
-        modules = [m for _, m in _imports(probe)]
-    finally:
-        probe.unlink()
+    modules = [m for _, m in _imports(probe, "from ..world.scene import World\n\ndef f():\n    import pybullet\n")]
     assert "cutpour.world.scene" in modules and "pybullet" in modules

@@ -105,6 +105,12 @@ def test_every_run_writes_its_page_from_its_own_files(name: str) -> None:
     assert "FAILURE" not in answers  # a condition's no chose a branch: it is no failure
     if name == "pour_island":  # its tree asks whether the source is already held: no
         assert "NO" in answers
+    # thinking apart from moving: each leaf's thinking inside its own spans, its steps the report's
+    thinking = {r["node"]: r["thinking"] for r in data["rows"] if r["thinking"]}
+    assert thinking and sum(t["steps"] for spans in thinking.values() for t in spans) == report.thinking["steps"]
+    for node, spans in thinking.items():
+        row = next(r for r in data["rows"] if r["node"] == node)
+        assert all(any(s["start"] - 1e-6 <= t["start"] <= s["end"] for s in row["spans"]) for t in spans)
     if name == "cut_slip":  # the slip is on the timeline where the trace says, recovered
         slips = [f for f in report.failures if f["type"] == "slice_down"]
         assert slips and slips[0]["recovered_by"] == "retry"

@@ -86,6 +86,15 @@ def test_a_wrong_scenario_exits_2_and_a_failed_expect_exits_1(tmp_path: Path, ca
     assert main([str(strict), "--no-expect", "--out", str(tmp_path / "s")]) == 0  # the task itself succeeded
 
 
+def _before_it_moves(report) -> None:
+    """The run ended while the robot only thought: no motion ever ran (the clearance is
+    measured over each), and its simulated time is the thinking's (the ticks it waited for its
+    planners)."""
+    assert not report.clearance["motions"], "the robot moved"  # measured over every motion that ran
+    assert report.thinking["steps"] > 0
+    assert report.sim_time_s == pytest.approx(report.thinking["waited_s"], abs=0.04)
+
+
 def test_a_cut_no_place_reaches_fails_before_the_robot_moves(tmp_path: Path) -> None:
     """The same for a food that cannot be picked up (a carrot, as tests/objects describes it):
     the cut fails before the robot moves, saying what is out of reach from where."""
@@ -96,7 +105,8 @@ def test_a_cut_no_place_reaches_fails_before_the_robot_moves(tmp_path: Path) -> 
                                "weisswurst: {type: carrot, on: island, at: [-1.13, 0.9]")
                       .replace("kitchen: kitchen", f"kitchen: kitchen\nobject_dirs: [{objects}]"))
     report, _, _ = run_scenario(str(centre), RunOptions(out=tmp_path / "out"))
-    assert report.status == "failure" and report.sim_time_s < 0.1, report.failures
+    assert report.status == "failure", report.failures
+    _before_it_moves(report)
     reasons = [f["reason"] for f in report.failures if f["node"] == "other_arm"]
     assert any("and from no place to stand along the worktop" in r for r in reasons), report.failures
     assert any(re.search(r"where it comes closest, \[-?\d+\.\d\d, -?\d+\.\d\d\], the weisswurst is 0\.\d\d m "
@@ -223,7 +233,8 @@ def test_a_knife_out_of_reach_from_everywhere_is_what_the_run_blames(tmp_path: P
                     "  knife: {type: big_knife, on: table, at: [-1.6, 0.9], yaw_deg: 0}\n"
                     "task: {tree: cut, with: {object: bread}}\n")
     report, _, _ = run_scenario(str(path), RunOptions(out=tmp_path / "out"))
-    assert report.status == "failure" and report.sim_time_s < 1.0  # found before the robot moved
+    assert report.status == "failure"
+    _before_it_moves(report)
     last = report.failures[-1]
     assert last["node"] == "where_to_put_the_food" and not last["recovered_by"]
     assert last["reason"].startswith("the knife is out of reach from every place to stand at its worktop")

@@ -62,7 +62,7 @@ root:
                     - retry:
                         attempts: 2
                         child:
-                          timeout:  # a slice takes about 1.5 s: one stuck for 20 s has failed
+                          timeout:  # a slice takes about 1.5 s and a few ticks of planning: one stuck for 20 s has failed
                             seconds: 20
                             child:
                               sequence:

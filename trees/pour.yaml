@@ -79,7 +79,7 @@ root:
       - retry:
           attempts: 3
           child:
-            timeout:  # about 8 s when all goes well
+            timeout:  # about 8 s when all goes well, the re-plan's thinking included (up to 10 s more when the torso rises)
               seconds: 40
               child:
                 sequence:

@@ -231,7 +231,7 @@ def register_control_nodes(registry: Registry) -> None:
     ), "Run the child until it has succeeded `times` times; a failure fails (py_trees Repeat).", ("child",)))
     add(NodeType("timeout", "decorator", _decorator(SimTimeout, duration="seconds"), (
         Param("seconds", "float", 10.0, "simulated time the child may run", unit="s", minimum=0.0, blackboard=False),
-    ), "Fail the child when it runs longer than `seconds` of simulated time.", ("child",)))
+    ), "Fail the child when it runs longer than `seconds` of simulated time, its thinking included.", ("child",)))
     add(NodeType("inverter", "decorator", _decorator(py_trees.decorators.Inverter), (),
                  "Success becomes failure and failure success (py_trees Inverter).", ("child",)))
     add(NodeType("force_success", "decorator", _decorator(py_trees.decorators.FailureIsSuccess), (),

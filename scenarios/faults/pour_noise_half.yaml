@@ -13,4 +13,4 @@ task: {tree: pour, with: {source: cup1, target: cup2, amount: 0.5}}
 faults:
   - {kind: noise, sigma_m: 0.003, sigma_deg: 1.0, force_n: 0.02}
 expect: {status: success, poured: {min: 0.45, max: 0.55}, amount: {within: 0.05, or_beads: 2}, spilled: {max: 0.02}}
-seed: 1
+seed: 2

@@ -82,6 +82,17 @@ def leaf_spans(trace: list[dict], leaf: str, end_s: float, condition: bool = Fal
     return spans
 
 
+def thought_spans(events: list[dict]) -> list[dict]:
+    """When a leaf thought (its events' ``thought``: [began s, ended s, steps]), each span
+    once, lasting at least the tick it thought in."""
+    spans: dict[tuple, dict] = {}
+    for event in events:
+        for began, ended, steps in event.get("thought", ()):
+            spans[(began, ended, steps)] = {"start": round(began, 4), "end": round(max(ended, began) + TICK_S, 4),
+                                            "steps": steps}
+    return list(spans.values())
+
+
 def _last_status(trace: list[dict]) -> dict[str, dict]:
     """Each node's last status that meant something (INVALID after an end keeps the end), with
     its message, and how often it failed and succeeded."""
@@ -160,7 +171,8 @@ def _run_data(folder: Path, video: Path | None) -> dict:
     for event in trace:
         events.setdefault(event["node"], []).append(event)
     rows = [{"node": leaf, "label": (shape[leaf]["label"] if shape else leaf.rsplit("/", 1)[-1]),
-             "spans": leaf_spans(events.get(leaf, []), leaf, end, bool(shape and shape[leaf].get("condition")))}
+             "spans": leaf_spans(events.get(leaf, []), leaf, end, bool(shape and shape[leaf].get("condition"))),
+             "thinking": thought_spans(events.get(leaf, []))}
             for leaf in _leaves(tree, trace)]
     series = None
     if (folder / "states.npz").is_file():

@@ -2,7 +2,7 @@
    drawn on every chart, sortable tables. */
 "use strict";
 
-const COLOURS = { SUCCESS: "#2e9d4f", FAILURE: "#d1382f", STOPPED: "#9a9a9a", RUNNING: "#e0a100",
+const COLOURS = { SUCCESS: "#2e9d4f", FAILURE: "#d1382f", STOPPED: "#9a9a9a", RUNNING: "#e0a100", THINKING: "#3b6fd4",
                   INVALID: "#c3c8ce", NO: "#7f9fc4" };
 const PALETTE = ["#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22"];
 

@@ -84,7 +84,7 @@ function timelineCard() {
   const rows = data.rows;
   const canvas = el("canvas", { id: "timeline" });
   const box = el("div", { class: "timeline-box", style: `height:${Math.max(120, 26 * rows.length + 70)}px` }, canvas);
-  const section = card("Timeline (simulated s): one row per leaf, coloured by how each run of it ended", [box], { id: "timeline-card" });
+  const section = card("Timeline (simulated s): one row per leaf, coloured by how each run of it ended; the thin bars inside, when it stood still thinking", [box], { id: "timeline-card" });
   const labels = rows.map((r) => r.label);
   const names = { SUCCESS: "success", FAILURE: "failure", STOPPED: "stopped", RUNNING: "running", NO: "a condition's no" };
   const datasets = ["SUCCESS", "FAILURE", "NO", "STOPPED", "RUNNING"].map((status) => ({
@@ -92,6 +92,12 @@ function timelineCard() {
     categoryPercentage: 1.0, minBarLength: 3,
     data: rows.flatMap((r, i) => r.spans.filter((s) => s.status === status).map((s) => ({ y: labels[i], x: [s.start, s.end], message: s.message }))),
   }));
+  // over each leaf's span, when it stood still thinking (its planner's steps), apart from moving
+  datasets.push({
+    type: "bar", label: "thinking", backgroundColor: COLOURS.THINKING, grouped: false, barPercentage: 0.35,
+    categoryPercentage: 1.0, minBarLength: 3,
+    data: rows.flatMap((r, i) => (r.thinking || []).map((s) => ({ y: labels[i], x: [s.start, s.end], message: `${s.steps} planning steps` }))),
+  });
   const failures = report.failures || [];
   const rowOf = (path) => rows.findIndex((r) => r.node === path);
   datasets.push({
