@@ -22,8 +22,9 @@ if TYPE_CHECKING:
     from cutpour.kinematics import RobotModel
     from cutpour.robot_interface import RobotInterface
 
-from cutpour.planning.state import HeldThing, Memory, PlanningCache, PlanningState, Snapshot
-from cutpour.planning.thinking import StepBudget, Thinking, ThoughtSoFar
+from cutpour.planning.state import HeldThing, Memory, PlanningCache, PlanningState
+
+from .thinking import LeafThinking
 
 __all__ = ["BadStatus", "Leaf", "MissingInput", "leaf_type", "Memory", "HeldThing"]
 
@@ -66,8 +67,8 @@ def _guarded(method: Callable[..., Any], name: str) -> Callable[..., Any]:
     return call
 
 
-class Leaf(py_trees.behaviour.Behaviour):
-    """Base class of the registered leaves."""
+class Leaf(LeafThinking, py_trees.behaviour.Behaviour):
+    """Base class of the registered leaves (their thinking over ticks: :class:`LeafThinking`)."""
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
@@ -91,16 +92,9 @@ class Leaf(py_trees.behaviour.Behaviour):
     #: A condition answers a question (is it held? equal?): its "no" that a fallback or a
     #: recovery takes is a choice of branch, not a failure in the report.
     CONDITION: ClassVar[bool] = False
-    #: Whether this leaf's thinking is done within the tick it begins in, however many steps
-    #: it takes, instead of over ticks: a tilt's decisions, which the wrist's feel makes while
-    #: a tipped source pours.
-    THINKS_WITHIN_A_TICK: ClassVar[bool] = False
     #: Whether the leaf moves the robot (commands motions named by its path): a fault timed
     #: from such a leaf's start counts from its first motion, not from its thinking.
     MOVES: ClassVar[bool] = False
-    _thinking: Thinking | None = None
-    #: When this run of the leaf thought, and how much: [began s, ended s, steps] each time
-    thought_spans: list[list] = []
 
     def __init__(self, name: str, params: dict[str, Any], namespace: str = ""):
         super().__init__(name=name)
@@ -143,10 +137,8 @@ class Leaf(py_trees.behaviour.Behaviour):
     def world(self) -> RobotInterface:
         """The world as the robot senses and acts on it; to the leaf's planner while it thinks,
         the world as it was sensed when the thinking began (no actuators)."""
-        thinking = self._thinking
-        if thinking is not None and thinking.in_planner():
-            return thinking.senses
-        return self.context.world
+        thinking = self.planner_thinking()
+        return thinking.senses if thinking is not None else self.context.world
 
     @property
     def robot(self) -> RobotModel:
@@ -167,87 +159,6 @@ class Leaf(py_trees.behaviour.Behaviour):
         if context.planning is None:
             context.planning = PlanningCache()
         return PlanningState(context.robot, self.world, self.memory, context.kitchen, context.planning)
-
-    # -- thinking over ticks (cutpour.planning.thinking) --------------------------------------
-
-    def think(self, work: Any) -> None:
-        """Begin thinking ``work()`` (a planner's question), from the world as it is sensed
-        now; :meth:`thought` advances it each tick."""
-        self.call_off_thinking()
-        context = self.context
-        world = context.world if context is not None else None
-        now = context.clock() if context is not None else 0.0
-        if self.THINKS_WITHIN_A_TICK:  # from the world itself: nothing moves on before it is done
-            self._thinking = Thinking(work, world, now, here=True)
-        else:
-            self._thinking = Thinking(work, Snapshot.sensed(world) if world is not None else None, now)
-        self._said_thinking = self.feedback_message
-
-    def thought(self) -> Thinking | None:
-        """Think on with the steps left in this tick: the thinking once it is done (its
-        blackboard writes written, its cost counted; ``.outcome()`` is its answer), else None
-        (the leaf is still thinking: RUNNING)."""
-        thinking, context = self._thinking, self.context
-        if context.steps is None:
-            context.steps = StepBudget(context.clock)
-        budget = context.steps
-        left = budget.left()
-        if self.THINKS_WITHIN_A_TICK:
-            left = None
-        elif left is not None and left <= 0:
-            thinking.wait(context.clock())  # the tick's steps are spent by another leaf: on the next one
-            return None
-        before = thinking.cost.steps
-        self.feedback_message = self._said_thinking  # what its planner says, while it runs
-        done = thinking.advance(left, context.clock())
-        self._said_thinking = self.feedback_message
-        budget.spend(thinking.cost.steps - before)
-        if not done:
-            return None
-        self._thinking = None
-        for key, value in thinking.writes:
-            self.write(key, value)
-        for action in thinking.afterwards:
-            action()
-        self._count(thinking)
-        return thinking
-
-    def afterwards(self, action: Any) -> None:
-        """Do ``action`` (on the world) once the thinking under way is done, whatever its
-        answer: at once, when the leaf is not thinking. A planner cannot act while it thinks."""
-        thinking = self._thinking
-        if thinking is not None and thinking.in_planner():
-            thinking.afterwards.append(action)
-        else:
-            action()
-
-    def _count(self, thinking: Thinking) -> None:
-        """Keep what a thinking cost: for the report (by leaf) and for the trace (its span)."""
-        if self.context is not None:
-            self.context.thought.setdefault(self.name, ThoughtSoFar()).add(thinking.cost)
-        self.thought_spans.append(thinking.span())
-
-    def thinking(self) -> bool:
-        """Whether the leaf has a thinking under way."""
-        return self._thinking is not None
-
-    def call_off_thinking(self) -> None:
-        """Stop a thinking under way (its planner unwinds at its next step), its writes dropped."""
-        thinking, self._thinking = self._thinking, None
-        if thinking is not None:
-            thinking.call_off()
-            self._count(thinking)
-
-    def stop(self, new_status: py_trees.common.Status = py_trees.common.Status.INVALID) -> None:
-        # halted while it thinks (a monitor failed the task, a timeout ran out): the planner
-        # is called off before the leaf's own terminate runs
-        if self._thinking is not None and not self._thinking.in_planner():
-            self.call_off_thinking()
-        super().stop(new_status)
-
-    def shutdown(self) -> None:
-        self.call_off_thinking()
-        super().shutdown()
 
     def output_path(self, key: str) -> str:
         return f"{self.namespace}/{key}"
@@ -277,8 +188,8 @@ class Leaf(py_trees.behaviour.Behaviour):
         problem = check_value(declared, value) if declared is not None else None
         if problem:
             raise TypeError(f"{self.NODE_TYPE} writes {key!r} as {declared.type}, not {value!r} ({problem})")
-        thinking = self._thinking
-        if thinking is not None and thinking.in_planner():
+        thinking = self.planner_thinking()
+        if thinking is not None:
             thinking.writes.append((key, value))  # written once it has thought
             return
         self.blackboard.set(self.output_path(key), value)
