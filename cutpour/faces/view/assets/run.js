@@ -94,7 +94,7 @@ function timelineCard() {
   }));
   // over each leaf's span, when it stood still thinking (its planner's steps), apart from moving
   datasets.push({
-    type: "bar", label: "thinking", backgroundColor: COLOURS.THINKING, grouped: false, barPercentage: 0.35,
+    type: "bar", label: "thinking", backgroundColor: COLOURS.THINKING, grouped: false, barPercentage: 0.35, order: -1,
     categoryPercentage: 1.0, minBarLength: 3,
     data: rows.flatMap((r, i) => (r.thinking || []).map((s) => ({ y: labels[i], x: [s.start, s.end], message: `${s.steps} planning steps` }))),
   });
