@@ -14,6 +14,24 @@ from cutpour.files.scenario import builtin_scenarios_dir
 from shared_runs import SCENARIOS, by_scenario, scenario_run
 
 @pytest.mark.parametrize("name", by_scenario(*(p.stem for p in SCENARIOS)))
+def test_no_leaf_thinks_more_than_a_tick_s_steps_in_a_tick(name: str) -> None:
+    """In every shipped run, each leaf that thinks over ticks took at most STEPS_PER_TICK
+    steps in a tick (a tilt's, within its tick, are not bounded); the report's steps are its
+    leaves' and the trace's."""
+    from cutpour.planning.thinking import STEPS_PER_TICK
+
+    report, trace, loaded, _ = scenario_run(name)
+    within_a_tick = {b.name for b in loaded.tree.root.iterate() if getattr(b, "THINKS_WITHIN_A_TICK", False)}
+    by_node = report.thinking["by_node"]
+    over = {node: cost["most_in_a_tick"] for node, cost in by_node.items()
+            if node not in within_a_tick and cost["most_in_a_tick"] > STEPS_PER_TICK}
+    assert not over
+    assert report.thinking["steps"] == sum(cost["steps"] for cost in by_node.values())
+    spans = {(e["node"], tuple(span)) for e in trace for span in e.get("thought", ())}
+    assert sum(steps for _, (_, _, steps) in spans) == report.thinking["steps"]
+
+
+@pytest.mark.parametrize("name", by_scenario(*(p.stem for p in SCENARIOS)))
 def test_scenario_meets_its_expect_block(name: str) -> None:
     report, trace, loaded, out = scenario_run(name)
     assert report.expect["passed"], report.expect
