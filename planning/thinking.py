@@ -21,6 +21,7 @@ written, so a thinking called off leaves nothing half-done.
 
 from __future__ import annotations
 
+import signal
 import threading
 import time
 from collections.abc import Callable
@@ -127,11 +128,13 @@ class Thinking:
             self._allowed = None
             self._run()
         elif self._thread is None:
-            self._thread = threading.Thread(target=self._run, name="cutpour-thinking", daemon=True)
+            self._thread = threading.Thread(target=self._planner, name="cutpour-thinking", daemon=True)
             self._thread.start()
         else:
             self._go.release()
         self._back.acquire()
+        if self._done and self._thread is not None:
+            self._thread.join()  # it has nothing left to do but end
         self.cost.wall_s += time.perf_counter() - started
         self.cost.ticks_waited += not self._done
         self.cost.most_in_a_tick = max(self.cost.most_in_a_tick, self.cost.steps - before)
@@ -179,6 +182,13 @@ class Thinking:
         self.cost.steps += 1
         if self._allowed is not None:
             self._allowed -= 1
+
+    def _planner(self) -> None:
+        # Ctrl-C and SIGTERM go to the tick's thread, which waits on the planner interruptibly
+        # and handles them (cutpour.running.interrupts); taken here, Python would leave them
+        # pending until the tick's thread next took the interpreter from another
+        signal.pthread_sigmask(signal.SIG_BLOCK, (signal.SIGINT, signal.SIGTERM))
+        self._run()
 
     def _run(self) -> None:
         try:
