@@ -66,6 +66,11 @@ class StopRequests:
         self._before: dict[int, object] = {}
 
     def __call__(self) -> bool:
+        if threading.current_thread() is threading.main_thread():
+            # a signal that another thread took (a planner's, a library's) is only marked
+            # pending, and Python runs its handler at a moment of its own; asking the signal
+            # mask runs the handlers of those pending now (CPython checks signals after it)
+            signal.pthread_sigmask(signal.SIG_BLOCK, ())
         return self.requested is not None
 
     def _handle(self, signum: int, frame: FrameType | None) -> None:

@@ -114,23 +114,25 @@ def tick_tree(
     ticks = 0
     status = Status.INVALID
     stopped = False
-    while True:
-        recorder.tick = ticks + 1
-        runner.tick()
-        ticks += 1
-        recorder.after_tick()
-        if on_tick is not None:
-            on_tick(runner)
-        status = tree.root.status
-        if status != Status.RUNNING:
-            break
-        if stop is not None and stop():
-            stopped = True
-            break
-        if context.clock() + tick_seconds > max_seconds + 1e-9:
-            break
-        context.clock.advance(tick_seconds)
-        if step is not None:
-            step(tick_seconds)
-    runner.shutdown()
+    try:
+        while True:
+            recorder.tick = ticks + 1
+            runner.tick()
+            ticks += 1
+            recorder.after_tick()
+            if on_tick is not None:
+                on_tick(runner)
+            status = tree.root.status
+            if status != Status.RUNNING:
+                break
+            if stop is not None and stop():
+                stopped = True
+                break
+            if context.clock() + tick_seconds > max_seconds + 1e-9:
+                break
+            context.clock.advance(tick_seconds)
+            if step is not None:
+                step(tick_seconds)
+    finally:
+        runner.shutdown()  # a planner still thinking (the run stopped, or a leaf raised) is called off
     return TickResult(status, ticks, context.clock(), trace, stopped)
