@@ -21,10 +21,17 @@ from cutpour.faces.cli import main
 EVENTS_BEFORE_THE_SIGNAL = 40
 
 
+def _default_signals() -> None:
+    # as a terminal starts it: a test run in the background of a shell ignores SIGINT, and a
+    # child would inherit that (and rightly leave it ignored, as a sweep's case process does)
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(out: Path) -> subprocess.Popen:
     # a fresh process with Python's own handlers (SIGINT raises KeyboardInterrupt), as a terminal's
     return subprocess.Popen([sys.executable, "-m", "cutpour.faces.cli", "bread_island", "--out", str(out), "--no-view"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+                            preexec_fn=_default_signals)
 
 
 def _events(out: Path) -> int:
