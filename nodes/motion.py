@@ -109,11 +109,7 @@ class MotionLeaf(ArmSegments):
         self.trace_data: dict[str, Any] | None = None  # what the trace keeps of it: the ways its motions went
         self.queue: list[Segment] | None = None  # its segments, once thought out
         if self.THINKS_WITHIN_A_TICK:  # made now, from the world as it is (a tilt weighs its source from here)
-            try:
-                self.queue = self.segments()
-            except (NodeFailure, MissingInput) as failure:
-                self.queue = []
-                self.failure = str(failure)
+            self._take_segments(self.segments)
         else:
             self.think(self.segments)  # making them may plan already (a grasp the arm reaches)
         self.running: Segment | None = None
@@ -125,11 +121,7 @@ class MotionLeaf(ArmSegments):
             if thinking is None:
                 self.feedback_message = "thinking"
                 return Status.RUNNING
-            try:
-                self.queue = thinking.outcome()
-            except (NodeFailure, MissingInput) as failure:
-                self.queue = []
-                self.failure = str(failure)
+            self._take_segments(thinking.outcome)
         if self.failure:
             self.feedback_message = self.failure
             return Status.FAILURE
@@ -179,6 +171,15 @@ class MotionLeaf(ArmSegments):
                 return Status.FAILURE
         self.feedback_message = self.done
         return Status.SUCCESS
+
+    def _take_segments(self, made: Any) -> None:
+        """The queue from ``made()`` (the segments, or their thinking's answer); none, and the
+        leaf's failure, when they cannot be made."""
+        try:
+            self.queue = made()
+        except (NodeFailure, MissingInput) as failure:
+            self.queue = []
+            self.failure = str(failure)
 
     def _planned(self, segment: Segment, positions: np.ndarray) -> tuple[JointTrajectory | None, Guard | None]:
         """The segment's trajectory from ``positions``, checked and timed, and the rules it was

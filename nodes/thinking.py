@@ -9,7 +9,7 @@ from typing import Any, ClassVar
 
 import py_trees
 
-from cutpour.planning.state import Snapshot
+from cutpour.planning.state import Sensed
 from cutpour.planning.thinking import StepBudget, Thinking, ThoughtSoFar
 
 __all__ = ["LeafThinking"]
@@ -39,10 +39,10 @@ class LeafThinking:
         context = self.context
         world = context.world if context is not None else None
         now = context.clock() if context is not None else 0.0
-        if self.THINKS_WITHIN_A_TICK:  # from the world itself: nothing moves on before it is done
-            self._thinking = Thinking(work, world, now, here=True)
+        if self.THINKS_WITHIN_A_TICK:  # in this thread, on the world itself: nothing moves on before it is done
+            self._thinking = Thinking(work, None, now, here=True)
         else:
-            self._thinking = Thinking(work, Snapshot.sensed(world) if world is not None else None, now)
+            self._thinking = Thinking(work, Sensed.of(world) if world is not None else None, now)
         self._said_thinking = self.feedback_message
 
     def thought(self) -> Thinking | None:
@@ -54,14 +54,12 @@ class LeafThinking:
             context.steps = StepBudget(context.clock)
         budget = context.steps
         left = budget.left()
-        if self.THINKS_WITHIN_A_TICK:
-            left = None
-        elif left is not None and left <= 0:
+        if left <= 0 and not self.THINKS_WITHIN_A_TICK:
             thinking.wait(context.clock())  # the tick's steps are spent by another leaf: on the next one
             return None
         before = thinking.cost.steps
         self.feedback_message = self._said_thinking  # what its planner says, while it runs
-        done = thinking.advance(left, context.clock())
+        done = thinking.advance(left, context.clock())  # one thought out at once takes what it takes
         self._said_thinking = self.feedback_message
         budget.spend(thinking.cost.steps - before)
         if not done:
@@ -87,7 +85,7 @@ class LeafThinking:
         """Keep what a thinking cost: for the report (by leaf) and for the trace (its span)."""
         if self.context is not None:
             self.context.thought.setdefault(self.name, ThoughtSoFar()).add(thinking.cost)
-        self.thought_spans.append(thinking.span())
+        self.thought_spans = [*self.thought_spans, thinking.span()]  # the class's empty list stays empty
 
     def thinking(self) -> bool:
         """Whether the leaf has a thinking under way."""

@@ -280,26 +280,6 @@ class Snapshot:
     looks: Mapping[str, list[pin.SE3]] = field(default_factory=dict)
     _looked: dict[str, int] = field(default_factory=dict)
 
-    @classmethod
-    def sensed(cls, world: Any) -> "Sensed":
-        """What ``world`` (a ``RobotInterface``) senses now, written down: one look at each
-        object it sees, at each gripper, into each container. A planner that thinks over ticks
-        plans from it (cutpour.planning.thinking), not from a world that moves on meanwhile."""
-        from cutpour.planning.reach import LOOKS
-
-        objects, looks = {}, {}
-        for name in world.visible():
-            seen = world.perceive(name)
-            looks[name] = [world.detect(name) for _ in range(LOOKS)]
-            objects[name] = SeenObject(seen, looks[name][0])
-        arms = ("left", "right")
-        return Sensed(world.base.copy(), world.joint_positions(), objects,
-                   {arm: world.holding(arm) for arm in arms if world.holding(arm) is not None},
-                   {arm: world.gripper_opening(arm) for arm in arms},
-                   {name: world.beads_seen(name) for name, thing in objects.items()
-                    if thing.seen.knowledge.shape.container is not None},
-                   world.time, looks)
-
     def joint_positions(self) -> np.ndarray:
         return np.array(self.joints, dtype=float)
 
@@ -336,9 +316,28 @@ class Snapshot:
 
 
 class Sensed(Snapshot):
-    """What the robot sensed as a planner began to think (:meth:`Snapshot.sensed`): read-only,
-    for a planner cannot act (what a leaf does on a plan's answer, it does once it has thought:
+    """What the robot sensed as a planner began to think (:meth:`of`): read-only, for a
+    planner cannot act (what a leaf does on a plan's answer, it does once it has thought:
     ``Leaf.afterwards``)."""
+
+    @classmethod
+    def of(cls, world: Any) -> "Sensed":
+        """What ``world`` (a ``RobotInterface``) senses now, written down: LOOKS looks at each
+        object it sees, one at each gripper, one into each container. A planner that thinks over
+        ticks plans from it (cutpour.planning.thinking), not from a world that moves on meanwhile."""
+        from cutpour.planning.reach import LOOKS
+
+        objects, looks = {}, {}
+        for name in world.visible():
+            looks[name] = [world.detect(name) for _ in range(LOOKS)]
+            objects[name] = SeenObject(world.perceive(name), looks[name][0])
+        held = {arm: world.holding(arm) for arm in ("left", "right")}
+        return cls(world.base.copy(), world.joint_positions(), objects,
+                   {arm: name for arm, name in held.items() if name is not None},
+                   {arm: world.gripper_opening(arm) for arm in held},
+                   {name: world.beads_seen(name) for name, thing in objects.items()
+                    if thing.seen.knowledge.shape.container is not None},
+                   world.time, looks)
 
     def release(self, arm: str) -> None:
         raise RuntimeError(f"a planner cannot act: it opened the {arm} gripper while it thought "

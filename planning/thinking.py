@@ -48,19 +48,18 @@ class CalledOff(BaseException):
 @dataclass
 class StepBudget:
     """The steps left in the tick now, shared by every leaf that thinks in it: ``clock`` tells
-    the tick (the run's simulated time), ``per_tick`` how many a tick holds (None: no bound, a
-    run that thinks within its ticks)."""
+    the tick (the run's simulated time), ``per_tick`` how many a tick holds."""
 
     clock: Callable[[], float]
-    per_tick: int | None = STEPS_PER_TICK
+    per_tick: int = STEPS_PER_TICK
     _tick: float | None = None
     _left: int = 0
 
-    def left(self) -> int | None:
+    def left(self) -> int:
         now = self.clock()
         if self._tick != now:
-            self._tick, self._left = now, self.per_tick if self.per_tick is not None else 0
-        return None if self.per_tick is None else self._left
+            self._tick, self._left = now, self.per_tick
+        return self._left
 
     def spend(self, steps: int) -> None:
         self.left()
@@ -106,10 +105,6 @@ class Thinking:
         self._called_off = False
         self._result: Any = None
         self._error: BaseException | None = None
-
-    @property
-    def done(self) -> bool:
-        return self._done
 
     def in_planner(self) -> bool:
         """Whether the caller is this thinking's planner (its thread)."""

@@ -65,15 +65,16 @@ class ClearanceMonitor:
             return self.now
         guard, node = motion.guard, motion.node
         scene, positions = self._scene, self.world.positions
-        if guard is not self._motion:  # a new motion: measured in the scene it was planned in
+        began = guard is not self._motion
+        if began:  # a new motion: measured in the scene it was planned in
             if scene is None:
                 scene = self._scene = CollisionScene(self.context.robot)
             scene.load(guard.planned_in)
+            self._motion = guard
         pieces = {(held.name, other.name): TOUCH for held in scene.held.values() for other in scene.obstacles
                   if is_slice_of(other.name, held.name)}
         allowed = guard.allowed.merged(pieces) if pieces else guard.allowed
-        if guard is not self._motion:  # the contacts it begins in are the world's doing
-            self._motion = guard
+        if began:  # the contacts it begins in are the world's doing
             self._began_in = scene.contacts_in(positions, allowed, self._every_body)
         if self._began_in:
             allowed = allowed.merged(self._began_in)
