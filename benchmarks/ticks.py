@@ -5,7 +5,12 @@ per shipped scenario; with each run's thinking (steps, and wall time per step). 
 keeps watching while it thinks has no tick much longer than the others. Measured, never
 asserted.
 
-    python benchmarks/ticks.py [--faults] [--json benchmarks/results/ticks.json] [NAME ...]
+A run is a function of its files and its seed, so its tick k does the same work in every
+repeat of it: each tick's time is its least over ``--repeat`` runs (as timeit takes the least
+of its repeats), which leaves out what the machine's other processes took from one of them.
+The repeats must tick alike, or the benchmark says so and stops.
+
+    python benchmarks/ticks.py [--faults] [--repeat 3] [--json benchmarks/results/ticks.json] [NAME ...]
 """
 
 from __future__ import annotations
@@ -40,17 +45,26 @@ class TickClock:
 
         py_trees.trees.BehaviourTree.tick = timed
 
-    def longest(self, ended: float) -> tuple[float, str, float]:
-        """The longest tick (s), its node, and the mean tick (s)."""
-        spans = [b - a for a, b in zip(self.starts, [*self.starts[1:], ended])]
-        k = max(range(len(spans)), key=spans.__getitem__)
-        return spans[k], self.tips[k], sum(spans) / len(spans)
+    def spans(self, ended: float) -> list[float]:
+        """Each tick's wall time (s), from its start to the next one's (the last: to ``ended``)."""
+        return [b - a for a, b in zip(self.starts, [*self.starts[1:], ended])]
+
+
+def least_spans(repeats: list[tuple[list[float], list[str]]]) -> list[float]:
+    """Each tick's least wall time over runs that ticked alike (ValueError: they did not)."""
+    first_tips = repeats[0][1]
+    for spans, tips in repeats[1:]:
+        if tips != first_tips:
+            raise ValueError(f"the repeats ticked differently ({len(tips)} ticks against {len(first_tips)}): "
+                             "a run is no longer a function of its files and seed")
+    return [min(times) for times in zip(*(spans for spans, _ in repeats))]
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("names", nargs="*", help="scenario names (default: every scenario in scenarios/)")
     parser.add_argument("--faults", action="store_true", help="the fault scenarios too")
+    parser.add_argument("--repeat", type=int, default=3, help="runs of each scenario; a tick's time is its least")
     parser.add_argument("--json", type=Path)
     args = parser.parse_args()
     from cutpour.running.scenario_run import RunOptions, run_scenario
@@ -62,11 +76,16 @@ def main() -> int:
     clock.install()
     rows = {}
     for name in names:
-        clock.starts, clock.tips = [], []
-        with tempfile.TemporaryDirectory() as out:
-            report, _, _ = run_scenario(name, RunOptions(out=Path(out)))
-            ended = time.perf_counter()
-        longest, node, mean = clock.longest(ended)
+        repeats = []
+        for _ in range(max(args.repeat, 1)):
+            clock.starts, clock.tips = [], []
+            with tempfile.TemporaryDirectory() as out:
+                report, _, _ = run_scenario(name, RunOptions(out=Path(out)))
+                ended = time.perf_counter()
+            repeats.append((clock.spans(ended), clock.tips))
+        spans = least_spans(repeats)
+        k = max(range(len(spans)), key=spans.__getitem__)
+        longest, node, mean = spans[k], clock.tips[k], sum(spans) / len(spans)
         thinking = getattr(report, "thinking", None) or {"steps": 0, "wall_s": 0.0}
         rows[name] = {"status": report.status, "expect_passed": report.expect["passed"], "ticks": report.ticks,
                       "sim_time_s": report.sim_time_s, "wall_s": round(report.wall_time_s, 2),

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import Any
@@ -33,7 +33,7 @@ from .steps import step as planning_step
 from .robot import (PR2_FINGER_JOINTS, PR2_FINGER_OPEN_RAD, PR2_GRIPPER_FRAMES, PR2_TASK_JOINTS, RobotModel,
                     pr2_urdf_path)
 
-__all__ = ["CollisionScene", "CollisionModel", "Shape", "Allowance", "Proximity", "PathCheck", "pr2_srdf_path",
+__all__ = ["CollisionScene", "CollisionModel", "Shape", "Allowance", "Proximity", "PathCheck", "pr2_srdf_path", "load_robot_geometry",
            "SAFETY_MARGIN_M", "CHECK_STEP_M", "INFLUENCE_M", "LEAVING_TOLERANCE_M", "TOUCH"]
 
 #: The least clearance a motion keeps to anything it may not touch (m): a replay with other
@@ -215,31 +215,10 @@ class CollisionScene:
         import coal  # shapes only: the queries ask pinned_coal
 
         self.robot = robot
-        geometry_robot, model = _geometry(PR2_FINGER_OPEN_RAD)
-        self.links: list[_Body] = []
-        for obj in model.geometryObjects:
-            planning_step()  # a link's hull made (a scene is built once a run)
-            shape = obj.geometry
-            if isinstance(shape, coal.BVHModelBase):
-                shape.buildConvexHull(True, "Qt")  # the true hull: GJK needs its neighbours to be right
-                shape = shape.convex
-                points = np.asarray(shape.points())
-            else:
-                points = _box_corners(np.asarray(getattr(shape, "halfSide", np.full(3, 0.05))))
-            link = obj.name.rsplit("_", 1)[0]
-            lo, hi = points.min(axis=0), points.max(axis=0)
-            center = (lo + hi) / 2
-            self.links.append(_Body(
-                link, obj.parentJoint, obj.placement, shape, center,
-                float(np.max(np.linalg.norm(points - center, axis=1))), (hi - lo) / 2,
-                arm={"l": "left", "r": "right"}.get(link[:1], "") if link[1:2] == "_" else "",
-                group=(f"{'left' if link[0] == 'l' else 'right'} gripper"
-                       if "_gripper_" in link and link[1:2] == "_" else "")))
-        self.self_pairs: list[tuple[int, int]] = []
-        if self_collisions:
-            model.addAllCollisionPairs()
-            pin.removeCollisionPairs(geometry_robot.model, model, str(pr2_srdf_path()))
-            self.self_pairs = [(p.first, p.second) for p in model.collisionPairs]
+        links, self_pairs = _robot_bodies()
+        # each scene its own bodies (set_fingers moves a finger's), sharing the hulls
+        self.links: list[_Body] = [replace(body) for body in links]
+        self.self_pairs: list[tuple[int, int]] = list(self_pairs) if self_collisions else []
         self.obstacles: list[_Body] = []
         self.held: dict[str, _Body] = {}  # by arm
         self._moved_by = self._supports()
@@ -710,16 +689,68 @@ class _RobotArrays:
     radii: np.ndarray
 
 
-@lru_cache(maxsize=64)
-def _geometry(finger_angle: float) -> tuple[RobotModel, Any]:
-    """The PR2's collision geometry with every finger at ``finger_angle`` (rad)."""
-    fingers = [name for names in PR2_FINGER_JOINTS.values() for name in names]
-    # a model for its geometry only (the fingers placed), never for planning
-    geometry_robot = RobotModel(pr2_urdf_path(), PR2_TASK_JOINTS, locked={name: finger_angle for name in fingers})
+def load_robot_geometry() -> None:
+    """Read the PR2's collision meshes and make their hulls now: a run does it with the
+    robot's model, before its first tick, as a robot has its own geometry in memory before it
+    plans (made by the first planner that builds a scene, they would be 60 ms without a step,
+    the longest a run thinks)."""
+    _robot_bodies()
+
+
+@lru_cache(maxsize=1)
+def _robot_bodies() -> tuple[tuple[_Body, ...], tuple[tuple[int, int], ...]]:
+    """The PR2's links as bodies with the fingers open (each mesh's convex hull made once a
+    process: a scene's own are copies of these, sharing the hulls) and the pairs of them that
+    may collide with each other (all but the SRDF's disabled ones)."""
+    import coal
+
+    reduced, model = _geometry(PR2_FINGER_OPEN_RAD)
+    links = []
+    for obj in model.geometryObjects:
+        shape = obj.geometry
+        if isinstance(shape, coal.BVHModelBase):
+            shape.buildConvexHull(True, "Qt")  # the true hull: GJK needs its neighbours to be right
+            shape = shape.convex
+            points = np.asarray(shape.points())
+        else:
+            points = _box_corners(np.asarray(getattr(shape, "halfSide", np.full(3, 0.05))))
+        link = obj.name.rsplit("_", 1)[0]
+        lo, hi = points.min(axis=0), points.max(axis=0)
+        center = (lo + hi) / 2
+        links.append(_Body(
+            link, obj.parentJoint, obj.placement.copy(), shape, center,
+            float(np.max(np.linalg.norm(points - center, axis=1))), (hi - lo) / 2,
+            arm={"l": "left", "r": "right"}.get(link[:1], "") if link[1:2] == "_" else "",
+            group=(f"{'left' if link[0] == 'l' else 'right'} gripper"
+                   if "_gripper_" in link and link[1:2] == "_" else "")))
+    model.addAllCollisionPairs()
+    pin.removeCollisionPairs(reduced, model, str(pr2_srdf_path()))
+    return tuple(links), tuple((p.first, p.second) for p in model.collisionPairs)
+
+
+@lru_cache(maxsize=1)
+def _unreduced_geometry() -> tuple[pin.Model, Any]:
+    """The PR2's every joint and its collision geometry, read from the URDF and its meshes once
+    a process (about 40 ms): each finger angle's geometry is reduced from it in well under a
+    millisecond, so a gripper closing on a new object costs a planner no atomic stall."""
+    full = pin.buildModelFromUrdf(str(pr2_urdf_path()))
     package_dir = str(pr2_urdf_path().parents[4])  # package://example-robot-data/... resolves below it
-    model = pin.buildGeomFromUrdf(geometry_robot.model, str(geometry_robot.urdf_path), pin.GeometryType.COLLISION,
-                                  package_dirs=[package_dir])
-    return geometry_robot, model
+    geometry = pin.buildGeomFromUrdf(full, str(pr2_urdf_path()), pin.GeometryType.COLLISION,
+                                     package_dirs=[package_dir])
+    return full, geometry
+
+
+@lru_cache(maxsize=64)
+def _geometry(finger_angle: float) -> tuple[pin.Model, Any]:
+    """The PR2's collision geometry with every finger at ``finger_angle`` (rad), on the model
+    reduced as :meth:`RobotModel.pr2` reduces it (the same joints, so the same indices)."""
+    full, geometry = _unreduced_geometry()
+    fingers = {name for names in PR2_FINGER_JOINTS.values() for name in names}
+    q_lock = pin.neutral(full)
+    for name in sorted(fingers):
+        q_lock[full.joints[full.getJointId(name)].idx_q] = finger_angle
+    to_lock = [i for i in range(1, full.njoints) if full.names[i] not in PR2_TASK_JOINTS]
+    return pin.buildReducedModel(full, geometry, to_lock, q_lock)
 
 
 @lru_cache(maxsize=64)

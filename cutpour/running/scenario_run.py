@@ -200,8 +200,9 @@ class _Session:
         # kinematic model of their own, which no fault can touch
         context = self.context = RunContext(world=SimulatedRobot(world), robot=RobotModel.pr2(),
                                             knowledge=loaded.knowledge, kitchen=loaded.kitchen, seed=seed)
-        from cutpour.kinematics.collision import INFLUENCE_M
+        from cutpour.kinematics.collision import INFLUENCE_M, load_robot_geometry
 
+        load_robot_geometry()
         monitor = self.clearance = ClearanceMonitor(context, world, INFLUENCE_M)
         self.states = StateRecorder(world, lambda: monitor.now) if options.trace else None
         context.on_start.append(injector.node_started)
