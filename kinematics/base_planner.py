@@ -300,6 +300,15 @@ def _search(space: _FreeSpace, turn_free, start: np.ndarray, goal: np.ndarray) -
         return np.array([k[0] * GRID_M, k[1] * GRID_M, start[2] + k[2] * turn])
 
     first = key(int(round(start[0] / GRID_M)), int(round(start[1] / GRID_M)), 0)
+    to_goal = _distances_to_goal(space, [start[2] + h * turn for h in range(_HEADINGS)], goal)
+
+    def rest(k: tuple[int, int, int]) -> float:
+        """What is left to drive from ``k`` at least: on the grid, around what blocks the base
+        at every heading (with no floor to bound that grid, the straight line)."""
+        if to_goal is None:
+            return float(norm(pose(k)[:2] - goal[:2]))
+        return to_goal.get((k[0], k[1]), math.inf)
+
     known: dict = {}
 
     def ok(k: tuple[int, int, int]) -> bool:
@@ -316,7 +325,7 @@ def _search(space: _FreeSpace, turn_free, start: np.ndarray, goal: np.ndarray) -
         planning_step()  # one state expanded: its ten neighbours' footprints checked
         at = pose(here)
         # the last leg: straight to the goal at this heading, then the turn to the goal's there
-        if norm(at[:2] - goal[:2]) < 3 * GRID_M and _line_free(space, at[:2], goal[:2], at[2]) \
+        if norm(at[:2] - goal[:2]) < END_CELLS * GRID_M and _line_free(space, at[:2], goal[:2], at[2]) \
                 and turn_free(goal, at[2], at[2] + wrap_angle(goal[2] - at[2])):
             found = here
             break
@@ -329,11 +338,13 @@ def _search(space: _FreeSpace, turn_free, start: np.ndarray, goal: np.ndarray) -
                 continue
             if not ok(step):
                 continue
+            left = rest(step)
+            if left == math.inf:  # no way to the goal from there, at any heading
+                continue
             if step[2] != here[2] and not turn_free(at, at[2], pose(step)[2]):
                 continue
             cost[step], came[step] = new, here
-            rest = float(norm(pose(step)[:2] - goal[:2]))
-            heapq.heappush(frontier, (new + rest, step))
+            heapq.heappush(frontier, (new + left, step))
     if found is None:
         return None
     chain = []
@@ -356,6 +367,64 @@ def _search(space: _FreeSpace, turn_free, start: np.ndarray, goal: np.ndarray) -
     return [p for k, p in enumerate(kept) if k == 0 or np.abs(p - kept[k - 1]).max() > 1e-9]
 
 
+def _distances_to_goal(space: _FreeSpace, headings: list[float], goal: np.ndarray) -> dict[tuple[int, int], float] | None:
+    """For each cell of the floor's grid from which the goal can be driven to, how far that is
+    at least (m): the shortest way over the grid's eight neighbours (the moves the search makes)
+    through cells where the base may stand at one of ``headings`` at least, from the cells the
+    search may end at (within END_CELLS of the goal: their straight distance to it). A lower
+    bound of what the search's way costs from there, so the search that steers by it finds a
+    way as short as the straight line's did, having tried only cells near that way; a cell
+    missing from it has no way to the goal, and the search does not go there. None with no floor
+    (the grid would have no end)."""
+    if space.floor is None:
+        return None
+    x_lo, x_hi, y_lo, y_hi = space.floor
+    xs = np.arange(math.ceil(x_lo / GRID_M), math.floor(x_hi / GRID_M) + 1)
+    ys = np.arange(math.ceil(y_lo / GRID_M), math.floor(y_hi / GRID_M) + 1)
+    cx, cy = np.meshgrid(xs, ys, indexing="ij")
+    px, py = cx.ravel() * GRID_M, cy.ravel() * GRID_M
+    free = np.zeros(px.shape, dtype=bool)
+    for yaw in headings:
+        for _ in range(max(1, len(px) // _CELLS_PER_STEP)):
+            planning_step()
+        blocked, bounds = space._at(yaw)
+        here = np.asarray(_on_floor(bounds, px, py), dtype=bool) & ~free
+        if blocked is not None and here.any():
+            here[here] = ~shapely.contains_xy(blocked, px[here], py[here])
+        free |= here
+    open_cells = set(zip(cx.ravel()[free].tolist(), cy.ravel()[free].tolist()))
+    gx, gy = goal[0] / GRID_M, goal[1] / GRID_M
+    distance: dict[tuple[int, int], float] = {}
+    frontier = []
+    for ix in range(math.floor(gx - END_CELLS), math.ceil(gx + END_CELLS) + 1):
+        for iy in range(math.floor(gy - END_CELLS), math.ceil(gy + END_CELLS) + 1):
+            d = math.hypot(ix - gx, iy - gy)
+            if d < END_CELLS:
+                frontier.append((d * GRID_M, (ix, iy)))
+    heapq.heapify(frontier)
+    moves = [(dx, dy, math.hypot(dx, dy) * GRID_M) for dx in (-1, 0, 1) for dy in (-1, 0, 1) if dx or dy]
+    settled = 0
+    while frontier:
+        d, cell = heapq.heappop(frontier)
+        if cell in distance:
+            continue
+        distance[cell] = d
+        settled += 1
+        if settled % _CELLS_PER_STEP_SETTLED == 0:
+            planning_step()
+        for dx, dy, length in moves:
+            other = (cell[0] + dx, cell[1] + dy)
+            if other in open_cells and other not in distance:
+                heapq.heappush(frontier, (d + length, other))
+    return distance
+
+
+#: The search ends within this many cells of the goal, where the straight line to it is free.
+END_CELLS = 3
+#: How many cells of the floor's grid tested at a heading cost a planning step (about 0.1 ms).
+_CELLS_PER_STEP = 500
+#: How many cells settled in the grid's shortest ways to the goal cost a planning step.
+_CELLS_PER_STEP_SETTLED = 40
 #: How many convex pieces of a heading's free space cost a planning step to grow and join
 #: (about 0.05 ms each, measured on bread_island_far_side's drives: 73 pieces in 4 to 5 ms).
 _PIECES_PER_STEP = 5

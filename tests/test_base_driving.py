@@ -187,3 +187,56 @@ def test_the_knife_is_carried_over_the_slices_before_the_base_drives_it_back() -
     assert len(base_path_to("knife_carried_back", params["pose"])) >= 2
 
 
+
+
+def _box(name: str, cx: float, cy: float, hx: float, hy: float, half_height: float = 0.45) -> tuple:
+    return name, Shape.box([hx, hy, half_height]), pin.SE3(np.eye(3), np.array([cx, cy, half_height]))
+
+
+def _planned(scene: CollisionScene, positions: np.ndarray, start: list, goal: list) -> tuple[np.ndarray | None, int, str]:
+    """The way plan_base_path finds on a 5 x 5 m floor, the planning steps it took, and why
+    not when it found none."""
+    from cutpour.kinematics.base_planner import plan_base_path
+    from cutpour.kinematics.steps import counting
+
+    steps = [0]
+
+    def meter() -> None:
+        steps[0] += 1
+
+    with counting(meter):
+        try:
+            return plan_base_path(scene, positions, start, goal, (-2.5, 2.5, -2.5, 2.5)), steps[0], ""
+        except MotionError as why:
+            return None, steps[0], str(why)
+
+
+def test_the_way_around_an_island_is_the_shortest_and_the_search_keeps_near_it(pr2) -> None:
+    """The base planner steers by the shortest ways on the floor's grid around what blocks the
+    base at every heading, not by the straight line to the goal, which led it into every cell
+    between the robot and the island first (5,247 steps here; 1,888 now, most of them the free
+    space at the headings it turns through). The way is as short as before: the grid's bound is
+    never more than the way."""
+    scene = CollisionScene(pr2)
+    scene.set_obstacles([_box("island", 0.0, 0.0, 0.6, 0.4)])
+    way, steps, why = _planned(scene, pr2.neutral(), [-1.5, 0.1, 0.0], [1.5, 0.0, 0.0])
+    assert way is not None, why
+    assert np.allclose(way[0], [-1.5, 0.1, 0.0]) and np.allclose(way[-1], [1.5, 0.0, 0.0])
+    length = sum(float(np.hypot(*(b[:2] - a[:2]))) for a, b in zip(way[:-1], way[1:]))
+    assert 3.0 < length < 3.7  # round the island's end, never through it: 3.667 m
+    free = standable(scene, pr2.neutral(), (-2.5, 2.5, -2.5, 2.5))
+    assert all(free(p) for p in way)
+    assert steps < 2500
+
+
+def test_a_goal_walled_off_is_known_to_have_no_way_before_the_search_wanders(pr2) -> None:
+    """A goal the base can stand at but not reach (walls all round it): no cell outside the
+    walls has a way to it on the grid, so the search stops where it starts (481 steps, the free
+    space at each heading made); steered by the straight line, it tried 44,000 states first."""
+    scene = CollisionScene(pr2)
+    walls = [_box("north", 1.5, 0.9, 0.95, 0.05), _box("south", 1.5, -0.9, 0.95, 0.05),
+             _box("east", 2.4, 0.0, 0.05, 0.9), _box("west", 0.6, 0.0, 0.05, 0.9)]
+    scene.set_obstacles([_box("island", -0.3, 0.0, 0.3, 0.4), *walls])
+    way, steps, why = _planned(scene, pr2.neutral(), [-1.5, 0.1, 0.0], [1.5, 0.0, 0.0])
+    assert way is None and why.startswith("no way on the floor for the base from [-1.50, 0.10] to [1.50, 0.00]")
+    assert steps < 1000
