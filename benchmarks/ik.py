@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""IK benchmark, TRAC-IK protocol: cutpour's IK against pink and PyBullet, same targets.
+"""IK benchmark, TRAC-IK protocol: cutpour's IK against TRAC-IK, pink and PyBullet, same targets.
 
 For each arm: N random joint configurations within the URDF limits (seeded), FK to the
 wrist frame (``r_wrist_roll_link`` / ``l_wrist_roll_link``) with the torso locked, then a
@@ -11,8 +11,10 @@ fraction of answers inside the URDF limits to 1e-6. Measured, never asserted.
     python benchmarks/ik.py --targets 10000 --json benchmarks/results/ik.json
     python benchmarks/ik.py --targets 2000 --backends daqp-box,daqp,proxqp,osqp
 
-pink needs the ``bench`` extra (``pip install -e '.[bench]'``); without it its column is
-skipped and said so.
+TRAC-IK (the ``pytracik`` wheel: TRAC-IK's C++ with KDL and NLopt, its "Speed" solve type)
+and pink need the ``bench`` extra (``pip install -e '.[bench]'``); without one, its column is
+skipped and said so. TRAC-IK gets the same chain (from the torso's link, locked where cutpour's
+model locks it, to the wrist), the same tolerance (its epsilon bounds each axis: TOL / sqrt(3)), the same 5 ms as its timeout.
 """
 
 from __future__ import annotations
@@ -112,6 +114,37 @@ class PinkSolver:
         return robot.to_positions(best[1], near=seed), iterations
 
 
+class TracIkSolver:
+    """TRAC-IK on the arm's chain from ``torso_lift_link`` to the wrist, the targets taken into
+    that link's frame (fixed: the torso is locked), its answer put back in cutpour's order."""
+
+    CHAIN_BASE = "torso_lift_link"
+
+    def __init__(self, robot: RobotModel, side: str):
+        from trac_ik import TracIK
+
+        from cutpour.kinematics.robot import pr2_urdf_path
+
+        self.robot = robot
+        # its epsilon bounds each axis of the error twist; the test here bounds the norm of the
+        # translation and of the rotation: per axis TOL / sqrt(3) is the same test
+        self.solver = TracIK(self.CHAIN_BASE, PR2_WRIST_FRAMES[side], str(pr2_urdf_path()), timeout=BUDGET_S,
+                             epsilon=TOL / math.sqrt(3), solver_type="Speed")
+        if self.solver.dof != len(robot.joint_names):
+            raise SystemExit(f"TRAC-IK's chain has {self.solver.dof} joints, cutpour's arm {len(robot.joint_names)}")
+        # its URDF parser takes a joint's safety controller's soft limits where there is one
+        # (0 to 0 for the PR2's in example-robot-data): the URDF's own limits, as cutpour's
+        lower, upper = self.solver.joint_limits
+        self.solver.joint_limits = (np.where(robot.continuous, lower, robot.lower).tolist(),
+                                    np.where(robot.continuous, upper, robot.upper).tolist())
+        self.to_chain = robot.frame_pose(robot.neutral(), self.CHAIN_BASE).inverse()
+
+    def __call__(self, target: pin.SE3, seed: np.ndarray, k: int):
+        local = self.to_chain * target
+        found = self.solver.ik(local.translation, local.rotation, np.asarray(seed, dtype=float))
+        return (seed.copy() if found is None else np.asarray(found, dtype=float)), 0
+
+
 class PyBulletSolver:
     """PyBullet's calculateInverseKinematics (damped least squares), called again from its
     own answer until converged or out of time. ``null_space=True`` hands it the joint limits
@@ -188,6 +221,7 @@ def main() -> int:
     parser.add_argument("--json", type=Path, help="write the results here")
     parser.add_argument("--backends", default="", help="extra cutpour QP backends to measure, comma-separated")
     parser.add_argument("--no-pink", action="store_true")
+    parser.add_argument("--no-tracik", action="store_true")
     parser.add_argument("--no-pybullet", action="store_true")
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
@@ -195,6 +229,13 @@ def main() -> int:
     from cutpour.kinematics import DEFAULT_SOLVER
 
     solvers = ["cutpour"] + [f"cutpour[{b}]" for b in args.backends.split(",") if b]
+    try:
+        import trac_ik  # noqa: F401
+
+        if not args.no_tracik:
+            solvers.append("trac-ik")
+    except ImportError:
+        print("TRAC-IK is not installed (pip install -e '.[bench]'): its column is skipped", file=sys.stderr)
     try:
         import pink  # noqa: F401
 
@@ -223,6 +264,8 @@ def main() -> int:
                 runners[s] = lambda t, sd, k, b=s[8:-1]: run_cutpour(robot, frame, t, sd, k, b)
             elif s == "pink":
                 runners[s] = PinkSolver(robot, frame)
+            elif s == "trac-ik":
+                runners[s] = TracIkSolver(robot, side)
             elif s.startswith("pybullet"):
                 runners[s] = PyBulletSolver(robot, side, null_space=s.endswith("[null-space]"))
         arm_records: dict[str, list] = {s: [] for s in solvers}
