@@ -91,20 +91,28 @@ def test_pool_and_ray_give_the_same_outcomes_case_by_case(small: Path, tmp_path:
     assert not (tmp_path / "ray" / "cases" / "00000" / "view.html").exists()
 
 
-def test_a_reused_process_gives_the_outcome_of_a_fresh_one(small: Path, tmp_path: Path) -> None:
-    """The physics carries nothing from one case to the next: a case run after another in the
-    same process (as on a Ray worker) equals the same case in a process of its own (the pool
-    forks one per case)."""
+def test_a_reused_process_gives_the_trace_of_a_fresh_one(small: Path, tmp_path: Path) -> None:
+    """Nothing carries from one case to the next: a case run after another in the same process
+    (as on a Ray worker, its caches warm) writes the same trace, byte for byte, as the same
+    case in a new process of its own and as the pool's process for it, forked from the sweep's
+    process with the robot's geometry and the modules already loaded."""
     from cutpour.files.sweep_file import load_sweep
     from cutpour.running.sweeping import _specs
 
     sweep, _, scenario_path, base, loaded = load_sweep(str(small))
-    specs = list(_specs(sweep, base, scenario_path, loaded.kitchen, tmp_path / "out", False, None))
+    specs = list(_specs(sweep, base, scenario_path, loaded.kitchen, tmp_path / "reused", True, None))
     in_this_process = [run_case(specs[0]), run_case(specs[1])]
-    _, folder = small_sweep()
-    fresh = [r for r in _records(folder) if r["id"] == specs[1]["id"]]
-    assert _same([in_this_process[1]]) == _same(fresh)
-    assert not (tmp_path / "out" / "cases" / "00001" / "trace.jsonl").exists()  # kept only with --keep
+    fresh_spec = {**specs[1], "out": str(tmp_path / "fresh")}
+    ran = subprocess.run([sys.executable, "-c", "import json, sys; from cutpour.running.sweep_runner import run_case; "
+                          "run_case(json.loads(sys.argv[1]))", json.dumps(fresh_spec)], capture_output=True, text=True,
+                         timeout=600)
+    assert ran.returncode == 0, ran.stderr
+    _, folder = small_sweep()  # the pool's, with --keep
+    pooled = [r for r in _records(folder) if r["id"] == specs[1]["id"]]
+    assert _same([in_this_process[1]]) == _same(pooled)
+    trace = (Path(specs[1]["out"]) / "trace.jsonl").read_bytes()
+    assert trace == (tmp_path / "fresh" / "trace.jsonl").read_bytes()
+    assert trace == (folder / "cases" / f"{specs[1]['id']:05d}" / "trace.jsonl").read_bytes()
 
 
 def test_a_killed_sweep_resumes_with_every_case_exactly_once(small: Path, tmp_path: Path) -> None:

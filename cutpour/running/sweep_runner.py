@@ -2,7 +2,9 @@
 
 Every case runs through :func:`run_case`, whichever backend runs it, so its outcome is the same
 on the local pool and on a Ray worker. The local pool runs each case in a process of its own
-(forked, so nothing of one case's physics can reach the next), at most ``workers`` at once, and
+(forked from the sweep's process once it has loaded the modules and the robot's geometry that
+every case reads, so that a case starts with them and nothing of one case's physics can reach
+the next), at most ``workers`` at once, and
 supervises them: a process that dies without an answer is run once more, then its case is
 recorded as ``error`` with the reason. On Ray each case is one task (retried once by Ray when
 its worker dies). Each finished case is appended to ``cases.jsonl`` and flushed before the next
@@ -31,7 +33,7 @@ import yaml
 
 from cutpour.errors import InputError
 
-__all__ = ["run_case", "LocalPool", "RayPool", "Results", "case_record", "error_record", "sweep_fingerprint"]
+__all__ = ["run_case", "prepare_workers", "LocalPool", "RayPool", "Results", "case_record", "error_record", "sweep_fingerprint"]
 
 
 def case_record(case_id: int, values: dict, resampled: int, report: Any) -> dict:
@@ -181,6 +183,16 @@ def _receive(conn: Any) -> dict | None:
         return None
 
 
+def prepare_workers() -> None:
+    """Load, in the sweep's own process, what every case reads and none changes: the modules a
+    run imports and the robot's collision geometry (its meshes and hulls). A case's process,
+    forked from it, starts with them; its world, its planners and its tree are its own."""
+    import cutpour.running.scenario_run  # noqa: F401 - the run's modules, the nodes' among them
+    from cutpour.kinematics.collision import load_robot_geometry
+
+    load_robot_geometry()
+
+
 class LocalPool:
     """At most ``workers`` cases at once, each in a forked process of its own, supervised."""
 
@@ -191,6 +203,7 @@ class LocalPool:
         self.context = multiprocessing.get_context("fork")
 
     def run(self, specs: Iterable[dict]) -> Iterator[dict]:
+        prepare_workers()
         waiting = iter(specs)  # drawn as a worker is free for one
         running: dict[Any, _Running] = {}
         try:
