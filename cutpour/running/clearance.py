@@ -55,6 +55,7 @@ class ClearanceMonitor:
         self.now: Measured = NOTHING_YET
         self._motion: Any = None  # the guard of the motion under way, and the contacts it began in
         self._began_in: dict[tuple[str, str], float] = {}
+        self._node, self._positions = None, None  # what the last measurement was of
         #: per motion leaf (path): (least m, body, obstacle); "" bodies: nothing came within range
         self.least: dict[str, tuple[float, str, str]] = {}
 
@@ -66,6 +67,11 @@ class ClearanceMonitor:
         guard, node = motion.guard, motion.node
         scene, positions = self._scene, self.world.positions
         began = guard is not self._motion
+        if not began and node == self._node and np.array_equal(positions, self._positions):
+            # the same motion's scene, the robot where it was: the same answer (a robot that
+            # stands still while it thinks does so for many ticks)
+            return self.now
+        self._node, self._positions = node, positions.copy()
         if began:  # a new motion: measured in the scene it was planned in
             if scene is None:
                 scene = self._scene = CollisionScene(self.context.robot)
