@@ -67,8 +67,9 @@ def dot(a: np.ndarray, b: np.ndarray) -> float:
 
 def norm(v: np.ndarray) -> float:
     """The Euclidean length of a vector (of every entry, for an array of more axes)."""
-    flat = np.asarray(v, dtype=float).ravel()
-    return math.sqrt(math.fsum((flat * flat).tolist()))
+    # squared as Python floats: the same correctly rounded products as numpy's, and a length
+    # too great for a float is inf without numpy's overflow warning
+    return math.sqrt(math.fsum([x * x for x in np.asarray(v, dtype=float).ravel().tolist()]))
 
 
 def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
