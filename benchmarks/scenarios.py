@@ -128,9 +128,8 @@ def floor(tape: WorldTape) -> tuple[float, dict]:
     args, kwargs = tape.built
     world = tape._originals["build"](*copy.deepcopy(args), **kwargs)
     world._replaying = True
-    calls = copy.deepcopy(tape.calls)
     started = time.perf_counter()
-    for name, call_args, call_kwargs in calls:
+    for name, call_args, call_kwargs in tape.calls:  # copied as they were made: the run changed none
         getattr(world, name)(*call_args, **call_kwargs)
     wall = time.perf_counter() - started
     state = world_state(world)

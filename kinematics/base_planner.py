@@ -25,7 +25,7 @@ from .base_motion import base_placement, wrap_angle
 from .collision import SAFETY_MARGIN_M, Allowance, CollisionScene, _box_corners
 from .exceptions import MotionError
 from .reproducible import matmul, norm
-from .steps import step as planning_step
+from .steps import step as planning_step, steps_for
 
 __all__ = ["plan_base_path", "standable", "free_space", "footprint", "GRID_M"]
 
@@ -142,8 +142,7 @@ class _FreeSpace:
                     for corners in boxes:
                         sums.append((corners[:, None, :] - turned[None, :, :]).reshape(-1, 2))
                         owners.append(np.full(len(sums[-1]), len(owners)))
-            for _ in range(max(1, len(sums) // _PIECES_PER_STEP)):  # a heading's space costs steps by its pieces
-                planning_step()
+            steps_for(len(sums), _PIECES_PER_STEP)  # a heading's space costs steps by its pieces
             blocked = None
             if sums:
                 # a line through a piece's points has their hull, and is built straight from the array
@@ -336,10 +335,10 @@ def _search(space: _FreeSpace, turn_free, start: np.ndarray, goal: np.ndarray) -
             new = cost[here] + length
             if step in cost and new >= cost[step]:
                 continue
-            if not ok(step):
-                continue
             left = rest(step)
             if left == math.inf:  # no way to the goal from there, at any heading
+                continue
+            if not ok(step):
                 continue
             if step[2] != here[2] and not turn_free(at, at[2], pose(step)[2]):
                 continue
@@ -385,8 +384,7 @@ def _distances_to_goal(space: _FreeSpace, headings: list[float], goal: np.ndarra
     px, py = cx.ravel() * GRID_M, cy.ravel() * GRID_M
     free = np.zeros(px.shape, dtype=bool)
     for yaw in headings:
-        for _ in range(max(1, len(px) // _CELLS_PER_STEP)):
-            planning_step()
+        steps_for(len(px), _CELLS_PER_STEP)
         blocked, bounds = space._at(yaw)
         here = np.asarray(_on_floor(bounds, px, py), dtype=bool) & ~free
         if blocked is not None and here.any():

@@ -19,7 +19,7 @@ import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 
-__all__ = ["step", "counting"]
+__all__ = ["step", "steps_for", "counting"]
 
 _here = threading.local()
 
@@ -29,6 +29,13 @@ def step() -> None:
     meter = getattr(_here, "meter", None)
     if meter is not None:
         meter()
+
+
+def steps_for(pieces: int, per_step: int) -> None:
+    """The steps of a piece of work made of ``pieces`` equal parts of which ``per_step`` cost
+    a step (one at least), each announced as :func:`step` announces one."""
+    for _ in range(max(1, pieces // per_step)):
+        step()
 
 
 @contextmanager

@@ -102,6 +102,7 @@ class Leaf(LeafThinking, py_trees.behaviour.Behaviour):
         self._declared = {p.name: p for p in self.PARAMS}  # what value() checks a read against
         self.namespace = namespace
         self.context: RunContext | None = None  # handed over at setup, never in __init__
+        self.thought_spans = []  # a leaf may think before it is ever ticked (a recorded state's)
         self.blackboard = self.attach_blackboard_client(name=name)
         for value in params.values():
             if isinstance(value, BlackboardRef):

@@ -25,7 +25,8 @@ class LeafThinking:
     THINKS_WITHIN_A_TICK: ClassVar[bool] = False
     _thinking: Thinking | None = None
     #: When this run of the leaf thought, and how much: [began s, ended s, steps] each time
-    thought_spans: list[list] = []
+    #: (its own list, made with the leaf and again as each run of it starts: Leaf)
+    thought_spans: list[list]
 
     def planner_thinking(self) -> Thinking | None:
         """The thinking under way when the caller is its planner (its thread), else None."""
@@ -85,7 +86,7 @@ class LeafThinking:
         """Keep what a thinking cost: for the report (by leaf) and for the trace (its span)."""
         if self.context is not None:
             self.context.thought.setdefault(self.name, ThoughtSoFar()).add(thinking.cost)
-        self.thought_spans = [*self.thought_spans, thinking.span()]  # the class's empty list stays empty
+        self.thought_spans.append(thinking.span())
 
     def thinking(self) -> bool:
         """Whether the leaf has a thinking under way."""

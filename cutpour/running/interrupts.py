@@ -67,7 +67,7 @@ class StopRequests:
 
     def __call__(self) -> bool:
         if threading.current_thread() is threading.main_thread():
-            # a signal that another thread took (a planner's, a library's) is only marked
+            # a signal that another thread took (a library's: a planner's blocks them) is only marked
             # pending, and Python runs its handler at a moment of its own; asking the signal
             # mask runs the handlers of those pending now (CPython checks signals after it)
             signal.pthread_sigmask(signal.SIG_BLOCK, ())
