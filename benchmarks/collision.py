@@ -4,7 +4,8 @@
 1. per configuration: one arm's links (and a held knife) against bread_island's scene (the
    kitchen's furniture, the loaf, the knife), the first pass and coal's exact distances;
 2. per motion: every motion check of a bread_island and a pour_front run (the configurations
-   each visits so that no point moves more than 1 cm, and its time);
+   of its path, no point moving more than 1 cm between two; how many of them it checked, the
+   rest skipped by the clearance of those it did; and its time);
 3. IK with the distance constraints against IK without: random gripper targets just above the
    island from the arm's start (mean, p95, how often each ends clear of the island).
 
@@ -67,12 +68,12 @@ def per_motion(names: list[str]) -> dict:
     from cutpour.running.scenario_run import RunOptions, run_scenario
 
     original = CollisionScene.check_path
-    motions: list[tuple[int, float]] = []
+    motions: list[tuple[int, float, int]] = []
 
     def timed(self, waypoints, allowance, stop_at_first=True):  # noqa: ANN001, ANN202
         started = time.perf_counter()
         result = original(self, waypoints, allowance, stop_at_first)
-        motions.append((result.checks, time.perf_counter() - started))
+        motions.append((result.checks, time.perf_counter() - started, len(self.configurations(waypoints))))
         return result
 
     CollisionScene.check_path = timed
@@ -84,11 +85,12 @@ def per_motion(names: list[str]) -> dict:
                 started = time.perf_counter()
                 report, _, _ = run_scenario(name, RunOptions(out=Path(folder) / name))
                 wall = time.perf_counter() - started
-                checks = [c for c, _ in motions]
+                checks = [c for c, _, _ in motions]
                 rows[name] = {"status": report.status, "wall_s": round(wall, 2), "motion_checks": len(motions),
-                              "configurations_per_motion": round(statistics.fmean(checks), 1),
-                              "most_configurations": max(checks), **_stats([t for _, t in motions]),
-                              "checking_s": round(sum(t for _, t in motions), 2)}
+                              "configurations_per_motion": round(statistics.fmean(n for _, _, n in motions), 1),
+                              "checked_per_motion": round(statistics.fmean(checks), 1),
+                              "most_checked": max(checks), **_stats([t for _, t, _ in motions]),
+                              "checking_s": round(sum(t for _, t, _ in motions), 2)}
     finally:
         CollisionScene.check_path = original
     return rows

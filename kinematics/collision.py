@@ -235,6 +235,7 @@ class CollisionScene:
         self._robot_cache: _RobotArrays | None = None
         self._moving_cache: dict[bytes, _Moving] = {}
         self._reach_cache: dict[tuple, np.ndarray] = {}
+        self._memory: _PairMemory | None = None
 
     def state_key(self) -> tuple:
         """Everything a distance in this scene depends on besides the joints, as a key: where
@@ -275,6 +276,7 @@ class CollisionScene:
                 body.placement = placements[body.name]
         self._finger_angles[arm] = key
         self._robot_cache = None
+        self._update_reach()
 
     def lowest_finger_point(self, arm: str, angle: float) -> float:
         """How far beyond ``arm``'s gripper frame (along its approach axis, m) its fingers
@@ -326,6 +328,10 @@ class CollisionScene:
         self._floor_cache.clear()
         self._moving_cache.clear()
         self._robot_cache = None
+        self._update_reach()
+
+    def _update_reach(self) -> None:
+        """How far each joint may move a point of the bodies it carries, for the bodies now."""
         key = (tuple(sorted(self._finger_angles.items())),
                tuple((arm, b.joint, b.placement.act(b.center).tobytes(), b.radius) for arm, b in sorted(self.held.items())))
         if key not in self._reach_cache:  # a planner holds and lets go of the same few things over and over
@@ -362,7 +368,7 @@ class CollisionScene:
         q = self.robot.to_q(positions)
         pin.forwardKinematics(self.robot.model, self._data, q)
         return self._proximities(self._data, allowance, self._moving(moving), within, with_points=False,
-                                 robot_pairs=robot_pairs)
+                                 robot_pairs=robot_pairs, positions=positions)
 
     def contacts_in(self, positions: np.ndarray, allowance: Allowance, moving: np.ndarray | None
                     ) -> dict[tuple[str, str], float]:
@@ -383,38 +389,56 @@ class CollisionScene:
     def check_path(self, waypoints: np.ndarray, allowance: Allowance, stop_at_first: bool = True) -> PathCheck:
         """Check the configurations of a piecewise-linear joint path, finely enough that no
         point of a moving body moves more than :data:`CHECK_STEP_M` between two checks (a bound
-        from each joint's reach, so it holds in every configuration)."""
+        from each joint's reach, so it holds in every configuration).
+
+        Those nearer to a checked configuration than its clearance (by that bound) cannot be in
+        collision, and are skipped (:func:`_past_the_clear`): the answer is that of a check of
+        every one. The planning steps are still one per configuration, skipped or not: the
+        thinking a check takes is the length of its path, which is what a planner's time is
+        modelled by (cutpour.kinematics.steps), not how this code finds the answer."""
         waypoints = np.atleast_2d(np.asarray(waypoints, dtype=float))
         moving = np.any(np.abs(waypoints - waypoints[0]) > 1e-12, axis=0)
         bodies = self._moving(moving)
         first, at, checks = None, -1, 0
         if not bodies.indices:
             return PathCheck(None, -1, 0)
-        configs = self.configurations(waypoints)
+        configs, moves = self._configurations(waypoints)
         model, data = self.robot.model, self._data
-        for index, positions in enumerate(configs):
+        clear = _Clearance()
+        index = 0
+        while index < len(configs):
             planning_step()
-            pin.forwardKinematics(model, data, self.robot.to_q(positions))
-            found = self._proximities(data, allowance, bodies, 0.0, with_points=False)  # the pairs in collision
+            pin.forwardKinematics(model, data, self.robot.to_q(configs[index]))
+            found = self._proximities(data, allowance, bodies, 0.0, with_points=False, clear=clear)  # those in collision
             checks += 1
             hit = next((p for p in found if p.colliding), None)
             if hit is not None and (first is None or hit.distance_m - hit.floor_m < first.distance_m - first.floor_m):
                 first, at = hit, index
                 if stop_at_first:
                     break
+            skipped = _past_the_clear(moves, index, clear)
+            for _ in range(skipped - index - 1):
+                planning_step()  # a configuration skipped thinks as long as one checked (steps.py)
+            index = skipped
         return PathCheck(first, at, checks)
 
     def configurations(self, waypoints: np.ndarray) -> list[np.ndarray]:
         """The configurations a check of the piecewise-linear path through ``waypoints``
-        visits: each segment cut so that ``|dq| @ reach`` (the furthest any point of a body can
-        move) stays within :data:`CHECK_STEP_M`."""
+        may visit: each segment cut so that ``|dq| @ reach`` (the furthest any point of a body
+        can move) stays within :data:`CHECK_STEP_M`."""
+        return self._configurations(waypoints)[0]
+
+    def _configurations(self, waypoints: np.ndarray) -> tuple[list[np.ndarray], list[float]]:
+        """:meth:`configurations`, and for each after the first the furthest any point of a
+        body moves from the one before it (m)."""
         waypoints = np.atleast_2d(np.asarray(waypoints, dtype=float))
-        configs = [waypoints[0]]
+        configs, moves = [waypoints[0]], []
         for a, b in zip(waypoints[:-1], waypoints[1:]):
             sweep = float(matmul(np.abs(b - a), self._reach))
             n = max(1, math.ceil(sweep / CHECK_STEP_M))
             configs.extend(a + (b - a) * (k / n) for k in range(1, n + 1))
-        return configs
+            moves.extend([sweep / n] * n)
+        return configs, moves
 
     def constraints(self, positions: np.ndarray, allowance: Allowance, moving: np.ndarray
                     ) -> tuple[np.ndarray, np.ndarray] | None:
@@ -423,7 +447,8 @@ class CollisionScene:
         must hold the joint Jacobians at ``positions`` (``pin.computeJointJacobians``)."""
         model, data = self.robot.model, self.robot.data
         rows, bounds = [], []
-        for near in self._proximities(data, allowance, self._moving(moving), INFLUENCE_M, with_points=True):
+        for near in self._proximities(data, allowance, self._moving(moving), INFLUENCE_M, with_points=True,
+                                      positions=positions):
             if near.floor_m == TOUCH:
                 continue
             row = np.zeros(self.robot.nv)
@@ -502,19 +527,50 @@ class CollisionScene:
             self._robot_cache = _RobotArrays(
                 bodies, [int(j) for j in joints], slot.ravel(),
                 np.array([b.placement.act(b.center) for b in bodies]).reshape(-1, 3),
-                np.array([b.radius for b in bodies]))
+                np.array([b.radius for b in bodies]), self._levers(bodies))
         return self._robot_cache
 
+    def _levers(self, bodies: list[_Body]) -> np.ndarray:
+        """Per body and joint (velocity index), how far a point of the body can be from the
+        joint: a joint's turn by ``dq`` moves no point of the body further than the lever times
+        ``dq`` (a prismatic joint's travel moves it by that travel), in any configuration."""
+        model = self.robot.model
+        levers = np.zeros((len(bodies), self.robot.nv))
+        for k, body in enumerate(bodies):
+            outer = norm(body.placement.act(body.center)) + body.radius
+            for jid in model.supports[body.joint]:
+                if jid == 0:
+                    continue
+                joint = model.joints[jid]
+                chain = [j for j in model.supports[body.joint] if j > jid]
+                lever = sum(norm(model.jointPlacements[j].translation) for j in chain) + outer
+                prismatic = joint.shortname().startswith("JointModelP") and "Planar" not in joint.shortname()
+                levers[k, joint.idx_v:joint.idx_v + joint.nv] = 1.0 if prismatic else max(lever, 1.0 if joint.nv > 1 else 0.0)
+        return levers
+
     def _proximities(self, data: pin.Data, allowance: Allowance, moving: "_Moving", within: float,
-                     with_points: bool, robot_pairs: bool = True) -> list[Proximity]:
+                     with_points: bool, robot_pairs: bool = True, clear: "_Clearance | None" = None,
+                     positions: np.ndarray | None = None) -> list[Proximity]:
         """Exact distances (coal) of the pairs with a robot body of ``moving`` that come within
         ``within`` of their floor (0: those nearer than it), among those whose bounding spheres
         do. The spheres' centres are computed in numpy for every body at once; the exact poses
         coal is given, only for the bodies of a near pair, as Pinocchio composes them. The IK
         asks this at every step: it is written for few Python objects per call. The first pass
         only spares coal pairs it would find too far: the answer is coal's for every pair (and
-        coal's answers do not depend on what it was asked before: pinned_coal)."""
+        coal's answers do not depend on what it was asked before: pinned_coal).
+
+        ``clear``, when given, is set to how near to their floors the pairs come at least, the
+        obstacles' and the robot's own apart: coal's distance for the pairs it was asked about,
+        the first pass's bound for the others (what a path's check may skip by).
+
+        Given the joint ``positions`` that ``data`` was computed at, the scene remembers each
+        pair's distance and where it was measured, and asks coal again only about a pair whose
+        bodies may have come within ``within`` since (by the joints' moves times their levers):
+        an IK solve moves the joints a little at each step, and most near pairs stay far. The
+        answer is the same; the pairs spared are those coal would find too far."""
         coal = pinned_coal()
+        if clear is not None:
+            clear.obstacle_m = clear.robot_m = math.inf
 
         items, obstacle_transforms, rotations, translations, halves, names = self._arrays()
         robot = self._robot()
@@ -534,13 +590,19 @@ class CollisionScene:
             outside = np.maximum(np.abs(local) - halves[None], 0.0)
             near_floors = floors.obstacle[rows]
             gap = np.sqrt(einsum("bmi,bmi->bm", outside, outside)) - radii[rows][:, None] - near_floors
-            near_rows, near_items = np.nonzero(gap < reach)
+            near = gap < reach
+            near_rows, near_items = np.nonzero(near)
             obstacle_floors = near_floors[near_rows, near_items]
+            if clear is not None:
+                clear.obstacle_m = float(gap[~near].min(initial=math.inf))
         if robot_pairs and floors.pair_list:
             apart = centers[floors.firsts] - centers[floors.seconds]
             gap = np.sqrt(einsum("pi,pi->p", apart, apart)) - floors.pair_reach
-            near_pairs = np.flatnonzero(gap < reach)
+            near = gap < reach
+            near_pairs = np.flatnonzero(near)
             pair_floors = floors.pair[near_pairs]
+            if clear is not None:
+                clear.robot_m = float(gap[~near].min(initial=math.inf))
         transforms: dict[int, Any] = {}  # each robot body's pose for coal, made once
 
         def transform(i: int) -> Any:
@@ -551,21 +613,47 @@ class CollisionScene:
                 found = transforms[i] = coal.Transform3s(placed_body.rotation, placed_body.translation)
             return found
 
-        # body, the other, its pose for coal, floor
-        candidates: list[tuple[int, _Body, Any, float]] = [
-            (indices[row], items[m], obstacle_transforms[m], floor)
-            for row, m, floor in zip(near_rows.tolist(), near_items.tolist(), obstacle_floors.tolist())]
+        # body, the other (-1 - its index among the robot's bodies, or its obstacle's), floor
+        candidates: list[tuple[int, int, float]] = list(zip(
+            [indices[row] for row in near_rows.tolist()], near_items.tolist(), obstacle_floors.tolist()))
         pair_list = floors.pair_list
         for k, floor in zip(near_pairs.tolist(), pair_floors.tolist()):
             a, b = pair_list[k]
-            candidates.append((a, robot_bodies[b], transform(b), floor))
+            candidates.append((a, -1 - b, floor))
         found: list[Proximity] = []
         request, result = self._request, self._result
         distance_of = coal.distance
-        for i, other, other_transform, floor in candidates:
+        memory = None
+        if positions is not None:
+            memory = self._memory
+            if memory is None or memory.obstacles is not items or memory.robot is not robot:
+                memory = self._memory = _PairMemory(items, robot)
+            moved = memory.moved_since(positions)
+        measured = 0  # the number this configuration is remembered by, once a pair is measured in it
+        for i, j, floor in candidates:
+            key = (i, j)
+            if memory is not None:
+                known = memory.distances.get(key)
+                if known is not None and known[1] in moved:
+                    # the nearest the pair can have come since it was measured
+                    moves = moved[known[1]]
+                    least = known[0] - floor - moves[i] - (moves[-1 - j] if j < 0 else 0.0) - _MEMORY_SLACK_M
+                    if least >= within:
+                        if clear is not None:
+                            clear.nearer(least, j >= 0)
+                        continue
             body = robot_bodies[i]
+            if j >= 0:
+                other, other_transform = items[j], obstacle_transforms[j]
+            else:
+                other, other_transform = robot_bodies[-1 - j], transform(-1 - j)
             result.clear()
             distance = distance_of(body.geometry, transform(i), other.geometry, other_transform, request, result)
+            if memory is not None:
+                measured = measured or memory.measured(positions)
+                memory.distances[key] = (distance, measured)
+            if clear is not None:
+                clear.nearer(distance - floor, j >= 0)
             if distance - floor >= within:
                 continue
             if with_points:
@@ -640,6 +728,78 @@ class CollisionScene:
         return out
 
 
+class _PairMemory:
+    """A scene's pairs' last exact distances (m) and the joint positions each was measured at
+    (the last :data:`_MEMORY_CONFIGURATIONS` that any was), for the obstacles and the robot's
+    bodies they were measured with: a new obstacle list or new robot bodies (a grasp, the
+    fingers) start a new memory."""
+
+    def __init__(self, obstacles: list, robot: "_RobotArrays"):
+        self.obstacles, self.robot = obstacles, robot
+        self.distances: dict[tuple[int, int], tuple[float, int]] = {}
+        self._levers_t = np.ascontiguousarray(robot.levers.T)
+        self._at = np.zeros((_MEMORY_CONFIGURATIONS, robot.levers.shape[1]))
+        self._count = 0  # configurations measured at so far; number k is in row k % the size
+
+    def moved_since(self, positions: np.ndarray) -> dict[int, list[float]]:
+        """For each remembered configuration (by its number), how far each robot body may have
+        moved from there to ``positions`` (m)."""
+        kept = min(self._count, _MEMORY_CONFIGURATIONS)
+        if not kept:
+            return {}
+        moves = einsum("kj,jb->kb", np.abs(positions[None, :] - self._at), self._levers_t).tolist()
+        return {number: moves[number % _MEMORY_CONFIGURATIONS] for number in range(self._count - kept + 1, self._count + 1)}
+
+    def measured(self, positions: np.ndarray) -> int:
+        """The number of the configuration ``positions``, remembered now."""
+        self._count += 1
+        self._at[self._count % _MEMORY_CONFIGURATIONS] = positions
+        return self._count
+
+
+#: How many configurations a scene's pair memory keeps distances for: an IK step's, and the
+#: few before it that the pairs measured last were measured at.
+_MEMORY_CONFIGURATIONS = 6
+#: What the memory takes off a bound before it spares a pair (m): rounding in the bound.
+_MEMORY_SLACK_M = 1e-6
+
+
+class _Clearance:
+    """How near to their floors a configuration's pairs come at least (m): the robot's bodies
+    against the obstacles, and against each other."""
+
+    def __init__(self) -> None:
+        self.obstacle_m = self.robot_m = math.inf
+
+    def nearer(self, clearance: float, obstacle: bool) -> None:
+        if obstacle:
+            self.obstacle_m = min(self.obstacle_m, clearance)
+        else:
+            self.robot_m = min(self.robot_m, clearance)
+
+
+#: What a path's check takes off a configuration's clearance before it skips by it (m): coal's
+#: distances are exact to its solver's tolerance, far below this.
+_SKIP_SLACK_M = 1e-4
+
+
+def _past_the_clear(moves: list[float], index: int, clear: _Clearance) -> int:
+    """The first configuration after ``index`` that its check must visit: those before it are
+    nearer to ``index`` than its clearance, so no pair can have closed on its floor there. A
+    point of a moving body moves at most ``moves[j]`` from configuration j to j + 1, so a pair
+    with an obstacle closes by at most the sum of the moves, a pair of two robot bodies (both
+    may move) by at most twice that."""
+    obstacle_m, robot_m = clear.obstacle_m - _SKIP_SLACK_M, (clear.robot_m - _SKIP_SLACK_M) / 2
+    reach = min(obstacle_m, robot_m)
+    moved, nxt = 0.0, index + 1
+    while nxt <= len(moves):
+        moved += moves[nxt - 1]
+        if moved >= reach:
+            break
+        nxt += 1
+    return nxt
+
+
 #: How far beyond the distances asked for the first pass keeps pairs (m): it bounds with
 #: spheres, so a near pair must not be lost to its rounding.
 _FIRST_PASS_SLACK_M = 0.02
@@ -687,6 +847,7 @@ class _RobotArrays:
     slot: np.ndarray
     centers: np.ndarray
     radii: np.ndarray
+    levers: np.ndarray  # per body and joint: how far the joint's motion moves the body (CollisionScene._levers)
 
 
 def load_robot_geometry() -> None:

@@ -243,3 +243,46 @@ def test_the_first_pass_spares_coal_only_pairs_it_would_find_too_far(pr2, monkey
         assert found == answers(within)
     counts = [sum(len(f) for f in passed[within]) for within in (0.0, 0.05, 0.2)]
     assert counts[2] > counts[1] > counts[0] > 0 and counts[1] > 20  # pairs in collision and near ones were found
+
+
+def _every_configuration(scene: CollisionScene, path: np.ndarray, allowance: Allowance):
+    """What a check that visits every configuration finds: the first in collision, and where."""
+    moving = np.any(np.abs(path - path[0]) > 1e-12, axis=0)
+    for index, positions in enumerate(scene.configurations(path)):
+        hits = [p for p in scene.proximities(positions, allowance, moving, within=0.0) if p.colliding]
+        if hits:
+            return hits[0], index
+    return None, -1
+
+
+def test_a_path_check_skips_only_configurations_its_clearance_proves_clear(pr2) -> None:
+    """A check skips the configurations nearer to a checked one than its clearance: over random
+    motions of both arms (a knife in the right gripper, self-collisions on, a counter close by)
+    it finds the same first collision at the same configuration as a check of every one, and
+    visits fewer of them where the arms keep clear."""
+    scene = _counter_scene(pr2, top_m=0.70)
+    parked = pr2.parked(pr2.neutral())
+    gripper = pr2.frame_pose(parked, "r_gripper_tool_frame")
+    scene.hold("right", "knife", Shape.box([0.006, 0.15, 0.0175]),
+               gripper.actInv(pin.SE3(np.eye(3), gripper.translation + np.array([0.0, 0.0, -0.1]))))
+    mask = pr2.joint_mask(PR2_ARM_JOINTS["right"]) | pr2.joint_mask(PR2_ARM_JOINTS["left"])
+    rng = np.random.default_rng(11)
+    collided = clear = skipped = 0
+    for k in range(40):
+        # anywhere the joints go (most of them into something), or a swing of the parked arms
+        goal = np.where(mask, pr2.random_positions(rng), parked) if k % 2 else \
+            pr2.clip(np.where(mask, parked + rng.uniform(-0.6, 0.6, parked.shape), parked))
+        path = joint_motion(pr2, parked, goal).positions
+        check = scene.check_path(path, Allowance())
+        first, at = _every_configuration(scene, path, Allowance())
+        assert check.at == at
+        assert (check.collision is None) == (first is None)
+        if first is not None:
+            assert (check.collision.body, check.collision.obstacle) == (first.body, first.obstacle)
+            assert check.collision.distance_m == first.distance_m
+            collided += 1
+        else:
+            clear += 1
+            skipped += check.checks < len(scene.configurations(path))
+    assert collided >= 5 and clear >= 5  # both kinds of motion were among them
+    assert skipped == clear  # every clear one was checked at fewer configurations than it has
