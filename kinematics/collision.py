@@ -623,7 +623,7 @@ class CollisionScene:
         found: list[Proximity] = []
         request, result = self._request, self._result
         distance_of = coal.distance
-        memory = None
+        memory, moved = None, {}
         if positions is not None:
             memory = self._memory
             if memory is None or memory.obstacles is not items or memory.robot is not robot:
@@ -632,7 +632,7 @@ class CollisionScene:
         measured = 0  # the number this configuration is remembered by, once a pair is measured in it
         for i, j, floor in candidates:
             key = (i, j)
-            if memory is not None:
+            if moved:
                 known = memory.distances.get(key)
                 if known is not None and known[1] in moved:
                     # the nearest the pair can have come since it was measured
@@ -747,8 +747,11 @@ class _PairMemory:
         kept = min(self._count, _MEMORY_CONFIGURATIONS)
         if not kept:
             return {}
-        moves = einsum("kj,jb->kb", np.abs(positions[None, :] - self._at), self._levers_t).tolist()
-        return {number: moves[number % _MEMORY_CONFIGURATIONS] for number in range(self._count - kept + 1, self._count + 1)}
+        moves = einsum("kj,jb->kb", np.abs(positions[None, :] - self._at), self._levers_t)
+        near = (moves.max(axis=1) <= _MEMORY_MOVE_M).tolist()
+        rows = moves.tolist()
+        return {number: rows[number % _MEMORY_CONFIGURATIONS] for number in range(self._count - kept + 1, self._count + 1)
+                if near[number % _MEMORY_CONFIGURATIONS]}
 
     def measured(self, positions: np.ndarray) -> int:
         """The number of the configuration ``positions``, remembered now."""
@@ -760,6 +763,10 @@ class _PairMemory:
 #: How many configurations a scene's pair memory keeps distances for: an IK step's, and the
 #: few before it that the pairs measured last were measured at.
 _MEMORY_CONFIGURATIONS = 6
+#: The memory is asked only about configurations from which no robot body has moved further
+#: than this (m): from further, few pairs can be spared (an IK attempt's first steps), and asking
+#: costs more than it saves.
+_MEMORY_MOVE_M = 0.05
 #: What the memory takes off a bound before it spares a pair (m): rounding in the bound.
 _MEMORY_SLACK_M = 1e-6
 
