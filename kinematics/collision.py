@@ -235,7 +235,6 @@ class CollisionScene:
         self._robot_cache: _RobotArrays | None = None
         self._moving_cache: dict[bytes, _Moving] = {}
         self._reach_cache: dict[tuple, np.ndarray] = {}
-        self._memory: _PairMemory | None = None
 
     def state_key(self) -> tuple:
         """Everything a distance in this scene depends on besides the joints, as a key: where
@@ -368,7 +367,7 @@ class CollisionScene:
         q = self.robot.to_q(positions)
         pin.forwardKinematics(self.robot.model, self._data, q)
         return self._proximities(self._data, allowance, self._moving(moving), within, with_points=False,
-                                 robot_pairs=robot_pairs, positions=positions)
+                                 robot_pairs=robot_pairs)
 
     def contacts_in(self, positions: np.ndarray, allowance: Allowance, moving: np.ndarray | None
                     ) -> dict[tuple[str, str], float]:
@@ -447,8 +446,7 @@ class CollisionScene:
         must hold the joint Jacobians at ``positions`` (``pin.computeJointJacobians``)."""
         model, data = self.robot.model, self.robot.data
         rows, bounds = [], []
-        for near in self._proximities(data, allowance, self._moving(moving), INFLUENCE_M, with_points=True,
-                                      positions=positions):
+        for near in self._proximities(data, allowance, self._moving(moving), INFLUENCE_M, with_points=True):
             if near.floor_m == TOUCH:
                 continue
             row = np.zeros(self.robot.nv)
@@ -527,30 +525,12 @@ class CollisionScene:
             self._robot_cache = _RobotArrays(
                 bodies, [int(j) for j in joints], slot.ravel(),
                 np.array([b.placement.act(b.center) for b in bodies]).reshape(-1, 3),
-                np.array([b.radius for b in bodies]), self._levers(bodies))
+                np.array([b.radius for b in bodies]))
         return self._robot_cache
 
-    def _levers(self, bodies: list[_Body]) -> np.ndarray:
-        """Per body and joint (velocity index), how far a point of the body can be from the
-        joint: a joint's turn by ``dq`` moves no point of the body further than the lever times
-        ``dq`` (a prismatic joint's travel moves it by that travel), in any configuration."""
-        model = self.robot.model
-        levers = np.zeros((len(bodies), self.robot.nv))
-        for k, body in enumerate(bodies):
-            outer = norm(body.placement.act(body.center)) + body.radius
-            for jid in model.supports[body.joint]:
-                if jid == 0:
-                    continue
-                joint = model.joints[jid]
-                chain = [j for j in model.supports[body.joint] if j > jid]
-                lever = sum(norm(model.jointPlacements[j].translation) for j in chain) + outer
-                prismatic = joint.shortname().startswith("JointModelP") and "Planar" not in joint.shortname()
-                levers[k, joint.idx_v:joint.idx_v + joint.nv] = 1.0 if prismatic else max(lever, 1.0 if joint.nv > 1 else 0.0)
-        return levers
-
     def _proximities(self, data: pin.Data, allowance: Allowance, moving: "_Moving", within: float,
-                     with_points: bool, robot_pairs: bool = True, clear: "_Clearance | None" = None,
-                     positions: np.ndarray | None = None) -> list[Proximity]:
+                     with_points: bool, robot_pairs: bool = True, clear: "_Clearance | None" = None
+                     ) -> list[Proximity]:
         """Exact distances (coal) of the pairs with a robot body of ``moving`` that come within
         ``within`` of their floor (0: those nearer than it), among those whose bounding spheres
         do. The spheres' centres are computed in numpy for every body at once; the exact poses
@@ -561,13 +541,7 @@ class CollisionScene:
 
         ``clear``, when given, is set to how near to their floors the pairs come at least, the
         obstacles' and the robot's own apart: coal's distance for the pairs it was asked about,
-        the first pass's bound for the others (what a path's check may skip by).
-
-        Given the joint ``positions`` that ``data`` was computed at, the scene remembers each
-        pair's distance and where it was measured, and asks coal again only about a pair whose
-        bodies may have come within ``within`` since (by the joints' moves times their levers):
-        an IK solve moves the joints a little at each step, and most near pairs stay far. The
-        answer is the same; the pairs spared are those coal would find too far."""
+        the first pass's bound for the others (what a path's check may skip by)."""
         coal = pinned_coal()
         if clear is not None:
             clear.obstacle_m = clear.robot_m = math.inf
@@ -613,47 +587,24 @@ class CollisionScene:
                 found = transforms[i] = coal.Transform3s(placed_body.rotation, placed_body.translation)
             return found
 
-        # body, the other (-1 - its index among the robot's bodies, or its obstacle's), floor
-        candidates: list[tuple[int, int, float]] = list(zip(
-            [indices[row] for row in near_rows.tolist()], near_items.tolist(), obstacle_floors.tolist()))
+        # body, the other, its pose for coal, floor
+        candidates: list[tuple[int, _Body, Any, float]] = [
+            (indices[row], items[m], obstacle_transforms[m], floor)
+            for row, m, floor in zip(near_rows.tolist(), near_items.tolist(), obstacle_floors.tolist())]
         pair_list = floors.pair_list
         for k, floor in zip(near_pairs.tolist(), pair_floors.tolist()):
             a, b = pair_list[k]
-            candidates.append((a, -1 - b, floor))
+            candidates.append((a, robot_bodies[b], transform(b), floor))
         found: list[Proximity] = []
         request, result = self._request, self._result
         distance_of = coal.distance
-        memory, moved = None, {}
-        if positions is not None:
-            memory = self._memory
-            if memory is None or memory.obstacles is not items or memory.robot is not robot:
-                memory = self._memory = _PairMemory(items, robot)
-            moved = memory.moved_since(positions)
-        measured = 0  # the number this configuration is remembered by, once a pair is measured in it
-        for i, j, floor in candidates:
-            key = (i, j)
-            if moved:
-                known = memory.distances.get(key)
-                if known is not None and known[1] in moved:
-                    # the nearest the pair can have come since it was measured
-                    moves = moved[known[1]]
-                    least = known[0] - floor - moves[i] - (moves[-1 - j] if j < 0 else 0.0) - _MEMORY_SLACK_M
-                    if least >= within:
-                        if clear is not None:
-                            clear.nearer(least, j >= 0)
-                        continue
+        obstacles = len(near_rows)
+        for k, (i, other, other_transform, floor) in enumerate(candidates):
             body = robot_bodies[i]
-            if j >= 0:
-                other, other_transform = items[j], obstacle_transforms[j]
-            else:
-                other, other_transform = robot_bodies[-1 - j], transform(-1 - j)
             result.clear()
             distance = distance_of(body.geometry, transform(i), other.geometry, other_transform, request, result)
-            if memory is not None:
-                measured = measured or memory.measured(positions)
-                memory.distances[key] = (distance, measured)
             if clear is not None:
-                clear.nearer(distance - floor, j >= 0)
+                clear.nearer(distance - floor, k < obstacles)
             if distance - floor >= within:
                 continue
             if with_points:
@@ -726,49 +677,6 @@ class CollisionScene:
                 out.append((b, a))
         self._pair_cache[key] = out
         return out
-
-
-class _PairMemory:
-    """A scene's pairs' last exact distances (m) and the joint positions each was measured at
-    (the last :data:`_MEMORY_CONFIGURATIONS` that any was), for the obstacles and the robot's
-    bodies they were measured with: a new obstacle list or new robot bodies (a grasp, the
-    fingers) start a new memory."""
-
-    def __init__(self, obstacles: list, robot: "_RobotArrays"):
-        self.obstacles, self.robot = obstacles, robot
-        self.distances: dict[tuple[int, int], tuple[float, int]] = {}
-        self._levers_t = np.ascontiguousarray(robot.levers.T)
-        self._at = np.zeros((_MEMORY_CONFIGURATIONS, robot.levers.shape[1]))
-        self._count = 0  # configurations measured at so far; number k is in row k % the size
-
-    def moved_since(self, positions: np.ndarray) -> dict[int, list[float]]:
-        """For each remembered configuration (by its number), how far each robot body may have
-        moved from there to ``positions`` (m)."""
-        kept = min(self._count, _MEMORY_CONFIGURATIONS)
-        if not kept:
-            return {}
-        moves = einsum("kj,jb->kb", np.abs(positions[None, :] - self._at), self._levers_t)
-        near = (moves.max(axis=1) <= _MEMORY_MOVE_M).tolist()
-        rows = moves.tolist()
-        return {number: rows[number % _MEMORY_CONFIGURATIONS] for number in range(self._count - kept + 1, self._count + 1)
-                if near[number % _MEMORY_CONFIGURATIONS]}
-
-    def measured(self, positions: np.ndarray) -> int:
-        """The number of the configuration ``positions``, remembered now."""
-        self._count += 1
-        self._at[self._count % _MEMORY_CONFIGURATIONS] = positions
-        return self._count
-
-
-#: How many configurations a scene's pair memory keeps distances for: an IK step's, and the
-#: few before it that the pairs measured last were measured at.
-_MEMORY_CONFIGURATIONS = 6
-#: The memory is asked only about configurations from which no robot body has moved further
-#: than this (m): from further, few pairs can be spared (an IK attempt's first steps), and asking
-#: costs more than it saves.
-_MEMORY_MOVE_M = 0.05
-#: What the memory takes off a bound before it spares a pair (m): rounding in the bound.
-_MEMORY_SLACK_M = 1e-6
 
 
 class _Clearance:
@@ -854,7 +762,6 @@ class _RobotArrays:
     slot: np.ndarray
     centers: np.ndarray
     radii: np.ndarray
-    levers: np.ndarray  # per body and joint: how far the joint's motion moves the body (CollisionScene._levers)
 
 
 def load_robot_geometry() -> None:
