@@ -553,7 +553,7 @@ class CollisionScene:
         placed = np.array([oMi[j].homogeneous for j in robot.joints])[robot.slot]  # each body's joint
         centers = einsum("bij,bj->bi", placed[:, :3, :3], robot.centers) + placed[:, :3, 3]
         floors = self._floors(allowance, robot, items, names, moving)
-        reach = within + _FIRST_PASS_SLACK_M
+        reach = (within if clear is None else max(within, _CLEARANCE_MEASURED_M)) + _FIRST_PASS_SLACK_M
         indices = moving.indices
         # first pass: each moving body's bounding sphere against each obstacle's box
         near_rows = near_items = near_pairs = _NONE
@@ -693,6 +693,9 @@ class _Clearance:
             self.robot_m = min(self.robot_m, clearance)
 
 
+#: How near their floors (by the first pass's bounds) the pairs are that coal measures for a
+#: clearance (m): a path's check skips by the least, and a bound is looser than a distance.
+_CLEARANCE_MEASURED_M = 0.03
 #: What a path's check takes off a configuration's clearance before it skips by it (m): coal's
 #: distances are exact to its solver's tolerance, far below this.
 _SKIP_SLACK_M = 1e-4
