@@ -718,9 +718,10 @@ def _past_the_clear(moves: list[float], index: int, clear: _Clearance) -> int:
     return nxt
 
 
-#: How far beyond the distances asked for the first pass keeps pairs (m): it bounds with
-#: spheres, so a near pair must not be lost to its rounding.
-_FIRST_PASS_SLACK_M = 0.02
+#: How far beyond the distances asked for the first pass keeps pairs (m). Its spheres hold
+#: their bodies' hulls whole (and a box, its box), so its bounds are never more than coal's
+#: distances, which are exact to far less than this.
+_FIRST_PASS_SLACK_M = 0.001
 #: No pairs, for a query the first pass finds nothing near in (indices; floors).
 _NONE = np.zeros(0, dtype=int)
 _NONE_FLOAT = np.zeros(0, dtype=float)
