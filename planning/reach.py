@@ -12,6 +12,7 @@ import numpy as np
 import pinocchio as pin
 
 from cutpour.kinematics import PR2_ARM_JOINTS, PR2_GRIPPER_FRAMES, FrameTask, solve_pose
+from cutpour.kinematics.arm_reach import REACH_SLACK_M, arm_reach
 from cutpour.kinematics.inverse import IKResult
 from cutpour.kinematics.reproducible import matmul
 
@@ -34,9 +35,14 @@ LOOKS = 4
 
 def gripper_reach(state: PlanningState, arm: str, pose_world: pin.SE3, iterations: int = 300) -> IKResult:
     """IK of ``arm``'s gripper to a world pose from the arm's current joints, only that arm
-    moving: the ``IKResult`` tells whether the arm can get there (resolvers check key poses)."""
+    moving: the ``IKResult`` tells whether the arm can get there (resolvers check key poses).
+    A pose whose wrist is beyond the arm's reach from the shoulder fails without IK, short by
+    at least how far beyond it is (cutpour.kinematics.arm_reach)."""
     kin = state.robot
     target, start = state.base.actInv(pose_world), state.joint_positions()
+    beyond = arm_reach(kin, arm).beyond(state.base, start, pose_world)
+    if beyond > REACH_SLACK_M:  # no joint positions put the gripper there: no IK to try
+        return IKResult(start.copy(), False, beyond, 0.0, 0, 0)
     question = (id(kin), arm, target.homogeneous.tobytes(), start.tobytes(), iterations)
     answer = state.cache.reaches(question, lambda: solve_pose(
         kin, [FrameTask(PR2_GRIPPER_FRAMES[arm], target)], start, active=kin.joint_mask(PR2_ARM_JOINTS[arm]),
