@@ -144,3 +144,17 @@ def test_a_video_caption_says_what_just_failed_for_three_seconds_and_not_a_condi
     assert caption.alert
     progress.caption(caption, 5.1)
     assert caption.alert == ""
+
+
+def test_beads_wider_than_their_container_are_stacked_on_its_axis() -> None:
+    """A container's contents whose beads leave no room beside each other (a mutated object's:
+    radius 2 cm in a 2.5 cm cup) are stacked one a layer, not looked for room for ever."""
+    from cutpour.world.bodies import particles
+
+    client = pybullet.connect(pybullet.DIRECT)
+    try:
+        beads = particles(client, np.array([0.0, 0.0, 0.0]), 0.025, 0.0, 5, 0.02)
+        heights = sorted(pybullet.getBasePositionAndOrientation(b, physicsClientId=client)[0][2] for b in beads)
+        assert len(beads) == 5 and all(b > a for a, b in zip(heights, heights[1:]))
+    finally:
+        pybullet.disconnect(client)

@@ -122,6 +122,8 @@ def particles(client: int, center: np.ndarray, inner_radius: float, bottom_z: fl
     reach = inner_radius - 1.3 * radius
     grid = [(x, y) for x in np.arange(-reach, reach + 1e-9, spacing) for y in np.arange(-reach, reach + 1e-9, spacing)
             if x * x + y * y <= reach * reach]
+    if not grid:  # beads as wide as the container's inside: one a layer, on its axis (never an empty layer forever)
+        grid = [(0.0, 0.0)]
     bodies = []
     layer = 0
     while len(bodies) < count:
