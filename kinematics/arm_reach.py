@@ -37,24 +37,22 @@ class ArmReach:
     def __init__(self, robot: RobotModel, arm: str):
         model = robot.model
         self.robot = robot
-        self.first = model.getJointId(PR2_ARM_JOINTS[arm][0])
+        self.shoulder = PR2_ARM_JOINTS[arm][0]  # a joint's name is also its frame's
+        first = model.getJointId(self.shoulder)
         frame = model.frames[robot.frame_id(PR2_GRIPPER_FRAMES[arm])]
-        self.carrier, self.in_carrier = frame.parentJoint, frame.placement.copy()
-        chain = [j for j in model.supports[self.carrier] if j > self.first]
+        self.in_carrier = frame.placement.copy()
+        chain = [j for j in model.supports[frame.parentJoint] if j > first]
         if any(model.joints[j].shortname().startswith("JointModelP") for j in chain):
             raise ValueError(f"the {arm} arm's chain has a prismatic joint: its length is not fixed")
         self.length_m = float(sum(norm(model.jointPlacements[j].translation) for j in chain))
 
-    def beyond(self, base: pin.SE3, positions: np.ndarray, target_world: pin.SE3) -> float:
-        """How much further than the arm reaches (m) the gripper frame at ``target_world`` needs
-        its carrying joint to be from the arm's first joint, the robot standing at ``base``
-        with ``positions`` (the joints before the arm, the torso, place the shoulder); zero or
-        less when the bound does not rule the pose out."""
-        model = self.robot.model
-        data = model.createData()  # its own: planners in other threads share the robot's
-        pin.forwardKinematics(model, data, self.robot.to_q(positions))
-        shoulder = (base * data.oMi[self.first]).translation
-        wrist = (target_world * self.in_carrier.inverse()).translation
+    def beyond(self, positions: np.ndarray, target: pin.SE3) -> float:
+        """How much further than the arm reaches (m) the gripper frame at ``target`` (in the
+        robot's base frame) needs its carrying joint to be from the arm's first joint, the
+        robot's joints at ``positions`` (those before the arm, the torso, place the shoulder);
+        zero or less when the bound does not rule the pose out."""
+        shoulder = self.robot.frame_pose(positions, self.shoulder).translation
+        wrist = (target * self.in_carrier.inverse()).translation
         return float(norm(wrist - shoulder)) - self.length_m
 
 

@@ -40,13 +40,16 @@ def gripper_reach(state: PlanningState, arm: str, pose_world: pin.SE3, iteration
     at least how far beyond it is (cutpour.kinematics.arm_reach)."""
     kin = state.robot
     target, start = state.base.actInv(pose_world), state.joint_positions()
-    beyond = arm_reach(kin, arm).beyond(state.base, start, pose_world)
-    if beyond > REACH_SLACK_M:  # no joint positions put the gripper there: no IK to try
-        return IKResult(start.copy(), False, beyond, 0.0, 0, 0)
     question = (id(kin), arm, target.homogeneous.tobytes(), start.tobytes(), iterations)
-    answer = state.cache.reaches(question, lambda: solve_pose(
-        kin, [FrameTask(PR2_GRIPPER_FRAMES[arm], target)], start, active=kin.joint_mask(PR2_ARM_JOINTS[arm]),
-        max_iterations=iterations, **REACH_TOLERANCE))
+
+    def answer_it() -> IKResult:
+        beyond = arm_reach(kin, arm).beyond(start, target)
+        if beyond > REACH_SLACK_M:  # no joint positions put the gripper there: no IK to try
+            return IKResult(start.copy(), False, beyond, 0.0, 0, 0)
+        return solve_pose(kin, [FrameTask(PR2_GRIPPER_FRAMES[arm], target)], start,
+                          active=kin.joint_mask(PR2_ARM_JOINTS[arm]), max_iterations=iterations, **REACH_TOLERANCE)
+
+    answer = state.cache.reaches(question, answer_it)
     return dataclasses.replace(answer, positions=answer.positions.copy())  # the kept answer stays as it was
 
 

@@ -22,13 +22,13 @@ def test_no_pose_the_arm_reaches_is_beyond_its_reach(pr2, arm: str) -> None:
         positions = pr2.random_positions(rng)
         base = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, rng.uniform(-np.pi, np.pi)), np.array([*rng.uniform(-2, 2, 2), 0.0]))
         reached = base * pr2.frame_pose(positions, PR2_GRIPPER_FRAMES[arm])
-        beyond = bound.beyond(base, positions, reached)
+        beyond = bound.beyond(positions, base.actInv(reached))
         assert beyond <= 1e-9
         nearest = max(nearest, beyond)
     stretched = pr2.neutral()
     for name in PR2_ARM_JOINTS[arm]:
         stretched[pr2.joint_index(name)] = 0.0
-    assert bound.beyond(pin.SE3.Identity(), stretched, pr2.frame_pose(stretched, PR2_GRIPPER_FRAMES[arm])) == \
+    assert bound.beyond(stretched, pr2.frame_pose(stretched, PR2_GRIPPER_FRAMES[arm])) == \
         pytest.approx(0.0, abs=1e-9)  # the straight arm is the bound
     assert nearest < 0.0
 
@@ -40,8 +40,8 @@ def test_a_pose_past_the_stretched_arm_is_out_of_reach_and_ik_agrees(pr2) -> Non
         stretched[pr2.joint_index(name)] = 0.0
     tool = pr2.frame_pose(stretched, PR2_GRIPPER_FRAMES[arm])
     past = pin.SE3(tool.rotation, tool.translation + tool.rotation[:, 0] * 0.02)  # 2 cm further out
-    assert arm_reach(pr2, arm).beyond(pin.SE3.Identity(), stretched, past) == pytest.approx(0.02, abs=1e-9)
-    assert arm_reach(pr2, arm).beyond(pin.SE3.Identity(), stretched, past) > REACH_SLACK_M
+    assert arm_reach(pr2, arm).beyond(stretched, past) == pytest.approx(0.02, abs=1e-9)
+    assert arm_reach(pr2, arm).beyond(stretched, past) > REACH_SLACK_M
     result = solve_pose(pr2, [FrameTask(PR2_GRIPPER_FRAMES[arm], past)], stretched,
                         active=pr2.joint_mask(PR2_ARM_JOINTS[arm]), max_iterations=300, tolerance_m=1e-4,
                         tolerance_rad=1e-3)
