@@ -3,7 +3,7 @@
 (resolve_cut and resolve_pour with ``move``), on the first cases of the contract sweeps, the
 world as each case builds it. Measured, never asserted.
 
-    python benchmarks/standing.py [--cases 40] [--json benchmarks/results/standing.json] [SWEEP ...]
+    python benchmarks/standing.py [--cases 40] [--seed N] [--json benchmarks/results/standing.json] [SWEEP ...]
 
 Each case is run only until its resolvers have ticked (a fraction of a simulated second);
 every call of a resolver that may move is timed, whether it finds a place or fails. A resolver
@@ -88,6 +88,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("sweeps", nargs="*", default=["cut_island", "cut_sink", "pour_island", "pour_sink"])
     parser.add_argument("--cases", type=int, default=40)
+    parser.add_argument("--seed", type=int, help="draw the cases with this seed instead of the sweep's (to develop on)")
     parser.add_argument("--json", type=Path)
     args = parser.parse_args()
     calls: list[dict] = []
@@ -96,6 +97,8 @@ def main() -> int:
     rows = {}
     for name in args.sweeps:
         sweep, _, scenario_path, base, loaded = load_sweep(name)
+        if args.seed is not None:
+            sweep = sweep.model_copy(update={"seed": args.seed})
         first = len(calls)
         with tempfile.TemporaryDirectory() as folder:
             for spec in _specs(sweep, base, scenario_path, loaded.kitchen, Path(folder), False, args.cases):

@@ -385,6 +385,29 @@ class CollisionScene:
         found = self.proximities(positions, allowance or Allowance(), moving, within)
         return _least(found, within)
 
+    def fixed_collision(self, positions: np.ndarray, allowance: Allowance, moving: np.ndarray, joint: int,
+                        deeper_than: float = 0.0) -> Proximity | None:
+        """The deepest collision at ``positions``, more than ``deeper_than`` past its floor,
+        of a body on ``joint`` (the last joint of an arm: its hand and what it holds) with a
+        body that the joints of ``moving`` do not carry (an obstacle, the other arm, the
+        torso). With a frame on ``joint`` held at a pose, such a pair is where it is whatever
+        ``moving``'s joints are: no configuration that reaches the pose is clear of it. None:
+        there is no such collision."""
+        carried = self._moving(moving)
+        bodies = self._robot().bodies
+        key = b"fixed" + int(joint).to_bytes(4, "little") + np.asarray(moving, dtype=bool).tobytes()
+        hand = self._moving_cache.get(key)
+        if hand is None:
+            hand = self._moving_cache[key] = _Moving([i for i in carried.indices if bodies[i].joint == joint])
+        if not hand.indices:
+            return None
+        planning_step()
+        pin.forwardKinematics(self.robot.model, self._data, self.robot.to_q(positions))
+        still = {bodies[i].name for i in carried.indices}
+        found = [p for p in self._proximities(self._data, allowance, hand, 0.0, with_points=False)
+                 if p.obstacle not in still and p.distance_m - p.floor_m < -deeper_than]
+        return min(found, key=lambda p: p.distance_m - p.floor_m) if found else None
+
     def check_path(self, waypoints: np.ndarray, allowance: Allowance, stop_at_first: bool = True) -> PathCheck:
         """Check the configurations of a piecewise-linear joint path, finely enough that no
         point of a moving body moves more than :data:`CHECK_STEP_M` between two checks (a bound

@@ -297,6 +297,11 @@ class Guard:
         return self.first_collision(positions) is None
 
 
+#: How much deeper than its floor a collision of a hand at a pose must be for no other arm
+#: configuration over that pose to be clear of it (m): two IK answers within REACH_TOLERANCE
+#: (0.1 mm, 1 mrad) of one pose put a point 0.35 m out on the hand (a held knife's tip) at
+#: most 0.9 mm apart.
+HAND_AT_POSE_SLACK_M = 0.002
 #: How many other arm configurations (IK from seeded random starts) a rehearsal tries for a
 #: pose the arm reaches only through something from where it is.
 REHEARSAL_RESTARTS = 6
@@ -336,6 +341,15 @@ class Rehearsal:
         """The deepest collision at ``positions`` (None: clear)."""
         found = [p for p in self.scene.proximities(positions, self.allowed, None, within=0.0) if p.colliding]
         return min(found, key=lambda p: p.distance_m - p.floor_m) if found else None
+
+    def hand_in_the_way(self, arm: str, positions: np.ndarray, mask: np.ndarray) -> Any:
+        """What ``arm``'s hand, or what it holds, collides with at ``positions`` (reaching a
+        pose), among what the arm's joints do not move, deeper than the IK's tolerance could
+        account for: the hand is where the pose puts it, so every configuration reaching that
+        pose collides (None: no such collision)."""
+        robot = self.state.robot
+        wrist = robot.model.frames[robot.frame_id(PR2_GRIPPER_FRAMES[arm])].parentJoint
+        return self.scene.fixed_collision(positions, self.allowed, mask, wrist, HAND_AT_POSE_SLACK_M)
 
     def path_clash(self, start: np.ndarray, end: np.ndarray, samples: int) -> Any:
         """The first collision along the straight joint move from ``start`` to ``end``, checked
@@ -402,6 +416,8 @@ class Rehearsal:
         result = solve_pose(state.robot, [task], seed, active=mask, max_iterations=400, **REACH_TOLERANCE)
         if result.success and self.clash(result.positions) is None:
             return result.positions
+        if result.success and self.hand_in_the_way(arm, result.positions, mask) is not None:
+            return None  # no other configuration over the same pose puts the hand elsewhere
         result = Guard(self.scene, self.allowed, mask, state.cache.clear_ways).solve(state.robot, task, seed)
         if result.success and self.clash(result.positions) is None:
             return result.positions

@@ -286,3 +286,49 @@ def test_a_path_check_skips_only_configurations_its_clearance_proves_clear(pr2) 
             skipped += check.checks < len(scene.configurations(path))
     assert collided >= 5 and clear >= 5  # both kinds of motion were among them
     assert skipped == clear  # every clear one was checked at fewer configurations than it has
+
+
+def test_a_hand_in_a_post_collides_in_every_configuration_over_its_pose_and_only_it_counts(pr2) -> None:
+    """``fixed_collision``: the palm and fingers are where the gripper's pose puts them, so a
+    post they are in is in the way of every arm configuration reaching that pose (IK from many
+    starts finds other configurations, all of them in it). A post the forearm alone is in is
+    no such proof: the hand at that pose is clear of it."""
+    from cutpour.kinematics import FrameTask, solve_pose
+
+    mask = pr2.joint_mask(PR2_ARM_JOINTS["right"])
+    reach = _forward(pr2, 0.2)
+    wrist = pr2.model.frames[pr2.frame_id("r_gripper_tool_frame")].parentJoint
+    pose = pr2.frame_pose(reach, "r_gripper_tool_frame")
+    palm = (pr2.frame_pose(reach, "r_gripper_palm_link").translation + pose.translation) / 2  # between the fingers' roots
+    forearm = pr2.frame_pose(reach, "r_forearm_roll_link").translation
+    scene = CollisionScene(pr2)
+    scene.set_obstacles([("post", Shape.box([0.02, 0.02, 0.3]), pin.SE3(np.eye(3), palm))])
+    found = scene.fixed_collision(reach, Allowance(), mask, wrist, deeper_than=0.002)
+    assert found is not None and found.obstacle == "post" and found.body.startswith("r_gripper")
+    rng = np.random.default_rng(5)
+    others = 0
+    for _ in range(12):
+        start = np.where(mask, pr2.random_positions(rng), reach)
+        result = solve_pose(pr2, [FrameTask("r_gripper_tool_frame", pose)], start, active=mask, tolerance_m=1e-4,
+                            tolerance_rad=1e-3)
+        if not result.success:
+            continue
+        others += not np.allclose(result.positions, reach, atol=0.05)
+        assert any(p.colliding and p.obstacle == "post"
+                   for p in scene.proximities(result.positions, Allowance(), mask, within=0.0))
+    assert others >= 2  # the proof was put to other configurations, not the same one again
+    scene.set_obstacles([("post", Shape.box([0.03, 0.03, 0.3]), pin.SE3(np.eye(3), forearm))])
+    assert any(p.colliding and p.obstacle == "post" for p in scene.proximities(reach, Allowance(), mask, within=0.0))
+    assert scene.fixed_collision(reach, Allowance(), mask, wrist) is None
+    # what the other gripper holds stays where it is while this arm moves: in the hand's way too
+    scene.set_obstacles([])
+    left = pr2.frame_pose(reach, "l_gripper_tool_frame")
+    scene.hold("left", "stick", Shape.box([0.02, 0.02, 0.1]), left.actInv(pin.SE3(np.eye(3), palm)))
+    found = scene.fixed_collision(reach, Allowance(), mask, wrist)
+    assert found is not None and found.body.startswith("r_gripper") and found.obstacle == "stick"
+    # what this hand holds moves with it, but the elbow it is in moves with the arm's joints
+    scene.let_go("left")
+    scene.hold("right", "stick", Shape.box([0.02, 0.02, 0.1]), pose.actInv(pin.SE3(np.eye(3), forearm)))
+    assert any(p.colliding and {p.body, p.obstacle} == {"stick", "r_elbow_flex_link"}
+               for p in scene.proximities(reach, Allowance(), mask, within=0.0))
+    assert scene.fixed_collision(reach, Allowance(), mask, wrist) is None
