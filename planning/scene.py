@@ -302,6 +302,11 @@ class Guard:
 #: (0.1 mm, 1 mrad) of one pose put a point 0.35 m out on the hand (a held knife's tip) at
 #: most 0.9 mm apart.
 HAND_AT_POSE_SLACK_M = 0.002
+#: How many iterations a rehearsal's IK kept off obstacles gets, over all its restarts: one
+#: that fails runs them all (about 0.6 ms each), and most find their answer within a few tens.
+#: On the four contract sweeps' first 12 cases (seeds 3 and 5, not the sweeps' own), the 91
+#: resolvers that may move decided the same with 100 as with 400, in 30% less time.
+REHEARSAL_AVOIDING_ITERATIONS = 100
 #: How many other arm configurations (IK from seeded random starts) a rehearsal tries for a
 #: pose the arm reaches only through something from where it is.
 REHEARSAL_RESTARTS = 6
@@ -418,7 +423,8 @@ class Rehearsal:
             return result.positions
         if result.success and self.hand_in_the_way(arm, result.positions, mask) is not None:
             return None  # no other configuration over the same pose puts the hand elsewhere
-        result = Guard(self.scene, self.allowed, mask, state.cache.clear_ways).solve(state.robot, task, seed)
+        result = Guard(self.scene, self.allowed, mask, state.cache.clear_ways).solve(
+            state.robot, task, seed, max_iterations=REHEARSAL_AVOIDING_ITERATIONS)
         if result.success and self.clash(result.positions) is None:
             return result.positions
         # from where the arm is, IK may only find configurations through something (an elbow
