@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
+import shapely
 from shapely import affinity
 from shapely.geometry import box
 
@@ -76,14 +77,17 @@ def stand_candidates(state: PlanningState, points: list[np.ndarray], side_to: tu
     top = kitchen.surfaces[surface]
     (cx, cy), (sx, sy) = top.center, top.size
     xs, ys = [p[0] for p in points], [p[1] for p in points]
-    blocked = [surface_outline(s.center, s.size) for s in kitchen.surfaces.values()]
-    blocked += [surface_outline(w.center, w.size) for w in kitchen.walls]
+    blocked = np.array([*(surface_outline(s.center, s.size) for s in kitchen.surfaces.values()),
+                        *(surface_outline(w.center, w.size) for w in kitchen.walls)], dtype=object)
     room = box(kitchen.floor.x[0], kitchen.floor.y[0], kitchen.floor.x[1], kitchen.floor.y[1]) \
         if kitchen.floor is not None else None
     # where the base, the arms as they are, would come too near an object at the edge: no place
     scene, _ = planning_scene(state)
     floor = (*kitchen.floor.x, *kitchen.floor.y) if kitchen.floor is not None else None
-    free = standable(scene, state.joint_positions(), floor)
+    joints = state.joint_positions()
+    # the same map for every search from this state (a resolver asks along a worktop a few times)
+    free = state.cache.free_spaces((scene.state_key(), joints.tobytes(), floor),
+                                   lambda: standable(scene, joints, floor))
 
     def fits(x: float, y: float, yaw: float) -> bool:
         planning_step()  # a candidate place checked
@@ -91,7 +95,7 @@ def stand_candidates(state: PlanningState, points: list[np.ndarray], side_to: tu
                                  yaw, use_radians=True)
         if room is not None and not square.within(room):
             return False
-        if any(square.intersection(b).area > 1e-9 for b in blocked):
+        if (shapely.area(shapely.intersection(square, blocked)) > 1e-9).any():
             return False
         return free((x, y, yaw))
 

@@ -125,6 +125,9 @@ class KeptAnswers:
 #: How many answers kept off obstacles a run keeps: a place search asks a few hundred, and each
 #: question holds the scene's state (a few kilobytes).
 CLEAR_WAYS_KEPT = 4096
+#: How many maps of where the base may stand a run keeps (each the shapes of the headings asked
+#: of it): a resolver asks for places along a worktop a few times from one state.
+FREE_SPACES_KEPT = 32
 
 
 @dataclass
@@ -132,12 +135,15 @@ class PlanningCache:
     """What planning builds once a run and keeps: the collision scene (its shapes are made once;
     each planning question brings it up to date), the kitchen's furniture boxes, and answers by
     their exact question: the arms' plain IK (``reaches``) and the IK and the straight lines kept
-    off obstacles (``clear_ways``, their questions with the scene's state in them)."""
+    off obstacles (``clear_ways``, their questions with the scene's state in them), and where
+    the base may stand with the arms as they are (``free_spaces``, by the scene's state and the
+    joints)."""
 
     scene: "CollisionScene | None" = None
     furniture: "list[FurnitureBox] | None" = None
     reaches: KeptAnswers = field(default_factory=KeptAnswers)
     clear_ways: KeptAnswers = field(default_factory=lambda: KeptAnswers(CLEAR_WAYS_KEPT))
+    free_spaces: KeptAnswers = field(default_factory=lambda: KeptAnswers(FREE_SPACES_KEPT))
 
 
 @dataclass(frozen=True)
