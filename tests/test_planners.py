@@ -124,6 +124,36 @@ def test_a_place_turned_side_on_is_offered_only_after_every_facing_one(robot) ->
     assert turned and all(abs(abs(t) - math.pi / 2) < 1e-9 for t in turned)
 
 
+def test_the_map_of_where_the_base_may_stand_is_made_once_per_state(robot, monkeypatch) -> None:
+    """A search along a worktop asks for the map of where the base may stand, the arms as they
+    are, a few times from one state: it is made once. A state with an object moved makes its
+    own, and finds the places a state that never had a map finds."""
+    import cutpour.planning.standing as standing
+
+    built = []
+    real = standing.standable
+
+    def counted(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
+        built.append(args)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(standing, "standable", counted)
+    state = _state(robot, "pour_island")
+    cup1, cup2 = (state.senses.detect(name).translation for name in ("cup1", "cup2"))
+    first = stand_candidates(state, [cup1, cup2])
+    stand_candidates(state, [cup2])
+    stand_candidates(state, [cup1], side_to=("right",))
+    assert len(built) == 1
+    assert all(np.array_equal(a, b) for a, b in zip(first, stand_candidates(state, [cup1, cup2])))
+    fresh = _state(robot, "pour_island", cup2=[-0.75, 0.6])
+    moved = state.with_object_moved("cup2", fresh.senses.detect("cup2"))
+    found = stand_candidates(moved, [cup1, cup2])
+    assert len(built) == 2
+    expected = stand_candidates(fresh, [cup1, cup2])
+    assert len(built) == 3 and len(found) == len(expected)
+    assert all(np.array_equal(a, b) for a, b in zip(found, expected))
+
+
 # -- the arm planner ----------------------------------------------------------------------------------
 
 
