@@ -29,10 +29,10 @@ from cutpour.nodes.pouring import ResolvePour
 
 try:
     from cutpour.running.scenario_run import RunOptions, run_scenario
-    from cutpour.running.sweeping import _specs, load_sweep
+    from cutpour.running.sweeping import _loaded, _specs
 except ImportError:  # an older layout
     from cutpour.scenario_run import RunOptions, run_scenario
-    from cutpour.sweeping import _specs, load_sweep
+    from cutpour.sweeping import _loaded, _specs
 try:
     from cutpour.kinematics.steps import counting
 except ImportError:  # from before planning was counted in steps
@@ -96,9 +96,7 @@ def main() -> int:
     _timed(ResolvePour, calls)
     rows = {}
     for name in args.sweeps:
-        sweep, _, scenario_path, base, loaded = load_sweep(name)
-        if args.seed is not None:
-            sweep = sweep.model_copy(update={"seed": args.seed})
+        sweep, _, scenario_path, base, loaded = _loaded(name, args.seed)
         first = len(calls)
         with tempfile.TemporaryDirectory() as folder:
             for spec in _specs(sweep, base, scenario_path, loaded.kitchen, Path(folder), False, args.cases):

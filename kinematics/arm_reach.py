@@ -14,7 +14,7 @@ reaches: an IK that cannot succeed runs all its iterations).
 
 from __future__ import annotations
 
-from functools import lru_cache
+import weakref
 
 import numpy as np
 import pinocchio as pin
@@ -36,7 +36,7 @@ class ArmReach:
 
     def __init__(self, robot: RobotModel, arm: str):
         model = robot.model
-        self.robot = robot
+        self._robot = weakref.ref(robot)  # what arm_reach keeps must not keep the robot alive
         self.shoulder = PR2_ARM_JOINTS[arm][0]  # a joint's name is also its frame's
         first = model.getJointId(self.shoulder)
         frame = model.frames[robot.frame_id(PR2_GRIPPER_FRAMES[arm])]
@@ -51,12 +51,19 @@ class ArmReach:
         robot's base frame) needs its carrying joint to be from the arm's first joint, the
         robot's joints at ``positions`` (those before the arm, the torso, place the shoulder);
         zero or less when the bound does not rule the pose out."""
-        shoulder = self.robot.frame_pose(positions, self.shoulder).translation
+        shoulder = self._robot().frame_pose(positions, self.shoulder).translation
         wrist = (target * self.in_carrier.inverse()).translation
         return float(norm(wrist - shoulder)) - self.length_m
 
 
-@lru_cache(maxsize=None)
+#: Each robot's bounds by arm, for as long as the robot is in use: a sweep's worker builds a
+#: robot model for every case it runs.
+_BOUNDS: "weakref.WeakKeyDictionary[RobotModel, dict[str, ArmReach]]" = weakref.WeakKeyDictionary()
+
+
 def arm_reach(robot: RobotModel, arm: str) -> ArmReach:
-    """The reach bound of ``robot``'s ``arm``, made once."""
-    return ArmReach(robot, arm)
+    """The reach bound of ``robot``'s ``arm``, made once for that robot."""
+    bounds = _BOUNDS.setdefault(robot, {})
+    if arm not in bounds:
+        bounds[arm] = ArmReach(robot, arm)
+    return bounds[arm]

@@ -363,10 +363,7 @@ class CollisionScene:
                     within: float = INFLUENCE_M, robot_pairs: bool = True) -> list[Proximity]:
         """Exact distances of the pairs with a body that ``moving`` carries that come within
         ``within`` of their floor (0: the pairs in collision), nearest to their floor first."""
-        planning_step()
-        q = self.robot.to_q(positions)
-        pin.forwardKinematics(self.robot.model, self._data, q)
-        return self._proximities(self._data, allowance, self._moving(moving), within, with_points=False,
+        return self._proximities(self._placed(positions), allowance, self._moving(moving), within, with_points=False,
                                  robot_pairs=robot_pairs)
 
     def contacts_in(self, positions: np.ndarray, allowance: Allowance, moving: np.ndarray | None
@@ -395,18 +392,20 @@ class CollisionScene:
         there is no such collision."""
         carried = self._moving(moving)
         bodies = self._robot().bodies
-        key = b"fixed" + int(joint).to_bytes(4, "little") + np.asarray(moving, dtype=bool).tobytes()
-        hand = self._moving_cache.get(key)
-        if hand is None:
-            hand = self._moving_cache[key] = _Moving([i for i in carried.indices if bodies[i].joint == joint])
+        hand = _Moving([i for i in carried.indices if bodies[i].joint == joint])
         if not hand.indices:
             return None
+        moved = {bodies[i].name for i in carried.indices}
+        found = [p for p in self._proximities(self._placed(positions), allowance, hand, 0.0, with_points=False)
+                 if p.obstacle not in moved and p.distance_m - p.floor_m < -deeper_than]
+        return min(found, key=lambda p: p.distance_m - p.floor_m) if found else None
+
+    def _placed(self, positions: np.ndarray) -> pin.Data:
+        """The scene's own data with the joints at ``positions`` (a configuration checked: a
+        planning step)."""
         planning_step()
         pin.forwardKinematics(self.robot.model, self._data, self.robot.to_q(positions))
-        still = {bodies[i].name for i in carried.indices}
-        found = [p for p in self._proximities(self._data, allowance, hand, 0.0, with_points=False)
-                 if p.obstacle not in still and p.distance_m - p.floor_m < -deeper_than]
-        return min(found, key=lambda p: p.distance_m - p.floor_m) if found else None
+        return self._data
 
     def check_path(self, waypoints: np.ndarray, allowance: Allowance, stop_at_first: bool = True) -> PathCheck:
         """Check the configurations of a piecewise-linear joint path, finely enough that no
